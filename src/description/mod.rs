@@ -1,0 +1,340 @@
+//! Robot descriptions: a URDF parsed, checked and given the roles of a differential-drive mobile
+//! manipulator (driven wheels, casters, arm, end effector).
+//!
+//! [`Description::from_urdf_file`] reads a URDF; [`roles::RoleOverrides`] names roles that detection
+//! cannot decide (from command-line flags or a `<robot>.mobman.toml` sidecar file next to the URDF).
+
+mod error;
+pub mod roles;
+mod urdf;
+
+pub use error::DescriptionError;
+pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
+
+use crate::model::spatial::{Placement, RigidInertia};
+use nalgebra::{Unit, Vector3};
+
+/// A collision primitive of a link.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// A box with full side lengths (x, y, z).
+    Box {
+        /// Side lengths, m.
+        size: Vector3<f64>,
+    },
+    /// A cylinder along the local z axis.
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Length, m.
+        length: f64,
+    },
+    /// A capsule along the local z axis.
+    Capsule {
+        /// Radius, m.
+        radius: f64,
+        /// Length of the cylindrical part, m.
+        length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A mesh, recorded by file name only.
+    Mesh {
+        /// The mesh file name as written in the URDF.
+        filename: String,
+        /// Scale factors.
+        scale: Vector3<f64>,
+    },
+}
+
+/// A collision element: a shape at a pose in the link frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Collision {
+    /// Pose of the shape frame in the link frame.
+    pub origin: Placement,
+    /// The shape.
+    pub shape: Shape,
+}
+
+/// A URDF link.
+#[derive(Clone, Debug)]
+pub struct Link {
+    /// The link name.
+    pub name: String,
+    /// Inertia about the link frame origin, link axes (zero when the link has no `<inertial>`).
+    pub inertia: RigidInertia,
+    /// Collision elements.
+    pub collisions: Vec<Collision>,
+}
+
+/// The type of a joint, with its axis (unit, in the joint frame) where it has one.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointKind {
+    /// No relative motion.
+    Fixed,
+    /// Rotation about `axis` between limits.
+    Revolute {
+        /// Unit axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+        /// Lower limit, rad.
+        lower: f64,
+        /// Upper limit, rad.
+        upper: f64,
+    },
+    /// Unlimited rotation about `axis`.
+    Continuous {
+        /// Unit axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// Translation along `axis` between limits.
+    Prismatic {
+        /// Unit axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+        /// Lower limit, m.
+        lower: f64,
+        /// Upper limit, m.
+        upper: f64,
+    },
+}
+
+impl JointKind {
+    /// The joint axis, if the joint moves.
+    pub fn axis(&self) -> Option<Unit<Vector3<f64>>> {
+        match self {
+            JointKind::Fixed => None,
+            JointKind::Revolute { axis, .. }
+            | JointKind::Continuous { axis }
+            | JointKind::Prismatic { axis, .. } => Some(*axis),
+        }
+    }
+
+    /// Whether the joint moves.
+    pub fn is_movable(&self) -> bool {
+        !matches!(self, JointKind::Fixed)
+    }
+
+    /// The URDF type name.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            JointKind::Fixed => "fixed",
+            JointKind::Revolute { .. } => "revolute",
+            JointKind::Continuous { .. } => "continuous",
+            JointKind::Prismatic { .. } => "prismatic",
+        }
+    }
+}
+
+/// `<mimic joint multiplier offset>`: `q = multiplier · q_master + offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mimic {
+    /// The joint followed.
+    pub joint: String,
+    /// Multiplier (URDF default 1).
+    pub multiplier: f64,
+    /// Offset (URDF default 0).
+    pub offset: f64,
+}
+
+/// A URDF joint.
+#[derive(Clone, Debug)]
+pub struct Joint {
+    /// The joint name.
+    pub name: String,
+    /// Type and axis.
+    pub kind: JointKind,
+    /// Index of the parent link in [`Description::links`].
+    pub parent: usize,
+    /// Index of the child link in [`Description::links`].
+    pub child: usize,
+    /// Pose of the joint frame (= child link frame at zero displacement) in the parent link frame.
+    pub origin: Placement,
+    /// `<limit effort>`, N m or N (infinite when not given).
+    pub effort_limit: f64,
+    /// `<limit velocity>`, rad/s or m/s (infinite when not given).
+    pub velocity_limit: f64,
+    /// `<dynamics damping>` (recorded; not used by the analytic model).
+    pub damping: f64,
+    /// `<dynamics friction>` (recorded; not used by the analytic model).
+    pub friction: f64,
+    /// `<mimic>`, if any.
+    pub mimic: Option<Mimic>,
+}
+
+/// A parsed and checked URDF, with the roles of a differential-drive mobile manipulator.
+#[derive(Clone, Debug)]
+pub struct Description {
+    /// Where it came from (a file path, or `<string>`).
+    pub source: String,
+    /// `<robot name>`.
+    pub robot_name: String,
+    /// Links in document order.
+    pub links: Vec<Link>,
+    /// Joints in document order.
+    pub joints: Vec<Joint>,
+    /// Index of the root link.
+    pub root: usize,
+    /// The roles: wheels, casters, arm, end effector.
+    pub roles: Roles,
+}
+
+impl Description {
+    /// Reads and checks a URDF file, detecting the roles (and reading `<stem>.mobman.toml` next to
+    /// it, if present, for roles named there).
+    pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<Self, DescriptionError> {
+        Self::from_urdf_file_with(path, &RoleOverrides::default())
+    }
+
+    /// As [`Description::from_urdf_file`], with roles named by the caller (these take precedence
+    /// over the sidecar file, which takes precedence over detection).
+    pub fn from_urdf_file_with(
+        path: impl AsRef<std::path::Path>,
+        overrides: &RoleOverrides,
+    ) -> Result<Self, DescriptionError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        if path.extension().is_some_and(|e| e == "xacro") {
+            return Err(DescriptionError::Xacro { file });
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| DescriptionError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        let sidecar_path = roles::sidecar_path(path);
+        let mut merged = match roles::RoleOverrides::from_sidecar(&sidecar_path)? {
+            Some(sidecar) => sidecar,
+            None => RoleOverrides::default(),
+        };
+        merged.merge_from(overrides);
+        let tree = urdf::parse(&text, &file)?;
+        Self::finish(tree, file, &merged, &sidecar_path.display().to_string())
+    }
+
+    /// Parses a URDF given as a string (`source` names it in messages).
+    pub fn from_urdf_str(
+        text: &str,
+        source: &str,
+        overrides: &RoleOverrides,
+    ) -> Result<Self, DescriptionError> {
+        let tree = urdf::parse(text, source)?;
+        Self::finish(
+            tree,
+            source.to_string(),
+            overrides,
+            "a <robot>.mobman.toml file next to the URDF",
+        )
+    }
+
+    fn finish(
+        tree: urdf::Tree,
+        source: String,
+        overrides: &RoleOverrides,
+        sidecar: &str,
+    ) -> Result<Self, DescriptionError> {
+        let mut description = Description {
+            source,
+            robot_name: tree.robot_name,
+            links: tree.links,
+            joints: tree.joints,
+            root: tree.root,
+            roles: Roles::default(),
+        };
+        description.roles = roles::assign(&description, overrides, sidecar)?;
+        urdf::check_inertias(&description)?;
+        Ok(description)
+    }
+
+    /// Index of the joint with this name.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Index of the link with this name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// The joint whose child is `link`, if any (none for the root).
+    pub fn parent_joint(&self, link: usize) -> Option<usize> {
+        self.joints.iter().position(|j| j.child == link)
+    }
+
+    /// Joints whose parent is `link`, in document order.
+    pub fn child_joints(&self, link: usize) -> impl Iterator<Item = usize> + '_ {
+        self.joints
+            .iter()
+            .enumerate()
+            .filter(move |(_, j)| j.parent == link)
+            .map(|(i, _)| i)
+    }
+
+    /// Pose of every link frame in the root link frame with every joint at zero.
+    pub fn zero_poses(&self) -> Vec<Placement> {
+        let mut poses = vec![Placement::identity(); self.links.len()];
+        for link in self.topological_links() {
+            if let Some(j) = self.parent_joint(link) {
+                let joint = &self.joints[j];
+                poses[link] = poses[joint.parent].compose(&joint.origin);
+            }
+        }
+        poses
+    }
+
+    /// Links ordered parents before children, depth first in document order.
+    pub fn topological_links(&self) -> Vec<usize> {
+        let mut order = Vec::with_capacity(self.links.len());
+        let mut stack = vec![self.root];
+        while let Some(link) = stack.pop() {
+            order.push(link);
+            let children: Vec<usize> = self.child_joints(link).map(|j| self.joints[j].child).collect();
+            stack.extend(children.into_iter().rev());
+        }
+        order
+    }
+
+    /// Whether `ancestor` is on the path from the root to `link` (a link is its own ancestor).
+    pub fn is_ancestor(&self, ancestor: usize, link: usize) -> bool {
+        let mut current = link;
+        loop {
+            if current == ancestor {
+                return true;
+            }
+            match self.parent_joint(current) {
+                Some(j) => current = self.joints[j].parent,
+                None => return false,
+            }
+        }
+    }
+
+    /// The joints on the path from the root to `link`, root first.
+    pub fn path_joints(&self, link: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut current = link;
+        while let Some(j) = self.parent_joint(current) {
+            path.push(j);
+            current = self.joints[j].parent;
+        }
+        path.reverse();
+        path
+    }
+
+    /// The link that `link` is rigidly attached to through fixed joints (itself if its parent
+    /// joint moves, the root for links fixed to the root).
+    pub fn rigid_owner(&self, link: usize) -> usize {
+        let mut current = link;
+        while let Some(j) = self.parent_joint(current) {
+            if self.joints[j].kind.is_movable() && !self.roles.locked_joints.contains(&j) {
+                return current;
+            }
+            current = self.joints[j].parent;
+        }
+        current
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.links.iter().map(|l| l.inertia.mass).sum()
+    }
+}

@@ -1,0 +1,725 @@
+//! Roles of a differential-drive mobile manipulator: which joints are the driven wheels, which
+//! links are casters, which joints form the arm and which link is its end effector.
+//!
+//! Detection rules (each can be overridden by name, see [`RoleOverrides`]):
+//! - **Driven wheels**: continuous joints whose parent is rigidly part of the platform (the root
+//!   link and everything fixed to it), whose axis is horizontal within 0.02 (|a_z| ≤ 0.02, so that
+//!   `rpy = 1.57` passes) and whose child carries a sphere or a cylinder along the joint axis; the
+//!   radius is that shape's. Exactly one coaxial pair must qualify; the left wheel is the one with
+//!   the larger y in the root frame.
+//! - **Casters**: links other than the wheels, at most two movable joints from the platform, whose
+//!   collision shapes reach the ground plane of the wheels (within 2 mm) at the zero configuration.
+//!   Movable joints on the way to a caster (swivels, caster wheels) are *locked*: the analytic
+//!   model treats them as fixed, since casters are passive supports that carry load and do not
+//!   change the no-slip dynamics.
+//! - **Arm**: the remaining movable joints, not counting mimic joints. The arm is the longest
+//!   chain common to every branch that contains such joints; trailing gripper joints (mimicked
+//!   by another joint, or named `*finger*`/`*gripper*`) are not part of it. The end effector is the
+//!   deepest link that only the arm joints move; among equally deep links one named like
+//!   `tool`, `tcp`, `ee`, `end_effector` or `grasp` wins, otherwise the last arm link.
+//! - **Other joints**: movable joints in none of these roles (gripper fingers, a pan-tilt head).
+//!   They stay coordinates of the model; mimic joints follow their master.
+
+use super::{Description, DescriptionError, JointKind, Shape};
+use crate::model::spatial::Placement;
+use nalgebra::Vector3;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Largest |z| of a unit axis still taken as horizontal.
+pub const HORIZONTAL_AXIS_TOLERANCE: f64 = 0.02;
+/// Largest angle (rad) between two wheel axes still taken as coaxial.
+pub const COAXIAL_ANGLE_TOLERANCE: f64 = 0.02;
+/// Largest distance (m) of a wheel centre from the other wheel's axis line.
+pub const COAXIAL_OFFSET_TOLERANCE: f64 = 2e-3;
+/// Largest height (m) above the ground plane at which a collision shape counts as a support.
+pub const GROUND_CONTACT_TOLERANCE: f64 = 2e-3;
+
+/// Where a role came from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum RoleSource {
+    /// Found by the detection rules.
+    #[default]
+    Detected,
+    /// Named by the user; the string says where (a flag or a sidecar file).
+    Named(String),
+}
+
+impl std::fmt::Display for RoleSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RoleSource::Detected => write!(f, "detected"),
+            RoleSource::Named(origin) => write!(f, "named in {origin}"),
+        }
+    }
+}
+
+/// A driven wheel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Wheel {
+    /// Index of the wheel joint in [`Description::joints`].
+    pub joint: usize,
+    /// Rolling radius, m.
+    pub radius: f64,
+    /// Wheel centre in the root link frame (zero configuration).
+    pub center: Vector3<f64>,
+    /// Joint axis in the root link frame (its URDF direction: positive rotation about it).
+    pub axis: Vector3<f64>,
+}
+
+/// The roles of a description.
+#[derive(Clone, Debug, Default)]
+pub struct Roles {
+    /// The right driven wheel (the report's q1).
+    pub right_wheel: Wheel,
+    /// The left driven wheel (the report's q2).
+    pub left_wheel: Wheel,
+    /// Where the wheel pair came from.
+    pub wheels_source: RoleSource,
+    /// Where the wheel radius came from.
+    pub radius_source: RoleSource,
+    /// Height of the ground plane in the root link frame (negative when the root is above it).
+    pub ground_height: f64,
+    /// Caster (passive support) links.
+    pub casters: Vec<usize>,
+    /// Where the casters came from.
+    pub casters_source: RoleSource,
+    /// Movable joints locked (treated as fixed) by the analytic model: caster swivels and wheels.
+    pub locked_joints: Vec<usize>,
+    /// The arm joints, from the platform to the end effector.
+    pub arm: Vec<usize>,
+    /// The end-effector link, if there is an arm.
+    pub end_effector: Option<usize>,
+    /// Where the end effector came from.
+    pub end_effector_source: RoleSource,
+    /// Movable joints in no other role (not locked, not mimic): gripper fingers and the like.
+    pub other_joints: Vec<usize>,
+}
+
+/// A role value with where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Named<T> {
+    /// The value.
+    pub value: T,
+    /// Where it was given (`--right-wheel`, `robot.mobman.toml`).
+    pub origin: String,
+}
+
+/// Roles named by the user, overriding detection.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RoleOverrides {
+    /// Right wheel joint name.
+    pub right_wheel: Option<Named<String>>,
+    /// Left wheel joint name.
+    pub left_wheel: Option<Named<String>>,
+    /// Wheel radius, m (for wheels whose collision is a mesh).
+    pub wheel_radius: Option<Named<f64>>,
+    /// End-effector link name.
+    pub end_effector: Option<Named<String>>,
+    /// Caster link names (an empty list: no casters).
+    pub casters: Option<Named<Vec<String>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SidecarFile {
+    roles: SidecarRoles,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SidecarRoles {
+    right_wheel: Option<String>,
+    left_wheel: Option<String>,
+    wheel_radius: Option<f64>,
+    end_effector: Option<String>,
+    casters: Option<Vec<String>>,
+}
+
+/// The sidecar file of a URDF: `robot.urdf` → `robot.mobman.toml` in the same folder.
+pub fn sidecar_path(urdf: &Path) -> PathBuf {
+    let stem = urdf
+        .file_stem()
+        .map_or_else(|| "robot".into(), |s| s.to_string_lossy().into_owned());
+    urdf.with_file_name(format!("{stem}.mobman.toml"))
+}
+
+impl RoleOverrides {
+    /// Reads a sidecar file, if it exists:
+    /// ```toml
+    /// [roles]
+    /// right_wheel = "wheel_right_joint"
+    /// left_wheel = "wheel_left_joint"
+    /// wheel_radius = 0.033          # only for mesh wheels
+    /// end_effector = "tool0"
+    /// casters = ["caster_back_link"]
+    /// ```
+    pub fn from_sidecar(path: &Path) -> Result<Option<Self>, DescriptionError> {
+        let file = path.display().to_string();
+        let text = match std::fs::read_to_string(path) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(source) => return Err(DescriptionError::Io { file, source }),
+        };
+        let parsed: SidecarFile =
+            toml::from_str(&text).map_err(|e| DescriptionError::Sidecar {
+                file: file.clone(),
+                message: sidecar_message(&text, &e),
+            })?;
+        let named = |value| Named {
+            value,
+            origin: file.clone(),
+        };
+        let r = parsed.roles;
+        Ok(Some(Self {
+            right_wheel: r.right_wheel.map(named),
+            left_wheel: r.left_wheel.map(named),
+            wheel_radius: r.wheel_radius.map(|value| Named {
+                value,
+                origin: file.clone(),
+            }),
+            end_effector: r.end_effector.map(named),
+            casters: r.casters.map(|value| Named {
+                value,
+                origin: file.clone(),
+            }),
+        }))
+    }
+
+    /// Takes every role that `other` names (`other` wins).
+    pub fn merge_from(&mut self, other: &RoleOverrides) {
+        if other.right_wheel.is_some() {
+            self.right_wheel = other.right_wheel.clone();
+        }
+        if other.left_wheel.is_some() {
+            self.left_wheel = other.left_wheel.clone();
+        }
+        if other.wheel_radius.is_some() {
+            self.wheel_radius = other.wheel_radius.clone();
+        }
+        if other.end_effector.is_some() {
+            self.end_effector = other.end_effector.clone();
+        }
+        if other.casters.is_some() {
+            self.casters = other.casters.clone();
+        }
+    }
+}
+
+/// A TOML error with its line and column (1-based) and the offending line.
+pub fn sidecar_message(text: &str, error: &toml::de::Error) -> String {
+    let message = error.message().to_string();
+    match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!("line {line}, column {column}: {message} (at `{source_line}`)")
+        }
+        None => message,
+    }
+}
+
+fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
+    let distance = |a: &str, b: &str| {
+        let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+        let mut row: Vec<usize> = (0..=b.len()).collect();
+        for i in 1..=a.len() {
+            let mut previous = row[0];
+            row[0] = i;
+            for j in 1..=b.len() {
+                let current = row[j];
+                row[j] = (row[j] + 1)
+                    .min(row[j - 1] + 1)
+                    .min(previous + usize::from(a[i - 1] != b[j - 1]));
+                previous = current;
+            }
+        }
+        row[b.len()]
+    };
+    candidates
+        .map(|c| (distance(name, c), c))
+        .filter(|(d, c)| *d <= 3.max(c.len() / 3))
+        .min()
+        .map_or(String::new(), |(_, c)| format!(" (did you mean '{c}'?)"))
+}
+
+fn lookup_joint(d: &Description, role: &str, named: &Named<String>) -> Result<usize, DescriptionError> {
+    d.joint_index(&named.value).ok_or_else(|| DescriptionError::UnknownName {
+        file: d.source.clone(),
+        origin: named.origin.clone(),
+        role: role.to_string(),
+        element: "joint",
+        hint: closest(&named.value, d.joints.iter().map(|j| j.name.as_str())),
+        name: named.value.clone(),
+    })
+}
+
+fn lookup_link(d: &Description, role: &str, name: &str, origin: &str) -> Result<usize, DescriptionError> {
+    d.link_index(name).ok_or_else(|| DescriptionError::UnknownName {
+        file: d.source.clone(),
+        origin: origin.to_string(),
+        role: role.to_string(),
+        element: "link",
+        hint: closest(name, d.links.iter().map(|l| l.name.as_str())),
+        name: name.to_string(),
+    })
+}
+
+/// Links rigidly attached (by fixed joints) to `link`, including itself.
+fn rigid_group(d: &Description, link: usize) -> Vec<usize> {
+    let mut group = vec![link];
+    let mut i = 0;
+    while i < group.len() {
+        let l = group[i];
+        for j in d.child_joints(l) {
+            if !d.joints[j].kind.is_movable() {
+                group.push(d.joints[j].child);
+            }
+        }
+        i += 1;
+    }
+    group
+}
+
+/// The round collision of a wheel joint's child: (radius, centre in the root frame).
+fn wheel_shape(
+    d: &Description,
+    poses: &[Placement],
+    joint: usize,
+    axis_root: &Vector3<f64>,
+) -> Option<(f64, Vector3<f64>)> {
+    for link in rigid_group(d, d.joints[joint].child) {
+        for c in &d.links[link].collisions {
+            let pose = poses[link].compose(&c.origin);
+            match c.shape {
+                Shape::Sphere { radius } => return Some((radius, pose.translation)),
+                Shape::Cylinder { radius, .. } => {
+                    let cylinder_axis = pose.rotation.column(2).into_owned();
+                    if cylinder_axis.dot(axis_root).abs() > 0.999 {
+                        return Some((radius, pose.translation));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    None
+}
+
+/// Lowest point (z in the root frame) of a collision shape, `None` for meshes.
+fn lowest_point(shape: &Shape, pose: &Placement) -> Option<f64> {
+    let r = &pose.rotation;
+    let z = pose.translation.z;
+    let rz = r.row(2).into_owned();
+    match *shape {
+        Shape::Sphere { radius } => Some(z - radius),
+        Shape::Box { size } => {
+            Some(z - 0.5 * (rz[0].abs() * size.x + rz[1].abs() * size.y + rz[2].abs() * size.z))
+        }
+        Shape::Cylinder { radius, length } => {
+            let c = rz[2].abs();
+            Some(z - 0.5 * length * c - radius * (1.0 - c * c).max(0.0).sqrt())
+        }
+        Shape::Capsule { radius, length } => Some(z - 0.5 * length * rz[2].abs() - radius),
+        Shape::Mesh { .. } => None,
+    }
+}
+
+#[derive(Clone)]
+struct WheelCandidate {
+    joint: usize,
+    radius: f64,
+    center: Vector3<f64>,
+    axis: Vector3<f64>,
+}
+
+fn wheel_candidate(
+    d: &Description,
+    poses: &[Placement],
+    joint: usize,
+    radius_override: Option<f64>,
+) -> Result<WheelCandidate, String> {
+    let j = &d.joints[joint];
+    let axis = match j.kind {
+        JointKind::Continuous { axis } | JointKind::Revolute { axis, .. } => axis,
+        _ => return Err(format!("it is a {} joint, not a rotating one", j.kind.type_name())),
+    };
+    if d.rigid_owner(j.parent) != d.root {
+        return Err(format!(
+            "its parent link '{}' is not rigidly part of the platform (root link '{}')",
+            d.links[j.parent].name, d.links[d.root].name
+        ));
+    }
+    let pose = poses[j.child];
+    let axis_root = pose.rotation * axis.into_inner();
+    if axis_root.z.abs() > HORIZONTAL_AXIS_TOLERANCE {
+        return Err(format!(
+            "its axis in the root frame is ({:.4}, {:.4}, {:.4}), not horizontal",
+            axis_root.x, axis_root.y, axis_root.z
+        ));
+    }
+    let (radius, center) = match (radius_override, wheel_shape(d, poses, joint, &axis_root)) {
+        (Some(r), Some((_, c))) => (r, c),
+        (Some(r), None) => (r, pose.translation),
+        (None, Some(found)) => found,
+        (None, None) => {
+            return Err(
+                "its link has no sphere collision and no cylinder collision along the joint axis \
+                 from which to take the radius; give wheel_radius (--wheel-radius or the sidecar \
+                 file)"
+                    .to_string(),
+            )
+        }
+    };
+    if !(radius > 0.0 && radius.is_finite()) {
+        return Err(format!("its radius {radius} is not positive"));
+    }
+    // The wheel centre is the point of the joint axis line nearest to the shape's centre.
+    let a = axis_root.normalize();
+    let center = pose.translation + a * a.dot(&(center - pose.translation));
+    Ok(WheelCandidate {
+        joint,
+        radius,
+        center,
+        axis: axis_root,
+    })
+}
+
+/// Why two wheel candidates are not coaxial, or `None` if they are.
+fn coaxial_problem(a: &WheelCandidate, b: &WheelCandidate) -> Option<String> {
+    let (ua, ub) = (a.axis.normalize(), b.axis.normalize());
+    let angle = ua.dot(&ub).abs().min(1.0).acos();
+    if angle > COAXIAL_ANGLE_TOLERANCE {
+        return Some(format!(
+            "their axes differ by {:.2}° (at most {:.2}° allowed)",
+            angle.to_degrees(),
+            COAXIAL_ANGLE_TOLERANCE.to_degrees()
+        ));
+    }
+    let d = b.center - a.center;
+    if d.norm() < 1e-6 {
+        return Some("their centres coincide".to_string());
+    }
+    let offset = (d - ua * ua.dot(&d)).norm();
+    if offset > COAXIAL_OFFSET_TOLERANCE {
+        return Some(format!(
+            "the centre of one is {offset:.4} m off the axis line of the other (at most \
+             {COAXIAL_OFFSET_TOLERANCE} m allowed)"
+        ));
+    }
+    None
+}
+
+/// Assigns roles: detection, then whatever `overrides` names.
+pub(super) fn assign(
+    d: &Description,
+    overrides: &RoleOverrides,
+    sidecar: &str,
+) -> Result<Roles, DescriptionError> {
+    let poses = d.zero_poses();
+    let file = d.source.clone();
+    let radius_override = overrides.wheel_radius.as_ref().map(|n| n.value);
+    if let Some(r) = &overrides.wheel_radius {
+        if !(r.value > 0.0 && r.value.is_finite()) {
+            return Err(DescriptionError::Sidecar {
+                file: r.origin.clone(),
+                message: format!("wheel_radius must be a positive length in metres, not {}", r.value),
+            });
+        }
+    }
+
+    // --- Driven wheels.
+    let (right, left, wheels_source) = match (&overrides.right_wheel, &overrides.left_wheel) {
+        (Some(r), Some(l)) => {
+            let pick = |named: &Named<String>, role: &str| {
+                let joint = lookup_joint(d, role, named)?;
+                wheel_candidate(d, &poses, joint, radius_override).map_err(|reason| {
+                    DescriptionError::BadWheel {
+                        file: file.clone(),
+                        joint: named.value.clone(),
+                        reason,
+                    }
+                })
+            };
+            let right = pick(r, "right_wheel")?;
+            let left = pick(l, "left_wheel")?;
+            (right, left, RoleSource::Named(r.origin.clone()))
+        }
+        (None, None) => {
+            let candidates: Vec<WheelCandidate> = d
+                .joints
+                .iter()
+                .enumerate()
+                .filter(|(_, j)| matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none())
+                .filter_map(|(i, _)| wheel_candidate(d, &poses, i, radius_override).ok())
+                .collect();
+            let mut pairs = Vec::new();
+            for i in 0..candidates.len() {
+                for k in i + 1..candidates.len() {
+                    if coaxial_problem(&candidates[i], &candidates[k]).is_none() {
+                        pairs.push((i, k));
+                    }
+                }
+            }
+            let name = |c: &WheelCandidate| d.joints[c.joint].name.clone();
+            match pairs.as_slice() {
+                [(i, k)] => {
+                    let (a, b) = (&candidates[*i], &candidates[*k]);
+                    let (right, left) = if a.center.y < b.center.y { (a, b) } else { (b, a) };
+                    (right.clone(), left.clone(), RoleSource::Detected)
+                }
+                [] if candidates.len() == 2 => {
+                    let detail = coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default();
+                    return Err(DescriptionError::WheelsNotCoaxial {
+                        file,
+                        right: name(&candidates[0]),
+                        left: name(&candidates[1]),
+                        detail,
+                    });
+                }
+                [] => {
+                    let detail = if candidates.is_empty() {
+                        "no joint qualifies".to_string()
+                    } else {
+                        let names: Vec<String> = candidates.iter().map(name).collect();
+                        format!("the candidates {} form no coaxial pair", names.join(", "))
+                    };
+                    return Err(DescriptionError::NoWheelPair {
+                        file,
+                        detail,
+                        sidecar: sidecar.to_string(),
+                    });
+                }
+                many => {
+                    let list: Vec<String> = many
+                        .iter()
+                        .map(|(i, k)| format!("{} + {}", name(&candidates[*i]), name(&candidates[*k])))
+                        .collect();
+                    return Err(DescriptionError::SeveralWheelPairs {
+                        file,
+                        pairs: list.join("; "),
+                        sidecar: sidecar.to_string(),
+                    });
+                }
+            }
+        }
+        (Some(n), None) | (None, Some(n)) => {
+            return Err(DescriptionError::Sidecar {
+                file: n.origin.clone(),
+                message: "name both right_wheel and left_wheel, or neither".to_string(),
+            })
+        }
+    };
+    if let Some(problem) = coaxial_problem(&right, &left) {
+        return Err(DescriptionError::WheelsNotCoaxial {
+            file,
+            right: d.joints[right.joint].name.clone(),
+            left: d.joints[left.joint].name.clone(),
+            detail: problem,
+        });
+    }
+    if right.center.y >= left.center.y && matches!(wheels_source, RoleSource::Named(_)) {
+        return Err(DescriptionError::BadWheel {
+            file,
+            joint: d.joints[right.joint].name.clone(),
+            reason: format!(
+                "the right wheel must be on the −y side of the root frame (x forward, y left, as \
+                 ROS REP 103), but it is at y = {:.4} m and the left wheel at y = {:.4} m; swap them",
+                right.center.y, left.center.y
+            ),
+        });
+    }
+    let ground_right = right.center.z - right.radius;
+    let ground_left = left.center.z - left.radius;
+    if (ground_right - ground_left).abs() > GROUND_CONTACT_TOLERANCE {
+        return Err(DescriptionError::BadWheel {
+            file,
+            joint: d.joints[left.joint].name.clone(),
+            reason: format!(
+                "the two wheels do not touch one ground plane: their lowest points are at z = \
+                 {ground_right:.4} m and {ground_left:.4} m in the root frame"
+            ),
+        });
+    }
+    let ground_height = 0.5 * (ground_right + ground_left);
+    let radius_source = match &overrides.wheel_radius {
+        Some(n) => RoleSource::Named(n.origin.clone()),
+        None => RoleSource::Detected,
+    };
+    let wheel_joints = [right.joint, left.joint];
+    let in_wheel = |link: usize| wheel_joints.iter().any(|&w| d.is_ancestor(d.joints[w].child, link));
+
+    // --- Casters.
+    let (casters, casters_source) = match &overrides.casters {
+        Some(named) => {
+            let mut links = Vec::new();
+            for name in &named.value {
+                links.push(lookup_link(d, "casters", name, &named.origin)?);
+            }
+            (links, RoleSource::Named(named.origin.clone()))
+        }
+        None => {
+            let mut links = Vec::new();
+            for (i, link) in d.links.iter().enumerate() {
+                if in_wheel(i) {
+                    continue;
+                }
+                let movable = d
+                    .path_joints(i)
+                    .iter()
+                    .filter(|&&j| d.joints[j].kind.is_movable())
+                    .count();
+                if movable > 2 {
+                    continue;
+                }
+                let touches = link.collisions.iter().any(|c| {
+                    lowest_point(&c.shape, &poses[i].compose(&c.origin))
+                        .is_some_and(|z| z <= ground_height + GROUND_CONTACT_TOLERANCE)
+                });
+                if touches {
+                    links.push(i);
+                }
+            }
+            (links, RoleSource::Detected)
+        }
+    };
+    let mut locked_joints: Vec<usize> = Vec::new();
+    for &c in &casters {
+        for j in d.path_joints(c) {
+            if d.joints[j].kind.is_movable() && !locked_joints.contains(&j) {
+                locked_joints.push(j);
+            }
+        }
+    }
+    locked_joints.sort_unstable();
+
+    // --- Arm and end effector.
+    let mimicked: Vec<&str> = d
+        .joints
+        .iter()
+        .filter_map(|j| j.mimic.as_ref().map(|m| m.joint.as_str()))
+        .collect();
+    let free = |j: usize| {
+        d.joints[j].kind.is_movable()
+            && d.joints[j].mimic.is_none()
+            && !wheel_joints.contains(&j)
+            && !locked_joints.contains(&j)
+    };
+    let free_path = |link: usize| -> Vec<usize> { d.path_joints(link).into_iter().filter(|&j| free(j)).collect() };
+    let movable_path = |link: usize| -> Vec<usize> {
+        d.path_joints(link)
+            .into_iter()
+            .filter(|&j| d.joints[j].kind.is_movable() && !locked_joints.contains(&j))
+            .collect()
+    };
+    let (arm, end_effector, end_effector_source) = match &overrides.end_effector {
+        Some(named) => {
+            let ee = lookup_link(d, "end_effector", &named.value, &named.origin)?;
+            if let Some(&j) = movable_path(ee).iter().find(|&&j| !free(j)) {
+                return Err(DescriptionError::AmbiguousArm {
+                    file,
+                    detail: format!(
+                        "the end effector '{}' is moved by joint '{}', which is a wheel, a caster \
+                         or a mimic joint",
+                        named.value, d.joints[j].name
+                    ),
+                    sidecar: sidecar.to_string(),
+                });
+            }
+            (free_path(ee), Some(ee), RoleSource::Named(named.origin.clone()))
+        }
+        None => {
+            let leaves: Vec<usize> = (0..d.links.len())
+                .filter(|&l| d.child_joints(l).next().is_none())
+                .collect();
+            let branches: Vec<Vec<usize>> = leaves
+                .iter()
+                .map(|&l| free_path(l))
+                .filter(|p| !p.is_empty())
+                .collect();
+            let mut chain: Vec<usize> = branches.first().cloned().unwrap_or_default();
+            for branch in &branches[1.min(branches.len())..] {
+                let common = chain.iter().zip(branch).take_while(|(a, b)| a == b).count();
+                chain.truncate(common);
+            }
+            if chain.is_empty() && !branches.is_empty() {
+                let firsts: Vec<String> = branches
+                    .iter()
+                    .map(|b| d.joints[b[0]].name.clone())
+                    .collect::<std::collections::BTreeSet<_>>()
+                    .into_iter()
+                    .collect();
+                return Err(DescriptionError::AmbiguousArm {
+                    file,
+                    detail: format!(
+                        "the movable joints form separate branches starting at {}, so the arm is \
+                         not one chain",
+                        firsts.join(", ")
+                    ),
+                    sidecar: sidecar.to_string(),
+                });
+            }
+            while let Some(&last) = chain.last() {
+                let name = d.joints[last].name.to_lowercase();
+                let gripper = mimicked.contains(&d.joints[last].name.as_str())
+                    || name.contains("finger")
+                    || name.contains("gripper");
+                if gripper && chain.len() > 1 {
+                    chain.pop();
+                } else {
+                    break;
+                }
+            }
+            match chain.last() {
+                None => (Vec::new(), None, RoleSource::Detected),
+                Some(&last) => {
+                    let depth = |l: usize| d.path_joints(l).len();
+                    let candidates: Vec<usize> = (0..d.links.len())
+                        .filter(|&l| movable_path(l) == chain)
+                        .collect();
+                    let deepest = candidates.iter().map(|&l| depth(l)).max().unwrap_or(0);
+                    let top: Vec<usize> =
+                        candidates.into_iter().filter(|&l| depth(l) == deepest).collect();
+                    let named_like = |l: &&usize| {
+                        let n = d.links[**l].name.to_lowercase();
+                        ["tool", "tcp", "ee", "end_effector", "grasp"]
+                            .iter()
+                            .any(|k| n.contains(k))
+                    };
+                    let ee = match top.as_slice() {
+                        [only] => *only,
+                        many => many
+                            .iter()
+                            .find(named_like)
+                            .copied()
+                            .unwrap_or(d.joints[last].child),
+                    };
+                    (chain, Some(ee), RoleSource::Detected)
+                }
+            }
+        }
+    };
+    let other_joints = (0..d.joints.len()).filter(|&j| free(j) && !arm.contains(&j)).collect();
+    let wheel = |c: &WheelCandidate| Wheel {
+        joint: c.joint,
+        radius: c.radius,
+        center: c.center,
+        axis: c.axis,
+    };
+    Ok(Roles {
+        right_wheel: wheel(&right),
+        left_wheel: wheel(&left),
+        wheels_source,
+        radius_source,
+        ground_height,
+        casters,
+        casters_source,
+        locked_joints,
+        arm,
+        end_effector,
+        end_effector_source,
+        other_joints,
+    })
+}

@@ -1,0 +1,365 @@
+//! URDF text → checked kinematic tree (urdf-rs does the XML; this module checks what it found).
+
+use super::{Collision, Description, DescriptionError, Joint, JointKind, Link, Mimic, Shape};
+use crate::model::spatial::{Placement, RigidInertia};
+use nalgebra::{Matrix3, SymmetricEigen, Unit, Vector3};
+use std::collections::HashMap;
+
+/// A parsed URDF tree before roles are assigned.
+pub(super) struct Tree {
+    pub robot_name: String,
+    pub links: Vec<Link>,
+    pub joints: Vec<Joint>,
+    pub root: usize,
+}
+
+fn finite(file: &str, element: impl Fn() -> String, values: &[f64]) -> Result<(), DescriptionError> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(DescriptionError::NotFinite {
+            file: file.to_string(),
+            element: element(),
+            value,
+        }),
+        None => Ok(()),
+    }
+}
+
+fn placement(
+    file: &str,
+    element: impl Fn() -> String,
+    pose: &urdf_rs::Pose,
+) -> Result<Placement, DescriptionError> {
+    finite(file, &element, &pose.xyz.0)?;
+    finite(file, &element, &pose.rpy.0)?;
+    Ok(Placement::from_xyz_rpy(pose.xyz.0, pose.rpy.0))
+}
+
+fn shape(geometry: &urdf_rs::Geometry) -> Shape {
+    match geometry {
+        urdf_rs::Geometry::Box { size } => Shape::Box {
+            size: Vector3::from(size.0),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
+            filename: filename.clone(),
+            scale: scale.map_or(Vector3::new(1.0, 1.0, 1.0), |s| Vector3::from(s.0)),
+        },
+    }
+}
+
+/// Parses URDF text and checks the tree structure (names, links, cycles, joint types, numbers).
+pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| DescriptionError::Malformed {
+        file: file.to_string(),
+        message: e.to_string(),
+    })?;
+    if robot.links.is_empty() {
+        return Err(DescriptionError::Malformed {
+            file: file.to_string(),
+            message: "the <robot> has no <link>".to_string(),
+        });
+    }
+    let mut link_index = HashMap::new();
+    let mut links = Vec::with_capacity(robot.links.len());
+    for (i, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.clone(), i).is_some() {
+            return Err(DescriptionError::DuplicateName {
+                file: file.to_string(),
+                element: "link",
+                name: l.name.clone(),
+            });
+        }
+        let where_inertial = || format!("link '{}' <inertial>", l.name);
+        let inertial = &l.inertial;
+        let it = &inertial.inertia;
+        finite(
+            file,
+            where_inertial,
+            &[inertial.mass.value, it.ixx, it.ixy, it.ixz, it.iyy, it.iyz, it.izz],
+        )?;
+        if inertial.mass.value < 0.0 {
+            return Err(DescriptionError::NonPositiveMass {
+                file: file.to_string(),
+                link: l.name.clone(),
+                joint: "(any)".to_string(),
+                mass: inertial.mass.value,
+            });
+        }
+        let frame = placement(file, where_inertial, &inertial.origin)?;
+        let tensor = Matrix3::new(
+            it.ixx, it.ixy, it.ixz, it.ixy, it.iyy, it.iyz, it.ixz, it.iyz, it.izz,
+        );
+        check_tensor(file, &l.name, inertial.mass.value, &tensor, false)?;
+        // Inertia about the link origin, link axes: the inertial frame may be rotated.
+        let about_com = frame.rotation * tensor * frame.rotation.transpose();
+        let inertia = RigidInertia::from_com(inertial.mass.value, frame.translation, about_com);
+        let mut collisions = Vec::new();
+        for c in &l.collision {
+            let origin = placement(file, || format!("link '{}' <collision>", l.name), &c.origin)?;
+            collisions.push(Collision {
+                origin,
+                shape: shape(&c.geometry),
+            });
+        }
+        links.push(Link {
+            name: l.name.clone(),
+            inertia,
+            collisions,
+        });
+    }
+
+    let mut joints = Vec::with_capacity(robot.joints.len());
+    let mut joint_names = HashMap::new();
+    let mut parent_of: HashMap<usize, usize> = HashMap::new();
+    for (ji, j) in robot.joints.iter().enumerate() {
+        if joint_names.insert(j.name.clone(), ji).is_some() {
+            return Err(DescriptionError::DuplicateName {
+                file: file.to_string(),
+                element: "joint",
+                name: j.name.clone(),
+            });
+        }
+        let find = |name: &str, role: &'static str| {
+            link_index
+                .get(name)
+                .copied()
+                .ok_or_else(|| DescriptionError::MissingLink {
+                    file: file.to_string(),
+                    joint: j.name.clone(),
+                    role,
+                    link: name.to_string(),
+                })
+        };
+        let parent = find(&j.parent.link, "parent")?;
+        let child = find(&j.child.link, "child")?;
+        if let Some(previous) = parent_of.insert(child, ji) {
+            return Err(DescriptionError::TwoParents {
+                file: file.to_string(),
+                link: j.child.link.clone(),
+                first: robot.joints[previous].name.clone(),
+                second: j.name.clone(),
+            });
+        }
+        let origin = placement(file, || format!("joint '{}' <origin>", j.name), &j.origin)?;
+        finite(file, || format!("joint '{}' <axis>", j.name), &j.axis.xyz.0)?;
+        let axis = || {
+            let a = Vector3::from(j.axis.xyz.0);
+            Unit::try_new(a, 1e-12).ok_or_else(|| DescriptionError::ZeroAxis {
+                file: file.to_string(),
+                joint: j.name.clone(),
+            })
+        };
+        let kind = match j.joint_type {
+            urdf_rs::JointType::Fixed => JointKind::Fixed,
+            urdf_rs::JointType::Revolute => JointKind::Revolute {
+                axis: axis()?,
+                lower: j.limit.lower,
+                upper: j.limit.upper,
+            },
+            urdf_rs::JointType::Continuous => JointKind::Continuous { axis: axis()? },
+            urdf_rs::JointType::Prismatic => JointKind::Prismatic {
+                axis: axis()?,
+                lower: j.limit.lower,
+                upper: j.limit.upper,
+            },
+            ref other => {
+                return Err(DescriptionError::UnsupportedJoint {
+                    file: file.to_string(),
+                    joint: j.name.clone(),
+                    kind: format!("{other:?}").to_lowercase(),
+                })
+            }
+        };
+        let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+        joints.push(Joint {
+            name: j.name.clone(),
+            kind,
+            parent,
+            child,
+            origin,
+            effort_limit: positive_or_inf(j.limit.effort),
+            velocity_limit: positive_or_inf(j.limit.velocity),
+            damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+            friction: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
+            mimic: j.mimic.as_ref().map(|m| Mimic {
+                joint: m.joint.clone(),
+                multiplier: m.multiplier.unwrap_or(1.0),
+                offset: m.offset.unwrap_or(0.0),
+            }),
+        });
+    }
+
+    // Exactly one root, and no cycles (every link reaches the root).
+    let roots: Vec<usize> = (0..links.len()).filter(|i| !parent_of.contains_key(i)).collect();
+    let root = match roots.as_slice() {
+        [root] => *root,
+        [] => {
+            let start = *parent_of.keys().min().unwrap_or(&0);
+            return Err(cycle_error(file, &links, &joints, &parent_of, start));
+        }
+        many => {
+            // Links off the tree: either a forest or a cycle hanging from nowhere.
+            let names: Vec<&str> = many.iter().map(|&i| links[i].name.as_str()).collect();
+            return Err(DescriptionError::Root {
+                file: file.to_string(),
+                message: format!(
+                    "the links {} have no parent joint; a URDF has exactly one root link, so join \
+                     the others to the tree",
+                    names.join(", ")
+                ),
+            });
+        }
+    };
+    for start in 0..links.len() {
+        let mut seen = 0;
+        let mut current = start;
+        while let Some(&j) = parent_of.get(&current) {
+            current = joints[j].parent;
+            seen += 1;
+            if seen > links.len() {
+                return Err(cycle_error(file, &links, &joints, &parent_of, start));
+            }
+        }
+    }
+    for j in &joints {
+        if let Some(m) = &j.mimic {
+            let bad = |reason: &str| DescriptionError::BadMimic {
+                file: file.to_string(),
+                joint: j.name.clone(),
+                master: m.joint.clone(),
+                reason: reason.to_string(),
+            };
+            let master = joints.iter().find(|k| k.name == m.joint);
+            match master {
+                None => return Err(bad("no joint has that name")),
+                Some(k) if k.name == j.name => return Err(bad("a joint cannot mimic itself")),
+                Some(k) if !k.kind.is_movable() => return Err(bad("that joint is fixed")),
+                Some(_) if !j.kind.is_movable() => return Err(bad("a fixed joint cannot mimic")),
+                Some(_) => {}
+            }
+            finite(file, || format!("joint '{}' <mimic>", j.name), &[m.multiplier, m.offset])?;
+        }
+    }
+    Ok(Tree {
+        robot_name: robot.name,
+        links,
+        joints,
+        root,
+    })
+}
+
+fn cycle_error(
+    file: &str,
+    links: &[Link],
+    joints: &[Joint],
+    parent_of: &HashMap<usize, usize>,
+    start: usize,
+) -> DescriptionError {
+    let mut path = vec![start];
+    let mut current = start;
+    while let Some(&j) = parent_of.get(&current) {
+        current = joints[j].parent;
+        if let Some(pos) = path.iter().position(|&l| l == current) {
+            let names: Vec<&str> = path[pos..].iter().map(|&l| links[l].name.as_str()).collect();
+            return DescriptionError::Cycle {
+                file: file.to_string(),
+                links: names.join(" → "),
+            };
+        }
+        path.push(current);
+    }
+    DescriptionError::Cycle {
+        file: file.to_string(),
+        links: links[start].name.clone(),
+    }
+}
+
+/// Checks an inertia tensor about the centre of mass: symmetric positive semi-definite with
+/// principal moments obeying the triangle inequality (`strict`: positive definite).
+fn check_tensor(
+    file: &str,
+    link: &str,
+    mass: f64,
+    tensor: &Matrix3<f64>,
+    strict: bool,
+) -> Result<(), DescriptionError> {
+    if mass == 0.0 && tensor.iter().all(|&v| v == 0.0) {
+        return Ok(());
+    }
+    let eigen = SymmetricEigen::new(*tensor);
+    let mut p = [eigen.eigenvalues[0], eigen.eigenvalues[1], eigen.eigenvalues[2]];
+    p.sort_by(f64::total_cmp);
+    let scale = p[2].abs().max(f64::MIN_POSITIVE);
+    let tol = 1e-9 * scale;
+    let bad = |reason: String| DescriptionError::NonPhysicalInertia {
+        file: file.to_string(),
+        link: link.to_string(),
+        reason,
+    };
+    let moments = format!("principal moments {:.6e}, {:.6e}, {:.6e} kg m²", p[0], p[1], p[2]);
+    if strict && p[0] <= tol {
+        return Err(bad(format!(
+            "the inertia about the centre of mass of the moving body is not positive definite \
+             ({moments}); give every axis a positive moment"
+        )));
+    }
+    if p[0] < -tol {
+        return Err(bad(format!("a principal moment is negative ({moments})")));
+    }
+    if p[0] + p[1] < p[2] - tol {
+        return Err(bad(format!(
+            "the principal moments break the triangle inequality I1 + I2 ≥ I3 ({moments}); no \
+             mass distribution has them"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks every body that moves, after fixed joints (and locked caster joints) are merged: a
+/// positive mass and a positive-definite, physical inertia.
+pub(super) fn check_inertias(description: &Description) -> Result<(), DescriptionError> {
+    let poses = description.zero_poses();
+    let mut composite: HashMap<usize, RigidInertia> = HashMap::new();
+    for (i, link) in description.links.iter().enumerate() {
+        let owner = description.rigid_owner(i);
+        let relative = poses[owner].inverse().compose(&poses[i]);
+        let entry = composite.entry(owner).or_default();
+        *entry = entry.add(&link.inertia.to_parent(&relative));
+    }
+    let mut owners: Vec<usize> = composite.keys().copied().collect();
+    owners.sort_unstable();
+    for owner in owners {
+        let inertia = composite[&owner];
+        let (joint, name) = match description.parent_joint(owner) {
+            Some(j) => (description.joints[j].name.clone(), description.links[owner].name.clone()),
+            None => (
+                "the platform's planar motion".to_string(),
+                description.links[owner].name.clone(),
+            ),
+        };
+        if inertia.mass <= 0.0 {
+            return Err(DescriptionError::NonPositiveMass {
+                file: description.source.clone(),
+                link: name,
+                joint,
+                mass: inertia.mass,
+            });
+        }
+        check_tensor(
+            &description.source,
+            &name,
+            inertia.mass,
+            &inertia.inertia_about_com(),
+            true,
+        )?;
+    }
+    Ok(())
+}

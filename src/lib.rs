@@ -1,0 +1,19 @@
+//! # mobman
+//!
+//! Co-simulation of wheeled mobile manipulators: a robot arm on a differential-drive platform,
+//! loaded from URDF, modelled with the Lagrange–d'Alembert formulation (rolling without slipping
+//! as a nonholonomic constraint), and driven by the controllers of the 1997 report "Modeling and
+//! Control of Mobile Manipulators".
+//!
+//! - [`description`]: URDF → checked description with the roles of a mobile manipulator.
+//! - [`model`]: the general rigid-body model and its algorithms (FK, Jacobians, CRBA, RNEA).
+//! - [`nonholonomic`]: the rolling constraint, its basis and the reduced dynamics.
+//! - [`plant`]: plants that integrate the dynamics.
+//! - [`report`]: the report's closed-form models, corrected (ERRATA.md).
+#![warn(missing_docs)]
+
+pub mod description;
+pub mod model;
+pub mod nonholonomic;
+pub mod plant;
+pub mod report;

@@ -1,0 +1,227 @@
+//! Rigid-body algorithms on a [`Model`] with scratch space in [`Data`]. Each computes what it
+//! needs from `q` (no hidden "call forward kinematics first") and returns a reference into `data`.
+//! No heap allocation happens inside any of them.
+
+use super::spatial::{cross_force, cross_motion, linear, spatial, Placement};
+use super::{Data, Model};
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+
+/// Forward kinematics: `X_λ(i),i(q)` into `data.placements` and `X_W,i(q)` into `data.world`.
+pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a [Placement] {
+    for (i, body) in model.bodies.iter().enumerate() {
+        let x = body.tree_placement.compose(&body.joint.placement(q[i]));
+        data.placements[i] = x;
+        data.world[i] = match body.parent {
+            Some(p) => data.world[p].compose(&x),
+            None => x,
+        };
+    }
+    &data.world
+}
+
+fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    for (i, body) in model.bodies.iter().enumerate() {
+        data.placements[i] = body.tree_placement.compose(&body.joint.placement(q[i]));
+    }
+}
+
+/// Recursive Newton–Euler: the generalized forces `τ = M(q) a + C(q, v) v + g(q)` (Featherstone,
+/// *Rigid Body Dynamics Algorithms*, Table 5.1; gravity as a fictitious base acceleration −g).
+pub fn rnea<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+) -> &'a DVector<f64> {
+    rnea_with_gravity(model, data, q, v, a, true)
+}
+
+/// RNEA with or without gravity.
+pub fn rnea_with_gravity<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    with_gravity: bool,
+) -> &'a DVector<f64> {
+    update_placements(model, data, q);
+    let g = if with_gravity { model.gravity } else { Vector3::zeros() };
+    let a_world = spatial(&Vector3::zeros(), &(-g));
+    for (i, body) in model.bodies.iter().enumerate() {
+        let x = &data.placements[i];
+        let s = body.joint.motion_subspace();
+        let v_joint = s * v[i];
+        let (v_parent, a_parent) = match body.parent {
+            Some(p) => (data.velocities[p], data.accelerations[p]),
+            None => (Vector6::zeros(), a_world),
+        };
+        let vi = x.motion_to_child(&v_parent) + v_joint;
+        let ai = x.motion_to_child(&a_parent) + s * a[i] + cross_motion(&vi, &v_joint);
+        data.velocities[i] = vi;
+        data.accelerations[i] = ai;
+        data.forces[i] = body.inertia.apply(&ai) + cross_force(&vi, &body.inertia.apply(&vi));
+    }
+    for i in (0..model.bodies.len()).rev() {
+        let body = &model.bodies[i];
+        data.tau[i] = body.joint.motion_subspace().dot(&data.forces[i]);
+        if let Some(p) = body.parent {
+            let f = data.placements[i].force_to_parent(&data.forces[i]);
+            data.forces[p] += f;
+        }
+    }
+    &data.tau
+}
+
+/// Composite rigid body algorithm: the joint-space mass matrix `M(q)` (Featherstone Table 6.2).
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMatrix<f64> {
+    update_placements(model, data, q);
+    for (i, body) in model.bodies.iter().enumerate() {
+        data.composite[i] = body.inertia;
+    }
+    for i in (0..model.bodies.len()).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let c = data.composite[i].to_parent(&data.placements[i]);
+            data.composite[p] = data.composite[p].add(&c);
+        }
+    }
+    for i in 0..model.bodies.len() {
+        let mut f = data.composite[i].apply(&model.bodies[i].joint.motion_subspace());
+        data.mass_matrix[(i, i)] = model.bodies[i].joint.motion_subspace().dot(&f);
+        let mut j = i;
+        while let Some(p) = model.bodies[j].parent {
+            f = data.placements[j].force_to_parent(&f);
+            j = p;
+            let mij = model.bodies[j].joint.motion_subspace().dot(&f);
+            data.mass_matrix[(i, j)] = mij;
+            data.mass_matrix[(j, i)] = mij;
+        }
+    }
+    &data.mass_matrix
+}
+
+/// The bias forces `h(q, v) = C(q, v) v + g(q)` (RNEA with zero acceleration).
+pub fn bias<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>, v: &DVector<f64>) -> &'a DVector<f64> {
+    let mut zero = std::mem::take(&mut data.work[0]);
+    zero.fill(0.0);
+    rnea(model, data, q, v, &zero);
+    data.work[0] = zero;
+    &data.tau
+}
+
+/// The gravity forces `g(q)` (RNEA with zero velocity and acceleration).
+pub fn gravity<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DVector<f64> {
+    let mut zero = std::mem::take(&mut data.work[0]);
+    zero.fill(0.0);
+    rnea(model, data, q, &zero, &zero);
+    data.work[0] = zero;
+    &data.tau
+}
+
+/// The Coriolis matrix `C(q, v)` built from Christoffel symbols of the first kind,
+/// `C_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) v_k`, so that `M' − 2C` is skew-symmetric.
+/// Computed exactly by polarization of RNEA without gravity, `b(u) = C(q, u) u`: since
+/// `C(q, v) w` is the symmetric bilinear Christoffel form, `C(q, v) e_j = ½ (b(v + e_j) − b(v) − b(e_j))`.
+pub fn coriolis_matrix<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+) -> &'a DMatrix<f64> {
+    let n = model.nv();
+    let mut zero = std::mem::take(&mut data.work[0]);
+    let mut b_v = std::mem::take(&mut data.work[1]);
+    let mut u = std::mem::take(&mut data.work[2]);
+    zero.fill(0.0);
+    rnea_with_gravity(model, data, q, v, &zero, false);
+    b_v.copy_from(&data.tau);
+    for j in 0..n {
+        u.fill(0.0);
+        u[j] = 1.0;
+        rnea_with_gravity(model, data, q, &u, &zero, false);
+        for i in 0..n {
+            data.coriolis[(i, j)] = -0.5 * (data.tau[i] + b_v[i]);
+        }
+        u.copy_from(v);
+        u[j] += 1.0;
+        rnea_with_gravity(model, data, q, &u, &zero, false);
+        for i in 0..n {
+            data.coriolis[(i, j)] += 0.5 * data.tau[i];
+        }
+    }
+    data.work[0] = zero;
+    data.work[1] = b_v;
+    data.work[2] = u;
+    &data.coriolis
+}
+
+/// Pose of a frame in the world, `X_WF(q)`.
+pub fn frame_placement(model: &Model, data: &mut Data, q: &DVector<f64>, frame: usize) -> Placement {
+    forward_kinematics(model, data, q);
+    let f = &model.frames[frame];
+    data.world[f.body].compose(&f.placement)
+}
+
+/// Jacobian of a frame, 6 × nv, rows `[linear; angular]`: the velocity of the frame origin and
+/// the angular velocity of the frame, both in world axes (Pinocchio's `LOCAL_WORLD_ALIGNED`):
+/// `[p'_WF; ω_WF] = J(q) v`.
+pub fn frame_jacobian<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+    frame: usize,
+) -> &'a DMatrix<f64> {
+    let p = frame_placement(model, data, q, frame).translation;
+    data.jacobian.fill(0.0);
+    let mut body = Some(model.frames[frame].body);
+    while let Some(i) = body {
+        let x = &data.world[i];
+        let s = model.bodies[i].joint.motion_subspace();
+        // The joint's motion in world axes, referred to the frame origin p.
+        let w = x.rotation * Vector3::new(s[0], s[1], s[2]);
+        let v_origin = x.rotation * linear(&s) + x.translation.cross(&w);
+        let v_p = v_origin + w.cross(&p);
+        for r in 0..3 {
+            data.jacobian[(r, i)] = v_p[r];
+            data.jacobian[(r + 3, i)] = w[r];
+        }
+        body = model.bodies[i].parent;
+    }
+    &data.jacobian
+}
+
+/// Kinetic energy `½ Σ vᵢᵀ Iᵢ vᵢ` summed over the bodies (independent of the mass matrix).
+pub fn kinetic_energy(model: &Model, data: &mut Data, q: &DVector<f64>, v: &DVector<f64>) -> f64 {
+    let mut zero = std::mem::take(&mut data.work[0]);
+    zero.fill(0.0);
+    rnea_with_gravity(model, data, q, v, &zero, false);
+    data.work[0] = zero;
+    model
+        .bodies
+        .iter()
+        .zip(&data.velocities)
+        .map(|(b, v)| b.inertia.kinetic_energy(v))
+        .sum()
+}
+
+/// Potential energy of gravity, `−Σ mᵢ g · c_i` (zero at the ground).
+pub fn potential_energy(model: &Model, data: &mut Data, q: &DVector<f64>) -> f64 {
+    forward_kinematics(model, data, q);
+    model
+        .bodies
+        .iter()
+        .zip(&data.world)
+        .map(|(b, x)| -b.inertia.mass * model.gravity.dot(&x.transform_point(&b.inertia.com())))
+        .sum()
+}
+
+/// Centre of mass of the whole robot in the world.
+pub fn center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> Vector3<f64> {
+    forward_kinematics(model, data, q);
+    let mut moment = Vector3::zeros();
+    for (b, x) in model.bodies.iter().zip(&data.world) {
+        moment += x.transform_point(&b.inertia.com()) * b.inertia.mass;
+    }
+    moment / model.total_mass()
+}

@@ -1,0 +1,243 @@
+//! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
+
+use crate::model::{kinetic_energy, potential_energy, Data, Model};
+use crate::nonholonomic::{cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData};
+use nalgebra::DVector;
+use thiserror::Error;
+
+/// Why the analytic plant cannot go on.
+#[derive(Debug, Error, PartialEq)]
+pub enum PlantError {
+    /// A vector has the wrong length.
+    #[error("{what} has {got} entries, the model needs {expected} ({names})")]
+    Length {
+        /// Which vector.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The length needed.
+        expected: usize,
+        /// The names of the entries, in order.
+        names: String,
+    },
+    /// The state or an input is not finite.
+    #[error("at t = {time:.6} s the {what} is not finite: {values}")]
+    NotFinite {
+        /// Simulated time, s.
+        time: f64,
+        /// Which quantity.
+        what: &'static str,
+        /// Its values with names.
+        values: String,
+    },
+    /// The reduced mass matrix is not positive definite (a non-physical model).
+    #[error("at t = {time:.6} s the reduced mass matrix is not positive definite at q = {q}")]
+    Singular {
+        /// Simulated time, s.
+        time: f64,
+        /// The configuration with names.
+        q: String,
+    },
+    /// The time step is not positive.
+    #[error("the time step must be positive and finite, not {0} s")]
+    TimeStep(f64),
+}
+
+/// State `(q, ν)` of the analytic plant: full coordinates and reduced rates. Velocities are
+/// always `q' = S(q) ν`, so the rolling constraint holds exactly.
+#[derive(Clone, Debug)]
+pub struct Analytic {
+    model: Model,
+    data: Data,
+    reduced: ReducedData,
+    time: f64,
+    step: f64,
+    q: DVector<f64>,
+    nu: DVector<f64>,
+    torque: DVector<f64>,
+    // RK4 stages.
+    stage_q: DVector<f64>,
+    stage_nu: DVector<f64>,
+    dq: [DVector<f64>; 4],
+    dnu: [DVector<f64>; 4],
+}
+
+fn named(names: &[String], values: &DVector<f64>) -> String {
+    names
+        .iter()
+        .zip(values.iter())
+        .map(|(n, v)| format!("{n}={v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl Analytic {
+    /// A plant at configuration `q` with reduced rates `nu`, integrating with step `step` s.
+    pub fn new(model: Model, q: DVector<f64>, nu: DVector<f64>, step: f64) -> Result<Self, PlantError> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(PlantError::TimeStep(step));
+        }
+        let check = |what, got: usize, expected: usize, names: &[String]| {
+            if got == expected {
+                Ok(())
+            } else {
+                Err(PlantError::Length {
+                    what,
+                    got,
+                    expected,
+                    names: names.join(", "),
+                })
+            }
+        };
+        check("q", q.len(), model.nv(), &model.coordinate_names)?;
+        check("nu", nu.len(), model.nu(), &model.reduced_names)?;
+        let (n, m) = (model.nv(), model.nu());
+        let data = Data::new(&model);
+        let reduced = ReducedData::new(&model);
+        let plant = Self {
+            data,
+            reduced,
+            time: 0.0,
+            step,
+            q,
+            nu,
+            torque: DVector::zeros(m),
+            stage_q: DVector::zeros(n),
+            stage_nu: DVector::zeros(m),
+            dq: std::array::from_fn(|_| DVector::zeros(n)),
+            dnu: std::array::from_fn(|_| DVector::zeros(m)),
+            model,
+        };
+        plant.check_finite()?;
+        Ok(plant)
+    }
+
+    /// The model integrated.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Integration step, s.
+    pub fn step_size(&self) -> f64 {
+        self.step
+    }
+
+    /// Generalized coordinates.
+    pub fn q(&self) -> &DVector<f64> {
+        &self.q
+    }
+
+    /// Reduced rates `ν`.
+    pub fn nu(&self) -> &DVector<f64> {
+        &self.nu
+    }
+
+    /// Full velocity `v = S(q) ν`.
+    pub fn v(&self) -> DVector<f64> {
+        let mut v = DVector::zeros(self.model.nv());
+        velocity_from_reduced_into(&self.model, &self.q, &self.nu, &mut v);
+        v
+    }
+
+    /// Sets the torques on the reduced coordinates (the report's `τ_u`: right wheel, left wheel,
+    /// arm joints, other joints; N m or N), held over the following steps.
+    pub fn set_torques(&mut self, torque: &[f64]) -> Result<(), PlantError> {
+        if torque.len() != self.model.nu() {
+            return Err(PlantError::Length {
+                what: "torque",
+                got: torque.len(),
+                expected: self.model.nu(),
+                names: self.model.reduced_names.join(", "),
+            });
+        }
+        if torque.iter().any(|t| !t.is_finite()) {
+            return Err(PlantError::NotFinite {
+                time: self.time,
+                what: "torque",
+                values: named(&self.model.reduced_names, &DVector::from_column_slice(torque)),
+            });
+        }
+        self.torque.copy_from_slice(torque);
+        Ok(())
+    }
+
+    /// Reduced accelerations `ν'` at a state, into `out`.
+    fn acceleration(&mut self, which_q: Stage, which_nu: Stage, out: usize) -> Result<(), PlantError> {
+        let q = match which_q {
+            Stage::Current => &self.q,
+            Stage::Trial => &self.stage_q,
+        };
+        let nu = match which_nu {
+            Stage::Current => &self.nu,
+            Stage::Trial => &self.stage_nu,
+        };
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        velocity_from_reduced_into(&self.model, q, nu, &mut self.dq[out]);
+        let rhs = &mut self.dnu[out];
+        rhs.copy_from(&self.torque);
+        *rhs -= &self.reduced.bias;
+        if !cholesky_solve_in_place(&mut self.reduced.mass_matrix, rhs) {
+            return Err(PlantError::Singular {
+                time: self.time,
+                q: named(&self.model.coordinate_names, q),
+            });
+        }
+        Ok(())
+    }
+
+    /// Advances one step of classical RK4 on `(q, ν)` with the torques held.
+    pub fn step(&mut self) -> Result<(), PlantError> {
+        let h = self.step;
+        self.acceleration(Stage::Current, Stage::Current, 0)?;
+        for (k, scale) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
+            self.stage_q.copy_from(&self.q);
+            self.stage_q.axpy(scale * h, &self.dq[k - 1], 1.0);
+            self.stage_nu.copy_from(&self.nu);
+            self.stage_nu.axpy(scale * h, &self.dnu[k - 1], 1.0);
+            self.acceleration(Stage::Trial, Stage::Trial, k)?;
+        }
+        for (k, w) in [(0, 1.0), (1, 2.0), (2, 2.0), (3, 1.0)] {
+            self.q.axpy(w * h / 6.0, &self.dq[k], 1.0);
+            self.nu.axpy(w * h / 6.0, &self.dnu[k], 1.0);
+        }
+        self.time += h;
+        self.check_finite()
+    }
+
+    fn check_finite(&self) -> Result<(), PlantError> {
+        if self.q.iter().chain(self.nu.iter()).all(|x| x.is_finite()) {
+            return Ok(());
+        }
+        Err(PlantError::NotFinite {
+            time: self.time,
+            what: "state",
+            values: format!(
+                "{}; {}",
+                named(&self.model.coordinate_names, &self.q),
+                named(&self.model.reduced_names, &self.nu)
+            ),
+        })
+    }
+
+    /// Total mechanical energy (kinetic + gravitational), J.
+    pub fn energy(&mut self) -> f64 {
+        let v = self.v();
+        kinetic_energy(&self.model, &mut self.data, &self.q, &v) + potential_energy(&self.model, &mut self.data, &self.q)
+    }
+
+    /// Mechanical power of the torques, `τ_uᵀ ν`, W.
+    pub fn power(&self) -> f64 {
+        self.torque.dot(&self.nu)
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Stage {
+    Current,
+    Trial,
+}

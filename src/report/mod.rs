@@ -1,0 +1,5 @@
+//! The report's closed-form models, corrected as in `ERRATA.md`, used to cross-check the general
+//! model on the report's robots.
+
+pub mod chapter3;
+pub mod chapter4;
