@@ -12,6 +12,7 @@
 //! - [`report`]: the report's closed-form models, corrected (ERRATA.md).
 #![warn(missing_docs)]
 
+pub mod cli;
 pub mod description;
 pub mod model;
 pub mod nonholonomic;
