@@ -11,6 +11,8 @@
 //! - [`plant`]: plants that integrate the dynamics.
 //! - [`report`]: the report's closed-form models, corrected (ERRATA.md).
 #![warn(missing_docs)]
+// Errors carry the file, element and fix as strings; they are built once, on a cold path.
+#![allow(clippy::result_large_err)]
 
 pub mod cli;
 pub mod description;

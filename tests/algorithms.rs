@@ -6,14 +6,19 @@ mod common;
 use common::{data, model, scale_of, Rng};
 use mobman::description::Description;
 use mobman::model::{
-    coriolis_matrix, crba, frame_jacobian, frame_placement, gravity, kinetic_energy, rnea, Data, Model,
+    coriolis_matrix, crba, frame_jacobian, frame_placement, gravity, kinetic_energy, rnea, Data,
+    Model,
 };
 use mobman::nonholonomic::{constraint_basis, constraint_matrix, reduced_dynamics, ReducedData};
 use nalgebra::{DMatrix, DVector};
 
 fn models() -> Vec<Model> {
     let realistic = Description::from_urdf_file(data("realistic_mm.urdf")).expect("realistic URDF");
-    vec![model("report_ch3.urdf", 9.8), model("report_ch4.urdf", 9.81), Model::new(&realistic)]
+    vec![
+        model("report_ch3.urdf", 9.8),
+        model("report_ch4.urdf", 9.81),
+        Model::new(&realistic),
+    ]
 }
 
 fn random_state(model: &Model, rng: &mut Rng) -> (DVector<f64>, DVector<f64>) {
@@ -36,7 +41,11 @@ fn crba_columns_equal_rnea_of_unit_accelerations() {
                 let column = rnea(&model, &mut data, &q, &zero, &e) - &g;
                 let s = scale_of(m.iter(), 1e-12);
                 for i in 0..model.nv() {
-                    assert!((column[i] - m[(i, j)]).abs() < 1e-12 * s, "{}: M[{i},{j}]", model.name);
+                    assert!(
+                        (column[i] - m[(i, j)]).abs() < 1e-12 * s,
+                        "{}: M[{i},{j}]",
+                        model.name
+                    );
                 }
             }
         }
@@ -53,7 +62,12 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_energy() {
             let m = crba(&model, &mut data, &q).clone();
             assert!((&m - m.transpose()).abs().max() < 1e-14 * scale_of(m.iter(), 1.0));
             let eig = m.clone().symmetric_eigen();
-            assert!(eig.eigenvalues.min() > 0.0, "{}: M not positive definite: {}", model.name, eig.eigenvalues);
+            assert!(
+                eig.eigenvalues.min() > 0.0,
+                "{}: M not positive definite: {}",
+                model.name,
+                eig.eigenvalues
+            );
             // ½ vᵀ M v against the kinetic energy summed body by body.
             let t_matrix = 0.5 * v.dot(&(&m * &v));
             let t_bodies = kinetic_energy(&model, &mut data, &q, &v);
@@ -77,7 +91,11 @@ fn mass_matrix_derivative_minus_twice_coriolis_is_skew() {
             let c = coriolis_matrix(&model, &mut data, &q, &v).clone();
             let n = &m_dot - &c * 2.0;
             let skew_error = (&n + n.transpose()).abs().max();
-            assert!(skew_error < 1e-6 * scale_of(m_dot.iter(), 1.0), "{}: {skew_error}", model.name);
+            assert!(
+                skew_error < 1e-6 * scale_of(m_dot.iter(), 1.0),
+                "{}: {skew_error}",
+                model.name
+            );
             // C v is the velocity part of RNEA.
             let zero = DVector::zeros(model.nv());
             let g = gravity(&model, &mut data, &q).clone();
@@ -104,11 +122,25 @@ fn frame_jacobians_match_finite_differences() {
                 let p_dot = (plus.translation - minus.translation) / (2.0 * eps);
                 // Small rotation R₊R₋ᵀ ≈ I + [ω 2ε]×: read ω off its skew part.
                 let dr = plus.rotation * minus.rotation.transpose();
-                let omega = nalgebra::Vector3::new(dr[(2, 1)] - dr[(1, 2)], dr[(0, 2)] - dr[(2, 0)], dr[(1, 0)] - dr[(0, 1)]) / (4.0 * eps);
+                let omega = nalgebra::Vector3::new(
+                    dr[(2, 1)] - dr[(1, 2)],
+                    dr[(0, 2)] - dr[(2, 0)],
+                    dr[(1, 0)] - dr[(0, 1)],
+                ) / (4.0 * eps);
                 let jv = &j * &v;
                 for k in 0..3 {
-                    assert!((jv[k] - p_dot[k]).abs() < 1e-7, "{} frame {frame}: linear", model.name);
-                    assert!((jv[k + 3] - omega[k]).abs() < 1e-7, "{} frame {frame}: angular {} vs {}", model.name, jv.rows(3, 3), omega);
+                    assert!(
+                        (jv[k] - p_dot[k]).abs() < 1e-7,
+                        "{} frame {frame}: linear",
+                        model.name
+                    );
+                    assert!(
+                        (jv[k + 3] - omega[k]).abs() < 1e-7,
+                        "{} frame {frame}: angular {} vs {}",
+                        model.name,
+                        jv.rows(3, 3),
+                        omega
+                    );
                 }
             }
         }
@@ -127,7 +159,9 @@ fn constraint_basis_spans_the_allowed_velocities() {
             // Full rank: S has nν independent columns, A has 3 independent rows.
             assert_eq!(s.clone().svd(false, false).rank(1e-9), model.nu());
             assert_eq!(a.clone().svd(false, false).rank(1e-9), 3);
-            let mimic = (0..model.nv() - 3).filter(|i| !model.reduced_coordinates.contains(&(i + 3))).count();
+            let mimic = (0..model.nv() - 3)
+                .filter(|i| !model.reduced_coordinates.contains(&(i + 3)))
+                .count();
             assert_eq!(model.nv(), 3 + model.nu() + mimic);
         }
     }
@@ -146,19 +180,31 @@ fn reduced_dynamics_is_the_projection_of_the_full_dynamics() {
             let nu = rng.vector(model.nu(), 2.0);
             let tau_u = rng.vector(model.nu(), 5.0);
             reduced_dynamics(&model, &mut data, &mut reduced, &q, &nu);
-            let nu_dot = reduced.mass_matrix.clone().cholesky().expect("SPD").solve(&(&tau_u - &reduced.bias));
+            let nu_dot = reduced
+                .mass_matrix
+                .clone()
+                .cholesky()
+                .expect("SPD")
+                .solve(&(&tau_u - &reduced.bias));
             let s = constraint_basis(&model, &q);
             let eps = 1e-7;
             let v = &s * &nu;
             // S' ν by finite differences of S along q' = v.
-            let s_dot_nu = (constraint_basis(&model, &(&q + &v * eps)) - constraint_basis(&model, &(&q - &v * eps))) * &nu / (2.0 * eps);
+            let s_dot_nu = (constraint_basis(&model, &(&q + &v * eps))
+                - constraint_basis(&model, &(&q - &v * eps)))
+                * &nu
+                / (2.0 * eps);
             let a = &s * &nu_dot + s_dot_nu;
             let mut tau = DVector::zeros(model.nv());
             for (k, &c) in model.reduced_coordinates.iter().enumerate() {
                 tau[c] = tau_u[k];
             }
             let residual = s.transpose() * (rnea(&model, &mut data, &q, &v, &a) - tau);
-            assert!(residual.abs().max() < 1e-6 * scale_of(tau_u.iter(), 1.0), "{}: {residual}", model.name);
+            assert!(
+                residual.abs().max() < 1e-6 * scale_of(tau_u.iter(), 1.0),
+                "{}: {residual}",
+                model.name
+            );
         }
     }
 }

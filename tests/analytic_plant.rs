@@ -32,7 +32,10 @@ fn unforced_plant_conserves_energy_over_ten_seconds() {
             worst = worst.max((plant.energy() - e0).abs());
         }
         let drift = worst / e0.abs();
-        assert!(drift < 1e-8, "{name}: relative energy drift {drift:e} over 10 s");
+        assert!(
+            drift < 1e-8,
+            "{name}: relative energy drift {drift:e} over 10 s"
+        );
     }
 }
 
@@ -49,7 +52,9 @@ fn energy_change_equals_work_done_by_the_torques() {
         let mut magnitude: f64 = 0.0;
         for k in 0..3000 {
             let t = k as f64 * 1e-3;
-            let torque: Vec<f64> = (0..reduced.len()).map(|i| 3.0 * (1.3 * t + i as f64).sin()).collect();
+            let torque: Vec<f64> = (0..reduced.len())
+                .map(|i| 3.0 * (1.3 * t + i as f64).sin())
+                .collect();
             plant.set_torques(&torque).expect("torques");
             let before: Vec<f64> = reduced.iter().map(|&c| plant.q()[c]).collect();
             plant.step().expect("step");
@@ -63,7 +68,10 @@ fn energy_change_equals_work_done_by_the_torques() {
         let change = plant.energy() - e0;
         assert!(magnitude > 1.0, "{name}: the torques did work");
         let error = (change - work).abs() / magnitude;
-        assert!(error < 1e-9, "{name}: ΔE = {change}, W = {work}, relative error {error:e}");
+        assert!(
+            error < 1e-9,
+            "{name}: ΔE = {change}, W = {work}, relative error {error:e}"
+        );
     }
 }
 
@@ -72,21 +80,40 @@ fn rolling_constraint_holds_along_a_driven_run() {
     let model = model("report_ch3.urdf", 9.8);
     let h = model.wheels[0].radius / (2.0 * model.half_axle_width());
     let (right, left) = (model.wheels[0].coordinate, model.wheels[1].coordinate);
-    let mut plant = Analytic::new(model.clone(), model.neutral(), DVector::zeros(model.nu()), 1e-3).expect("valid");
+    let mut plant = Analytic::new(
+        model.clone(),
+        model.neutral(),
+        DVector::zeros(model.nu()),
+        1e-3,
+    )
+    .expect("valid");
     let mut worst: f64 = 0.0;
     let mut heading_error: f64 = 0.0;
     for k in 0..5000 {
         let t = k as f64 * 1e-3;
-        plant.set_torques(&[2.0 + (t).sin(), 1.0 - 2.0 * (0.7 * t).cos(), 5.0 * (2.0 * t).sin()]).expect("torques");
+        plant
+            .set_torques(&[
+                2.0 + (t).sin(),
+                1.0 - 2.0 * (0.7 * t).cos(),
+                5.0 * (2.0 * t).sin(),
+            ])
+            .expect("torques");
         plant.step().expect("step");
         let a = constraint_matrix(&model, plant.q());
         worst = worst.max((a * plant.v()).abs().max());
         // (3.4): θ = h (q1 − q2), integrated exactly from rest at zero.
-        heading_error = heading_error.max((plant.q()[2] - h * (plant.q()[right] - plant.q()[left])).abs());
+        heading_error =
+            heading_error.max((plant.q()[2] - h * (plant.q()[right] - plant.q()[left])).abs());
     }
     assert!(worst < 1e-12, "A(q) q' reached {worst:e}");
-    assert!(heading_error < 1e-10, "θ − h(q1 − q2) reached {heading_error:e}");
-    assert!(plant.q()[0].abs() + plant.q()[1].abs() > 0.1, "the robot moved");
+    assert!(
+        heading_error < 1e-10,
+        "θ − h(q1 − q2) reached {heading_error:e}"
+    );
+    assert!(
+        plant.q()[0].abs() + plant.q()[1].abs() > 0.1,
+        "the robot moved"
+    );
 }
 
 #[test]
@@ -94,7 +121,10 @@ fn bad_inputs_are_errors_not_panics() {
     let model = model("report_ch4.urdf", 9.81);
     let q = model.neutral();
     let nu = DVector::zeros(model.nu());
-    assert!(matches!(Analytic::new(model.clone(), q.clone(), nu.clone(), 0.0), Err(PlantError::TimeStep(_))));
+    assert!(matches!(
+        Analytic::new(model.clone(), q.clone(), nu.clone(), 0.0),
+        Err(PlantError::TimeStep(_))
+    ));
     assert!(matches!(
         Analytic::new(model.clone(), DVector::zeros(2), nu.clone(), 1e-3),
         Err(PlantError::Length { what: "q", .. })
@@ -105,6 +135,8 @@ fn bad_inputs_are_errors_not_panics() {
     assert!(err.to_string().contains("base_x=NaN"), "{err}");
     let mut plant = Analytic::new(model, q, nu, 1e-3).expect("valid");
     assert!(plant.set_torques(&[1.0]).is_err());
-    let err = plant.set_torques(&[0.0, f64::INFINITY, 0.0, 0.0, 0.0]).expect_err("inf torque");
+    let err = plant
+        .set_torques(&[0.0, f64::INFINITY, 0.0, 0.0, 0.0])
+        .expect_err("inf torque");
     assert!(err.to_string().contains("left_wheel_joint=inf"), "{err}");
 }

@@ -44,9 +44,13 @@ fn a_plain_two_wheel_robot_loads() {
 
 #[test]
 fn malformed_xml() {
-    let m = Description::from_urdf_str("<robot name='x'><link name='a'>", "bad.urdf", &RoleOverrides::default())
-        .expect_err("rejected")
-        .to_string();
+    let m = Description::from_urdf_str(
+        "<robot name='x'><link name='a'>",
+        "bad.urdf",
+        &RoleOverrides::default(),
+    )
+    .expect_err("rejected")
+    .to_string();
     assert!(m.starts_with("bad.urdf: malformed URDF"), "{m}");
 }
 
@@ -55,7 +59,11 @@ fn missing_parent_and_child_links() {
     let m = message(&format!(
         "{WHEEL_PAIR}<link name='x'/><joint name='j' type='fixed'><parent link='nowhere'/><child link='x'/></joint>"
     ));
-    assert!(m.contains("joint 'j' names parent link 'nowhere'") && m.contains("<link name=\"nowhere\"/>"), "{m}");
+    assert!(
+        m.contains("joint 'j' names parent link 'nowhere'")
+            && m.contains("<link name=\"nowhere\"/>"),
+        "{m}"
+    );
     let m = message(&format!("{WHEEL_PAIR}<joint name='j' type='fixed'><parent link='base_link'/><child link='ghost'/></joint>"));
     assert!(m.contains("child link 'ghost'"), "{m}");
 }
@@ -67,13 +75,19 @@ fn cycles_and_two_parents() {
          <joint name='ab' type='fixed'><parent link='a'/><child link='b'/></joint>\
          <joint name='ba' type='fixed'><parent link='b'/><child link='a'/></joint>",
     );
-    assert!(m.contains("cycle") && m.contains('a') && m.contains('b'), "{m}");
+    assert!(
+        m.contains("cycle") && m.contains('a') && m.contains('b'),
+        "{m}"
+    );
     let m = message(&format!(
         "{WHEEL_PAIR}<link name='x'/>\
          <joint name='j1' type='fixed'><parent link='base_link'/><child link='x'/></joint>\
          <joint name='j2' type='fixed'><parent link='wl'/><child link='x'/></joint>"
     ));
-    assert!(m.contains("link 'x' is the child of joints 'j1' and 'j2'"), "{m}");
+    assert!(
+        m.contains("link 'x' is the child of joints 'j1' and 'j2'"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -84,7 +98,10 @@ fn non_positive_mass_on_a_moving_body() {
         "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>",
         1,
     ));
-    assert!(m.contains("link 'wl' moves (joint 'left')") && m.contains("mass value"), "{m}");
+    assert!(
+        m.contains("link 'wl' moves (joint 'left')") && m.contains("mass value"),
+        "{m}"
+    );
     let m = message(&WHEEL_PAIR.replacen("<mass value=\"20\"/>", "<mass value=\"-3\"/>", 1));
     assert!(m.contains("base_link") && m.contains("-3"), "{m}");
 }
@@ -103,23 +120,36 @@ fn a_massless_root_fixed_to_a_real_base_is_normal() {
 fn non_physical_inertias() {
     // Triangle inequality broken: 0.01 + 0.01 < 0.05.
     let m = message(&WHEEL_PAIR.replacen("iyy=\"0.02\"", "iyy=\"0.05\"", 1));
-    assert!(m.contains("link 'wl'") && m.contains("triangle inequality"), "{m}");
+    assert!(
+        m.contains("link 'wl'") && m.contains("triangle inequality"),
+        "{m}"
+    );
     // Negative principal moment.
     let m = message(&WHEEL_PAIR.replacen("ixx=\"0.01\"", "ixx=\"-0.01\"", 1));
     assert!(m.contains("link 'wl'") && m.contains("negative"), "{m}");
     // Positive semi-definite only (a rod with zero axial inertia) on a moving body.
-    let m = message(&WHEEL_PAIR.replacen("iyy=\"0.02\"", "iyy=\"0\"", 1).replacen("ixx=\"0.01\"", "ixx=\"0.01\"", 1));
-    assert!(m.contains("link 'wl'") && m.contains("not positive definite"), "{m}");
+    let m = message(&WHEEL_PAIR.replacen("iyy=\"0.02\"", "iyy=\"0\"", 1));
+    assert!(
+        m.contains("link 'wl'") && m.contains("not positive definite"),
+        "{m}"
+    );
 }
 
 #[test]
 fn wheel_pair_errors() {
     // No wheel at all.
     let m = message("<link name='base_link'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>");
-    assert!(m.contains("no pair of driven wheels") && m.contains("--right-wheel"), "{m}");
+    assert!(
+        m.contains("no pair of driven wheels") && m.contains("--right-wheel"),
+        "{m}"
+    );
     // Not coaxial: the left wheel 0.1 m ahead.
-    let m = message(&WHEEL_PAIR.replace("<origin xyz=\"0 0.25 0\"/>", "<origin xyz=\"0.1 0.25 0\"/>"));
-    assert!(m.contains("not coaxial") && m.contains("off the axis line"), "{m}");
+    let m =
+        message(&WHEEL_PAIR.replace("<origin xyz=\"0 0.25 0\"/>", "<origin xyz=\"0.1 0.25 0\"/>"));
+    assert!(
+        m.contains("not coaxial") && m.contains("off the axis line"),
+        "{m}"
+    );
     // Several candidate pairs: a second coaxial pair further back.
     let extra = WHEEL_PAIR
         .replace("name=\"wl\"", "name=\"wl2\"")
@@ -130,9 +160,16 @@ fn wheel_pair_errors() {
         .replace("name=\"right\"", "name=\"right2\"")
         .replace("0 0.25 0", "-0.4 0.25 0")
         .replace("0 -0.25 0", "-0.4 -0.25 0");
-    let extra = extra.split("<link name=\"wl2\">").nth(1).map(|s| format!("<link name=\"wl2\">{s}")).unwrap_or_default();
+    let extra = extra
+        .split("<link name=\"wl2\">")
+        .nth(1)
+        .map(|s| format!("<link name=\"wl2\">{s}"))
+        .unwrap_or_default();
     let m = message(&format!("{WHEEL_PAIR}{extra}"));
-    assert!(m.contains("several pairs") && m.contains("left + right") || m.contains("right + left"), "{m}");
+    assert!(
+        m.contains("several pairs") && m.contains("left + right") || m.contains("right + left"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -142,34 +179,60 @@ fn unsupported_joint_types() {
             "{WHEEL_PAIR}<link name='x'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>\
              <joint name='free' type='{kind}'><parent link='base_link'/><child link='x'/></joint>"
         ));
-        assert!(m.contains(&format!("joint 'free' has type '{kind}'")), "{m}");
+        assert!(
+            m.contains(&format!("joint 'free' has type '{kind}'")),
+            "{m}"
+        );
     }
 }
 
 #[test]
 fn xacro_files_are_refused_with_the_command_that_expands_them() {
-    let m = Description::from_urdf_file("robot.urdf.xacro").expect_err("refused").to_string();
+    let m = Description::from_urdf_file("robot.urdf.xacro")
+        .expect_err("refused")
+        .to_string();
     assert!(m.contains("xacro robot.urdf.xacro > robot.urdf"), "{m}");
-    let m = Description::from_urdf_file("/nonexistent/robot.urdf").expect_err("refused").to_string();
+    let m = Description::from_urdf_file("/nonexistent/robot.urdf")
+        .expect_err("refused")
+        .to_string();
     assert!(m.starts_with("/nonexistent/robot.urdf: cannot read"), "{m}");
 }
 
 #[test]
 fn named_roles_are_checked_and_suggest_a_close_name() {
     let overrides = RoleOverrides {
-        right_wheel: Some(Named { value: "rigth".into(), origin: "--right-wheel".into() }),
-        left_wheel: Some(Named { value: "left".into(), origin: "--left-wheel".into() }),
+        right_wheel: Some(Named {
+            value: "rigth".into(),
+            origin: "--right-wheel".into(),
+        }),
+        left_wheel: Some(Named {
+            value: "left".into(),
+            origin: "--left-wheel".into(),
+        }),
         ..Default::default()
     };
-    let m = Description::from_urdf_str(&robot(WHEEL_PAIR), "t.urdf", &overrides).expect_err("typo").to_string();
-    assert!(m.contains("--right-wheel") && m.contains("'rigth'") && m.contains("did you mean 'right'"), "{m}");
+    let m = Description::from_urdf_str(&robot(WHEEL_PAIR), "t.urdf", &overrides)
+        .expect_err("typo")
+        .to_string();
+    assert!(
+        m.contains("--right-wheel") && m.contains("'rigth'") && m.contains("did you mean 'right'"),
+        "{m}"
+    );
     // Swapped sides are caught.
     let swapped = RoleOverrides {
-        right_wheel: Some(Named { value: "left".into(), origin: "--right-wheel".into() }),
-        left_wheel: Some(Named { value: "right".into(), origin: "--left-wheel".into() }),
+        right_wheel: Some(Named {
+            value: "left".into(),
+            origin: "--right-wheel".into(),
+        }),
+        left_wheel: Some(Named {
+            value: "right".into(),
+            origin: "--left-wheel".into(),
+        }),
         ..Default::default()
     };
-    let m = Description::from_urdf_str(&robot(WHEEL_PAIR), "t.urdf", &swapped).expect_err("swapped").to_string();
+    let m = Description::from_urdf_str(&robot(WHEEL_PAIR), "t.urdf", &swapped)
+        .expect_err("swapped")
+        .to_string();
     assert!(m.contains("−y side") && m.contains("swap"), "{m}");
 }
 
@@ -179,13 +242,30 @@ fn sidecar_file_names_roles_and_rejects_typos() {
     let urdf = dir.path().join("bot.urdf");
     std::fs::write(&urdf, robot(WHEEL_PAIR)).expect("write");
     let sidecar = dir.path().join("bot.mobman.toml");
-    std::fs::write(&sidecar, "[roles]\nright_wheel = \"right\"\nleft_wheel = \"left\"\nwheel_radius = 0.11\n").expect("write");
+    std::fs::write(
+        &sidecar,
+        "[roles]\nright_wheel = \"right\"\nleft_wheel = \"left\"\nwheel_radius = 0.11\n",
+    )
+    .expect("write");
     let d = Description::from_urdf_file(&urdf).expect("loads");
     assert!((d.roles.right_wheel.radius - 0.11).abs() < 1e-15);
-    assert!(d.roles.wheels_source.to_string().contains("bot.mobman.toml"));
-    std::fs::write(&sidecar, "[roles]\nright_wheel = \"right\"\nleft_whel = \"left\"\n").expect("write");
-    let m = Description::from_urdf_file(&urdf).expect_err("typo").to_string();
-    assert!(m.contains("bot.mobman.toml") && m.contains("line 3") && m.contains("left_whel"), "{m}");
+    assert!(d
+        .roles
+        .wheels_source
+        .to_string()
+        .contains("bot.mobman.toml"));
+    std::fs::write(
+        &sidecar,
+        "[roles]\nright_wheel = \"right\"\nleft_whel = \"left\"\n",
+    )
+    .expect("write");
+    let m = Description::from_urdf_file(&urdf)
+        .expect_err("typo")
+        .to_string();
+    assert!(
+        m.contains("bot.mobman.toml") && m.contains("line 3") && m.contains("left_whel"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -196,10 +276,25 @@ fn realistic_description_roles() {
     assert_eq!(name(r.right_wheel.joint), "wheel_right_joint");
     assert_eq!(name(r.left_wheel.joint), "wheel_left_joint");
     assert!((r.right_wheel.radius - 0.033).abs() < 1e-15);
-    assert_eq!(r.casters.iter().map(|&l| d.links[l].name.as_str()).collect::<Vec<_>>(), ["caster_back_link"]);
-    assert_eq!(r.arm.iter().map(|&j| name(j)).collect::<Vec<_>>(), ["joint1", "joint2", "joint3", "joint4"]);
-    assert_eq!(r.end_effector.map(|l| d.links[l].name.as_str()), Some("end_effector_link"));
-    assert_eq!(r.other_joints.iter().map(|&j| name(j)).collect::<Vec<_>>(), ["gripper"]);
+    assert_eq!(
+        r.casters
+            .iter()
+            .map(|&l| d.links[l].name.as_str())
+            .collect::<Vec<_>>(),
+        ["caster_back_link"]
+    );
+    assert_eq!(
+        r.arm.iter().map(|&j| name(j)).collect::<Vec<_>>(),
+        ["joint1", "joint2", "joint3", "joint4"]
+    );
+    assert_eq!(
+        r.end_effector.map(|l| d.links[l].name.as_str()),
+        Some("end_effector_link")
+    );
+    assert_eq!(
+        r.other_joints.iter().map(|&j| name(j)).collect::<Vec<_>>(),
+        ["gripper"]
+    );
     let model = mobman::model::Model::new(&d);
     // The right wheel's axis points to −y: a positive rate drives it backwards.
     assert_eq!(model.wheels[0].forward_sign, -1.0);
@@ -207,6 +302,10 @@ fn realistic_description_roles() {
     // The mimic joint follows the gripper in S(q).
     let s = mobman::nonholonomic::constraint_basis(&model, &model.neutral());
     let sub = model.coordinate_index("gripper_sub").expect("coordinate");
-    let gripper_column = model.reduced_names.iter().position(|n| n == "gripper").expect("column");
+    let gripper_column = model
+        .reduced_names
+        .iter()
+        .position(|n| n == "gripper")
+        .expect("column");
     assert_eq!(s[(sub, gripper_column)], 1.0);
 }

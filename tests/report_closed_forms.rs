@@ -11,7 +11,10 @@ use nalgebra::{DVector, Vector3};
 #[test]
 fn chapter3_general_reduced_model_equals_closed_form() {
     let model = model("report_ch3.urdf", 9.8);
-    assert_eq!(model.reduced_names, ["right_wheel_joint", "left_wheel_joint", "arm_pitch"]);
+    assert_eq!(
+        model.reduced_names,
+        ["right_wheel_joint", "left_wheel_joint", "arm_pitch"]
+    );
     let params = chapter3::Parameters::report();
     let mut data = Data::new(&model);
     let mut reduced = ReducedData::new(&model);
@@ -26,14 +29,24 @@ fn chapter3_general_reduced_model_equals_closed_form() {
         for i in 0..3 {
             for j in 0..3 {
                 let err = (reduced.mass_matrix[(i, j)] - m[(i, j)]).abs() / m_scale;
-                assert!(err < 1e-10, "M[{i}{j}]: general {} closed {} at q={q:?}", reduced.mass_matrix[(i, j)], m[(i, j)]);
+                assert!(
+                    err < 1e-10,
+                    "M[{i}{j}]: general {} closed {} at q={q:?}",
+                    reduced.mass_matrix[(i, j)],
+                    m[(i, j)]
+                );
             }
         }
         let b = n + g;
         let b_scale = scale_of(b.iter(), 1e-9);
         for i in 0..3 {
             let err = (reduced.bias[i] - b[i]).abs() / b_scale;
-            assert!(err < 1e-10, "N+G[{i}]: general {} closed {} (rel {err:e})", reduced.bias[i], b[i]);
+            assert!(
+                err < 1e-10,
+                "N+G[{i}]: general {} closed {} (rel {err:e})",
+                reduced.bias[i],
+                b[i]
+            );
         }
     }
 }
@@ -48,7 +61,8 @@ fn chapter3_report_parameters_reduce_to_errata_without_axial_inertia() {
     let (m, n, _) = p.reduced_model(q3, &qd);
     let h = p.h();
     let ip = p.platform_inertia + p.platform_mass * p.d2 * p.d2;
-    let m12 = h * h
+    let m12 = h
+        * h
         * ((p.platform_mass + p.link_mass) * p.d1 * p.d1
             - ip
             - 2.0 * p.wheel_diametral_inertia
@@ -93,10 +107,26 @@ fn chapter4_regressor_equals_general_model() {
     let mut data = Data::new(&model);
     let mut rng = Rng::new(4);
     for _ in 0..500 {
-        let q = Vector3::new(rng.uniform(-3.0, 3.0), rng.uniform(-1.5, 1.5), rng.uniform(-2.5, 2.5));
-        let qd = Vector3::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
-        let qr_d = Vector3::new(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
-        let qr_dd = Vector3::new(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
+        let q = Vector3::new(
+            rng.uniform(-3.0, 3.0),
+            rng.uniform(-1.5, 1.5),
+            rng.uniform(-2.5, 2.5),
+        );
+        let qd = Vector3::new(
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-2.0, 2.0),
+        );
+        let qr_d = Vector3::new(
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-2.0, 2.0),
+            rng.uniform(-2.0, 2.0),
+        );
+        let qr_dd = Vector3::new(
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-5.0, 5.0),
+            rng.uniform(-5.0, 5.0),
+        );
         let (m, c, g) = arm_terms(&model, &mut data, &q, &qd);
         let general = m * qr_dd + c * qr_d + g;
         let closed = arm.regressor(&q, &qd, &qr_d, &qr_dd) * a;

@@ -44,7 +44,12 @@ pub enum Command {
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         q: Option<Vec<f64>>,
         /// Full velocities (must satisfy the rolling constraint).
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, conflicts_with = "nu")]
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_negative_numbers = true,
+            conflicts_with = "nu"
+        )]
         v: Option<Vec<f64>>,
         /// Reduced rates ν (right wheel, left wheel, arm joints, other joints).
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -180,7 +185,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
-            step(&model, torques.as_deref(), nu.as_deref(), *duration, *dt, *every)
+            step(
+                &model,
+                torques.as_deref(),
+                nu.as_deref(),
+                *duration,
+                *dt,
+                *every,
+            )
         }
     }
 }
@@ -236,7 +248,11 @@ fn inspect_text(v: &Value) -> String {
         Value::String(s) => s.clone(),
         Value::Null => "-".to_string(),
         Value::Array(a) if a.is_empty() => "-".to_string(),
-        Value::Array(a) => a.iter().map(|x| x.as_str().map_or(x.to_string(), str::to_string)).collect::<Vec<_>>().join(", "),
+        Value::Array(a) => a
+            .iter()
+            .map(|x| x.as_str().map_or(x.to_string(), str::to_string))
+            .collect::<Vec<_>>()
+            .join(", "),
         other => other.to_string(),
     };
     let f = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
@@ -244,7 +260,15 @@ fn inspect_text(v: &Value) -> String {
         .as_array()
         .map(|a| {
             a.iter()
-                .map(|m| format!("{} = {}·{} + {}", s(&m["joint"]), m["multiplier"], s(&m["follows"]), m["offset"]))
+                .map(|m| {
+                    format!(
+                        "{} = {}·{} + {}",
+                        s(&m["joint"]),
+                        m["multiplier"],
+                        s(&m["follows"]),
+                        m["offset"]
+                    )
+                })
                 .collect()
         })
         .unwrap_or_default();
@@ -252,19 +276,61 @@ fn inspect_text(v: &Value) -> String {
     let mut out = String::new();
     out += &format!("robot {} ({})\n", s(&v["robot"]), s(&v["file"]));
     out += &format!("  root link       {}\n", s(&v["root_link"]));
-    out += &format!("  right wheel     {}  ({})\n", s(&v["right_wheel"]["joint"]), s(&v["right_wheel"]["source"]));
-    out += &format!("  left wheel      {}  ({})\n", s(&v["left_wheel"]["joint"]), s(&v["left_wheel"]["source"]));
-    out += &format!("  wheel radius    {:.4} m  ({})\n", f(&v["wheel_radius"]["value"]), s(&v["wheel_radius"]["source"]));
-    out += &format!("  axle width      {:.4} m  (d1 = {:.4} m)\n", f(&v["axle_width"]), 0.5 * f(&v["axle_width"]));
-    out += &format!("  base height     {:.4} m  (root link frame above the ground)\n", f(&v["base_height"]));
-    out += &format!("  casters         {}  ({})\n", s(&v["casters"]["links"]), s(&v["casters"]["source"]));
+    out += &format!(
+        "  right wheel     {}  ({})\n",
+        s(&v["right_wheel"]["joint"]),
+        s(&v["right_wheel"]["source"])
+    );
+    out += &format!(
+        "  left wheel      {}  ({})\n",
+        s(&v["left_wheel"]["joint"]),
+        s(&v["left_wheel"]["source"])
+    );
+    out += &format!(
+        "  wheel radius    {:.4} m  ({})\n",
+        f(&v["wheel_radius"]["value"]),
+        s(&v["wheel_radius"]["source"])
+    );
+    out += &format!(
+        "  axle width      {:.4} m  (d1 = {:.4} m)\n",
+        f(&v["axle_width"]),
+        0.5 * f(&v["axle_width"])
+    );
+    out += &format!(
+        "  base height     {:.4} m  (root link frame above the ground)\n",
+        f(&v["base_height"])
+    );
+    out += &format!(
+        "  casters         {}  ({})\n",
+        s(&v["casters"]["links"]),
+        s(&v["casters"]["source"])
+    );
     out += &format!("  locked joints   {}\n", s(&v["locked_joints"]));
     out += &format!("  arm             {}\n", s(&v["arm"]));
-    out += &format!("  end effector    {}  ({})\n", s(&v["end_effector"]["link"]), s(&v["end_effector"]["source"]));
+    out += &format!(
+        "  end effector    {}  ({})\n",
+        s(&v["end_effector"]["link"]),
+        s(&v["end_effector"]["source"])
+    );
     out += &format!("  other joints    {}\n", s(&v["other_joints"]));
-    out += &format!("  mimic           {}\n", if mimic.is_empty() { "-".to_string() } else { mimic.join("; ") });
-    out += &format!("  coordinates     {} : {}\n", v["dofs"]["coordinates"], s(&v["coordinates"]));
-    out += &format!("  reduced (ν)     {} : {}\n", v["dofs"]["reduced"], s(&v["reduced_coordinates"]));
+    out += &format!(
+        "  mimic           {}\n",
+        if mimic.is_empty() {
+            "-".to_string()
+        } else {
+            mimic.join("; ")
+        }
+    );
+    out += &format!(
+        "  coordinates     {} : {}\n",
+        v["dofs"]["coordinates"],
+        s(&v["coordinates"])
+    );
+    out += &format!(
+        "  reduced (ν)     {} : {}\n",
+        v["dofs"]["reduced"],
+        s(&v["reduced_coordinates"])
+    );
     out += &format!("  total mass      {:.4} kg\n", f(&v["total_mass"]));
     out += &format!(
         "  centre of mass  ({:.4}, {:.4}, {:.4}) m  (zero configuration, world frame, root above the origin)\n",
@@ -276,7 +342,11 @@ fn inspect_text(v: &Value) -> String {
 }
 
 fn rows(m: &DMatrix<f64>) -> Value {
-    Value::Array((0..m.nrows()).map(|i| json!((0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>())).collect())
+    Value::Array(
+        (0..m.nrows())
+            .map(|i| json!((0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()))
+            .collect(),
+    )
 }
 
 fn vector(v: &DVector<f64>) -> Value {
@@ -293,13 +363,21 @@ fn sized(what: &str, values: &[f64], names: &[String]) -> Result<DVector<f64>, C
         )));
     }
     if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(CliError::Argument(format!("--{what}: {} = {x} is not finite", names[i])));
+        return Err(CliError::Argument(format!(
+            "--{what}: {} = {x} is not finite",
+            names[i]
+        )));
     }
     Ok(DVector::from_column_slice(values))
 }
 
 /// `mobman dynamics`: the JSON object of the dynamics at one state.
-pub fn dynamics(model: &Model, q: Option<&[f64]>, v: Option<&[f64]>, nu: Option<&[f64]>) -> Result<Value, CliError> {
+pub fn dynamics(
+    model: &Model,
+    q: Option<&[f64]>,
+    v: Option<&[f64]>,
+    nu: Option<&[f64]>,
+) -> Result<Value, CliError> {
     let q = match q {
         Some(q) => sized("q", q, &model.coordinate_names)?,
         None => model.neutral(),
@@ -313,7 +391,13 @@ pub fn dynamics(model: &Model, q: Option<&[f64]>, v: Option<&[f64]>, nu: Option<
             let worst = residual.abs().max();
             if worst > 1e-9 * v.abs().max().max(1.0) {
                 let a = constraint_matrix(model, &q) * &v;
-                let (i, _) = residual.iter().enumerate().fold((0, 0.0), |b, (i, x)| if x.abs() > b.1 { (i, x.abs()) } else { b });
+                let (i, _) = residual.iter().enumerate().fold((0, 0.0), |b, (i, x)| {
+                    if x.abs() > b.1 {
+                        (i, x.abs())
+                    } else {
+                        b
+                    }
+                });
                 return Err(CliError::Argument(format!(
                     "--v does not satisfy the rolling constraint: A(q) v = ({:.3e}, {:.3e}, {:.3e}) \
                      (lateral, right wheel, left wheel; m/s), and {} differs by {:.3e} from the \
@@ -361,7 +445,9 @@ pub fn step(
     every: f64,
 ) -> Result<String, CliError> {
     if !(duration > 0.0 && duration.is_finite()) {
-        return Err(CliError::Argument(format!("--duration must be positive, not {duration}")));
+        return Err(CliError::Argument(format!(
+            "--duration must be positive, not {duration}"
+        )));
     }
     let torques = match torques {
         Some(t) => sized("torques", t, &model.reduced_names)?,
@@ -381,16 +467,35 @@ pub fn step(
         "{} on the analytic (no-slip) plant, dt = {dt} s, torques ({}) = ({})\n",
         model.name,
         model.reduced_names.join(", "),
-        torques.iter().map(|t| format!("{t}")).collect::<Vec<_>>().join(", ")
+        torques
+            .iter()
+            .map(|t| format!("{t}"))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    out += &format!("{:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "t [s]", "x [m]", "y [m]", "yaw [deg]", "energy [J]", "work [J]");
+    out += &format!(
+        "{:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n",
+        "t [s]", "x [m]", "y [m]", "yaw [deg]", "energy [J]", "work [J]"
+    );
     let row = |plant: &mut Analytic, work: f64| {
         let q = plant.q().clone();
-        format!("{:>8.3} {:>10.5} {:>10.5} {:>10.4} {:>12.6} {:>12.6}\n", plant.time(), q[0], q[1], q[2].to_degrees(), plant.energy() - e0, work)
+        format!(
+            "{:>8.3} {:>10.5} {:>10.5} {:>10.4} {:>12.6} {:>12.6}\n",
+            plant.time(),
+            q[0],
+            q[1],
+            q[2].to_degrees(),
+            plant.energy() - e0,
+            work
+        )
     };
     out += &row(&mut plant, 0.0);
     for k in 1..=steps {
-        let before: Vec<f64> = model.reduced_coordinates.iter().map(|&c| plant.q()[c]).collect();
+        let before: Vec<f64> = model
+            .reduced_coordinates
+            .iter()
+            .map(|&c| plant.q()[c])
+            .collect();
         plant.step()?;
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
             work += torques[i] * (plant.q()[c] - before[i]);

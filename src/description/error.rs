@@ -206,14 +206,12 @@ pub enum DescriptionError {
         reason: String,
     },
     /// A role names a joint or link that does not exist.
-    #[error("{origin}: {role} names {element} '{name}', which {file} does not define{hint}")]
+    #[error("{origin} names {element} '{name}', which {file} does not define{hint}")]
     UnknownName {
         /// The URDF.
         file: String,
-        /// Where the name came from (a flag or the sidecar file).
+        /// Where the name came from and for which role (a flag, or the sidecar file and key).
         origin: String,
-        /// Which role.
-        role: String,
         /// `joint` or `link`.
         element: &'static str,
         /// The name.

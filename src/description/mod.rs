@@ -203,10 +203,7 @@ impl Description {
             source,
         })?;
         let sidecar_path = roles::sidecar_path(path);
-        let mut merged = match roles::RoleOverrides::from_sidecar(&sidecar_path)? {
-            Some(sidecar) => sidecar,
-            None => RoleOverrides::default(),
-        };
+        let mut merged = roles::RoleOverrides::from_sidecar(&sidecar_path)?.unwrap_or_default();
         merged.merge_from(overrides);
         let tree = urdf::parse(&text, &file)?;
         Self::finish(tree, file, &merged, &sidecar_path.display().to_string())
@@ -288,7 +285,10 @@ impl Description {
         let mut stack = vec![self.root];
         while let Some(link) = stack.pop() {
             order.push(link);
-            let children: Vec<usize> = self.child_joints(link).map(|j| self.joints[j].child).collect();
+            let children: Vec<usize> = self
+                .child_joints(link)
+                .map(|j| self.joints[j].child)
+                .collect();
             stack.extend(children.into_iter().rev());
         }
         order

@@ -161,11 +161,10 @@ impl RoleOverrides {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(source) => return Err(DescriptionError::Io { file, source }),
         };
-        let parsed: SidecarFile =
-            toml::from_str(&text).map_err(|e| DescriptionError::Sidecar {
-                file: file.clone(),
-                message: sidecar_message(&text, &e),
-            })?;
+        let parsed: SidecarFile = toml::from_str(&text).map_err(|e| DescriptionError::Sidecar {
+            file: file.clone(),
+            message: sidecar_message(&text, &e),
+        })?;
         let named = |value| Named {
             value,
             origin: file.clone(),
@@ -245,26 +244,44 @@ fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String 
         .map_or(String::new(), |(_, c)| format!(" (did you mean '{c}'?)"))
 }
 
-fn lookup_joint(d: &Description, role: &str, named: &Named<String>) -> Result<usize, DescriptionError> {
-    d.joint_index(&named.value).ok_or_else(|| DescriptionError::UnknownName {
-        file: d.source.clone(),
-        origin: named.origin.clone(),
-        role: role.to_string(),
-        element: "joint",
-        hint: closest(&named.value, d.joints.iter().map(|j| j.name.as_str())),
-        name: named.value.clone(),
-    })
+/// `--end-effector`, or `robot.mobman.toml: [roles] end_effector` for the sidecar file.
+fn role_origin(origin: &str, role: &str) -> String {
+    if origin.starts_with("--") {
+        origin.to_string()
+    } else {
+        format!("{origin}: [roles] {role}")
+    }
 }
 
-fn lookup_link(d: &Description, role: &str, name: &str, origin: &str) -> Result<usize, DescriptionError> {
-    d.link_index(name).ok_or_else(|| DescriptionError::UnknownName {
-        file: d.source.clone(),
-        origin: origin.to_string(),
-        role: role.to_string(),
-        element: "link",
-        hint: closest(name, d.links.iter().map(|l| l.name.as_str())),
-        name: name.to_string(),
-    })
+fn lookup_joint(
+    d: &Description,
+    role: &str,
+    named: &Named<String>,
+) -> Result<usize, DescriptionError> {
+    d.joint_index(&named.value)
+        .ok_or_else(|| DescriptionError::UnknownName {
+            file: d.source.clone(),
+            origin: role_origin(&named.origin, role),
+            element: "joint",
+            hint: closest(&named.value, d.joints.iter().map(|j| j.name.as_str())),
+            name: named.value.clone(),
+        })
+}
+
+fn lookup_link(
+    d: &Description,
+    role: &str,
+    name: &str,
+    origin: &str,
+) -> Result<usize, DescriptionError> {
+    d.link_index(name)
+        .ok_or_else(|| DescriptionError::UnknownName {
+            file: d.source.clone(),
+            origin: role_origin(origin, role),
+            element: "link",
+            hint: closest(name, d.links.iter().map(|l| l.name.as_str())),
+            name: name.to_string(),
+        })
 }
 
 /// Links rigidly attached (by fixed joints) to `link`, including itself.
@@ -344,7 +361,12 @@ fn wheel_candidate(
     let j = &d.joints[joint];
     let axis = match j.kind {
         JointKind::Continuous { axis } | JointKind::Revolute { axis, .. } => axis,
-        _ => return Err(format!("it is a {} joint, not a rotating one", j.kind.type_name())),
+        _ => {
+            return Err(format!(
+                "it is a {} joint, not a rotating one",
+                j.kind.type_name()
+            ))
+        }
     };
     if d.rigid_owner(j.parent) != d.root {
         return Err(format!(
@@ -360,19 +382,18 @@ fn wheel_candidate(
             axis_root.x, axis_root.y, axis_root.z
         ));
     }
-    let (radius, center) = match (radius_override, wheel_shape(d, poses, joint, &axis_root)) {
-        (Some(r), Some((_, c))) => (r, c),
-        (Some(r), None) => (r, pose.translation),
-        (None, Some(found)) => found,
-        (None, None) => {
-            return Err(
+    let (radius, center) =
+        match (radius_override, wheel_shape(d, poses, joint, &axis_root)) {
+            (Some(r), Some((_, c))) => (r, c),
+            (Some(r), None) => (r, pose.translation),
+            (None, Some(found)) => found,
+            (None, None) => return Err(
                 "its link has no sphere collision and no cylinder collision along the joint axis \
                  from which to take the radius; give wheel_radius (--wheel-radius or the sidecar \
                  file)"
                     .to_string(),
-            )
-        }
-    };
+            ),
+        };
     if !(radius > 0.0 && radius.is_finite()) {
         return Err(format!("its radius {radius} is not positive"));
     }
@@ -425,7 +446,10 @@ pub(super) fn assign(
         if !(r.value > 0.0 && r.value.is_finite()) {
             return Err(DescriptionError::Sidecar {
                 file: r.origin.clone(),
-                message: format!("wheel_radius must be a positive length in metres, not {}", r.value),
+                message: format!(
+                    "wheel_radius must be a positive length in metres, not {}",
+                    r.value
+                ),
             });
         }
     }
@@ -452,7 +476,9 @@ pub(super) fn assign(
                 .joints
                 .iter()
                 .enumerate()
-                .filter(|(_, j)| matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none())
+                .filter(|(_, j)| {
+                    matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none()
+                })
                 .filter_map(|(i, _)| wheel_candidate(d, &poses, i, radius_override).ok())
                 .collect();
             let mut pairs = Vec::new();
@@ -467,11 +493,16 @@ pub(super) fn assign(
             match pairs.as_slice() {
                 [(i, k)] => {
                     let (a, b) = (&candidates[*i], &candidates[*k]);
-                    let (right, left) = if a.center.y < b.center.y { (a, b) } else { (b, a) };
+                    let (right, left) = if a.center.y < b.center.y {
+                        (a, b)
+                    } else {
+                        (b, a)
+                    };
                     (right.clone(), left.clone(), RoleSource::Detected)
                 }
                 [] if candidates.len() == 2 => {
-                    let detail = coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default();
+                    let detail =
+                        coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default();
                     return Err(DescriptionError::WheelsNotCoaxial {
                         file,
                         right: name(&candidates[0]),
@@ -495,7 +526,9 @@ pub(super) fn assign(
                 many => {
                     let list: Vec<String> = many
                         .iter()
-                        .map(|(i, k)| format!("{} + {}", name(&candidates[*i]), name(&candidates[*k])))
+                        .map(|(i, k)| {
+                            format!("{} + {}", name(&candidates[*i]), name(&candidates[*k]))
+                        })
                         .collect();
                     return Err(DescriptionError::SeveralWheelPairs {
                         file,
@@ -549,7 +582,11 @@ pub(super) fn assign(
         None => RoleSource::Detected,
     };
     let wheel_joints = [right.joint, left.joint];
-    let in_wheel = |link: usize| wheel_joints.iter().any(|&w| d.is_ancestor(d.joints[w].child, link));
+    let in_wheel = |link: usize| {
+        wheel_joints
+            .iter()
+            .any(|&w| d.is_ancestor(d.joints[w].child, link))
+    };
 
     // --- Casters.
     let (casters, casters_source) = match &overrides.casters {
@@ -607,7 +644,12 @@ pub(super) fn assign(
             && !wheel_joints.contains(&j)
             && !locked_joints.contains(&j)
     };
-    let free_path = |link: usize| -> Vec<usize> { d.path_joints(link).into_iter().filter(|&j| free(j)).collect() };
+    let free_path = |link: usize| -> Vec<usize> {
+        d.path_joints(link)
+            .into_iter()
+            .filter(|&j| free(j))
+            .collect()
+    };
     let movable_path = |link: usize| -> Vec<usize> {
         d.path_joints(link)
             .into_iter()
@@ -628,7 +670,11 @@ pub(super) fn assign(
                     sidecar: sidecar.to_string(),
                 });
             }
-            (free_path(ee), Some(ee), RoleSource::Named(named.origin.clone()))
+            (
+                free_path(ee),
+                Some(ee),
+                RoleSource::Named(named.origin.clone()),
+            )
         }
         None => {
             let leaves: Vec<usize> = (0..d.links.len())
@@ -680,8 +726,10 @@ pub(super) fn assign(
                         .filter(|&l| movable_path(l) == chain)
                         .collect();
                     let deepest = candidates.iter().map(|&l| depth(l)).max().unwrap_or(0);
-                    let top: Vec<usize> =
-                        candidates.into_iter().filter(|&l| depth(l) == deepest).collect();
+                    let top: Vec<usize> = candidates
+                        .into_iter()
+                        .filter(|&l| depth(l) == deepest)
+                        .collect();
                     let named_like = |l: &&usize| {
                         let n = d.links[**l].name.to_lowercase();
                         ["tool", "tcp", "ee", "end_effector", "grasp"]
@@ -701,7 +749,9 @@ pub(super) fn assign(
             }
         }
     };
-    let other_joints = (0..d.joints.len()).filter(|&j| free(j) && !arm.contains(&j)).collect();
+    let other_joints = (0..d.joints.len())
+        .filter(|&j| free(j) && !arm.contains(&j))
+        .collect();
     let wheel = |c: &WheelCandidate| Wheel {
         joint: c.joint,
         radius: c.radius,

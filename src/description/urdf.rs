@@ -13,7 +13,11 @@ pub(super) struct Tree {
     pub root: usize,
 }
 
-fn finite(file: &str, element: impl Fn() -> String, values: &[f64]) -> Result<(), DescriptionError> {
+fn finite(
+    file: &str,
+    element: impl Fn() -> String,
+    values: &[f64],
+) -> Result<(), DescriptionError> {
     match values.iter().find(|v| !v.is_finite()) {
         Some(&value) => Err(DescriptionError::NotFinite {
             file: file.to_string(),
@@ -83,7 +87,15 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
         finite(
             file,
             where_inertial,
-            &[inertial.mass.value, it.ixx, it.ixy, it.ixz, it.iyy, it.iyz, it.izz],
+            &[
+                inertial.mass.value,
+                it.ixx,
+                it.ixy,
+                it.ixz,
+                it.iyy,
+                it.iyz,
+                it.izz,
+            ],
         )?;
         if inertial.mass.value < 0.0 {
             return Err(DescriptionError::NonPositiveMass {
@@ -198,7 +210,9 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
     }
 
     // Exactly one root, and no cycles (every link reaches the root).
-    let roots: Vec<usize> = (0..links.len()).filter(|i| !parent_of.contains_key(i)).collect();
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|i| !parent_of.contains_key(i))
+        .collect();
     let root = match roots.as_slice() {
         [root] => *root,
         [] => {
@@ -245,7 +259,11 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
                 Some(_) if !j.kind.is_movable() => return Err(bad("a fixed joint cannot mimic")),
                 Some(_) => {}
             }
-            finite(file, || format!("joint '{}' <mimic>", j.name), &[m.multiplier, m.offset])?;
+            finite(
+                file,
+                || format!("joint '{}' <mimic>", j.name),
+                &[m.multiplier, m.offset],
+            )?;
         }
     }
     Ok(Tree {
@@ -268,7 +286,10 @@ fn cycle_error(
     while let Some(&j) = parent_of.get(&current) {
         current = joints[j].parent;
         if let Some(pos) = path.iter().position(|&l| l == current) {
-            let names: Vec<&str> = path[pos..].iter().map(|&l| links[l].name.as_str()).collect();
+            let names: Vec<&str> = path[pos..]
+                .iter()
+                .map(|&l| links[l].name.as_str())
+                .collect();
             return DescriptionError::Cycle {
                 file: file.to_string(),
                 links: names.join(" → "),
@@ -295,7 +316,11 @@ fn check_tensor(
         return Ok(());
     }
     let eigen = SymmetricEigen::new(*tensor);
-    let mut p = [eigen.eigenvalues[0], eigen.eigenvalues[1], eigen.eigenvalues[2]];
+    let mut p = [
+        eigen.eigenvalues[0],
+        eigen.eigenvalues[1],
+        eigen.eigenvalues[2],
+    ];
     p.sort_by(f64::total_cmp);
     let scale = p[2].abs().max(f64::MIN_POSITIVE);
     let tol = 1e-9 * scale;
@@ -304,7 +329,10 @@ fn check_tensor(
         link: link.to_string(),
         reason,
     };
-    let moments = format!("principal moments {:.6e}, {:.6e}, {:.6e} kg m²", p[0], p[1], p[2]);
+    let moments = format!(
+        "principal moments {:.6e}, {:.6e}, {:.6e} kg m²",
+        p[0], p[1], p[2]
+    );
     if strict && p[0] <= tol {
         return Err(bad(format!(
             "the inertia about the centre of mass of the moving body is not positive definite \
@@ -339,7 +367,10 @@ pub(super) fn check_inertias(description: &Description) -> Result<(), Descriptio
     for owner in owners {
         let inertia = composite[&owner];
         let (joint, name) = match description.parent_joint(owner) {
-            Some(j) => (description.joints[j].name.clone(), description.links[owner].name.clone()),
+            Some(j) => (
+                description.joints[j].name.clone(),
+                description.links[owner].name.clone(),
+            ),
             None => (
                 "the platform's planar motion".to_string(),
                 description.links[owner].name.clone(),

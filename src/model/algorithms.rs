@@ -7,7 +7,11 @@ use super::{Data, Model};
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 /// Forward kinematics: `X_λ(i),i(q)` into `data.placements` and `X_W,i(q)` into `data.world`.
-pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a [Placement] {
+pub fn forward_kinematics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+) -> &'a [Placement] {
     for (i, body) in model.bodies.iter().enumerate() {
         let x = body.tree_placement.compose(&body.joint.placement(q[i]));
         data.placements[i] = x;
@@ -19,7 +23,7 @@ pub fn forward_kinematics<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64
     &data.world
 }
 
-fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
+pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
     for (i, body) in model.bodies.iter().enumerate() {
         data.placements[i] = body.tree_placement.compose(&body.joint.placement(q[i]));
     }
@@ -47,7 +51,22 @@ pub fn rnea_with_gravity<'a>(
     with_gravity: bool,
 ) -> &'a DVector<f64> {
     update_placements(model, data, q);
-    let g = if with_gravity { model.gravity } else { Vector3::zeros() };
+    rnea_from_placements(model, data, v, a, with_gravity)
+}
+
+/// RNEA on the placements already in `data` (for callers that computed them for `q`).
+pub(crate) fn rnea_from_placements<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    with_gravity: bool,
+) -> &'a DVector<f64> {
+    let g = if with_gravity {
+        model.gravity
+    } else {
+        Vector3::zeros()
+    };
     let a_world = spatial(&Vector3::zeros(), &(-g));
     for (i, body) in model.bodies.iter().enumerate() {
         let x = &data.placements[i];
@@ -77,6 +96,11 @@ pub fn rnea_with_gravity<'a>(
 /// Composite rigid body algorithm: the joint-space mass matrix `M(q)` (Featherstone Table 6.2).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMatrix<f64> {
     update_placements(model, data, q);
+    crba_from_placements(model, data)
+}
+
+/// CRBA on the placements already in `data`.
+pub(crate) fn crba_from_placements<'a>(model: &Model, data: &'a mut Data) -> &'a DMatrix<f64> {
     for (i, body) in model.bodies.iter().enumerate() {
         data.composite[i] = body.inertia;
     }
@@ -102,7 +126,12 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMat
 }
 
 /// The bias forces `h(q, v) = C(q, v) v + g(q)` (RNEA with zero acceleration).
-pub fn bias<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>, v: &DVector<f64>) -> &'a DVector<f64> {
+pub fn bias<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+) -> &'a DVector<f64> {
     let mut zero = std::mem::take(&mut data.work[0]);
     zero.fill(0.0);
     rnea(model, data, q, v, &zero);
@@ -157,7 +186,12 @@ pub fn coriolis_matrix<'a>(
 }
 
 /// Pose of a frame in the world, `X_WF(q)`.
-pub fn frame_placement(model: &Model, data: &mut Data, q: &DVector<f64>, frame: usize) -> Placement {
+pub fn frame_placement(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    frame: usize,
+) -> Placement {
     forward_kinematics(model, data, q);
     let f = &model.frames[frame];
     data.world[f.body].compose(&f.placement)

@@ -187,14 +187,19 @@ impl Model {
         body_of_link[d.root] = 2;
         let mut joint_coordinate = vec![usize::MAX; d.joints.len()];
         for link in d.topological_links() {
-            let Some(j) = d.parent_joint(link) else { continue };
+            let Some(j) = d.parent_joint(link) else {
+                continue;
+            };
             let joint = &d.joints[j];
             if !joint.kind.is_movable() || roles.locked_joints.contains(&j) {
                 continue;
             }
             let owner = d.rigid_owner(joint.parent);
             let parent_body = body_of_link[owner];
-            let tree_placement = poses[owner].inverse().compose(&poses[joint.parent]).compose(&joint.origin);
+            let tree_placement = poses[owner]
+                .inverse()
+                .compose(&poses[joint.parent])
+                .compose(&joint.origin);
             let joint_model = match joint.kind {
                 JointKind::Revolute { axis, .. } | JointKind::Continuous { axis } => {
                     JointModel::Revolute(axis)
@@ -220,7 +225,9 @@ impl Model {
             let owner = d.rigid_owner(i);
             let body = body_of_link[owner];
             let placement = poses[owner].inverse().compose(&poses[i]);
-            bodies[body].inertia = bodies[body].inertia.add(&link.inertia.to_parent(&placement));
+            bodies[body].inertia = bodies[body]
+                .inertia
+                .add(&link.inertia.to_parent(&placement));
             frames.push(Frame {
                 name: link.name.clone(),
                 body,
@@ -240,7 +247,10 @@ impl Model {
         let mut axle = roles.left_wheel.center - roles.right_wheel.center;
         axle.z = 0.0;
         let axle_direction = axle.normalize();
-        for (w, desc) in wheels.iter_mut().zip([&roles.right_wheel, &roles.left_wheel]) {
+        for (w, desc) in wheels
+            .iter_mut()
+            .zip([&roles.right_wheel, &roles.left_wheel])
+        {
             w.forward_sign = desc.axis.dot(&axle_direction).signum();
         }
         let base_from_wheels = rolling_basis(&wheels, &axle_direction);
@@ -249,10 +259,17 @@ impl Model {
         let mut reduced_coordinates = vec![wheels[0].coordinate, wheels[1].coordinate];
         let arm: Vec<usize> = roles.arm.iter().map(|&j| joint_coordinate[j]).collect();
         reduced_coordinates.extend(&arm);
-        let mut others: Vec<usize> = roles.other_joints.iter().map(|&j| joint_coordinate[j]).collect();
+        let mut others: Vec<usize> = roles
+            .other_joints
+            .iter()
+            .map(|&j| joint_coordinate[j])
+            .collect();
         others.sort_unstable();
         reduced_coordinates.extend(&others);
-        let reduced_names = reduced_coordinates.iter().map(|&c| coordinate_names[c].clone()).collect();
+        let reduced_names = reduced_coordinates
+            .iter()
+            .map(|&c| coordinate_names[c].clone())
+            .collect();
         let mut reduced_map = vec![
             ReducedMap {
                 column: usize::MAX,
@@ -271,11 +288,15 @@ impl Model {
         // Mimic joints follow their master (chains resolved; the parser rejected unknown masters).
         for _ in 0..d.joints.len() {
             for (j, joint) in d.joints.iter().enumerate() {
-                let (Some(m), c) = (&joint.mimic, joint_coordinate[j]) else { continue };
+                let (Some(m), c) = (&joint.mimic, joint_coordinate[j]) else {
+                    continue;
+                };
                 if c == usize::MAX {
                     continue;
                 }
-                let Some(master) = d.joint_index(&m.joint) else { continue };
+                let Some(master) = d.joint_index(&m.joint) else {
+                    continue;
+                };
                 let mc = joint_coordinate[master];
                 if mc == usize::MAX || reduced_map[mc - 3].column == usize::MAX {
                     continue;

@@ -132,8 +132,7 @@ impl Placement {
     pub fn motion_to_child(&self, m: &Vector6<f64>) -> Vector6<f64> {
         let w = angular(m);
         let v = linear(m) + w.cross(&self.translation);
-        let rt = self.rotation.transpose();
-        spatial(&(rt * w), &(rt * v))
+        spatial(&self.rotation.tr_mul(&w), &self.rotation.tr_mul(&v))
     }
 
     /// A motion given in the child frame, expressed in the parent frame:
@@ -225,17 +224,26 @@ impl RigidInertia {
     }
 
     /// This inertia (given in the child frame) expressed in the parent frame of `x` (`X_PC`):
-    /// `h_P = R h + m p`, `I_P = R I_O Rᵀ − [h']×[p]× − [p]×[h']× − m [p]×[p]×` with `h' = R h`.
+    /// `h_P = R h + m p` and `I_P = R I_O Rᵀ − [h']×[p]× − [p]×[h']× − m [p]×[p]×` with
+    /// `h' = R h`, evaluated with `[a]×[b]× = b aᵀ − (a·b) 1`.
     #[inline]
     pub fn to_parent(&self, x: &Placement) -> RigidInertia {
-        let h_rot = x.rotation * self.first_moment;
-        let i_rot = x.rotation * self.rotational * x.rotation.transpose();
-        let p = skew(&x.translation);
-        let hs = skew(&h_rot);
+        let r = &x.rotation;
+        let p = &x.translation;
+        let h_rot = r * self.first_moment;
+        let i_rot = r * self.rotational * r.transpose();
+        let hp = h_rot.dot(p);
+        let pp = p.dot(p);
+        let mut rotational =
+            i_rot - (p * h_rot.transpose() + h_rot * p.transpose() + p * p.transpose() * self.mass);
+        let diagonal = 2.0 * hp + self.mass * pp;
+        rotational[(0, 0)] += diagonal;
+        rotational[(1, 1)] += diagonal;
+        rotational[(2, 2)] += diagonal;
         RigidInertia {
             mass: self.mass,
-            first_moment: h_rot + x.translation * self.mass,
-            rotational: i_rot - hs * p - p * hs - p * p * self.mass,
+            first_moment: h_rot + p * self.mass,
+            rotational,
         }
     }
 
@@ -313,11 +321,7 @@ mod tests {
         let (x, i) = sample();
         let xm = motion_matrix(&x);
         let expected = xm.transpose() * inertia_matrix(&i) * xm;
-        assert_relative_eq!(
-            inertia_matrix(&i.to_parent(&x)),
-            expected,
-            epsilon = 1e-13
-        );
+        assert_relative_eq!(inertia_matrix(&i.to_parent(&x)), expected, epsilon = 1e-13);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! `S(q)` depends on the heading only: the platform velocity in its own frame is `K φ'`
 //! ([`Model::base_from_wheels`]), turned into the world by the yaw.
 
-use crate::model::{rnea, Data, Model};
+use crate::model::{Data, Model};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 fn yaw_rotation(yaw: f64) -> Matrix3<f64> {
@@ -65,26 +65,33 @@ pub fn constraint_basis(model: &Model, q: &DVector<f64>) -> DMatrix<f64> {
     s
 }
 
-/// Writes `S'(q, ν) ν` into `out` (only the base rows are non-zero: `S` depends on the yaw).
-pub fn basis_derivative_times_nu_into(model: &Model, q: &DVector<f64>, nu: &DVector<f64>, out: &mut DVector<f64>) {
+/// Writes `S'(q, ν) ν` into `out` given the full velocity `v = S(q) ν`: only the base rows are
+/// non-zero, since `S` depends on the yaw alone and the platform velocity is constant in the
+/// platform frame, so its world-frame rate is `ψ' ẑ × (x', y')`: `(−ψ' y', ψ' x')`.
+pub fn basis_derivative_times_nu_into(v: &DVector<f64>, out: &mut DVector<f64>) {
     out.fill(0.0);
-    let body = model.base_from_wheels * nalgebra::Vector2::new(nu[0], nu[1]);
-    let yaw_rate = body.z;
-    let (s, c) = q[2].sin_cos();
-    // d/dt R(ψ) = ψ' [[−s, −c, 0], [c, −s, 0], [0, 0, 0]].
-    out[0] = yaw_rate * (-s * body.x - c * body.y);
-    out[1] = yaw_rate * (c * body.x - s * body.y);
+    out[0] = -v[2] * v[1];
+    out[1] = v[2] * v[0];
 }
 
 /// Writes the full velocity `v = S(q) ν` into `v`.
-pub fn velocity_from_reduced_into(model: &Model, q: &DVector<f64>, nu: &DVector<f64>, v: &mut DVector<f64>) {
+pub fn velocity_from_reduced_into(
+    model: &Model,
+    q: &DVector<f64>,
+    nu: &DVector<f64>,
+    v: &mut DVector<f64>,
+) {
     let body = model.base_from_wheels * nalgebra::Vector2::new(nu[0], nu[1]);
     let world = yaw_rotation(q[2]) * body;
     v[0] = world.x;
     v[1] = world.y;
     v[2] = world.z;
     for (i, m) in model.reduced_map.iter().enumerate() {
-        v[i + 3] = if m.column == usize::MAX { 0.0 } else { m.factor * nu[m.column] };
+        v[i + 3] = if m.column == usize::MAX {
+            0.0
+        } else {
+            m.factor * nu[m.column]
+        };
     }
 }
 
@@ -99,8 +106,6 @@ pub fn reduced_from_velocity(model: &Model, v: &DVector<f64>) -> DVector<f64> {
 pub struct ReducedData {
     /// `S(q)`, nv × nν.
     pub basis: DMatrix<f64>,
-    /// `M S`, nv × nν.
-    pub mass_times_basis: DMatrix<f64>,
     /// `Sᵀ M S`, nν × nν.
     pub mass_matrix: DMatrix<f64>,
     /// `Sᵀ (M S' ν + h)`, nν.
@@ -109,37 +114,84 @@ pub struct ReducedData {
     pub velocity: DVector<f64>,
     /// `S' ν`.
     pub basis_rate: DVector<f64>,
+    /// The non-zero entries of each column of `S`, `(row, value)`: the base rows and the wheel
+    /// for the wheel columns, one joint (plus its mimic followers) for the others.
+    columns: Vec<Vec<(usize, f64)>>,
 }
 
 impl ReducedData {
     /// Scratch space sized for `model`.
     pub fn new(model: &Model) -> Self {
         let (n, m) = (model.nv(), model.nu());
+        let mut columns: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
+        for column in columns.iter_mut().take(2) {
+            column.extend([(0, 0.0), (1, 0.0), (2, 0.0)]);
+        }
+        for (i, map) in model.reduced_map.iter().enumerate() {
+            if map.column != usize::MAX {
+                columns[map.column].push((i + 3, map.factor));
+            }
+        }
         Self {
             basis: DMatrix::zeros(n, m),
-            mass_times_basis: DMatrix::zeros(n, m),
             mass_matrix: DMatrix::zeros(m, m),
             bias: DVector::zeros(m),
             velocity: DVector::zeros(n),
             basis_rate: DVector::zeros(n),
+            columns,
         }
     }
 }
 
 /// The reduced dynamics at `(q, ν)`: `reduced.mass_matrix = Sᵀ M S` and
 /// `reduced.bias = Sᵀ (M S' ν + h(q, S ν))`, so that `mass_matrix ν' + bias = Sᵀ τ`.
-/// `M S' ν + h` is one RNEA call with `v = S ν` and `a = S' ν`.
-pub fn reduced_dynamics(model: &Model, data: &mut Data, reduced: &mut ReducedData, q: &DVector<f64>, nu: &DVector<f64>) {
+/// `M S' ν + h` is one RNEA call with `v = S ν` and `a = S' ν`; the products with `S` use its
+/// sparsity (a few non-zeros per column).
+pub fn reduced_dynamics(
+    model: &Model,
+    data: &mut Data,
+    reduced: &mut ReducedData,
+    q: &DVector<f64>,
+    nu: &DVector<f64>,
+) {
     constraint_basis_into(model, q, &mut reduced.basis);
-    velocity_from_reduced_into(model, q, nu, &mut reduced.velocity);
-    basis_derivative_times_nu_into(model, q, nu, &mut reduced.basis_rate);
-    let m = crate::model::crba(model, data, q);
-    reduced.mass_times_basis.gemm(1.0, m, &reduced.basis, 0.0);
-    reduced
-        .mass_matrix
-        .gemm_tr(1.0, &reduced.basis, &reduced.mass_times_basis, 0.0);
-    let h = rnea(model, data, q, &reduced.velocity, &reduced.basis_rate);
-    reduced.bias.gemv_tr(1.0, &reduced.basis, h, 0.0);
+    for column in 0..2 {
+        for row in 0..3 {
+            reduced.columns[column][row].1 = reduced.basis[(row, column)];
+        }
+    }
+    reduced.velocity.fill(0.0);
+    for (column, entries) in reduced.columns.iter().enumerate() {
+        for &(row, value) in entries {
+            reduced.velocity[row] += value * nu[column];
+        }
+    }
+    basis_derivative_times_nu_into(&reduced.velocity, &mut reduced.basis_rate);
+    crate::model::update_placements(model, data, q);
+    let m = crate::model::crba_from_placements(model, data);
+    let columns = &reduced.columns;
+    for (a, col_a) in columns.iter().enumerate() {
+        for (b, col_b) in columns.iter().enumerate().skip(a) {
+            let mut sum = 0.0;
+            for &(i, si) in col_a {
+                for &(j, sj) in col_b {
+                    sum += si * m[(i, j)] * sj;
+                }
+            }
+            reduced.mass_matrix[(a, b)] = sum;
+            reduced.mass_matrix[(b, a)] = sum;
+        }
+    }
+    let h = crate::model::rnea_from_placements(
+        model,
+        data,
+        &reduced.velocity,
+        &reduced.basis_rate,
+        true,
+    );
+    for (a, col) in columns.iter().enumerate() {
+        reduced.bias[a] = col.iter().map(|&(i, si)| si * h[i]).sum();
+    }
 }
 
 /// Solves `a x = b` in place for a symmetric positive-definite `a` (Cholesky, no allocation;

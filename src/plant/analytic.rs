@@ -1,7 +1,9 @@
 //! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
 
 use crate::model::{kinetic_energy, potential_energy, Data, Model};
-use crate::nonholonomic::{cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData};
+use crate::nonholonomic::{
+    cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData,
+};
 use nalgebra::DVector;
 use thiserror::Error;
 
@@ -73,7 +75,12 @@ fn named(names: &[String], values: &DVector<f64>) -> String {
 
 impl Analytic {
     /// A plant at configuration `q` with reduced rates `nu`, integrating with step `step` s.
-    pub fn new(model: Model, q: DVector<f64>, nu: DVector<f64>, step: f64) -> Result<Self, PlantError> {
+    pub fn new(
+        model: Model,
+        q: DVector<f64>,
+        nu: DVector<f64>,
+        step: f64,
+    ) -> Result<Self, PlantError> {
         if !(step > 0.0 && step.is_finite()) {
             return Err(PlantError::TimeStep(step));
         }
@@ -159,7 +166,10 @@ impl Analytic {
             return Err(PlantError::NotFinite {
                 time: self.time,
                 what: "torque",
-                values: named(&self.model.reduced_names, &DVector::from_column_slice(torque)),
+                values: named(
+                    &self.model.reduced_names,
+                    &DVector::from_column_slice(torque),
+                ),
             });
         }
         self.torque.copy_from_slice(torque);
@@ -167,7 +177,12 @@ impl Analytic {
     }
 
     /// Reduced accelerations `ν'` at a state, into `out`.
-    fn acceleration(&mut self, which_q: Stage, which_nu: Stage, out: usize) -> Result<(), PlantError> {
+    fn acceleration(
+        &mut self,
+        which_q: Stage,
+        which_nu: Stage,
+        out: usize,
+    ) -> Result<(), PlantError> {
         let q = match which_q {
             Stage::Current => &self.q,
             Stage::Trial => &self.stage_q,
@@ -177,7 +192,7 @@ impl Analytic {
             Stage::Trial => &self.stage_nu,
         };
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
-        velocity_from_reduced_into(&self.model, q, nu, &mut self.dq[out]);
+        self.dq[out].copy_from(&self.reduced.velocity);
         let rhs = &mut self.dnu[out];
         rhs.copy_from(&self.torque);
         *rhs -= &self.reduced.bias;
@@ -227,7 +242,8 @@ impl Analytic {
     /// Total mechanical energy (kinetic + gravitational), J.
     pub fn energy(&mut self) -> f64 {
         let v = self.v();
-        kinetic_energy(&self.model, &mut self.data, &self.q, &v) + potential_energy(&self.model, &mut self.data, &self.q)
+        kinetic_energy(&self.model, &mut self.data, &self.q, &v)
+            + potential_energy(&self.model, &mut self.data, &self.q)
     }
 
     /// Mechanical power of the torques, `τ_uᵀ ν`, W.

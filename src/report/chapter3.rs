@@ -77,7 +77,11 @@ impl Parameters {
 
     /// The reduced model at joint angle `q3` and rates `qd = (q1', q2', q3')`:
     /// returns `(M, N, G)` of (3.23), ERRATA's corrected form.
-    pub fn reduced_model(&self, q3: f64, qd: &Vector3<f64>) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
+    pub fn reduced_model(
+        &self,
+        q3: f64,
+        qd: &Vector3<f64>,
+    ) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
         let (mp, mw, mm) = (self.platform_mass, self.wheel_mass, self.link_mass);
         let (d1, d2, d3, lc) = (self.d1, self.d2, self.d3, self.link_com);
         let (im, ia, iw, id) = (
@@ -99,8 +103,11 @@ impl Parameters {
         let k = mp * d2 + mm * d3 + mm * lc * c3;
         let s = (im - ia) * (2.0 * q3).sin() + 2.0 * mm * d3 * lc * s3;
         let n = Vector3::new(
-            2.0 * d1 * h * h * k * theta_d * q2d - h * s * theta_d * q3d - mm * d1 * h * lc * c3 * q3d * q3d,
-            -2.0 * d1 * h * h * k * theta_d * q1d + h * s * theta_d * q3d - mm * d1 * h * lc * c3 * q3d * q3d,
+            2.0 * d1 * h * h * k * theta_d * q2d
+                - h * s * theta_d * q3d
+                - mm * d1 * h * lc * c3 * q3d * q3d,
+            -2.0 * d1 * h * h * k * theta_d * q1d + h * s * theta_d * q3d
+                - mm * d1 * h * lc * c3 * q3d * q3d,
             0.5 * s * theta_d * theta_d,
         );
         let g = Vector3::new(0.0, 0.0, mm * self.gravity * lc * c3);

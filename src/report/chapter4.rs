@@ -71,7 +71,13 @@ impl Arm {
 
     /// The regressor `Y(q, q', q_r', q_r'')` with `Y a = M q_r'' + C(q, q') q_r' + G`
     /// (ERRATA's true regressor, plus the two axial-inertia columns). `q = (q3, q4, q5)`.
-    pub fn regressor(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qr_d: &Vector3<f64>, qr_dd: &Vector3<f64>) -> Regressor {
+    pub fn regressor(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+        qr_d: &Vector3<f64>,
+        qr_dd: &Vector3<f64>,
+    ) -> Regressor {
         let (q4, q5) = (q[1], q[2]);
         let (s4, c4) = q4.sin_cos();
         let (s5, c5) = q5.sin_cos();
@@ -88,14 +94,16 @@ impl Arm {
         y[(0, 1)] = a3 * c4 * c4 - 0.5 * sin2_4 * (d4 * r3 + d3 * r4);
         y[(0, 2)] = a3 * c45 * c45 - 0.5 * sin2_45 * ((d4 + d5) * r3 + d3 * (r4 + r5));
         y[(0, 3)] = y[(0, 1)];
-        y[(0, 4)] = 2.0 * c4 * c45 * a3 - sin_2q4_q5 * (d4 * r3 + d3 * r4) - c4 * s45 * (d5 * r3 + d3 * r5);
+        y[(0, 4)] =
+            2.0 * c4 * c45 * a3 - sin_2q4_q5 * (d4 * r3 + d3 * r4) - c4 * s45 * (d5 * r3 + d3 * r5);
         y[(0, 8)] = a3 * s4 * s4 + 0.5 * sin2_4 * (d4 * r3 + d3 * r4);
         y[(0, 9)] = a3 * s45 * s45 + 0.5 * sin2_45 * ((d4 + d5) * r3 + d3 * (r4 + r5));
         // Row 2 (joint q4, shoulder pitch).
         y[(1, 1)] = a4 + 0.5 * sin2_4 * d3 * r3;
         y[(1, 2)] = a4 + a5 + 0.5 * sin2_45 * d3 * r3;
         y[(1, 3)] = y[(1, 1)];
-        y[(1, 4)] = (2.0 * a4 + a5) * c5 - s5 * (d5 * r4 + d4 * r5 + d5 * r5) + sin_2q4_q5 * d3 * r3;
+        y[(1, 4)] =
+            (2.0 * a4 + a5) * c5 - s5 * (d5 * r4 + d4 * r5 + d5 * r5) + sin_2q4_q5 * d3 * r3;
         y[(1, 5)] = c4;
         y[(1, 6)] = c4;
         y[(1, 7)] = c45;
@@ -115,7 +123,12 @@ impl Arm {
         let (s4, c4) = q[1].sin_cos();
         let c5 = q[2].cos();
         let (s45, c45) = (q[1] + q[2]).sin_cos();
-        let m33 = a[0] + (a[1] + a[3]) * c4 * c4 + a[2] * c45 * c45 + 2.0 * a[4] * c4 * c45 + a[8] * s4 * s4 + a[9] * s45 * s45;
+        let m33 = a[0]
+            + (a[1] + a[3]) * c4 * c4
+            + a[2] * c45 * c45
+            + 2.0 * a[4] * c4 * c45
+            + a[8] * s4 * s4
+            + a[9] * s45 * s45;
         let m44 = a[1] + a[2] + a[3] + 2.0 * a[4] * c5;
         let m45 = a[2] + a[4] * c5;
         Matrix3::new(m33, 0.0, 0.0, 0.0, m44, m45, 0.0, m45, a[2])
