@@ -61,6 +61,25 @@ pub enum Command {
         #[command(flatten)]
         roles: RoleArgs,
     },
+    /// Run a scenario file: writes log.csv, summary.json and the report's figures into --out.
+    Run {
+        /// The scenario (TOML).
+        scenario: PathBuf,
+        /// Which plant to drive.
+        #[arg(long, default_value = "analytic")]
+        plant: String,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Redraw the figures of a run folder from its log.csv and summary.json.
+    Plot {
+        /// The run folder.
+        dir: PathBuf,
+    },
     /// Integrate the analytic (no-slip) plant with constant torques and print the trajectory
     /// and the energy balance.
     Step {
@@ -146,6 +165,24 @@ pub enum CliError {
     /// An argument is wrong.
     #[error("{0}")]
     Argument(String),
+    /// A scenario is wrong.
+    #[error(transparent)]
+    Scenario(#[from] crate::simulation::ScenarioError),
+    /// A run stopped early (its outputs were written).
+    #[error(
+        "{summary}\nerror: the run stopped early: {reason}\n(the log up to that point is in {dir})"
+    )]
+    RunFailed {
+        /// The printed summary.
+        summary: String,
+        /// Why.
+        reason: String,
+        /// The output folder.
+        dir: String,
+    },
+    /// Writing outputs failed.
+    #[error("{0}")]
+    Output(String),
 }
 
 /// Runs a parsed command line, returning what to print on standard output.
@@ -172,6 +209,20 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let model = Model::with_gravity(&description, *gravity);
             let value = dynamics(&model, q.as_deref(), v.as_deref(), nu.as_deref())?;
             Ok(serde_json::to_string_pretty(&value).unwrap_or_default())
+        }
+        Command::Run {
+            scenario,
+            plant,
+            out,
+            no_plots,
+        } => run_scenario(scenario, plant, out, !*no_plots),
+        Command::Plot { dir } => {
+            let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
+            Ok(format!(
+                "wrote {} figures (PNG and SVG) into {}",
+                files.len(),
+                dir.display()
+            ))
         }
         Command::Step {
             urdf,
@@ -510,4 +561,72 @@ pub fn step(
         (change - work).abs()
     );
     Ok(out)
+}
+
+/// A short printed summary of a run.
+pub fn summary_text(summary: &crate::simulation::Summary) -> String {
+    let mm = |x: f64| format!("{:.3} mm", x * 1e3);
+    let mut out = format!(
+        "{} on the {} plant: {:.3} s, {} control steps\n",
+        summary.scenario, summary.plant, summary.duration, summary.control_steps
+    );
+    out += &format!(
+        "  end-effector error: rms {} (x {}, y {}, z {}), max {}, final {}\n",
+        mm(summary.rms_error),
+        mm(summary.rms_error_xyz[0]),
+        mm(summary.rms_error_xyz[1]),
+        mm(summary.rms_error_xyz[2]),
+        mm(summary.max_error),
+        mm(summary.final_error)
+    );
+    out += &format!(
+        "  below 1 mm from t = {}\n",
+        summary
+            .convergence_time_1mm
+            .map_or("never".to_string(), |t| format!("{t:.3} s"))
+    );
+    let torques: Vec<String> = summary
+        .max_torque
+        .iter()
+        .map(|(k, v)| format!("{k} {v:.2}"))
+        .collect();
+    out += &format!("  max |torque| [N m]: {}\n", torques.join(", "));
+    out
+}
+
+fn run_scenario(
+    path: &std::path::Path,
+    plant: &str,
+    out: &std::path::Path,
+    plots: bool,
+) -> Result<String, CliError> {
+    let scenario = crate::simulation::Scenario::load(path)?;
+    let outcome = match plant {
+        "analytic" => crate::simulation::run_analytic(&scenario, true)?,
+        other => {
+            return Err(CliError::Argument(format!(
+                "--plant {other}: unknown plant; the plants are: analytic"
+            )))
+        }
+    };
+    crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
+    let mut text = summary_text(&outcome.summary);
+    if plots {
+        let files = crate::plot::plot_run(out).map_err(CliError::Output)?;
+        text += &format!(
+            "  wrote log.csv, summary.json and {} figures into {}\n",
+            files.len(),
+            out.display()
+        );
+    } else {
+        text += &format!("  wrote log.csv and summary.json into {}\n", out.display());
+    }
+    match &outcome.summary.failure {
+        Some(reason) => Err(CliError::RunFailed {
+            summary: text,
+            reason: reason.clone(),
+            dir: out.display().to_string(),
+        }),
+        None => Ok(text),
+    }
 }

@@ -205,14 +205,39 @@ impl RoleOverrides {
     }
 }
 
-/// A TOML error with its line and column (1-based) and the offending line.
+/// A TOML error with its line and column (1-based) and the offending line. For an unknown key
+/// the parser points at its table; the key's own line is found and reported instead.
 pub fn sidecar_message(text: &str, error: &toml::de::Error) -> String {
-    let message = error.message().to_string();
-    match error.span() {
-        Some(span) => {
+    let message = error.message().trim().to_string();
+    let unknown_key = message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next());
+    let key_line = unknown_key.and_then(|key| {
+        text.lines().position(|l| {
+            let l = l.trim_start();
+            l.strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with('='))
+        })
+    });
+    let located = match (key_line, error.span()) {
+        (Some(line), _) => Some((
+            line + 1,
+            text.lines()
+                .nth(line)
+                .map_or(0, |l| l.len() - l.trim_start().len())
+                + 1,
+        )),
+        (None, Some(span)) => {
             let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            Some((
+                before.matches('\n').count() + 1,
+                before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1,
+            ))
+        }
+        (None, None) => None,
+    };
+    match located {
+        Some((line, column)) => {
             let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
             format!("line {line}, column {column}: {message} (at `{source_line}`)")
         }

@@ -259,3 +259,28 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> Vecto
     }
     moment / model.total_mass()
 }
+
+/// Classical (not spatial) linear acceleration of a frame origin in world axes for the motion
+/// `(q, v, a)`, gravity excluded: `p''_WF = J(q) a + J'(q, v) v`. With `a = 0` it is the
+/// velocity-product term `J' v`. From the RNEA forward pass: for a point `r` of body b,
+/// `p'' = R_WB (a_lin + α × r + ω × (v_lin + ω × r))` with the body's spatial velocity `[ω; v_lin]`
+/// and spatial acceleration `[α; a_lin]`.
+pub fn frame_classical_acceleration(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    frame: usize,
+) -> Vector3<f64> {
+    rnea_with_gravity(model, data, q, v, a, false);
+    forward_kinematics(model, data, q);
+    let f = &model.frames[frame];
+    let r = f.placement.translation;
+    let (vel, acc) = (data.velocities[f.body], data.accelerations[f.body]);
+    let w = super::spatial::angular(&vel);
+    let alpha = super::spatial::angular(&acc);
+    let point_velocity = linear(&vel) + w.cross(&r);
+    let body = linear(&acc) + alpha.cross(&r) + w.cross(&point_velocity);
+    data.world[f.body].rotation * body
+}

@@ -1,6 +1,6 @@
 //! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
 
-use crate::model::{kinetic_energy, potential_energy, Data, Model};
+use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model};
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData,
 };
@@ -244,6 +244,12 @@ impl Analytic {
         let v = self.v();
         kinetic_energy(&self.model, &mut self.data, &self.q, &v)
             + potential_energy(&self.model, &mut self.data, &self.q)
+    }
+
+    /// World position of the end-effector frame, if the model has an arm.
+    pub fn end_effector_position(&mut self) -> Option<nalgebra::Vector3<f64>> {
+        let frame = self.model.end_effector?;
+        Some(frame_placement(&self.model, &mut self.data, &self.q, frame).translation)
     }
 
     /// Mechanical power of the torques, `τ_uᵀ ν`, W.

@@ -117,6 +117,16 @@ impl Arm {
         y
     }
 
+    /// The regressor as a free function of the state (it does not depend on the parameters).
+    pub fn regressor_at(
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+        qr_d: &Vector3<f64>,
+        qr_dd: &Vector3<f64>,
+    ) -> Regressor {
+        Self::report().regressor(q, qd, qr_d, qr_dd)
+    }
+
     /// Mass matrix `M(q)` (ERRATA, with the axial inertias).
     pub fn mass_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
         let a = self.parameters();

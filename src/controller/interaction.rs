@@ -1,0 +1,463 @@
+//! Chapter 4: the interaction controller (Fig. 4.3).
+//!
+//! **Arm** (Slotine–Li robust adaptive control in Cartesian form, (4.31)–(4.37), (4.48) and the
+//! switching σ-modification (4.29)–(4.30)): the desired point is brought into the arm-base frame
+//! (origin at the first arm joint, axes of the platform) by (4.39)–(4.46) with the arm-base offsets
+//! (ERRATA), `e_m = x_e − x_d`, `x_r' = x_d' − Λ e_m`, `x_r'' = x_d'' − Λ e_m'`,
+//! `q_r' = J_m⁻¹ x_r'`, `q_r'' = J_m⁻¹ (x_r'' − J_m' q_r')`, `s = q' − q_r'`,
+//! `τ = Y(q, q', q_r', q_r'') â − K_D s`, `â' = −σ Γ â − Γ Yᵀ s` (integrated over each control period),
+//! `σ = 0` below `a0`, `σ0 (|â|/a0 − 1)` up to `2 a0`, `σ0` beyond. `Y` is ERRATA's true regressor
+//! ([`crate::report::chapter4`]); `x_e`, `J_m` come from the nominal general model. The platform's
+//! accelerations are not sensed: (4.46) is evaluated with the platform's body-frame twist held
+//! constant (no linear or angular acceleration).
+//!
+//! **Platform** (nonlinear PD of the look-ahead point, (4.52)–(4.55)): the point
+//! `X_p = P_w + p (cos θ, sin θ)` is driven to the set point directly below the end effector,
+//! `e_p = X_e − X_p` (4.53), with the desired acceleration `X_p'' = K_p e_p + K_d e_p'` turned into
+//! wheel torques through `J_p⁻¹` (4.52) and the nominal reduced model's wheel rows. For the first
+//! `hold` seconds the set point is `X_p(0)`: the platform holds still while the arm starts tracking;
+//! then the set point moves to below the end effector over `blend` seconds (a C¹ smoothstep).
+//!
+//! The arm must be yaw–pitch–pitch like the report's (first axis vertical, the other two
+//! horizontal and parallel, the links perpendicular to them); either direction of each axis works.
+
+use super::{configuration, solve_square, ControlError, Controller};
+use crate::model::{forward_kinematics, frame_jacobian, Data, Model};
+use crate::nonholonomic::{reduced_dynamics, ReducedData};
+use crate::plant::Sensed;
+use crate::report::chapter4::{Arm, ArmParameters, Regressor, PARAMETER_COUNT};
+use crate::trajectory::Desired;
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
+
+/// Gains and settings of the interaction controller (report values in `scenarios/`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InteractionGains {
+    /// Platform PD proportional gain K_p (diagonal), 1/s².
+    pub kp: Vector2<f64>,
+    /// Platform PD derivative gain K_d (diagonal), 1/s.
+    pub kd: Vector2<f64>,
+    /// Cartesian reference gain Λ (diagonal), 1/s.
+    pub lambda: Vector3<f64>,
+    /// Arm feedback gain K_D (diagonal), N m s.
+    pub kd_arm: Vector3<f64>,
+    /// Adaptation gains Γ (diagonal, one per parameter of `a`).
+    pub gamma: ArmParameters,
+    /// σ-modification rate σ0.
+    pub sigma0: f64,
+    /// σ-modification threshold a0 (`None`: twice the norm of the nominal `a`).
+    pub a0: Option<f64>,
+    /// â(0) = estimate_scale · a (the report's 0.75).
+    pub estimate_scale: f64,
+    /// Seconds during which the platform holds still.
+    pub hold: f64,
+    /// Seconds over which the set point then moves from the hold point to below the end
+    /// effector (C¹ smoothstep; 0: a jump, which steps the wheel torques).
+    pub blend: f64,
+    /// Look-ahead distance p from P_w (`None`: the optimal-posture reach (4.12)–(4.14) plus the
+    /// arm-base offset).
+    pub look_ahead: Option<f64>,
+    /// Damped least-squares λ near singular J_m (0: stop with an error).
+    pub damping: f64,
+}
+
+/// The Chapter 4 controller with its nominal model and adaptive estimate.
+pub struct Interaction {
+    model: Model,
+    data: Data,
+    reduced: ReducedData,
+    gains: InteractionGains,
+    frame: usize,
+    arm_coordinates: [usize; 3],
+    arm_columns: [usize; 3],
+    arm_bodies: [usize; 3],
+    signs: Vector3<f64>,
+    axle_mid: Vector3<f64>,
+    forward: Vector3<f64>,
+    look_ahead: f64,
+    nominal: ArmParameters,
+    estimate: ArmParameters,
+    a0: f64,
+    hold_point: Option<Vector2<f64>>,
+    // Signals of the last step.
+    sigma: f64,
+    set_point: Vector2<f64>,
+    look_ahead_point: Vector2<f64>,
+    arm_error: Vector3<f64>,
+}
+
+fn unsuitable(model: &Model, why: &str) -> ControlError {
+    ControlError::Unsuitable(format!(
+        "the interaction controller needs a yaw–pitch–pitch arm like the report's Chapter 4 robot; \
+         in {}: {why}",
+        model.name
+    ))
+}
+
+impl Interaction {
+    /// A controller on the nominal `model` (its arm parameters give `a`; the estimate starts at
+    /// `estimate_scale · a`).
+    pub fn new(model: Model, gains: InteractionGains) -> Result<Self, ControlError> {
+        if model.arm.len() != 3 {
+            return Err(unsuitable(
+                &model,
+                &format!("the arm has {} joints", model.arm.len()),
+            ));
+        }
+        let frame = model
+            .end_effector
+            .ok_or_else(|| unsuitable(&model, "there is no end effector"))?;
+        let arm_coordinates = [model.arm[0], model.arm[1], model.arm[2]];
+        let column = |c: usize| {
+            model
+                .reduced_coordinates
+                .iter()
+                .position(|&r| r == c)
+                .unwrap_or(usize::MAX)
+        };
+        let arm_columns = arm_coordinates.map(column);
+        // Geometry at the zero configuration, in the platform (root) frame.
+        let mut data = Data::new(&model);
+        let q0 = model.neutral();
+        forward_kinematics(&model, &mut data, &q0);
+        let root = data.world[2];
+        let in_root = |i: usize| root.inverse().compose(&data.world[i]);
+        let axis_of = |i: usize| match model.bodies[i].joint {
+            crate::model::JointModel::Revolute(a) => Some(in_root(i).rotation * a.into_inner()),
+            crate::model::JointModel::Prismatic(_) => None,
+        };
+        let [b1, b2, b3] = arm_coordinates;
+        let (Some(a1), Some(a2), Some(a3)) = (axis_of(b1), axis_of(b2), axis_of(b3)) else {
+            return Err(unsuitable(&model, "an arm joint is prismatic"));
+        };
+        let tolerance = 1e-6;
+        if a1.z.abs() < 1.0 - tolerance {
+            return Err(unsuitable(&model, "the first arm joint is not vertical"));
+        }
+        if a2.y.abs() < 1.0 - tolerance || a3.y.abs() < 1.0 - tolerance {
+            return Err(unsuitable(
+                &model,
+                "the second and third arm joints are not parallel to the axle",
+            ));
+        }
+        let signs = Vector3::new(a1.z.signum(), -a2.y.signum(), -a3.y.signum());
+        // Link vectors in the root frame at zero: joint 2 → joint 3 (L2), joint 3 → end effector (L3).
+        let p2 = in_root(b2).translation;
+        let p3 = in_root(b3).translation;
+        let ee = root
+            .inverse()
+            .compose(&data.world[model.frames[frame].body].compose(&model.frames[frame].placement))
+            .translation;
+        let (l2_vec, l3_vec) = (p3 - p2, ee - p3);
+        let horizontal =
+            |v: &Vector3<f64>| v.y.abs() < tolerance && v.z.abs() < tolerance && v.x > 0.0;
+        if !horizontal(&l2_vec) || !horizontal(&l3_vec) {
+            return Err(unsuitable(
+                &model,
+                "at the zero configuration links 2 and 3 must point forward (+x of the platform) horizontally",
+            ));
+        }
+        let (l2, l3) = (l2_vec.x, l3_vec.x);
+        // Inertial parameters of each link about its joint, in the root frame at zero.
+        let about = |i: usize, axis: &Vector3<f64>| {
+            let x = in_root(i);
+            // Rotational inertia about the body origin in root axes.
+            let r = x.rotation * model.bodies[i].inertia.rotational * x.rotation.transpose();
+            axis.dot(&(r * axis))
+        };
+        let first_moment = |i: usize| in_root(i).rotation * model.bodies[i].inertia.first_moment;
+        let (ex, ey, ez) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let g = -model.gravity.z;
+        let mass = |i: usize| model.bodies[i].inertia.mass;
+        let arm = Arm {
+            mass: [mass(b1), mass(b2), mass(b3)],
+            inertia: [about(b1, &ez), about(b2, &ey), about(b3, &ey)],
+            axial_inertia: [about(b2, &ex), about(b3, &ex)],
+            length: [p2.z - in_root(b1).translation.z, l2, l3],
+            com: [
+                0.0,
+                first_moment(b2).x / mass(b2).max(f64::MIN_POSITIVE),
+                first_moment(b3).x / mass(b3).max(f64::MIN_POSITIVE),
+            ],
+            gravity: g,
+        };
+        let nominal = arm.parameters();
+        // Optimal posture (4.12)–(4.14): cos q5 from (4.14), q4 from (4.12), reach ρ = L2 c4 + L3 c45.
+        let (s2, s3) = (l2 * l2 + l3 * l3, l2 * l3);
+        let c5 = (((s2 * s2) + 12.0 * s3 * s3).sqrt() - s2) / (6.0 * s3);
+        let q5 = c5.clamp(-1.0, 1.0).acos();
+        let q4 = (-l3 * q5.sin()).atan2(l2 + l3 * c5);
+        let reach = l2 * q4.cos() + l3 * (q4 + q5).cos();
+        let mid = 0.5 * (model.wheels[0].center + model.wheels[1].center);
+        let forward = model.axle_direction.cross(&Vector3::z());
+        let arm_base_ahead = (in_root(b1).translation - mid).dot(&forward);
+        let look_ahead = gains.look_ahead.unwrap_or(arm_base_ahead + reach);
+        let a0 = gains.a0.unwrap_or(2.0 * nominal.norm());
+        let estimate = nominal * gains.estimate_scale;
+        Ok(Self {
+            reduced: ReducedData::new(&model),
+            data,
+            gains,
+            frame,
+            arm_coordinates,
+            arm_columns,
+            arm_bodies: arm_coordinates,
+            signs,
+            axle_mid: mid,
+            forward,
+            look_ahead,
+            nominal,
+            estimate,
+            a0,
+            hold_point: None,
+            sigma: 0.0,
+            set_point: Vector2::zeros(),
+            look_ahead_point: Vector2::zeros(),
+            arm_error: Vector3::zeros(),
+            model,
+        })
+    }
+
+    /// The look-ahead distance p in use, m.
+    pub fn look_ahead(&self) -> f64 {
+        self.look_ahead
+    }
+
+    /// The nominal parameter vector `a` (from the controller's model).
+    pub fn nominal_parameters(&self) -> &ArmParameters {
+        &self.nominal
+    }
+
+    /// The current estimate `â`.
+    pub fn estimate(&self) -> &ArmParameters {
+        &self.estimate
+    }
+
+    /// `J_m` in platform axes (columns: the arm joints) at `q`.
+    fn arm_jacobian(&mut self, q: &DVector<f64>) -> Matrix3<f64> {
+        let j = frame_jacobian(&self.model, &mut self.data, q, self.frame).clone();
+        let rt = self.data.world[2].rotation.transpose();
+        let mut m = Matrix3::zeros();
+        for (k, &c) in self.arm_coordinates.iter().enumerate() {
+            let col = Vector3::new(j[(0, c)], j[(1, c)], j[(2, c)]);
+            m.set_column(k, &(rt * col));
+        }
+        m
+    }
+}
+
+fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+    let (s, c) = theta.sin_cos();
+    let rt = Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
+    let d = Matrix3::new(-s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0);
+    let dd = Matrix3::new(-c, -s, 0.0, s, -c, 0.0, 0.0, 0.0, 0.0);
+    (rt, d, dd)
+}
+
+impl Controller for Interaction {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
+        let q = &sensed.q;
+        let nu = &sensed.nu;
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        forward_kinematics(&self.model, &mut self.data, q);
+        let theta = q[2];
+        let theta_dot = sensed.v[2];
+        let root = self.data.world[2];
+        let arm_base = self.data.world[self.arm_bodies[0]].translation;
+        let f = &self.model.frames[self.frame];
+        let ee = self.data.world[f.body].compose(&f.placement).translation;
+        let root_velocity = Vector3::new(sensed.v[0], sensed.v[1], 0.0);
+        let spin = Vector3::new(0.0, 0.0, theta_dot);
+
+        // --- Arm: the desired point in the arm-base frame, (4.39)–(4.46).
+        let (rt, drt, ddrt) = yaw_transpose(theta);
+        let base_velocity = root_velocity + spin.cross(&(arm_base - root.translation));
+        let base_acceleration = spin.cross(&base_velocity);
+        let rel = desired.position - arm_base;
+        let rel_dot = desired.velocity - base_velocity;
+        let rel_ddot = desired.acceleration - base_acceleration;
+        let x_d = rt * rel;
+        let x_d_dot = drt * rel * theta_dot + rt * rel_dot;
+        let x_d_ddot = ddrt * rel * (theta_dot * theta_dot)
+            + drt * rel_dot * (2.0 * theta_dot)
+            + rt * rel_ddot;
+        let x_e = rt * (ee - arm_base);
+        let qa = Vector3::from_fn(|k, _| q[self.arm_coordinates[k]]);
+        let qa_dot = Vector3::from_fn(|k, _| sensed.v[self.arm_coordinates[k]]);
+        let j_m = self.arm_jacobian(q);
+        // J_m' by central differences along the arm motion (the platform does not change J_m).
+        let eps = 1e-6;
+        let mut q_plus = q.clone();
+        let mut q_minus = q.clone();
+        for (k, &c) in self.arm_coordinates.iter().enumerate() {
+            q_plus[c] += eps * qa_dot[k];
+            q_minus[c] -= eps * qa_dot[k];
+        }
+        let j_m_dot = (self.arm_jacobian(&q_plus) - self.arm_jacobian(&q_minus)) / (2.0 * eps);
+        let e_m = x_e - x_d;
+        let e_m_dot = j_m * qa_dot - x_d_dot;
+        let g = &self.gains;
+        let x_r_dot = x_d_dot - g.lambda.component_mul(&e_m);
+        let x_r_ddot = x_d_ddot - g.lambda.component_mul(&e_m_dot);
+        let singular = |sigma| ControlError::Singular {
+            time: sensed.time,
+            which: "arm Jacobian J_m",
+            sigma,
+            configuration: configuration(&self.model.coordinate_names, q),
+        };
+        let jm = DMatrix::from_column_slice(3, 3, j_m.as_slice());
+        let qr_dot = solve_square(
+            &jm,
+            &DVector::from_column_slice(x_r_dot.as_slice()),
+            g.damping,
+        )
+        .map_err(singular)?;
+        let qr_dot = Vector3::new(qr_dot[0], qr_dot[1], qr_dot[2]);
+        let rhs = x_r_ddot - j_m_dot * qr_dot;
+        let qr_ddot = solve_square(&jm, &DVector::from_column_slice(rhs.as_slice()), g.damping)
+            .map_err(singular)?;
+        let qr_ddot = Vector3::new(qr_ddot[0], qr_ddot[1], qr_ddot[2]);
+        let s = qa_dot - qr_dot;
+        // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
+        let sg = self.signs;
+        let y: Regressor = Arm::regressor_at(
+            &qa.component_mul(&sg),
+            &qa_dot.component_mul(&sg),
+            &qr_dot.component_mul(&sg),
+            &qr_ddot.component_mul(&sg),
+        );
+        let tau_arm = (y * self.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
+        // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
+        let norm = self.estimate.norm();
+        self.sigma = if norm < self.a0 {
+            0.0
+        } else if norm < 2.0 * self.a0 {
+            g.sigma0 * (norm / self.a0 - 1.0)
+        } else {
+            g.sigma0
+        };
+        let s_report = s.component_mul(&sg);
+        let rate = -(g.gamma.component_mul(&self.estimate)) * self.sigma
+            - g.gamma.component_mul(&(y.transpose() * s_report));
+        self.estimate += rate * period;
+        self.arm_error = e_m;
+
+        // --- Platform: nonlinear PD of the look-ahead point (4.52)–(4.55).
+        let k = &self.model.base_from_wheels;
+        let point_body = self.axle_mid + self.forward * self.look_ahead;
+        let r2 = Matrix2::new(theta.cos(), -theta.sin(), theta.sin(), theta.cos());
+        let mut j_p = Matrix2::zeros();
+        for w in 0..2 {
+            let (vx, vy, om) = (k[(0, w)], k[(1, w)], k[(2, w)]);
+            let body = Vector2::new(vx - om * point_body.y, vy + om * point_body.x);
+            j_p.set_column(w, &(r2 * body));
+        }
+        let point_world = root.translation + root.rotation * point_body;
+        let x_p = Vector2::new(point_world.x, point_world.y);
+        let nu_w = Vector2::new(nu[0], nu[1]);
+        let x_p_dot = j_p * nu_w;
+        let drift = Vector2::new(-theta_dot * x_p_dot.y, theta_dot * x_p_dot.x);
+        let ee_velocity = {
+            let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
+            let v = j.rows(0, 3) * &sensed.v;
+            Vector2::new(v[0], v[1])
+        };
+        let hold_point = *self.hold_point.get_or_insert(x_p);
+        // Set point: the hold point, then (blended in over `blend` s) the point below the end effector.
+        let below = Vector2::new(ee.x, ee.y);
+        let (w, w_dot) = if sensed.time < g.hold {
+            (0.0, 0.0)
+        } else if g.blend <= 0.0 || sensed.time >= g.hold + g.blend {
+            (1.0, 0.0)
+        } else {
+            let u = (sensed.time - g.hold) / g.blend;
+            (u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / g.blend)
+        };
+        let target = hold_point + (below - hold_point) * w;
+        let target_rate = ee_velocity * w + (below - hold_point) * w_dot;
+        let e_p = target - x_p;
+        let e_p_dot = target_rate - x_p_dot;
+        let x_p_ddot = g.kp.component_mul(&e_p) + g.kd.component_mul(&e_p_dot);
+        let det = j_p.determinant();
+        if det.abs() < 1e-12 {
+            return Err(ControlError::Singular {
+                time: sensed.time,
+                which: "platform Jacobian J_p (look-ahead distance p = 0?)",
+                sigma: det.abs().sqrt(),
+                configuration: configuration(&self.model.coordinate_names, q),
+            });
+        }
+        let wheel_acceleration = j_p
+            .try_inverse()
+            .map(|inv| inv * (x_p_ddot - drift))
+            .unwrap_or_default();
+        let mut nu_dot = DVector::zeros(self.model.nu());
+        nu_dot[0] = wheel_acceleration.x;
+        nu_dot[1] = wheel_acceleration.y;
+        for (k, &c) in self.arm_columns.iter().enumerate() {
+            if c != usize::MAX {
+                nu_dot[c] = qr_ddot[k];
+            }
+        }
+        let wheel_torques = &self.reduced.mass_matrix * &nu_dot + &self.reduced.bias;
+        let mut tau = DVector::zeros(self.model.nu());
+        tau[0] = wheel_torques[0];
+        tau[1] = wheel_torques[1];
+        for (k, &c) in self.arm_columns.iter().enumerate() {
+            if c != usize::MAX {
+                tau[c] = tau_arm[k];
+            }
+        }
+        self.set_point = target;
+        self.look_ahead_point = x_p;
+        if tau
+            .iter()
+            .chain(self.estimate.iter())
+            .any(|x| !x.is_finite())
+        {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque or parameter estimate",
+                configuration: configuration(&self.model.coordinate_names, q),
+            });
+        }
+        Ok(tau)
+    }
+
+    fn signal_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = [
+            "set_point_x",
+            "set_point_y",
+            "look_ahead_x",
+            "look_ahead_y",
+            "arm_err_x",
+            "arm_err_y",
+            "arm_err_z",
+            "sigma",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        names.extend((1..=PARAMETER_COUNT).map(|i| format!("a_hat_{i}")));
+        names
+    }
+
+    fn signals(&self) -> Vec<f64> {
+        let mut v = vec![
+            self.set_point.x,
+            self.set_point.y,
+            self.look_ahead_point.x,
+            self.look_ahead_point.y,
+            self.arm_error.x,
+            self.arm_error.y,
+            self.arm_error.z,
+            self.sigma,
+        ];
+        v.extend(self.estimate.iter());
+        v
+    }
+}

@@ -1,0 +1,129 @@
+//! Chapter 3: input-output linearization of the end-effector position (3.33)–(3.41).
+//!
+//! With `y` the end-effector position and `y' = J_u ν` (`J_u = J S`, the Jacobian of the general
+//! model times the constraint basis), the reduced dynamics `M_r ν' + b_r = τ` give
+//! `y'' = J_u M_r⁻¹ (τ − b_r) + J_u' ν`. The law
+//!
+//! `τ = b_r + M_r J_u⁻¹ (u − J_u' ν)`,  `u = y_d'' − K1 (y' − y_d') − K2 (y − y_d)`
+//!
+//! makes every error channel `e'' + K1 e' + K2 e = 0` (critically damped at 5 rad/s for the report's
+//! K1 = 10, K2 = 25). `M_r`, `b_r`, `J_u` and `J_u' ν` all come from the controller's nominal
+//! general model, so the law works for any robot with two wheels and one arm joint. The heading
+//! is the zero dynamics.
+
+use super::{configuration, solve_square, ControlError, Controller};
+use crate::model::{frame_classical_acceleration, frame_jacobian, frame_placement, Data, Model};
+use crate::nonholonomic::{reduced_dynamics, ReducedData};
+use crate::plant::Sensed;
+use crate::trajectory::Desired;
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// Gains of the input-output linearizing controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IoLinearizationGains {
+    /// Velocity gain K1 (diagonal), 1/s.
+    pub k1: Vector3<f64>,
+    /// Position gain K2 (diagonal), 1/s².
+    pub k2: Vector3<f64>,
+    /// Damping λ of the damped least-squares inverse used near singularities (0: stop with an
+    /// error at a singularity, as the report's law would divide by zero).
+    pub damping: f64,
+}
+
+/// The Chapter 3 controller with its nominal model.
+pub struct IoLinearization {
+    model: Model,
+    data: Data,
+    reduced: ReducedData,
+    gains: IoLinearizationGains,
+    frame: usize,
+    last_u: Vector3<f64>,
+}
+
+impl IoLinearization {
+    /// A controller on the nominal `model`, which must have exactly three reduced coordinates
+    /// (two wheels and one arm joint) and an end effector.
+    pub fn new(model: Model, gains: IoLinearizationGains) -> Result<Self, ControlError> {
+        if model.nu() != 3 {
+            return Err(ControlError::Unsuitable(format!(
+                "the input-output linearizing controller needs exactly three reduced coordinates \
+                 (two wheels and one arm joint) to match the three end-effector outputs; {} has {} ({})",
+                model.name,
+                model.nu(),
+                model.reduced_names.join(", ")
+            )));
+        }
+        let frame = model.end_effector.ok_or_else(|| {
+            ControlError::Unsuitable(format!(
+                "{} has no arm, so no end effector to control",
+                model.name
+            ))
+        })?;
+        Ok(Self {
+            data: Data::new(&model),
+            reduced: ReducedData::new(&model),
+            model,
+            gains,
+            frame,
+            last_u: Vector3::zeros(),
+        })
+    }
+}
+
+impl Controller for IoLinearization {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        _period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
+        let (model, q, nu) = (&self.model, &sensed.q, &sensed.nu);
+        reduced_dynamics(model, &mut self.data, &mut self.reduced, q, nu);
+        let y = frame_placement(model, &mut self.data, q, self.frame).translation;
+        let j = frame_jacobian(model, &mut self.data, q, self.frame)
+            .rows(0, 3)
+            .into_owned();
+        let j_u: DMatrix<f64> = &j * &self.reduced.basis;
+        let y_dot = &j_u * nu;
+        let y_dot = Vector3::new(y_dot[0], y_dot[1], y_dot[2]);
+        // J_u' ν: the end-effector acceleration when ν' = 0, i.e. q'' = S' ν.
+        let drift = frame_classical_acceleration(
+            model,
+            &mut self.data,
+            q,
+            &self.reduced.velocity,
+            &self.reduced.basis_rate,
+            self.frame,
+        );
+        let g = &self.gains;
+        let e = y - desired.position;
+        let e_dot = y_dot - desired.velocity;
+        let u = desired.acceleration - g.k1.component_mul(&e_dot) - g.k2.component_mul(&e);
+        self.last_u = u;
+        let rhs = DVector::from_column_slice((u - drift).as_slice());
+        let nu_dot =
+            solve_square(&j_u, &rhs, g.damping).map_err(|sigma| ControlError::Singular {
+                time: sensed.time,
+                which: "end-effector Jacobian J S",
+                sigma,
+                configuration: configuration(&model.coordinate_names, q),
+            })?;
+        let tau = &self.reduced.mass_matrix * nu_dot + &self.reduced.bias;
+        if tau.iter().any(|t| !t.is_finite()) {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque",
+                configuration: configuration(&model.coordinate_names, q),
+            });
+        }
+        Ok(tau)
+    }
+
+    fn signal_names(&self) -> Vec<String> {
+        vec!["u_x".into(), "u_y".into(), "u_z".into()]
+    }
+
+    fn signals(&self) -> Vec<f64> {
+        self.last_u.iter().copied().collect()
+    }
+}

@@ -1,0 +1,108 @@
+//! Controllers: sensed state and desired trajectory point → torques on the reduced
+//! coordinates. A controller keeps its own nominal model (built from the same or another URDF),
+//! never the plant's internals.
+//!
+//! - [`IoLinearization`]: Chapter 3's input-output linearization of the end effector
+//!   (3.33)–(3.41), for any robot with two wheels and one arm joint.
+//! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
+//!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
+
+mod interaction;
+mod io_linearization;
+
+pub use interaction::{Interaction, InteractionGains};
+pub use io_linearization::{IoLinearization, IoLinearizationGains};
+
+use crate::plant::Sensed;
+use crate::trajectory::Desired;
+use nalgebra::DVector;
+use thiserror::Error;
+
+/// Why a controller cannot produce torques.
+#[derive(Debug, Error, PartialEq)]
+pub enum ControlError {
+    /// A Jacobian became (near) singular.
+    #[error(
+        "at t = {time:.4} s the {which} is singular (smallest singular value {sigma:.3e}, below 1e-3 of the largest) at {configuration}; \
+         the report's controller divides by it. Set `damping` in the scenario's [controller] for a \
+         damped least-squares inverse, or change the trajectory"
+    )]
+    Singular {
+        /// Simulated time, s.
+        time: f64,
+        /// Which matrix.
+        which: &'static str,
+        /// Its smallest singular value.
+        sigma: f64,
+        /// The configuration with names.
+        configuration: String,
+    },
+    /// The controller does not fit the robot.
+    #[error("{0}")]
+    Unsuitable(String),
+    /// A value became NaN or infinite.
+    #[error("at t = {time:.4} s the controller's {what} is not finite at {configuration}")]
+    NotFinite {
+        /// Simulated time, s.
+        time: f64,
+        /// Which quantity.
+        what: &'static str,
+        /// The configuration with names.
+        configuration: String,
+    },
+}
+
+/// A feedback controller.
+pub trait Controller {
+    /// Torques on the reduced coordinates (the plant's `reduced_names` order) for the sensed
+    /// state and the desired end-effector point; `period` is the control period (s), over which
+    /// internal states (adaptive estimates) are integrated.
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        period: f64,
+    ) -> Result<DVector<f64>, ControlError>;
+    /// Names of the controller's own log signals.
+    fn signal_names(&self) -> Vec<String>;
+    /// Their values after the last call to [`Controller::control`].
+    fn signals(&self) -> Vec<f64>;
+}
+
+/// `name=value, …` for error messages.
+pub(crate) fn configuration(names: &[String], q: &DVector<f64>) -> String {
+    names
+        .iter()
+        .zip(q.iter())
+        .map(|(n, v)| format!("{n}={v:.6}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
+pub const SINGULAR_RATIO: f64 = 1e-3;
+
+/// Solves `J x = b` for a square `J`: exactly when its smallest singular value is at least
+/// [`SINGULAR_RATIO`] times its largest, by damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ b` when
+/// `damping` λ > 0, and returns the smallest singular value as the error otherwise.
+pub(crate) fn solve_square(
+    j: &nalgebra::DMatrix<f64>,
+    b: &DVector<f64>,
+    damping: f64,
+) -> Result<DVector<f64>, f64> {
+    let singular_values = j.clone().svd(false, false).singular_values;
+    let sigma = singular_values.min();
+    if sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
+        if let Some(x) = j.clone().lu().solve(b) {
+            return Ok(x);
+        }
+    }
+    if damping > 0.0 {
+        let n = j.ncols();
+        let a = j.transpose() * j + nalgebra::DMatrix::identity(n, n) * (damping * damping);
+        if let Some(x) = a.cholesky().map(|c| c.solve(&(j.transpose() * b))) {
+            return Ok(x);
+        }
+    }
+    Err(sigma)
+}

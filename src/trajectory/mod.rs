@@ -1,0 +1,256 @@
+//! Desired end-effector trajectories with exact first and second derivatives.
+//!
+//! A [`Trajectory`] gives each world axis (x, y, z) as a sum of [`Term`]s: constants, ramps
+//! (lines), sinusoids and arcs (an arc adds a circle's cosine to x and sine to y). Every report
+//! trajectory is such a sum, e.g. Chapter 4 Sim. I is `x = 1.0528 + t/10`, `y = 0`,
+//! `z = 0.5125 + 0.1 sin(πt/6)`.
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+
+/// One additive term of a trajectory axis.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Term {
+    /// `value`.
+    Constant {
+        /// m.
+        value: f64,
+    },
+    /// `rate · t` (a line when combined with a constant).
+    Ramp {
+        /// m/s.
+        rate: f64,
+    },
+    /// `amplitude · sin(frequency · t + phase)`.
+    Sine {
+        /// m.
+        amplitude: f64,
+        /// rad/s.
+        frequency: f64,
+        /// rad.
+        #[serde(default)]
+        phase: f64,
+    },
+    /// `amplitude · cos(frequency · t + phase)`.
+    Cosine {
+        /// m.
+        amplitude: f64,
+        /// rad/s.
+        frequency: f64,
+        /// rad.
+        #[serde(default)]
+        phase: f64,
+    },
+}
+
+impl Term {
+    /// Value, first and second time derivative at `t`.
+    pub fn evaluate(&self, t: f64) -> (f64, f64, f64) {
+        match *self {
+            Term::Constant { value } => (value, 0.0, 0.0),
+            Term::Ramp { rate } => (rate * t, rate, 0.0),
+            Term::Sine {
+                amplitude: a,
+                frequency: w,
+                phase,
+            } => {
+                let (s, c) = (w * t + phase).sin_cos();
+                (a * s, a * w * c, -a * w * w * s)
+            }
+            Term::Cosine {
+                amplitude: a,
+                frequency: w,
+                phase,
+            } => {
+                let (s, c) = (w * t + phase).sin_cos();
+                (a * c, -a * w * s, -a * w * w * c)
+            }
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        match *self {
+            Term::Constant { value } => value.is_finite(),
+            Term::Ramp { rate } => rate.is_finite(),
+            Term::Sine {
+                amplitude,
+                frequency,
+                phase,
+            }
+            | Term::Cosine {
+                amplitude,
+                frequency,
+                phase,
+            } => amplitude.is_finite() && frequency.is_finite() && phase.is_finite(),
+        }
+    }
+}
+
+/// A horizontal circular arc: adds `radius · cos(rate · t + start)` to x and
+/// `radius · sin(rate · t + start)` to y (counter-clockwise for a positive rate).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Arc {
+    /// m.
+    pub radius: f64,
+    /// Angular rate, rad/s.
+    pub rate: f64,
+    /// Start angle, rad.
+    #[serde(default)]
+    pub start: f64,
+}
+
+/// Desired position, velocity and acceleration at one instant (world frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired {
+    /// Position, m.
+    pub position: Vector3<f64>,
+    /// Velocity, m/s.
+    pub velocity: Vector3<f64>,
+    /// Acceleration, m/s².
+    pub acceleration: Vector3<f64>,
+}
+
+/// A trajectory: per-axis sums of terms, plus arcs.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Trajectory {
+    /// Terms of x.
+    #[serde(default)]
+    pub x: Vec<Term>,
+    /// Terms of y.
+    #[serde(default)]
+    pub y: Vec<Term>,
+    /// Terms of z.
+    #[serde(default)]
+    pub z: Vec<Term>,
+    /// Horizontal arcs.
+    #[serde(default)]
+    pub arc: Vec<Arc>,
+}
+
+impl Trajectory {
+    /// The desired point at time `t`.
+    pub fn at(&self, t: f64) -> Desired {
+        let mut d = Desired {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+        };
+        for (axis, terms) in [&self.x, &self.y, &self.z].into_iter().enumerate() {
+            for term in terms {
+                let (p, v, a) = term.evaluate(t);
+                d.position[axis] += p;
+                d.velocity[axis] += v;
+                d.acceleration[axis] += a;
+            }
+        }
+        for arc in &self.arc {
+            let x = Term::Cosine {
+                amplitude: arc.radius,
+                frequency: arc.rate,
+                phase: arc.start,
+            };
+            let y = Term::Sine {
+                amplitude: arc.radius,
+                frequency: arc.rate,
+                phase: arc.start,
+            };
+            for (axis, term) in [(0, x), (1, y)] {
+                let (p, v, a) = term.evaluate(t);
+                d.position[axis] += p;
+                d.velocity[axis] += v;
+                d.acceleration[axis] += a;
+            }
+        }
+        d
+    }
+
+    /// Whether every number is finite.
+    pub fn is_finite(&self) -> bool {
+        self.x
+            .iter()
+            .chain(&self.y)
+            .chain(&self.z)
+            .all(Term::is_finite)
+            && self
+                .arc
+                .iter()
+                .all(|a| a.radius.is_finite() && a.rate.is_finite() && a.start.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report_ch3_iii() -> Trajectory {
+        // (3 + sin t, 3 + cos t, 0.3 + 0.1 sin(πt/2))
+        let pi = std::f64::consts::PI;
+        Trajectory {
+            x: vec![
+                Term::Constant { value: 3.0 },
+                Term::Sine {
+                    amplitude: 1.0,
+                    frequency: 1.0,
+                    phase: 0.0,
+                },
+            ],
+            y: vec![
+                Term::Constant { value: 3.0 },
+                Term::Cosine {
+                    amplitude: 1.0,
+                    frequency: 1.0,
+                    phase: 0.0,
+                },
+            ],
+            z: vec![
+                Term::Constant { value: 0.3 },
+                Term::Sine {
+                    amplitude: 0.1,
+                    frequency: pi / 2.0,
+                    phase: 0.0,
+                },
+            ],
+            arc: vec![Arc {
+                radius: 0.2,
+                rate: -0.7,
+                start: 0.3,
+            }],
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let trajectory = report_ch3_iii();
+        let h = 1e-5;
+        for k in 0..50 {
+            let t = 0.37 * k as f64;
+            let d = trajectory.at(t);
+            let (p, m) = (trajectory.at(t + h), trajectory.at(t - h));
+            let v = (p.position - m.position) / (2.0 * h);
+            let a = (p.velocity - m.velocity) / (2.0 * h);
+            assert!((v - d.velocity).norm() < 1e-8, "velocity at {t}");
+            assert!((a - d.acceleration).norm() < 1e-8, "acceleration at {t}");
+            let a2 = (p.position - 2.0 * d.position + m.position) / (h * h);
+            assert!(
+                (a2 - d.acceleration).norm() < 1e-4,
+                "second difference at {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn values_are_the_report_formulas() {
+        let d = report_ch3_iii().at(1.2);
+        let t: f64 = 1.2;
+        let arc_x = 0.2 * (-0.7 * t + 0.3).cos();
+        let arc_y = 0.2 * (-0.7 * t + 0.3).sin();
+        assert!((d.position.x - (3.0 + t.sin() + arc_x)).abs() < 1e-15);
+        assert!((d.position.y - (3.0 + t.cos() + arc_y)).abs() < 1e-15);
+        assert!(
+            (d.position.z - (0.3 + 0.1 * (std::f64::consts::PI * t / 2.0).sin())).abs() < 1e-15
+        );
+    }
+}

@@ -1,0 +1,181 @@
+//! Scenario files: typos and bad values are errors naming the file, the key and the line; a
+//! run that fails keeps its log; `mobman run` and `mobman plot` write what they promise.
+
+use mobman::simulation::{run_analytic, Scenario};
+use std::process::Command;
+
+fn shipped(name: &str) -> String {
+    format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Writes a variant of a shipped scenario into a temporary folder next to a copy of the URDFs.
+fn variant(name: &str, edit: impl Fn(String) -> String) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(shipped(name)).expect("read");
+    let urdf_dir = format!("{}/urdf/", env!("CARGO_MANIFEST_DIR"));
+    let text = edit(text.replace("../urdf/", &urdf_dir));
+    let path = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("write");
+    (dir, path)
+}
+
+fn load_error(name: &str, edit: impl Fn(String) -> String) -> String {
+    let (_dir, path) = variant(name, edit);
+    match Scenario::load(&path) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn every_shipped_scenario_loads() {
+    for entry in
+        std::fs::read_dir(format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"))).expect("dir")
+    {
+        let path = entry.expect("entry").path();
+        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn misspelt_keys_are_rejected_with_file_key_and_line() {
+    let m = load_error("ch3_sim1", |t| t.replace("k2 = [", "k_2 = ["));
+    assert!(
+        m.contains("ch3_sim1.toml") && m.contains("k_2") && m.contains("line 1"),
+        "{m}"
+    );
+    let m = load_error("ch4_sim1", |t| {
+        t.replace("duration = 12.0", "duraton = 12.0")
+    });
+    assert!(m.contains("duraton") && m.contains("line"), "{m}");
+    let m = load_error("ch3_sim1", |t| {
+        t.replace("kind = \"ramp\"", "kind = \"rampp\"")
+    });
+    assert!(m.contains("rampp"), "{m}");
+}
+
+#[test]
+fn bad_values_are_rejected() {
+    let m = load_error("ch3_sim1", |t| t.replace("arm_pitch = ", "arm_pich = "));
+    assert!(
+        m.contains("arm_pich") && m.contains("did you mean 'arm_pitch'"),
+        "{m}"
+    );
+    let m = load_error("ch3_sim1", |t| {
+        t.replace("control_period = 0.001", "control_period = 0.0015")
+    });
+    assert!(m.contains("not a whole multiple"), "{m}");
+    let m = load_error("ch3_sim1", |t| {
+        t.replace("plant_step = 0.001", "plant_step = -1.0")
+    });
+    assert!(m.contains("plant_step"), "{m}");
+    let m = load_error("ch3_sim1", |t| t.replace("report_ch3.urdf", "nothere.urdf"));
+    assert!(
+        m.contains("nothere.urdf") && m.contains("cannot read"),
+        "{m}"
+    );
+    // The one-link controller on the three-link robot does not fit.
+    let m = load_error("ch3_sim1", |t| {
+        t.replace("report_ch3.urdf", "report_ch4.urdf")
+            .replace("arm_pitch", "arm_shoulder")
+    });
+    assert!(m.contains("exactly three reduced coordinates"), "{m}");
+}
+
+#[test]
+fn a_torque_beyond_the_limit_stops_the_run_and_keeps_the_log() {
+    let (_dir, path) = variant("ch3_sim1", |t| {
+        t.replace(
+            "plant_step = 0.001",
+            "plant_step = 0.001\ntorque_limit = 50.0",
+        )
+    });
+    let scenario = Scenario::load(&path).expect("loads");
+    let outcome = run_analytic(&scenario, false).expect("runs");
+    let failure = outcome.summary.failure.expect("stops");
+    assert!(
+        failure.contains("torque_limit 50")
+            && failure.contains("at t = ")
+            && failure.contains("arm_pitch="),
+        "{failure}"
+    );
+    assert!(!outcome.log.rows.is_empty());
+}
+
+#[test]
+fn an_unreachable_target_stops_at_the_singularity_with_a_clear_error() {
+    // The link cannot reach 0.6 m: it turns vertical, where det J = 0.
+    let (_dir, path) = variant("ch3_sim1", |t| t.replace("value = 0.41", "value = 0.6"));
+    let scenario = Scenario::load(&path).expect("loads");
+    let outcome = run_analytic(&scenario, false).expect("runs");
+    let failure = outcome.summary.failure.expect("stops");
+    assert!(
+        failure.contains("at t = ")
+            && (failure.contains("singular") || failure.contains("not finite")),
+        "{failure}"
+    );
+    assert!(outcome.log.rows.len() > 10);
+}
+
+#[test]
+fn mobman_run_writes_log_summary_and_figures_and_plot_redraws_them() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let dir = out.path().join("run");
+    let status = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(["run", &shipped("ch3_sim2"), "--out"])
+        .arg(&dir)
+        .output()
+        .expect("runs");
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&status.stdout);
+    assert!(stdout.contains("below 1 mm from t ="), "{stdout}");
+    let log = mobman::simulation::Log::read_csv(&dir.join("log.csv")).expect("log");
+    for column in [
+        "t",
+        "base_x",
+        "base_yaw_rate",
+        "arm_pitch",
+        "tau_right_wheel_joint",
+        "ee_des_z",
+        "ee_err_x",
+        "u_x",
+    ] {
+        assert!(
+            log.column_index(column).is_some(),
+            "missing column {column}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
+            .expect("json");
+    assert!(summary["convergence_time_1mm"].as_f64().expect("converges") < 3.0);
+    for figure in [
+        "xy_tracking",
+        "z_tracking",
+        "error",
+        "wheel_torques",
+        "joint_torques",
+        "wheel_angles",
+        "joint_angles",
+        "heading",
+        "platform_xy",
+    ] {
+        assert!(
+            dir.join(format!("{figure}.png")).exists()
+                && dir.join(format!("{figure}.svg")).exists(),
+            "{figure}"
+        );
+    }
+    std::fs::remove_file(dir.join("error.png")).expect("remove");
+    let status = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .arg("plot")
+        .arg(&dir)
+        .output()
+        .expect("runs");
+    assert!(status.status.success());
+    assert!(dir.join("error.png").exists());
+}
