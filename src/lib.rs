@@ -14,11 +14,13 @@
 //! - [`controller`]: the report's controllers behind one trait.
 //! - [`simulation`]: scenario files, the simulation loop, logs and summaries.
 //! - [`plot`]: the report's figures from a log.
+//! - [`compare`]: cross-validation of two runs.
 #![warn(missing_docs)]
 // Errors carry the file, element and fix as strings; they are built once, on a cold path.
 #![allow(clippy::result_large_err)]
 
 pub mod cli;
+pub mod compare;
 pub mod controller;
 pub mod description;
 pub mod model;

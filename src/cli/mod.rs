@@ -75,6 +75,17 @@ pub enum Command {
         #[arg(long)]
         no_plots: bool,
     },
+    /// Compare two runs of one scenario (e.g. out/analytic and out/rapier): prints the
+    /// differences and writes comparison.json and overlay figures.
+    Compare {
+        /// Run A.
+        a: PathBuf,
+        /// Run B.
+        b: PathBuf,
+        /// Where to write the comparison (default: next to run B).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
         /// The run folder.
@@ -216,6 +227,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             out,
             no_plots,
         } => run_scenario(scenario, plant, out, !*no_plots),
+        Command::Compare { a, b, out } => {
+            let c = crate::compare::compare_dirs(a, b).map_err(CliError::Output)?;
+            let out = out.clone().unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
+            crate::compare::write_comparison(&c, a, b, &out).map_err(CliError::Output)?;
+            Ok(format!("{}  wrote comparison.json and overlay figures into {}", c.text(), out.display()))
+        }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
             Ok(format!(
@@ -601,14 +618,36 @@ fn run_scenario(
     plots: bool,
 ) -> Result<String, CliError> {
     let scenario = crate::simulation::Scenario::load(path)?;
-    let outcome = match plant {
-        "analytic" => crate::simulation::run_analytic(&scenario, true)?,
-        other => {
-            return Err(CliError::Argument(format!(
-                "--plant {other}: unknown plant; the plants are: analytic"
-            )))
+    let plants: Vec<&str> = plant.split(',').map(str::trim).filter(|p| !p.is_empty()).collect();
+    if let Some(bad) = plants.iter().find(|p| !["analytic", "rapier"].contains(p)) {
+        return Err(CliError::Argument(format!("--plant {bad}: unknown plant; the plants are analytic and rapier")));
+    }
+    if plants.len() > 1 {
+        let mut text = String::new();
+        let mut dirs = Vec::new();
+        let mut failures = Vec::new();
+        for p in &plants {
+            let dir = out.join(p);
+            match run_scenario(path, p, &dir, plots) {
+                Ok(t) => text += &t,
+                Err(CliError::RunFailed { summary, reason, .. }) => {
+                    text += &summary;
+                    failures.push(format!("{p}: {reason}"));
+                }
+                Err(e) => return Err(e),
+            }
+            dirs.push(dir);
         }
-    };
+        let comparison = crate::compare::compare_dirs(&dirs[0], &dirs[1]).map_err(CliError::Output)?;
+        text += &comparison.text();
+        crate::compare::write_comparison(&comparison, &dirs[0], &dirs[1], out).map_err(CliError::Output)?;
+        text += &format!("  wrote the comparison (comparison.json and overlay figures) into {}\n", out.display());
+        if !failures.is_empty() {
+            return Err(CliError::RunFailed { summary: text, reason: failures.join("; "), dir: out.display().to_string() });
+        }
+        return Ok(text);
+    }
+    let outcome = crate::simulation::run_on(&scenario, plants.first().copied().unwrap_or("analytic"), true)?;
     crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
     let mut text = summary_text(&outcome.summary);
     if plots {

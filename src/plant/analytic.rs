@@ -40,6 +40,9 @@ pub enum PlantError {
         /// The configuration with names.
         q: String,
     },
+    /// A plant setting is wrong.
+    #[error("{0}")]
+    Settings(String),
     /// The time step is not positive.
     #[error("the time step must be positive and finite, not {0} s")]
     TimeStep(f64),

@@ -2,10 +2,13 @@
 //! the only code that knows both a plant and a controller.
 //!
 //! - [`Analytic`]: the Lagrange–d'Alembert reduced dynamics (ideal rolling without slipping).
+//! - [`Rapier`]: a Rapier multibody on a ground plane, held by wheel–ground friction contacts.
 
 mod analytic;
+mod rapier;
 
 pub use analytic::{Analytic, PlantError};
+pub use rapier::{Rapier, RapierSettings, SLIDING_SPEED};
 
 use nalgebra::{DVector, Vector3};
 

@@ -395,6 +395,45 @@ pub fn run_analytic(scenario: &Scenario, progress: bool) -> Result<RunOutcome, S
     ))
 }
 
+/// Runs a loaded scenario on the Rapier plant with the scenario's `[rapier]` settings.
+pub fn run_rapier(scenario: &Scenario, progress: bool) -> Result<RunOutcome, ScenarioError> {
+    let s = &scenario.config.simulation;
+    let mut plant = crate::plant::Rapier::new(
+        &scenario.description,
+        scenario.plant_model.clone(),
+        &scenario.q0,
+        &scenario.nu0,
+        s.plant_step,
+        &scenario.config.rapier,
+    )
+    .map_err(|e| ScenarioError::Invalid { file: scenario.file.clone(), message: e.to_string() })?;
+    let mut controller = scenario.controller()?;
+    let arm: Vec<String> = scenario.plant_model.arm.iter().map(|&c| scenario.plant_model.coordinate_names[c].clone()).collect();
+    Ok(run_loop(
+        &mut plant,
+        controller.as_mut(),
+        &scenario.config.trajectory,
+        s.duration,
+        scenario.substeps,
+        s.torque_limit,
+        &scenario.config.name,
+        &arm,
+        progress,
+    ))
+}
+
+/// Runs a loaded scenario on the named plant (`analytic` or `rapier`).
+pub fn run_on(scenario: &Scenario, plant: &str, progress: bool) -> Result<RunOutcome, ScenarioError> {
+    match plant {
+        "analytic" => run_analytic(scenario, progress),
+        "rapier" => run_rapier(scenario, progress),
+        other => Err(ScenarioError::Invalid {
+            file: scenario.file.clone(),
+            message: format!("unknown plant '{other}': the plants are analytic and rapier"),
+        }),
+    }
+}
+
 /// Writes `log.csv` and `summary.json` into `dir` (created if needed).
 pub fn write_outputs(outcome: &RunOutcome, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir)

@@ -175,6 +175,9 @@ pub struct ScenarioFile {
     pub initial: InitialConfig,
     /// Timing and limits.
     pub simulation: SimulationConfig,
+    /// Contact and solver settings of the Rapier plant (defaults: `RapierSettings::default()`).
+    #[serde(default)]
+    pub rapier: crate::plant::RapierSettings,
 }
 
 /// A loaded, checked scenario with its models.

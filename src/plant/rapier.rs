@@ -1,0 +1,627 @@
+//! The Rapier plant: the same description as a Rapier multibody (rapier3d-f64) with a free
+//! root, standing on a ground plane and held to it only by wheel–ground friction contacts.
+//! Rolling, grip and slip emerge from contact physics rather than from a constraint.
+//!
+//! Choices (measured facts in DESIGN.md):
+//! - Every link's mass, centre of mass and inertia are the description's (colliders have zero
+//!   density); fixed joints are merged as in the analytic model.
+//! - Wheels touch the ground through a **ball** of the wheel radius at the wheel centre, whatever
+//!   the URDF's wheel shape: Rapier's cylinder contacts do not roll correctly (contact points lag,
+//!   the load swings, energy is injected), while a ball rolls and slips at the Coulomb limit.
+//! - Casters keep their URDF shape (cylinders as balls), with friction `caster_friction` (0 by
+//!   default) combined by `Min`, so they carry load and add no traction.
+//! - No other link has a collider: the arm cannot hit the ground or the platform.
+//! - Multibody damping is zeroed (Rapier's default 0.1 per DoF eats most of a commanded torque).
+//! - **Joint torque motors**: Rapier has no generalized-force input, so a revolute joint's torque
+//!   τ is an equal and opposite pair of body torques ±τ a (a the joint axis in the world) on the
+//!   child and parent links, and a prismatic joint's force a pair of forces ±τ a at the child
+//!   frame origin. User forces are reset every step. The test suite shows q'' = M⁻¹τ to 1e-9.
+//! - **The platform's Rapier body frame sits at its centre of mass.** Rapier 0.36.1 integrates a
+//!   free multibody root's frame position with its centre-of-mass velocity; with the frame at
+//!   the axle (the URDF root link frame) and the centre of mass 0.35 m ahead, a turning platform
+//!   crept sideways by ω × 0.35 m/s while its wheels showed no slip (0.24 m after 0.76 rad of turn
+//!   in place). With the frame at the centre of mass the two velocities coincide; sensing converts
+//!   back to the URDF root frame. `tests/rapier_plant.rs` pins it.
+//! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
+//!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
+
+use super::{Plant, PlantError, Sensed};
+use crate::description::{Description, Shape};
+use crate::model::spatial::Placement;
+use crate::model::{forward_kinematics, frame_jacobian, Data, JointModel, Model};
+use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use rapier3d_f64::prelude::*;
+use serde::Deserialize;
+
+/// Contact and solver settings of the Rapier plant (a scenario's `[rapier]` table).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct RapierSettings {
+    /// Wheel–ground friction coefficient μ.
+    pub friction: f64,
+    /// Caster–ground friction coefficient (combined with `Min`).
+    pub caster_friction: f64,
+    /// Solver substeps (Rapier's `num_solver_iterations`).
+    pub substeps: usize,
+    /// Warm-start coefficient (0 to 1).
+    pub warmstart: f64,
+    /// Natural frequency of the contact constraint against the ground, Hz (stiffness).
+    pub contact_frequency: f64,
+    /// Damping ratio of the contact constraint against the ground.
+    pub contact_damping_ratio: f64,
+    /// `coulomb` (one friction cone per contact point) or `simplified` (Rapier's default).
+    pub friction_model: String,
+    /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
+    pub fixed_base: bool,
+}
+
+impl Default for RapierSettings {
+    fn default() -> Self {
+        Self {
+            friction: 0.8,
+            caster_friction: 0.0,
+            substeps: 4,
+            warmstart: 1.0,
+            contact_frequency: 60.0,
+            contact_damping_ratio: 10.0,
+            friction_model: "coulomb".to_string(),
+            fixed_base: false,
+        }
+    }
+}
+
+/// Contact-point speed above which a wheel counts as sliding, m/s.
+pub const SLIDING_SPEED: f64 = 1e-3;
+
+/// One driven wheel as the plant sees it.
+#[derive(Clone, Debug)]
+struct WheelContact {
+    collider: ColliderHandle,
+    body: usize,
+    frame: usize,
+    center_in_frame: Vector3<f64>,
+    radius: f64,
+}
+
+/// The Rapier plant.
+pub struct Rapier {
+    world: PhysicsWorld,
+    model: Model,
+    data: Data,
+    handles: Vec<Option<RigidBodyHandle>>,
+    /// Pose of each Rapier body frame in the model body frame: identity, except the platform's,
+    /// which sits at the platform's centre of mass (see [`Rapier`]'s notes).
+    frames: Vec<Placement>,
+    links: Vec<usize>,
+    multibody: MultibodyIndex,
+    ground: ColliderHandle,
+    wheels: [WheelContact; 2],
+    torques: DVector<f64>,
+    time: f64,
+    step: f64,
+    friction: f64,
+    yaw: f64,
+    signals: Vec<f64>,
+}
+
+fn to_iso(p: &Placement) -> Isometry3<f64> {
+    let rotation = UnitQuaternion::from_matrix(&p.rotation);
+    Isometry3::from_parts(Translation3::from(p.translation), rotation)
+}
+
+fn to_pose(p: &Placement) -> Pose {
+    to_iso(p).into()
+}
+
+fn vec3(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+/// A rotation whose x axis is `axis` (Rapier's revolute and prismatic joints move along local x).
+fn x_to(axis: &Vector3<f64>) -> Placement {
+    let r = UnitQuaternion::rotation_between(&Vector3::x(), axis)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
+    Placement::new(r.to_rotation_matrix().into_inner(), Vector3::zeros())
+}
+
+fn mass_properties(inertia: &crate::model::spatial::RigidInertia) -> MassProperties {
+    let c = inertia.com();
+    let i: Matrix3<f64> = inertia.inertia_about_com();
+    let m = glamx::DMat3::from_cols(
+        Vector::new(i[(0, 0)], i[(1, 0)], i[(2, 0)]),
+        Vector::new(i[(0, 1)], i[(1, 1)], i[(2, 1)]),
+        Vector::new(i[(0, 2)], i[(1, 2)], i[(2, 2)]),
+    );
+    MassProperties::with_inertia_matrix(vec3(&c), inertia.mass, m)
+}
+
+impl Rapier {
+    /// Builds the Rapier world for `description` (whose model is `model`) at configuration `q0`
+    /// with reduced rates `nu0`, integrating with step `step` and `settings`.
+    pub fn new(
+        description: &Description,
+        model: Model,
+        q0: &DVector<f64>,
+        nu0: &DVector<f64>,
+        step: f64,
+        settings: &RapierSettings,
+    ) -> Result<Self, PlantError> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(PlantError::TimeStep(step));
+        }
+        let check_len = |what, got: usize, expected: usize, names: &[String]| {
+            if got == expected {
+                Ok(())
+            } else {
+                Err(PlantError::Length { what, got, expected, names: names.join(", ") })
+            }
+        };
+        check_len("q", q0.len(), model.nv(), &model.coordinate_names)?;
+        check_len("nu", nu0.len(), model.nu(), &model.reduced_names)?;
+        let friction_model = match settings.friction_model.as_str() {
+            "coulomb" => FrictionModel::Coulomb,
+            "simplified" => FrictionModel::Simplified,
+            other => {
+                return Err(PlantError::Settings(format!(
+                    "[rapier] friction_model = \"{other}\": use \"coulomb\" or \"simplified\""
+                )))
+            }
+        };
+        if settings.substeps == 0 || !(settings.friction >= 0.0) || !(settings.contact_frequency > 0.0) {
+            return Err(PlantError::Settings(format!(
+                "[rapier] needs substeps ≥ 1, friction ≥ 0 and contact_frequency > 0 (got {}, {}, {})",
+                settings.substeps, settings.friction, settings.contact_frequency
+            )));
+        }
+        let mut world = PhysicsWorld::new();
+        world.gravity = vec3(&model.gravity);
+        let p = &mut world.integration_parameters;
+        p.dt = step;
+        p.num_solver_iterations = settings.substeps;
+        p.warmstart_coefficient = settings.warmstart;
+        p.friction_model = friction_model;
+        p.static_contact_softness.natural_frequency = settings.contact_frequency;
+        p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
+
+        // Bodies at the initial base pose with every joint at zero; joints are then displaced.
+        let mut data = Data::new(&model);
+        let mut q_zero = q0.clone();
+        for i in 3..model.nv() {
+            q_zero[i] = 0.0;
+        }
+        forward_kinematics(&model, &mut data, &q_zero);
+        let mut handles: Vec<Option<RigidBodyHandle>> = vec![None; model.nv()];
+        let mut frames = vec![Placement::identity(); model.nv()];
+        frames[2] = Placement::from_translation(model.bodies[2].inertia.com());
+        for i in 2..model.nv() {
+            let builder = if i == 2 && settings.fixed_base { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
+            let body = builder
+                .pose(to_pose(&data.world[i].compose(&frames[i])))
+                .additional_mass_properties(mass_properties(&model.bodies[i].inertia.to_parent(&frames[i].inverse())))
+                .can_sleep(false)
+                .build();
+            handles[i] = Some(world.insert_body(body));
+        }
+        let handle = |i: usize| handles[i].ok_or_else(|| PlantError::Settings(format!("body {i} has no rigid body")));
+        for i in 3..model.nv() {
+            let b = &model.bodies[i];
+            let parent = b.parent.unwrap_or(2);
+            let (mask, axis) = match b.joint {
+                JointModel::Revolute(a) => (JointAxesMask::LOCKED_REVOLUTE_AXES, a.into_inner()),
+                JointModel::Prismatic(a) => (JointAxesMask::LOCKED_PRISMATIC_AXES, a.into_inner()),
+            };
+            let align = x_to(&axis);
+            let joint = GenericJointBuilder::new(mask)
+                .local_frame1(to_pose(&frames[parent].inverse().compose(&b.tree_placement).compose(&align)))
+                .local_frame2(to_pose(&frames[i].inverse().compose(&align)))
+                .contacts_enabled(false)
+                .build();
+            world
+                .insert_multibody_joint(handle(parent)?, handle(i)?, joint)
+                .ok_or_else(|| PlantError::Settings(format!("Rapier refused the joint of {}", b.name)))?;
+        }
+        let root = handle(2)?;
+        let link_id = *world
+            .multibody_joints
+            .rigid_body_link(root)
+            .ok_or_else(|| PlantError::Settings("the platform is not part of a multibody".into()))?;
+        let multibody_index = link_id.multibody;
+        let mut links = vec![usize::MAX; model.nv()];
+        for i in 2..model.nv() {
+            if let Some(id) = handles[i].and_then(|h| world.multibody_joints.rigid_body_link(h)) {
+                links[i] = id.id;
+            }
+        }
+        {
+            let PhysicsWorld { multibody_joints, bodies, .. } = &mut world;
+            let mb = multibody_joints
+                .get_multibody_mut(multibody_index)
+                .ok_or_else(|| PlantError::Settings("no multibody".into()))?;
+            mb.set_self_contacts_enabled(false);
+            mb.damping_mut().fill(0.0);
+            let mut displacement = vec![0.0; mb.ndofs()];
+            let mut velocity = vec![0.0; mb.ndofs()];
+            let mut v0 = DVector::zeros(model.nv());
+            crate::nonholonomic::velocity_from_reduced_into(&model, q0, nu0, &mut v0);
+            for i in 3..model.nv() {
+                if let Some(link) = mb.link(links[i]) {
+                    displacement[link.assembly_id()] = q0[i];
+                    velocity[link.assembly_id()] = v0[i];
+                }
+            }
+            mb.apply_displacements(&displacement);
+            // Initial root velocity (world linear, world angular) and joint rates.
+            if mb.root().joint().ndofs() == 6 {
+                // Root linear DoFs are the centre of mass's velocity: v_C = v_O + ω × (p_C − p_O).
+                let com = model.bodies[2].inertia.com();
+                let yaw = q0[2];
+                let (s, c) = yaw.sin_cos();
+                let offset = Vector3::new(c * com.x - s * com.y, s * com.x + c * com.y, com.z);
+                let v_com = Vector3::new(v0[0], v0[1], 0.0) + Vector3::new(0.0, 0.0, v0[2]).cross(&offset);
+                velocity[0] = v_com.x;
+                velocity[1] = v_com.y;
+                velocity[5] = v0[2];
+            }
+            mb.generalized_velocity_mut().copy_from_slice(&velocity);
+            mb.forward_kinematics(bodies, true);
+            mb.update_rigid_bodies(bodies, true);
+        }
+
+        // Contacts: the ground, the wheels (balls), the casters.
+        let ground = world.insert_collider(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
+                .friction(settings.friction),
+            None,
+        );
+        let mut wheels = Vec::new();
+        for w in &model.wheels {
+            let coordinate = w.coordinate;
+            let frame = model
+                .frame_index(&description.links[description.joints[description.roles_wheel_joint(&w.name)].child].name)
+                .unwrap_or(0);
+            let f = &model.frames[frame];
+            // Wheel centre in the wheel link frame (the root-frame centre at the zero configuration).
+            let zero_link = description.zero_poses()[description.joints[description.roles_wheel_joint(&w.name)].child];
+            let center_in_frame = zero_link.inverse().transform_point(&w.center);
+            let center_in_body = frames[f.body].inverse().transform_point(&f.placement.transform_point(&center_in_frame));
+            let collider = ColliderBuilder::ball(w.radius)
+                .translation(vec3(&center_in_body))
+                .density(0.0)
+                .friction(settings.friction);
+            let handle_w = world.insert_collider(collider, Some(handle(coordinate)?));
+            wheels.push(WheelContact { collider: handle_w, body: coordinate, frame, center_in_frame, radius: w.radius });
+        }
+        let poses = description.zero_poses();
+        for &caster in &description.roles.casters {
+            let frame = model.frame_index(&description.links[caster].name).unwrap_or(0);
+            let f = &model.frames[frame];
+            let body = handle(f.body.max(2))?;
+            let _ = &poses;
+            for c in &description.links[caster].collisions {
+                let shape = match c.shape {
+                    Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => ColliderBuilder::ball(radius),
+                    Shape::Box { size } => ColliderBuilder::cuboid(0.5 * size.x, 0.5 * size.y, 0.5 * size.z),
+                    Shape::Capsule { radius, length } => ColliderBuilder::capsule_z(0.5 * length, radius),
+                    Shape::Mesh { .. } => continue,
+                };
+                let placement = frames[f.body.max(2)].inverse().compose(&f.placement).compose(&c.origin);
+                world.insert_collider(
+                    shape
+                        .position(to_pose(&placement))
+                        .density(0.0)
+                        .friction(settings.caster_friction)
+                        .friction_combine_rule(CoefficientCombineRule::Min),
+                    Some(body),
+                );
+            }
+        }
+        let [right, left]: [WheelContact; 2] = wheels
+            .try_into()
+            .map_err(|_| PlantError::Settings("the model needs two wheels".into()))?;
+        let nu = model.nu();
+        let signal_count = 8;
+        let mut plant = Self {
+            world,
+            data,
+            handles,
+            frames,
+            links,
+            multibody: multibody_index,
+            ground,
+            wheels: [right, left],
+            torques: DVector::zeros(nu),
+            time: 0.0,
+            step,
+            friction: settings.friction,
+            yaw: q0[2],
+            signals: vec![0.0; signal_count],
+            model,
+        };
+        plant.yaw = plant.measured_yaw(q0[2]);
+        Ok(plant)
+    }
+
+    fn multibody(&self) -> Option<&Multibody> {
+        self.world.multibody_joints.get_multibody(self.multibody)
+    }
+
+    /// World pose of the platform's (URDF root link) frame.
+    fn root_pose(&self) -> Option<Isometry3<f64>> {
+        self.body_pose(2)
+    }
+
+    /// World pose of model body `i`'s frame.
+    fn body_pose(&self, i: usize) -> Option<Isometry3<f64>> {
+        let h = self.handles.get(i).copied().flatten()?;
+        let rapier: Isometry3<f64> = (*self.world.bodies.get(h)?.position()).into();
+        Some(rapier * to_iso(&self.frames[i].inverse()))
+    }
+
+    /// Heading of the platform's x axis, unwrapped to stay near `previous`.
+    fn measured_yaw(&self, previous: f64) -> f64 {
+        let Some(pose) = self.root_pose() else { return previous };
+        let x = pose.rotation * Vector3::x();
+        let yaw = x.y.atan2(x.x);
+        let turns = ((previous - yaw) / std::f64::consts::TAU).round();
+        yaw + turns * std::f64::consts::TAU
+    }
+
+    /// Roll and pitch of the platform, rad (zero on flat ground for the analytic model).
+    pub fn tilt(&self) -> (f64, f64) {
+        let Some(pose) = self.root_pose() else { return (0.0, 0.0) };
+        let (roll, pitch, _) = pose.rotation.euler_angles();
+        (roll, pitch)
+    }
+
+    /// Mass, centre of mass (in the body frame) and inertia about the centre of mass of the
+    /// Rapier body that carries model body `i`, as Rapier holds them.
+    pub fn body_mass_properties(&self, i: usize) -> Option<(f64, Vector3<f64>, Matrix3<f64>)> {
+        let b = self.world.bodies.get(self.handles.get(i).copied().flatten()?)?;
+        let mp = b.mass_properties().local_mprops;
+        let m = mp.reconstruct_inertia_matrix();
+        let inertia = Matrix3::new(m.x_axis.x, m.y_axis.x, m.z_axis.x, m.x_axis.y, m.y_axis.y, m.z_axis.y, m.x_axis.z, m.y_axis.z, m.z_axis.z);
+        // Back into the model body frame (the platform's Rapier frame sits at its centre of mass).
+        let f = &self.frames[i];
+        let com = f.transform_point(&Vector3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z));
+        Some((mp.mass(), com, f.rotation * inertia * f.rotation.transpose()))
+    }
+
+    #[doc(hidden)]
+    pub fn debug_root_com(&self) -> [f64; 3] {
+        let b = self.handles[2].and_then(|h| self.world.bodies.get(h));
+        b.map_or([0.0; 3], |b| {
+            let c = b.center_of_mass();
+            [c.x, c.y, c.z]
+        })
+    }
+
+    #[doc(hidden)]
+    pub fn debug_root_velocity(&self) -> (Vec<f64>, [f64; 3], [f64; 3]) {
+        let gv = self.multibody().map(|m| m.generalized_velocity().iter().take(6).copied().collect()).unwrap_or_default();
+        let b = self.handles[2].and_then(|h| self.world.bodies.get(h));
+        let lv = b.map_or([0.0; 3], |b| [b.linvel().x, b.linvel().y, b.linvel().z]);
+        let av = b.map_or([0.0; 3], |b| [b.angvel().x, b.angvel().y, b.angvel().z]);
+        (gv, lv, av)
+    }
+
+    /// Normal load on each wheel contact and on everything else touching the ground, N.
+    pub fn ground_loads(&self) -> (f64, f64, f64) {
+        let mut total = 0.0;
+        for pair in self.world.narrow_phase.contact_pairs() {
+            if pair.collider1 == self.ground || pair.collider2 == self.ground {
+                total += pair.total_impulse().z.abs() / self.step;
+            }
+        }
+        let wheel = |k: usize| self.signals.get(4 * k).copied().unwrap_or(0.0);
+        (wheel(0), wheel(1), total - wheel(0) - wheel(1))
+    }
+
+    /// Height of the platform's root frame above the ground, m.
+    pub fn base_height(&self) -> f64 {
+        self.root_pose().map_or(f64::NAN, |p| p.translation.z)
+    }
+
+    fn apply_joint_torques(&mut self) {
+        for h in self.handles.iter().flatten() {
+            if let Some(b) = self.world.bodies.get_mut(*h) {
+                b.reset_forces(false);
+                b.reset_torques(false);
+            }
+        }
+        for (k, &coordinate) in self.model.reduced_coordinates.iter().enumerate() {
+            let tau = self.torques[k];
+            if tau == 0.0 {
+                continue;
+            }
+            let body = &self.model.bodies[coordinate];
+            let (Some(child), Some(parent)) = (self.handles[coordinate], body.parent.and_then(|p| self.handles[p])) else {
+                continue;
+            };
+            let Some(child_pose) = self.body_pose(coordinate) else {
+                continue;
+            };
+            match body.joint {
+                JointModel::Revolute(axis) => {
+                    let a = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
+                    if let Some(b) = self.world.bodies.get_mut(child) {
+                        b.add_torque(a, true);
+                    }
+                    if let Some(b) = self.world.bodies.get_mut(parent) {
+                        b.add_torque(-a, true);
+                    }
+                }
+                JointModel::Prismatic(axis) => {
+                    let f = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
+                    let point = vec3(&child_pose.translation.vector);
+                    if let Some(b) = self.world.bodies.get_mut(child) {
+                        b.add_force_at_point(f, point, true);
+                    }
+                    if let Some(b) = self.world.bodies.get_mut(parent) {
+                        b.add_force_at_point(-f, point, true);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Full coordinates and velocities from the multibody state.
+    fn state(&self) -> (DVector<f64>, DVector<f64>) {
+        let n = self.model.nv();
+        let mut q = DVector::zeros(n);
+        let mut v = DVector::zeros(n);
+        let Some(mb) = self.multibody() else { return (q, v) };
+        if let Some(pose) = self.root_pose() {
+            q[0] = pose.translation.x;
+            q[1] = pose.translation.y;
+        }
+        q[2] = self.yaw;
+        let gv = mb.generalized_velocity();
+        if mb.root().joint().ndofs() == 6 {
+            // The free root's linear velocity is that of the platform's centre of mass; the
+            // sensors report the root frame origin's: v_O = v_C + ω × (p_O − p_C).
+            let omega = Vector3::new(gv[3], gv[4], gv[5]);
+            let com = self.handles[2]
+                .and_then(|h| self.world.bodies.get(h))
+                .map_or(Vector3::zeros(), |b| {
+                    let c = b.center_of_mass();
+                    Vector3::new(c.x, c.y, c.z)
+                });
+            let origin = self.root_pose().map_or(com, |p| p.translation.vector);
+            let v_origin = Vector3::new(gv[0], gv[1], gv[2]) + omega.cross(&(origin - com));
+            v[0] = v_origin.x;
+            v[1] = v_origin.y;
+            v[2] = gv[5];
+        }
+        for i in 3..n {
+            if let Some(link) = mb.link(self.links[i]) {
+                let coords = link.joint().coords();
+                q[i] = match self.model.bodies[i].joint {
+                    JointModel::Revolute(_) => coords[3],
+                    JointModel::Prismatic(_) => coords[0],
+                };
+                v[i] = gv[link.assembly_id()];
+            }
+        }
+        (q, v)
+    }
+
+    /// Per wheel: normal load (N), longitudinal and lateral slip velocity of the contact point
+    /// (m/s) and whether the friction force is at the Coulomb limit.
+    fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Vec<f64> {
+        let mut out = Vec::with_capacity(8);
+        let yaw = q[2];
+        let (s, c) = yaw.sin_cos();
+        let axle_root = self.model.axle_direction;
+        let axle = Vector3::new(c * axle_root.x - s * axle_root.y, s * axle_root.x + c * axle_root.y, 0.0);
+        let forward = axle.cross(&Vector3::z());
+        for k in 0..2 {
+            let w = self.wheels[k].clone();
+            let (load, tangential) = match self.world.narrow_phase.contact_pair(w.collider, self.ground) {
+                Some(pair) => {
+                    let (mut n, mut t) = (0.0, 0.0);
+                    for m in pair.manifolds() {
+                        for point in &m.points {
+                            n += point.data.impulse;
+                            t += point.data.tangent_impulse.norm();
+                        }
+                    }
+                    (n / self.step, t / self.step)
+                }
+                None => (0.0, 0.0),
+            };
+            // Velocity of the wheel's material point at the contact, from the multibody state.
+            let x = crate::model::frame_placement(&self.model, &mut self.data, q, w.frame);
+            let j = frame_jacobian(&self.model, &mut self.data, q, w.frame);
+            let jv = j * v;
+            let (v_origin, omega) = (Vector3::new(jv[0], jv[1], jv[2]), Vector3::new(jv[3], jv[4], jv[5]));
+            let center = x.transform_point(&w.center_in_frame);
+            let v_center = v_origin + omega.cross(&(center - x.translation));
+            let v_contact = v_center + omega.cross(&Vector3::new(0.0, 0.0, -w.radius));
+            // Sliding: the contact point moves faster than SLIDING_SPEED (a sticking ball contact
+            // creeps at about 4e-5 m/s), or the friction force is at the Coulomb limit.
+            let slip_speed = (v_contact.x * v_contact.x + v_contact.y * v_contact.y).sqrt();
+            let saturated = load > 0.0 && tangential >= 0.999 * self.friction * load;
+            let sliding = slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
+            out.extend([load, v_contact.dot(&forward), v_contact.dot(&axle), f64::from(u8::from(sliding))]);
+            let _ = w.body;
+        }
+        out
+    }
+}
+
+impl Plant for Rapier {
+    fn name(&self) -> &'static str {
+        "rapier"
+    }
+    fn coordinate_names(&self) -> &[String] {
+        &self.model.coordinate_names
+    }
+    fn reduced_names(&self) -> &[String] {
+        &self.model.reduced_names
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn step_size(&self) -> f64 {
+        self.step
+    }
+    fn sense(&self) -> Sensed {
+        let (q, v) = self.state();
+        let nu = crate::nonholonomic::reduced_from_velocity(&self.model, &v);
+        Sensed { time: self.time, q, v, nu }
+    }
+    fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
+        if torques.len() != self.model.nu() {
+            return Err(PlantError::Length {
+                what: "torque",
+                got: torques.len(),
+                expected: self.model.nu(),
+                names: self.model.reduced_names.join(", "),
+            });
+        }
+        if torques.iter().any(|t| !t.is_finite()) {
+            return Err(PlantError::NotFinite {
+                time: self.time,
+                what: "torque",
+                values: format!("{torques:?}"),
+            });
+        }
+        self.torques.copy_from_slice(torques);
+        Ok(())
+    }
+    fn step(&mut self) -> Result<(), PlantError> {
+        self.apply_joint_torques();
+        self.world.step();
+        self.time += self.step;
+        self.yaw = self.measured_yaw(self.yaw);
+        let (q, v) = self.state();
+        if q.iter().chain(v.iter()).any(|x| !x.is_finite()) {
+            return Err(PlantError::NotFinite {
+                time: self.time,
+                what: "Rapier state",
+                values: crate::controller::configuration(&self.model.coordinate_names, &q),
+            });
+        }
+        self.signals = self.wheel_signals(&q, &v);
+        Ok(())
+    }
+    fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
+        let frame = self.model.end_effector?;
+        let f = &self.model.frames[frame];
+        let pose = self.body_pose(f.body)?;
+        let local = to_iso(&f.placement);
+        Some((pose * local).translation.vector)
+    }
+    fn signal_names(&self) -> Vec<String> {
+        let mut names = Vec::new();
+        for w in &self.model.wheels {
+            for prefix in ["load", "slip_long", "slip_lat", "sliding"] {
+                names.push(format!("{prefix}_{}", w.name));
+            }
+        }
+        names
+    }
+    fn signals(&mut self) -> Vec<f64> {
+        self.signals.clone()
+    }
+}
