@@ -86,6 +86,24 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Replay the torques recorded in a run's log open loop on a plant, from the scenario's
+    /// initial state.
+    Replay {
+        /// The log.csv to replay.
+        log: PathBuf,
+        /// The scenario the log was recorded with.
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Which plant.
+        #[arg(long, default_value = "rapier")]
+        plant: String,
+        /// Seconds to replay.
+        #[arg(long, default_value_t = 2.0)]
+        duration: f64,
+        /// Output folder.
+        #[arg(long, default_value = "out/replay")]
+        out: PathBuf,
+    },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
         /// The run folder.
@@ -232,6 +250,18 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let out = out.clone().unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
             crate::compare::write_comparison(&c, a, b, &out).map_err(CliError::Output)?;
             Ok(format!("{}  wrote comparison.json and overlay figures into {}", c.text(), out.display()))
+        }
+        Command::Replay { log, scenario, plant, duration, out } => {
+            let scenario = crate::simulation::Scenario::load(scenario)?;
+            let recorded = crate::simulation::Log::read_csv(log).map_err(CliError::Output)?;
+            let outcome = crate::simulation::replay(&scenario, &recorded, &log.display().to_string(), plant, *duration)?;
+            crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
+            let mut text = summary_text(&outcome.summary);
+            text += &format!("  wrote the replay's log.csv and summary.json into {}\n", out.display());
+            match &outcome.summary.failure {
+                Some(reason) => Err(CliError::RunFailed { summary: text, reason: reason.clone(), dir: out.display().to_string() }),
+                None => Ok(text),
+            }
         }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;

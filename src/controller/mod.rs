@@ -6,12 +6,15 @@
 //!   (3.33)–(3.41), for any robot with two wheels and one arm joint.
 //! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
 //!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
+//! - [`Replay`]: a recorded torque history, open loop.
 
 mod interaction;
 mod io_linearization;
+mod replay;
 
 pub use interaction::{Interaction, InteractionGains};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
+pub use replay::Replay;
 
 use crate::plant::Sensed;
 use crate::trajectory::Desired;

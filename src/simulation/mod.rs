@@ -422,6 +422,51 @@ pub fn run_rapier(scenario: &Scenario, progress: bool) -> Result<RunOutcome, Sce
     ))
 }
 
+/// Builds the named plant for a scenario.
+pub fn make_plant(scenario: &Scenario, plant: &str) -> Result<Box<dyn Plant>, ScenarioError> {
+    let s = &scenario.config.simulation;
+    let invalid = |message: String| ScenarioError::Invalid { file: scenario.file.clone(), message };
+    Ok(match plant {
+        "analytic" => Box::new(
+            Analytic::new(scenario.plant_model.clone(), scenario.q0.clone(), scenario.nu0.clone(), s.plant_step)
+                .map_err(|e| invalid(e.to_string()))?,
+        ),
+        "rapier" => Box::new(
+            crate::plant::Rapier::new(
+                &scenario.description,
+                scenario.plant_model.clone(),
+                &scenario.q0,
+                &scenario.nu0,
+                s.plant_step,
+                &scenario.config.rapier,
+            )
+            .map_err(|e| invalid(e.to_string()))?,
+        ),
+        other => return Err(invalid(format!("unknown plant '{other}': the plants are analytic and rapier"))),
+    })
+}
+
+/// Replays the torques of `log` open loop on the named plant from the scenario's initial
+/// state, for `duration` seconds (at most the log's length).
+pub fn replay(scenario: &Scenario, log: &Log, log_file: &str, plant: &str, duration: f64) -> Result<RunOutcome, ScenarioError> {
+    let mut plant = make_plant(scenario, plant)?;
+    let mut controller = crate::controller::Replay::from_log(log, plant.reduced_names(), log_file)
+        .map_err(|message| ScenarioError::Invalid { file: scenario.file.clone(), message })?;
+    let last = log.column("t").and_then(|t| t.last().copied()).unwrap_or(0.0);
+    let arm: Vec<String> = scenario.plant_model.arm.iter().map(|&c| scenario.plant_model.coordinate_names[c].clone()).collect();
+    Ok(run_loop(
+        plant.as_mut(),
+        &mut controller,
+        &scenario.config.trajectory,
+        duration.min(last),
+        scenario.substeps,
+        None,
+        &format!("{} (replay)", scenario.config.name),
+        &arm,
+        false,
+    ))
+}
+
 /// Runs a loaded scenario on the named plant (`analytic` or `rapier`).
 pub fn run_on(scenario: &Scenario, plant: &str, progress: bool) -> Result<RunOutcome, ScenarioError> {
     match plant {
