@@ -179,3 +179,94 @@ fn mobman_run_writes_log_summary_and_figures_and_plot_redraws_them() {
     assert!(status.status.success());
     assert!(dir.join("error.png").exists());
 }
+
+#[test]
+fn both_plants_compare_and_replay_from_the_command_line() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let dir = out.path().join("both");
+    let run = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "run",
+            &shipped("ch4_sim2"),
+            "--plant",
+            "analytic,rapier",
+            "--no-plots",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .expect("runs");
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        stdout.contains("platform position") && stdout.contains("slip right_wheel_joint"),
+        "{stdout}"
+    );
+    let comparison: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("comparison.json")).expect("comparison"),
+    )
+    .expect("json");
+    assert!(
+        comparison["platform_position"]["max"]
+            .as_f64()
+            .expect("number")
+            < 5e-3
+    );
+    let rapier_log = mobman::simulation::Log::read_csv(&dir.join("rapier/log.csv")).expect("log");
+    for column in [
+        "load_right_wheel_joint",
+        "slip_long_left_wheel_joint",
+        "slip_lat_right_wheel_joint",
+        "sliding_left_wheel_joint",
+    ] {
+        assert!(
+            rapier_log.column_index(column).is_some(),
+            "missing {column}"
+        );
+    }
+    assert!(dir.join("overlay_xy.png").exists() && dir.join("slip.svg").exists());
+    let compare = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .arg("compare")
+        .arg(dir.join("analytic"))
+        .arg(dir.join("rapier"))
+        .arg("--out")
+        .arg(out.path().join("cmp"))
+        .output()
+        .expect("runs");
+    assert!(compare.status.success());
+    let replay = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .arg("replay")
+        .arg(dir.join("analytic/log.csv"))
+        .args([
+            "--scenario",
+            &shipped("ch4_sim2"),
+            "--plant",
+            "rapier",
+            "--duration",
+            "1",
+            "--out",
+        ])
+        .arg(out.path().join("replay"))
+        .output()
+        .expect("runs");
+    assert!(
+        replay.status.success(),
+        "{}",
+        String::from_utf8_lossy(&replay.stderr)
+    );
+    let replayed =
+        mobman::simulation::Log::read_csv(&out.path().join("replay/log.csv")).expect("log");
+    assert_eq!(replayed.rows.len(), 1001);
+    let bad = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(["run", &shipped("ch4_sim2"), "--plant", "mujoco"])
+        .output()
+        .expect("runs");
+    assert!(
+        !bad.status.success()
+            && String::from_utf8_lossy(&bad.stderr).contains("the plants are analytic and rapier")
+    );
+}

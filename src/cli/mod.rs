@@ -247,19 +247,44 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         } => run_scenario(scenario, plant, out, !*no_plots),
         Command::Compare { a, b, out } => {
             let c = crate::compare::compare_dirs(a, b).map_err(CliError::Output)?;
-            let out = out.clone().unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
+            let out = out
+                .clone()
+                .unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
             crate::compare::write_comparison(&c, a, b, &out).map_err(CliError::Output)?;
-            Ok(format!("{}  wrote comparison.json and overlay figures into {}", c.text(), out.display()))
+            Ok(format!(
+                "{}  wrote comparison.json and overlay figures into {}",
+                c.text(),
+                out.display()
+            ))
         }
-        Command::Replay { log, scenario, plant, duration, out } => {
+        Command::Replay {
+            log,
+            scenario,
+            plant,
+            duration,
+            out,
+        } => {
             let scenario = crate::simulation::Scenario::load(scenario)?;
             let recorded = crate::simulation::Log::read_csv(log).map_err(CliError::Output)?;
-            let outcome = crate::simulation::replay(&scenario, &recorded, &log.display().to_string(), plant, *duration)?;
+            let outcome = crate::simulation::replay(
+                &scenario,
+                &recorded,
+                &log.display().to_string(),
+                plant,
+                *duration,
+            )?;
             crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
             let mut text = summary_text(&outcome.summary);
-            text += &format!("  wrote the replay's log.csv and summary.json into {}\n", out.display());
+            text += &format!(
+                "  wrote the replay's log.csv and summary.json into {}\n",
+                out.display()
+            );
             match &outcome.summary.failure {
-                Some(reason) => Err(CliError::RunFailed { summary: text, reason: reason.clone(), dir: out.display().to_string() }),
+                Some(reason) => Err(CliError::RunFailed {
+                    summary: text,
+                    reason: reason.clone(),
+                    dir: out.display().to_string(),
+                }),
                 None => Ok(text),
             }
         }
@@ -648,9 +673,15 @@ fn run_scenario(
     plots: bool,
 ) -> Result<String, CliError> {
     let scenario = crate::simulation::Scenario::load(path)?;
-    let plants: Vec<&str> = plant.split(',').map(str::trim).filter(|p| !p.is_empty()).collect();
+    let plants: Vec<&str> = plant
+        .split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect();
     if let Some(bad) = plants.iter().find(|p| !["analytic", "rapier"].contains(p)) {
-        return Err(CliError::Argument(format!("--plant {bad}: unknown plant; the plants are analytic and rapier")));
+        return Err(CliError::Argument(format!(
+            "--plant {bad}: unknown plant; the plants are analytic and rapier"
+        )));
     }
     if plants.len() > 1 {
         let mut text = String::new();
@@ -660,7 +691,9 @@ fn run_scenario(
             let dir = out.join(p);
             match run_scenario(path, p, &dir, plots) {
                 Ok(t) => text += &t,
-                Err(CliError::RunFailed { summary, reason, .. }) => {
+                Err(CliError::RunFailed {
+                    summary, reason, ..
+                }) => {
                     text += &summary;
                     failures.push(format!("{p}: {reason}"));
                 }
@@ -668,16 +701,29 @@ fn run_scenario(
             }
             dirs.push(dir);
         }
-        let comparison = crate::compare::compare_dirs(&dirs[0], &dirs[1]).map_err(CliError::Output)?;
+        let comparison =
+            crate::compare::compare_dirs(&dirs[0], &dirs[1]).map_err(CliError::Output)?;
         text += &comparison.text();
-        crate::compare::write_comparison(&comparison, &dirs[0], &dirs[1], out).map_err(CliError::Output)?;
-        text += &format!("  wrote the comparison (comparison.json and overlay figures) into {}\n", out.display());
+        crate::compare::write_comparison(&comparison, &dirs[0], &dirs[1], out)
+            .map_err(CliError::Output)?;
+        text += &format!(
+            "  wrote the comparison (comparison.json and overlay figures) into {}\n",
+            out.display()
+        );
         if !failures.is_empty() {
-            return Err(CliError::RunFailed { summary: text, reason: failures.join("; "), dir: out.display().to_string() });
+            return Err(CliError::RunFailed {
+                summary: text,
+                reason: failures.join("; "),
+                dir: out.display().to_string(),
+            });
         }
         return Ok(text);
     }
-    let outcome = crate::simulation::run_on(&scenario, plants.first().copied().unwrap_or("analytic"), true)?;
+    let outcome = crate::simulation::run_on(
+        &scenario,
+        plants.first().copied().unwrap_or("analytic"),
+        true,
+    )?;
     crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
     let mut text = summary_text(&outcome.summary);
     if plots {

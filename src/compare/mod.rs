@@ -25,7 +25,10 @@ impl Difference {
             max = max.max(v.abs());
             n += 1;
         }
-        Self { rms: if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }, max }
+        Self {
+            rms: if n == 0 { 0.0 } else { (sum / n as f64).sqrt() },
+            max,
+        }
     }
 }
 
@@ -71,15 +74,27 @@ impl Comparison {
     /// A short printed table.
     pub fn text(&self) -> String {
         let mm = |d: &Difference| format!("rms {:.3} mm, max {:.3} mm", d.rms * 1e3, d.max * 1e3);
-        let mut out = format!("comparison of {} against {} over {:.3} s\n", self.b, self.a, self.duration);
+        let mut out = format!(
+            "comparison of {} against {} over {:.3} s\n",
+            self.b, self.a, self.duration
+        );
         out += &format!("  end-effector path      {}\n", mm(&self.end_effector));
         out += &format!("  platform position      {}\n", mm(&self.platform_position));
-        out += &format!("  heading                rms {:.4}°, max {:.4}°\n", self.heading_deg.rms, self.heading_deg.max);
+        out += &format!(
+            "  heading                rms {:.4}°, max {:.4}°\n",
+            self.heading_deg.rms, self.heading_deg.max
+        );
         for (w, d) in &self.wheel_angles {
-            out += &format!("  wheel angle {w:<22} rms {:.5} rad, max {:.5} rad\n", d.rms, d.max);
+            out += &format!(
+                "  wheel angle {w:<22} rms {:.5} rad, max {:.5} rad\n",
+                d.rms, d.max
+            );
         }
         for (j, d) in &self.torques {
-            out += &format!("  torque {j:<27} rms {:.4} N m, max {:.4} N m\n", d.rms, d.max);
+            out += &format!(
+                "  torque {j:<27} rms {:.4} N m, max {:.4} N m\n",
+                d.rms, d.max
+            );
         }
         out += &format!("  tracking error A       {}\n", mm(&self.tracking_a));
         out += &format!("  tracking error B       {}\n", mm(&self.tracking_b));
@@ -107,7 +122,10 @@ fn label(dir: &Path) -> String {
 
 /// Compares two logs of the same scenario (same control steps).
 pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Comparison, String> {
-    let col = |log: &Log, name: &str, which: &str| log.column(name).ok_or_else(|| format!("{which}: the log has no column '{name}'"));
+    let col = |log: &Log, name: &str, which: &str| {
+        log.column(name)
+            .ok_or_else(|| format!("{which}: the log has no column '{name}'"))
+    };
     let (ta, tb) = (col(a, "t", label_a)?, col(b, "t", label_b)?);
     let n = ta.len().min(tb.len());
     if n == 0 {
@@ -121,7 +139,9 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
             i + 2
         ));
     }
-    let get = |log: &Log, name: &str, which: &str| -> Result<Vec<f64>, String> { Ok(col(log, name, which)?[..n].to_vec()) };
+    let get = |log: &Log, name: &str, which: &str| -> Result<Vec<f64>, String> {
+        Ok(col(log, name, which)?[..n].to_vec())
+    };
     let vec3 = |log: &Log, prefix: &str, which: &str| -> Result<Vec<[f64; 3]>, String> {
         let (x, y, z) = (
             get(log, &format!("{prefix}_x"), which)?,
@@ -132,25 +152,43 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
     };
     let norm = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let (ea, eb) = (vec3(a, "ee", label_a)?, vec3(b, "ee", label_b)?);
-    let end_effector = Difference::of((0..n).map(|i| norm(&[ea[i][0] - eb[i][0], ea[i][1] - eb[i][1], ea[i][2] - eb[i][2]])));
+    let end_effector = Difference::of((0..n).map(|i| {
+        norm(&[
+            ea[i][0] - eb[i][0],
+            ea[i][1] - eb[i][1],
+            ea[i][2] - eb[i][2],
+        ])
+    }));
     let (xa, ya) = (get(a, "base_x", label_a)?, get(a, "base_y", label_a)?);
     let (xb, yb) = (get(b, "base_x", label_b)?, get(b, "base_y", label_b)?);
-    let platform_position = Difference::of((0..n).map(|i| ((xa[i] - xb[i]).powi(2) + (ya[i] - yb[i]).powi(2)).sqrt()));
+    let platform_position =
+        Difference::of((0..n).map(|i| ((xa[i] - xb[i]).powi(2) + (ya[i] - yb[i]).powi(2)).sqrt()));
     let (ha, hb) = (get(a, "base_yaw", label_a)?, get(b, "base_yaw", label_b)?);
     let heading_deg = Difference::of((0..n).map(|i| (hb[i] - ha[i]).to_degrees()));
     let mut torques = BTreeMap::new();
     let mut wheel_angles = BTreeMap::new();
     let summary_wheels = |log: &Log| -> Vec<String> {
-        log.columns.iter().filter_map(|c| c.strip_prefix("slip_long_").map(str::to_string)).collect()
+        log.columns
+            .iter()
+            .filter_map(|c| c.strip_prefix("slip_long_").map(str::to_string))
+            .collect()
     };
     for name in a.columns.iter().filter(|c| c.starts_with("tau_")) {
         let joint = &name[4..];
         if let (Ok(p), Ok(q)) = (get(a, name, label_a), get(b, name, label_b)) {
-            torques.insert(joint.to_string(), Difference::of((0..n).map(|i| q[i] - p[i])));
+            torques.insert(
+                joint.to_string(),
+                Difference::of((0..n).map(|i| q[i] - p[i])),
+            );
         }
     }
     // Wheel angles: the first two reduced coordinates (the torque columns' first two).
-    let wheels: Vec<String> = a.columns.iter().filter_map(|c| c.strip_prefix("tau_").map(str::to_string)).take(2).collect();
+    let wheels: Vec<String> = a
+        .columns
+        .iter()
+        .filter_map(|c| c.strip_prefix("tau_").map(str::to_string))
+        .take(2)
+        .collect();
     for w in &wheels {
         if let (Ok(p), Ok(q)) = (get(a, w, label_a), get(b, w, label_b)) {
             wheel_angles.insert(w.clone(), Difference::of((0..n).map(|i| q[i] - p[i])));
@@ -166,8 +204,11 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
             slip.insert(
                 wheel.clone(),
                 WheelSlip {
-                    slip_speed: Difference::of((0..n).map(|i| (long[i] * long[i] + lat[i] * lat[i]).sqrt())),
-                    sliding_fraction: sliding.iter().filter(|&&s| s > 0.5).count() as f64 / n as f64,
+                    slip_speed: Difference::of(
+                        (0..n).map(|i| (long[i] * long[i] + lat[i] * lat[i]).sqrt()),
+                    ),
+                    sliding_fraction: sliding.iter().filter(|&&s| s > 0.5).count() as f64
+                        / n as f64,
                     mean_load: load.iter().sum::<f64>() / n as f64,
                 },
             );
@@ -200,7 +241,8 @@ pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
 pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let json = serde_json::to_string_pretty(c).map_err(|e| e.to_string())?;
-    std::fs::write(out.join("comparison.json"), json + "\n").map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::write(out.join("comparison.json"), json + "\n")
+        .map_err(|e| format!("{}: {e}", out.display()))?;
     let la = Log::read_csv(&a.join("log.csv"))?;
     let lb = Log::read_csv(&b.join("log.csv"))?;
     for figure in overlay_figures(&la, &lb, &c.a, &c.b) {
@@ -211,10 +253,24 @@ pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Resul
 
 fn series(log: &Log, x: &str, y: &str, label: &str, scale: f64) -> Option<Series> {
     let (xs, ys) = (log.column(x)?, log.column(y)?);
-    Some(Series { label: label.to_string(), points: xs.into_iter().zip(ys).map(|(p, q)| (p, q * scale)).collect() })
+    Some(Series {
+        label: label.to_string(),
+        points: xs
+            .into_iter()
+            .zip(ys)
+            .map(|(p, q)| (p, q * scale))
+            .collect(),
+    })
 }
 
-fn figure(name: &str, title: &str, x: &str, y: &str, series: Vec<Option<Series>>, equal_axes: bool) -> Figure {
+fn figure(
+    name: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: Vec<Option<Series>>,
+    equal_axes: bool,
+) -> Figure {
     Figure {
         name: name.into(),
         title: title.into(),
@@ -227,7 +283,11 @@ fn figure(name: &str, title: &str, x: &str, y: &str, series: Vec<Option<Series>>
 
 /// Overlays of two runs: end-effector path, platform path, heading, z error, slip.
 pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Figure> {
-    let short = |l: &str| l.rsplit('(').next().map_or(l.to_string(), |s| s.trim_end_matches(')').to_string());
+    let short = |l: &str| {
+        l.rsplit('(')
+            .next()
+            .map_or(l.to_string(), |s| s.trim_end_matches(')').to_string())
+    };
     let (na, nb) = (short(label_a), short(label_b));
     let deg = 180.0 / std::f64::consts::PI;
     let mut figures = vec![
@@ -236,7 +296,11 @@ pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Fi
             "end effector in the horizontal plane",
             "x [m]",
             "y [m]",
-            vec![series(a, "ee_des_x", "ee_des_y", "desired", 1.0), series(a, "ee_x", "ee_y", &na, 1.0), series(b, "ee_x", "ee_y", &nb, 1.0)],
+            vec![
+                series(a, "ee_des_x", "ee_des_y", "desired", 1.0),
+                series(a, "ee_x", "ee_y", &na, 1.0),
+                series(b, "ee_x", "ee_y", &nb, 1.0),
+            ],
             true,
         ),
         figure(
@@ -244,7 +308,10 @@ pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Fi
             "platform (root frame) path",
             "x [m]",
             "y [m]",
-            vec![series(a, "base_x", "base_y", &na, 1.0), series(b, "base_x", "base_y", &nb, 1.0)],
+            vec![
+                series(a, "base_x", "base_y", &na, 1.0),
+                series(b, "base_x", "base_y", &nb, 1.0),
+            ],
             true,
         ),
         figure(
@@ -252,7 +319,10 @@ pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Fi
             "platform heading",
             "t [s]",
             "heading [deg]",
-            vec![series(a, "t", "base_yaw", &na, deg), series(b, "t", "base_yaw", &nb, deg)],
+            vec![
+                series(a, "t", "base_yaw", &na, deg),
+                series(b, "t", "base_yaw", &nb, deg),
+            ],
             false,
         ),
         figure(
@@ -260,7 +330,10 @@ pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Fi
             "end-effector z error",
             "t [s]",
             "error [mm]",
-            vec![series(a, "t", "ee_err_z", &na, 1e3), series(b, "t", "ee_err_z", &nb, 1e3)],
+            vec![
+                series(a, "t", "ee_err_z", &na, 1e3),
+                series(b, "t", "ee_err_z", &nb, 1e3),
+            ],
             false,
         ),
     ];
@@ -275,7 +348,14 @@ pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Fi
         })
         .collect();
     if slip.iter().any(Option::is_some) {
-        figures.push(figure("slip", "contact slip velocity per wheel", "t [s]", "slip [m/s]", slip, false));
+        figures.push(figure(
+            "slip",
+            "contact slip velocity per wheel",
+            "t [s]",
+            "slip [m/s]",
+            slip,
+            false,
+        ));
     }
     figures
 }

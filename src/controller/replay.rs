@@ -14,24 +14,42 @@ pub struct Replay {
 
 impl Replay {
     /// From log rows: times and torques in the plant's reduced order (names must match).
-    pub fn from_log(log: &crate::simulation::Log, reduced_names: &[String], file: &str) -> Result<Self, String> {
-        let t = log.column("t").ok_or_else(|| format!("{file}: the log has no column 't'"))?;
+    pub fn from_log(
+        log: &crate::simulation::Log,
+        reduced_names: &[String],
+        file: &str,
+    ) -> Result<Self, String> {
+        let t = log
+            .column("t")
+            .ok_or_else(|| format!("{file}: the log has no column 't'"))?;
         let mut columns = Vec::new();
         for name in reduced_names {
-            let c = log
-                .column(&format!("tau_{name}"))
-                .ok_or_else(|| format!("{file}: the log has no column 'tau_{name}'; replay a log of the same robot"))?;
+            let c = log.column(&format!("tau_{name}")).ok_or_else(|| {
+                format!(
+                    "{file}: the log has no column 'tau_{name}'; replay a log of the same robot"
+                )
+            })?;
             columns.push(c);
         }
-        let torques = (0..t.len()).map(|i| DVector::from_iterator(columns.len(), columns.iter().map(|c| c[i]))).collect();
+        let torques = (0..t.len())
+            .map(|i| DVector::from_iterator(columns.len(), columns.iter().map(|c| c[i])))
+            .collect();
         Ok(Self { times: t, torques })
     }
 }
 
 impl Controller for Replay {
-    fn control(&mut self, sensed: &Sensed, _desired: &Desired, _period: f64) -> Result<DVector<f64>, ControlError> {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        _desired: &Desired,
+        _period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
         // The last recorded row at or before the current time (zero-order hold).
-        let i = self.times.partition_point(|&t| t <= sensed.time + 1e-9).saturating_sub(1);
+        let i = self
+            .times
+            .partition_point(|&t| t <= sensed.time + 1e-9)
+            .saturating_sub(1);
         self.torques
             .get(i)
             .cloned()

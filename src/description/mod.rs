@@ -335,7 +335,8 @@ impl Description {
 
     /// Index of a wheel joint by name (the right wheel's if the name is unknown).
     pub fn roles_wheel_joint(&self, name: &str) -> usize {
-        self.joint_index(name).unwrap_or(self.roles.right_wheel.joint)
+        self.joint_index(name)
+            .unwrap_or(self.roles.right_wheel.joint)
     }
 
     /// Total mass, kg.

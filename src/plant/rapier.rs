@@ -60,7 +60,7 @@ impl Default for RapierSettings {
         Self {
             friction: 0.8,
             caster_friction: 0.0,
-            substeps: 4,
+            substeps: 1,
             warmstart: 1.0,
             contact_frequency: 60.0,
             contact_damping_ratio: 10.0,
@@ -77,7 +77,6 @@ pub const SLIDING_SPEED: f64 = 1e-3;
 #[derive(Clone, Debug)]
 struct WheelContact {
     collider: ColliderHandle,
-    body: usize,
     frame: usize,
     center_in_frame: Vector3<f64>,
     radius: f64,
@@ -119,8 +118,9 @@ fn vec3(v: &Vector3<f64>) -> Vector {
 
 /// A rotation whose x axis is `axis` (Rapier's revolute and prismatic joints move along local x).
 fn x_to(axis: &Vector3<f64>) -> Placement {
-    let r = UnitQuaternion::rotation_between(&Vector3::x(), axis)
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
+    let r = UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+    });
     Placement::new(r.to_rotation_matrix().into_inner(), Vector3::zeros())
 }
 
@@ -153,7 +153,12 @@ impl Rapier {
             if got == expected {
                 Ok(())
             } else {
-                Err(PlantError::Length { what, got, expected, names: names.join(", ") })
+                Err(PlantError::Length {
+                    what,
+                    got,
+                    expected,
+                    names: names.join(", "),
+                })
             }
         };
         check_len("q", q0.len(), model.nv(), &model.coordinate_names)?;
@@ -167,7 +172,12 @@ impl Rapier {
                 )))
             }
         };
-        if settings.substeps == 0 || !(settings.friction >= 0.0) || !(settings.contact_frequency > 0.0) {
+        if settings.substeps == 0
+            || settings.friction.is_nan()
+            || settings.friction < 0.0
+            || settings.contact_frequency.is_nan()
+            || settings.contact_frequency <= 0.0
+        {
             return Err(PlantError::Settings(format!(
                 "[rapier] needs substeps ≥ 1, friction ≥ 0 and contact_frequency > 0 (got {}, {}, {})",
                 settings.substeps, settings.friction, settings.contact_frequency
@@ -194,15 +204,23 @@ impl Rapier {
         let mut frames = vec![Placement::identity(); model.nv()];
         frames[2] = Placement::from_translation(model.bodies[2].inertia.com());
         for i in 2..model.nv() {
-            let builder = if i == 2 && settings.fixed_base { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
+            let builder = if i == 2 && settings.fixed_base {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::dynamic()
+            };
             let body = builder
                 .pose(to_pose(&data.world[i].compose(&frames[i])))
-                .additional_mass_properties(mass_properties(&model.bodies[i].inertia.to_parent(&frames[i].inverse())))
+                .additional_mass_properties(mass_properties(
+                    &model.bodies[i].inertia.to_parent(&frames[i].inverse()),
+                ))
                 .can_sleep(false)
                 .build();
             handles[i] = Some(world.insert_body(body));
         }
-        let handle = |i: usize| handles[i].ok_or_else(|| PlantError::Settings(format!("body {i} has no rigid body")));
+        let handle = |i: usize| {
+            handles[i].ok_or_else(|| PlantError::Settings(format!("body {i} has no rigid body")))
+        };
         for i in 3..model.nv() {
             let b = &model.bodies[i];
             let parent = b.parent.unwrap_or(2);
@@ -212,19 +230,28 @@ impl Rapier {
             };
             let align = x_to(&axis);
             let joint = GenericJointBuilder::new(mask)
-                .local_frame1(to_pose(&frames[parent].inverse().compose(&b.tree_placement).compose(&align)))
+                .local_frame1(to_pose(
+                    &frames[parent]
+                        .inverse()
+                        .compose(&b.tree_placement)
+                        .compose(&align),
+                ))
                 .local_frame2(to_pose(&frames[i].inverse().compose(&align)))
                 .contacts_enabled(false)
                 .build();
             world
                 .insert_multibody_joint(handle(parent)?, handle(i)?, joint)
-                .ok_or_else(|| PlantError::Settings(format!("Rapier refused the joint of {}", b.name)))?;
+                .ok_or_else(|| {
+                    PlantError::Settings(format!("Rapier refused the joint of {}", b.name))
+                })?;
         }
         let root = handle(2)?;
         let link_id = *world
             .multibody_joints
             .rigid_body_link(root)
-            .ok_or_else(|| PlantError::Settings("the platform is not part of a multibody".into()))?;
+            .ok_or_else(|| {
+                PlantError::Settings("the platform is not part of a multibody".into())
+            })?;
         let multibody_index = link_id.multibody;
         let mut links = vec![usize::MAX; model.nv()];
         for i in 2..model.nv() {
@@ -233,7 +260,11 @@ impl Rapier {
             }
         }
         {
-            let PhysicsWorld { multibody_joints, bodies, .. } = &mut world;
+            let PhysicsWorld {
+                multibody_joints,
+                bodies,
+                ..
+            } = &mut world;
             let mb = multibody_joints
                 .get_multibody_mut(multibody_index)
                 .ok_or_else(|| PlantError::Settings("no multibody".into()))?;
@@ -257,7 +288,8 @@ impl Rapier {
                 let yaw = q0[2];
                 let (s, c) = yaw.sin_cos();
                 let offset = Vector3::new(c * com.x - s * com.y, s * com.x + c * com.y, com.z);
-                let v_com = Vector3::new(v0[0], v0[1], 0.0) + Vector3::new(0.0, 0.0, v0[2]).cross(&offset);
+                let v_com =
+                    Vector3::new(v0[0], v0[1], 0.0) + Vector3::new(0.0, 0.0, v0[2]).cross(&offset);
                 velocity[0] = v_com.x;
                 velocity[1] = v_com.y;
                 velocity[5] = v0[2];
@@ -277,34 +309,55 @@ impl Rapier {
         for w in &model.wheels {
             let coordinate = w.coordinate;
             let frame = model
-                .frame_index(&description.links[description.joints[description.roles_wheel_joint(&w.name)].child].name)
+                .frame_index(
+                    &description.links
+                        [description.joints[description.roles_wheel_joint(&w.name)].child]
+                        .name,
+                )
                 .unwrap_or(0);
             let f = &model.frames[frame];
             // Wheel centre in the wheel link frame (the root-frame centre at the zero configuration).
-            let zero_link = description.zero_poses()[description.joints[description.roles_wheel_joint(&w.name)].child];
+            let zero_link = description.zero_poses()
+                [description.joints[description.roles_wheel_joint(&w.name)].child];
             let center_in_frame = zero_link.inverse().transform_point(&w.center);
-            let center_in_body = frames[f.body].inverse().transform_point(&f.placement.transform_point(&center_in_frame));
+            let center_in_body = frames[f.body]
+                .inverse()
+                .transform_point(&f.placement.transform_point(&center_in_frame));
             let collider = ColliderBuilder::ball(w.radius)
                 .translation(vec3(&center_in_body))
                 .density(0.0)
                 .friction(settings.friction);
             let handle_w = world.insert_collider(collider, Some(handle(coordinate)?));
-            wheels.push(WheelContact { collider: handle_w, body: coordinate, frame, center_in_frame, radius: w.radius });
+            wheels.push(WheelContact {
+                collider: handle_w,
+                frame,
+                center_in_frame,
+                radius: w.radius,
+            });
         }
-        let poses = description.zero_poses();
         for &caster in &description.roles.casters {
-            let frame = model.frame_index(&description.links[caster].name).unwrap_or(0);
+            let frame = model
+                .frame_index(&description.links[caster].name)
+                .unwrap_or(0);
             let f = &model.frames[frame];
             let body = handle(f.body.max(2))?;
-            let _ = &poses;
             for c in &description.links[caster].collisions {
                 let shape = match c.shape {
-                    Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => ColliderBuilder::ball(radius),
-                    Shape::Box { size } => ColliderBuilder::cuboid(0.5 * size.x, 0.5 * size.y, 0.5 * size.z),
-                    Shape::Capsule { radius, length } => ColliderBuilder::capsule_z(0.5 * length, radius),
+                    Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => {
+                        ColliderBuilder::ball(radius)
+                    }
+                    Shape::Box { size } => {
+                        ColliderBuilder::cuboid(0.5 * size.x, 0.5 * size.y, 0.5 * size.z)
+                    }
+                    Shape::Capsule { radius, length } => {
+                        ColliderBuilder::capsule_z(0.5 * length, radius)
+                    }
                     Shape::Mesh { .. } => continue,
                 };
-                let placement = frames[f.body.max(2)].inverse().compose(&f.placement).compose(&c.origin);
+                let placement = frames[f.body.max(2)]
+                    .inverse()
+                    .compose(&f.placement)
+                    .compose(&c.origin);
                 world.insert_collider(
                     shape
                         .position(to_pose(&placement))
@@ -359,7 +412,9 @@ impl Rapier {
 
     /// Heading of the platform's x axis, unwrapped to stay near `previous`.
     fn measured_yaw(&self, previous: f64) -> f64 {
-        let Some(pose) = self.root_pose() else { return previous };
+        let Some(pose) = self.root_pose() else {
+            return previous;
+        };
         let x = pose.rotation * Vector3::x();
         let yaw = x.y.atan2(x.x);
         let turns = ((previous - yaw) / std::f64::consts::TAU).round();
@@ -368,7 +423,9 @@ impl Rapier {
 
     /// Roll and pitch of the platform, rad (zero on flat ground for the analytic model).
     pub fn tilt(&self) -> (f64, f64) {
-        let Some(pose) = self.root_pose() else { return (0.0, 0.0) };
+        let Some(pose) = self.root_pose() else {
+            return (0.0, 0.0);
+        };
         let (roll, pitch, _) = pose.rotation.euler_angles();
         (roll, pitch)
     }
@@ -376,32 +433,28 @@ impl Rapier {
     /// Mass, centre of mass (in the body frame) and inertia about the centre of mass of the
     /// Rapier body that carries model body `i`, as Rapier holds them.
     pub fn body_mass_properties(&self, i: usize) -> Option<(f64, Vector3<f64>, Matrix3<f64>)> {
-        let b = self.world.bodies.get(self.handles.get(i).copied().flatten()?)?;
+        let b = self
+            .world
+            .bodies
+            .get(self.handles.get(i).copied().flatten()?)?;
         let mp = b.mass_properties().local_mprops;
         let m = mp.reconstruct_inertia_matrix();
-        let inertia = Matrix3::new(m.x_axis.x, m.y_axis.x, m.z_axis.x, m.x_axis.y, m.y_axis.y, m.z_axis.y, m.x_axis.z, m.y_axis.z, m.z_axis.z);
+        let inertia = Matrix3::new(
+            m.x_axis.x, m.y_axis.x, m.z_axis.x, m.x_axis.y, m.y_axis.y, m.z_axis.y, m.x_axis.z,
+            m.y_axis.z, m.z_axis.z,
+        );
         // Back into the model body frame (the platform's Rapier frame sits at its centre of mass).
         let f = &self.frames[i];
-        let com = f.transform_point(&Vector3::new(mp.local_com.x, mp.local_com.y, mp.local_com.z));
-        Some((mp.mass(), com, f.rotation * inertia * f.rotation.transpose()))
-    }
-
-    #[doc(hidden)]
-    pub fn debug_root_com(&self) -> [f64; 3] {
-        let b = self.handles[2].and_then(|h| self.world.bodies.get(h));
-        b.map_or([0.0; 3], |b| {
-            let c = b.center_of_mass();
-            [c.x, c.y, c.z]
-        })
-    }
-
-    #[doc(hidden)]
-    pub fn debug_root_velocity(&self) -> (Vec<f64>, [f64; 3], [f64; 3]) {
-        let gv = self.multibody().map(|m| m.generalized_velocity().iter().take(6).copied().collect()).unwrap_or_default();
-        let b = self.handles[2].and_then(|h| self.world.bodies.get(h));
-        let lv = b.map_or([0.0; 3], |b| [b.linvel().x, b.linvel().y, b.linvel().z]);
-        let av = b.map_or([0.0; 3], |b| [b.angvel().x, b.angvel().y, b.angvel().z]);
-        (gv, lv, av)
+        let com = f.transform_point(&Vector3::new(
+            mp.local_com.x,
+            mp.local_com.y,
+            mp.local_com.z,
+        ));
+        Some((
+            mp.mass(),
+            com,
+            f.rotation * inertia * f.rotation.transpose(),
+        ))
     }
 
     /// Normal load on each wheel contact and on everything else touching the ground, N.
@@ -434,7 +487,10 @@ impl Rapier {
                 continue;
             }
             let body = &self.model.bodies[coordinate];
-            let (Some(child), Some(parent)) = (self.handles[coordinate], body.parent.and_then(|p| self.handles[p])) else {
+            let (Some(child), Some(parent)) = (
+                self.handles[coordinate],
+                body.parent.and_then(|p| self.handles[p]),
+            ) else {
                 continue;
             };
             let Some(child_pose) = self.body_pose(coordinate) else {
@@ -469,7 +525,9 @@ impl Rapier {
         let n = self.model.nv();
         let mut q = DVector::zeros(n);
         let mut v = DVector::zeros(n);
-        let Some(mb) = self.multibody() else { return (q, v) };
+        let Some(mb) = self.multibody() else {
+            return (q, v);
+        };
         if let Some(pose) = self.root_pose() {
             q[0] = pose.translation.x;
             q[1] = pose.translation.y;
@@ -512,11 +570,19 @@ impl Rapier {
         let yaw = q[2];
         let (s, c) = yaw.sin_cos();
         let axle_root = self.model.axle_direction;
-        let axle = Vector3::new(c * axle_root.x - s * axle_root.y, s * axle_root.x + c * axle_root.y, 0.0);
+        let axle = Vector3::new(
+            c * axle_root.x - s * axle_root.y,
+            s * axle_root.x + c * axle_root.y,
+            0.0,
+        );
         let forward = axle.cross(&Vector3::z());
         for k in 0..2 {
             let w = self.wheels[k].clone();
-            let (load, tangential) = match self.world.narrow_phase.contact_pair(w.collider, self.ground) {
+            let (load, tangential) = match self
+                .world
+                .narrow_phase
+                .contact_pair(w.collider, self.ground)
+            {
                 Some(pair) => {
                     let (mut n, mut t) = (0.0, 0.0);
                     for m in pair.manifolds() {
@@ -533,7 +599,10 @@ impl Rapier {
             let x = crate::model::frame_placement(&self.model, &mut self.data, q, w.frame);
             let j = frame_jacobian(&self.model, &mut self.data, q, w.frame);
             let jv = j * v;
-            let (v_origin, omega) = (Vector3::new(jv[0], jv[1], jv[2]), Vector3::new(jv[3], jv[4], jv[5]));
+            let (v_origin, omega) = (
+                Vector3::new(jv[0], jv[1], jv[2]),
+                Vector3::new(jv[3], jv[4], jv[5]),
+            );
             let center = x.transform_point(&w.center_in_frame);
             let v_center = v_origin + omega.cross(&(center - x.translation));
             let v_contact = v_center + omega.cross(&Vector3::new(0.0, 0.0, -w.radius));
@@ -541,9 +610,14 @@ impl Rapier {
             // creeps at about 4e-5 m/s), or the friction force is at the Coulomb limit.
             let slip_speed = (v_contact.x * v_contact.x + v_contact.y * v_contact.y).sqrt();
             let saturated = load > 0.0 && tangential >= 0.999 * self.friction * load;
-            let sliding = slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
-            out.extend([load, v_contact.dot(&forward), v_contact.dot(&axle), f64::from(u8::from(sliding))]);
-            let _ = w.body;
+            let sliding =
+                slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
+            out.extend([
+                load,
+                v_contact.dot(&forward),
+                v_contact.dot(&axle),
+                f64::from(u8::from(sliding)),
+            ]);
         }
         out
     }
@@ -568,7 +642,12 @@ impl Plant for Rapier {
     fn sense(&self) -> Sensed {
         let (q, v) = self.state();
         let nu = crate::nonholonomic::reduced_from_velocity(&self.model, &v);
-        Sensed { time: self.time, q, v, nu }
+        Sensed {
+            time: self.time,
+            q,
+            v,
+            nu,
+        }
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
         if torques.len() != self.model.nu() {

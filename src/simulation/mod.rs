@@ -7,7 +7,7 @@
 
 pub mod scenario;
 
-pub use scenario::{Scenario, ScenarioError};
+pub use scenario::{Scenario, ScenarioError, ScenarioFile};
 
 use crate::controller::Controller;
 use crate::plant::{Analytic, Plant};
@@ -106,6 +106,8 @@ pub struct Summary {
     pub final_error: f64,
     /// First time after which |e| stays below 1 mm, s (none if it never does).
     pub convergence_time_1mm: Option<f64>,
+    /// First time after which |e| stays below 10 mm, s (none if it never does).
+    pub convergence_time_10mm: Option<f64>,
     /// Largest |τ| per joint, N m.
     pub max_torque: BTreeMap<String, f64>,
     /// Largest |τ'| per joint (difference quotient between control steps), N m/s.
@@ -117,8 +119,22 @@ pub struct Summary {
     pub max_estimate_norm: Option<f64>,
     /// â at the end (adaptive controller only).
     pub final_estimate: Option<Vec<f64>>,
+    /// Per wheel of a contact plant: RMS and largest contact-point slip speed (m/s) and the
+    /// fraction of control steps it was sliding.
+    pub slip: BTreeMap<String, WheelSlipSummary>,
     /// Why the run stopped early, if it did.
     pub failure: Option<String>,
+}
+
+/// Slip of one wheel over a run.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct WheelSlipSummary {
+    /// RMS of the contact point's speed, m/s.
+    pub rms: f64,
+    /// Largest contact point speed, m/s.
+    pub max: f64,
+    /// Fraction of control steps with the wheel sliding.
+    pub sliding_fraction: f64,
 }
 
 fn rms(values: impl Iterator<Item = f64>) -> f64 {
@@ -156,16 +172,13 @@ impl Summary {
         let quarter = (n / 4).max(1).min(n);
         let component =
             |range: std::ops::Range<usize>, k: usize| rms(e[range].iter().map(|v| v[k]));
-        let mut convergence = None;
-        for i in (0..n).rev() {
-            if norm(&e[i]) >= 1e-3 {
-                convergence = if i + 1 < n { Some(t[i + 1]) } else { None };
-                break;
+        let settles_below = |bound: f64| -> Option<f64> {
+            match (0..n).rev().find(|&i| norm(&e[i]) >= bound) {
+                Some(i) if i + 1 < n => Some(t[i + 1]),
+                Some(_) => None,
+                None => t.first().copied(),
             }
-            if i == 0 {
-                convergence = Some(t[0]);
-            }
-        }
+        };
         let mut max_torque = BTreeMap::new();
         let mut max_torque_rate = BTreeMap::new();
         for name in reduced {
@@ -207,7 +220,35 @@ impl Summary {
                     .map(|last| estimates.iter().map(|c| c[last]).collect()),
             )
         };
+        let mut slip = BTreeMap::new();
+        for wheel in log
+            .columns
+            .iter()
+            .filter_map(|c| c.strip_prefix("slip_long_"))
+        {
+            if let (Some(long), Some(lat), Some(sliding)) = (
+                log.column(&format!("slip_long_{wheel}")),
+                log.column(&format!("slip_lat_{wheel}")),
+                log.column(&format!("sliding_{wheel}")),
+            ) {
+                let speed: Vec<f64> = long
+                    .iter()
+                    .zip(&lat)
+                    .map(|(a, b)| (a * a + b * b).sqrt())
+                    .collect();
+                slip.insert(
+                    wheel.to_string(),
+                    WheelSlipSummary {
+                        rms: rms(speed.iter().copied()),
+                        max: speed.iter().copied().fold(0.0, f64::max),
+                        sliding_fraction: sliding.iter().filter(|&&x| x > 0.5).count() as f64
+                            / n.max(1) as f64,
+                    },
+                );
+            }
+        }
         Summary {
+            slip,
             platform_tracking_rms,
             max_estimate_norm,
             final_estimate,
@@ -225,7 +266,8 @@ impl Summary {
             rms_error_late_xyz: [0, 1, 2].map(|k| component(n - quarter..n, k)),
             max_error: e.iter().map(norm).fold(0.0, f64::max),
             final_error: e.last().map_or(0.0, norm),
-            convergence_time_1mm: convergence,
+            convergence_time_1mm: settles_below(1e-3),
+            convergence_time_10mm: settles_below(1e-2),
             max_torque,
             max_torque_rate,
             failure: None,
@@ -406,9 +448,17 @@ pub fn run_rapier(scenario: &Scenario, progress: bool) -> Result<RunOutcome, Sce
         s.plant_step,
         &scenario.config.rapier,
     )
-    .map_err(|e| ScenarioError::Invalid { file: scenario.file.clone(), message: e.to_string() })?;
+    .map_err(|e| ScenarioError::Invalid {
+        file: scenario.file.clone(),
+        message: e.to_string(),
+    })?;
     let mut controller = scenario.controller()?;
-    let arm: Vec<String> = scenario.plant_model.arm.iter().map(|&c| scenario.plant_model.coordinate_names[c].clone()).collect();
+    let arm: Vec<String> = scenario
+        .plant_model
+        .arm
+        .iter()
+        .map(|&c| scenario.plant_model.coordinate_names[c].clone())
+        .collect();
     Ok(run_loop(
         &mut plant,
         controller.as_mut(),
@@ -425,11 +475,19 @@ pub fn run_rapier(scenario: &Scenario, progress: bool) -> Result<RunOutcome, Sce
 /// Builds the named plant for a scenario.
 pub fn make_plant(scenario: &Scenario, plant: &str) -> Result<Box<dyn Plant>, ScenarioError> {
     let s = &scenario.config.simulation;
-    let invalid = |message: String| ScenarioError::Invalid { file: scenario.file.clone(), message };
+    let invalid = |message: String| ScenarioError::Invalid {
+        file: scenario.file.clone(),
+        message,
+    };
     Ok(match plant {
         "analytic" => Box::new(
-            Analytic::new(scenario.plant_model.clone(), scenario.q0.clone(), scenario.nu0.clone(), s.plant_step)
-                .map_err(|e| invalid(e.to_string()))?,
+            Analytic::new(
+                scenario.plant_model.clone(),
+                scenario.q0.clone(),
+                scenario.nu0.clone(),
+                s.plant_step,
+            )
+            .map_err(|e| invalid(e.to_string()))?,
         ),
         "rapier" => Box::new(
             crate::plant::Rapier::new(
@@ -442,18 +500,39 @@ pub fn make_plant(scenario: &Scenario, plant: &str) -> Result<Box<dyn Plant>, Sc
             )
             .map_err(|e| invalid(e.to_string()))?,
         ),
-        other => return Err(invalid(format!("unknown plant '{other}': the plants are analytic and rapier"))),
+        other => {
+            return Err(invalid(format!(
+                "unknown plant '{other}': the plants are analytic and rapier"
+            )))
+        }
     })
 }
 
 /// Replays the torques of `log` open loop on the named plant from the scenario's initial
 /// state, for `duration` seconds (at most the log's length).
-pub fn replay(scenario: &Scenario, log: &Log, log_file: &str, plant: &str, duration: f64) -> Result<RunOutcome, ScenarioError> {
+pub fn replay(
+    scenario: &Scenario,
+    log: &Log,
+    log_file: &str,
+    plant: &str,
+    duration: f64,
+) -> Result<RunOutcome, ScenarioError> {
     let mut plant = make_plant(scenario, plant)?;
     let mut controller = crate::controller::Replay::from_log(log, plant.reduced_names(), log_file)
-        .map_err(|message| ScenarioError::Invalid { file: scenario.file.clone(), message })?;
-    let last = log.column("t").and_then(|t| t.last().copied()).unwrap_or(0.0);
-    let arm: Vec<String> = scenario.plant_model.arm.iter().map(|&c| scenario.plant_model.coordinate_names[c].clone()).collect();
+        .map_err(|message| ScenarioError::Invalid {
+            file: scenario.file.clone(),
+            message,
+        })?;
+    let last = log
+        .column("t")
+        .and_then(|t| t.last().copied())
+        .unwrap_or(0.0);
+    let arm: Vec<String> = scenario
+        .plant_model
+        .arm
+        .iter()
+        .map(|&c| scenario.plant_model.coordinate_names[c].clone())
+        .collect();
     Ok(run_loop(
         plant.as_mut(),
         &mut controller,
@@ -468,7 +547,11 @@ pub fn replay(scenario: &Scenario, log: &Log, log_file: &str, plant: &str, durat
 }
 
 /// Runs a loaded scenario on the named plant (`analytic` or `rapier`).
-pub fn run_on(scenario: &Scenario, plant: &str, progress: bool) -> Result<RunOutcome, ScenarioError> {
+pub fn run_on(
+    scenario: &Scenario,
+    plant: &str,
+    progress: bool,
+) -> Result<RunOutcome, ScenarioError> {
     match plant {
         "analytic" => run_analytic(scenario, progress),
         "rapier" => run_rapier(scenario, progress),

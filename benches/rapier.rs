@@ -1,0 +1,94 @@
+//! Speed of the Rapier plant and of the whole simulation loop, Chapter 4 robot, dt = 1 ms.
+//! Run with `cargo bench --bench rapier`; each iteration is 100 control steps.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use mobman::plant::{Plant, Rapier};
+use mobman::simulation::{run_loop, Scenario};
+use std::hint::black_box;
+
+fn scenario(substeps: usize) -> Scenario {
+    let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut s = match Scenario::load(&path) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    s.config.rapier.substeps = substeps;
+    s
+}
+
+fn plant(s: &Scenario) -> Rapier {
+    match Rapier::new(
+        &s.description,
+        s.plant_model.clone(),
+        &s.q0,
+        &s.nu0,
+        s.config.simulation.plant_step,
+        &s.config.rapier,
+    ) {
+        Ok(p) => p,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn rapier(c: &mut Criterion) {
+    for substeps in [1, 4] {
+        let s = scenario(substeps);
+        let torques = vec![0.5, 0.4, 0.0, 35.0, 10.0];
+        c.bench_function(
+            &format!("rapier/bare step x100 (substeps {substeps})"),
+            |b| {
+                b.iter_batched(
+                    || plant(&s),
+                    |mut p| {
+                        for _ in 0..100 {
+                            if let Err(e) = p.set_torques(&torques) {
+                                panic!("{e}");
+                            }
+                            if let Err(e) = p.step() {
+                                panic!("{e}");
+                            }
+                        }
+                        black_box(p.sense().q[0])
+                    },
+                    BatchSize::LargeInput,
+                )
+            },
+        );
+        c.bench_function(
+            &format!("rapier/loop step x100: sense+control+actuate+step+log (substeps {substeps})"),
+            |b| {
+                b.iter_batched(
+                    || {
+                        let controller = match s.controller() {
+                            Ok(c) => c,
+                            Err(e) => panic!("{e}"),
+                        };
+                        (plant(&s), controller)
+                    },
+                    |(mut p, mut controller)| {
+                        let outcome = run_loop(
+                            &mut p,
+                            controller.as_mut(),
+                            &s.config.trajectory,
+                            0.099,
+                            1,
+                            None,
+                            "bench",
+                            &[],
+                            false,
+                        );
+                        black_box(outcome.log.rows.len())
+                    },
+                    BatchSize::LargeInput,
+                )
+            },
+        );
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = rapier
+}
+criterion_main!(benches);
