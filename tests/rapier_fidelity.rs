@@ -156,6 +156,7 @@ fn traction_is_lost_at_the_coulomb_limit() {
         // (measured 1.22 μN at μ = 0.3, see README), so the onset is pinned within 30 %.
         assert!(torque >= 0.98 * predicted && torque < 1.3 * predicted, "μ = {mu}: slip at {torque:.3} N m, Coulomb predicts {predicted:.3} N m (load {load:.1} N)");
         let ratio = sliding_ratio.expect("kept sliding");
+        println!("μ = {mu}: slip onset at {torque:.3} N m against the Coulomb {predicted:.3} N m ({:+.1} %), sliding friction {:.4} N/N", 100.0 * (torque / predicted - 1.0), ratio);
         assert!(
             (ratio / mu - 1.0).abs() < 0.05,
             "μ = {mu}: sliding friction {ratio:.4} N per N of load"
