@@ -279,14 +279,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 "  wrote the replay's log.csv and summary.json into {}\n",
                 out.display()
             );
-            match &outcome.summary.failure {
-                Some(reason) => Err(CliError::RunFailed {
-                    summary: text,
-                    reason: reason.clone(),
-                    dir: out.display().to_string(),
-                }),
-                None => Ok(text),
-            }
+            finish(&outcome, text, out)
         }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
@@ -736,6 +729,16 @@ fn run_scenario(
     } else {
         text += &format!("  wrote log.csv and summary.json into {}\n", out.display());
     }
+    finish(&outcome, text, out)
+}
+
+/// The printed text of a run, or the error that says why it stopped early (after its outputs
+/// were written).
+fn finish(
+    outcome: &crate::simulation::RunOutcome,
+    text: String,
+    out: &std::path::Path,
+) -> Result<String, CliError> {
     match &outcome.summary.failure {
         Some(reason) => Err(CliError::RunFailed {
             summary: text,

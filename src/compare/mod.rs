@@ -2,7 +2,7 @@
 //! plant): differences of the end-effector path, platform position and heading, wheel angles and
 //! torques, the tracking of each, and the slip the contact plant saw; overlay figures.
 
-use crate::plot::{save, Figure, Series};
+use crate::plot::{save, series, Figure, Series};
 use crate::simulation::Log;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -249,18 +249,6 @@ pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Resul
         save(&figure, out)?;
     }
     Ok(())
-}
-
-fn series(log: &Log, x: &str, y: &str, label: &str, scale: f64) -> Option<Series> {
-    let (xs, ys) = (log.column(x)?, log.column(y)?);
-    Some(Series {
-        label: label.to_string(),
-        points: xs
-            .into_iter()
-            .zip(ys)
-            .map(|(p, q)| (p, q * scale))
-            .collect(),
-    })
 }
 
 fn figure(

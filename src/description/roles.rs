@@ -245,7 +245,8 @@ pub fn sidecar_message(text: &str, error: &toml::de::Error) -> String {
     }
 }
 
-fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
+/// ` (did you mean 'x'?)` for the candidate nearest to `name` by edit distance, if close.
+pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
     let distance = |a: &str, b: &str| {
         let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
         let mut row: Vec<usize> = (0..=b.len()).collect();

@@ -87,20 +87,8 @@ impl Analytic {
         if !(step > 0.0 && step.is_finite()) {
             return Err(PlantError::TimeStep(step));
         }
-        let check = |what, got: usize, expected: usize, names: &[String]| {
-            if got == expected {
-                Ok(())
-            } else {
-                Err(PlantError::Length {
-                    what,
-                    got,
-                    expected,
-                    names: names.join(", "),
-                })
-            }
-        };
-        check("q", q.len(), model.nv(), &model.coordinate_names)?;
-        check("nu", nu.len(), model.nu(), &model.reduced_names)?;
+        super::check_length("q", q.len(), &model.coordinate_names)?;
+        super::check_length("nu", nu.len(), &model.reduced_names)?;
         let (n, m) = (model.nv(), model.nu());
         let data = Data::new(&model);
         let reduced = ReducedData::new(&model);
@@ -157,14 +145,7 @@ impl Analytic {
     /// Sets the torques on the reduced coordinates (the report's `τ_u`: right wheel, left wheel,
     /// arm joints, other joints; N m or N), held over the following steps.
     pub fn set_torques(&mut self, torque: &[f64]) -> Result<(), PlantError> {
-        if torque.len() != self.model.nu() {
-            return Err(PlantError::Length {
-                what: "torque",
-                got: torque.len(),
-                expected: self.model.nu(),
-                names: self.model.reduced_names.join(", "),
-            });
-        }
+        super::check_length("torque", torque.len(), &self.model.reduced_names)?;
         if torque.iter().any(|t| !t.is_finite()) {
             return Err(PlantError::NotFinite {
                 time: self.time,

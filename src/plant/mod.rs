@@ -12,6 +12,24 @@ pub use rapier::{Rapier, RapierSettings, SLIDING_SPEED};
 
 use nalgebra::{DVector, Vector3};
 
+/// `Ok` if a vector has the length the model needs, else a [`PlantError::Length`] naming the entries.
+pub(crate) fn check_length(
+    what: &'static str,
+    got: usize,
+    names: &[String],
+) -> Result<(), PlantError> {
+    if got == names.len() {
+        Ok(())
+    } else {
+        Err(PlantError::Length {
+            what,
+            got,
+            expected: names.len(),
+            names: names.join(", "),
+        })
+    }
+}
+
 /// What the sensors of a plant report, as on the real robot: wheel encoder and arm joint angles
 /// and rates, and the platform pose.
 #[derive(Clone, Debug, PartialEq)]

@@ -149,20 +149,8 @@ impl Rapier {
         if !(step > 0.0 && step.is_finite()) {
             return Err(PlantError::TimeStep(step));
         }
-        let check_len = |what, got: usize, expected: usize, names: &[String]| {
-            if got == expected {
-                Ok(())
-            } else {
-                Err(PlantError::Length {
-                    what,
-                    got,
-                    expected,
-                    names: names.join(", "),
-                })
-            }
-        };
-        check_len("q", q0.len(), model.nv(), &model.coordinate_names)?;
-        check_len("nu", nu0.len(), model.nu(), &model.reduced_names)?;
+        super::check_length("q", q0.len(), &model.coordinate_names)?;
+        super::check_length("nu", nu0.len(), &model.reduced_names)?;
         let friction_model = match settings.friction_model.as_str() {
             "coulomb" => FrictionModel::Coulomb,
             "simplified" => FrictionModel::Simplified,
@@ -650,14 +638,7 @@ impl Plant for Rapier {
         }
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
-        if torques.len() != self.model.nu() {
-            return Err(PlantError::Length {
-                what: "torque",
-                got: torques.len(),
-                expected: self.model.nu(),
-                names: self.model.reduced_names.join(", "),
-            });
-        }
+        super::check_length("torque", torques.len(), &self.model.reduced_names)?;
         if torques.iter().any(|t| !t.is_finite()) {
             return Err(PlantError::NotFinite {
                 time: self.time,

@@ -141,7 +141,8 @@ pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
     Ok(png)
 }
 
-fn series(log: &Log, x: &str, y: &str, label: &str, scale: f64) -> Option<Series> {
+/// The curve of column `y` (times `scale`) against column `x`, if the log has both.
+pub fn series(log: &Log, x: &str, y: &str, label: &str, scale: f64) -> Option<Series> {
     let (xs, ys) = (log.column(x)?, log.column(y)?);
     Some(Series {
         label: label.to_string(),

@@ -404,74 +404,6 @@ pub fn run_loop(
     RunOutcome { log, summary }
 }
 
-/// Runs a loaded scenario on the analytic plant.
-pub fn run_analytic(scenario: &Scenario, progress: bool) -> Result<RunOutcome, ScenarioError> {
-    let s = &scenario.config.simulation;
-    let mut plant = Analytic::new(
-        scenario.plant_model.clone(),
-        scenario.q0.clone(),
-        scenario.nu0.clone(),
-        s.plant_step,
-    )
-    .map_err(|e| ScenarioError::Invalid {
-        file: scenario.file.clone(),
-        message: e.to_string(),
-    })?;
-    let mut controller = scenario.controller()?;
-    let arm: Vec<String> = scenario
-        .plant_model
-        .arm
-        .iter()
-        .map(|&c| scenario.plant_model.coordinate_names[c].clone())
-        .collect();
-    Ok(run_loop(
-        &mut plant,
-        controller.as_mut(),
-        &scenario.config.trajectory,
-        s.duration,
-        scenario.substeps,
-        s.torque_limit,
-        &scenario.config.name,
-        &arm,
-        progress,
-    ))
-}
-
-/// Runs a loaded scenario on the Rapier plant with the scenario's `[rapier]` settings.
-pub fn run_rapier(scenario: &Scenario, progress: bool) -> Result<RunOutcome, ScenarioError> {
-    let s = &scenario.config.simulation;
-    let mut plant = crate::plant::Rapier::new(
-        &scenario.description,
-        scenario.plant_model.clone(),
-        &scenario.q0,
-        &scenario.nu0,
-        s.plant_step,
-        &scenario.config.rapier,
-    )
-    .map_err(|e| ScenarioError::Invalid {
-        file: scenario.file.clone(),
-        message: e.to_string(),
-    })?;
-    let mut controller = scenario.controller()?;
-    let arm: Vec<String> = scenario
-        .plant_model
-        .arm
-        .iter()
-        .map(|&c| scenario.plant_model.coordinate_names[c].clone())
-        .collect();
-    Ok(run_loop(
-        &mut plant,
-        controller.as_mut(),
-        &scenario.config.trajectory,
-        s.duration,
-        scenario.substeps,
-        s.torque_limit,
-        &scenario.config.name,
-        &arm,
-        progress,
-    ))
-}
-
 /// Builds the named plant for a scenario.
 pub fn make_plant(scenario: &Scenario, plant: &str) -> Result<Box<dyn Plant>, ScenarioError> {
     let s = &scenario.config.simulation;
@@ -552,14 +484,25 @@ pub fn run_on(
     plant: &str,
     progress: bool,
 ) -> Result<RunOutcome, ScenarioError> {
-    match plant {
-        "analytic" => run_analytic(scenario, progress),
-        "rapier" => run_rapier(scenario, progress),
-        other => Err(ScenarioError::Invalid {
-            file: scenario.file.clone(),
-            message: format!("unknown plant '{other}': the plants are analytic and rapier"),
-        }),
-    }
+    let mut plant = make_plant(scenario, plant)?;
+    let mut controller = scenario.controller()?;
+    let s = &scenario.config.simulation;
+    Ok(run_loop(
+        plant.as_mut(),
+        controller.as_mut(),
+        &scenario.config.trajectory,
+        s.duration,
+        scenario.substeps,
+        s.torque_limit,
+        &scenario.config.name,
+        &scenario.arm_names(),
+        progress,
+    ))
+}
+
+/// Runs a loaded scenario on the analytic plant.
+pub fn run_analytic(scenario: &Scenario, progress: bool) -> Result<RunOutcome, ScenarioError> {
+    run_on(scenario, "analytic", progress)
 }
 
 /// Writes `log.csv` and `summary.json` into `dir` (created if needed).

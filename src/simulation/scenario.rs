@@ -201,29 +201,7 @@ pub struct Scenario {
 }
 
 fn closest(name: &str, names: &[String]) -> String {
-    names
-        .iter()
-        .map(|n| (strsim(name, n), n))
-        .filter(|(d, n)| *d <= 3.max(n.len() / 3))
-        .min()
-        .map_or(String::new(), |(_, n)| format!(" (did you mean '{n}'?)"))
-}
-
-fn strsim(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for i in 1..=a.len() {
-        let mut previous = row[0];
-        row[0] = i;
-        for j in 1..=b.len() {
-            let current = row[j];
-            row[j] = (row[j] + 1)
-                .min(row[j - 1] + 1)
-                .min(previous + usize::from(a[i - 1] != b[j - 1]));
-            previous = current;
-        }
-    }
-    row[b.len()]
+    crate::description::roles::closest(name, names.iter().map(String::as_str))
 }
 
 impl Scenario {
@@ -370,6 +348,15 @@ impl Scenario {
         // Build the controller once now, so that a controller that does not fit fails at load.
         scenario.controller()?;
         Ok(scenario)
+    }
+
+    /// Names of the arm joints.
+    pub fn arm_names(&self) -> Vec<String> {
+        let m = &self.plant_model;
+        m.arm
+            .iter()
+            .map(|&c| m.coordinate_names[c].clone())
+            .collect()
     }
 
     /// A fresh controller with its nominal model.
