@@ -1,5 +1,5 @@
 //! Speed of the Rapier plant and of the whole simulation loop, Chapter 4 robot, dt = 1 ms.
-//! Run with `cargo bench --bench rapier`; each iteration is 100 control steps.
+//! Run with `cargo bench --bench rapier`; each iteration is 1000 control steps (1 s simulated).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use mobman::plant::{Plant, Rapier};
@@ -35,12 +35,12 @@ fn rapier(c: &mut Criterion) {
         let s = scenario(substeps);
         let torques = vec![0.5, 0.4, 0.0, 35.0, 10.0];
         c.bench_function(
-            &format!("rapier/bare step x100 (substeps {substeps})"),
+            &format!("rapier/bare step x1000 (substeps {substeps})"),
             |b| {
                 b.iter_batched(
                     || plant(&s),
                     |mut p| {
-                        for _ in 0..100 {
+                        for _ in 0..1000 {
                             if let Err(e) = p.set_torques(&torques) {
                                 panic!("{e}");
                             }
@@ -55,7 +55,9 @@ fn rapier(c: &mut Criterion) {
             },
         );
         c.bench_function(
-            &format!("rapier/loop step x100: sense+control+actuate+step+log (substeps {substeps})"),
+            &format!(
+                "rapier/loop step x1000: sense+control+actuate+step+log (substeps {substeps})"
+            ),
             |b| {
                 b.iter_batched(
                     || {
@@ -70,7 +72,7 @@ fn rapier(c: &mut Criterion) {
                             &mut p,
                             controller.as_mut(),
                             &s.config.trajectory,
-                            0.099,
+                            0.999,
                             1,
                             None,
                             "bench",

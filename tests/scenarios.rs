@@ -270,3 +270,24 @@ fn both_plants_compare_and_replay_from_the_command_line() {
             && String::from_utf8_lossy(&bad.stderr).contains("the plants are analytic and rapier")
     );
 }
+
+#[test]
+fn a_damped_inverse_carries_the_run_through_the_singularity() {
+    // The same unreachable target as above, with damping: the link saturates vertical and the
+    // run reaches its end instead of stopping.
+    let (_dir, path) = variant("ch3_sim1", |t| {
+        t.replace("value = 0.41", "value = 0.6").replace(
+            "k2 = [25.0, 25.0, 25.0]",
+            "k2 = [25.0, 25.0, 25.0]\ndamping = 0.05",
+        )
+    });
+    let scenario = Scenario::load(&path).expect("loads");
+    let outcome = run_analytic(&scenario, false).expect("runs");
+    assert_eq!(outcome.summary.failure, None);
+    assert!((outcome.summary.duration - 10.0).abs() < 1e-9);
+    let z = outcome.log.column("ee_z").expect("z");
+    assert!(
+        z.iter().all(|v| v.is_finite() && *v < 0.25 + 0.3 + 1e-6),
+        "the tip stays within reach"
+    );
+}

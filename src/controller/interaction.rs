@@ -7,7 +7,7 @@
 //! `q_r' = J_m⁻¹ x_r'`, `q_r'' = J_m⁻¹ (x_r'' − J_m' q_r')`, `s = q' − q_r'`,
 //! `τ = Y(q, q', q_r', q_r'') â − K_D s`, `â' = −σ Γ â − Γ Yᵀ s` (integrated over each control period),
 //! `σ = 0` below `a0`, `σ0 (|â|/a0 − 1)` up to `2 a0`, `σ0` beyond. `Y` is ERRATA's true regressor
-//! ([`crate::report::chapter4`]); `x_e`, `J_m` come from the nominal general model. The platform's
+//! ([`crate::report::chapter4`]); `x_e`, `J_m` and `J_m'` come from the nominal general model. The platform's
 //! accelerations are not sensed: (4.46) is evaluated with the platform's body-frame twist held
 //! constant (no linear or angular acceleration).
 //!
@@ -21,13 +21,15 @@
 //! The arm must be yaw–pitch–pitch like the report's (first axis vertical, the other two
 //! horizontal and parallel, the links perpendicular to them); either direction of each axis works.
 
-use super::{configuration, solve_square, ControlError, Controller};
-use crate::model::{forward_kinematics, frame_jacobian, Data, Model};
+#[cfg(doc)]
+use super::solve_square;
+use super::{configuration, ControlError, Controller};
+use crate::model::{forward_kinematics, Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::plant::Sensed;
 use crate::report::chapter4::{Arm, ArmParameters, Regressor, PARAMETER_COUNT};
 use crate::trajectory::Desired;
-use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Vector2, Vector3};
+use nalgebra::{DVector, Matrix2, Matrix3, Vector2, Vector3};
 
 /// Gains and settings of the interaction controller (report values in `scenarios/`).
 #[derive(Clone, Debug, PartialEq)]
@@ -232,17 +234,82 @@ impl Interaction {
         &self.estimate
     }
 
-    /// `J_m` in platform axes (columns: the arm joints) at `q`.
-    fn arm_jacobian(&mut self, q: &DVector<f64>) -> Matrix3<f64> {
-        let j = frame_jacobian(&self.model, &mut self.data, q, self.frame).clone();
-        let rt = self.data.world[2].rotation.transpose();
-        let mut m = Matrix3::zeros();
-        for (k, &c) in self.arm_coordinates.iter().enumerate() {
-            let col = Vector3::new(j[(0, c)], j[(1, c)], j[(2, c)]);
-            m.set_column(k, &(rt * col));
+    /// Arm kinematics from the forward kinematics already in `self.data`: `J_m` and its rate
+    /// `J_m'` in platform axes (columns: the arm joints), for the arm moving with `qa_dot` on a
+    /// platform held still (the arm-base frame of (4.39)–(4.46)). For revolute joint k with
+    /// world axis a_k at origin o_k and the tip at p: column k = a_k × (p − o_k), and its rate
+    /// a_k' × (p − o_k) + a_k × (p' − o_k'), with a_k' = ω_(k−1) × a_k, exactly (no differences).
+    fn arm_kinematics(
+        &self,
+        tip: &Vector3<f64>,
+        qa_dot: &Vector3<f64>,
+    ) -> (Matrix3<f64>, Matrix3<f64>) {
+        let world = &self.data.world;
+        let rt = world[2].rotation.transpose();
+        let mut axes = [Vector3::zeros(); 3];
+        let mut origins = [Vector3::zeros(); 3];
+        for (k, &b) in self.arm_bodies.iter().enumerate() {
+            let axis = match self.model.bodies[b].joint {
+                crate::model::JointModel::Revolute(a) | crate::model::JointModel::Prismatic(a) => {
+                    a.into_inner()
+                }
+            };
+            axes[k] = world[b].rotation * axis;
+            origins[k] = world[b].translation;
         }
-        m
+        // Velocities from the arm joints alone: tip, joint origins, and body angular velocities.
+        let point_velocity = |x: &Vector3<f64>, upto: usize| {
+            (0..upto).fold(Vector3::zeros(), |acc, j| {
+                acc + axes[j].cross(&(x - origins[j])) * qa_dot[j]
+            })
+        };
+        let tip_velocity = point_velocity(tip, 3);
+        let mut j = Matrix3::zeros();
+        let mut j_dot = Matrix3::zeros();
+        let mut omega_parent = Vector3::zeros();
+        for k in 0..3 {
+            let lever = tip - origins[k];
+            let axis_rate = omega_parent.cross(&axes[k]);
+            let origin_velocity = point_velocity(&origins[k], k);
+            j.set_column(k, &(rt * axes[k].cross(&lever)));
+            j_dot.set_column(
+                k,
+                &(rt * (axis_rate.cross(&lever)
+                    + axes[k].cross(&(tip_velocity - origin_velocity)))),
+            );
+            omega_parent += axes[k] * qa_dot[k];
+        }
+        (j, j_dot)
     }
+}
+
+/// Solves `J x = b` for a 3 × 3 `J` on the stack, for several right-hand sides at once, with the
+/// conditioning test and the damped fallback of [`solve_square`]; the error is the smallest
+/// singular value.
+fn solve3<const N: usize>(
+    j: &Matrix3<f64>,
+    rhs: [Vector3<f64>; N],
+    damping: f64,
+) -> Result<[Vector3<f64>; N], f64> {
+    let singular_values = j.svd_unordered(false, false).singular_values;
+    let sigma = singular_values.min();
+    if sigma >= super::SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
+        let lu = j.lu();
+        if let Some(first) = lu.solve(&rhs[0]) {
+            let mut out = [first; N];
+            for (o, b) in out.iter_mut().zip(&rhs).skip(1) {
+                *o = lu.solve(b).unwrap_or(first);
+            }
+            return Ok(out);
+        }
+    }
+    if damping > 0.0 {
+        let a = j.transpose() * j + Matrix3::identity() * (damping * damping);
+        if let Some(c) = a.cholesky() {
+            return Ok(rhs.map(|b| c.solve(&(j.transpose() * b))));
+        }
+    }
+    Err(sigma)
 }
 
 fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
@@ -288,16 +355,7 @@ impl Controller for Interaction {
         let x_e = rt * (ee - arm_base);
         let qa = Vector3::from_fn(|k, _| q[self.arm_coordinates[k]]);
         let qa_dot = Vector3::from_fn(|k, _| sensed.v[self.arm_coordinates[k]]);
-        let j_m = self.arm_jacobian(q);
-        // J_m' by central differences along the arm motion (the platform does not change J_m).
-        let eps = 1e-6;
-        let mut q_plus = q.clone();
-        let mut q_minus = q.clone();
-        for (k, &c) in self.arm_coordinates.iter().enumerate() {
-            q_plus[c] += eps * qa_dot[k];
-            q_minus[c] -= eps * qa_dot[k];
-        }
-        let j_m_dot = (self.arm_jacobian(&q_plus) - self.arm_jacobian(&q_minus)) / (2.0 * eps);
+        let (j_m, j_m_dot) = self.arm_kinematics(&ee, &qa_dot);
         let e_m = x_e - x_d;
         let e_m_dot = j_m * qa_dot - x_d_dot;
         let g = &self.gains;
@@ -309,18 +367,11 @@ impl Controller for Interaction {
             sigma,
             configuration: configuration(&self.model.coordinate_names, q),
         };
-        let jm = DMatrix::from_column_slice(3, 3, j_m.as_slice());
-        let qr_dot = solve_square(
-            &jm,
-            &DVector::from_column_slice(x_r_dot.as_slice()),
-            g.damping,
-        )
-        .map_err(singular)?;
-        let qr_dot = Vector3::new(qr_dot[0], qr_dot[1], qr_dot[2]);
-        let rhs = x_r_ddot - j_m_dot * qr_dot;
-        let qr_ddot = solve_square(&jm, &DVector::from_column_slice(rhs.as_slice()), g.damping)
-            .map_err(singular)?;
-        let qr_ddot = Vector3::new(qr_ddot[0], qr_ddot[1], qr_ddot[2]);
+        // q_r' = J⁻¹ x_r' and q_r'' = J⁻¹ (x_r'' − J' q_r') = J⁻¹ x_r'' − J⁻¹ J' (J⁻¹ x_r'), (4.36)–(4.37).
+        let [qr_dot, inv_xr_ddot] =
+            solve3(&j_m, [x_r_dot, x_r_ddot], g.damping).map_err(singular)?;
+        let [correction] = solve3(&j_m, [j_m_dot * qr_dot], g.damping).map_err(singular)?;
+        let qr_ddot = inv_xr_ddot - correction;
         let s = qa_dot - qr_dot;
         // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
         let sg = self.signs;
@@ -361,10 +412,12 @@ impl Controller for Interaction {
         let nu_w = Vector2::new(nu[0], nu[1]);
         let x_p_dot = j_p * nu_w;
         let drift = Vector2::new(-theta_dot * x_p_dot.y, theta_dot * x_p_dot.x);
+        // End-effector world velocity: the platform's motion plus the arm's (J_m in platform axes).
         let ee_velocity = {
-            let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
-            let v = j.rows(0, 3) * &sensed.v;
-            Vector2::new(v[0], v[1])
+            let v = root_velocity
+                + spin.cross(&(ee - root.translation))
+                + root.rotation * (j_m * qa_dot);
+            Vector2::new(v.x, v.y)
         };
         let hold_point = *self.hold_point.get_or_insert(x_p);
         // Set point: the hold point, then (blended in over `blend` s) the point below the end effector.

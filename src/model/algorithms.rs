@@ -207,6 +207,17 @@ pub fn frame_jacobian<'a>(
     frame: usize,
 ) -> &'a DMatrix<f64> {
     let p = frame_placement(model, data, q, frame).translation;
+    frame_jacobian_from_world(model, data, frame, &p)
+}
+
+/// [`frame_jacobian`] on the body poses already in `data.world` (for callers that ran
+/// [`forward_kinematics`] for `q`), at the world point `p` attached to the frame's body.
+pub(crate) fn frame_jacobian_from_world<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    frame: usize,
+    p: &Vector3<f64>,
+) -> &'a DMatrix<f64> {
     data.jacobian.fill(0.0);
     let mut body = Some(model.frames[frame].body);
     while let Some(i) = body {
@@ -215,7 +226,7 @@ pub fn frame_jacobian<'a>(
         // The joint's motion in world axes, referred to the frame origin p.
         let w = x.rotation * Vector3::new(s[0], s[1], s[2]);
         let v_origin = x.rotation * linear(&s) + x.translation.cross(&w);
-        let v_p = v_origin + w.cross(&p);
+        let v_p = v_origin + w.cross(p);
         for r in 0..3 {
             data.jacobian[(r, i)] = v_p[r];
             data.jacobian[(r + 3, i)] = w[r];

@@ -28,7 +28,7 @@
 use super::{Plant, PlantError, Sensed};
 use crate::description::{Description, Shape};
 use crate::model::spatial::Placement;
-use crate::model::{forward_kinematics, frame_jacobian, Data, JointModel, Model};
+use crate::model::{forward_kinematics, Data, JointModel, Model};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use serde::Deserialize;
@@ -91,6 +91,8 @@ pub struct Rapier {
     /// Pose of each Rapier body frame in the model body frame: identity, except the platform's,
     /// which sits at the platform's centre of mass (see [`Rapier`]'s notes).
     frames: Vec<Placement>,
+    /// Inverses of `frames` as isometries (Rapier body frame → model body frame).
+    frames_inverse: Vec<Isometry3<f64>>,
     links: Vec<usize>,
     multibody: MultibodyIndex,
     ground: ColliderHandle,
@@ -365,6 +367,7 @@ impl Rapier {
             world,
             data,
             handles,
+            frames_inverse: frames.iter().map(|f| to_iso(&f.inverse())).collect(),
             frames,
             links,
             multibody: multibody_index,
@@ -395,7 +398,7 @@ impl Rapier {
     fn body_pose(&self, i: usize) -> Option<Isometry3<f64>> {
         let h = self.handles.get(i).copied().flatten()?;
         let rapier: Isometry3<f64> = (*self.world.bodies.get(h)?.position()).into();
-        Some(rapier * to_iso(&self.frames[i].inverse()))
+        Some(rapier * self.frames_inverse[i])
     }
 
     /// Heading of the platform's x axis, unwrapped to stay near `previous`.
@@ -564,6 +567,7 @@ impl Rapier {
             0.0,
         );
         let forward = axle.cross(&Vector3::z());
+        crate::model::forward_kinematics(&self.model, &mut self.data, q);
         for k in 0..2 {
             let w = self.wheels[k].clone();
             let (load, tangential) = match self
@@ -584,8 +588,14 @@ impl Rapier {
                 None => (0.0, 0.0),
             };
             // Velocity of the wheel's material point at the contact, from the multibody state.
-            let x = crate::model::frame_placement(&self.model, &mut self.data, q, w.frame);
-            let j = frame_jacobian(&self.model, &mut self.data, q, w.frame);
+            let f = &self.model.frames[w.frame];
+            let x = self.data.world[f.body].compose(&f.placement);
+            let j = crate::model::frame_jacobian_from_world(
+                &self.model,
+                &mut self.data,
+                w.frame,
+                &x.translation,
+            );
             let jv = j * v;
             let (v_origin, omega) = (
                 Vector3::new(jv[0], jv[1], jv[2]),
