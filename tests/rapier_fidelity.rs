@@ -6,7 +6,6 @@ mod common;
 use mobman::compare::compare_logs;
 use mobman::description::Description;
 use mobman::model::{gravity, Data, Model};
-use mobman::nonholonomic::{reduced_dynamics, ReducedData};
 use mobman::plant::{Plant, Rapier, RapierSettings, SLIDING_SPEED};
 use mobman::simulation::{replay, run_on, Scenario};
 use nalgebra::DVector;
@@ -69,8 +68,10 @@ fn replayed_torques_move_both_platforms_alike() {
 
 #[test]
 fn traction_is_lost_at_the_coulomb_limit() {
-    // Equal wheel torques ramped from zero: the wheels slip when the friction force they need,
-    // F = (τ − I_w φ'') / r with φ'' from the no-slip model, reaches μ N.
+    // Equal wheel torques ramped at 20 N m/s from the hold torques. The no-slip model, driven by
+    // the same torques in lockstep, gives the friction each wheel needs, F = (τ − I_w φ'') / r;
+    // Coulomb predicts slip when F first exceeds μ N (N, the wheel load, from the contact plant).
+    // The contact plant's slip onset (contact point faster than 1 mm/s) must come within 5 %.
     let d = Description::from_urdf_file(common::urdf("report_ch4.urdf")).expect("loads");
     let model = Model::with_gravity(&d, 9.81);
     let mut q0 = model.neutral();
@@ -79,27 +80,9 @@ fn traction_is_lost_at_the_coulomb_limit() {
     let mut data = Data::new(&model);
     let g = gravity(&model, &mut data, &q0).clone();
     let hold: Vec<f64> = model.reduced_coordinates.iter().map(|&c| g[c]).collect();
-    // Friction needed per unit wheel torque, from the reduced dynamics at rest.
-    let mut reduced = ReducedData::new(&model);
-    reduced_dynamics(
-        &model,
-        &mut data,
-        &mut reduced,
-        &q0,
-        &DVector::zeros(model.nu()),
-    );
-    let mut tau = DVector::from_column_slice(&hold);
-    tau[0] += 1.0;
-    tau[1] += 1.0;
-    let nu_dot = reduced
-        .mass_matrix
-        .clone()
-        .cholesky()
-        .expect("SPD")
-        .solve(&(&tau - &reduced.bias));
     let wheel_inertia = model.bodies[model.wheels[0].coordinate].inertia.rotational[(1, 1)];
     let r = model.wheels[0].radius;
-    let friction_per_torque = (1.0 - wheel_inertia * nu_dot[0]) / r;
+    let dt = 1e-3;
     // Low μ: at μ ≳ 0.4 this robot rears up (the caster lifts) before its wheels slip.
     for mu in [0.2, 0.3] {
         let settings = RapierSettings {
@@ -111,10 +94,13 @@ fn traction_is_lost_at_the_coulomb_limit() {
             model.clone(),
             &q0,
             &DVector::zeros(model.nu()),
-            1e-3,
+            dt,
             &settings,
         )
         .expect("builds");
+        let mut ideal =
+            mobman::plant::Analytic::new(model.clone(), q0.clone(), DVector::zeros(model.nu()), dt)
+                .expect("builds");
         let names = plant.signal_names();
         let index = |name: &str| names.iter().position(|n| n == name).expect("signal");
         let (load_r, long_r, lat_r) = (
@@ -122,41 +108,51 @@ fn traction_is_lost_at_the_coulomb_limit() {
             index("slip_long_right_wheel_joint"),
             index("slip_lat_right_wheel_joint"),
         );
-        let rate = 20.0; // N m/s
-        let mut onset = None;
+        let (mut predicted, mut measured) = (None, None);
         let mut sliding_ratio = None;
-        let mut previous_rate = 0.0;
+        let (mut previous_ideal, mut previous_rapier) = (0.0, 0.0);
         for k in 0..4000 {
-            let extra = rate * k as f64 * 1e-3;
+            let extra = 20.0 * k as f64 * dt;
             let mut t = hold.clone();
             t[0] += extra;
             t[1] += extra;
             plant.set_torques(&t).expect("torques");
+            Plant::set_torques(&mut ideal, &t).expect("torques");
             plant.step().expect("step");
+            Plant::step(&mut ideal).expect("step");
             let s = plant.signals();
-            let wheel_rate = plant.sense().nu[0];
-            let wheel_acceleration = (wheel_rate - previous_rate) / 1e-3;
-            previous_rate = wheel_rate;
+            let (rate_ideal, rate_rapier) = (ideal.nu()[0], plant.sense().nu[0]);
+            let needed = (t[0] - wheel_inertia * (rate_ideal - previous_ideal) / dt) / r;
+            let friction_rapier = (t[0] - wheel_inertia * (rate_rapier - previous_rapier) / dt) / r;
+            previous_ideal = rate_ideal;
+            previous_rapier = rate_rapier;
+            if k < 50 {
+                continue;
+            }
+            if predicted.is_none() && needed > mu * s[load_r] {
+                predicted = Some(extra);
+            }
             let slip = (s[long_r].powi(2) + s[lat_r].powi(2)).sqrt();
-            match onset {
-                None if k > 50 && slip > SLIDING_SPEED => onset = Some((extra, s[load_r], k)),
-                Some((_, _, k0)) if k == k0 + 300 => {
-                    // Fully sliding: the wheel equation gives the friction force, F = (τ − I_w φ'') / r.
-                    let friction =
-                        (t[0] - hold[0] - wheel_inertia * wheel_acceleration + hold[0]) / r;
-                    sliding_ratio = Some(friction / s[load_r]);
+            match measured {
+                None if slip > SLIDING_SPEED => measured = Some((extra, k)),
+                Some((_, k0)) if k == k0 + 300 => {
+                    sliding_ratio = Some(friction_rapier / s[load_r]);
                     break;
                 }
                 _ => {}
             }
         }
-        let (torque, load, _) = onset.expect("the wheels slip eventually");
-        let predicted = mu * load / friction_per_torque;
-        // Breakaway: never before the Coulomb limit; Rapier's contact sticks somewhat beyond it
-        // (measured 1.22 μN at μ = 0.3, see README), so the onset is pinned within 30 %.
-        assert!(torque >= 0.98 * predicted && torque < 1.3 * predicted, "μ = {mu}: slip at {torque:.3} N m, Coulomb predicts {predicted:.3} N m (load {load:.1} N)");
+        let predicted = predicted.expect("the no-slip model needs more than μ N eventually");
+        let (onset, _) = measured.expect("the wheels slip eventually");
+        let error = onset / predicted - 1.0;
+        println!("μ = {mu}: slip at {onset:.3} N m, Coulomb with the no-slip model's friction predicts {predicted:.3} N m ({:+.1} %)", 100.0 * error);
+        assert!(
+            error.abs() < 0.05,
+            "μ = {mu}: slip at {onset:.3} N m, Coulomb predicts {predicted:.3} N m"
+        );
+        // Once sliding, the friction force is μ N.
         let ratio = sliding_ratio.expect("kept sliding");
-        println!("μ = {mu}: slip onset at {torque:.3} N m against the Coulomb {predicted:.3} N m ({:+.1} %), sliding friction {:.4} N/N", 100.0 * (torque / predicted - 1.0), ratio);
+        println!("μ = {mu}: sliding friction {ratio:.4} N per N of load");
         assert!(
             (ratio / mu - 1.0).abs() < 0.05,
             "μ = {mu}: sliding friction {ratio:.4} N per N of load"
