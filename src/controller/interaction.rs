@@ -14,7 +14,8 @@
 //! **Platform** (nonlinear PD of the look-ahead point, (4.52)–(4.55)): the point
 //! `X_p = P_w + p (cos θ, sin θ)` is driven to the set point directly below the end effector,
 //! `e_p = X_e − X_p` (4.53), with the desired acceleration `X_p'' = K_p e_p + K_d e_p'` turned into
-//! wheel torques through `J_p⁻¹` (4.52) and the nominal reduced model's wheel rows. For the first
+//! wheel torques through `J_p⁻¹` (4.52) and the nominal reduced model's wheel rows (one
+//! inverse-dynamics pass). For the first
 //! `hold` seconds the set point is `X_p(0)`: the platform holds still while the arm starts tracking;
 //! then the set point moves to below the end effector over `blend` seconds (a C¹ smoothstep).
 //!
@@ -25,7 +26,9 @@
 use super::solve_square;
 use super::{configuration, ControlError, Controller};
 use crate::model::{forward_kinematics, Data, Model};
-use crate::nonholonomic::{reduced_dynamics, ReducedData};
+use crate::nonholonomic::{
+    basis_derivative_times_nu_into, constraint_basis_into, velocity_from_reduced_into, ReducedData,
+};
 use crate::plant::Sensed;
 use crate::report::chapter4::{Arm, ArmParameters, Regressor, PARAMETER_COUNT};
 use crate::trajectory::Desired;
@@ -67,6 +70,10 @@ pub struct Interaction {
     model: Model,
     data: Data,
     reduced: ReducedData,
+    /// Full acceleration `S ν' + S' ν` handed to inverse dynamics.
+    acceleration: DVector<f64>,
+    /// Reduced accelerations ν' asked of the platform and the arm.
+    nu_dot: DVector<f64>,
     gains: InteractionGains,
     frame: usize,
     arm_coordinates: [usize; 3],
@@ -197,6 +204,8 @@ impl Interaction {
         let estimate = nominal * gains.estimate_scale;
         Ok(Self {
             reduced: ReducedData::new(&model),
+            acceleration: DVector::zeros(model.nv()),
+            nu_dot: DVector::zeros(model.nu()),
             data,
             gains,
             frame,
@@ -283,33 +292,36 @@ impl Interaction {
     }
 }
 
-/// Solves `J x = b` for a 3 × 3 `J` on the stack, for several right-hand sides at once, with the
-/// conditioning test and the damped fallback of [`solve_square`]; the error is the smallest
-/// singular value.
-fn solve3<const N: usize>(
-    j: &Matrix3<f64>,
-    rhs: [Vector3<f64>; N],
-    damping: f64,
-) -> Result<[Vector3<f64>; N], f64> {
-    let singular_values = j.svd_unordered(false, false).singular_values;
-    let sigma = singular_values.min();
-    if sigma >= super::SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
-        let lu = j.lu();
-        if let Some(first) = lu.solve(&rhs[0]) {
-            let mut out = [first; N];
-            for (o, b) in out.iter_mut().zip(&rhs).skip(1) {
-                *o = lu.solve(b).unwrap_or(first);
+/// A factored 3 × 3 Jacobian: LU when it is well conditioned (σ_min ≥ [`super::SINGULAR_RATIO`]
+/// σ_max, as [`solve_square`] tests), damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ` when `damping` λ > 0.
+enum Factored3 {
+    Exact(nalgebra::LU<f64, nalgebra::U3, nalgebra::U3>),
+    Damped(nalgebra::Cholesky<f64, nalgebra::U3>, Matrix3<f64>),
+}
+
+impl Factored3 {
+    /// Factors `j` once (one SVD for the conditioning test); the error is the smallest singular value.
+    fn new(j: &Matrix3<f64>, damping: f64) -> Result<Self, f64> {
+        let singular_values = j.svd_unordered(false, false).singular_values;
+        let sigma = singular_values.min();
+        if sigma >= super::SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
+            return Ok(Self::Exact(j.lu()));
+        }
+        if damping > 0.0 {
+            let a = j.transpose() * j + Matrix3::identity() * (damping * damping);
+            if let Some(c) = a.cholesky() {
+                return Ok(Self::Damped(c, j.transpose()));
             }
-            return Ok(out);
+        }
+        Err(sigma)
+    }
+
+    fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Self::Exact(lu) => lu.solve(b).unwrap_or_else(Vector3::zeros),
+            Self::Damped(c, jt) => c.solve(&(jt * b)),
         }
     }
-    if damping > 0.0 {
-        let a = j.transpose() * j + Matrix3::identity() * (damping * damping);
-        if let Some(c) = a.cholesky() {
-            return Ok(rhs.map(|b| c.solve(&(j.transpose() * b))));
-        }
-    }
-    Err(sigma)
 }
 
 fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
@@ -329,7 +341,6 @@ impl Controller for Interaction {
     ) -> Result<DVector<f64>, ControlError> {
         let q = &sensed.q;
         let nu = &sensed.nu;
-        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         forward_kinematics(&self.model, &mut self.data, q);
         let theta = q[2];
         let theta_dot = sensed.v[2];
@@ -367,11 +378,10 @@ impl Controller for Interaction {
             sigma,
             configuration: configuration(&self.model.coordinate_names, q),
         };
-        // q_r' = J⁻¹ x_r' and q_r'' = J⁻¹ (x_r'' − J' q_r') = J⁻¹ x_r'' − J⁻¹ J' (J⁻¹ x_r'), (4.36)–(4.37).
-        let [qr_dot, inv_xr_ddot] =
-            solve3(&j_m, [x_r_dot, x_r_ddot], g.damping).map_err(singular)?;
-        let [correction] = solve3(&j_m, [j_m_dot * qr_dot], g.damping).map_err(singular)?;
-        let qr_ddot = inv_xr_ddot - correction;
+        // q_r' = J⁻¹ x_r' and q_r'' = J⁻¹ (x_r'' − J' q_r'), (4.36)–(4.37), on one factorization.
+        let inverse = Factored3::new(&j_m, g.damping).map_err(singular)?;
+        let qr_dot = inverse.solve(&x_r_dot);
+        let qr_ddot = inverse.solve(&(x_r_ddot - j_m_dot * qr_dot));
         let s = qa_dot - qr_dot;
         // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
         let sg = self.signs;
@@ -448,7 +458,8 @@ impl Controller for Interaction {
             .try_inverse()
             .map(|inv| inv * (x_p_ddot - drift))
             .unwrap_or_default();
-        let mut nu_dot = DVector::zeros(self.model.nu());
+        let nu_dot = &mut self.nu_dot;
+        nu_dot.fill(0.0);
         nu_dot[0] = wheel_acceleration.x;
         nu_dot[1] = wheel_acceleration.y;
         for (k, &c) in self.arm_columns.iter().enumerate() {
@@ -456,7 +467,26 @@ impl Controller for Interaction {
                 nu_dot[c] = qr_ddot[k];
             }
         }
-        let wheel_torques = &self.reduced.mass_matrix * &nu_dot + &self.reduced.bias;
+        // Wheel torques of the nominal model for these reduced accelerations: the wheel rows of
+        // Sᵀ M S ν' + Sᵀ (M S' ν + h) = S_wᵀ RNEA(q, S ν, S ν' + S' ν), one inverse-dynamics pass.
+        let r = &mut self.reduced;
+        constraint_basis_into(&self.model, q, &mut r.basis);
+        velocity_from_reduced_into(&self.model, q, nu, &mut r.velocity);
+        basis_derivative_times_nu_into(&r.velocity, &mut r.basis_rate);
+        self.acceleration.copy_from(&r.basis_rate);
+        self.acceleration.gemv(1.0, &r.basis, nu_dot, 1.0);
+        // The placements of this forward-kinematics pass are still in `data`.
+        let inverse = crate::model::rnea_from_placements(
+            &self.model,
+            &mut self.data,
+            &r.velocity,
+            &self.acceleration,
+            true,
+        );
+        let wheel_torques = [
+            r.basis.column(0).dot(inverse),
+            r.basis.column(1).dot(inverse),
+        ];
         let mut tau = DVector::zeros(self.model.nu());
         tau[0] = wheel_torques[0];
         tau[1] = wheel_torques[1];
