@@ -333,12 +333,6 @@ impl Description {
         current
     }
 
-    /// Index of a wheel joint by name (the right wheel's if the name is unknown).
-    pub fn roles_wheel_joint(&self, name: &str) -> usize {
-        self.joint_index(name)
-            .unwrap_or(self.roles.right_wheel.joint)
-    }
-
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.links.iter().map(|l| l.inertia.mass).sum()

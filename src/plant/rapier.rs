@@ -296,20 +296,20 @@ impl Rapier {
             None,
         );
         let mut wheels = Vec::new();
-        for w in &model.wheels {
+        let zero_poses = description.zero_poses();
+        let roles = [
+            &description.roles.right_wheel,
+            &description.roles.left_wheel,
+        ];
+        for (w, role) in model.wheels.iter().zip(roles) {
             let coordinate = w.coordinate;
+            let link = description.joints[role.joint].child;
             let frame = model
-                .frame_index(
-                    &description.links
-                        [description.joints[description.roles_wheel_joint(&w.name)].child]
-                        .name,
-                )
+                .frame_index(&description.links[link].name)
                 .unwrap_or(0);
             let f = &model.frames[frame];
             // Wheel centre in the wheel link frame (the root-frame centre at the zero configuration).
-            let zero_link = description.zero_poses()
-                [description.joints[description.roles_wheel_joint(&w.name)].child];
-            let center_in_frame = zero_link.inverse().transform_point(&w.center);
+            let center_in_frame = zero_poses[link].inverse().transform_point(&w.center);
             let center_in_body = frames[f.body]
                 .inverse()
                 .transform_point(&f.placement.transform_point(&center_in_frame));
