@@ -10,7 +10,7 @@ use mobman::model::{
     Model,
 };
 use mobman::nonholonomic::{constraint_basis, constraint_matrix, reduced_dynamics, ReducedData};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 fn models() -> Vec<Model> {
     let realistic = Description::from_urdf_file(data("realistic_mm.urdf")).expect("realistic URDF");
@@ -102,7 +102,6 @@ fn mass_matrix_derivative_minus_twice_coriolis_is_skew() {
             let h = rnea(&model, &mut data, &q, &v, &zero) - g;
             let cv = &c * &v;
             assert!((&h - &cv).abs().max() < 1e-11 * scale_of(h.iter(), 1.0));
-            let _ = &zero;
         }
     }
 }
@@ -218,5 +217,4 @@ fn total_mass_and_com_match_the_description() {
     }
     let m = model("report_ch4.urdf", 9.81);
     assert!((m.total_mass() - (90.0 + 10.0 + 12.0)).abs() < 1e-12);
-    let _ = DMatrix::<f64>::zeros(1, 1);
 }

@@ -5,8 +5,26 @@ mod common;
 
 use mobman::description::Description;
 use mobman::model::{crba, Data, Model};
-use mobman::plant::{Analytic, Plant, Rapier, RapierSettings};
+use mobman::plant::{Plant, Rapier, RapierSettings};
 use nalgebra::{DMatrix, DVector};
+
+/// A Rapier plant of `model` at rest at `q0`, dt = 1 ms.
+fn rapier_at(
+    d: &Description,
+    model: &Model,
+    q0: &DVector<f64>,
+    settings: &RapierSettings,
+) -> Rapier {
+    Rapier::new(
+        d,
+        model.clone(),
+        q0,
+        &DVector::zeros(model.nu()),
+        1e-3,
+        settings,
+    )
+    .expect("builds")
+}
 
 fn robot(name: &str) -> (Description, Model) {
     let d = Description::from_urdf_file(common::urdf(name)).expect("loads");
@@ -18,15 +36,7 @@ fn robot(name: &str) -> (Description, Model) {
 fn every_body_has_the_description_mass_com_and_inertia() {
     for name in ["report_ch3.urdf", "report_ch4.urdf"] {
         let (d, model) = robot(name);
-        let mut plant = Rapier::new(
-            &d,
-            model.clone(),
-            &model.neutral(),
-            &DVector::zeros(model.nu()),
-            1e-3,
-            &RapierSettings::default(),
-        )
-        .expect("builds");
+        let mut plant = rapier_at(&d, &model, &model.neutral(), &RapierSettings::default());
         plant.step().expect("step"); // Rapier assembles mass properties in its first step
         let mut total = 0.0;
         for i in 2..model.nv() {
@@ -162,15 +172,7 @@ fn standing_robot_carries_its_weight_and_stays_put() {
 #[test]
 fn sensed_rates_are_the_derivatives_of_the_sensed_coordinates() {
     let (d, model) = robot("report_ch4.urdf");
-    let mut plant = Rapier::new(
-        &d,
-        model.clone(),
-        &model.neutral(),
-        &DVector::zeros(model.nu()),
-        1e-3,
-        &RapierSettings::default(),
-    )
-    .expect("builds");
+    let mut plant = rapier_at(&d, &model, &model.neutral(), &RapierSettings::default());
     plant
         .set_torques(&[3.0, 2.0, 0.5, 20.0, 5.0])
         .expect("torques");
@@ -196,10 +198,4 @@ fn sensed_rates_are_the_derivatives_of_the_sensed_coordinates() {
         }
         previous = now;
     }
-    let _ = Analytic::new(
-        model.clone(),
-        model.neutral(),
-        DVector::zeros(model.nu()),
-        1e-3,
-    );
 }

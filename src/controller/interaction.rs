@@ -78,7 +78,6 @@ pub struct Interaction {
     frame: usize,
     arm_coordinates: [usize; 3],
     arm_columns: [usize; 3],
-    arm_bodies: [usize; 3],
     signs: Vector3<f64>,
     axle_mid: Vector3<f64>,
     forward: Vector3<f64>,
@@ -211,7 +210,6 @@ impl Interaction {
             frame,
             arm_coordinates,
             arm_columns,
-            arm_bodies: arm_coordinates,
             signs,
             axle_mid: mid,
             forward,
@@ -257,7 +255,7 @@ impl Interaction {
         let rt = world[2].rotation.transpose();
         let mut axes = [Vector3::zeros(); 3];
         let mut origins = [Vector3::zeros(); 3];
-        for (k, &b) in self.arm_bodies.iter().enumerate() {
+        for (k, &b) in self.arm_coordinates.iter().enumerate() {
             let axis = match self.model.bodies[b].joint {
                 crate::model::JointModel::Revolute(a) | crate::model::JointModel::Prismatic(a) => {
                     a.into_inner()
@@ -345,7 +343,7 @@ impl Controller for Interaction {
         let theta = q[2];
         let theta_dot = sensed.v[2];
         let root = self.data.world[2];
-        let arm_base = self.data.world[self.arm_bodies[0]].translation;
+        let arm_base = self.data.world[self.arm_coordinates[0]].translation;
         let f = &self.model.frames[self.frame];
         let ee = self.data.world[f.body].compose(&f.placement).translation;
         let root_velocity = Vector3::new(sensed.v[0], sensed.v[1], 0.0);

@@ -235,11 +235,6 @@ impl Analytic {
         let frame = self.model.end_effector?;
         Some(frame_placement(&self.model, &mut self.data, &self.q, frame).translation)
     }
-
-    /// Mechanical power of the torques, `τ_uᵀ ν`, W.
-    pub fn power(&self) -> f64 {
-        self.torque.dot(&self.nu)
-    }
 }
 
 #[derive(Clone, Copy)]

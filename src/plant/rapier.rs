@@ -412,15 +412,6 @@ impl Rapier {
         yaw + turns * std::f64::consts::TAU
     }
 
-    /// Roll and pitch of the platform, rad (zero on flat ground for the analytic model).
-    pub fn tilt(&self) -> (f64, f64) {
-        let Some(pose) = self.root_pose() else {
-            return (0.0, 0.0);
-        };
-        let (roll, pitch, _) = pose.rotation.euler_angles();
-        (roll, pitch)
-    }
-
     /// Mass, centre of mass (in the body frame) and inertia about the centre of mass of the
     /// Rapier body that carries model body `i`, as Rapier holds them.
     pub fn body_mass_properties(&self, i: usize) -> Option<(f64, Vector3<f64>, Matrix3<f64>)> {
