@@ -2,8 +2,8 @@
 //! Run with `cargo bench --bench rapier`; each iteration is 1000 control steps (1 s simulated).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use mobman::plant::{Plant, Rapier};
-use mobman::simulation::{run_loop, Scenario};
+use mobman::plant::{Plant, PlantKind, PlantSetup, Rapier};
+use mobman::simulation::{run, Scenario};
 use std::hint::black_box;
 
 fn scenario(substeps: usize) -> Scenario {
@@ -17,14 +17,14 @@ fn scenario(substeps: usize) -> Scenario {
 }
 
 fn plant(s: &Scenario) -> Rapier {
-    match Rapier::new(
-        &s.description,
-        s.plant_model.clone(),
-        &s.q0,
-        &s.nu0,
-        s.config.simulation.plant_step,
-        &s.config.rapier,
-    ) {
+    let setup = PlantSetup {
+        description: &s.description,
+        model: &s.plant_model,
+        q0: &s.q0,
+        nu0: &s.nu0,
+        step: s.config.simulation.plant_step,
+    };
+    match Rapier::new(&setup, &s.config.rapier) {
         Ok(p) => p,
         Err(e) => panic!("{e}"),
     }
@@ -34,6 +34,9 @@ fn rapier(c: &mut Criterion) {
     for substeps in [1, 4] {
         let s = scenario(substeps);
         let torques = vec![0.5, 0.4, 0.0, 35.0, 10.0];
+        let mut config = s.run_config(PlantKind::Rapier, false);
+        config.duration = 0.999;
+        config.substeps = 1;
         c.bench_function(
             &format!("rapier/bare step x1000 (substeps {substeps})"),
             |b| {
@@ -68,17 +71,8 @@ fn rapier(c: &mut Criterion) {
                         (plant(&s), controller)
                     },
                     |(mut p, mut controller)| {
-                        let outcome = run_loop(
-                            &mut p,
-                            controller.as_mut(),
-                            &s.config.trajectory,
-                            0.999,
-                            1,
-                            None,
-                            "bench",
-                            &[],
-                            false,
-                        );
+                        let outcome =
+                            run(&mut p, controller.as_mut(), &s.config.trajectory, &config);
                         black_box(outcome.log.rows.len())
                     },
                     BatchSize::LargeInput,

@@ -251,7 +251,7 @@ fn sidecar_file_names_roles_and_rejects_typos() {
     assert!((d.roles.right_wheel.radius - 0.11).abs() < 1e-15);
     assert!(d
         .roles
-        .wheels_source
+        .right_wheel_source
         .to_string()
         .contains("bot.mobman.toml"));
     std::fs::write(

@@ -3,12 +3,30 @@
 
 mod common;
 
-use mobman::compare::compare_logs;
+use mobman::compare::{compare_runs, Run};
 use mobman::description::Description;
 use mobman::model::{gravity, Data, Model};
-use mobman::plant::{Plant, Rapier, RapierSettings, SLIDING_SPEED};
-use mobman::simulation::{replay, run_on, Scenario};
+use mobman::plant::{Plant, PlantKind, RapierSettings, SLIDING_SPEED};
+use mobman::simulation::{RunOutcome, Scenario};
 use nalgebra::DVector;
+
+fn compare(a: &RunOutcome, b: &RunOutcome) -> mobman::compare::Comparison {
+    let run = |o: &'static str, r: &RunOutcome| (o, r.log.clone(), r.schema.clone());
+    let (la, lb) = (run("analytic", a), run("rapier", b));
+    compare_runs(
+        Run {
+            log: &la.1,
+            schema: &la.2,
+            label: la.0,
+        },
+        Run {
+            log: &lb.1,
+            schema: &lb.2,
+            label: lb.0,
+        },
+    )
+    .expect("same grid")
+}
 
 fn scenario(name: &str) -> Scenario {
     Scenario::load(format!(
@@ -22,10 +40,10 @@ fn scenario(name: &str) -> Scenario {
 fn rapier_matches_the_no_slip_model_on_the_report_trajectories() {
     for name in ["ch4_sim1", "ch4_sim2", "ch4_sim3"] {
         let s = scenario(name);
-        let a = run_on(&s, "analytic", false).expect("analytic");
-        let b = run_on(&s, "rapier", false).expect("rapier");
+        let a = s.run(PlantKind::Analytic, false).expect("analytic");
+        let b = s.run(PlantKind::Rapier, false).expect("rapier");
         assert_eq!(b.summary.failure, None, "{name}");
-        let c = compare_logs(&a.log, &b.log, "analytic", "rapier").expect("same grid");
+        let c = compare(&a, &b);
         assert!(
             c.platform_position.max < 5e-3,
             "{name}: platform differs by {} m",
@@ -50,14 +68,18 @@ fn rapier_matches_the_no_slip_model_on_the_report_trajectories() {
 #[test]
 fn replayed_torques_move_both_platforms_alike() {
     let s = scenario("ch4_sim3");
-    let recorded = run_on(&s, "analytic", false).expect("analytic").log;
-    let a = replay(&s, &recorded, "recorded", "analytic", 2.0).expect("replay");
-    let b = replay(&s, &recorded, "recorded", "rapier", 2.0).expect("replay");
+    let recorded = s.run(PlantKind::Analytic, false).expect("analytic").log;
+    let a = s
+        .replay(&recorded, "recorded", PlantKind::Analytic, 2.0)
+        .expect("replay");
+    let b = s
+        .replay(&recorded, "recorded", PlantKind::Rapier, 2.0)
+        .expect("replay");
     // The analytic plant reproduces its own run exactly.
     let x = recorded.column("base_x").expect("x");
     let xa = a.log.column("base_x").expect("x");
     assert!(xa.iter().zip(&x).all(|(p, q)| p.to_bits() == q.to_bits()));
-    let c = compare_logs(&a.log, &b.log, "analytic", "rapier").expect("same grid");
+    let c = compare(&a, &b);
     assert!(c.duration >= 2.0 - 1e-9);
     assert!(
         c.platform_position.max < 1e-2,
@@ -89,19 +111,11 @@ fn traction_is_lost_at_the_coulomb_limit() {
             friction: mu,
             ..RapierSettings::default()
         };
-        let mut plant = Rapier::new(
-            &d,
-            model.clone(),
-            &q0,
-            &DVector::zeros(model.nu()),
-            dt,
-            &settings,
-        )
-        .expect("builds");
+        let mut plant = common::rapier(&d, &model, &q0, &DVector::zeros(model.nu()), dt, &settings);
         let mut ideal =
             mobman::plant::Analytic::new(model.clone(), q0.clone(), DVector::zeros(model.nu()), dt)
                 .expect("builds");
-        let names = plant.signal_names();
+        let names: Vec<String> = plant.signals().into_iter().map(|s| s.name).collect();
         let index = |name: &str| names.iter().position(|n| n == name).expect("signal");
         let (load_r, long_r, lat_r) = (
             index("load_right_wheel_joint"),
@@ -120,7 +134,8 @@ fn traction_is_lost_at_the_coulomb_limit() {
             Plant::set_torques(&mut ideal, &t).expect("torques");
             plant.step().expect("step");
             Plant::step(&mut ideal).expect("step");
-            let s = plant.signals();
+            let mut s = Vec::new();
+            plant.signal_values(&mut s);
             let (rate_ideal, rate_rapier) = (ideal.nu()[0], plant.sense().nu[0]);
             let needed = (t[0] - wheel_inertia * (rate_ideal - previous_ideal) / dt) / r;
             let friction_rapier = (t[0] - wheel_inertia * (rate_rapier - previous_rapier) / dt) / r;
@@ -171,14 +186,14 @@ fn every_scenario_runs_on_both_plants() {
     assert!(names.len() >= 11);
     for name in names {
         let s = scenario(&name);
-        for plant in ["analytic", "rapier"] {
-            let outcome = run_on(&s, plant, false).expect("runs");
+        for plant in PlantKind::ALL {
+            let outcome = s.run(plant, false).expect("runs");
             assert_eq!(outcome.summary.failure, None, "{name} on {plant}");
             assert!(
                 (outcome.summary.duration - s.config.simulation.duration).abs() < 1e-6,
                 "{name} on {plant} ran to the end"
             );
-            if plant == "rapier" {
+            if plant == PlantKind::Rapier {
                 assert_eq!(
                     outcome.summary.slip.len(),
                     2,
@@ -189,7 +204,7 @@ fn every_scenario_runs_on_both_plants() {
     }
     // The slippery scenarios do slip; the no-slip ones do not.
     let slip = |name: &str| {
-        let o = run_on(&scenario(name), "rapier", false).expect("runs");
+        let o = scenario(name).run(PlantKind::Rapier, false).expect("runs");
         o.summary.slip.values().map(|w| w.rms).fold(0.0, f64::max)
     };
     assert!(slip("ch5_low_friction") > 1e-2);

@@ -15,15 +15,7 @@ fn rapier_at(
     q0: &DVector<f64>,
     settings: &RapierSettings,
 ) -> Rapier {
-    Rapier::new(
-        d,
-        model.clone(),
-        q0,
-        &DVector::zeros(model.nu()),
-        1e-3,
-        settings,
-    )
-    .expect("builds")
+    common::rapier(d, model, q0, &DVector::zeros(model.nu()), 1e-3, settings)
 }
 
 fn robot(name: &str) -> (Description, Model) {
@@ -84,15 +76,7 @@ fn joint_torque_motors_are_exact() {
     };
     let dt = 1e-6;
     for (k, name) in model.reduced_names.clone().iter().enumerate() {
-        let mut plant = Rapier::new(
-            &d,
-            m0.clone(),
-            &q0,
-            &DVector::zeros(model.nu()),
-            dt,
-            &settings,
-        )
-        .expect("builds");
+        let mut plant = common::rapier(&d, &m0, &q0, &DVector::zeros(model.nu()), dt, &settings);
         let mut tau = vec![0.0; model.nu()];
         tau[k] = 2.5;
         plant.set_torques(&tau).expect("torques");
@@ -125,9 +109,9 @@ fn standing_robot_carries_its_weight_and_stays_put() {
     let mut q0 = model.neutral();
     q0[model.arm[1]] = 0.6155;
     q0[model.arm[2]] = -1.231;
-    let mut plant = Rapier::new(
+    let mut plant = common::rapier(
         &d,
-        model.clone(),
+        &model,
         &q0,
         &DVector::zeros(model.nu()),
         1e-3,
@@ -135,8 +119,7 @@ fn standing_robot_carries_its_weight_and_stays_put() {
             fixed_base: false,
             ..Default::default()
         },
-    )
-    .expect("builds");
+    );
     // Hold the arm with the gravity torques of the analytic model.
     let mut data = Data::new(&model);
     let g = mobman::model::gravity(&model, &mut data, &q0).clone();

@@ -1,11 +1,14 @@
 //! The report's claims, measured on the analytic plant with the scenario files as shipped.
 
-use mobman::simulation::{run_analytic, RunOutcome, Scenario};
+use mobman::plant::PlantKind;
+use mobman::simulation::{RunOutcome, Scenario};
 
 fn run(name: &str) -> RunOutcome {
     let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
-    let outcome = run_analytic(&scenario, false).unwrap_or_else(|e| panic!("{e}"));
+    let outcome = scenario
+        .run(PlantKind::Analytic, false)
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(outcome.summary.failure, None, "{name} stopped early");
     outcome
 }

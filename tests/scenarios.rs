@@ -1,7 +1,8 @@
 //! Scenario files: typos and bad values are errors naming the file, the key and the line; a
 //! run that fails keeps its log; `mobman run` and `mobman plot` write what they promise.
 
-use mobman::simulation::{run_analytic, Scenario};
+use mobman::plant::PlantKind;
+use mobman::simulation::Scenario;
 use std::process::Command;
 
 fn shipped(name: &str) -> String {
@@ -74,12 +75,21 @@ fn bad_values_are_rejected() {
         m.contains("nothere.urdf") && m.contains("cannot read"),
         "{m}"
     );
-    // The one-link controller on the three-link robot does not fit.
-    let m = load_error("ch3_sim1", |t| {
+    // The one-link controller on the three-link robot does not fit: the scenario loads (its
+    // robot can still be replayed or stepped) and the run refuses before its first step.
+    let (_dir, path) = variant("ch3_sim1", |t| {
         t.replace("report_ch3.urdf", "report_ch4.urdf")
             .replace("arm_pitch", "arm_shoulder")
     });
-    assert!(m.contains("exactly three reduced coordinates"), "{m}");
+    let scenario = Scenario::load(&path).expect("loads");
+    let m = scenario
+        .run(PlantKind::Analytic, false)
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        m.contains("exactly three reduced coordinates") && m.contains("ch3_sim1.toml"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -91,7 +101,7 @@ fn a_torque_beyond_the_limit_stops_the_run_and_keeps_the_log() {
         )
     });
     let scenario = Scenario::load(&path).expect("loads");
-    let outcome = run_analytic(&scenario, false).expect("runs");
+    let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
     let failure = outcome.summary.failure.expect("stops");
     assert!(
         failure.contains("torque_limit 50")
@@ -104,10 +114,16 @@ fn a_torque_beyond_the_limit_stops_the_run_and_keeps_the_log() {
 
 #[test]
 fn an_unreachable_target_stops_at_the_singularity_with_a_clear_error() {
-    // The link cannot reach 0.6 m: it turns vertical, where det J = 0.
-    let (_dir, path) = variant("ch3_sim1", |t| t.replace("value = 0.41", "value = 0.6"));
+    // The link cannot reach 0.6 m: it turns vertical, where det J = 0.  On the way the law asks
+    // more than the URDF's 1000 N m of the wheels; the limit is raised to reach the singularity.
+    let (_dir, path) = variant("ch3_sim1", |t| {
+        t.replace("value = 0.41", "value = 0.6").replace(
+            "plant_step = 0.001",
+            "plant_step = 0.001\ntorque_limit = 1e6",
+        )
+    });
     let scenario = Scenario::load(&path).expect("loads");
-    let outcome = run_analytic(&scenario, false).expect("runs");
+    let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
     let failure = outcome.summary.failure.expect("stops");
     assert!(
         failure.contains("at t = ")
@@ -267,22 +283,28 @@ fn both_plants_compare_and_replay_from_the_command_line() {
         .expect("runs");
     assert!(
         !bad.status.success()
-            && String::from_utf8_lossy(&bad.stderr).contains("the plants are analytic and rapier")
+            && String::from_utf8_lossy(&bad.stderr).contains("possible values: analytic, rapier")
     );
 }
 
 #[test]
 fn a_damped_inverse_carries_the_run_through_the_singularity() {
     // The same unreachable target as above, with damping: the link saturates vertical and the
-    // run reaches its end instead of stopping.
+    // run reaches its end instead of stopping (asking up to 54 kN m of the wheels on the way,
+    // so the torque limit is raised).
     let (_dir, path) = variant("ch3_sim1", |t| {
-        t.replace("value = 0.41", "value = 0.6").replace(
-            "k2 = [25.0, 25.0, 25.0]",
-            "k2 = [25.0, 25.0, 25.0]\ndamping = 0.05",
-        )
+        t.replace("value = 0.41", "value = 0.6")
+            .replace(
+                "k2 = [25.0, 25.0, 25.0]",
+                "k2 = [25.0, 25.0, 25.0]\ndamping = 0.05",
+            )
+            .replace(
+                "plant_step = 0.001",
+                "plant_step = 0.001\ntorque_limit = 1e6",
+            )
     });
     let scenario = Scenario::load(&path).expect("loads");
-    let outcome = run_analytic(&scenario, false).expect("runs");
+    let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
     assert_eq!(outcome.summary.failure, None);
     assert!((outcome.summary.duration - 10.0).abs() < 1e-9);
     let z = outcome.log.column("ee_z").expect("z");

@@ -22,7 +22,9 @@
     (elevation, as ERRATA reads (3.16)).
   - Casters: one frictionless front support, a massless sphere of radius 0.03 m, 0.4 m ahead of
     P_w (three-point support). It carries load and adds no traction.
-  - Effort limits (100 N m) are placeholders: the report gives none.
+  - Effort limits: the report gives none. mobman takes URDF effort limits as the default torque
+    limits of a run, so they are set to 1000 N m, far above what any report simulation asks
+    (at most 206 N m, Chapter 3), so that they never bind.
 -->
 <robot name="report_ch3">
   <link name="base_link">
@@ -52,7 +54,7 @@
     <child link="right_wheel"/>
     <origin xyz="0 -0.2 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit effort="100" velocity="100"/>
+    <limit effort="1000" velocity="100"/>
   </joint>
 
   <link name="left_wheel">
@@ -70,7 +72,7 @@
     <child link="left_wheel"/>
     <origin xyz="0 0.2 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit effort="100" velocity="100"/>
+    <limit effort="1000" velocity="100"/>
   </joint>
 
   <link name="caster">
@@ -96,7 +98,7 @@
     <child link="link"/>
     <origin xyz="0.1 0 0.175" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.5" upper="1.5" effort="100" velocity="10"/>
+    <limit lower="-1.5" upper="1.5" effort="1000" velocity="10"/>
   </joint>
 
   <link name="tool"/>

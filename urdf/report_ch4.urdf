@@ -28,7 +28,9 @@
     any, is in m_p. It carries load and adds no traction, so it does not change the no-slip
     dynamics.
   - The end effector is the tip of link 3 (link "tool").
-  - Effort limits (100 N m) are placeholders: the report gives none.
+  - Effort limits: the report gives none. mobman takes URDF effort limits as the default torque
+    limits of a run, so they are set to 1000 N m, far above what any report simulation asks
+    (at most 206 N m, Chapter 3), so that they never bind.
 -->
 <robot name="report_ch4">
   <link name="base_link">
@@ -58,7 +60,7 @@
     <child link="right_wheel"/>
     <origin xyz="0 -0.2 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit effort="100" velocity="100"/>
+    <limit effort="1000" velocity="100"/>
   </joint>
 
   <link name="left_wheel">
@@ -76,7 +78,7 @@
     <child link="left_wheel"/>
     <origin xyz="0 0.2 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit effort="100" velocity="100"/>
+    <limit effort="1000" velocity="100"/>
   </joint>
 
   <link name="caster">
@@ -102,7 +104,7 @@
     <child link="link1"/>
     <origin xyz="0.4 0 0.0375" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159" upper="3.14159" effort="100" velocity="10"/>
+    <limit lower="-3.14159" upper="3.14159" effort="1000" velocity="10"/>
   </joint>
 
   <link name="link2">
@@ -117,7 +119,7 @@
     <child link="link2"/>
     <origin xyz="0 0 0.4" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.5708" upper="1.5708" effort="100" velocity="10"/>
+    <limit lower="-1.5708" upper="1.5708" effort="1000" velocity="10"/>
   </joint>
 
   <link name="link3">
@@ -132,7 +134,7 @@
     <child link="link3"/>
     <origin xyz="0.4 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-2.6" upper="2.6" effort="100" velocity="10"/>
+    <limit lower="-2.6" upper="2.6" effort="1000" velocity="10"/>
   </joint>
 
   <link name="tool"/>

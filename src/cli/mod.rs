@@ -1,12 +1,13 @@
-//! The `mobman` command line: `inspect`, `dynamics` and `step`.
+//! The `mobman` command line: a thin layer over the library that parses flags, maps them onto
+//! library calls and formats the results.
 
+use crate::compare::{cases_table, run_cases, Case, StudyError};
 use crate::description::roles::Named;
 use crate::description::{Description, RoleOverrides, RoleSource};
 use crate::model::{bias, center_of_mass, crba, gravity, Data, Model};
-use crate::nonholonomic::{
-    constraint_basis, constraint_matrix, reduced_dynamics, reduced_from_velocity, ReducedData,
-};
-use crate::plant::Analytic;
+use crate::nonholonomic::{checked_reduced_rates, constraint_basis, reduced_dynamics, ReducedData};
+use crate::plant::PlantKind;
+use crate::simulation::{Scenario, Summary};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Value};
@@ -41,39 +42,44 @@ pub enum Command {
         /// The URDF file.
         urdf: PathBuf,
         /// Generalized coordinates, comma-separated in `inspect`'s order (default: all zero).
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         q: Option<Vec<f64>>,
         /// Full velocities (must satisfy the rolling constraint).
         #[arg(
             long,
             value_delimiter = ',',
-            allow_negative_numbers = true,
+            allow_hyphen_values = true,
             conflicts_with = "nu"
         )]
         v: Option<Vec<f64>>,
         /// Reduced rates ν (right wheel, left wheel, arm joints, other joints).
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         nu: Option<Vec<f64>>,
-        /// Gravity, m/s² along −z.
-        #[arg(long, default_value_t = crate::model::STANDARD_GRAVITY)]
+        /// Gravity g, m/s², acting along −z.
+        #[arg(long, default_value_t = crate::model::STANDARD_GRAVITY, allow_hyphen_values = true)]
         gravity: f64,
         /// Roles named on the command line.
         #[command(flatten)]
         roles: RoleArgs,
     },
-    /// Run a scenario file: writes log.csv, summary.json and the report's figures into --out.
+    /// Run a scenario file: writes log.csv, signals.json, summary.json and the report's
+    /// figures into --out. Several plants (`--plant analytic,rapier`) run one after the other
+    /// into --out/<plant>, each compared with the first.
     Run {
         /// The scenario (TOML).
         scenario: PathBuf,
-        /// Which plant to drive.
-        #[arg(long, default_value = "analytic")]
-        plant: String,
+        /// Which plants to drive, comma-separated.
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "analytic")]
+        plant: Vec<PlantKind>,
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
         /// Skip the figures.
         #[arg(long)]
         no_plots: bool,
+        /// Roles named on the command line (they win over the scenario's [robot.roles]).
+        #[command(flatten)]
+        roles: RoleArgs,
     },
     /// Compare two runs of one scenario (e.g. out/analytic and out/rapier): prints the
     /// differences and writes comparison.json and overlay figures.
@@ -91,18 +97,22 @@ pub enum Command {
     Replay {
         /// The log.csv to replay.
         log: PathBuf,
-        /// The scenario the log was recorded with.
+        /// The scenario the log was recorded with (its robot, initial state and plant settings;
+        /// its controller is not used).
         #[arg(long)]
         scenario: PathBuf,
         /// Which plant.
-        #[arg(long, default_value = "rapier")]
-        plant: String,
+        #[arg(long, value_enum, default_value = "rapier")]
+        plant: PlantKind,
         /// Seconds to replay.
         #[arg(long, default_value_t = 2.0)]
         duration: f64,
-        /// Output folder.
-        #[arg(long, default_value = "out/replay")]
-        out: PathBuf,
+        /// Output folder (default: `replay_<plant>` beside the log).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Roles named on the command line.
+        #[command(flatten)]
+        roles: RoleArgs,
     },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
@@ -115,22 +125,22 @@ pub enum Command {
         /// The URDF file.
         urdf: PathBuf,
         /// Torques on the reduced coordinates (right wheel, left wheel, arm joints, …), N m.
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         torques: Option<Vec<f64>>,
         /// Initial reduced rates ν.
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         nu: Option<Vec<f64>>,
         /// Simulated time, s.
-        #[arg(long, default_value_t = 2.0)]
+        #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
         duration: f64,
         /// Integration step, s.
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
         dt: f64,
         /// Print a row every this many seconds.
-        #[arg(long, default_value_t = 0.25)]
+        #[arg(long, default_value_t = 0.25, allow_hyphen_values = true)]
         every: f64,
-        /// Gravity, m/s² along −z.
-        #[arg(long, default_value_t = crate::model::STANDARD_GRAVITY)]
+        /// Gravity g, m/s², acting along −z.
+        #[arg(long, default_value_t = crate::model::STANDARD_GRAVITY, allow_hyphen_values = true)]
         gravity: f64,
         /// Roles named on the command line.
         #[command(flatten)]
@@ -148,7 +158,7 @@ pub struct RoleArgs {
     #[arg(long)]
     pub left_wheel: Option<String>,
     /// The wheel radius, m (for wheels with mesh collisions).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wheel_radius: Option<f64>,
     /// The end-effector link.
     #[arg(long)]
@@ -197,10 +207,9 @@ pub enum CliError {
     /// A scenario is wrong.
     #[error(transparent)]
     Scenario(#[from] crate::simulation::ScenarioError),
-    /// A run stopped early (its outputs were written).
-    #[error(
-        "{summary}\nerror: the run stopped early: {reason}\n(the log up to that point is in {dir})"
-    )]
+    /// A run stopped early (its outputs were written); `summary` is what to print on standard
+    /// output before the error.
+    #[error("the run stopped early: {reason}\n(the log up to that point is in {dir})")]
     RunFailed {
         /// The printed summary.
         summary: String,
@@ -212,6 +221,30 @@ pub enum CliError {
     /// Writing outputs failed.
     #[error("{0}")]
     Output(String),
+    /// The rolling constraint does not allow a given velocity.
+    #[error("--v: {0}")]
+    Constraint(#[from] crate::nonholonomic::ConstraintViolation),
+}
+
+impl From<StudyError> for CliError {
+    fn from(e: StudyError) -> Self {
+        match e {
+            StudyError::Scenario(e) => CliError::Scenario(e),
+            StudyError::Output(e) => CliError::Output(e),
+        }
+    }
+}
+
+/// `Ok` for a finite gravity g ≥ 0.
+fn check_gravity(g: f64) -> Result<(), CliError> {
+    if g.is_finite() && g >= 0.0 {
+        Ok(())
+    } else {
+        Err(CliError::Argument(format!(
+            "--gravity {g}: give g ≥ 0, the magnitude of gravity in m/s² (it acts along −z; 9.81 \
+             on Earth, 0 for none)"
+        )))
+    }
 }
 
 /// Runs a parsed command line, returning what to print on standard output.
@@ -234,6 +267,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             gravity,
             roles,
         } => {
+            check_gravity(*gravity)?;
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
             let value = dynamics(&model, q.as_deref(), v.as_deref(), nu.as_deref())?;
@@ -244,7 +278,11 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             plant,
             out,
             no_plots,
-        } => run_scenario(scenario, plant, out, !*no_plots),
+            roles,
+        } => {
+            let scenario = Scenario::load_with(scenario, &roles.overrides())?;
+            run_scenario(&scenario, plant, out, !*no_plots)
+        }
         Command::Compare { a, b, out } => {
             let c = crate::compare::compare_dirs(a, b).map_err(CliError::Output)?;
             let out = out
@@ -263,23 +301,29 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             plant,
             duration,
             out,
+            roles,
         } => {
-            let scenario = crate::simulation::Scenario::load(scenario)?;
-            let recorded = crate::simulation::Log::read_csv(log).map_err(CliError::Output)?;
-            let outcome = crate::simulation::replay(
-                &scenario,
-                &recorded,
-                &log.display().to_string(),
-                plant,
-                *duration,
-            )?;
-            crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
-            let mut text = summary_text(&outcome.summary);
+            if !(*duration > 0.0 && duration.is_finite()) {
+                return Err(CliError::Argument(format!(
+                    "--duration {duration}: give a positive time in seconds"
+                )));
+            }
+            let scenario = Scenario::load_with(scenario, &roles.overrides())?;
+            let recorded = crate::log::Log::read_csv(log).map_err(CliError::Output)?;
+            let outcome =
+                scenario.replay(&recorded, &log.display().to_string(), *plant, *duration)?;
+            let out = out.clone().unwrap_or_else(|| {
+                log.parent()
+                    .unwrap_or(std::path::Path::new("."))
+                    .join(format!("replay_{plant}"))
+            });
+            crate::simulation::write_outputs(&outcome, &out).map_err(CliError::Output)?;
+            let mut text = outcome.summary.text();
             text += &format!(
-                "  wrote the replay's log.csv and summary.json into {}\n",
+                "  wrote the replay's log.csv, signals.json and summary.json into {}\n",
                 out.display()
             );
-            finish(&outcome, text, out)
+            finish(&outcome.summary, text, &out)
         }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
@@ -299,6 +343,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             gravity,
             roles,
         } => {
+            check_gravity(*gravity)?;
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
             step(
@@ -340,8 +385,8 @@ pub fn inspect(d: &Description) -> Value {
         "robot": d.robot_name,
         "file": d.source,
         "root_link": d.links[d.root].name,
-        "right_wheel": {"joint": d.joints[r.right_wheel.joint].name, "source": source(&r.wheels_source)},
-        "left_wheel": {"joint": d.joints[r.left_wheel.joint].name, "source": source(&r.wheels_source)},
+        "right_wheel": {"joint": d.joints[r.right_wheel.joint].name, "source": source(&r.right_wheel_source)},
+        "left_wheel": {"joint": d.joints[r.left_wheel.joint].name, "source": source(&r.left_wheel_source)},
         "wheel_radius": {"value": r.right_wheel.radius, "left": r.left_wheel.radius, "source": source(&r.radius_source)},
         "axle_width": 2.0 * model.half_axle_width(),
         "base_height": if model.base_height.abs() < 1e-12 { 0.0 } else { model.base_height },
@@ -502,25 +547,7 @@ pub fn dynamics(
     let (v, nu) = match (v, nu) {
         (Some(v), _) => {
             let v = sized("v", v, &model.coordinate_names)?;
-            let nu = reduced_from_velocity(model, &v);
-            let residual = &v - &s * &nu;
-            let worst = residual.abs().max();
-            if worst > 1e-9 * v.abs().max().max(1.0) {
-                let a = constraint_matrix(model, &q) * &v;
-                let (i, _) = residual.iter().enumerate().fold((0, 0.0), |b, (i, x)| {
-                    if x.abs() > b.1 {
-                        (i, x.abs())
-                    } else {
-                        b
-                    }
-                });
-                return Err(CliError::Argument(format!(
-                    "--v does not satisfy the rolling constraint: A(q) v = ({:.3e}, {:.3e}, {:.3e}) \
-                     (lateral, right wheel, left wheel; m/s), and {} differs by {:.3e} from the \
-                     velocity the wheel and joint rates allow; give --nu instead, or v = S(q) ν",
-                    a[0], a[1], a[2], model.coordinate_names[i], residual[i]
-                )));
-            }
+            let nu = checked_reduced_rates(model, &q, &v)?;
             (v, nu)
         }
         (None, Some(nu)) => {
@@ -560,9 +587,17 @@ pub fn step(
     dt: f64,
     every: f64,
 ) -> Result<String, CliError> {
-    if !(duration > 0.0 && duration.is_finite()) {
+    for (flag, value) in [("duration", duration), ("dt", dt), ("every", every)] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(CliError::Argument(format!(
+                "--{flag} {value}: give a positive time in seconds"
+            )));
+        }
+    }
+    if dt > duration {
         return Err(CliError::Argument(format!(
-            "--duration must be positive, not {duration}"
+            "--dt {dt} is longer than --duration {duration}: the run would have no step; give a \
+             step of at most the duration"
         )));
     }
     let torques = match torques {
@@ -573,12 +608,8 @@ pub fn step(
         Some(n) => sized("nu", n, &model.reduced_names)?,
         None => DVector::zeros(model.nu()),
     };
-    let mut plant = Analytic::new(model.clone(), model.neutral(), nu, dt)?;
-    plant.set_torques(torques.as_slice())?;
-    let steps = (duration / dt).round() as usize;
-    let every_steps = ((every / dt).round() as usize).max(1);
-    let e0 = plant.energy();
-    let mut work = 0.0;
+    let rows =
+        crate::simulation::open_loop::energy_balance(model, &torques, &nu, duration, dt, every)?;
     let mut out = format!(
         "{} on the analytic (no-slip) plant, dt = {dt} s, torques ({}) = ({})\n",
         model.name,
@@ -593,153 +624,113 @@ pub fn step(
         "{:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n",
         "t [s]", "x [m]", "y [m]", "yaw [deg]", "energy [J]", "work [J]"
     );
-    let row = |plant: &mut Analytic, work: f64| {
-        let q = plant.q().clone();
-        format!(
+    for r in &rows {
+        out += &format!(
             "{:>8.3} {:>10.5} {:>10.5} {:>10.4} {:>12.6} {:>12.6}\n",
-            plant.time(),
-            q[0],
-            q[1],
-            q[2].to_degrees(),
-            plant.energy() - e0,
-            work
-        )
-    };
-    out += &row(&mut plant, 0.0);
-    for k in 1..=steps {
-        let before: Vec<f64> = model
-            .reduced_coordinates
-            .iter()
-            .map(|&c| plant.q()[c])
-            .collect();
-        plant.step()?;
-        for (i, &c) in model.reduced_coordinates.iter().enumerate() {
-            work += torques[i] * (plant.q()[c] - before[i]);
-        }
-        if k % every_steps == 0 || k == steps {
-            out += &row(&mut plant, work);
-        }
+            r.time,
+            r.x,
+            r.y,
+            r.yaw.to_degrees(),
+            r.energy_change,
+            r.work
+        );
     }
-    let change = plant.energy() - e0;
-    out += &format!(
-        "energy change {change:.9} J, work of the torques {work:.9} J, difference {:.3e} J\n",
-        (change - work).abs()
-    );
+    if let Some(last) = rows.last() {
+        out += &format!(
+            "energy change {:.9} J, work of the torques {:.9} J, difference {:.3e} J\n",
+            last.energy_change,
+            last.work,
+            (last.energy_change - last.work).abs()
+        );
+    }
     Ok(out)
 }
 
-/// A short printed summary of a run.
-pub fn summary_text(summary: &crate::simulation::Summary) -> String {
-    let mm = |x: f64| format!("{:.3} mm", x * 1e3);
-    let mut out = format!(
-        "{} on the {} plant: {:.3} s, {} control steps\n",
-        summary.scenario, summary.plant, summary.duration, summary.control_steps
-    );
-    out += &format!(
-        "  end-effector error: rms {} (x {}, y {}, z {}), max {}, final {}\n",
-        mm(summary.rms_error),
-        mm(summary.rms_error_xyz[0]),
-        mm(summary.rms_error_xyz[1]),
-        mm(summary.rms_error_xyz[2]),
-        mm(summary.max_error),
-        mm(summary.final_error)
-    );
-    out += &format!(
-        "  below 1 mm from t = {}\n",
-        summary
-            .convergence_time_1mm
-            .map_or("never".to_string(), |t| format!("{t:.3} s"))
-    );
-    let torques: Vec<String> = summary
-        .max_torque
-        .iter()
-        .map(|(k, v)| format!("{k} {v:.2}"))
-        .collect();
-    out += &format!("  max |torque| [N m]: {}\n", torques.join(", "));
-    out
-}
-
+/// `mobman run`: one plant into `out`, or several into `out/<plant>`, each compared with the
+/// first (into `out` for two plants, `out/<first>_vs_<other>` for more).
 fn run_scenario(
-    path: &std::path::Path,
-    plant: &str,
+    scenario: &Scenario,
+    plants: &[PlantKind],
     out: &std::path::Path,
     plots: bool,
 ) -> Result<String, CliError> {
-    let scenario = crate::simulation::Scenario::load(path)?;
-    let plants: Vec<&str> = plant
-        .split(',')
-        .map(str::trim)
-        .filter(|p| !p.is_empty())
+    let mut plants = plants.to_vec();
+    plants.dedup();
+    if let [plant] = plants.as_slice() {
+        let outcome = scenario.run(*plant, true)?;
+        crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
+        let mut text = outcome.summary.text();
+        if plots {
+            let files = crate::plot::plot_run(out).map_err(CliError::Output)?;
+            text += &format!(
+                "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
+                files.len(),
+                out.display()
+            );
+        } else {
+            text += &format!(
+                "  wrote log.csv, signals.json and summary.json into {}\n",
+                out.display()
+            );
+        }
+        return finish(&outcome.summary, text, out);
+    }
+    let first = plants.first().copied().unwrap_or(PlantKind::Analytic);
+    let cases: Vec<Case> = plants
+        .iter()
+        .map(|&p| Case {
+            label: scenario.config.plant_settings().label(p),
+            scenario,
+            plant: p,
+            dir: out.join(p.name()),
+            comparison_dir: if plants.len() == 2 {
+                out.to_path_buf()
+            } else {
+                out.join(format!("{first}_vs_{p}"))
+            },
+        })
         .collect();
-    if let Some(bad) = plants.iter().find(|p| !["analytic", "rapier"].contains(p)) {
-        return Err(CliError::Argument(format!(
-            "--plant {bad}: unknown plant; the plants are analytic and rapier"
-        )));
+    let results = run_cases(&cases, plots, true)?;
+    let mut text = String::new();
+    for r in &results {
+        text += &r.outcome.summary.text();
     }
-    if plants.len() > 1 {
-        let mut text = String::new();
-        let mut dirs = Vec::new();
-        let mut failures = Vec::new();
-        for p in &plants {
-            let dir = out.join(p);
-            match run_scenario(path, p, &dir, plots) {
-                Ok(t) => text += &t,
-                Err(CliError::RunFailed {
-                    summary, reason, ..
-                }) => {
-                    text += &summary;
-                    failures.push(format!("{p}: {reason}"));
-                }
-                Err(e) => return Err(e),
-            }
-            dirs.push(dir);
+    for (r, case) in results.iter().zip(&cases) {
+        if let Some(c) = &r.comparison {
+            text += &c.text();
+            text += &format!(
+                "  wrote the comparison (comparison.json and overlay figures) into {}\n",
+                case.comparison_dir.display()
+            );
         }
-        let comparison =
-            crate::compare::compare_dirs(&dirs[0], &dirs[1]).map_err(CliError::Output)?;
-        text += &comparison.text();
-        crate::compare::write_comparison(&comparison, &dirs[0], &dirs[1], out)
-            .map_err(CliError::Output)?;
-        text += &format!(
-            "  wrote the comparison (comparison.json and overlay figures) into {}\n",
-            out.display()
-        );
-        if !failures.is_empty() {
-            return Err(CliError::RunFailed {
-                summary: text,
-                reason: failures.join("; "),
-                dir: out.display().to_string(),
-            });
-        }
-        return Ok(text);
     }
-    let outcome = crate::simulation::run_on(
-        &scenario,
-        plants.first().copied().unwrap_or("analytic"),
-        true,
-    )?;
-    crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
-    let mut text = summary_text(&outcome.summary);
-    if plots {
-        let files = crate::plot::plot_run(out).map_err(CliError::Output)?;
-        text += &format!(
-            "  wrote log.csv, summary.json and {} figures into {}\n",
-            files.len(),
-            out.display()
-        );
+    text += "\n";
+    text += &cases_table(&results);
+    let failures: Vec<String> = results
+        .iter()
+        .filter_map(|r| {
+            r.outcome
+                .summary
+                .failure
+                .as_ref()
+                .map(|f| format!("{}: {f}", r.outcome.summary.plant))
+        })
+        .collect();
+    if failures.is_empty() {
+        Ok(text)
     } else {
-        text += &format!("  wrote log.csv and summary.json into {}\n", out.display());
+        Err(CliError::RunFailed {
+            summary: text,
+            reason: failures.join("; "),
+            dir: out.display().to_string(),
+        })
     }
-    finish(&outcome, text, out)
 }
 
 /// The printed text of a run, or the error that says why it stopped early (after its outputs
 /// were written).
-fn finish(
-    outcome: &crate::simulation::RunOutcome,
-    text: String,
-    out: &std::path::Path,
-) -> Result<String, CliError> {
-    match &outcome.summary.failure {
+fn finish(summary: &Summary, text: String, out: &std::path::Path) -> Result<String, CliError> {
+    match &summary.failure {
         Some(reason) => Err(CliError::RunFailed {
             summary: text,
             reason: reason.clone(),

@@ -2,8 +2,14 @@
 //! plant): differences of the end-effector path, platform position and heading, wheel angles and
 //! torques, the tracking of each, and the slip the contact plant saw; overlay figures.
 
+mod study;
+
+pub use study::{cases_table, run_cases, Case, CaseResult, StudyError};
+
+use crate::log::{JointRole, Log, Schema, SignalKind, SlipDirection};
 use crate::plot::{save, series, Figure, Series};
-use crate::simulation::Log;
+use crate::simulation::read_run;
+use crate::simulation::summary::vectors;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -68,6 +74,8 @@ pub struct Comparison {
     pub tracking_b: Difference,
     /// Slip per wheel of whichever run has slip signals (B if both).
     pub slip: BTreeMap<String, WheelSlip>,
+    /// Why the two runs may not be comparable (different scenarios), if they may not.
+    pub warning: Option<String>,
 }
 
 impl Comparison {
@@ -78,6 +86,9 @@ impl Comparison {
             "comparison of {} against {} over {:.3} s\n",
             self.b, self.a, self.duration
         );
+        if let Some(w) = &self.warning {
+            out += &format!("  warning: {w}\n");
+        }
         out += &format!("  end-effector path      {}\n", mm(&self.end_effector));
         out += &format!("  platform position      {}\n", mm(&self.platform_position));
         out += &format!(
@@ -111,22 +122,41 @@ impl Comparison {
     }
 }
 
-fn label(dir: &Path) -> String {
-    let summary = std::fs::read_to_string(dir.join("summary.json")).ok();
-    let plant = summary
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["plant"].as_str().map(str::to_string))
-        .unwrap_or_else(|| "run".to_string());
-    format!("{} ({plant})", dir.display())
+/// One run to compare: its log, schema and a label (`out/rapier (rapier)`).
+#[derive(Clone, Copy, Debug)]
+pub struct Run<'a> {
+    /// The log.
+    pub log: &'a Log,
+    /// What its columns are.
+    pub schema: &'a Schema,
+    /// How it is named in the table and the figures.
+    pub label: &'a str,
 }
 
-/// Compares two logs of the same scenario (same control steps).
-pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Comparison, String> {
-    let col = |log: &Log, name: &str, which: &str| {
-        log.column(name)
-            .ok_or_else(|| format!("{which}: the log has no column '{name}'"))
-    };
-    let (ta, tb) = (col(a, "t", label_a)?, col(b, "t", label_b)?);
+impl Run<'_> {
+    fn column(&self, kind: &SignalKind, n: usize) -> Result<Vec<f64>, String> {
+        let i = self
+            .schema
+            .index_of(kind)
+            .ok_or_else(|| format!("{}: the log has no {kind:?} column", self.label))?;
+        Ok(self.log.rows[..n].iter().map(|r| r[i]).collect())
+    }
+
+    fn base(&self, name: &str, n: usize) -> Result<Vec<f64>, String> {
+        let i = self
+            .schema
+            .index_of_name(name)
+            .ok_or_else(|| format!("{}: the log has no column '{name}'", self.label))?;
+        Ok(self.log.rows[..n].iter().map(|r| r[i]).collect())
+    }
+}
+
+/// Compares two runs of the same scenario (same control steps).
+pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, String> {
+    let (ta, tb) = (
+        a.column(&SignalKind::Time, a.log.rows.len())?,
+        b.column(&SignalKind::Time, b.log.rows.len())?,
+    );
     let n = ta.len().min(tb.len());
     if n == 0 {
         return Err("one of the logs is empty".to_string());
@@ -139,19 +169,9 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
             i + 2
         ));
     }
-    let get = |log: &Log, name: &str, which: &str| -> Result<Vec<f64>, String> {
-        Ok(col(log, name, which)?[..n].to_vec())
-    };
-    let vec3 = |log: &Log, prefix: &str, which: &str| -> Result<Vec<[f64; 3]>, String> {
-        let (x, y, z) = (
-            get(log, &format!("{prefix}_x"), which)?,
-            get(log, &format!("{prefix}_y"), which)?,
-            get(log, &format!("{prefix}_z"), which)?,
-        );
-        Ok((0..n).map(|i| [x[i], y[i], z[i]]).collect())
-    };
     let norm = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    let (ea, eb) = (vec3(a, "ee", label_a)?, vec3(b, "ee", label_b)?);
+    let ee = |r: &Run| vectors(r.log, r.schema, |axis| SignalKind::EndEffector { axis });
+    let (ea, eb) = (ee(&a), ee(&b));
     let end_effector = Difference::of((0..n).map(|i| {
         norm(&[
             ea[i][0] - eb[i][0],
@@ -159,48 +179,45 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
             ea[i][2] - eb[i][2],
         ])
     }));
-    let (xa, ya) = (get(a, "base_x", label_a)?, get(a, "base_y", label_a)?);
-    let (xb, yb) = (get(b, "base_x", label_b)?, get(b, "base_y", label_b)?);
-    let platform_position =
-        Difference::of((0..n).map(|i| ((xa[i] - xb[i]).powi(2) + (ya[i] - yb[i]).powi(2)).sqrt()));
-    let (ha, hb) = (get(a, "base_yaw", label_a)?, get(b, "base_yaw", label_b)?);
+    let platform_position = Difference::of(platform_drift(a, b, n)?.into_iter());
+    let (ha, hb) = (a.base("base_yaw", n)?, b.base("base_yaw", n)?);
     let heading_deg = Difference::of((0..n).map(|i| (hb[i] - ha[i]).to_degrees()));
     let mut torques = BTreeMap::new();
     let mut wheel_angles = BTreeMap::new();
-    let summary_wheels = |log: &Log| -> Vec<String> {
-        log.columns
-            .iter()
-            .filter_map(|c| c.strip_prefix("slip_long_").map(str::to_string))
-            .collect()
-    };
-    for name in a.columns.iter().filter(|c| c.starts_with("tau_")) {
-        let joint = &name[4..];
-        if let (Ok(p), Ok(q)) = (get(a, name, label_a), get(b, name, label_b)) {
-            torques.insert(
-                joint.to_string(),
-                Difference::of((0..n).map(|i| q[i] - p[i])),
-            );
+    for (_, signal) in a.schema.find(|k| matches!(k, SignalKind::Torque { .. })) {
+        let (p, q) = (a.column(&signal.kind, n), b.column(&signal.kind, n));
+        let SignalKind::Torque { joint, role } = &signal.kind else {
+            continue;
+        };
+        if let (Ok(p), Ok(q)) = (p, q) {
+            torques.insert(joint.clone(), Difference::of((0..n).map(|i| q[i] - p[i])));
         }
-    }
-    // Wheel angles: the first two reduced coordinates (the torque columns' first two).
-    let wheels: Vec<String> = a
-        .columns
-        .iter()
-        .filter_map(|c| c.strip_prefix("tau_").map(str::to_string))
-        .take(2)
-        .collect();
-    for w in &wheels {
-        if let (Ok(p), Ok(q)) = (get(a, w, label_a), get(b, w, label_b)) {
-            wheel_angles.insert(w.clone(), Difference::of((0..n).map(|i| q[i] - p[i])));
+        if *role == JointRole::Wheel {
+            if let (Ok(p), Ok(q)) = (a.base(joint, n), b.base(joint, n)) {
+                wheel_angles.insert(joint.clone(), Difference::of((0..n).map(|i| q[i] - p[i])));
+            }
         }
     }
     let mut slip = BTreeMap::new();
-    for (log, which) in [(a, label_a), (b, label_b)] {
-        for wheel in summary_wheels(log) {
-            let long = get(log, &format!("slip_long_{wheel}"), which)?;
-            let lat = get(log, &format!("slip_lat_{wheel}"), which)?;
-            let sliding = get(log, &format!("sliding_{wheel}"), which)?;
-            let load = get(log, &format!("load_{wheel}"), which)?;
+    for run in [a, b] {
+        for wheel in run.schema.slipping_wheels() {
+            let get = |kind: SignalKind| run.column(&kind, n);
+            let long = get(SignalKind::WheelSlip {
+                wheel: wheel.clone(),
+                direction: SlipDirection::Longitudinal,
+            })?;
+            let lat = get(SignalKind::WheelSlip {
+                wheel: wheel.clone(),
+                direction: SlipDirection::Lateral,
+            })?;
+            let sliding = get(SignalKind::WheelSliding {
+                wheel: wheel.clone(),
+            })
+            .unwrap_or_default();
+            let load = get(SignalKind::WheelLoad {
+                wheel: wheel.clone(),
+            })
+            .unwrap_or_default();
             slip.insert(
                 wheel.clone(),
                 WheelSlip {
@@ -214,136 +231,185 @@ pub fn compare_logs(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Result<Co
             );
         }
     }
-    let (err_a, err_b) = (vec3(a, "ee_err", label_a)?, vec3(b, "ee_err", label_b)?);
+    let error = |r: &Run| {
+        vectors(r.log, r.schema, |axis| SignalKind::EndEffectorError {
+            axis,
+        })
+    };
+    let (err_a, err_b) = (error(&a), error(&b));
     Ok(Comparison {
-        a: label_a.to_string(),
-        b: label_b.to_string(),
+        a: a.label.to_string(),
+        b: b.label.to_string(),
         duration: ta[n - 1],
         end_effector,
         platform_position,
         heading_deg,
         wheel_angles,
         torques,
-        tracking_a: Difference::of(err_a.iter().map(norm)),
-        tracking_b: Difference::of(err_b.iter().map(norm)),
+        tracking_a: Difference::of(err_a[..n].iter().map(norm)),
+        tracking_b: Difference::of(err_b[..n].iter().map(norm)),
         slip,
+        warning: None,
     })
 }
 
-/// Compares two run folders.
-pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
-    let la = Log::read_csv(&a.join("log.csv"))?;
-    let lb = Log::read_csv(&b.join("log.csv"))?;
-    compare_logs(&la, &lb, &label(a), &label(b))
+/// Distance between the two platforms' root frames at each of the first `n` control steps, m.
+fn platform_drift(a: Run, b: Run, n: usize) -> Result<Vec<f64>, String> {
+    let (xa, ya) = (a.base("base_x", n)?, a.base("base_y", n)?);
+    let (xb, yb) = (b.base("base_x", n)?, b.base("base_y", n)?);
+    Ok((0..n)
+        .map(|i| ((xa[i] - xb[i]).powi(2) + (ya[i] - yb[i]).powi(2)).sqrt())
+        .collect())
 }
 
-/// Writes `comparison.json` and overlay figures into `out`.
+fn label(dir: &Path, summary: &serde_json::Value) -> String {
+    format!(
+        "{} ({})",
+        dir.display(),
+        summary["plant"].as_str().unwrap_or("run")
+    )
+}
+
+/// Compares two run folders; warns when they are runs of different scenarios.
+pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
+    let (la, sa, summary_a) = read_run(a)?;
+    let (lb, sb, summary_b) = read_run(b)?;
+    let (label_a, label_b) = (label(a, &summary_a), label(b, &summary_b));
+    let mut c = compare_runs(
+        Run {
+            log: &la,
+            schema: &sa,
+            label: &label_a,
+        },
+        Run {
+            log: &lb,
+            schema: &sb,
+            label: &label_b,
+        },
+    )?;
+    let scenario = |s: &serde_json::Value| s["scenario"].as_str().unwrap_or("").to_string();
+    if scenario(&summary_a) != scenario(&summary_b) {
+        c.warning = Some(format!(
+            "the runs are of different scenarios ({} and {}): their differences mix the \
+             scenarios with the plants",
+            scenario(&summary_a),
+            scenario(&summary_b)
+        ));
+    }
+    Ok(c)
+}
+
+/// Writes `comparison.json` and overlay figures of the run folders `a` and `b` into `out`.
 pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let json = serde_json::to_string_pretty(c).map_err(|e| e.to_string())?;
     std::fs::write(out.join("comparison.json"), json + "\n")
         .map_err(|e| format!("{}: {e}", out.display()))?;
-    let la = Log::read_csv(&a.join("log.csv"))?;
-    let lb = Log::read_csv(&b.join("log.csv"))?;
-    for figure in overlay_figures(&la, &lb, &c.a, &c.b) {
+    let (la, sa, summary_a) = read_run(a)?;
+    let (lb, sb, summary_b) = read_run(b)?;
+    let title = |s: &serde_json::Value| crate::plot::run_title(s);
+    let figures = overlay_figures(
+        Run {
+            log: &la,
+            schema: &sa,
+            label: &title(&summary_a),
+        },
+        Run {
+            log: &lb,
+            schema: &sb,
+            label: &title(&summary_b),
+        },
+    )?;
+    for figure in figures {
         save(&figure, out)?;
     }
     Ok(())
 }
 
-fn figure(
-    name: &str,
-    title: &str,
-    x: &str,
-    y: &str,
-    series: Vec<Option<Series>>,
-    equal_axes: bool,
-) -> Figure {
-    Figure {
-        name: name.into(),
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        series: series.into_iter().flatten().collect(),
-        equal_axes,
-    }
-}
-
-/// Overlays of two runs: end-effector path, platform path, heading, z error, slip.
-pub fn overlay_figures(a: &Log, b: &Log, label_a: &str, label_b: &str) -> Vec<Figure> {
+/// Overlays of two runs (labelled by scenario and plant): end-effector path, platform path,
+/// heading, z error, the platforms' drift apart over time, and the slip of either.
+pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, String> {
     let short = |l: &str| {
-        l.rsplit('(')
-            .next()
-            .map_or(l.to_string(), |s| s.trim_end_matches(')').to_string())
+        l.split_once(" (")
+            .map_or(l.to_string(), |(_, p)| p.trim_end_matches(')').to_string())
     };
-    let (na, nb) = (short(label_a), short(label_b));
+    let (na, nb) = (short(a.label), short(b.label));
+    let scenario = a.label.split(" (").next().unwrap_or("run");
+    let title = |what: &str| format!("{scenario}: {what}, {na} against {nb}");
     let deg = 180.0 / std::f64::consts::PI;
+    let n = a.log.rows.len().min(b.log.rows.len());
+    let t = a.column(&SignalKind::Time, n)?;
+    let drift = platform_drift(a, b, n)?;
     let mut figures = vec![
-        figure(
+        Figure::new(
             "overlay_xy",
-            "end effector in the horizontal plane",
-            "x [m]",
-            "y [m]",
+            &title("end effector in the horizontal plane"),
+            ("x [m]", "y [m]"),
             vec![
-                series(a, "ee_des_x", "ee_des_y", "desired", 1.0),
-                series(a, "ee_x", "ee_y", &na, 1.0),
-                series(b, "ee_x", "ee_y", &nb, 1.0),
+                series(a.log, "ee_des_x", "ee_des_y", "desired", 1.0).map(Series::dashed),
+                series(a.log, "ee_x", "ee_y", &na, 1.0),
+                series(b.log, "ee_x", "ee_y", &nb, 1.0),
             ],
             true,
         ),
-        figure(
+        Figure::new(
             "overlay_platform",
-            "platform (root frame) path",
-            "x [m]",
-            "y [m]",
+            &title("platform (root frame) path"),
+            ("x [m]", "y [m]"),
             vec![
-                series(a, "base_x", "base_y", &na, 1.0),
-                series(b, "base_x", "base_y", &nb, 1.0),
+                series(a.log, "base_x", "base_y", &na, 1.0),
+                series(b.log, "base_x", "base_y", &nb, 1.0),
             ],
             true,
         ),
-        figure(
+        Figure::new(
             "overlay_heading",
-            "platform heading",
-            "t [s]",
-            "heading [deg]",
+            &title("platform heading"),
+            ("t [s]", "heading [deg]"),
             vec![
-                series(a, "t", "base_yaw", &na, deg),
-                series(b, "t", "base_yaw", &nb, deg),
+                series(a.log, "t", "base_yaw", &na, deg),
+                series(b.log, "t", "base_yaw", &nb, deg),
             ],
             false,
         ),
-        figure(
+        Figure::new(
             "overlay_z_error",
-            "end-effector z error",
-            "t [s]",
-            "error [mm]",
+            &title("end-effector z error"),
+            ("t [s]", "error [mm]"),
             vec![
-                series(a, "t", "ee_err_z", &na, 1e3),
-                series(b, "t", "ee_err_z", &nb, 1e3),
+                series(a.log, "t", "ee_err_z", &na, 1e3),
+                series(b.log, "t", "ee_err_z", &nb, 1e3),
             ],
+            false,
+        ),
+        Figure::new(
+            "platform_drift",
+            &title("distance between the two platforms"),
+            ("t [s]", "drift [mm]"),
+            vec![Some(Series::solid(
+                &format!("|p_{nb} − p_{na}|"),
+                t.iter().zip(&drift).map(|(&t, &d)| (t, d * 1e3)).collect(),
+            ))],
             false,
         ),
     ];
     let slip: Vec<Option<Series>> = [a, b]
         .iter()
-        .flat_map(|log| {
-            log.columns
-                .iter()
-                .filter(|c| c.starts_with("slip_long_") || c.starts_with("slip_lat_"))
-                .map(|c| series(log, "t", c, c, 1.0))
+        .flat_map(|run| {
+            run.schema
+                .find(|k| matches!(k, SignalKind::WheelSlip { .. }))
+                .map(|(_, s)| series(run.log, "t", &s.name, &s.name, 1.0))
                 .collect::<Vec<_>>()
         })
         .collect();
     if slip.iter().any(Option::is_some) {
-        figures.push(figure(
+        figures.push(Figure::new(
             "slip",
-            "contact slip velocity per wheel",
-            "t [s]",
-            "slip [m/s]",
+            &title("contact slip velocity per wheel"),
+            ("t [s]", "slip [m/s]"),
             slip,
             false,
         ));
     }
-    figures
+    Ok(figures)
 }

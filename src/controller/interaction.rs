@@ -25,16 +25,19 @@
 #[cfg(doc)]
 use super::solve_square;
 use super::{configuration, ControlError, Controller};
-use crate::model::{forward_kinematics, Data, Model};
+use crate::log::{Axis, Signal, SignalKind};
+use crate::model::{forward_kinematics, kinematics, Data, JointModel, Model, PLATFORM_BODY};
 use crate::nonholonomic::{
     basis_derivative_times_nu_into, constraint_basis_into, velocity_from_reduced_into, ReducedData,
 };
 use crate::plant::Sensed;
-use crate::report::chapter4::{Arm, ArmParameters, Regressor, PARAMETER_COUNT};
+use crate::report::chapter4::{Arm, ArmParameters, Regressor};
+use crate::spatial::Placement;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix2, Matrix3, Vector2, Vector3};
 
-/// Gains and settings of the interaction controller (report values in `scenarios/`).
+/// Gains and settings of the interaction controller (report values in `scenarios/`; the
+/// [`Default`] is the report's Chapter 4 set).
 #[derive(Clone, Debug, PartialEq)]
 pub struct InteractionGains {
     /// Platform PD proportional gain K_p (diagonal), 1/s².
@@ -65,6 +68,34 @@ pub struct InteractionGains {
     pub damping: f64,
 }
 
+impl Default for InteractionGains {
+    /// The report's Chapter 4 gains: K_p = diag(35, 35), K_d = diag(25, 25),
+    /// Λ = diag(20, 35, 45), K_D = diag(10, 15, 5), Γ = 0.15 for a1–a5 and 0.25 for a6–a8 (the
+    /// two axial inertias not adapted), â(0) = 0.75 a; and mobman's choices where the report is
+    /// silent: σ0 = 0.1, a0 = 2 |a|, the platform holding for 1 s and blending in over 1 s, the
+    /// optimal-posture look-ahead distance, no damping.
+    fn default() -> Self {
+        let mut gamma = ArmParameters::zeros();
+        for (i, g) in gamma.iter_mut().enumerate().take(8) {
+            *g = if i < 5 { 0.15 } else { 0.25 };
+        }
+        Self {
+            kp: Vector2::repeat(35.0),
+            kd: Vector2::repeat(25.0),
+            lambda: Vector3::new(20.0, 35.0, 45.0),
+            kd_arm: Vector3::new(10.0, 15.0, 5.0),
+            gamma,
+            sigma0: 0.1,
+            a0: None,
+            estimate_scale: 0.75,
+            hold: 1.0,
+            blend: 1.0,
+            look_ahead: None,
+            damping: 0.0,
+        }
+    }
+}
+
 /// The Chapter 4 controller with its nominal model and adaptive estimate.
 pub struct Interaction {
     model: Model,
@@ -77,7 +108,7 @@ pub struct Interaction {
     gains: InteractionGains,
     frame: usize,
     arm_coordinates: [usize; 3],
-    arm_columns: [usize; 3],
+    arm_columns: [Option<usize>; 3],
     signs: Vector3<f64>,
     axle_mid: Vector3<f64>,
     forward: Vector3<f64>,
@@ -115,23 +146,16 @@ impl Interaction {
             .end_effector
             .ok_or_else(|| unsuitable(&model, "there is no end effector"))?;
         let arm_coordinates = [model.arm[0], model.arm[1], model.arm[2]];
-        let column = |c: usize| {
-            model
-                .reduced_coordinates
-                .iter()
-                .position(|&r| r == c)
-                .unwrap_or(usize::MAX)
-        };
-        let arm_columns = arm_coordinates.map(column);
+        let arm_columns = arm_coordinates.map(|c| model.reduced_column(c));
         // Geometry at the zero configuration, in the platform (root) frame.
         let mut data = Data::new(&model);
         let q0 = model.neutral();
         forward_kinematics(&model, &mut data, &q0);
-        let root = data.world[2];
+        let root = data.world[PLATFORM_BODY];
         let in_root = |i: usize| root.inverse().compose(&data.world[i]);
         let axis_of = |i: usize| match model.bodies[i].joint {
-            crate::model::JointModel::Revolute(a) => Some(in_root(i).rotation * a.into_inner()),
-            crate::model::JointModel::Prismatic(_) => None,
+            JointModel::Revolute(a) => Some(in_root(i).rotation * a.into_inner()),
+            JointModel::Prismatic(_) => None,
         };
         let [b1, b2, b3] = arm_coordinates;
         let (Some(a1), Some(a2), Some(a3)) = (axis_of(b1), axis_of(b2), axis_of(b3)) else {
@@ -240,54 +264,38 @@ impl Interaction {
     pub fn estimate(&self) -> &ArmParameters {
         &self.estimate
     }
+}
 
-    /// Arm kinematics from the forward kinematics already in `self.data`: `J_m` and its rate
-    /// `J_m'` in platform axes (columns: the arm joints), for the arm moving with `qa_dot` on a
-    /// platform held still (the arm-base frame of (4.39)–(4.46)). For revolute joint k with
-    /// world axis a_k at origin o_k and the tip at p: column k = a_k × (p − o_k), and its rate
-    /// a_k' × (p − o_k) + a_k × (p' − o_k'), with a_k' = ω_(k−1) × a_k, exactly (no differences).
-    fn arm_kinematics(
-        &self,
-        tip: &Vector3<f64>,
-        qa_dot: &Vector3<f64>,
-    ) -> (Matrix3<f64>, Matrix3<f64>) {
-        let world = &self.data.world;
-        let rt = world[2].rotation.transpose();
-        let mut axes = [Vector3::zeros(); 3];
-        let mut origins = [Vector3::zeros(); 3];
-        for (k, &b) in self.arm_coordinates.iter().enumerate() {
-            let axis = match self.model.bodies[b].joint {
-                crate::model::JointModel::Revolute(a) | crate::model::JointModel::Prismatic(a) => {
-                    a.into_inner()
-                }
-            };
-            axes[k] = world[b].rotation * axis;
-            origins[k] = world[b].translation;
-        }
-        // Velocities from the arm joints alone: tip, joint origins, and body angular velocities.
-        let point_velocity = |x: &Vector3<f64>, upto: usize| {
-            (0..upto).fold(Vector3::zeros(), |acc, j| {
-                acc + axes[j].cross(&(x - origins[j])) * qa_dot[j]
-            })
-        };
-        let tip_velocity = point_velocity(tip, 3);
-        let mut j = Matrix3::zeros();
-        let mut j_dot = Matrix3::zeros();
-        let mut omega_parent = Vector3::zeros();
-        for k in 0..3 {
-            let lever = tip - origins[k];
-            let axis_rate = omega_parent.cross(&axes[k]);
-            let origin_velocity = point_velocity(&origins[k], k);
-            j.set_column(k, &(rt * axes[k].cross(&lever)));
-            j_dot.set_column(
-                k,
-                &(rt * (axis_rate.cross(&lever)
-                    + axes[k].cross(&(tip_velocity - origin_velocity)))),
-            );
-            omega_parent += axes[k] * qa_dot[k];
-        }
-        (j, j_dot)
+/// Arm kinematics: `J_m` and its rate `J_m'` in platform axes (columns: the arm joints), for
+/// the arm moving with `qa_dot` on a platform held still (the arm-base frame of
+/// (4.39)–(4.46)). For revolute joint k with world axis a_k at origin o_k and the tip at p:
+/// column k = a_k × (p − o_k), and its rate a_k' × (p − o_k) + a_k × (p' − o_k'), with
+/// a_k' = ω_(k−1) × a_k, exactly (no differences).
+fn arm_kinematics(geometry: &Geometry, qa_dot: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    let rt = geometry.root.rotation.transpose();
+    let (axes, origins, tip) = (&geometry.axes, &geometry.origins, &geometry.ee);
+    // Velocities from the arm joints alone: tip, joint origins, and body angular velocities.
+    let point_velocity = |x: &Vector3<f64>, upto: usize| {
+        (0..upto).fold(Vector3::zeros(), |acc, j| {
+            acc + axes[j].cross(&(x - origins[j])) * qa_dot[j]
+        })
+    };
+    let tip_velocity = point_velocity(tip, 3);
+    let mut j = Matrix3::zeros();
+    let mut j_dot = Matrix3::zeros();
+    let mut omega_parent = Vector3::zeros();
+    for k in 0..3 {
+        let lever = tip - origins[k];
+        let axis_rate = omega_parent.cross(&axes[k]);
+        let origin_velocity = point_velocity(&origins[k], k);
+        j.set_column(k, &(rt * axes[k].cross(&lever)));
+        j_dot.set_column(
+            k,
+            &(rt * (axis_rate.cross(&lever) + axes[k].cross(&(tip_velocity - origin_velocity)))),
+        );
+        omega_parent += axes[k] * qa_dot[k];
     }
+    (j, j_dot)
 }
 
 /// A factored 3 × 3 Jacobian: LU when it is well conditioned (σ_min ≥ [`super::SINGULAR_RATIO`]
@@ -330,28 +338,68 @@ fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
     (rt, d, dd)
 }
 
-impl Controller for Interaction {
-    fn control(
+/// The robot's geometry at the sensed configuration that both laws need, from one
+/// forward-kinematics pass.
+struct Geometry {
+    /// Pose of the platform (root link) frame in the world.
+    root: Placement,
+    /// World position of the first arm joint (the arm base).
+    arm_base: Vector3<f64>,
+    /// World position of the end effector.
+    ee: Vector3<f64>,
+    /// World axis and origin of each arm joint.
+    axes: [Vector3<f64>; 3],
+    origins: [Vector3<f64>; 3],
+}
+
+/// What the arm law asks: its torques and the reference acceleration `q_r''` of the arm
+/// joints, and the arm Jacobian with the joint rates (the end effector's velocity on the
+/// platform is `R J_m q_a'`).
+struct ArmCommand {
+    torques: Vector3<f64>,
+    qr_ddot: Vector3<f64>,
+    j_m: Matrix3<f64>,
+    qa_dot: Vector3<f64>,
+}
+
+impl Interaction {
+    fn geometry(&mut self, q: &DVector<f64>) -> Geometry {
+        let k = kinematics(&self.model, &mut self.data, q);
+        let mut axes = [Vector3::zeros(); 3];
+        let mut origins = [Vector3::zeros(); 3];
+        for (i, &b) in self.arm_coordinates.iter().enumerate() {
+            let axis = match self.model.bodies[b].joint {
+                JointModel::Revolute(a) | JointModel::Prismatic(a) => a.into_inner(),
+            };
+            axes[i] = k.body_pose(b).rotation * axis;
+            origins[i] = k.body_pose(b).translation;
+        }
+        Geometry {
+            root: *k.body_pose(PLATFORM_BODY),
+            arm_base: origins[0],
+            ee: k.frame_pose(self.frame).translation,
+            axes,
+            origins,
+        }
+    }
+
+    /// The arm: the desired point in the arm-base frame (4.39)–(4.46), the Slotine–Li law
+    /// (4.31)–(4.37) on the regressor, and the σ-modified adaptation (4.29)–(4.30) over `period`.
+    fn arm_law(
         &mut self,
         sensed: &Sensed,
         desired: &Desired,
+        geometry: &Geometry,
         period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
-        let q = &sensed.q;
-        let nu = &sensed.nu;
-        forward_kinematics(&self.model, &mut self.data, q);
-        let theta = q[2];
-        let theta_dot = sensed.v[2];
-        let root = self.data.world[2];
-        let arm_base = self.data.world[self.arm_coordinates[0]].translation;
-        let f = &self.model.frames[self.frame];
-        let ee = self.data.world[f.body].compose(&f.placement).translation;
-        let root_velocity = Vector3::new(sensed.v[0], sensed.v[1], 0.0);
+    ) -> Result<ArmCommand, ControlError> {
+        let (q, v) = (&sensed.q, &sensed.v);
+        let theta = q[PLATFORM_BODY];
+        let theta_dot = v[PLATFORM_BODY];
+        let root_velocity = Vector3::new(v[0], v[1], 0.0);
         let spin = Vector3::new(0.0, 0.0, theta_dot);
-
-        // --- Arm: the desired point in the arm-base frame, (4.39)–(4.46).
         let (rt, drt, ddrt) = yaw_transpose(theta);
-        let base_velocity = root_velocity + spin.cross(&(arm_base - root.translation));
+        let arm_base = geometry.arm_base;
+        let base_velocity = root_velocity + spin.cross(&(arm_base - geometry.root.translation));
         let base_acceleration = spin.cross(&base_velocity);
         let rel = desired.position - arm_base;
         let rel_dot = desired.velocity - base_velocity;
@@ -361,10 +409,10 @@ impl Controller for Interaction {
         let x_d_ddot = ddrt * rel * (theta_dot * theta_dot)
             + drt * rel_dot * (2.0 * theta_dot)
             + rt * rel_ddot;
-        let x_e = rt * (ee - arm_base);
+        let x_e = rt * (geometry.ee - arm_base);
         let qa = Vector3::from_fn(|k, _| q[self.arm_coordinates[k]]);
-        let qa_dot = Vector3::from_fn(|k, _| sensed.v[self.arm_coordinates[k]]);
-        let (j_m, j_m_dot) = self.arm_kinematics(&ee, &qa_dot);
+        let qa_dot = Vector3::from_fn(|k, _| v[self.arm_coordinates[k]]);
+        let (j_m, j_m_dot) = arm_kinematics(geometry, &qa_dot);
         let e_m = x_e - x_d;
         let e_m_dot = j_m * qa_dot - x_d_dot;
         let g = &self.gains;
@@ -389,7 +437,7 @@ impl Controller for Interaction {
             &qr_dot.component_mul(&sg),
             &qr_ddot.component_mul(&sg),
         );
-        let tau_arm = (y * self.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
+        let torques = (y * self.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
         // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
         let norm = self.estimate.norm();
         self.sigma = if norm < self.a0 {
@@ -404,8 +452,26 @@ impl Controller for Interaction {
             - g.gamma.component_mul(&(y.transpose() * s_report));
         self.estimate += rate * period;
         self.arm_error = e_m;
+        Ok(ArmCommand {
+            torques,
+            qr_ddot,
+            j_m,
+            qa_dot,
+        })
+    }
 
-        // --- Platform: nonlinear PD of the look-ahead point (4.52)–(4.55).
+    /// The platform: nonlinear PD of the look-ahead point (4.52)–(4.55) towards the set point;
+    /// returns the wheel accelerations `J_p⁻¹ (X_p'' − J_p' ν_w)`.
+    fn platform_law(
+        &mut self,
+        sensed: &Sensed,
+        geometry: &Geometry,
+        arm: &ArmCommand,
+    ) -> Result<Vector2<f64>, ControlError> {
+        let (q, v, nu) = (&sensed.q, &sensed.v, &sensed.nu);
+        let theta = q[PLATFORM_BODY];
+        let theta_dot = v[PLATFORM_BODY];
+        let root = &geometry.root;
         let k = &self.model.base_from_wheels;
         let point_body = self.axle_mid + self.forward * self.look_ahead;
         let r2 = Matrix2::new(theta.cos(), -theta.sin(), theta.sin(), theta.cos());
@@ -417,18 +483,20 @@ impl Controller for Interaction {
         }
         let point_world = root.translation + root.rotation * point_body;
         let x_p = Vector2::new(point_world.x, point_world.y);
-        let nu_w = Vector2::new(nu[0], nu[1]);
-        let x_p_dot = j_p * nu_w;
+        let x_p_dot = j_p * Vector2::new(nu[0], nu[1]);
         let drift = Vector2::new(-theta_dot * x_p_dot.y, theta_dot * x_p_dot.x);
         // End-effector world velocity: the platform's motion plus the arm's (J_m in platform axes).
+        let ee = geometry.ee;
         let ee_velocity = {
-            let v = root_velocity
+            let spin = Vector3::new(0.0, 0.0, theta_dot);
+            let v = Vector3::new(v[0], v[1], 0.0)
                 + spin.cross(&(ee - root.translation))
-                + root.rotation * (j_m * qa_dot);
+                + root.rotation * (arm.j_m * arm.qa_dot);
             Vector2::new(v.x, v.y)
         };
         let hold_point = *self.hold_point.get_or_insert(x_p);
         // Set point: the hold point, then (blended in over `blend` s) the point below the end effector.
+        let g = &self.gains;
         let below = Vector2::new(ee.x, ee.y);
         let (w, w_dot) = if sensed.time < g.hold {
             (0.0, 0.0)
@@ -443,58 +511,70 @@ impl Controller for Interaction {
         let e_p = target - x_p;
         let e_p_dot = target_rate - x_p_dot;
         let x_p_ddot = g.kp.component_mul(&e_p) + g.kd.component_mul(&e_p_dot);
-        let det = j_p.determinant();
-        if det.abs() < 1e-12 {
-            return Err(ControlError::Singular {
+        self.set_point = target;
+        self.look_ahead_point = x_p;
+        j_p.try_inverse()
+            .filter(|_| j_p.determinant().abs() >= 1e-12)
+            .map(|inv| inv * (x_p_ddot - drift))
+            .ok_or_else(|| ControlError::Singular {
                 time: sensed.time,
                 which: "platform Jacobian J_p (look-ahead distance p = 0?)",
-                sigma: det.abs().sqrt(),
+                sigma: j_p.determinant().abs().sqrt(),
                 configuration: configuration(&self.model.coordinate_names, q),
-            });
-        }
-        let wheel_acceleration = j_p
-            .try_inverse()
-            .map(|inv| inv * (x_p_ddot - drift))
-            .unwrap_or_default();
+            })
+    }
+
+    /// Torques of the nominal model for the reduced accelerations ν' (wheels from the platform
+    /// law, arm joints `q_r''`): the wheel rows of `Sᵀ M S ν' + Sᵀ (M S' ν + h)` =
+    /// `S_wᵀ RNEA(q, S ν, S ν' + S' ν)`, one inverse-dynamics pass; the arm torques are the
+    /// arm law's.
+    fn torques(
+        &mut self,
+        q: &DVector<f64>,
+        nu: &DVector<f64>,
+        wheel_acceleration: &Vector2<f64>,
+        arm: &ArmCommand,
+    ) -> DVector<f64> {
         let nu_dot = &mut self.nu_dot;
         nu_dot.fill(0.0);
         nu_dot[0] = wheel_acceleration.x;
         nu_dot[1] = wheel_acceleration.y;
-        for (k, &c) in self.arm_columns.iter().enumerate() {
-            if c != usize::MAX {
-                nu_dot[c] = qr_ddot[k];
+        for (k, column) in self.arm_columns.iter().enumerate() {
+            if let Some(c) = column {
+                nu_dot[*c] = arm.qr_ddot[k];
             }
         }
-        // Wheel torques of the nominal model for these reduced accelerations: the wheel rows of
-        // Sᵀ M S ν' + Sᵀ (M S' ν + h) = S_wᵀ RNEA(q, S ν, S ν' + S' ν), one inverse-dynamics pass.
         let r = &mut self.reduced;
         constraint_basis_into(&self.model, q, &mut r.basis);
         velocity_from_reduced_into(&self.model, q, nu, &mut r.velocity);
         basis_derivative_times_nu_into(&r.velocity, &mut r.basis_rate);
         self.acceleration.copy_from(&r.basis_rate);
         self.acceleration.gemv(1.0, &r.basis, nu_dot, 1.0);
-        // The placements of this forward-kinematics pass are still in `data`.
-        let inverse = crate::model::rnea_from_placements(
-            &self.model,
-            &mut self.data,
-            &r.velocity,
-            &self.acceleration,
-            true,
-        );
-        let wheel_torques = [
-            r.basis.column(0).dot(inverse),
-            r.basis.column(1).dot(inverse),
-        ];
+        let mut k = kinematics(&self.model, &mut self.data, q);
+        let inverse = k.rnea(&r.velocity, &self.acceleration, true);
         let mut tau = DVector::zeros(self.model.nu());
-        tau[0] = wheel_torques[0];
-        tau[1] = wheel_torques[1];
-        for (k, &c) in self.arm_columns.iter().enumerate() {
-            if c != usize::MAX {
-                tau[c] = tau_arm[k];
+        tau[0] = r.basis.column(0).dot(inverse);
+        tau[1] = r.basis.column(1).dot(inverse);
+        for (k, column) in self.arm_columns.iter().enumerate() {
+            if let Some(c) = column {
+                tau[*c] = arm.torques[k];
             }
         }
-        self.set_point = target;
-        self.look_ahead_point = x_p;
+        tau
+    }
+}
+
+impl Controller for Interaction {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
+        let geometry = self.geometry(&sensed.q);
+        let arm = self.arm_law(sensed, desired, &geometry, period)?;
+        let wheel_acceleration = self.platform_law(sensed, &geometry, &arm)?;
+        let tau = self.torques(&sensed.q, &sensed.nu, &wheel_acceleration, &arm);
         if tau
             .iter()
             .chain(self.estimate.iter())
@@ -503,32 +583,51 @@ impl Controller for Interaction {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
                 what: "torque or parameter estimate",
-                configuration: configuration(&self.model.coordinate_names, q),
+                configuration: configuration(&self.model.coordinate_names, &sensed.q),
             });
         }
         Ok(tau)
     }
 
-    fn signal_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = [
-            "set_point_x",
-            "set_point_y",
-            "look_ahead_x",
-            "look_ahead_y",
-            "arm_err_x",
-            "arm_err_y",
-            "arm_err_z",
-            "sigma",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        names.extend((1..=PARAMETER_COUNT).map(|i| format!("a_hat_{i}")));
-        names
+    fn signals(&self) -> Vec<Signal> {
+        let mut signals = Vec::new();
+        for axis in [Axis::X, Axis::Y] {
+            signals.push(Signal::new(
+                format!("set_point_{}", axis.name()),
+                "m",
+                SignalKind::SetPoint { axis },
+            ));
+        }
+        for axis in [Axis::X, Axis::Y] {
+            signals.push(Signal::new(
+                format!("look_ahead_{}", axis.name()),
+                "m",
+                SignalKind::SteeredPoint { axis },
+            ));
+        }
+        for axis in Axis::ALL {
+            signals.push(Signal::new(
+                format!("arm_err_{}", axis.name()),
+                "m",
+                SignalKind::ControllerError { axis },
+            ));
+        }
+        signals.push(Signal::new("sigma", "1", SignalKind::Internal));
+        for (i, &nominal) in self.nominal.iter().enumerate() {
+            signals.push(Signal::new(
+                format!("a_hat_{}", i + 1),
+                "SI",
+                SignalKind::Estimate {
+                    index: i + 1,
+                    nominal,
+                },
+            ));
+        }
+        signals
     }
 
-    fn signals(&self) -> Vec<f64> {
-        let mut v = vec![
+    fn signal_values(&self, out: &mut Vec<f64>) {
+        out.extend([
             self.set_point.x,
             self.set_point.y,
             self.look_ahead_point.x,
@@ -537,8 +636,7 @@ impl Controller for Interaction {
             self.arm_error.y,
             self.arm_error.z,
             self.sigma,
-        ];
-        v.extend(self.estimate.iter());
-        v
+        ]);
+        out.extend(self.estimate.iter());
     }
 }

@@ -12,6 +12,7 @@
 //! is the zero dynamics.
 
 use super::{configuration, solve_square, ControlError, Controller};
+use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{frame_classical_acceleration, frame_jacobian, frame_placement, Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::plant::Sensed;
@@ -28,6 +29,18 @@ pub struct IoLinearizationGains {
     /// Damping λ of the damped least-squares inverse used near singularities (0: stop with an
     /// error at a singularity, as the report's law would divide by zero).
     pub damping: f64,
+}
+
+impl Default for IoLinearizationGains {
+    /// The report's gains, K1 = diag(10, 10, 10) and K2 = diag(25, 25, 25) (every error channel
+    /// critically damped at 5 rad/s), no damping.
+    fn default() -> Self {
+        Self {
+            k1: Vector3::repeat(10.0),
+            k2: Vector3::repeat(25.0),
+            damping: 0.0,
+        }
+    }
 }
 
 /// The Chapter 3 controller with its nominal model.
@@ -119,11 +132,20 @@ impl Controller for IoLinearization {
         Ok(tau)
     }
 
-    fn signal_names(&self) -> Vec<String> {
-        vec!["u_x".into(), "u_y".into(), "u_z".into()]
+    fn signals(&self) -> Vec<Signal> {
+        Axis::ALL
+            .iter()
+            .map(|&axis| {
+                Signal::new(
+                    format!("u_{}", axis.name()),
+                    "m/s^2",
+                    SignalKind::Command { axis },
+                )
+            })
+            .collect()
     }
 
-    fn signals(&self) -> Vec<f64> {
-        self.last_u.iter().copied().collect()
+    fn signal_values(&self, out: &mut Vec<f64>) {
+        out.extend(self.last_u.iter());
     }
 }

@@ -7,15 +7,22 @@
 //! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
 //!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
 //! - [`Replay`]: a recorded torque history, open loop.
+//!
+//! A scenario's `[controller]` table is a [`ControllerConfig`], built by
+//! [`ControllerConfig::build`] in `config.rs`: a new controller is one new file implementing
+//! [`Controller`] plus its variant and constructor there.
 
+mod config;
 mod interaction;
 mod io_linearization;
 mod replay;
 
+pub use config::ControllerConfig;
 pub use interaction::{Interaction, InteractionGains};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
 
+use crate::log::Signal;
 use crate::plant::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::DVector;
@@ -27,7 +34,7 @@ pub enum ControlError {
     /// A Jacobian became (near) singular.
     #[error(
         "at t = {time:.4} s the {which} is singular (smallest singular value {sigma:.3e}, below 1e-3 of the largest) at {configuration}; \
-         the report's controller divides by it. Set `damping` in the scenario's [controller] for a \
+         the report's controller divides by it. Give the controller a damping λ > 0 for a \
          damped least-squares inverse, or change the trajectory"
     )]
     Singular {
@@ -66,21 +73,18 @@ pub trait Controller {
         desired: &Desired,
         period: f64,
     ) -> Result<DVector<f64>, ControlError>;
-    /// Names of the controller's own log signals.
-    fn signal_names(&self) -> Vec<String>;
-    /// Their values after the last call to [`Controller::control`].
-    fn signals(&self) -> Vec<f64>;
+    /// The controller's own log signals, with their kinds.
+    fn signals(&self) -> Vec<Signal> {
+        Vec::new()
+    }
+    /// Appends the values of [`Controller::signals`] after the last call to
+    /// [`Controller::control`] to `out`, in that order.
+    fn signal_values(&self, out: &mut Vec<f64>) {
+        let _ = out;
+    }
 }
 
-/// `name=value, …` for error messages.
-pub(crate) fn configuration(names: &[String], q: &DVector<f64>) -> String {
-    names
-        .iter()
-        .zip(q.iter())
-        .map(|(n, v)| format!("{n}={v:.6}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
+pub(crate) use crate::log::named_values as configuration;
 
 /// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-3;

@@ -15,7 +15,7 @@ pub struct Replay {
 impl Replay {
     /// From log rows: times and torques in the plant's reduced order (names must match).
     pub fn from_log(
-        log: &crate::simulation::Log,
+        log: &crate::log::Log,
         reduced_names: &[String],
         file: &str,
     ) -> Result<Self, String> {
@@ -54,11 +54,5 @@ impl Controller for Replay {
             .get(i)
             .cloned()
             .ok_or_else(|| ControlError::Unsuitable("the replayed log has no torques".to_string()))
-    }
-    fn signal_names(&self) -> Vec<String> {
-        Vec::new()
-    }
-    fn signals(&self) -> Vec<f64> {
-        Vec::new()
     }
 }

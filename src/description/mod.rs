@@ -11,7 +11,7 @@ mod urdf;
 pub use error::DescriptionError;
 pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
 
-use crate::model::spatial::{Placement, RigidInertia};
+use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Unit, Vector3};
 
 /// A collision primitive of a link.

@@ -21,7 +21,7 @@
 //!   They stay coordinates of the model; mimic joints follow their master.
 
 use super::{Description, DescriptionError, JointKind, Shape};
-use crate::model::spatial::Placement;
+use crate::spatial::Placement;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -74,8 +74,10 @@ pub struct Roles {
     pub right_wheel: Wheel,
     /// The left driven wheel (the report's q2).
     pub left_wheel: Wheel,
-    /// Where the wheel pair came from.
-    pub wheels_source: RoleSource,
+    /// Where the right wheel came from.
+    pub right_wheel_source: RoleSource,
+    /// Where the left wheel came from.
+    pub left_wheel_source: RoleSource,
     /// Where the wheel radius came from.
     pub radius_source: RoleSource,
     /// Height of the ground plane in the root link frame (negative when the root is above it).
@@ -123,17 +125,49 @@ pub struct RoleOverrides {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SidecarFile {
-    roles: SidecarRoles,
+    roles: RoleTable,
 }
 
-#[derive(Deserialize)]
+/// A `[roles]` table as a sidecar file or a scenario's `[robot.roles]` writes it: every key
+/// optional, unknown keys rejected.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
-struct SidecarRoles {
-    right_wheel: Option<String>,
-    left_wheel: Option<String>,
-    wheel_radius: Option<f64>,
-    end_effector: Option<String>,
-    casters: Option<Vec<String>>,
+pub struct RoleTable {
+    /// Right wheel joint name.
+    pub right_wheel: Option<String>,
+    /// Left wheel joint name.
+    pub left_wheel: Option<String>,
+    /// Wheel radius, m.
+    pub wheel_radius: Option<f64>,
+    /// End-effector link name.
+    pub end_effector: Option<String>,
+    /// Caster link names.
+    pub casters: Option<Vec<String>>,
+}
+
+impl RoleTable {
+    /// The roles this table names, each with `origin` (where the table is) as its source.
+    pub fn overrides(&self, origin: &str) -> RoleOverrides {
+        let named = |value: &Option<String>| {
+            value.clone().map(|value| Named {
+                value,
+                origin: origin.to_string(),
+            })
+        };
+        RoleOverrides {
+            right_wheel: named(&self.right_wheel),
+            left_wheel: named(&self.left_wheel),
+            wheel_radius: self.wheel_radius.map(|value| Named {
+                value,
+                origin: origin.to_string(),
+            }),
+            end_effector: named(&self.end_effector),
+            casters: self.casters.clone().map(|value| Named {
+                value,
+                origin: origin.to_string(),
+            }),
+        }
+    }
 }
 
 /// The sidecar file of a URDF: `robot.urdf` → `robot.mobman.toml` in the same folder.
@@ -165,24 +199,7 @@ impl RoleOverrides {
             file: file.clone(),
             message: sidecar_message(&text, &e),
         })?;
-        let named = |value| Named {
-            value,
-            origin: file.clone(),
-        };
-        let r = parsed.roles;
-        Ok(Some(Self {
-            right_wheel: r.right_wheel.map(named),
-            left_wheel: r.left_wheel.map(named),
-            wheel_radius: r.wheel_radius.map(|value| Named {
-                value,
-                origin: file.clone(),
-            }),
-            end_effector: r.end_effector.map(named),
-            casters: r.casters.map(|value| Named {
-                value,
-                origin: file.clone(),
-            }),
-        }))
+        Ok(Some(parsed.roles.overrides(&file)))
     }
 
     /// Takes every role that `other` names (`other` wins).
@@ -270,10 +287,13 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Str
         .map_or(String::new(), |(_, c)| format!(" (did you mean '{c}'?)"))
 }
 
-/// `--end-effector`, or `robot.mobman.toml: [roles] end_effector` for the sidecar file.
+/// `--end-effector` (a flag, as the command line names its origin), `scenario.toml: [robot.roles]
+/// end_effector` (a table origin) or `robot.mobman.toml: [roles] end_effector` (a sidecar file).
 fn role_origin(origin: &str, role: &str) -> String {
     if origin.starts_with("--") {
         origin.to_string()
+    } else if origin.ends_with(']') {
+        format!("{origin} {role}")
     } else {
         format!("{origin}: [roles] {role}")
     }
@@ -415,8 +435,8 @@ fn wheel_candidate(
             (None, Some(found)) => found,
             (None, None) => return Err(
                 "its link has no sphere collision and no cylinder collision along the joint axis \
-                 from which to take the radius; give wheel_radius (--wheel-radius or the sidecar \
-                 file)"
+                 from which to take the radius; name the wheel_radius role (in the sidecar file, \
+                 in a scenario's [robot.roles] or on the command line)"
                     .to_string(),
             ),
         };
@@ -459,13 +479,69 @@ fn coaxial_problem(a: &WheelCandidate, b: &WheelCandidate) -> Option<String> {
     None
 }
 
-/// Assigns roles: detection, then whatever `overrides` names.
+/// Assigns roles: detection, then whatever `overrides` names. Wheels first (they fix the
+/// ground plane), then casters (which lock their joints), then the arm among what is left.
 pub(super) fn assign(
     d: &Description,
     overrides: &RoleOverrides,
     sidecar: &str,
 ) -> Result<Roles, DescriptionError> {
     let poses = d.zero_poses();
+    let pair = wheels(d, &poses, overrides, sidecar)?;
+    let wheel_joints = [pair.right.joint, pair.left.joint];
+    let (casters, casters_source) =
+        casters(d, &poses, overrides, &wheel_joints, pair.ground_height)?;
+    let locked_joints = locked_joints(d, &casters);
+    let free = |j: usize| {
+        d.joints[j].kind.is_movable()
+            && d.joints[j].mimic.is_none()
+            && !wheel_joints.contains(&j)
+            && !locked_joints.contains(&j)
+    };
+    let (arm, end_effector, end_effector_source) =
+        arm(d, overrides, sidecar, &free, &locked_joints)?;
+    let other_joints = (0..d.joints.len())
+        .filter(|&j| free(j) && !arm.contains(&j))
+        .collect();
+    let wheel = |c: &WheelCandidate| Wheel {
+        joint: c.joint,
+        radius: c.radius,
+        center: c.center,
+        axis: c.axis,
+    };
+    Ok(Roles {
+        right_wheel: wheel(&pair.right),
+        left_wheel: wheel(&pair.left),
+        right_wheel_source: pair.right_source,
+        left_wheel_source: pair.left_source,
+        radius_source: pair.radius_source,
+        ground_height: pair.ground_height,
+        casters,
+        casters_source,
+        locked_joints,
+        arm,
+        end_effector,
+        end_effector_source,
+        other_joints,
+    })
+}
+
+/// The driven wheel pair, checked coaxial, right on −y, on one ground plane.
+struct WheelPair {
+    right: WheelCandidate,
+    left: WheelCandidate,
+    right_source: RoleSource,
+    left_source: RoleSource,
+    radius_source: RoleSource,
+    ground_height: f64,
+}
+
+fn wheels(
+    d: &Description,
+    poses: &[Placement],
+    overrides: &RoleOverrides,
+    sidecar: &str,
+) -> Result<WheelPair, DescriptionError> {
     let file = d.source.clone();
     let radius_override = overrides.wheel_radius.as_ref().map(|n| n.value);
     if let Some(r) = &overrides.wheel_radius {
@@ -479,98 +555,37 @@ pub(super) fn assign(
             });
         }
     }
-
-    // --- Driven wheels.
-    let (right, left, wheels_source) = match (&overrides.right_wheel, &overrides.left_wheel) {
-        (Some(r), Some(l)) => {
-            let pick = |named: &Named<String>, role: &str| {
-                let joint = lookup_joint(d, role, named)?;
-                wheel_candidate(d, &poses, joint, radius_override).map_err(|reason| {
-                    DescriptionError::BadWheel {
-                        file: file.clone(),
-                        joint: named.value.clone(),
-                        reason,
-                    }
-                })
-            };
-            let right = pick(r, "right_wheel")?;
-            let left = pick(l, "left_wheel")?;
-            (right, left, RoleSource::Named(r.origin.clone()))
-        }
-        (None, None) => {
-            let candidates: Vec<WheelCandidate> = d
-                .joints
-                .iter()
-                .enumerate()
-                .filter(|(_, j)| {
-                    matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none()
-                })
-                .filter_map(|(i, _)| wheel_candidate(d, &poses, i, radius_override).ok())
-                .collect();
-            let mut pairs = Vec::new();
-            for i in 0..candidates.len() {
-                for k in i + 1..candidates.len() {
-                    if coaxial_problem(&candidates[i], &candidates[k]).is_none() {
-                        pairs.push((i, k));
-                    }
-                }
+    let (right, left, right_source, left_source) =
+        match (&overrides.right_wheel, &overrides.left_wheel) {
+            (Some(r), Some(l)) => {
+                let pick = |named: &Named<String>, role: &str| {
+                    let joint = lookup_joint(d, role, named)?;
+                    wheel_candidate(d, poses, joint, radius_override).map_err(|reason| {
+                        DescriptionError::BadWheel {
+                            file: file.clone(),
+                            joint: named.value.clone(),
+                            reason,
+                        }
+                    })
+                };
+                (
+                    pick(r, "right_wheel")?,
+                    pick(l, "left_wheel")?,
+                    RoleSource::Named(r.origin.clone()),
+                    RoleSource::Named(l.origin.clone()),
+                )
             }
-            let name = |c: &WheelCandidate| d.joints[c.joint].name.clone();
-            match pairs.as_slice() {
-                [(i, k)] => {
-                    let (a, b) = (&candidates[*i], &candidates[*k]);
-                    let (right, left) = if a.center.y < b.center.y {
-                        (a, b)
-                    } else {
-                        (b, a)
-                    };
-                    (right.clone(), left.clone(), RoleSource::Detected)
-                }
-                [] if candidates.len() == 2 => {
-                    let detail =
-                        coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default();
-                    return Err(DescriptionError::WheelsNotCoaxial {
-                        file,
-                        right: name(&candidates[0]),
-                        left: name(&candidates[1]),
-                        detail,
-                    });
-                }
-                [] => {
-                    let detail = if candidates.is_empty() {
-                        "no joint qualifies".to_string()
-                    } else {
-                        let names: Vec<String> = candidates.iter().map(name).collect();
-                        format!("the candidates {} form no coaxial pair", names.join(", "))
-                    };
-                    return Err(DescriptionError::NoWheelPair {
-                        file,
-                        detail,
-                        sidecar: sidecar.to_string(),
-                    });
-                }
-                many => {
-                    let list: Vec<String> = many
-                        .iter()
-                        .map(|(i, k)| {
-                            format!("{} + {}", name(&candidates[*i]), name(&candidates[*k]))
-                        })
-                        .collect();
-                    return Err(DescriptionError::SeveralWheelPairs {
-                        file,
-                        pairs: list.join("; "),
-                        sidecar: sidecar.to_string(),
-                    });
-                }
+            (None, None) => {
+                let (right, left) = detect_wheels(d, poses, radius_override, sidecar)?;
+                (right, left, RoleSource::Detected, RoleSource::Detected)
             }
-        }
-        (Some(n), None) | (None, Some(n)) => {
-            return Err(DescriptionError::Sidecar {
-                file: n.origin.clone(),
-                message: "name both right_wheel and left_wheel, or neither".to_string(),
-            })
-        }
-    };
+            (Some(n), None) | (None, Some(n)) => {
+                return Err(DescriptionError::Sidecar {
+                    file: n.origin.clone(),
+                    message: "name both right_wheel and left_wheel, or neither".to_string(),
+                })
+            }
+        };
     if let Some(problem) = coaxial_problem(&right, &left) {
         return Err(DescriptionError::WheelsNotCoaxial {
             file,
@@ -579,7 +594,7 @@ pub(super) fn assign(
             detail: problem,
         });
     }
-    if right.center.y >= left.center.y && matches!(wheels_source, RoleSource::Named(_)) {
+    if right.center.y >= left.center.y && matches!(right_source, RoleSource::Named(_)) {
         return Err(DescriptionError::BadWheel {
             file,
             joint: d.joints[right.joint].name.clone(),
@@ -602,74 +617,150 @@ pub(super) fn assign(
             ),
         });
     }
-    let ground_height = 0.5 * (ground_right + ground_left);
     let radius_source = match &overrides.wheel_radius {
         Some(n) => RoleSource::Named(n.origin.clone()),
         None => RoleSource::Detected,
     };
-    let wheel_joints = [right.joint, left.joint];
+    Ok(WheelPair {
+        right,
+        left,
+        right_source,
+        left_source,
+        radius_source,
+        ground_height: 0.5 * (ground_right + ground_left),
+    })
+}
+
+/// The one coaxial pair of continuous, unmimicked wheel candidates (right, left).
+fn detect_wheels(
+    d: &Description,
+    poses: &[Placement],
+    radius_override: Option<f64>,
+    sidecar: &str,
+) -> Result<(WheelCandidate, WheelCandidate), DescriptionError> {
+    let file = d.source.clone();
+    let candidates: Vec<WheelCandidate> = d
+        .joints
+        .iter()
+        .enumerate()
+        .filter(|(_, j)| matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none())
+        .filter_map(|(i, _)| wheel_candidate(d, poses, i, radius_override).ok())
+        .collect();
+    let mut pairs = Vec::new();
+    for i in 0..candidates.len() {
+        for k in i + 1..candidates.len() {
+            if coaxial_problem(&candidates[i], &candidates[k]).is_none() {
+                pairs.push((i, k));
+            }
+        }
+    }
+    let name = |c: &WheelCandidate| d.joints[c.joint].name.clone();
+    match pairs.as_slice() {
+        [(i, k)] => {
+            let (a, b) = (&candidates[*i], &candidates[*k]);
+            Ok(if a.center.y < b.center.y {
+                (a.clone(), b.clone())
+            } else {
+                (b.clone(), a.clone())
+            })
+        }
+        [] if candidates.len() == 2 => Err(DescriptionError::WheelsNotCoaxial {
+            file,
+            right: name(&candidates[0]),
+            left: name(&candidates[1]),
+            detail: coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default(),
+        }),
+        [] => {
+            let detail = if candidates.is_empty() {
+                "no joint qualifies".to_string()
+            } else {
+                let names: Vec<String> = candidates.iter().map(name).collect();
+                format!("the candidates {} form no coaxial pair", names.join(", "))
+            };
+            Err(DescriptionError::NoWheelPair {
+                file,
+                detail,
+                sidecar: sidecar.to_string(),
+            })
+        }
+        many => {
+            let list: Vec<String> = many
+                .iter()
+                .map(|(i, k)| format!("{} + {}", name(&candidates[*i]), name(&candidates[*k])))
+                .collect();
+            Err(DescriptionError::SeveralWheelPairs {
+                file,
+                pairs: list.join("; "),
+                sidecar: sidecar.to_string(),
+            })
+        }
+    }
+}
+
+/// The caster links: named, or every link outside the wheels at most two movable joints from
+/// the platform whose collision shapes reach the ground plane.
+fn casters(
+    d: &Description,
+    poses: &[Placement],
+    overrides: &RoleOverrides,
+    wheel_joints: &[usize; 2],
+    ground_height: f64,
+) -> Result<(Vec<usize>, RoleSource), DescriptionError> {
+    if let Some(named) = &overrides.casters {
+        let mut links = Vec::new();
+        for name in &named.value {
+            links.push(lookup_link(d, "casters", name, &named.origin)?);
+        }
+        return Ok((links, RoleSource::Named(named.origin.clone())));
+    }
     let in_wheel = |link: usize| {
         wheel_joints
             .iter()
             .any(|&w| d.is_ancestor(d.joints[w].child, link))
     };
+    let links = (0..d.links.len())
+        .filter(|&i| !in_wheel(i))
+        .filter(|&i| {
+            d.path_joints(i)
+                .iter()
+                .filter(|&&j| d.joints[j].kind.is_movable())
+                .count()
+                <= 2
+        })
+        .filter(|&i| {
+            d.links[i].collisions.iter().any(|c| {
+                lowest_point(&c.shape, &poses[i].compose(&c.origin))
+                    .is_some_and(|z| z <= ground_height + GROUND_CONTACT_TOLERANCE)
+            })
+        })
+        .collect();
+    Ok((links, RoleSource::Detected))
+}
 
-    // --- Casters.
-    let (casters, casters_source) = match &overrides.casters {
-        Some(named) => {
-            let mut links = Vec::new();
-            for name in &named.value {
-                links.push(lookup_link(d, "casters", name, &named.origin)?);
-            }
-            (links, RoleSource::Named(named.origin.clone()))
-        }
-        None => {
-            let mut links = Vec::new();
-            for (i, link) in d.links.iter().enumerate() {
-                if in_wheel(i) {
-                    continue;
-                }
-                let movable = d
-                    .path_joints(i)
-                    .iter()
-                    .filter(|&&j| d.joints[j].kind.is_movable())
-                    .count();
-                if movable > 2 {
-                    continue;
-                }
-                let touches = link.collisions.iter().any(|c| {
-                    lowest_point(&c.shape, &poses[i].compose(&c.origin))
-                        .is_some_and(|z| z <= ground_height + GROUND_CONTACT_TOLERANCE)
-                });
-                if touches {
-                    links.push(i);
-                }
-            }
-            (links, RoleSource::Detected)
-        }
-    };
-    let mut locked_joints: Vec<usize> = Vec::new();
-    for &c in &casters {
+/// The movable joints on the way to each caster (swivels, caster wheels), locked.
+fn locked_joints(d: &Description, casters: &[usize]) -> Vec<usize> {
+    let mut locked: Vec<usize> = Vec::new();
+    for &c in casters {
         for j in d.path_joints(c) {
-            if d.joints[j].kind.is_movable() && !locked_joints.contains(&j) {
-                locked_joints.push(j);
+            if d.joints[j].kind.is_movable() && !locked.contains(&j) {
+                locked.push(j);
             }
         }
     }
-    locked_joints.sort_unstable();
+    locked.sort_unstable();
+    locked
+}
 
-    // --- Arm and end effector.
-    let mimicked: Vec<&str> = d
-        .joints
-        .iter()
-        .filter_map(|j| j.mimic.as_ref().map(|m| m.joint.as_str()))
-        .collect();
-    let free = |j: usize| {
-        d.joints[j].kind.is_movable()
-            && d.joints[j].mimic.is_none()
-            && !wheel_joints.contains(&j)
-            && !locked_joints.contains(&j)
-    };
+/// The arm joints and the end effector with its source: from the named end effector, or the
+/// longest chain of free joints common to every branch, trailing gripper joints left out.
+fn arm(
+    d: &Description,
+    overrides: &RoleOverrides,
+    sidecar: &str,
+    free: &dyn Fn(usize) -> bool,
+    locked_joints: &[usize],
+) -> Result<(Vec<usize>, Option<usize>, RoleSource), DescriptionError> {
+    let file = d.source.clone();
     let free_path = |link: usize| -> Vec<usize> {
         d.path_joints(link)
             .into_iter()
@@ -682,120 +773,93 @@ pub(super) fn assign(
             .filter(|&j| d.joints[j].kind.is_movable() && !locked_joints.contains(&j))
             .collect()
     };
-    let (arm, end_effector, end_effector_source) = match &overrides.end_effector {
-        Some(named) => {
-            let ee = lookup_link(d, "end_effector", &named.value, &named.origin)?;
-            if let Some(&j) = movable_path(ee).iter().find(|&&j| !free(j)) {
-                return Err(DescriptionError::AmbiguousArm {
-                    file,
-                    detail: format!(
-                        "the end effector '{}' is moved by joint '{}', which is a wheel, a caster \
-                         or a mimic joint",
-                        named.value, d.joints[j].name
-                    ),
-                    sidecar: sidecar.to_string(),
-                });
-            }
-            (
-                free_path(ee),
-                Some(ee),
-                RoleSource::Named(named.origin.clone()),
-            )
+    if let Some(named) = &overrides.end_effector {
+        let ee = lookup_link(d, "end_effector", &named.value, &named.origin)?;
+        if let Some(&j) = movable_path(ee).iter().find(|&&j| !free(j)) {
+            return Err(DescriptionError::AmbiguousArm {
+                file,
+                detail: format!(
+                    "the end effector '{}' is moved by joint '{}', which is a wheel, a caster \
+                     or a mimic joint",
+                    named.value, d.joints[j].name
+                ),
+                sidecar: sidecar.to_string(),
+            });
         }
-        None => {
-            let leaves: Vec<usize> = (0..d.links.len())
-                .filter(|&l| d.child_joints(l).next().is_none())
-                .collect();
-            let branches: Vec<Vec<usize>> = leaves
-                .iter()
-                .map(|&l| free_path(l))
-                .filter(|p| !p.is_empty())
-                .collect();
-            let mut chain: Vec<usize> = branches.first().cloned().unwrap_or_default();
-            for branch in &branches[1.min(branches.len())..] {
-                let common = chain.iter().zip(branch).take_while(|(a, b)| a == b).count();
-                chain.truncate(common);
-            }
-            if chain.is_empty() && !branches.is_empty() {
-                let firsts: Vec<String> = branches
-                    .iter()
-                    .map(|b| d.joints[b[0]].name.clone())
-                    .collect::<std::collections::BTreeSet<_>>()
-                    .into_iter()
-                    .collect();
-                return Err(DescriptionError::AmbiguousArm {
-                    file,
-                    detail: format!(
-                        "the movable joints form separate branches starting at {}, so the arm is \
-                         not one chain",
-                        firsts.join(", ")
-                    ),
-                    sidecar: sidecar.to_string(),
-                });
-            }
-            while let Some(&last) = chain.last() {
-                let name = d.joints[last].name.to_lowercase();
-                let gripper = mimicked.contains(&d.joints[last].name.as_str())
-                    || name.contains("finger")
-                    || name.contains("gripper");
-                if gripper && chain.len() > 1 {
-                    chain.pop();
-                } else {
-                    break;
-                }
-            }
-            match chain.last() {
-                None => (Vec::new(), None, RoleSource::Detected),
-                Some(&last) => {
-                    let depth = |l: usize| d.path_joints(l).len();
-                    let candidates: Vec<usize> = (0..d.links.len())
-                        .filter(|&l| movable_path(l) == chain)
-                        .collect();
-                    let deepest = candidates.iter().map(|&l| depth(l)).max().unwrap_or(0);
-                    let top: Vec<usize> = candidates
-                        .into_iter()
-                        .filter(|&l| depth(l) == deepest)
-                        .collect();
-                    let named_like = |l: &&usize| {
-                        let n = d.links[**l].name.to_lowercase();
-                        ["tool", "tcp", "ee", "end_effector", "grasp"]
-                            .iter()
-                            .any(|k| n.contains(k))
-                    };
-                    let ee = match top.as_slice() {
-                        [only] => *only,
-                        many => many
-                            .iter()
-                            .find(named_like)
-                            .copied()
-                            .unwrap_or(d.joints[last].child),
-                    };
-                    (chain, Some(ee), RoleSource::Detected)
-                }
-            }
-        }
-    };
-    let other_joints = (0..d.joints.len())
-        .filter(|&j| free(j) && !arm.contains(&j))
+        return Ok((
+            free_path(ee),
+            Some(ee),
+            RoleSource::Named(named.origin.clone()),
+        ));
+    }
+    let branches: Vec<Vec<usize>> = (0..d.links.len())
+        .filter(|&l| d.child_joints(l).next().is_none())
+        .map(free_path)
+        .filter(|p| !p.is_empty())
         .collect();
-    let wheel = |c: &WheelCandidate| Wheel {
-        joint: c.joint,
-        radius: c.radius,
-        center: c.center,
-        axis: c.axis,
+    let mut chain: Vec<usize> = branches.first().cloned().unwrap_or_default();
+    for branch in &branches[1.min(branches.len())..] {
+        let common = chain.iter().zip(branch).take_while(|(a, b)| a == b).count();
+        chain.truncate(common);
+    }
+    if chain.is_empty() && !branches.is_empty() {
+        let firsts: Vec<String> = branches
+            .iter()
+            .map(|b| d.joints[b[0]].name.clone())
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        return Err(DescriptionError::AmbiguousArm {
+            file,
+            detail: format!(
+                "the movable joints form separate branches starting at {}, so the arm is not \
+                 one chain",
+                firsts.join(", ")
+            ),
+            sidecar: sidecar.to_string(),
+        });
+    }
+    let mimicked: Vec<&str> = d
+        .joints
+        .iter()
+        .filter_map(|j| j.mimic.as_ref().map(|m| m.joint.as_str()))
+        .collect();
+    while let Some(&last) = chain.last() {
+        let name = d.joints[last].name.to_lowercase();
+        let gripper = mimicked.contains(&d.joints[last].name.as_str())
+            || name.contains("finger")
+            || name.contains("gripper");
+        if gripper && chain.len() > 1 {
+            chain.pop();
+        } else {
+            break;
+        }
+    }
+    let Some(&last) = chain.last() else {
+        return Ok((Vec::new(), None, RoleSource::Detected));
     };
-    Ok(Roles {
-        right_wheel: wheel(&right),
-        left_wheel: wheel(&left),
-        wheels_source,
-        radius_source,
-        ground_height,
-        casters,
-        casters_source,
-        locked_joints,
-        arm,
-        end_effector,
-        end_effector_source,
-        other_joints,
-    })
+    let depth = |l: usize| d.path_joints(l).len();
+    let candidates: Vec<usize> = (0..d.links.len())
+        .filter(|&l| movable_path(l) == chain)
+        .collect();
+    let deepest = candidates.iter().map(|&l| depth(l)).max().unwrap_or(0);
+    let top: Vec<usize> = candidates
+        .into_iter()
+        .filter(|&l| depth(l) == deepest)
+        .collect();
+    let named_like = |l: &&usize| {
+        let n = d.links[**l].name.to_lowercase();
+        ["tool", "tcp", "ee", "end_effector", "grasp"]
+            .iter()
+            .any(|k| n.contains(k))
+    };
+    let ee = match top.as_slice() {
+        [only] => *only,
+        many => many
+            .iter()
+            .find(named_like)
+            .copied()
+            .unwrap_or(d.joints[last].child),
+    };
+    Ok((chain, Some(ee), RoleSource::Detected))
 }

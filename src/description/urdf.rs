@@ -1,7 +1,7 @@
 //! URDF text → checked kinematic tree (urdf-rs does the XML; this module checks what it found).
 
 use super::{Collision, Description, DescriptionError, Joint, JointKind, Link, Mimic, Shape};
-use crate::model::spatial::{Placement, RigidInertia};
+use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, Vector3};
 use std::collections::HashMap;
 

@@ -2,8 +2,8 @@
 //! needs from `q` (no hidden "call forward kinematics first") and returns a reference into `data`.
 //! No heap allocation happens inside any of them.
 
-use super::spatial::{cross_force, cross_motion, linear, spatial, Placement};
 use super::{Data, Model};
+use crate::spatial::{cross_force, cross_motion, linear, spatial, Placement};
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 /// Forward kinematics: `X_λ(i),i(q)` into `data.placements` and `X_W,i(q)` into `data.world`.
@@ -23,9 +23,84 @@ pub fn forward_kinematics<'a>(
     &data.world
 }
 
-pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
+fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
     for (i, body) in model.bodies.iter().enumerate() {
         data.placements[i] = body.tree_placement.compose(&body.joint.placement(q[i]));
+    }
+}
+
+/// The body poses of one configuration `q`, for algorithms that reuse them (Pinocchio's
+/// "call forward kinematics first", made a type): a `Kinematics` exists only after
+/// [`kinematics`] has computed `X_λ(i),i(q)` and `X_W,i(q)` into its `Data`, and it holds the
+/// `Data` borrowed, so nothing can change those poses while it lives. Its methods then run
+/// RNEA, CRBA and frame Jacobians at that `q` without recomputing the placements.
+///
+/// # Example
+///
+/// ```
+/// use mobman::description::Description;
+/// use mobman::model::{kinematics, rnea, Data, Model};
+///
+/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+/// let model = Model::new(&Description::from_urdf_file(urdf)?);
+/// let mut data = Data::new(&model);
+/// let (q, v, a) = (model.neutral(), model.neutral(), model.neutral());
+/// let mut k = kinematics(&model, &mut data, &q);
+/// let tau = k.rnea(&v, &a, true).clone();
+/// let ee = model.end_effector.expect("the report's robot has an arm");
+/// let p = k.frame_pose(ee).translation;
+/// let jacobian = k.frame_jacobian_at(ee, &p).clone();
+/// assert_eq!(jacobian.ncols(), model.nv());
+/// assert_eq!(tau, rnea(&model, &mut Data::new(&model), &q, &v, &a).clone());
+/// # Ok::<(), mobman::description::DescriptionError>(())
+/// ```
+pub struct Kinematics<'a> {
+    model: &'a Model,
+    data: &'a mut Data,
+}
+
+/// Forward kinematics at `q`, kept for reuse: see [`Kinematics`].
+pub fn kinematics<'a>(model: &'a Model, data: &'a mut Data, q: &DVector<f64>) -> Kinematics<'a> {
+    forward_kinematics(model, data, q);
+    Kinematics { model, data }
+}
+
+impl Kinematics<'_> {
+    /// World pose of body `i`, `X_W,i(q)`.
+    pub fn body_pose(&self, i: usize) -> &Placement {
+        &self.data.world[i]
+    }
+
+    /// World pose of a frame, `X_WF(q)`.
+    pub fn frame_pose(&self, frame: usize) -> Placement {
+        let f = &self.model.frames[frame];
+        self.data.world[f.body].compose(&f.placement)
+    }
+
+    /// The scratch space, read-only (body poses, and what the last method call wrote).
+    pub fn data(&self) -> &Data {
+        self.data
+    }
+
+    /// [`rnea`] at this `q` (with or without gravity).
+    pub fn rnea(
+        &mut self,
+        v: &DVector<f64>,
+        a: &DVector<f64>,
+        with_gravity: bool,
+    ) -> &DVector<f64> {
+        rnea_from_placements(self.model, self.data, v, a, with_gravity)
+    }
+
+    /// [`crba`] at this `q`.
+    pub fn crba(&mut self) -> &DMatrix<f64> {
+        crba_from_placements(self.model, self.data)
+    }
+
+    /// The Jacobian of the world point `p` attached to `frame`'s body (rows `[linear; angular]`,
+    /// world axes): [`frame_jacobian`] when `p` is the frame origin.
+    pub fn frame_jacobian_at(&mut self, frame: usize, p: &Vector3<f64>) -> &DMatrix<f64> {
+        frame_jacobian_from_world(self.model, self.data, frame, p)
     }
 }
 
@@ -54,8 +129,8 @@ pub fn rnea_with_gravity<'a>(
     rnea_from_placements(model, data, v, a, with_gravity)
 }
 
-/// RNEA on the placements already in `data` (for callers that computed them for `q`).
-pub(crate) fn rnea_from_placements<'a>(
+/// RNEA on the placements already in `data` (see [`Kinematics::rnea`]).
+fn rnea_from_placements<'a>(
     model: &Model,
     data: &'a mut Data,
     v: &DVector<f64>,
@@ -99,8 +174,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMat
     crba_from_placements(model, data)
 }
 
-/// CRBA on the placements already in `data`.
-pub(crate) fn crba_from_placements<'a>(model: &Model, data: &'a mut Data) -> &'a DMatrix<f64> {
+/// CRBA on the placements already in `data` (see [`Kinematics::crba`]).
+fn crba_from_placements<'a>(model: &Model, data: &'a mut Data) -> &'a DMatrix<f64> {
     for (i, body) in model.bodies.iter().enumerate() {
         data.composite[i] = body.inertia;
     }
@@ -210,9 +285,9 @@ pub fn frame_jacobian<'a>(
     frame_jacobian_from_world(model, data, frame, &p)
 }
 
-/// [`frame_jacobian`] on the body poses already in `data.world` (for callers that ran
-/// [`forward_kinematics`] for `q`), at the world point `p` attached to the frame's body.
-pub(crate) fn frame_jacobian_from_world<'a>(
+/// [`frame_jacobian`] on the body poses already in `data.world`, at the world point `p`
+/// attached to the frame's body (see [`Kinematics::frame_jacobian_at`]).
+fn frame_jacobian_from_world<'a>(
     model: &Model,
     data: &'a mut Data,
     frame: usize,
@@ -289,8 +364,8 @@ pub fn frame_classical_acceleration(
     let f = &model.frames[frame];
     let r = f.placement.translation;
     let (vel, acc) = (data.velocities[f.body], data.accelerations[f.body]);
-    let w = super::spatial::angular(&vel);
-    let alpha = super::spatial::angular(&acc);
+    let w = crate::spatial::angular(&vel);
+    let alpha = crate::spatial::angular(&acc);
     let point_velocity = linear(&vel) + w.cross(&r);
     let body = linear(&acc) + alpha.cross(&r) + w.cross(&point_velocity);
     data.world[f.body].rotation * body

@@ -11,13 +11,12 @@
 //! revolute z), so every body has exactly one degree of freedom and body `i` carries coordinate `i`.
 
 pub mod algorithms;
-pub mod spatial;
 
 pub use algorithms::*;
 
 use crate::description::{Description, JointKind};
+use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{DMatrix, DVector, Unit, Vector3, Vector6};
-use spatial::{Placement, RigidInertia};
 
 /// The joint that moves a body relative to its parent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,21 +92,46 @@ pub struct WheelModel {
 /// How a joint coordinate follows the reduced coordinates `ν`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ReducedMap {
-    /// Column of `ν` that drives this coordinate.
-    pub column: usize,
+    /// Column of `ν` that drives this coordinate (`None` for a coordinate no column drives).
+    pub column: Option<usize>,
     /// `q'_i = factor · ν_column` (1, or a mimic multiplier).
     pub factor: f64,
     /// Offset of a mimic joint, `q_i = factor · q_master + offset` (0 otherwise).
     pub offset: f64,
 }
 
+/// Body (and coordinate) index of the platform: the URDF root link with everything fixed to it.
+/// Bodies 0 and 1 are the massless virtual bodies of the planar base (`base_x`, `base_y`); the
+/// platform's own coordinate is `base_yaw`.
+pub const PLATFORM_BODY: usize = 2;
+
+/// Coordinate (and body) index of the first URDF joint: coordinates `0..FIRST_JOINT` are the
+/// planar base pose `base_x, base_y, base_yaw`.
+pub const FIRST_JOINT: usize = 3;
+
 /// The immutable model. Build it with [`Model::new`].
+///
+/// # Example
+///
+/// ```
+/// use mobman::description::Description;
+/// use mobman::model::{crba, Data, Model};
+///
+/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+/// let description = Description::from_urdf_file(urdf)?;
+/// let model = Model::with_gravity(&description, 9.8);
+/// let mut data = Data::new(&model);
+/// let m = crba(&model, &mut data, &model.neutral());
+/// assert_eq!(m.nrows(), model.nv());
+/// assert_eq!(model.coordinate_names[..3], ["base_x", "base_y", "base_yaw"]);
+/// # Ok::<(), mobman::description::DescriptionError>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Model {
     /// Robot name.
     pub name: String,
-    /// Bodies; body `i` is moved by coordinate `i`. Bodies 0–2 are the planar base
-    /// (body 2 is the platform, the URDF root link with everything fixed to it).
+    /// Bodies; body `i` is moved by coordinate `i`. Bodies `0..FIRST_JOINT` are the planar base
+    /// ([`PLATFORM_BODY`] is the platform, the URDF root link with everything fixed to it).
     pub bodies: Vec<Body>,
     /// Coordinate names: `base_x`, `base_y`, `base_yaw`, then URDF joint names.
     pub coordinate_names: Vec<String>,
@@ -125,7 +149,7 @@ pub struct Model {
     pub arm: Vec<usize>,
     /// Frame index of the end effector, if there is an arm.
     pub end_effector: Option<usize>,
-    /// For each coordinate from 3 on: how it follows `ν` (index `i − 3`).
+    /// For each coordinate from [`FIRST_JOINT`] on: how it follows `ν` (index `i − FIRST_JOINT`).
     pub reduced_map: Vec<ReducedMap>,
     /// Names of the reduced coordinates `ν`: right wheel, left wheel, arm joints, other joints.
     pub reduced_names: Vec<String>,
@@ -135,12 +159,24 @@ pub struct Model {
     /// `(v_x, v_y, ω)ᵀ = K (φ'_r, φ'_l)ᵀ`, the rolling constraints (3.10)–(3.11) and θ' = h(q1' − q2')
     /// solved for any wheel placement.
     pub base_from_wheels: nalgebra::Matrix3x2<f64>,
-    /// Effort limit of each coordinate (infinite for the base and unlimited joints).
+    /// Effort limit of each coordinate from the URDF's `<limit effort>` (infinite for the base
+    /// and for joints without one), N m or N. The simulation uses the smallest limit of the
+    /// reduced coordinates as the default torque limit.
     pub effort_limits: Vec<f64>,
 }
 
 /// Standard gravity, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// The bodies and coordinates of the planar base and of the URDF joints, with the body of each
+/// link and the coordinate of each joint.
+struct Tree {
+    bodies: Vec<Body>,
+    coordinate_names: Vec<String>,
+    effort_limits: Vec<f64>,
+    body_of_link: Vec<Option<usize>>,
+    joint_coordinate: Vec<Option<usize>>,
+}
 
 impl Model {
     /// Builds the model with standard gravity (9.81 m/s² along −z).
@@ -150,56 +186,85 @@ impl Model {
 
     /// Builds the model with gravity `g` (m/s²) along −z.
     pub fn with_gravity(d: &Description, g: f64) -> Self {
-        let roles = &d.roles;
-        let poses = d.zero_poses();
-        let base_height = -roles.ground_height;
-        let x_axis = Vector3::x_axis();
-        let y_axis = Vector3::y_axis();
-        let z_axis = Vector3::z_axis();
+        let base_height = -d.roles.ground_height;
+        let mut tree = Self::tree(d, base_height);
+        let frames = Self::merge_links(d, &mut tree);
+        let (wheels, axle_direction) = Self::wheel_models(d, &tree);
+        let base_from_wheels = rolling_basis(&wheels, &axle_direction);
+        let coordinate = |j: &usize| tree.joint_coordinate[*j];
+        let arm: Vec<usize> = d.roles.arm.iter().filter_map(coordinate).collect();
+        let mut others: Vec<usize> = d.roles.other_joints.iter().filter_map(coordinate).collect();
+        others.sort_unstable();
+        // Reduced coordinates: right wheel, left wheel, arm joints, other joints.
+        let mut reduced_coordinates = vec![wheels[0].coordinate, wheels[1].coordinate];
+        reduced_coordinates.extend(&arm);
+        reduced_coordinates.extend(&others);
+        let reduced_map = Self::reduced_map(d, &tree, &reduced_coordinates);
+        let reduced_names = reduced_coordinates
+            .iter()
+            .map(|&c| tree.coordinate_names[c].clone())
+            .collect();
+        Model {
+            name: d.robot_name.clone(),
+            bodies: tree.bodies,
+            coordinate_names: tree.coordinate_names,
+            frames,
+            gravity: Vector3::new(0.0, 0.0, -g),
+            base_height,
+            wheels,
+            axle_direction,
+            arm,
+            end_effector: d.roles.end_effector,
+            reduced_map,
+            reduced_names,
+            reduced_coordinates,
+            base_from_wheels,
+            effort_limits: tree.effort_limits,
+        }
+    }
+
+    /// The planar base (prismatic x, prismatic y, revolute z at the base height) and one body
+    /// per movable, unlocked URDF joint, parents before children.
+    fn tree(d: &Description, base_height: f64) -> Tree {
+        let virtual_body = |name: &str, parent, joint, tree_placement| Body {
+            name: name.into(),
+            parent,
+            joint,
+            tree_placement,
+            inertia: RigidInertia::zero(),
+        };
         let mut bodies = vec![
-            Body {
-                name: "base_x".into(),
-                parent: None,
-                joint: JointModel::Prismatic(x_axis),
-                tree_placement: Placement::identity(),
-                inertia: RigidInertia::zero(),
-            },
-            Body {
-                name: "base_y".into(),
-                parent: Some(0),
-                joint: JointModel::Prismatic(y_axis),
-                tree_placement: Placement::identity(),
-                inertia: RigidInertia::zero(),
-            },
-            Body {
-                name: d.links[d.root].name.clone(),
-                parent: Some(1),
-                joint: JointModel::Revolute(z_axis),
-                tree_placement: Placement::from_translation(Vector3::new(0.0, 0.0, base_height)),
-                inertia: RigidInertia::zero(),
-            },
+            virtual_body(
+                "base_x",
+                None,
+                JointModel::Prismatic(Vector3::x_axis()),
+                Placement::identity(),
+            ),
+            virtual_body(
+                "base_y",
+                Some(0),
+                JointModel::Prismatic(Vector3::y_axis()),
+                Placement::identity(),
+            ),
+            virtual_body(
+                &d.links[d.root].name,
+                Some(1),
+                JointModel::Revolute(Vector3::z_axis()),
+                Placement::from_translation(Vector3::new(0.0, 0.0, base_height)),
+            ),
         ];
         let mut coordinate_names: Vec<String> =
             vec!["base_x".into(), "base_y".into(), "base_yaw".into()];
-        let mut effort_limits = vec![f64::INFINITY; 3];
-        // body index of each link that owns a body
-        let mut body_of_link = vec![usize::MAX; d.links.len()];
-        body_of_link[d.root] = 2;
-        let mut joint_coordinate = vec![usize::MAX; d.joints.len()];
+        let mut effort_limits = vec![f64::INFINITY; FIRST_JOINT];
+        let mut body_of_link = vec![None; d.links.len()];
+        body_of_link[d.root] = Some(PLATFORM_BODY);
+        let mut joint_coordinate = vec![None; d.joints.len()];
+        let poses = d.zero_poses();
         for link in d.topological_links() {
             let Some(j) = d.parent_joint(link) else {
                 continue;
             };
             let joint = &d.joints[j];
-            if !joint.kind.is_movable() || roles.locked_joints.contains(&j) {
-                continue;
-            }
-            let owner = d.rigid_owner(joint.parent);
-            let parent_body = body_of_link[owner];
-            let tree_placement = poses[owner]
-                .inverse()
-                .compose(&poses[joint.parent])
-                .compose(&joint.origin);
             let joint_model = match joint.kind {
                 JointKind::Revolute { axis, .. } | JointKind::Continuous { axis } => {
                     JointModel::Revolute(axis)
@@ -207,8 +272,19 @@ impl Model {
                 JointKind::Prismatic { axis, .. } => JointModel::Prismatic(axis),
                 JointKind::Fixed => continue,
             };
-            body_of_link[link] = bodies.len();
-            joint_coordinate[j] = bodies.len();
+            if d.roles.locked_joints.contains(&j) {
+                continue;
+            }
+            let owner = d.rigid_owner(joint.parent);
+            let Some(parent_body) = body_of_link[owner] else {
+                continue;
+            };
+            let tree_placement = poses[owner]
+                .inverse()
+                .compose(&poses[joint.parent])
+                .compose(&joint.origin);
+            body_of_link[link] = Some(bodies.len());
+            joint_coordinate[j] = Some(bodies.len());
             bodies.push(Body {
                 name: d.links[link].name.clone(),
                 parent: Some(parent_body),
@@ -219,13 +295,24 @@ impl Model {
             coordinate_names.push(joint.name.clone());
             effort_limits.push(joint.effort_limit);
         }
-        // Merge every link's inertia into the body that carries it, and make the frames.
+        Tree {
+            bodies,
+            coordinate_names,
+            effort_limits,
+            body_of_link,
+            joint_coordinate,
+        }
+    }
+
+    /// Merges every link's inertia into the body that carries it and makes the link frames.
+    fn merge_links(d: &Description, tree: &mut Tree) -> Vec<Frame> {
+        let poses = d.zero_poses();
         let mut frames = Vec::with_capacity(d.links.len());
         for (i, link) in d.links.iter().enumerate() {
             let owner = d.rigid_owner(i);
-            let body = body_of_link[owner];
+            let body = tree.body_of_link[owner].unwrap_or(PLATFORM_BODY);
             let placement = poses[owner].inverse().compose(&poses[i]);
-            bodies[body].inertia = bodies[body]
+            tree.bodies[body].inertia = tree.bodies[body]
                 .inertia
                 .add(&link.inertia.to_parent(&placement));
             frames.push(Frame {
@@ -234,99 +321,68 @@ impl Model {
                 placement,
             });
         }
+        frames
+    }
 
-        // Wheels and the planar rolling constraints.
-        let wheel = |w: &crate::description::Wheel| WheelModel {
-            name: d.joints[w.joint].name.clone(),
-            coordinate: joint_coordinate[w.joint],
-            radius: w.radius,
-            center: w.center,
-            forward_sign: 0.0,
-        };
-        let mut wheels = [wheel(&roles.right_wheel), wheel(&roles.left_wheel)];
+    /// The driven wheels (right, left) and the unit axle direction in the root frame.
+    fn wheel_models(d: &Description, tree: &Tree) -> ([WheelModel; 2], Vector3<f64>) {
+        let roles = &d.roles;
         let mut axle = roles.left_wheel.center - roles.right_wheel.center;
         axle.z = 0.0;
         let axle_direction = axle.normalize();
-        for (w, desc) in wheels
-            .iter_mut()
-            .zip([&roles.right_wheel, &roles.left_wheel])
-        {
-            w.forward_sign = desc.axis.dot(&axle_direction).signum();
-        }
-        let base_from_wheels = rolling_basis(&wheels, &axle_direction);
+        let wheel = |w: &crate::description::Wheel| WheelModel {
+            name: d.joints[w.joint].name.clone(),
+            // The description checked that both wheels are continuous joints on the platform.
+            coordinate: tree.joint_coordinate[w.joint].unwrap_or(PLATFORM_BODY),
+            radius: w.radius,
+            center: w.center,
+            forward_sign: w.axis.dot(&axle_direction).signum(),
+        };
+        (
+            [wheel(&roles.right_wheel), wheel(&roles.left_wheel)],
+            axle_direction,
+        )
+    }
 
-        // Reduced coordinates: right wheel, left wheel, arm joints, other joints.
-        let mut reduced_coordinates = vec![wheels[0].coordinate, wheels[1].coordinate];
-        let arm: Vec<usize> = roles.arm.iter().map(|&j| joint_coordinate[j]).collect();
-        reduced_coordinates.extend(&arm);
-        let mut others: Vec<usize> = roles
-            .other_joints
-            .iter()
-            .map(|&j| joint_coordinate[j])
-            .collect();
-        others.sort_unstable();
-        reduced_coordinates.extend(&others);
-        let reduced_names = reduced_coordinates
-            .iter()
-            .map(|&c| coordinate_names[c].clone())
-            .collect();
-        let mut reduced_map = vec![
-            ReducedMap {
-                column: usize::MAX,
-                factor: 0.0,
-                offset: 0.0
-            };
-            bodies.len() - 3
-        ];
+    /// How each joint coordinate follows `ν`: its own column, or its mimic master's (chains
+    /// resolved; the parser rejected unknown masters).
+    fn reduced_map(d: &Description, tree: &Tree, reduced_coordinates: &[usize]) -> Vec<ReducedMap> {
+        let none = ReducedMap {
+            column: None,
+            factor: 0.0,
+            offset: 0.0,
+        };
+        let mut map = vec![none; tree.bodies.len() - FIRST_JOINT];
         for (column, &c) in reduced_coordinates.iter().enumerate() {
-            reduced_map[c - 3] = ReducedMap {
-                column,
+            map[c - FIRST_JOINT] = ReducedMap {
+                column: Some(column),
                 factor: 1.0,
                 offset: 0.0,
             };
         }
-        // Mimic joints follow their master (chains resolved; the parser rejected unknown masters).
         for _ in 0..d.joints.len() {
             for (j, joint) in d.joints.iter().enumerate() {
-                let (Some(m), c) = (&joint.mimic, joint_coordinate[j]) else {
+                let (Some(m), Some(c)) = (&joint.mimic, tree.joint_coordinate[j]) else {
                     continue;
                 };
-                if c == usize::MAX {
-                    continue;
-                }
-                let Some(master) = d.joint_index(&m.joint) else {
+                let Some(mc) = d
+                    .joint_index(&m.joint)
+                    .and_then(|k| tree.joint_coordinate[k])
+                else {
                     continue;
                 };
-                let mc = joint_coordinate[master];
-                if mc == usize::MAX || reduced_map[mc - 3].column == usize::MAX {
+                let master = map[mc - FIRST_JOINT];
+                if master.column.is_none() {
                     continue;
                 }
-                let master_map = reduced_map[mc - 3];
-                reduced_map[c - 3] = ReducedMap {
-                    column: master_map.column,
-                    factor: m.multiplier * master_map.factor,
-                    offset: m.multiplier * master_map.offset + m.offset,
+                map[c - FIRST_JOINT] = ReducedMap {
+                    column: master.column,
+                    factor: m.multiplier * master.factor,
+                    offset: m.multiplier * master.offset + m.offset,
                 };
             }
         }
-        let end_effector = roles.end_effector;
-        Model {
-            name: d.robot_name.clone(),
-            bodies,
-            coordinate_names,
-            frames,
-            gravity: Vector3::new(0.0, 0.0, -g),
-            base_height,
-            wheels,
-            axle_direction,
-            arm,
-            end_effector,
-            reduced_map,
-            reduced_names,
-            reduced_coordinates,
-            base_from_wheels,
-            effort_limits,
-        }
+        map
     }
 
     /// Number of generalized coordinates (= velocities).
@@ -344,6 +400,13 @@ impl Model {
         self.coordinate_names.iter().position(|n| n == name)
     }
 
+    /// Column of `ν` of the coordinate `coordinate`, if it has its own.
+    pub fn reduced_column(&self, coordinate: usize) -> Option<usize> {
+        self.reduced_coordinates
+            .iter()
+            .position(|&c| c == coordinate)
+    }
+
     /// Index of the frame (URDF link) with this name.
     pub fn frame_index(&self, name: &str) -> Option<usize> {
         self.frames.iter().position(|f| f.name == name)
@@ -358,15 +421,41 @@ impl Model {
     pub fn neutral(&self) -> DVector<f64> {
         let mut q = DVector::zeros(self.nv());
         for (i, m) in self.reduced_map.iter().enumerate() {
-            q[i + 3] = m.offset;
+            q[i + FIRST_JOINT] = m.offset;
         }
         q
+    }
+
+    /// Sets every mimic joint of `q` from its master, `q_i = factor · q_master + offset`.
+    pub fn apply_mimic(&self, q: &mut DVector<f64>) {
+        for (i, m) in self.reduced_map.iter().enumerate() {
+            if let Some(column) = m.column {
+                if m.factor != 1.0 || m.offset != 0.0 {
+                    q[i + FIRST_JOINT] = m.factor * q[self.reduced_coordinates[column]] + m.offset;
+                }
+            }
+        }
     }
 
     /// Half the axle width `d1` (distance from the axle midpoint to each wheel centre), m.
     pub fn half_axle_width(&self) -> f64 {
         let d = self.wheels[1].center - self.wheels[0].center;
         0.5 * (d.x * d.x + d.y * d.y).sqrt()
+    }
+
+    /// The size of the robot, m: the largest distance of a link frame or wheel rim from the
+    /// root frame at the zero configuration (at least the wheel radius). Divergence bounds are
+    /// derived from it.
+    pub fn characteristic_length(&self) -> f64 {
+        let mut data = Data::new(self);
+        forward_kinematics(self, &mut data, &self.neutral());
+        let root = data.world[PLATFORM_BODY].translation;
+        let radius = self.wheels[0].radius.max(self.wheels[1].radius);
+        self.frames
+            .iter()
+            .map(|f| (data.world[f.body].compose(&f.placement).translation - root).norm())
+            .chain(self.wheels.iter().map(|w| w.center.norm() + w.radius))
+            .fold(radius, f64::max)
     }
 }
 

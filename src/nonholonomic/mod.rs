@@ -11,7 +11,7 @@
 //! `S(q)` depends on the heading only: the platform velocity in its own frame is `K φ'`
 //! ([`Model::base_from_wheels`]), turned into the world by the yaw.
 
-use crate::model::{Data, Model};
+use crate::model::{kinematics, Data, Model, FIRST_JOINT};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 fn yaw_rotation(yaw: f64) -> Matrix3<f64> {
@@ -52,8 +52,8 @@ pub fn constraint_basis_into(model: &Model, q: &DVector<f64>, s: &mut DMatrix<f6
         }
     }
     for (i, m) in model.reduced_map.iter().enumerate() {
-        if m.column != usize::MAX {
-            s[(i + 3, m.column)] = m.factor;
+        if let Some(column) = m.column {
+            s[(i + FIRST_JOINT, column)] = m.factor;
         }
     }
 }
@@ -87,11 +87,7 @@ pub fn velocity_from_reduced_into(
     v[1] = world.y;
     v[2] = world.z;
     for (i, m) in model.reduced_map.iter().enumerate() {
-        v[i + 3] = if m.column == usize::MAX {
-            0.0
-        } else {
-            m.factor * nu[m.column]
-        };
+        v[i + FIRST_JOINT] = m.column.map_or(0.0, |column| m.factor * nu[column]);
     }
 }
 
@@ -128,8 +124,8 @@ impl ReducedData {
             column.extend([(0, 0.0), (1, 0.0), (2, 0.0)]);
         }
         for (i, map) in model.reduced_map.iter().enumerate() {
-            if map.column != usize::MAX {
-                columns[map.column].push((i + 3, map.factor));
+            if let Some(column) = map.column {
+                columns[column].push((i + FIRST_JOINT, map.factor));
             }
         }
         Self {
@@ -167,8 +163,8 @@ pub fn reduced_dynamics(
         }
     }
     basis_derivative_times_nu_into(&reduced.velocity, &mut reduced.basis_rate);
-    crate::model::update_placements(model, data, q);
-    let m = crate::model::crba_from_placements(model, data);
+    let mut kinematics = kinematics(model, data, q);
+    let m = kinematics.crba();
     let columns = &reduced.columns;
     for (a, col_a) in columns.iter().enumerate() {
         for (b, col_b) in columns.iter().enumerate().skip(a) {
@@ -182,13 +178,7 @@ pub fn reduced_dynamics(
             reduced.mass_matrix[(b, a)] = sum;
         }
     }
-    let h = crate::model::rnea_from_placements(
-        model,
-        data,
-        &reduced.velocity,
-        &reduced.basis_rate,
-        true,
-    );
+    let h = kinematics.rnea(&reduced.velocity, &reduced.basis_rate, true);
     for (a, col) in columns.iter().enumerate() {
         reduced.bias[a] = col.iter().map(|&(i, si)| si * h[i]).sum();
     }
@@ -232,4 +222,46 @@ pub fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bo
         b[i] = s / a[(i, i)];
     }
     true
+}
+
+/// A full velocity that the rolling constraint does not allow.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the velocity does not satisfy the rolling constraint: A(q) v = ({:.3e}, {:.3e}, {:.3e}) \
+     (lateral, right wheel, left wheel; m/s), and {coordinate} differs by {residual:.3e} from \
+     the velocity the wheel and joint rates allow; give the reduced rates ν instead, or v = S(q) ν",
+    constraint[0], constraint[1], constraint[2]
+)]
+pub struct ConstraintViolation {
+    /// `A(q) v`.
+    pub constraint: [f64; 3],
+    /// The coordinate whose velocity is furthest from `S(q) ν`.
+    pub coordinate: String,
+    /// By how much.
+    pub residual: f64,
+}
+
+/// The reduced rates `ν` of a full velocity `v`, checked against the rolling constraint: `v`
+/// must equal `S(q) ν` to 1e-9 of its size.
+pub fn checked_reduced_rates(
+    model: &Model,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+) -> Result<DVector<f64>, ConstraintViolation> {
+    let nu = reduced_from_velocity(model, v);
+    let residual = v - constraint_basis(model, q) * &nu;
+    let (worst, size) =
+        residual.iter().enumerate().fold(
+            (0, 0.0),
+            |b, (i, x)| if x.abs() > b.1 { (i, x.abs()) } else { b },
+        );
+    if size <= 1e-9 * v.abs().max().max(1.0) {
+        return Ok(nu);
+    }
+    let a = constraint_matrix(model, q) * v;
+    Err(ConstraintViolation {
+        constraint: [a[0], a[1], a[2]],
+        coordinate: model.coordinate_names[worst].clone(),
+        residual: residual[worst],
+    })
 }

@@ -1,52 +1,12 @@
 //! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
 
+use super::{check_length, Plant, PlantError, PlantKind, Sensed};
+use crate::log::named_values as named;
 use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model};
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData,
 };
 use nalgebra::DVector;
-use thiserror::Error;
-
-/// Why the analytic plant cannot go on.
-#[derive(Debug, Error, PartialEq)]
-pub enum PlantError {
-    /// A vector has the wrong length.
-    #[error("{what} has {got} entries, the model needs {expected} ({names})")]
-    Length {
-        /// Which vector.
-        what: &'static str,
-        /// Its length.
-        got: usize,
-        /// The length needed.
-        expected: usize,
-        /// The names of the entries, in order.
-        names: String,
-    },
-    /// The state or an input is not finite.
-    #[error("at t = {time:.6} s the {what} is not finite: {values}")]
-    NotFinite {
-        /// Simulated time, s.
-        time: f64,
-        /// Which quantity.
-        what: &'static str,
-        /// Its values with names.
-        values: String,
-    },
-    /// The reduced mass matrix is not positive definite (a non-physical model).
-    #[error("at t = {time:.6} s the reduced mass matrix is not positive definite at q = {q}")]
-    Singular {
-        /// Simulated time, s.
-        time: f64,
-        /// The configuration with names.
-        q: String,
-    },
-    /// A plant setting is wrong.
-    #[error("{0}")]
-    Settings(String),
-    /// The time step is not positive.
-    #[error("the time step must be positive and finite, not {0} s")]
-    TimeStep(f64),
-}
 
 /// State `(q, ν)` of the analytic plant: full coordinates and reduced rates. Velocities are
 /// always `q' = S(q) ν`, so the rolling constraint holds exactly.
@@ -67,15 +27,6 @@ pub struct Analytic {
     dnu: [DVector<f64>; 4],
 }
 
-fn named(names: &[String], values: &DVector<f64>) -> String {
-    names
-        .iter()
-        .zip(values.iter())
-        .map(|(n, v)| format!("{n}={v}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 impl Analytic {
     /// A plant at configuration `q` with reduced rates `nu`, integrating with step `step` s.
     pub fn new(
@@ -87,8 +38,8 @@ impl Analytic {
         if !(step > 0.0 && step.is_finite()) {
             return Err(PlantError::TimeStep(step));
         }
-        super::check_length("q", q.len(), &model.coordinate_names)?;
-        super::check_length("nu", nu.len(), &model.reduced_names)?;
+        check_length("q", q.len(), &model.coordinate_names)?;
+        check_length("nu", nu.len(), &model.reduced_names)?;
         let (n, m) = (model.nv(), model.nu());
         let data = Data::new(&model);
         let reduced = ReducedData::new(&model);
@@ -145,7 +96,7 @@ impl Analytic {
     /// Sets the torques on the reduced coordinates (the report's `τ_u`: right wheel, left wheel,
     /// arm joints, other joints; N m or N), held over the following steps.
     pub fn set_torques(&mut self, torque: &[f64]) -> Result<(), PlantError> {
-        super::check_length("torque", torque.len(), &self.model.reduced_names)?;
+        check_length("torque", torque.len(), &self.model.reduced_names)?;
         if torque.iter().any(|t| !t.is_finite()) {
             return Err(PlantError::NotFinite {
                 time: self.time,
@@ -241,4 +192,39 @@ impl Analytic {
 enum Stage {
     Current,
     Trial,
+}
+
+impl Plant for Analytic {
+    fn kind(&self) -> PlantKind {
+        PlantKind::Analytic
+    }
+    fn coordinate_names(&self) -> &[String] {
+        &self.model.coordinate_names
+    }
+    fn reduced_names(&self) -> &[String] {
+        &self.model.reduced_names
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn step_size(&self) -> f64 {
+        self.step
+    }
+    fn sense(&self) -> Sensed {
+        Sensed {
+            time: self.time,
+            q: self.q.clone(),
+            v: self.v(),
+            nu: self.nu.clone(),
+        }
+    }
+    fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
+        Analytic::set_torques(self, torques)
+    }
+    fn step(&mut self) -> Result<(), PlantError> {
+        Analytic::step(self)
+    }
+    fn end_effector_position(&mut self) -> Option<nalgebra::Vector3<f64>> {
+        Analytic::end_effector_position(self)
+    }
 }

@@ -3,14 +3,75 @@
 //!
 //! - [`Analytic`]: the Lagrange–d'Alembert reduced dynamics (ideal rolling without slipping).
 //! - [`Rapier`]: a Rapier multibody on a ground plane, held by wheel–ground friction contacts.
+//!
+//! Plants are chosen by [`PlantKind`] and built by [`build_plant`] in `registry.rs`: a new plant
+//! is one new file implementing [`Plant`] plus its registration there (a variant, its settings,
+//! its constructor).
 
 mod analytic;
 mod rapier;
+mod registry;
 
-pub use analytic::{Analytic, PlantError};
-pub use rapier::{Rapier, RapierSettings, SLIDING_SPEED};
+pub use analytic::Analytic;
+pub use rapier::{FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
+pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
 
+use crate::log::Signal;
 use nalgebra::{DVector, Vector3};
+use thiserror::Error;
+
+/// Why a plant cannot be built or cannot go on.
+#[derive(Debug, Error, PartialEq)]
+pub enum PlantError {
+    /// A vector has the wrong length.
+    #[error("{what} has {got} entries, the model needs {expected} ({names})")]
+    Length {
+        /// Which vector.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The length needed.
+        expected: usize,
+        /// The names of the entries, in order.
+        names: String,
+    },
+    /// The state or an input is not finite.
+    #[error("at t = {time:.6} s the {what} is not finite: {values}")]
+    NotFinite {
+        /// Simulated time, s.
+        time: f64,
+        /// Which quantity.
+        what: &'static str,
+        /// Its values with names.
+        values: String,
+    },
+    /// The reduced mass matrix is not positive definite (a non-physical model).
+    #[error("at t = {time:.6} s the reduced mass matrix is not positive definite at q = {q}")]
+    Singular {
+        /// Simulated time, s.
+        time: f64,
+        /// The configuration with names.
+        q: String,
+    },
+    /// A plant setting is out of range.
+    #[error("{plant} plant: {setting} = {value}: {fix}")]
+    Setting {
+        /// Which plant.
+        plant: &'static str,
+        /// The setting's name.
+        setting: &'static str,
+        /// Its value.
+        value: String,
+        /// What to give instead.
+        fix: &'static str,
+    },
+    /// The engine refused the robot (a joint, a body), with what it refused.
+    #[error("{0}")]
+    Engine(String),
+    /// The time step is not positive.
+    #[error("the time step must be positive and finite, not {0} s")]
+    TimeStep(f64),
+}
 
 /// `Ok` if a vector has the length the model needs, else a [`PlantError::Length`] naming the entries.
 pub(crate) fn check_length(
@@ -47,8 +108,12 @@ pub struct Sensed {
 
 /// A plant driven by joint torques.
 pub trait Plant {
+    /// Which plant this is.
+    fn kind(&self) -> PlantKind;
     /// A short name for logs (`analytic`, `rapier`).
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &'static str {
+        self.kind().name()
+    }
     /// Names of the generalized coordinates.
     fn coordinate_names(&self) -> &[String];
     /// Names of the reduced coordinates, the order of the torques.
@@ -65,47 +130,12 @@ pub trait Plant {
     fn step(&mut self) -> Result<(), PlantError>;
     /// Actual end-effector position in the world (the truth, not a sensor), if there is an arm.
     fn end_effector_position(&mut self) -> Option<Vector3<f64>>;
-    /// Names of plant-specific log signals (wheel loads and slip for a contact plant).
-    fn signal_names(&self) -> Vec<String> {
+    /// The plant's own log signals (wheel loads and slip for a contact plant), with their kinds.
+    fn signals(&self) -> Vec<Signal> {
         Vec::new()
     }
-    /// Values of the plant-specific signals, in the order of [`Plant::signal_names`].
-    fn signals(&mut self) -> Vec<f64> {
-        Vec::new()
-    }
-}
-
-impl Plant for Analytic {
-    fn name(&self) -> &'static str {
-        "analytic"
-    }
-    fn coordinate_names(&self) -> &[String] {
-        &self.model().coordinate_names
-    }
-    fn reduced_names(&self) -> &[String] {
-        &self.model().reduced_names
-    }
-    fn time(&self) -> f64 {
-        Analytic::time(self)
-    }
-    fn step_size(&self) -> f64 {
-        Analytic::step_size(self)
-    }
-    fn sense(&self) -> Sensed {
-        Sensed {
-            time: Analytic::time(self),
-            q: self.q().clone(),
-            v: self.v(),
-            nu: Analytic::nu(self).clone(),
-        }
-    }
-    fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
-        Analytic::set_torques(self, torques)
-    }
-    fn step(&mut self) -> Result<(), PlantError> {
-        Analytic::step(self)
-    }
-    fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
-        Analytic::end_effector_position(self)
+    /// Appends the values of [`Plant::signals`] after the last step to `out`, in that order.
+    fn signal_values(&mut self, out: &mut Vec<f64>) {
+        let _ = out;
     }
 }

@@ -25,10 +25,13 @@
 //! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
 //!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
 
-use super::{Plant, PlantError, Sensed};
+use super::{check_length, Plant, PlantError, PlantKind, PlantSetup, Sensed};
 use crate::description::{Description, Shape};
-use crate::model::spatial::Placement;
-use crate::model::{forward_kinematics, Data, JointModel, Model};
+use crate::log::{named_values, Signal, SignalKind, SlipDirection};
+use crate::model::{
+    forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
+};
+use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use serde::Deserialize;
@@ -50,7 +53,7 @@ pub struct RapierSettings {
     /// Damping ratio of the contact constraint against the ground.
     pub contact_damping_ratio: f64,
     /// `coulomb` (one friction cone per contact point) or `simplified` (Rapier's default).
-    pub friction_model: String,
+    pub friction_model: FrictionModel,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
 }
@@ -64,9 +67,75 @@ impl Default for RapierSettings {
             warmstart: 1.0,
             contact_frequency: 60.0,
             contact_damping_ratio: 10.0,
-            friction_model: "coulomb".to_string(),
+            friction_model: FrictionModel::Coulomb,
             fixed_base: false,
         }
+    }
+}
+
+/// Rapier's friction models (a scenario's `[rapier] friction_model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// One friction cone per contact point (mobman's default: point contacts turn freely).
+    #[default]
+    Coulomb,
+    /// Rapier's default, with an extra twist constraint per contact manifold that resists
+    /// turning on point contacts.
+    Simplified,
+}
+
+impl From<FrictionModel> for rapier3d_f64::dynamics::FrictionModel {
+    fn from(model: FrictionModel) -> Self {
+        match model {
+            FrictionModel::Coulomb => Self::Coulomb,
+            FrictionModel::Simplified => Self::Simplified,
+        }
+    }
+}
+
+impl RapierSettings {
+    /// `Ok` if every setting is in range, else the first that is not.
+    pub fn check(&self) -> Result<(), PlantError> {
+        let bad = |setting, value: f64, fix| {
+            Err(PlantError::Setting {
+                plant: "rapier",
+                setting,
+                value: value.to_string(),
+                fix,
+            })
+        };
+        if self.substeps == 0 {
+            return bad("substeps", 0.0, "give at least 1");
+        }
+        if !(self.friction >= 0.0 && self.friction.is_finite()) {
+            return bad("friction", self.friction, "give μ ≥ 0");
+        }
+        if !(self.caster_friction >= 0.0 && self.caster_friction.is_finite()) {
+            return bad("caster_friction", self.caster_friction, "give μ ≥ 0");
+        }
+        if !(self.contact_frequency > 0.0 && self.contact_frequency.is_finite()) {
+            return bad(
+                "contact_frequency",
+                self.contact_frequency,
+                "give a positive frequency in Hz",
+            );
+        }
+        if !(self.contact_damping_ratio >= 0.0 && self.contact_damping_ratio.is_finite()) {
+            return bad(
+                "contact_damping_ratio",
+                self.contact_damping_ratio,
+                "give a damping ratio ≥ 0",
+            );
+        }
+        if !(0.0..=1.0).contains(&self.warmstart) {
+            return bad(
+                "warmstart",
+                self.warmstart,
+                "give a coefficient from 0 to 1",
+            );
+        }
+        Ok(())
     }
 }
 
@@ -93,7 +162,8 @@ pub struct Rapier {
     frames: Vec<Placement>,
     /// Inverses of `frames` as isometries (Rapier body frame → model body frame).
     frames_inverse: Vec<Isometry3<f64>>,
-    links: Vec<usize>,
+    /// Multibody link id of each model body (none for the virtual base bodies).
+    links: Vec<Option<usize>>,
     multibody: MultibodyIndex,
     ground: ColliderHandle,
     wheels: [WheelContact; 2],
@@ -126,7 +196,7 @@ fn x_to(axis: &Vector3<f64>) -> Placement {
     Placement::new(r.to_rotation_matrix().into_inner(), Vector3::zeros())
 }
 
-fn mass_properties(inertia: &crate::model::spatial::RigidInertia) -> MassProperties {
+fn mass_properties(inertia: &RigidInertia) -> MassProperties {
     let c = inertia.com();
     let i: Matrix3<f64> = inertia.inertia_about_com();
     let m = glamx::DMat3::from_cols(
@@ -137,64 +207,117 @@ fn mass_properties(inertia: &crate::model::spatial::RigidInertia) -> MassPropert
     MassProperties::with_inertia_matrix(vec3(&c), inertia.mass, m)
 }
 
+/// The Rapier bodies of the model's bodies (none for the virtual base bodies) and the pose of
+/// each Rapier body frame in its model body frame.
+struct Bodies {
+    handles: Vec<Option<RigidBodyHandle>>,
+    frames: Vec<Placement>,
+}
+
+impl Bodies {
+    fn handle(&self, i: usize) -> Result<RigidBodyHandle, PlantError> {
+        self.handles[i]
+            .ok_or_else(|| PlantError::Engine(format!("model body {i} has no Rapier body")))
+    }
+}
+
 impl Rapier {
-    /// Builds the Rapier world for `description` (whose model is `model`) at configuration `q0`
-    /// with reduced rates `nu0`, integrating with step `step` and `settings`.
-    pub fn new(
-        description: &Description,
-        model: Model,
-        q0: &DVector<f64>,
-        nu0: &DVector<f64>,
-        step: f64,
-        settings: &RapierSettings,
-    ) -> Result<Self, PlantError> {
+    /// Builds the Rapier world for the robot of `setup` at its initial state, with `settings`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mobman::description::Description;
+    /// use mobman::model::Model;
+    /// use mobman::plant::{Plant, PlantSetup, Rapier, RapierSettings};
+    /// use nalgebra::DVector;
+    ///
+    /// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+    /// let description = Description::from_urdf_file(urdf)?;
+    /// let model = Model::new(&description);
+    /// let (q0, nu0) = (model.neutral(), DVector::zeros(model.nu()));
+    /// let setup = PlantSetup { description: &description, model: &model, q0: &q0, nu0: &nu0, step: 1e-3 };
+    /// let mut plant = Rapier::new(&setup, &RapierSettings::default())?;
+    /// plant.set_torques(&[1.0, 1.0, 0.0, 0.0, 0.0])?;
+    /// for _ in 0..100 {
+    ///     plant.step()?;
+    /// }
+    /// assert!(plant.sense().q[0] > 0.0, "equal forward wheel torques drive it forward");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn new(setup: &PlantSetup, settings: &RapierSettings) -> Result<Self, PlantError> {
+        let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
         if !(step > 0.0 && step.is_finite()) {
             return Err(PlantError::TimeStep(step));
         }
-        super::check_length("q", q0.len(), &model.coordinate_names)?;
-        super::check_length("nu", nu0.len(), &model.reduced_names)?;
-        let friction_model = match settings.friction_model.as_str() {
-            "coulomb" => FrictionModel::Coulomb,
-            "simplified" => FrictionModel::Simplified,
-            other => {
-                return Err(PlantError::Settings(format!(
-                    "[rapier] friction_model = \"{other}\": use \"coulomb\" or \"simplified\""
-                )))
-            }
-        };
-        if settings.substeps == 0
-            || settings.friction.is_nan()
-            || settings.friction < 0.0
-            || settings.contact_frequency.is_nan()
-            || settings.contact_frequency <= 0.0
-        {
-            return Err(PlantError::Settings(format!(
-                "[rapier] needs substeps ≥ 1, friction ≥ 0 and contact_frequency > 0 (got {}, {}, {})",
-                settings.substeps, settings.friction, settings.contact_frequency
-            )));
-        }
+        check_length("q", q0.len(), &model.coordinate_names)?;
+        check_length("nu", nu0.len(), &model.reduced_names)?;
+        settings.check()?;
         let mut world = PhysicsWorld::new();
         world.gravity = vec3(&model.gravity);
         let p = &mut world.integration_parameters;
         p.dt = step;
         p.num_solver_iterations = settings.substeps;
         p.warmstart_coefficient = settings.warmstart;
-        p.friction_model = friction_model;
+        p.friction_model = settings.friction_model.into();
         p.static_contact_softness.natural_frequency = settings.contact_frequency;
         p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
 
-        // Bodies at the initial base pose with every joint at zero; joints are then displaced.
         let mut data = Data::new(&model);
+        let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
+        let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies)?;
+        Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0)?;
+        let ground = world.insert_collider(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
+                .friction(settings.friction),
+            None,
+        );
+        let wheels = Self::insert_wheels(&mut world, setup.description, &model, &bodies, settings)?;
+        Self::insert_casters(&mut world, setup.description, &model, &bodies, settings)?;
+        let nu = model.nu();
+        let mut plant = Self {
+            world,
+            data,
+            frames_inverse: bodies.frames.iter().map(|f| to_iso(&f.inverse())).collect(),
+            handles: bodies.handles,
+            frames: bodies.frames,
+            links,
+            multibody,
+            ground,
+            wheels,
+            torques: DVector::zeros(nu),
+            time: 0.0,
+            step,
+            friction: settings.friction,
+            yaw: q0[PLATFORM_BODY],
+            signals: vec![0.0; 8],
+            model,
+        };
+        plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
+        Ok(plant)
+    }
+
+    /// One dynamic Rapier body per model body from the platform on, at the initial base pose
+    /// with every joint at zero (the joints are displaced afterwards), carrying the model body's
+    /// mass properties. The platform's Rapier frame sits at its centre of mass.
+    fn insert_bodies(
+        world: &mut PhysicsWorld,
+        model: &Model,
+        data: &mut Data,
+        q0: &DVector<f64>,
+        fixed_base: bool,
+    ) -> Bodies {
         let mut q_zero = q0.clone();
-        for i in 3..model.nv() {
+        for i in FIRST_JOINT..model.nv() {
             q_zero[i] = 0.0;
         }
-        forward_kinematics(&model, &mut data, &q_zero);
+        forward_kinematics(model, data, &q_zero);
         let mut handles: Vec<Option<RigidBodyHandle>> = vec![None; model.nv()];
         let mut frames = vec![Placement::identity(); model.nv()];
-        frames[2] = Placement::from_translation(model.bodies[2].inertia.com());
-        for i in 2..model.nv() {
-            let builder = if i == 2 && settings.fixed_base {
+        frames[PLATFORM_BODY] =
+            Placement::from_translation(model.bodies[PLATFORM_BODY].inertia.com());
+        for i in PLATFORM_BODY..model.nv() {
+            let builder = if i == PLATFORM_BODY && fixed_base {
                 RigidBodyBuilder::fixed()
             } else {
                 RigidBodyBuilder::dynamic()
@@ -208,12 +331,21 @@ impl Rapier {
                 .build();
             handles[i] = Some(world.insert_body(body));
         }
-        let handle = |i: usize| {
-            handles[i].ok_or_else(|| PlantError::Settings(format!("body {i} has no rigid body")))
-        };
-        for i in 3..model.nv() {
+        Bodies { handles, frames }
+    }
+
+    /// One multibody joint per model joint (Rapier's joints move along their local x axis, so
+    /// each joint frame is turned to put x on the model's axis); returns the multibody and the
+    /// link id of each model body.
+    fn insert_joints(
+        world: &mut PhysicsWorld,
+        model: &Model,
+        bodies: &Bodies,
+    ) -> Result<(MultibodyIndex, Vec<Option<usize>>), PlantError> {
+        let frames = &bodies.frames;
+        for i in FIRST_JOINT..model.nv() {
             let b = &model.bodies[i];
-            let parent = b.parent.unwrap_or(2);
+            let parent = b.parent.unwrap_or(PLATFORM_BODY);
             let (mask, axis) = match b.joint {
                 JointModel::Revolute(a) => (JointAxesMask::LOCKED_REVOLUTE_AXES, a.into_inner()),
                 JointModel::Prismatic(a) => (JointAxesMask::LOCKED_PRISMATIC_AXES, a.into_inner()),
@@ -230,107 +362,137 @@ impl Rapier {
                 .contacts_enabled(false)
                 .build();
             world
-                .insert_multibody_joint(handle(parent)?, handle(i)?, joint)
+                .insert_multibody_joint(bodies.handle(parent)?, bodies.handle(i)?, joint)
                 .ok_or_else(|| {
-                    PlantError::Settings(format!("Rapier refused the joint of {}", b.name))
+                    PlantError::Engine(format!(
+                        "Rapier refused the joint that moves link {}",
+                        b.name
+                    ))
                 })?;
         }
-        let root = handle(2)?;
-        let link_id = *world
+        let root = bodies.handle(PLATFORM_BODY)?;
+        let multibody = world
             .multibody_joints
             .rigid_body_link(root)
-            .ok_or_else(|| {
-                PlantError::Settings("the platform is not part of a multibody".into())
-            })?;
-        let multibody_index = link_id.multibody;
-        let mut links = vec![usize::MAX; model.nv()];
-        for i in 2..model.nv() {
-            if let Some(id) = handles[i].and_then(|h| world.multibody_joints.rigid_body_link(h)) {
-                links[i] = id.id;
-            }
-        }
-        {
-            let PhysicsWorld {
-                multibody_joints,
-                bodies,
-                ..
-            } = &mut world;
-            let mb = multibody_joints
-                .get_multibody_mut(multibody_index)
-                .ok_or_else(|| PlantError::Settings("no multibody".into()))?;
-            mb.set_self_contacts_enabled(false);
-            mb.damping_mut().fill(0.0);
-            let mut displacement = vec![0.0; mb.ndofs()];
-            let mut velocity = vec![0.0; mb.ndofs()];
-            let mut v0 = DVector::zeros(model.nv());
-            crate::nonholonomic::velocity_from_reduced_into(&model, q0, nu0, &mut v0);
-            for i in 3..model.nv() {
-                if let Some(link) = mb.link(links[i]) {
-                    displacement[link.assembly_id()] = q0[i];
-                    velocity[link.assembly_id()] = v0[i];
-                }
-            }
-            mb.apply_displacements(&displacement);
-            // Initial root velocity (world linear, world angular) and joint rates.
-            if mb.root().joint().ndofs() == 6 {
-                // Root linear DoFs are the centre of mass's velocity: v_C = v_O + ω × (p_C − p_O).
-                let com = model.bodies[2].inertia.com();
-                let yaw = q0[2];
-                let (s, c) = yaw.sin_cos();
-                let offset = Vector3::new(c * com.x - s * com.y, s * com.x + c * com.y, com.z);
-                let v_com =
-                    Vector3::new(v0[0], v0[1], 0.0) + Vector3::new(0.0, 0.0, v0[2]).cross(&offset);
-                velocity[0] = v_com.x;
-                velocity[1] = v_com.y;
-                velocity[5] = v0[2];
-            }
-            mb.generalized_velocity_mut().copy_from_slice(&velocity);
-            mb.forward_kinematics(bodies, true);
-            mb.update_rigid_bodies(bodies, true);
-        }
+            .ok_or_else(|| PlantError::Engine("the platform is not part of a multibody".into()))?
+            .multibody;
+        let links = (0..model.nv())
+            .map(|i| {
+                bodies.handles[i]
+                    .and_then(|h| world.multibody_joints.rigid_body_link(h))
+                    .map(|id| id.id)
+            })
+            .collect();
+        Ok((multibody, links))
+    }
 
-        // Contacts: the ground, the wheels (balls), the casters.
-        let ground = world.insert_collider(
-            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
-                .friction(settings.friction),
-            None,
-        );
-        let mut wheels = Vec::new();
+    /// Zero damping, no self contacts; the joints displaced to `q0` and the initial root and
+    /// joint velocities from `ν0` (the free root's linear DoFs are its centre of mass's velocity).
+    fn set_initial_state(
+        world: &mut PhysicsWorld,
+        model: &Model,
+        multibody: MultibodyIndex,
+        links: &[Option<usize>],
+        q0: &DVector<f64>,
+        nu0: &DVector<f64>,
+    ) -> Result<(), PlantError> {
+        let PhysicsWorld {
+            multibody_joints,
+            bodies,
+            ..
+        } = world;
+        let mb = multibody_joints
+            .get_multibody_mut(multibody)
+            .ok_or_else(|| PlantError::Engine("the robot's multibody is missing".into()))?;
+        mb.set_self_contacts_enabled(false);
+        mb.damping_mut().fill(0.0);
+        let mut displacement = vec![0.0; mb.ndofs()];
+        let mut velocity = vec![0.0; mb.ndofs()];
+        let mut v0 = DVector::zeros(model.nv());
+        crate::nonholonomic::velocity_from_reduced_into(model, q0, nu0, &mut v0);
+        for i in FIRST_JOINT..model.nv() {
+            if let Some(link) = links[i].and_then(|l| mb.link(l)) {
+                displacement[link.assembly_id()] = q0[i];
+                velocity[link.assembly_id()] = v0[i];
+            }
+        }
+        mb.apply_displacements(&displacement);
+        if mb.root().joint().ndofs() == 6 {
+            // v_C = v_O + ω × (p_C − p_O).
+            let com = model.bodies[PLATFORM_BODY].inertia.com();
+            let (s, c) = q0[PLATFORM_BODY].sin_cos();
+            let offset = Vector3::new(c * com.x - s * com.y, s * com.x + c * com.y, com.z);
+            let v_com = Vector3::new(v0[0], v0[1], 0.0)
+                + Vector3::new(0.0, 0.0, v0[PLATFORM_BODY]).cross(&offset);
+            velocity[0] = v_com.x;
+            velocity[1] = v_com.y;
+            velocity[5] = v0[PLATFORM_BODY];
+        }
+        mb.generalized_velocity_mut().copy_from_slice(&velocity);
+        mb.forward_kinematics(bodies, true);
+        mb.update_rigid_bodies(bodies, true);
+        Ok(())
+    }
+
+    /// A ball of the wheel radius at each driven wheel's centre, with friction μ.
+    fn insert_wheels(
+        world: &mut PhysicsWorld,
+        description: &Description,
+        model: &Model,
+        bodies: &Bodies,
+        settings: &RapierSettings,
+    ) -> Result<[WheelContact; 2], PlantError> {
         let zero_poses = description.zero_poses();
         let roles = [
             &description.roles.right_wheel,
             &description.roles.left_wheel,
         ];
+        let mut wheels = Vec::with_capacity(2);
         for (w, role) in model.wheels.iter().zip(roles) {
-            let coordinate = w.coordinate;
             let link = description.joints[role.joint].child;
             let frame = model
                 .frame_index(&description.links[link].name)
-                .unwrap_or(0);
+                .ok_or_else(|| PlantError::Engine(format!("wheel {} has no link frame", w.name)))?;
             let f = &model.frames[frame];
             // Wheel centre in the wheel link frame (the root-frame centre at the zero configuration).
             let center_in_frame = zero_poses[link].inverse().transform_point(&w.center);
-            let center_in_body = frames[f.body]
+            let center_in_body = bodies.frames[f.body]
                 .inverse()
                 .transform_point(&f.placement.transform_point(&center_in_frame));
             let collider = ColliderBuilder::ball(w.radius)
                 .translation(vec3(&center_in_body))
                 .density(0.0)
                 .friction(settings.friction);
-            let handle_w = world.insert_collider(collider, Some(handle(coordinate)?));
+            let collider = world.insert_collider(collider, Some(bodies.handle(w.coordinate)?));
             wheels.push(WheelContact {
-                collider: handle_w,
+                collider,
                 frame,
                 center_in_frame,
                 radius: w.radius,
             });
         }
+        let [right, left]: [WheelContact; 2] = wheels
+            .try_into()
+            .map_err(|_| PlantError::Engine("the model needs two wheels".into()))?;
+        Ok([right, left])
+    }
+
+    /// Each caster's collision shapes (cylinders as balls), frictionless by default and combined
+    /// by `Min`, so they carry load and add no traction.
+    fn insert_casters(
+        world: &mut PhysicsWorld,
+        description: &Description,
+        model: &Model,
+        bodies: &Bodies,
+        settings: &RapierSettings,
+    ) -> Result<(), PlantError> {
         for &caster in &description.roles.casters {
+            let name = &description.links[caster].name;
             let frame = model
-                .frame_index(&description.links[caster].name)
-                .unwrap_or(0);
+                .frame_index(name)
+                .ok_or_else(|| PlantError::Engine(format!("caster {name} has no link frame")))?;
             let f = &model.frames[frame];
-            let body = handle(f.body.max(2))?;
+            let body = f.body.max(PLATFORM_BODY);
             for c in &description.links[caster].collisions {
                 let shape = match c.shape {
                     Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => {
@@ -344,7 +506,7 @@ impl Rapier {
                     }
                     Shape::Mesh { .. } => continue,
                 };
-                let placement = frames[f.body.max(2)]
+                let placement = bodies.frames[body]
                     .inverse()
                     .compose(&f.placement)
                     .compose(&c.origin);
@@ -354,35 +516,11 @@ impl Rapier {
                         .density(0.0)
                         .friction(settings.caster_friction)
                         .friction_combine_rule(CoefficientCombineRule::Min),
-                    Some(body),
+                    Some(bodies.handle(body)?),
                 );
             }
         }
-        let [right, left]: [WheelContact; 2] = wheels
-            .try_into()
-            .map_err(|_| PlantError::Settings("the model needs two wheels".into()))?;
-        let nu = model.nu();
-        let signal_count = 8;
-        let mut plant = Self {
-            world,
-            data,
-            handles,
-            frames_inverse: frames.iter().map(|f| to_iso(&f.inverse())).collect(),
-            frames,
-            links,
-            multibody: multibody_index,
-            ground,
-            wheels: [right, left],
-            torques: DVector::zeros(nu),
-            time: 0.0,
-            step,
-            friction: settings.friction,
-            yaw: q0[2],
-            signals: vec![0.0; signal_count],
-            model,
-        };
-        plant.yaw = plant.measured_yaw(q0[2]);
-        Ok(plant)
+        Ok(())
     }
 
     fn multibody(&self) -> Option<&Multibody> {
@@ -391,7 +529,7 @@ impl Rapier {
 
     /// World pose of the platform's (URDF root link) frame.
     fn root_pose(&self) -> Option<Isometry3<f64>> {
-        self.body_pose(2)
+        self.body_pose(PLATFORM_BODY)
     }
 
     /// World pose of model body `i`'s frame.
@@ -514,13 +652,13 @@ impl Rapier {
             q[0] = pose.translation.x;
             q[1] = pose.translation.y;
         }
-        q[2] = self.yaw;
+        q[PLATFORM_BODY] = self.yaw;
         let gv = mb.generalized_velocity();
         if mb.root().joint().ndofs() == 6 {
             // The free root's linear velocity is that of the platform's centre of mass; the
             // sensors report the root frame origin's: v_O = v_C + ω × (p_O − p_C).
             let omega = Vector3::new(gv[3], gv[4], gv[5]);
-            let com = self.handles[2]
+            let com = self.handles[PLATFORM_BODY]
                 .and_then(|h| self.world.bodies.get(h))
                 .map_or(Vector3::zeros(), |b| {
                     let c = b.center_of_mass();
@@ -530,10 +668,10 @@ impl Rapier {
             let v_origin = Vector3::new(gv[0], gv[1], gv[2]) + omega.cross(&(origin - com));
             v[0] = v_origin.x;
             v[1] = v_origin.y;
-            v[2] = gv[5];
+            v[PLATFORM_BODY] = gv[5];
         }
-        for i in 3..n {
-            if let Some(link) = mb.link(self.links[i]) {
+        for i in FIRST_JOINT..n {
+            if let Some(link) = self.links[i].and_then(|l| mb.link(l)) {
                 let coords = link.joint().coords();
                 q[i] = match self.model.bodies[i].joint {
                     JointModel::Revolute(_) => coords[3],
@@ -549,8 +687,7 @@ impl Rapier {
     /// (m/s) and whether the friction force is at the Coulomb limit.
     fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Vec<f64> {
         let mut out = Vec::with_capacity(8);
-        let yaw = q[2];
-        let (s, c) = yaw.sin_cos();
+        let (s, c) = q[PLATFORM_BODY].sin_cos();
         let axle_root = self.model.axle_direction;
         let axle = Vector3::new(
             c * axle_root.x - s * axle_root.y,
@@ -558,7 +695,7 @@ impl Rapier {
             0.0,
         );
         let forward = axle.cross(&Vector3::z());
-        crate::model::forward_kinematics(&self.model, &mut self.data, q);
+        let mut kinematics = kinematics(&self.model, &mut self.data, q);
         for k in 0..2 {
             let w = self.wheels[k].clone();
             let (load, tangential) = match self
@@ -579,14 +716,8 @@ impl Rapier {
                 None => (0.0, 0.0),
             };
             // Velocity of the wheel's material point at the contact, from the multibody state.
-            let f = &self.model.frames[w.frame];
-            let x = self.data.world[f.body].compose(&f.placement);
-            let j = crate::model::frame_jacobian_from_world(
-                &self.model,
-                &mut self.data,
-                w.frame,
-                &x.translation,
-            );
+            let x = kinematics.frame_pose(w.frame);
+            let j = kinematics.frame_jacobian_at(w.frame, &x.translation);
             let jv = j * v;
             let (v_origin, omega) = (
                 Vector3::new(jv[0], jv[1], jv[2]),
@@ -613,8 +744,8 @@ impl Rapier {
 }
 
 impl Plant for Rapier {
-    fn name(&self) -> &'static str {
-        "rapier"
+    fn kind(&self) -> PlantKind {
+        PlantKind::Rapier
     }
     fn coordinate_names(&self) -> &[String] {
         &self.model.coordinate_names
@@ -639,7 +770,7 @@ impl Plant for Rapier {
         }
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
-        super::check_length("torque", torques.len(), &self.model.reduced_names)?;
+        check_length("torque", torques.len(), &self.model.reduced_names)?;
         if torques.iter().any(|t| !t.is_finite()) {
             return Err(PlantError::NotFinite {
                 time: self.time,
@@ -660,7 +791,7 @@ impl Plant for Rapier {
             return Err(PlantError::NotFinite {
                 time: self.time,
                 what: "Rapier state",
-                values: crate::controller::configuration(&self.model.coordinate_names, &q),
+                values: named_values(&self.model.coordinate_names, &q),
             });
         }
         self.signals = self.wheel_signals(&q, &v);
@@ -673,16 +804,44 @@ impl Plant for Rapier {
         let local = to_iso(&f.placement);
         Some((pose * local).translation.vector)
     }
-    fn signal_names(&self) -> Vec<String> {
-        let mut names = Vec::new();
+    fn signals(&self) -> Vec<Signal> {
+        let mut signals = Vec::new();
         for w in &self.model.wheels {
-            for prefix in ["load", "slip_long", "slip_lat", "sliding"] {
-                names.push(format!("{prefix}_{}", w.name));
-            }
+            let wheel = w.name.clone();
+            signals.extend([
+                Signal::new(
+                    format!("load_{wheel}"),
+                    "N",
+                    SignalKind::WheelLoad {
+                        wheel: wheel.clone(),
+                    },
+                ),
+                Signal::new(
+                    format!("slip_long_{wheel}"),
+                    "m/s",
+                    SignalKind::WheelSlip {
+                        wheel: wheel.clone(),
+                        direction: SlipDirection::Longitudinal,
+                    },
+                ),
+                Signal::new(
+                    format!("slip_lat_{wheel}"),
+                    "m/s",
+                    SignalKind::WheelSlip {
+                        wheel: wheel.clone(),
+                        direction: SlipDirection::Lateral,
+                    },
+                ),
+                Signal::new(
+                    format!("sliding_{wheel}"),
+                    "1",
+                    SignalKind::WheelSliding { wheel },
+                ),
+            ]);
         }
-        names
+        signals
     }
-    fn signals(&mut self) -> Vec<f64> {
-        self.signals.clone()
+    fn signal_values(&mut self, out: &mut Vec<f64>) {
+        out.extend_from_slice(&self.signals);
     }
 }

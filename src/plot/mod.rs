@@ -1,7 +1,12 @@
-//! Figures like the report's, drawn from a run's `log.csv` and `summary.json` (PNG and SVG).
+//! Figures like the report's, drawn from a run's log and its signal schema (PNG and SVG).
 //! Text uses an embedded DejaVu Sans font, so no system font library is needed.
+//!
+//! Every figure has its title on top, its legend in a column to the right of the data (never
+//! over it), and, for paths in the plane, one metre the same length on both axes. Desired
+//! values and true parameter values are dashed, under the solid actual curves.
 
-use crate::simulation::Log;
+use crate::log::{Axis, JointRole, Log, Schema, SignalKind};
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -15,15 +20,54 @@ fn register_font() {
     });
 }
 
+/// How a curve is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line (actual values).
+    Solid,
+    /// A dashed line (desired or true values), drawn under the solid ones.
+    Dashed,
+}
+
 /// One curve: a label and its (x, y) points.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Series {
-    /// Legend label.
+    /// Legend label (an empty label has no legend entry).
     pub label: String,
     /// Points.
     pub points: Vec<(f64, f64)>,
+    /// Solid or dashed.
+    pub stroke: Stroke,
+    /// Colour index into the palette (`None`: the curve's position in the figure).
+    pub colour: Option<usize>,
+}
+
+impl Series {
+    /// A solid curve.
+    pub fn solid(label: &str, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.to_string(),
+            points,
+            stroke: Stroke::Solid,
+            colour: None,
+        }
+    }
+
+    /// The same curve dashed.
+    pub fn dashed(mut self) -> Self {
+        self.stroke = Stroke::Dashed;
+        self
+    }
+
+    /// The same curve in palette colour `i`.
+    pub fn coloured(mut self, i: usize) -> Self {
+        self.colour = Some(i);
+        self
+    }
 }
 
 /// A figure: title, axis labels and curves.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Figure {
     /// File stem (`xy_tracking` → `xy_tracking.png`, `xy_tracking.svg`).
     pub name: String,
@@ -35,11 +79,31 @@ pub struct Figure {
     pub y_label: String,
     /// Curves.
     pub series: Vec<Series>,
-    /// Same scale on both axes (for xy paths).
+    /// Same scale on both axes, in pixels (for paths in the plane: a circle is round).
     pub equal_axes: bool,
 }
 
-const COLORS: [RGBColor; 8] = [
+impl Figure {
+    /// A figure of the curves that exist (`None`s dropped).
+    pub fn new(
+        name: &str,
+        title: &str,
+        axes: (&str, &str),
+        series: Vec<Option<Series>>,
+        equal_axes: bool,
+    ) -> Self {
+        Self {
+            name: name.to_string(),
+            title: title.to_string(),
+            x_label: axes.0.to_string(),
+            y_label: axes.1.to_string(),
+            series: series.into_iter().flatten().collect(),
+            equal_axes,
+        }
+    }
+}
+
+const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -48,9 +112,20 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
 ];
 
-fn bounds(series: &[Series], equal: bool) -> ((f64, f64), (f64, f64)) {
+const WIDTH: u32 = 1040;
+const HEIGHT: u32 = 640;
+const LEGEND_WIDTH: u32 = 230;
+const MARGIN: u32 = 12;
+const X_LABEL_AREA: u32 = 45;
+const Y_LABEL_AREA: u32 = 75;
+
+/// Data ranges of the curves, padded by 5 %; with `pixels` (the plot area's width and height),
+/// widened so that one unit spans the same number of pixels on both axes.
+fn bounds(series: &[Series], pixels: Option<(u32, u32)>) -> ((f64, f64), (f64, f64)) {
     let mut x = (f64::INFINITY, f64::NEG_INFINITY);
     let mut y = (f64::INFINITY, f64::NEG_INFINITY);
     for s in series {
@@ -65,15 +140,19 @@ fn bounds(series: &[Series], equal: bool) -> ((f64, f64), (f64, f64)) {
         return ((0.0, 1.0), (0.0, 1.0));
     }
     let pad = |r: (f64, f64)| {
-        let span = (r.1 - r.0).max(1e-9);
+        let span = (r.1 - r.0).max(1e-9 * r.0.abs().max(r.1.abs())).max(1e-12);
         (r.0 - 0.05 * span, r.1 + 0.05 * span)
     };
     let (mut x, mut y) = (pad(x), pad(y));
-    if equal {
-        let half = 0.5 * (x.1 - x.0).max(y.1 - y.0);
+    if let Some((w, h)) = pixels {
+        let per_pixel = ((x.1 - x.0) / f64::from(w)).max((y.1 - y.0) / f64::from(h));
         let (cx, cy) = (0.5 * (x.0 + x.1), 0.5 * (y.0 + y.1));
-        x = (cx - half, cx + half);
-        y = (cy - half, cy + half);
+        let (hw, hh) = (
+            0.5 * per_pixel * f64::from(w),
+            0.5 * per_pixel * f64::from(h),
+        );
+        x = (cx - hw, cx + hw);
+        y = (cy - hh, cy + hh);
     }
     (x, y)
 }
@@ -87,12 +166,20 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{}: {e:?}", figure.name);
     root.fill(&WHITE).map_err(err)?;
-    let ((x0, x1), (y0, y1)) = bounds(&figure.series, figure.equal_axes);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&figure.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
+    let body = root
+        .titled(&figure.title, ("sans-serif", 20))
+        .map_err(err)?;
+    let (plot_area, legend_area) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
+    let (w, h) = plot_area.dim_in_pixel();
+    let pixels = (
+        w.saturating_sub(2 * MARGIN + Y_LABEL_AREA).max(1),
+        h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1),
+    );
+    let ((x0, x1), (y0, y1)) = bounds(&figure.series, figure.equal_axes.then_some(pixels));
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     chart
@@ -102,26 +189,45 @@ where
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    for (i, s) in figure.series.iter().enumerate() {
-        let color = COLORS[i % COLORS.len()];
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                color.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(&s.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
+    let colour = |i: usize, s: &Series| COLORS[s.colour.unwrap_or(i) % COLORS.len()];
+    // Dashed (desired, true) curves first, so the actual ones lie on top.
+    for stroke in [Stroke::Dashed, Stroke::Solid] {
+        for (i, s) in figure.series.iter().enumerate() {
+            if s.stroke != stroke {
+                continue;
+            }
+            let style = colour(i, s).stroke_width(2);
+            let points = s.points.iter().copied();
+            match stroke {
+                Stroke::Solid => chart.draw_series(LineSeries::new(points, style)),
+                Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 6, style)),
+            }
+            .map_err(err)?;
+        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
+    // The legend, beside the data.
+    let mut row = 0;
+    for (i, s) in figure.series.iter().enumerate() {
+        if s.label.is_empty() {
+            continue;
+        }
+        let y = (MARGIN + 10 + 22 * row) as i32;
+        let style = colour(i, s).stroke_width(2);
+        let sample = vec![(8, y), (40, y)];
+        match s.stroke {
+            Stroke::Solid => legend_area.draw(&PathElement::new(sample, style)),
+            Stroke::Dashed => legend_area.draw(&DashedPathElement::new(sample, 6, 4, style)),
+        }
         .map_err(err)?;
+        legend_area
+            .draw(&Text::new(
+                s.label.clone(),
+                (48, y - 8),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(err)?;
+        row += 1;
+    }
     root.present().map_err(err)
 }
 
@@ -131,11 +237,11 @@ pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
     let png = dir.join(format!("{}.png", figure.name));
     let svg = dir.join(format!("{}.svg", figure.name));
     draw(
-        BitMapBackend::new(&png, (960, 640)).into_drawing_area(),
+        BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area(),
         figure,
     )?;
     draw(
-        SVGBackend::new(&svg, (960, 640)).into_drawing_area(),
+        SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area(),
         figure,
     )?;
     Ok(png)
@@ -144,170 +250,262 @@ pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
 /// The curve of column `y` (times `scale`) against column `x`, if the log has both.
 pub fn series(log: &Log, x: &str, y: &str, label: &str, scale: f64) -> Option<Series> {
     let (xs, ys) = (log.column(x)?, log.column(y)?);
-    Some(Series {
-        label: label.to_string(),
-        points: xs
-            .into_iter()
+    Some(Series::solid(
+        label,
+        xs.into_iter()
             .zip(ys)
             .map(|(a, b)| (a, b * scale))
             .collect(),
-    })
+    ))
 }
 
-/// The report's figure list for a run, from its log and joint roles.
-pub fn report_figures(log: &Log, title: &str, wheels: &[String], arm: &[String]) -> Vec<Figure> {
-    let deg = 180.0 / std::f64::consts::PI;
-    let mut figures = Vec::new();
-    let mut add = |name: &str,
-                   what: &str,
-                   x_label: &str,
-                   y_label: &str,
-                   series: Vec<Option<Series>>,
-                   equal: bool| {
-        let series: Vec<Series> = series.into_iter().flatten().collect();
-        if !series.is_empty() {
-            figures.push(Figure {
-                name: name.to_string(),
-                title: format!("{title}: {what}"),
-                x_label: x_label.to_string(),
-                y_label: y_label.to_string(),
-                series,
-                equal_axes: equal,
-            });
-        }
+/// The curve of the columns of kinds `x` and `y` (y times `scale`), if the schema has both.
+pub fn series_of(
+    log: &Log,
+    schema: &Schema,
+    x: &SignalKind,
+    y: &SignalKind,
+    label: &str,
+    scale: f64,
+) -> Option<Series> {
+    let (i, j) = (schema.index_of(x)?, schema.index_of(y)?);
+    Some(Series::solid(
+        label,
+        log.rows.iter().map(|r| (r[i], r[j] * scale)).collect(),
+    ))
+}
+
+/// One curve against time per column whose kind satisfies `pick`, labelled by column name.
+fn against_time(
+    log: &Log,
+    schema: &Schema,
+    pick: impl Fn(&SignalKind) -> bool,
+    scale: f64,
+) -> Vec<Option<Series>> {
+    let Some(t) = schema.index_of(&SignalKind::Time) else {
+        return Vec::new();
     };
-    add(
-        "xy_tracking",
-        "end effector in the horizontal plane",
-        "x [m]",
-        "y [m]",
-        vec![
-            series(log, "ee_des_x", "ee_des_y", "desired", 1.0),
-            series(log, "ee_x", "ee_y", "actual", 1.0),
-        ],
-        true,
-    );
-    add(
-        "z_tracking",
-        "end-effector height",
-        "t [s]",
-        "z [m]",
-        vec![
-            series(log, "t", "ee_des_z", "desired", 1.0),
-            series(log, "t", "ee_z", "actual", 1.0),
-        ],
-        false,
-    );
-    add(
-        "error",
-        "end-effector error (actual − desired)",
-        "t [s]",
-        "error [mm]",
-        ["x", "y", "z"]
-            .iter()
-            .map(|a| series(log, "t", &format!("ee_err_{a}"), a, 1000.0))
-            .collect(),
-        false,
-    );
-    add(
-        "wheel_torques",
-        "wheel torques",
-        "t [s]",
-        "torque [N m]",
-        wheels
-            .iter()
-            .map(|w| series(log, "t", &format!("tau_{w}"), w, 1.0))
-            .collect(),
-        false,
-    );
-    add(
-        "joint_torques",
-        "arm joint torques",
-        "t [s]",
-        "torque [N m]",
-        arm.iter()
-            .map(|j| series(log, "t", &format!("tau_{j}"), j, 1.0))
-            .collect(),
-        false,
-    );
-    add(
-        "wheel_angles",
-        "wheel angles",
-        "t [s]",
-        "angle [deg]",
-        wheels.iter().map(|w| series(log, "t", w, w, deg)).collect(),
-        false,
-    );
-    add(
-        "joint_angles",
-        "arm joint angles",
-        "t [s]",
-        "angle [deg]",
-        arm.iter().map(|j| series(log, "t", j, j, deg)).collect(),
-        false,
-    );
-    add(
-        "heading",
-        "platform heading",
-        "t [s]",
-        "heading [deg]",
-        vec![series(log, "t", "base_yaw", "base_yaw", deg)],
-        false,
-    );
-    add(
-        "platform_xy",
-        "platform (root frame) path",
-        "x [m]",
-        "y [m]",
-        vec![
-            series(log, "base_x", "base_y", "platform", 1.0),
-            series(
-                log,
-                "set_point_x",
-                "set_point_y",
-                "set point (below end effector)",
-                1.0,
-            ),
-        ],
-        true,
-    );
-    add(
+    schema
+        .find(pick)
+        .map(|(i, s)| {
+            Some(Series::solid(
+                &s.name,
+                log.rows.iter().map(|r| (r[t], r[i] * scale)).collect(),
+            ))
+        })
+        .collect()
+}
+
+/// The parameter estimates against time, each with its nominal value dashed in its colour.
+fn estimate_series(log: &Log, schema: &Schema) -> Vec<Option<Series>> {
+    let Some(t) = schema.index_of(&SignalKind::Time) else {
+        return Vec::new();
+    };
+    let (t0, t1) = match (log.rows.first(), log.rows.last()) {
+        (Some(a), Some(b)) => (a[t], b[t]),
+        _ => return Vec::new(),
+    };
+    let mut out = Vec::new();
+    for (k, (i, s)) in schema
+        .find(|k| matches!(k, SignalKind::Estimate { .. }))
+        .enumerate()
+    {
+        let SignalKind::Estimate { index, nominal } = s.kind else {
+            continue;
+        };
+        out.push(Some(
+            Series::solid(
+                &format!("â{index}"),
+                log.rows.iter().map(|r| (r[t], r[i])).collect(),
+            )
+            .coloured(k),
+        ));
+        out.push(Some(
+            Series::solid("", vec![(t0, nominal), (t1, nominal)])
+                .dashed()
+                .coloured(k),
+        ));
+    }
+    if !out.is_empty() {
+        out.push(Some(
+            Series::solid("true a (dashed)", Vec::new())
+                .dashed()
+                .coloured(8),
+        ));
+    }
+    out
+}
+
+/// The report's figure list for a run, from its log and schema; `title` names the scenario and
+/// the plant (`ch4_sim1 (rapier plant, μ = 0.8)`).
+pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
+    use SignalKind as K;
+    let deg = 180.0 / std::f64::consts::PI;
+    let time = K::Time;
+    let base = |name: &str| {
+        schema
+            .find(|k| {
+                matches!(
+                    k,
+                    K::Coordinate {
+                        role: JointRole::Base
+                    }
+                )
+            })
+            .find(|(_, s)| s.name == name)
+            .map(|(_, s)| s.kind.clone())
+    };
+    let ee = |axis| K::EndEffector { axis };
+    let ee_des = |axis| K::EndEffectorDesired { axis };
+    let role_is =
+        |role: JointRole| move |k: &K| matches!(k, K::Coordinate { role: r } if *r == role);
+    let torque_is =
+        |role: JointRole| move |k: &K| matches!(k, K::Torque { role: r, .. } if *r == role);
+    let mut figures = vec![
+        Figure::new(
+            "xy_tracking",
+            "end effector in the horizontal plane",
+            ("x [m]", "y [m]"),
+            vec![
+                series_of(
+                    log,
+                    schema,
+                    &ee_des(Axis::X),
+                    &ee_des(Axis::Y),
+                    "desired",
+                    1.0,
+                )
+                .map(Series::dashed),
+                series_of(log, schema, &ee(Axis::X), &ee(Axis::Y), "actual", 1.0),
+            ],
+            true,
+        ),
+        Figure::new(
+            "z_tracking",
+            "end-effector height",
+            ("t [s]", "z [m]"),
+            vec![
+                series_of(log, schema, &time, &ee_des(Axis::Z), "desired", 1.0).map(Series::dashed),
+                series_of(log, schema, &time, &ee(Axis::Z), "actual", 1.0),
+            ],
+            false,
+        ),
+        Figure::new(
+            "error",
+            "end-effector error (actual − desired)",
+            ("t [s]", "error [mm]"),
+            Axis::ALL
+                .iter()
+                .map(|&axis| {
+                    series_of(
+                        log,
+                        schema,
+                        &time,
+                        &K::EndEffectorError { axis },
+                        axis.name(),
+                        1e3,
+                    )
+                })
+                .collect(),
+            false,
+        ),
+        Figure::new(
+            "wheel_torques",
+            "wheel torques",
+            ("t [s]", "torque [N m]"),
+            against_time(log, schema, torque_is(JointRole::Wheel), 1.0),
+            false,
+        ),
+        Figure::new(
+            "joint_torques",
+            "arm joint torques",
+            ("t [s]", "torque [N m]"),
+            against_time(log, schema, torque_is(JointRole::Arm), 1.0),
+            false,
+        ),
+        Figure::new(
+            "wheel_angles",
+            "wheel angles",
+            ("t [s]", "angle [deg]"),
+            against_time(log, schema, role_is(JointRole::Wheel), deg),
+            false,
+        ),
+        Figure::new(
+            "joint_angles",
+            "arm joint angles",
+            ("t [s]", "angle [deg]"),
+            against_time(log, schema, role_is(JointRole::Arm), deg),
+            false,
+        ),
+    ];
+    if let (Some(x), Some(y), Some(yaw)) = (base("base_x"), base("base_y"), base("base_yaw")) {
+        figures.push(Figure::new(
+            "heading",
+            "platform heading",
+            ("t [s]", "heading [deg]"),
+            vec![series_of(log, schema, &time, &yaw, "base_yaw", deg)],
+            false,
+        ));
+        let set_point = series_of(
+            log,
+            schema,
+            &K::SetPoint { axis: Axis::X },
+            &K::SetPoint { axis: Axis::Y },
+            "set point",
+            1.0,
+        )
+        .map(Series::dashed);
+        let steered = series_of(
+            log,
+            schema,
+            &K::SteeredPoint { axis: Axis::X },
+            &K::SteeredPoint { axis: Axis::Y },
+            "look-ahead point",
+            1.0,
+        );
+        figures.push(Figure::new(
+            "platform_xy",
+            "platform (root frame) path",
+            ("x [m]", "y [m]"),
+            vec![
+                set_point,
+                steered,
+                series_of(log, schema, &x, &y, "platform", 1.0),
+            ],
+            true,
+        ));
+    }
+    figures.push(Figure::new(
         "estimates",
         "parameter estimates â",
-        "t [s]",
-        "â",
-        (1..=8)
-            .map(|i| series(log, "t", &format!("a_hat_{i}"), &format!("â{i}"), 1.0))
-            .collect(),
+        ("t [s]", "â [SI]"),
+        estimate_series(log, schema),
         false,
-    );
+    ));
+    for f in &mut figures {
+        f.title = format!("{title}: {}", f.title);
+    }
+    figures.retain(|f| f.series.iter().any(|s| !s.points.is_empty()));
     figures
 }
 
-/// Redraws every figure of a run folder from its `log.csv` and `summary.json`.
+/// The title of a run's figures from its summary: `scenario (plant label)`.
+pub fn run_title(summary: &serde_json::Value) -> String {
+    let label = summary["plant_label"]
+        .as_str()
+        .filter(|l| !l.is_empty())
+        .or_else(|| summary["plant"].as_str())
+        .unwrap_or("plant");
+    format!(
+        "{} ({label})",
+        summary["scenario"].as_str().unwrap_or("run")
+    )
+}
+
+/// Redraws every figure of a run folder from its `log.csv`, `signals.json` and `summary.json`.
 pub fn plot_run(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let log = Log::read_csv(&dir.join("log.csv"))?;
-    let summary_path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&summary_path)
-        .map_err(|e| format!("{}: {e}", summary_path.display()))?;
-    let summary: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", summary_path.display()))?;
-    let names = |key: &str| -> Vec<String> {
-        summary[key]
-            .as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|v| v.as_str().map(str::to_string))
-                    .collect()
-            })
-            .unwrap_or_default()
-    };
-    let title = format!(
-        "{} ({})",
-        summary["scenario"].as_str().unwrap_or("run"),
-        summary["plant"].as_str().unwrap_or("plant")
-    );
-    report_figures(&log, &title, &names("wheel_joints"), &names("arm_joints"))
+    let (log, schema, summary) = crate::simulation::read_run(dir)?;
+    report_figures(&log, &schema, &run_title(&summary))
         .iter()
         .map(|f| save(f, dir))
         .collect()

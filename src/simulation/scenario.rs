@@ -1,14 +1,15 @@
 //! Scenario files (TOML): robot, controller and gains, trajectory, initial state, timing.
 //! Unknown or misspelt keys are rejected with the key, the file and the line.
 
-use crate::controller::{
-    ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
-};
+use super::run::{effort_limits, run, RunConfig, RunOutcome, TorqueLimits};
+use crate::controller::{ControlError, Controller, ControllerConfig, Replay};
+use crate::description::roles::RoleTable;
 use crate::description::{Description, DescriptionError, RoleOverrides};
-use crate::model::Model;
-use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
+use crate::log::Log;
+use crate::model::{Model, FIRST_JOINT};
+use crate::plant::{build_plant, Plant, PlantError, PlantKind, PlantSettings, PlantSetup};
 use crate::trajectory::Trajectory;
-use nalgebra::{DVector, Vector2, Vector3};
+use nalgebra::DVector;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -57,6 +58,17 @@ pub enum ScenarioError {
         /// Why.
         source: ControlError,
     },
+    /// A log to replay is unusable (the message names its file).
+    #[error("{0}")]
+    Log(String),
+    /// A plant cannot be built from the scenario's robot and settings.
+    #[error("{file}: {source}")]
+    Plant {
+        /// The scenario file.
+        file: String,
+        /// Why.
+        source: PlantError,
+    },
 }
 
 /// `[robot]`: the plant's URDF and, optionally, a different nominal URDF for the controller.
@@ -70,62 +82,13 @@ pub struct RobotConfig {
     /// Gravity, m/s² (the report uses 9.8).
     #[serde(default = "standard_gravity")]
     pub gravity: f64,
-}
-
-fn default_blend() -> f64 {
-    1.0
+    /// Roles named for both URDFs (as in a sidecar file's `[roles]`; they win over the sidecar).
+    #[serde(default)]
+    pub roles: RoleTable,
 }
 
 fn standard_gravity() -> f64 {
     crate::model::STANDARD_GRAVITY
-}
-
-/// `[controller]`: which controller and its gains.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ControllerConfig {
-    /// Chapter 3's input-output linearization.
-    IoLinearization {
-        /// K1 (diagonal).
-        k1: [f64; 3],
-        /// K2 (diagonal).
-        k2: [f64; 3],
-        /// Damped least-squares λ near singularities (0: stop with an error).
-        #[serde(default)]
-        damping: f64,
-    },
-    /// Chapter 4's interaction controller.
-    Interaction {
-        /// Platform K_p (diagonal).
-        kp: [f64; 2],
-        /// Platform K_d (diagonal).
-        kd: [f64; 2],
-        /// Λ (diagonal).
-        lambda: [f64; 3],
-        /// Arm K_D (diagonal).
-        kd_arm: [f64; 3],
-        /// Γ for the report's eight parameters.
-        gamma: [f64; 8],
-        /// Γ for the two axial-inertia parameters (default 0: not adapted).
-        #[serde(default)]
-        gamma_axial: [f64; 2],
-        /// σ0 of the σ-modification.
-        sigma0: f64,
-        /// a0 of the σ-modification (default: 2 |a|).
-        a0: Option<f64>,
-        /// â(0) = estimate_scale · a.
-        estimate_scale: f64,
-        /// Seconds the platform holds still at the start.
-        hold: f64,
-        /// Seconds over which the set point moves from the hold point to below the end effector.
-        #[serde(default = "default_blend")]
-        blend: f64,
-        /// Look-ahead distance p (default: from the optimal posture).
-        look_ahead: Option<f64>,
-        /// Damped least-squares λ near singular J_m (0: stop with an error).
-        #[serde(default)]
-        damping: f64,
-    },
 }
 
 /// `[initial]`: the state at t = 0 (at rest unless `rates` says otherwise).
@@ -180,6 +143,15 @@ pub struct ScenarioFile {
     pub rapier: crate::plant::RapierSettings,
 }
 
+impl ScenarioFile {
+    /// Every plant's settings from the scenario's plant tables.
+    pub fn plant_settings(&self) -> PlantSettings {
+        PlantSettings {
+            rapier: self.rapier.clone(),
+        }
+    }
+}
+
 /// A loaded, checked scenario with its models.
 pub struct Scenario {
     /// The scenario file path.
@@ -206,7 +178,27 @@ fn closest(name: &str, names: &[String]) -> String {
 
 impl Scenario {
     /// Reads and checks a scenario file; URDF paths are relative to its folder.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mobman::plant::PlantKind;
+    /// use mobman::simulation::Scenario;
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/ch3_sim2.toml");
+    /// let scenario = Scenario::load(path)?;
+    /// let outcome = scenario.run(PlantKind::Analytic, false)?;
+    /// assert_eq!(outcome.summary.failure, None);
+    /// assert!(outcome.summary.convergence_time_1mm.expect("converges") < 3.0);
+    /// # Ok::<(), mobman::simulation::ScenarioError>(())
+    /// ```
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        Self::load_with(path, &RoleOverrides::default())
+    }
+
+    /// As [`Scenario::load`], with roles named by the caller (they win over the scenario's
+    /// `[robot.roles]`, which wins over the URDF's sidecar file).
+    pub fn load_with(path: impl AsRef<Path>, roles: &RoleOverrides) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
@@ -218,7 +210,7 @@ impl Scenario {
             message: crate::description::roles::sidecar_message(&text, &e),
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        Self::from_config(config, &file, dir)
+        Self::from_config_with(config, &file, dir, roles)
     }
 
     /// Checks a parsed scenario; `dir` resolves relative URDF paths.
@@ -226,6 +218,16 @@ impl Scenario {
         config: ScenarioFile,
         file: &str,
         dir: &Path,
+    ) -> Result<Self, ScenarioError> {
+        Self::from_config_with(config, file, dir, &RoleOverrides::default())
+    }
+
+    /// As [`Scenario::from_config`], with roles named by the caller.
+    pub fn from_config_with(
+        config: ScenarioFile,
+        file: &str,
+        dir: &Path,
+        roles: &RoleOverrides,
     ) -> Result<Self, ScenarioError> {
         let invalid = |message: String| ScenarioError::Invalid {
             file: file.to_string(),
@@ -251,6 +253,13 @@ impl Scenario {
                 s.control_period, s.plant_step
             )));
         }
+        if s.control_period > s.duration * (1.0 + 1e-9) {
+            return Err(invalid(format!(
+                "[simulation] control_period = {} s is longer than duration = {} s: the run would \
+                 have no control step; give a duration of at least one control period",
+                s.control_period, s.duration
+            )));
+        }
         if let Some(limit) = s.torque_limit {
             if limit.is_nan() || limit <= 0.0 {
                 return Err(invalid(format!(
@@ -269,13 +278,18 @@ impl Scenario {
                 config.robot.gravity
             )));
         }
+        let mut named = config
+            .robot
+            .roles
+            .overrides(&format!("{file}: [robot.roles]"));
+        named.merge_from(roles);
         let load = |p: &PathBuf| {
-            Description::from_urdf_file_with(dir.join(p), &RoleOverrides::default()).map_err(
-                |source| ScenarioError::Robot {
+            Description::from_urdf_file_with(dir.join(p), &named).map_err(|source| {
+                ScenarioError::Robot {
                     file: file.to_string(),
                     source,
-                },
-            )
+                }
+            })
         };
         let description = load(&config.robot.urdf)?;
         let plant_model = Model::with_gravity(&description, config.robot.gravity);
@@ -304,10 +318,13 @@ impl Scenario {
         q0[1] = base[1];
         q0[2] = base[2];
         for (name, &value) in &config.initial.joints {
-            let Some(c) = plant_model.coordinate_index(name).filter(|&c| c >= 3) else {
+            let Some(c) = plant_model
+                .coordinate_index(name)
+                .filter(|&c| c >= FIRST_JOINT)
+            else {
                 return Err(invalid(format!(
                     "[initial] joints names '{name}', which is not a movable joint of the robot{}",
-                    closest(name, &plant_model.coordinate_names[3..])
+                    closest(name, &plant_model.coordinate_names[FIRST_JOINT..])
                 )));
             };
             if !value.is_finite() {
@@ -317,13 +334,7 @@ impl Scenario {
             }
             q0[c] = value;
         }
-        // Mimic joints follow their masters.
-        for (i, m) in plant_model.reduced_map.iter().enumerate() {
-            if m.column != usize::MAX && (m.factor != 1.0 || m.offset != 0.0) {
-                let master = plant_model.reduced_coordinates[m.column];
-                q0[i + 3] = m.factor * q0[master] + m.offset;
-            }
-        }
+        plant_model.apply_mimic(&mut q0);
         let mut nu0 = DVector::zeros(plant_model.nu());
         for (name, &value) in &config.initial.rates {
             let Some(k) = plant_model.reduced_names.iter().position(|n| n == name) else {
@@ -335,7 +346,7 @@ impl Scenario {
             };
             nu0[k] = value;
         }
-        let scenario = Self {
+        Ok(Self {
             file: file.to_string(),
             config,
             description,
@@ -344,10 +355,7 @@ impl Scenario {
             q0,
             nu0,
             substeps,
-        };
-        // Build the controller once now, so that a controller that does not fit fails at load.
-        scenario.controller()?;
-        Ok(scenario)
+        })
     }
 
     /// Names of the arm joints.
@@ -359,64 +367,99 @@ impl Scenario {
             .collect()
     }
 
-    /// A fresh controller with its nominal model.
+    /// A fresh controller with its nominal model (an error if it does not fit the robot).
     pub fn controller(&self) -> Result<Box<dyn Controller>, ScenarioError> {
-        let model = self.controller_model.clone();
-        let wrap = |source| ScenarioError::Controller {
-            file: self.file.clone(),
-            source,
+        self.config
+            .controller
+            .build(self.controller_model.clone())
+            .map_err(|source| ScenarioError::Controller {
+                file: self.file.clone(),
+                source,
+            })
+    }
+
+    /// The plant of this kind at the scenario's initial state, with its settings.
+    pub fn plant(&self, kind: PlantKind) -> Result<Box<dyn Plant>, ScenarioError> {
+        let setup = PlantSetup {
+            description: &self.description,
+            model: &self.plant_model,
+            q0: &self.q0,
+            nu0: &self.nu0,
+            step: self.config.simulation.plant_step,
         };
-        Ok(match &self.config.controller {
-            ControllerConfig::IoLinearization { k1, k2, damping } => Box::new(
-                IoLinearization::new(
-                    model,
-                    IoLinearizationGains {
-                        k1: Vector3::from(*k1),
-                        k2: Vector3::from(*k2),
-                        damping: *damping,
-                    },
-                )
-                .map_err(wrap)?,
-            ),
-            ControllerConfig::Interaction {
-                kp,
-                kd,
-                lambda,
-                kd_arm,
-                gamma,
-                gamma_axial,
-                sigma0,
-                a0,
-                estimate_scale,
-                hold,
-                blend,
-                look_ahead,
-                damping,
-            } => {
-                let mut g = [0.0; PARAMETER_COUNT];
-                g[..8].copy_from_slice(gamma);
-                g[8..].copy_from_slice(gamma_axial);
-                Box::new(
-                    Interaction::new(
-                        model,
-                        InteractionGains {
-                            kp: Vector2::from(*kp),
-                            kd: Vector2::from(*kd),
-                            lambda: Vector3::from(*lambda),
-                            kd_arm: Vector3::from(*kd_arm),
-                            gamma: ArmParameters::from_column_slice(&g),
-                            sigma0: *sigma0,
-                            a0: *a0,
-                            estimate_scale: *estimate_scale,
-                            hold: *hold,
-                            blend: *blend,
-                            look_ahead: *look_ahead,
-                            damping: *damping,
-                        },
-                    )
-                    .map_err(wrap)?,
-                )
+        build_plant(kind, &setup, &self.config.plant_settings()).map_err(|source| {
+            ScenarioError::Plant {
+                file: self.file.clone(),
+                source,
             }
         })
+    }
+
+    /// The torque limits of a run: the scenario's `torque_limit` on every joint, else the
+    /// URDF's effort limits.
+    pub fn torque_limits(&self) -> Option<TorqueLimits> {
+        match self.config.simulation.torque_limit {
+            Some(limit) => Some(TorqueLimits {
+                limits: vec![limit; self.plant_model.nu()],
+                origin: "the scenario's torque_limit".to_string(),
+            }),
+            None => effort_limits(&self.plant_model),
+        }
+    }
+
+    /// How the loop runs this scenario on the plant `kind`.
+    pub fn run_config(&self, kind: PlantKind, progress: bool) -> RunConfig {
+        let mut config = RunConfig::new(
+            &self.config.name,
+            &self.plant_model,
+            self.config.simulation.duration,
+        );
+        config.substeps = self.substeps;
+        config.torque_limits = self.torque_limits();
+        config.plant_label = self.config.plant_settings().label(kind);
+        config.progress = progress;
+        config
+    }
+
+    /// Runs the scenario's controller on the plant `kind`. The run itself never fails: a run
+    /// that stops early keeps its log and says why in `summary.failure`.
+    pub fn run(&self, kind: PlantKind, progress: bool) -> Result<RunOutcome, ScenarioError> {
+        let mut controller = self.controller()?;
+        let mut plant = self.plant(kind)?;
+        Ok(run(
+            plant.as_mut(),
+            controller.as_mut(),
+            &self.config.trajectory,
+            &self.run_config(kind, progress),
+        ))
+    }
+
+    /// Replays the torques of `log` (its `t` and `tau_<joint>` columns; `log_file` names it)
+    /// open loop on the plant `kind` from the scenario's initial state, for `duration` seconds
+    /// (at most the log's length). The scenario's controller is not built.
+    pub fn replay(
+        &self,
+        log: &Log,
+        log_file: &str,
+        kind: PlantKind,
+        duration: f64,
+    ) -> Result<RunOutcome, ScenarioError> {
+        let mut plant = self.plant(kind)?;
+        let mut controller =
+            Replay::from_log(log, plant.reduced_names(), log_file).map_err(ScenarioError::Log)?;
+        let last = log
+            .column("t")
+            .and_then(|t| t.last().copied())
+            .unwrap_or(0.0);
+        let mut config = self.run_config(kind, false);
+        config.name = format!("{} (replay)", self.config.name);
+        config.duration = duration.min(last);
+        config.torque_limits = None;
+        Ok(run(
+            plant.as_mut(),
+            &mut controller,
+            &self.config.trajectory,
+            &config,
+        ))
     }
 }

@@ -48,3 +48,22 @@ impl Rng {
 pub fn scale_of<'a>(values: impl IntoIterator<Item = &'a f64>, floor: f64) -> f64 {
     values.into_iter().fold(floor, |m, v| m.max(v.abs()))
 }
+
+/// A Rapier plant of `model` (built from `d`) at `q0` with reduced rates `nu0`.
+pub fn rapier(
+    d: &Description,
+    model: &Model,
+    q0: &DVector<f64>,
+    nu0: &DVector<f64>,
+    dt: f64,
+    settings: &mobman::plant::RapierSettings,
+) -> mobman::plant::Rapier {
+    let setup = mobman::plant::PlantSetup {
+        description: d,
+        model,
+        q0,
+        nu0,
+        step: dt,
+    };
+    mobman::plant::Rapier::new(&setup, settings).expect("builds")
+}

@@ -1,0 +1,134 @@
+//! A study: several runs (a scenario on a plant, or variants of one), each written into its own
+//! folder, every later run compared with the first. `mobman run --plant analytic,rapier` and the
+//! `rapier_slip` example are both studies.
+
+use super::{compare_dirs, write_comparison, Comparison};
+use crate::plant::PlantKind;
+use crate::simulation::{write_outputs, RunOutcome, Scenario, ScenarioError};
+use std::path::PathBuf;
+use std::time::Instant;
+use thiserror::Error;
+
+/// One run of a study.
+pub struct Case<'a> {
+    /// How the run is named in the table.
+    pub label: String,
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The plant.
+    pub plant: PlantKind,
+    /// Its output folder.
+    pub dir: PathBuf,
+    /// Where its comparison with the first run goes (unused for the first).
+    pub comparison_dir: PathBuf,
+}
+
+/// What a run of a study gave.
+pub struct CaseResult {
+    /// The case's label.
+    pub label: String,
+    /// The run.
+    pub outcome: RunOutcome,
+    /// Its output folder.
+    pub dir: PathBuf,
+    /// Wall time of the run alone, s.
+    pub seconds: f64,
+    /// The comparison with the first run (none for the first).
+    pub comparison: Option<Comparison>,
+}
+
+/// Why a study could not be carried out (a run that stops early is not an error: it is
+/// reported in its summary and its row).
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// A plant or controller could not be built.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// An output could not be written or read back.
+    #[error("{0}")]
+    Output(String),
+}
+
+/// Runs every case, writing its log, schema, summary and (with `plots`) figures into its
+/// folder, then compares each later case with the first, writing `comparison.json` and the
+/// overlay figures into its `comparison_dir`.
+pub fn run_cases(
+    cases: &[Case],
+    plots: bool,
+    progress: bool,
+) -> Result<Vec<CaseResult>, StudyError> {
+    let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
+    for case in cases {
+        let started = Instant::now();
+        let outcome = case.scenario.run(case.plant, progress)?;
+        let seconds = started.elapsed().as_secs_f64();
+        write_outputs(&outcome, &case.dir).map_err(StudyError::Output)?;
+        if plots {
+            crate::plot::plot_run(&case.dir).map_err(StudyError::Output)?;
+        }
+        let comparison = match results.first() {
+            Some(first) => {
+                let c = compare_dirs(&first.dir, &case.dir).map_err(StudyError::Output)?;
+                write_comparison(&c, &first.dir, &case.dir, &case.comparison_dir)
+                    .map_err(StudyError::Output)?;
+                Some(c)
+            }
+            None => None,
+        };
+        results.push(CaseResult {
+            label: case.label.clone(),
+            outcome,
+            dir: case.dir.clone(),
+            seconds,
+            comparison,
+        });
+    }
+    Ok(results)
+}
+
+/// The table of a study: tracking RMS and final error, the time from which the error stays
+/// below 10 mm, contact slip (RMS and largest over the wheels), the largest distance of the
+/// platform from the first run's, and the wall time; a failed run says so in its row.
+pub fn cases_table(results: &[CaseResult]) -> String {
+    let mut out = format!(
+        "{:<22} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
+        "run", "rms err", "final err", "settle 10mm", "slip rms", "slip max", "drift", "wall time"
+    );
+    out += &format!(
+        "{:<22} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
+        "", "[mm]", "[mm]", "[s]", "[m/s]", "[m/s]", "max [mm]", "[s]"
+    );
+    for r in results {
+        let s = &r.outcome.summary;
+        let (slip_rms, slip_max) = s
+            .slip
+            .values()
+            .fold((0.0_f64, 0.0_f64), |(a, b), w| (a.max(w.rms), b.max(w.max)));
+        let slip = |x: f64| {
+            if s.slip.is_empty() {
+                "-".to_string()
+            } else {
+                format!("{x:.2e}")
+            }
+        };
+        let drift = r.comparison.as_ref().map_or("-".to_string(), |c| {
+            format!("{:.3}", c.platform_position.max * 1e3)
+        });
+        out += &format!(
+            "{:<22} {:>10.3} {:>10.3} {:>12} {:>12} {:>12} {:>14} {:>10.2}\n",
+            r.label,
+            s.rms_error * 1e3,
+            s.final_error * 1e3,
+            s.convergence_time_10mm
+                .map_or("never".to_string(), |t| format!("{t:.3}")),
+            slip(slip_rms),
+            slip(slip_max),
+            drift,
+            r.seconds
+        );
+        if let Some(f) = &s.failure {
+            out += &format!("{:<22} stopped early at t = {:.3} s: {f}\n", "", s.duration);
+        }
+    }
+    out
+}

@@ -1,0 +1,123 @@
+//! The controller registry: a scenario's `[controller]` table and the constructor of each kind.
+
+use super::{
+    ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
+};
+use crate::model::Model;
+use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
+use nalgebra::{Vector2, Vector3};
+use serde::Deserialize;
+
+fn default_blend() -> f64 {
+    1.0
+}
+
+/// `[controller]`: which controller and its gains.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerConfig {
+    /// Chapter 3's input-output linearization.
+    IoLinearization {
+        /// K1 (diagonal).
+        k1: [f64; 3],
+        /// K2 (diagonal).
+        k2: [f64; 3],
+        /// Damped least-squares λ near singularities (0: stop with an error).
+        #[serde(default)]
+        damping: f64,
+    },
+    /// Chapter 4's interaction controller.
+    Interaction {
+        /// Platform K_p (diagonal).
+        kp: [f64; 2],
+        /// Platform K_d (diagonal).
+        kd: [f64; 2],
+        /// Λ (diagonal).
+        lambda: [f64; 3],
+        /// Arm K_D (diagonal).
+        kd_arm: [f64; 3],
+        /// Γ for the report's eight parameters.
+        gamma: [f64; 8],
+        /// Γ for the two axial-inertia parameters (default 0: not adapted).
+        #[serde(default)]
+        gamma_axial: [f64; 2],
+        /// σ0 of the σ-modification.
+        sigma0: f64,
+        /// a0 of the σ-modification (default: 2 |a|).
+        a0: Option<f64>,
+        /// â(0) = estimate_scale · a.
+        estimate_scale: f64,
+        /// Seconds the platform holds still at the start.
+        hold: f64,
+        /// Seconds over which the set point moves from the hold point to below the end effector.
+        #[serde(default = "default_blend")]
+        blend: f64,
+        /// Look-ahead distance p (default: from the optimal posture).
+        look_ahead: Option<f64>,
+        /// Damped least-squares λ near singular J_m (0: stop with an error).
+        #[serde(default)]
+        damping: f64,
+    },
+}
+
+impl ControllerConfig {
+    /// The controller's name as a scenario spells it (`kind = "..."`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ControllerConfig::IoLinearization { .. } => "io_linearization",
+            ControllerConfig::Interaction { .. } => "interaction",
+        }
+    }
+
+    /// Builds the controller on its nominal `model`.
+    pub fn build(&self, model: Model) -> Result<Box<dyn Controller>, ControlError> {
+        Ok(match self {
+            ControllerConfig::IoLinearization { k1, k2, damping } => {
+                Box::new(IoLinearization::new(
+                    model,
+                    IoLinearizationGains {
+                        k1: Vector3::from(*k1),
+                        k2: Vector3::from(*k2),
+                        damping: *damping,
+                    },
+                )?)
+            }
+            ControllerConfig::Interaction {
+                kp,
+                kd,
+                lambda,
+                kd_arm,
+                gamma,
+                gamma_axial,
+                sigma0,
+                a0,
+                estimate_scale,
+                hold,
+                blend,
+                look_ahead,
+                damping,
+            } => {
+                let mut g = [0.0; PARAMETER_COUNT];
+                g[..8].copy_from_slice(gamma);
+                g[8..].copy_from_slice(gamma_axial);
+                Box::new(Interaction::new(
+                    model,
+                    InteractionGains {
+                        kp: Vector2::from(*kp),
+                        kd: Vector2::from(*kd),
+                        lambda: Vector3::from(*lambda),
+                        kd_arm: Vector3::from(*kd_arm),
+                        gamma: ArmParameters::from_column_slice(&g),
+                        sigma0: *sigma0,
+                        a0: *a0,
+                        estimate_scale: *estimate_scale,
+                        hold: *hold,
+                        blend: *blend,
+                        look_ahead: *look_ahead,
+                        damping: *damping,
+                    },
+                )?)
+            }
+        })
+    }
+}

@@ -1,0 +1,114 @@
+//! The plant registry: every plant's kind, settings and constructor, in one place.
+//!
+//! To add a plant: write it in its own file implementing [`Plant`], then register it here, a
+//! variant of [`PlantKind`] (its name on the command line and in logs), its settings table in
+//! [`PlantSettings`] (a scenario's `[name]` table) and one arm of [`build_plant`].
+
+use super::{Analytic, Plant, PlantError, Rapier, RapierSettings};
+use crate::description::Description;
+use crate::model::Model;
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+/// Which plant to drive (`--plant` on the command line).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantKind {
+    /// The Lagrange–d'Alembert reduced dynamics: ideal rolling without slipping.
+    Analytic,
+    /// The Rapier multibody on a ground plane with wheel–ground friction contacts.
+    Rapier,
+}
+
+impl PlantKind {
+    /// Every plant, in the order a multi-plant run compares them.
+    pub const ALL: [PlantKind; 2] = [PlantKind::Analytic, PlantKind::Rapier];
+
+    /// The plant's name in logs, folders and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Analytic => "analytic",
+            PlantKind::Rapier => "rapier",
+        }
+    }
+}
+
+impl std::fmt::Display for PlantKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for PlantKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s.trim())
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+                format!("unknown plant '{s}': the plants are {}", names.join(", "))
+            })
+    }
+}
+
+/// Every plant's settings: each is a table of a scenario file (`[rapier]`), all optional.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+pub struct PlantSettings {
+    /// The Rapier plant's contact and solver settings.
+    pub rapier: RapierSettings,
+}
+
+impl PlantSettings {
+    /// What distinguishes a plant in a figure's title: its name and, for a contact plant, μ.
+    pub fn label(&self, kind: PlantKind) -> String {
+        match kind {
+            PlantKind::Analytic => "analytic plant, no slip".to_string(),
+            PlantKind::Rapier => format!("rapier plant, μ = {}", self.rapier.friction),
+        }
+    }
+}
+
+/// What every plant is built from: the robot, its model, the initial state and the step.
+#[derive(Clone, Copy, Debug)]
+pub struct PlantSetup<'a> {
+    /// The robot's description (geometry for contact plants).
+    pub description: &'a Description,
+    /// Its model (the plant's own copy is cloned from it).
+    pub model: &'a Model,
+    /// Initial generalized coordinates.
+    pub q0: &'a DVector<f64>,
+    /// Initial reduced rates ν.
+    pub nu0: &'a DVector<f64>,
+    /// Integration step, s.
+    pub step: f64,
+}
+
+/// Builds the plant of this kind.
+pub fn build_plant(
+    kind: PlantKind,
+    setup: &PlantSetup,
+    settings: &PlantSettings,
+) -> Result<Box<dyn Plant>, PlantError> {
+    Ok(match kind {
+        PlantKind::Analytic => Box::new(Analytic::new(
+            setup.model.clone(),
+            setup.q0.clone(),
+            setup.nu0.clone(),
+            setup.step,
+        )?),
+        PlantKind::Rapier => Box::new(Rapier::new(setup, &settings.rapier)?),
+    })
+}

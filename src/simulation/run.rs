@@ -1,0 +1,375 @@
+//! The simulation loop: the only code that knows both a plant and a controller.
+//!
+//! Each control period: sense → divergence check → desired point → controller → torque checks
+//! → apply → `substeps` plant steps. One log row is written per control step, at the time the
+//! torques are computed. The log is deterministic: the same scenario gives bit-identical rows
+//! on one machine.
+
+use super::summary::{RunInfo, Summary};
+use crate::controller::Controller;
+use crate::log::{named_values, Axis, JointRole, Log, Schema, Signal, SignalKind};
+use crate::model::{JointModel, Model, FIRST_JOINT, STANDARD_GRAVITY};
+use crate::plant::Plant;
+use crate::trajectory::Trajectory;
+
+/// Per-joint torque limits and where they come from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorqueLimits {
+    /// Largest allowed |τ| of each reduced coordinate, in the plant's reduced order (N m or N;
+    /// infinite: no limit).
+    pub limits: Vec<f64>,
+    /// Where they were given (`the scenario's torque_limit`, `the URDF's effort limit`).
+    pub origin: String,
+}
+
+/// Bounds past which a run counts as diverged, derived from the robot's size, mass and
+/// gravity (see [`DivergenceBounds::for_model`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DivergenceBounds {
+    /// Largest platform speed and prismatic joint rate, m/s.
+    pub speed: f64,
+    /// Largest yaw rate and revolute joint rate, rad/s.
+    pub angular_rate: f64,
+    /// Largest |torque|, N m or N.
+    pub torque: f64,
+    /// Largest |rate| of each generalized coordinate: `speed` for the base position and
+    /// prismatic joints, `angular_rate` for the yaw and revolute joints.
+    pub rates: Vec<f64>,
+    /// How the bounds were derived, for the message.
+    pub derivation: String,
+}
+
+impl DivergenceBounds {
+    /// With L the robot's size ([`Model::characteristic_length`]), m its mass, r its smallest
+    /// wheel radius and g' = max(g, 9.81): speed `100 √(g' L)`, angular rate that speed over
+    /// r, torque `1000 m g' L`. Real runs stay orders of magnitude inside them (the report's
+    /// robot: about 340 m/s, 4600 rad/s, 1.3e6 N m); a run that leaves them has blown up.
+    pub fn for_model(model: &Model) -> Self {
+        let length = model.characteristic_length();
+        let g = (-model.gravity.z).abs().max(STANDARD_GRAVITY);
+        let radius = model.wheels[0].radius.min(model.wheels[1].radius);
+        let speed = 100.0 * (g * length).sqrt();
+        let torque = 1e3 * model.total_mass() * g * length;
+        let rates = model
+            .bodies
+            .iter()
+            .map(|b| match b.joint {
+                JointModel::Prismatic(_) => speed,
+                JointModel::Revolute(_) => speed / radius,
+            })
+            .collect();
+        Self {
+            speed,
+            angular_rate: speed / radius,
+            torque,
+            rates,
+            derivation: format!(
+                "bounds from the robot's size L = {length:.3} m, mass {:.3} kg and wheel radius \
+                 {radius:.4} m: speed 100 √(g L) = {speed:.1} m/s, rate {:.1} rad/s, torque \
+                 1000 m g L = {torque:.3e} N m",
+                model.total_mass(),
+                speed / radius
+            ),
+        }
+    }
+}
+
+/// How to run: everything the loop needs besides the plant, the controller and the trajectory.
+#[derive(Clone, Debug)]
+pub struct RunConfig {
+    /// Scenario name (logs, summary, progress).
+    pub name: String,
+    /// Simulated time, s: the run covers the whole control periods that fit in it.
+    pub duration: f64,
+    /// Plant steps per control period.
+    pub substeps: usize,
+    /// Torque limits (a run that needs more stops with an error), if any.
+    pub torque_limits: Option<TorqueLimits>,
+    /// Divergence bounds.
+    pub divergence: DivergenceBounds,
+    /// The role of each generalized coordinate, in the plant's coordinate order.
+    pub coordinate_roles: Vec<JointRole>,
+    /// The plant and what distinguishes it, for titles (`rapier plant, μ = 0.8`).
+    pub plant_label: String,
+    /// Show a progress bar on a terminal.
+    pub progress: bool,
+}
+
+impl RunConfig {
+    /// A run of `duration` seconds of the robot `model` at one plant step per control period,
+    /// with its URDF effort limits and divergence bounds, without progress display.
+    pub fn new(name: &str, model: &Model, duration: f64) -> Self {
+        Self {
+            name: name.to_string(),
+            duration,
+            substeps: 1,
+            torque_limits: effort_limits(model),
+            divergence: DivergenceBounds::for_model(model),
+            coordinate_roles: coordinate_roles(model),
+            plant_label: String::new(),
+            progress: false,
+        }
+    }
+}
+
+/// The URDF effort limits of the reduced coordinates, if any joint has one.
+pub fn effort_limits(model: &Model) -> Option<TorqueLimits> {
+    let limits: Vec<f64> = model
+        .reduced_coordinates
+        .iter()
+        .map(|&c| model.effort_limits[c])
+        .collect();
+    limits.iter().any(|l| l.is_finite()).then(|| TorqueLimits {
+        limits,
+        origin: "the URDF's effort limit".to_string(),
+    })
+}
+
+/// The role of each generalized coordinate of `model`.
+pub fn coordinate_roles(model: &Model) -> Vec<JointRole> {
+    (0..model.nv())
+        .map(|c| {
+            if c < FIRST_JOINT {
+                JointRole::Base
+            } else if model.wheels.iter().any(|w| w.coordinate == c) {
+                JointRole::Wheel
+            } else if model.arm.contains(&c) {
+                JointRole::Arm
+            } else {
+                JointRole::Other
+            }
+        })
+        .collect()
+}
+
+/// The outcome of a run: the log so far, its schema, and the metrics (with why it stopped
+/// early, if it did).
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// The log.
+    pub log: Log,
+    /// What each column of the log is.
+    pub schema: Schema,
+    /// The metrics.
+    pub summary: Summary,
+}
+
+/// The schema of a run's log: time, coordinates, rates, torques, end effector (actual,
+/// desired, error), then the controller's and the plant's own signals.
+fn run_schema(plant: &dyn Plant, controller: &dyn Controller, roles: &[JointRole]) -> Schema {
+    let coordinates = plant.coordinate_names();
+    let role_of = |name: &str| {
+        coordinates
+            .iter()
+            .position(|c| c == name)
+            .and_then(|i| roles.get(i).copied())
+            .unwrap_or(JointRole::Other)
+    };
+    let unit = |role: JointRole| {
+        if role == JointRole::Base {
+            "m or rad"
+        } else {
+            "rad or m"
+        }
+    };
+    let mut signals = vec![Signal::new("t", "s", SignalKind::Time)];
+    for c in coordinates {
+        let role = role_of(c);
+        signals.push(Signal::new(
+            c.clone(),
+            unit(role),
+            SignalKind::Coordinate { role },
+        ));
+    }
+    for c in coordinates {
+        let role = role_of(c);
+        signals.push(Signal::new(
+            format!("{c}_rate"),
+            "per s",
+            SignalKind::Rate {
+                coordinate: c.clone(),
+                role,
+            },
+        ));
+    }
+    for joint in plant.reduced_names() {
+        signals.push(Signal::new(
+            format!("tau_{joint}"),
+            "N m or N",
+            SignalKind::Torque {
+                joint: joint.clone(),
+                role: role_of(joint),
+            },
+        ));
+    }
+    let axes = |prefix: &str, kind: fn(Axis) -> SignalKind| {
+        Axis::ALL.map(|axis| Signal::new(format!("{prefix}_{}", axis.name()), "m", kind(axis)))
+    };
+    signals.extend(axes("ee", |axis| SignalKind::EndEffector { axis }));
+    signals.extend(axes("ee_des", |axis| SignalKind::EndEffectorDesired {
+        axis,
+    }));
+    signals.extend(axes("ee_err", |axis| SignalKind::EndEffectorError { axis }));
+    signals.extend(controller.signals());
+    signals.extend(plant.signals());
+    Schema { signals }
+}
+
+fn progress_bar(config: &RunConfig, steps: usize, plant: &str) -> Option<indicatif::ProgressBar> {
+    if !config.progress || config.duration <= 1.0 {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(steps as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} control steps ({eta} left)",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} on {plant}", config.name));
+    Some(bar)
+}
+
+/// Why a sensed state has diverged, if it has.
+fn diverged_state(
+    config: &RunConfig,
+    names: &[String],
+    v: &nalgebra::DVector<f64>,
+) -> Option<String> {
+    let b = &config.divergence;
+    v.iter().enumerate().find_map(|(i, &x)| {
+        let bound = b.rates.get(i).copied().unwrap_or(b.speed);
+        let unit = if bound == b.speed { "m/s" } else { "rad/s" };
+        (!x.is_finite() || x.abs() > bound).then(|| {
+            format!(
+                "{}_rate = {x:.3e} {unit}, beyond {bound:.3e} {unit}",
+                names[i]
+            )
+        })
+    })
+}
+
+/// Runs a controller on a plant along a trajectory. Never panics on a failure of the run: the
+/// log up to the failure is kept and the reason is in `summary.failure`.
+pub fn run(
+    plant: &mut dyn Plant,
+    controller: &mut dyn Controller,
+    trajectory: &Trajectory,
+    config: &RunConfig,
+) -> RunOutcome {
+    let period = plant.step_size() * config.substeps as f64;
+    let steps = (config.duration / period + 1e-9).floor() as usize;
+    let coordinate_names = plant.coordinate_names().to_vec();
+    let reduced = plant.reduced_names().to_vec();
+    let schema = run_schema(plant, controller, &config.coordinate_roles);
+    let mut log = Log::for_schema(&schema);
+    log.rows.reserve(steps + 1);
+    let bar = progress_bar(config, steps, plant.name());
+    let mut failure = None;
+    for k in 0..=steps {
+        let sensed = plant.sense();
+        let t = sensed.time;
+        if let Some(what) = diverged_state(config, &coordinate_names, &sensed.v) {
+            failure = Some(format!(
+                "the run diverged at t = {t:.4} s: {what} ({}), at {}; the plant or the \
+                 controller is unstable here: lower the gains or the plant step",
+                config.divergence.derivation,
+                named_values(&coordinate_names, &sensed.q)
+            ));
+            break;
+        }
+        let desired = trajectory.at(t);
+        let tau = match controller.control(&sensed, &desired, period) {
+            Ok(tau) => tau,
+            Err(e) => {
+                failure = Some(e.to_string());
+                break;
+            }
+        };
+        let ee = plant.end_effector_position().unwrap_or_default();
+        let mut row = Vec::with_capacity(log.columns.len());
+        row.push(t);
+        row.extend(sensed.q.iter());
+        row.extend(sensed.v.iter());
+        row.extend(tau.iter());
+        row.extend(ee.iter());
+        row.extend(desired.position.iter());
+        row.extend((ee - desired.position).iter());
+        controller.signal_values(&mut row);
+        plant.signal_values(&mut row);
+        log.rows.push(row);
+        if let Some(reason) =
+            torque_failure(config, &reduced, &coordinate_names, &sensed.q, &tau, t)
+        {
+            failure = Some(reason);
+            break;
+        }
+        if k == steps {
+            break;
+        }
+        if let Err(e) = plant.set_torques(tau.as_slice()) {
+            failure = Some(e.to_string());
+            break;
+        }
+        if let Some(e) = (0..config.substeps).find_map(|_| plant.step().err()) {
+            failure = Some(e.to_string());
+            break;
+        }
+        if let Some(bar) = &bar {
+            if k % 100 == 0 {
+                bar.set_position(k as u64);
+            }
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let info = RunInfo {
+        scenario: config.name.clone(),
+        plant: plant.name().to_string(),
+        plant_label: config.plant_label.clone(),
+        control_period: period,
+        plant_step: plant.step_size(),
+    };
+    let mut summary = Summary::from_log(&log, &schema, &info);
+    summary.failure = failure;
+    RunOutcome {
+        log,
+        schema,
+        summary,
+    }
+}
+
+/// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit.
+fn torque_failure(
+    config: &RunConfig,
+    reduced: &[String],
+    coordinates: &[String],
+    q: &nalgebra::DVector<f64>,
+    tau: &nalgebra::DVector<f64>,
+    t: f64,
+) -> Option<String> {
+    let bound = config.divergence.torque;
+    if let Some((i, value)) = tau.iter().enumerate().find(|(_, x)| x.abs() > bound) {
+        return Some(format!(
+            "the run diverged at t = {t:.4} s: the controller asks {value:.3e} N m of {}, beyond \
+             {bound:.3e} N m ({}), at {}; the plant or the controller is unstable here: lower \
+             the gains or the plant step",
+            reduced[i],
+            config.divergence.derivation,
+            named_values(coordinates, q)
+        ));
+    }
+    let limits = config.torque_limits.as_ref()?;
+    let (i, value) = tau
+        .iter()
+        .enumerate()
+        .find(|(i, x)| x.abs() > limits.limits.get(*i).copied().unwrap_or(f64::INFINITY))?;
+    Some(format!(
+        "at t = {t:.4} s the controller asks {value:.3} N m of {}, beyond {} {} N m, at {}",
+        reduced[i],
+        limits.origin,
+        limits.limits[i],
+        named_values(coordinates, q)
+    ))
+}
