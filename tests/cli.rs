@@ -159,3 +159,285 @@ fn bad_files_are_reported_not_panicked() {
     );
     assert!(!err.contains("panicked"));
 }
+
+/// A scenario variant in a temporary folder (URDF paths made absolute).
+fn scenario_variant(name: &str, edit: impl Fn(String) -> String) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/scenarios/{name}.toml")).expect("read");
+    let text = edit(text.replace("../urdf/", &format!("{root}/urdf/")));
+    let path = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("write");
+    (dir, path.display().to_string())
+}
+
+#[test]
+fn the_readme_examples_take_leading_minus_signs() {
+    let urdf = common::urdf("report_ch4.urdf");
+    // As the README writes them: a list that starts with a minus sign after a space.
+    let (ok, json, err) = mobman(&[
+        "dynamics",
+        &urdf,
+        "--q",
+        "-0.1,0.2,0.3,1,2,0.1,-0.6,1.2",
+        "--nu",
+        "-1,-0.5,0.2,0.3,-0.4",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&json).expect("JSON");
+    assert_eq!(v["q"][0], -0.1);
+    assert_eq!(v["nu"][0], -1.0);
+    let (ok, _, err) = mobman(&["dynamics", &urdf, "--v", "-0,0,0,0,0,0,0,0"]);
+    assert!(ok, "{err}");
+    let (ok, text, err) = mobman(&[
+        "step",
+        &common::urdf("report_ch3.urdf"),
+        "--torques",
+        "-2,1,0",
+        "--nu",
+        "-0.5,0.5,0",
+        "--duration",
+        "0.5",
+        "--every",
+        "0.25",
+    ]);
+    assert!(ok, "{err}");
+    assert!(text.contains("energy change"), "{text}");
+    // A negative gravity parses, and is refused with what to give instead.
+    let (ok, _, err) = mobman(&["dynamics", &urdf, "--gravity", "-9.81"]);
+    assert!(!ok && err.contains("--gravity -9.81: give g ≥ 0"), "{err}");
+    let (ok, _, err) = mobman(&["dynamics", &urdf, "--gravity", "NaN"]);
+    assert!(!ok && err.contains("--gravity NaN"), "{err}");
+}
+
+#[test]
+fn steps_longer_than_the_run_are_refused() {
+    let urdf = common::urdf("report_ch3.urdf");
+    let (ok, _, err) = mobman(&["step", &urdf, "--dt", "1", "--duration", "0.5"]);
+    assert!(
+        !ok && err.contains("--dt 1 is longer than --duration 0.5"),
+        "{err}"
+    );
+    let (_dir, path) = scenario_variant("ch4_sim1", |t| {
+        t.replace("control_period = 0.001", "control_period = 20.0")
+    });
+    let (ok, _, err) = mobman(&["run", &path, "--no-plots"]);
+    assert!(
+        !ok && err.contains("control_period = 20 s is longer than duration = 12 s"),
+        "{err}"
+    );
+}
+
+#[test]
+fn role_flags_name_each_wheel_on_every_command_that_loads_a_robot() {
+    let urdf = common::urdf("report_ch4.urdf");
+    let (ok, json, err) = mobman(&[
+        "inspect",
+        &urdf,
+        "--json",
+        "--right-wheel",
+        "right_wheel_joint",
+        "--left-wheel",
+        "left_wheel_joint",
+    ]);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&json).expect("JSON");
+    assert_eq!(v["right_wheel"]["source"], "named in --right-wheel");
+    assert_eq!(v["left_wheel"]["source"], "named in --left-wheel");
+    // `run` takes them too, and they win over the scenario's [robot.roles].
+    let (_dir, path) = scenario_variant("ch3_sim2", |t| {
+        t.replace(
+            "gravity = 9.8",
+            "gravity = 9.8\nroles = { end_effector = \"no_such_link\" }",
+        )
+    });
+    let out = tempfile::tempdir().expect("temp dir");
+    let out_dir = out.path().display().to_string();
+    let (ok, _, err) = mobman(&["run", &path, "--no-plots", "--out", &out_dir]);
+    assert!(
+        !ok && err.contains("[robot.roles] end_effector") && err.contains("no_such_link"),
+        "{err}"
+    );
+    let (ok, _, err) = mobman(&[
+        "run",
+        &path,
+        "--no-plots",
+        "--out",
+        &out_dir,
+        "--end-effector",
+        "tool",
+    ]);
+    assert!(ok, "{err}");
+}
+
+#[test]
+fn a_failed_run_prints_its_summary_on_stdout_and_the_reason_on_stderr() {
+    let (_dir, path) = scenario_variant("ch3_sim1", |t| {
+        t.replace(
+            "plant_step = 0.001",
+            "plant_step = 0.001\ntorque_limit = 50.0",
+        )
+    });
+    let out = tempfile::tempdir().expect("temp dir");
+    let (ok, stdout, stderr) = mobman(&[
+        "run",
+        &path,
+        "--no-plots",
+        "--out",
+        &out.path().display().to_string(),
+    ]);
+    assert!(!ok);
+    assert!(stdout.contains("end-effector error: rms"), "{stdout}");
+    assert!(!stderr.contains("end-effector error"), "{stderr}");
+    assert!(
+        stderr.starts_with("error: the run stopped early:")
+            && stderr.contains("the scenario's torque_limit 50"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn the_urdf_effort_limit_is_the_default_torque_limit() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let urdf = std::fs::read_to_string(format!("{root}/urdf/report_ch3.urdf")).expect("read");
+    let weak = dir.path().join("weak.urdf");
+    std::fs::write(&weak, urdf.replace("effort=\"1000\"", "effort=\"5\"")).expect("write");
+    let text = std::fs::read_to_string(format!("{root}/scenarios/ch3_sim1.toml")).expect("read");
+    let path = dir.path().join("weak.toml");
+    std::fs::write(
+        &path,
+        text.replace("../urdf/report_ch3.urdf", &weak.display().to_string()),
+    )
+    .expect("write");
+    let (ok, _, err) = mobman(&[
+        "run",
+        &path.display().to_string(),
+        "--no-plots",
+        "--out",
+        &dir.path().join("out").display().to_string(),
+    ]);
+    assert!(
+        !ok && err.contains("beyond the URDF's effort limit 5 N m"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_diverging_run_is_reported_as_divergence_not_as_a_singularity() {
+    // Gains far beyond what a 1 ms step can integrate: the closed loop blows up.
+    let (_dir, path) = scenario_variant("ch3_sim1", |t| {
+        t.replace("k1 = [10.0, 10.0, 10.0]", "k1 = [1e5, 1e5, 1e5]")
+            .replace("k2 = [25.0, 25.0, 25.0]", "k2 = [1e9, 1e9, 1e9]")
+            .replace(
+                "plant_step = 0.001",
+                "plant_step = 0.001\ntorque_limit = 1e30",
+            )
+    });
+    let out = tempfile::tempdir().expect("temp dir");
+    let (ok, _, err) = mobman(&[
+        "run",
+        &path,
+        "--no-plots",
+        "--out",
+        &out.path().display().to_string(),
+    ]);
+    assert!(!ok && err.contains("the run diverged at t = "), "{err}");
+    assert!(!err.contains("singular"), "{err}");
+    assert!(
+        out.path().join("log.csv").exists(),
+        "the log so far is kept"
+    );
+}
+
+#[test]
+fn replay_needs_no_controller_that_fits_and_defaults_beside_the_log() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = tempfile::tempdir().expect("temp dir");
+    let run_dir = out.path().join("run");
+    let (ok, _, err) = mobman(&[
+        "run",
+        &format!("{root}/scenarios/ch4_sim1.toml"),
+        "--no-plots",
+        "--out",
+        &run_dir.display().to_string(),
+    ]);
+    assert!(ok, "{err}");
+    // The Chapter 3 controller does not fit the Chapter 4 robot; a replay does not use it.
+    let (_dir, path) = scenario_variant("ch3_sim1", |t| {
+        t.replace("report_ch3.urdf", "report_ch4.urdf")
+            .replace("arm_pitch", "arm_shoulder")
+    });
+    let (ok, stdout, err) = mobman(&[
+        "replay",
+        &run_dir.join("log.csv").display().to_string(),
+        "--scenario",
+        &path,
+        "--plant",
+        "analytic",
+        "--duration",
+        "0.5",
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("replay_analytic"), "{stdout}");
+    assert!(run_dir.join("replay_analytic/log.csv").exists());
+    // Several plants are not one plant: clap says so, not the scenario file.
+    let (ok, _, err) = mobman(&[
+        "replay",
+        &run_dir.join("log.csv").display().to_string(),
+        "--scenario",
+        &path,
+        "--plant",
+        "analytic,rapier",
+    ]);
+    assert!(
+        !ok && err.contains("--plant") && !err.contains(".toml"),
+        "{err}"
+    );
+}
+
+#[test]
+fn comparing_runs_of_different_scenarios_warns() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = tempfile::tempdir().expect("temp dir");
+    for name in ["ch4_sim1", "ch4_sim2"] {
+        let (ok, _, err) = mobman(&[
+            "run",
+            &format!("{root}/scenarios/{name}.toml"),
+            "--no-plots",
+            "--out",
+            &out.path().join(name).display().to_string(),
+        ]);
+        assert!(ok, "{err}");
+    }
+    let (ok, text, err) = mobman(&[
+        "compare",
+        &out.path().join("ch4_sim1").display().to_string(),
+        &out.path().join("ch4_sim2").display().to_string(),
+        "--out",
+        &out.path().join("cmp").display().to_string(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        text.contains("warning: the runs are of different scenarios (ch4_sim1 and ch4_sim2)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_missing_wheel_pair_names_the_flags() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("nowheels.urdf");
+    std::fs::write(
+        &path,
+        "<robot name='r'><link name='base_link'><inertial><mass value='1'/><inertia ixx='1' \
+         ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>",
+    )
+    .expect("write");
+    let (ok, _, err) = mobman(&["inspect", &path.display().to_string()]);
+    assert!(
+        !ok && err.contains("right_wheel and left_wheel roles")
+            && err.contains("--right-wheel JOINT --left-wheel JOINT"),
+        "{err}"
+    );
+}

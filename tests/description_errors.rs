@@ -140,7 +140,7 @@ fn wheel_pair_errors() {
     // No wheel at all.
     let m = message("<link name='base_link'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>");
     assert!(
-        m.contains("no pair of driven wheels") && m.contains("--right-wheel"),
+        m.contains("no pair of driven wheels") && m.contains("right_wheel and left_wheel roles"),
         "{m}"
     );
     // Not coaxial: the left wheel 0.1 m ahead.

@@ -196,7 +196,7 @@ impl RoleArgs {
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The description could not be loaded.
-    #[error(transparent)]
+    #[error("{0}{hint}", hint = role_flags(.0))]
     Description(#[from] crate::description::DescriptionError),
     /// The plant failed.
     #[error(transparent)]
@@ -232,6 +232,18 @@ impl From<StudyError> for CliError {
             StudyError::Scenario(e) => CliError::Scenario(e),
             StudyError::Output(e) => CliError::Output(e),
         }
+    }
+}
+
+/// The flags that name the roles a description error asks for.
+fn role_flags(e: &crate::description::DescriptionError) -> &'static str {
+    use crate::description::DescriptionError as E;
+    match e {
+        E::NoWheelPair { .. } | E::SeveralWheelPairs { .. } => {
+            " (flags: --right-wheel JOINT --left-wheel JOINT)"
+        }
+        E::AmbiguousArm { .. } => " (flag: --end-effector LINK)",
+        _ => "",
     }
 }
 

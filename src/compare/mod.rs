@@ -387,7 +387,7 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, String> {
             &title("distance between the two platforms"),
             ("t [s]", "drift [mm]"),
             vec![Some(Series::solid(
-                &format!("|p_{nb} − p_{na}|"),
+                "platform distance",
                 t.iter().zip(&drift).map(|(&t, &d)| (t, d * 1e3)).collect(),
             ))],
             false,

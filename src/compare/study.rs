@@ -91,11 +91,11 @@ pub fn run_cases(
 /// platform from the first run's, and the wall time; a failed run says so in its row.
 pub fn cases_table(results: &[CaseResult]) -> String {
     let mut out = format!(
-        "{:<22} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
+        "{:<26} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
         "run", "rms err", "final err", "settle 10mm", "slip rms", "slip max", "drift", "wall time"
     );
     out += &format!(
-        "{:<22} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
+        "{:<26} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
         "", "[mm]", "[mm]", "[s]", "[m/s]", "[m/s]", "max [mm]", "[s]"
     );
     for r in results {
@@ -115,7 +115,7 @@ pub fn cases_table(results: &[CaseResult]) -> String {
             format!("{:.3}", c.platform_position.max * 1e3)
         });
         out += &format!(
-            "{:<22} {:>10.3} {:>10.3} {:>12} {:>12} {:>12} {:>14} {:>10.2}\n",
+            "{:<26} {:>10.3} {:>10.3} {:>12} {:>12} {:>12} {:>14} {:>10.2}\n",
             r.label,
             s.rms_error * 1e3,
             s.final_error * 1e3,
@@ -127,7 +127,7 @@ pub fn cases_table(results: &[CaseResult]) -> String {
             r.seconds
         );
         if let Some(f) = &s.failure {
-            out += &format!("{:<22} stopped early at t = {:.3} s: {f}\n", "", s.duration);
+            out += &format!("{:<26} stopped early at t = {:.3} s: {f}\n", "", s.duration);
         }
     }
     out

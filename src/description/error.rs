@@ -159,8 +159,9 @@ pub enum DescriptionError {
     /// No pair of driven wheels was found.
     #[error(
         "{file}: no pair of driven wheels found: {detail}. A driven wheel is a continuous joint on \
-         the platform with a horizontal axis and a cylinder or sphere collision; name the wheels \
-         with --right-wheel/--left-wheel or in {sidecar}"
+         the platform with a horizontal axis and a cylinder or sphere collision; name the \
+         right_wheel and left_wheel roles (in {sidecar}, a scenario's [robot.roles], or on the \
+         command line)"
     )]
     NoWheelPair {
         /// The file.
@@ -172,8 +173,9 @@ pub enum DescriptionError {
     },
     /// Several pairs of driven wheels qualify.
     #[error(
-        "{file}: several pairs of joints could be the driven wheels ({pairs}); name the pair with \
-         --right-wheel/--left-wheel or in {sidecar}"
+        "{file}: several pairs of joints could be the driven wheels ({pairs}); name the pair as \
+         the right_wheel and left_wheel roles (in {sidecar}, a scenario's [robot.roles], or on \
+         the command line)"
     )]
     SeveralWheelPairs {
         /// The file.
@@ -220,7 +222,10 @@ pub enum DescriptionError {
         hint: String,
     },
     /// The arm cannot be determined.
-    #[error("{file}: {detail}; name the end-effector link with --end-effector or in {sidecar}")]
+    #[error(
+        "{file}: {detail}; name the end_effector role (in {sidecar}, a scenario's [robot.roles], \
+         or on the command line)"
+    )]
     AmbiguousArm {
         /// The file.
         file: String,

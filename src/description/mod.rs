@@ -183,6 +183,19 @@ pub struct Description {
 impl Description {
     /// Reads and checks a URDF file, detecting the roles (and reading `<stem>.mobman.toml` next to
     /// it, if present, for roles named there).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use mobman::description::Description;
+    ///
+    /// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+    /// let d = Description::from_urdf_file(urdf)?;
+    /// assert_eq!(d.joints[d.roles.right_wheel.joint].name, "right_wheel_joint");
+    /// assert_eq!(d.roles.arm.len(), 3);
+    /// assert!((d.roles.right_wheel.radius - 0.075).abs() < 1e-12);
+    /// # Ok::<(), mobman::description::DescriptionError>(())
+    /// ```
     pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<Self, DescriptionError> {
         Self::from_urdf_file_with(path, &RoleOverrides::default())
     }

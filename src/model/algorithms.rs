@@ -106,6 +106,27 @@ impl Kinematics<'_> {
 
 /// Recursive Newton–Euler: the generalized forces `τ = M(q) a + C(q, v) v + g(q)` (Featherstone,
 /// *Rigid Body Dynamics Algorithms*, Table 5.1; gravity as a fictitious base acceleration −g).
+///
+/// # Example
+///
+/// CRBA and RNEA agree: column j of `M(q)` is `RNEA(q, 0, e_j) − g(q)`.
+///
+/// ```
+/// use mobman::description::Description;
+/// use mobman::model::{crba, gravity, rnea, Data, Model};
+/// use nalgebra::DVector;
+///
+/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+/// let model = Model::new(&Description::from_urdf_file(urdf)?);
+/// let mut data = Data::new(&model);
+/// let q = DVector::from_fn(model.nv(), |i, _| 0.1 * i as f64);
+/// let m = crba(&model, &mut data, &q).clone();
+/// let g = gravity(&model, &mut data, &q).clone();
+/// let (zero, e3) = (DVector::zeros(model.nv()), DVector::from_fn(model.nv(), |i, _| f64::from(i == 3)));
+/// let column = rnea(&model, &mut data, &q, &zero, &e3) - &g;
+/// assert!((column - m.column(3)).norm() < 1e-12);
+/// # Ok::<(), mobman::description::DescriptionError>(())
+/// ```
 pub fn rnea<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -168,7 +189,8 @@ fn rnea_from_placements<'a>(
     &data.tau
 }
 
-/// Composite rigid body algorithm: the joint-space mass matrix `M(q)` (Featherstone Table 6.2).
+/// Composite rigid body algorithm: the joint-space mass matrix `M(q)` (Featherstone Table 6.2);
+/// see [`rnea`] for an example that checks one against the other.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVector<f64>) -> &'a DMatrix<f64> {
     update_placements(model, data, q);
     crba_from_placements(model, data)

@@ -29,6 +29,28 @@ pub struct Analytic {
 
 impl Analytic {
     /// A plant at configuration `q` with reduced rates `nu`, integrating with step `step` s.
+    ///
+    /// # Example
+    ///
+    /// With no torques and no gravity, the energy of a moving robot stays as it was.
+    ///
+    /// ```
+    /// use mobman::description::Description;
+    /// use mobman::model::Model;
+    /// use mobman::plant::Analytic;
+    /// use nalgebra::DVector;
+    ///
+    /// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
+    /// let model = Model::with_gravity(&Description::from_urdf_file(urdf)?, 0.0);
+    /// let nu = DVector::from_column_slice(&[2.0, 1.0, 0.5, 0.0, 0.0]);
+    /// let mut plant = Analytic::new(model.clone(), model.neutral(), nu, 1e-3)?;
+    /// let e0 = plant.energy();
+    /// for _ in 0..1000 {
+    ///     plant.step()?;
+    /// }
+    /// assert!((plant.energy() - e0).abs() < 1e-8 * e0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(
         model: Model,
         q: DVector<f64>,
@@ -198,11 +220,8 @@ impl Plant for Analytic {
     fn kind(&self) -> PlantKind {
         PlantKind::Analytic
     }
-    fn coordinate_names(&self) -> &[String] {
-        &self.model.coordinate_names
-    }
-    fn reduced_names(&self) -> &[String] {
-        &self.model.reduced_names
+    fn model(&self) -> &Model {
+        &self.model
     }
     fn time(&self) -> f64 {
         self.time

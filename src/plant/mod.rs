@@ -17,6 +17,7 @@ pub use rapier::{FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
 
 use crate::log::Signal;
+use crate::model::Model;
 use nalgebra::{DVector, Vector3};
 use thiserror::Error;
 
@@ -114,10 +115,16 @@ pub trait Plant {
     fn name(&self) -> &'static str {
         self.kind().name()
     }
+    /// The model of the robot the plant simulates (its coordinates, names and geometry).
+    fn model(&self) -> &Model;
     /// Names of the generalized coordinates.
-    fn coordinate_names(&self) -> &[String];
+    fn coordinate_names(&self) -> &[String] {
+        &self.model().coordinate_names
+    }
     /// Names of the reduced coordinates, the order of the torques.
-    fn reduced_names(&self) -> &[String];
+    fn reduced_names(&self) -> &[String] {
+        &self.model().reduced_names
+    }
     /// Simulated time, s.
     fn time(&self) -> f64;
     /// Integration step, s.

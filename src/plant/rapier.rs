@@ -747,11 +747,8 @@ impl Plant for Rapier {
     fn kind(&self) -> PlantKind {
         PlantKind::Rapier
     }
-    fn coordinate_names(&self) -> &[String] {
-        &self.model.coordinate_names
-    }
-    fn reduced_names(&self) -> &[String] {
-        &self.model.reduced_names
+    fn model(&self) -> &Model {
+        &self.model
     }
     fn time(&self) -> f64 {
         self.time

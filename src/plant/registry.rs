@@ -96,6 +96,26 @@ pub struct PlantSetup<'a> {
     pub step: f64,
 }
 
+impl<'a> PlantSetup<'a> {
+    /// The robot `description` (whose model is `model`) at `q0` with reduced rates `nu0`,
+    /// integrated with step `step` s.
+    pub fn new(
+        description: &'a Description,
+        model: &'a Model,
+        q0: &'a DVector<f64>,
+        nu0: &'a DVector<f64>,
+        step: f64,
+    ) -> Self {
+        Self {
+            description,
+            model,
+            q0,
+            nu0,
+            step,
+        }
+    }
+}
+
 /// Builds the plant of this kind.
 pub fn build_plant(
     kind: PlantKind,

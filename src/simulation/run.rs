@@ -251,6 +251,32 @@ fn diverged_state(
 
 /// Runs a controller on a plant along a trajectory. Never panics on a failure of the run: the
 /// log up to the failure is kept and the reason is in `summary.failure`.
+///
+/// # Example
+///
+/// ```
+/// use mobman::controller::{IoLinearization, IoLinearizationGains};
+/// use mobman::description::Description;
+/// use mobman::model::Model;
+/// use mobman::plant::Analytic;
+/// use mobman::simulation::{run, RunConfig};
+/// use mobman::trajectory::{Term, Trajectory};
+/// use nalgebra::DVector;
+///
+/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch3.urdf");
+/// let model = Model::with_gravity(&Description::from_urdf_file(urdf)?, 9.8);
+/// let mut q0 = model.neutral();
+/// q0[model.arm[0]] = 0.3;
+/// let mut plant = Analytic::new(model.clone(), q0, DVector::zeros(model.nu()), 1e-3)?;
+/// let mut controller = IoLinearization::new(model.clone(), IoLinearizationGains::default())?;
+/// // Hold the end effector at a point ahead: the error decays as e'' + 10 e' + 25 e = 0.
+/// let c = |v| vec![Term::constant(v)];
+/// let trajectory = Trajectory::new(c(0.45), c(0.0), c(0.35));
+/// let outcome = run(&mut plant, &mut controller, &trajectory, &RunConfig::new("hold", &model, 4.0));
+/// assert_eq!(outcome.summary.failure, None);
+/// assert!(outcome.summary.final_error < 1e-4);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(
     plant: &mut dyn Plant,
     controller: &mut dyn Controller,

@@ -45,6 +45,25 @@ pub enum Term {
 }
 
 impl Term {
+    /// `value` (m).
+    pub fn constant(value: f64) -> Self {
+        Term::Constant { value }
+    }
+
+    /// `rate · t` (m/s).
+    pub fn ramp(rate: f64) -> Self {
+        Term::Ramp { rate }
+    }
+
+    /// `amplitude · sin(frequency · t)` (m, rad/s).
+    pub fn sine(amplitude: f64, frequency: f64) -> Self {
+        Term::Sine {
+            amplitude,
+            frequency,
+            phase: 0.0,
+        }
+    }
+
     /// Value, first and second time derivative at `t`.
     pub fn evaluate(&self, t: f64) -> (f64, f64, f64) {
         match *self {
@@ -131,6 +150,16 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// A trajectory of per-axis sums (no arcs).
+    pub fn new(x: Vec<Term>, y: Vec<Term>, z: Vec<Term>) -> Self {
+        Self {
+            x,
+            y,
+            z,
+            arc: Vec::new(),
+        }
+    }
+
     /// The desired point at time `t`.
     pub fn at(&self, t: f64) -> Desired {
         let mut d = Desired {
