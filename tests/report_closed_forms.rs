@@ -1,4 +1,4 @@
-//! The general model against the report's closed forms (ERRATA.md), on many random states.
+//! The general model against the report's closed forms (docs/ERRATA.md), on many random states.
 
 mod common;
 

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   The one-link mobile manipulator of Chapter 3 of "Modeling and Control of Mobile Manipulators"
-  (UCD-ARR-97-02-15-01, 1997), with the report's masses and inertias (ERRATA.md table).
+  (UCD-ARR-97-02-15-01, 1997), with the report's masses and inertias (docs/ERRATA.md table).
 
   Printed values: m_p 100, m_w 8, I_p 8, I_w 0.1; m_m 10, I_m 0.2. The report gives no geometry.
 

@@ -2,7 +2,7 @@
 <!--
   urdf/report_ch4.urdf with an 8 kg payload (a 0.1 m sphere of inertia 0.004 kg m²) at the tool.
   The three-link mobile manipulator of Chapter 4 of "Modeling and Control of Mobile Manipulators"
-  (UCD-ARR-97-02-15-01, 1997), with the report's masses, inertias and lengths (ERRATA.md table).
+  (UCD-ARR-97-02-15-01, 1997), with the report's masses, inertias and lengths (docs/ERRATA.md table).
 
   Printed values: m_p 90, m_w 5, I_p 9, I_w 0.5; links m 2/5/5, I 0.15/0.25/0.25, L 0.4/0.4/0.4,
   L_c 0.2/0.2/0.2; r_w 0.075, d1 0.2, d2 0.35, e 0.0375.

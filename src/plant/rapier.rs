@@ -2,7 +2,7 @@
 //! root, standing on a ground plane and held to it only by wheel–ground friction contacts.
 //! Rolling, grip and slip emerge from contact physics rather than from a constraint.
 //!
-//! Choices (measured facts in DESIGN.md):
+//! Choices (measured facts in docs/DESIGN.md):
 //! - Every link's mass, centre of mass and inertia are the description's (colliders have zero
 //!   density); fixed joints are merged as in the analytic model.
 //! - Wheels touch the ground through a **ball** of the wheel radius at the wheel centre, whatever

@@ -1,5 +1,5 @@
 //! Chapter 3's one-link mobile manipulator in closed form: the reduced model (3.23)
-//! `M(q) q_u'' + N(q, q') + G(q) = τ_u`, `q_u = (q1, q2, q3)`, as corrected in ERRATA.md, and the
+//! `M(q) q_u'' + N(q, q') + G(q) = τ_u`, `q_u = (q1, q2, q3)`, as corrected in docs/ERRATA.md, and the
 //! end-effector output (3.30) and Jacobian with the joint offset d3.
 //!
 //! One generalisation of ERRATA's form: the link's axial inertia `I_a` (zero for the report's

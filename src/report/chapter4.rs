@@ -1,6 +1,6 @@
 //! Chapter 4's three-link arm (yaw q3, pitch q4, pitch q5) in closed form, on a fixed base:
 //! `M(q) q'' + C(q, q') q' + G(q) = τ`, and the linear-in-parameters regressor
-//! `Y(q, q', q_r', q_r'') a = M q_r'' + C(q, q') q_r' + G` (4.47)–(4.48), as corrected in ERRATA.md,
+//! `Y(q, q', q_r', q_r'') a = M q_r'' + C(q, q') q_r' + G` (4.47)–(4.48), as corrected in docs/ERRATA.md,
 //! with `C` from Christoffel symbols (so that `M' − 2C` is skew-symmetric, as Slotine–Li needs).
 //!
 //! Parameters `a = (I1, I2, I3, m3 L2², m3 L2 L_c3, m2 L_c2 g, m3 L2 g, m3 L_c3 g, I_a2, I_a3)`:
