@@ -26,7 +26,9 @@
 use super::solve_square;
 use super::{configuration, ControlError, Controller};
 use crate::log::{Axis, Signal, SignalKind};
-use crate::model::{forward_kinematics, kinematics, Data, JointModel, Model, PLATFORM_BODY};
+use crate::model::{
+    forward_kinematics, kinematics, placements, Data, JointModel, Model, PLATFORM_BODY,
+};
 use crate::nonholonomic::{
     basis_derivative_times_nu_into, constraint_basis_into, velocity_from_reduced_into, ReducedData,
 };
@@ -550,7 +552,7 @@ impl Interaction {
         basis_derivative_times_nu_into(&r.velocity, &mut r.basis_rate);
         self.acceleration.copy_from(&r.basis_rate);
         self.acceleration.gemv(1.0, &r.basis, nu_dot, 1.0);
-        let mut k = kinematics(&self.model, &mut self.data, q);
+        let mut k = placements(&self.model, &mut self.data, q);
         let inverse = k.rnea(&r.velocity, &self.acceleration, true);
         let mut tau = DVector::zeros(self.model.nu());
         tau[0] = r.basis.column(0).dot(inverse);

@@ -59,6 +59,37 @@ pub struct Kinematics<'a> {
     data: &'a mut Data,
 }
 
+/// The joint placements `X_λ(i),i(q)` of one configuration, for RNEA and CRBA at that `q`
+/// without the world poses (the cheaper half of [`Kinematics`], as the reduced dynamics uses
+/// it). Exists only after [`placements`] has computed them, and holds the `Data` borrowed.
+pub struct Placements<'a> {
+    model: &'a Model,
+    data: &'a mut Data,
+}
+
+/// The joint placements at `q`, kept for reuse: see [`Placements`].
+pub fn placements<'a>(model: &'a Model, data: &'a mut Data, q: &DVector<f64>) -> Placements<'a> {
+    update_placements(model, data, q);
+    Placements { model, data }
+}
+
+impl Placements<'_> {
+    /// [`rnea`] at this `q` (with or without gravity).
+    pub fn rnea(
+        &mut self,
+        v: &DVector<f64>,
+        a: &DVector<f64>,
+        with_gravity: bool,
+    ) -> &DVector<f64> {
+        rnea_from_placements(self.model, self.data, v, a, with_gravity)
+    }
+
+    /// [`crba`] at this `q`.
+    pub fn crba(&mut self) -> &DMatrix<f64> {
+        crba_from_placements(self.model, self.data)
+    }
+}
+
 /// Forward kinematics at `q`, kept for reuse: see [`Kinematics`].
 pub fn kinematics<'a>(model: &'a Model, data: &'a mut Data, q: &DVector<f64>) -> Kinematics<'a> {
     forward_kinematics(model, data, q);

@@ -11,7 +11,7 @@
 //! `S(q)` depends on the heading only: the platform velocity in its own frame is `K φ'`
 //! ([`Model::base_from_wheels`]), turned into the world by the yaw.
 
-use crate::model::{kinematics, Data, Model, FIRST_JOINT};
+use crate::model::{placements, Data, Model, FIRST_JOINT};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 fn yaw_rotation(yaw: f64) -> Matrix3<f64> {
@@ -163,8 +163,8 @@ pub fn reduced_dynamics(
         }
     }
     basis_derivative_times_nu_into(&reduced.velocity, &mut reduced.basis_rate);
-    let mut kinematics = kinematics(model, data, q);
-    let m = kinematics.crba();
+    let mut placements = placements(model, data, q);
+    let m = placements.crba();
     let columns = &reduced.columns;
     for (a, col_a) in columns.iter().enumerate() {
         for (b, col_b) in columns.iter().enumerate().skip(a) {
@@ -178,7 +178,7 @@ pub fn reduced_dynamics(
             reduced.mass_matrix[(b, a)] = sum;
         }
     }
-    let h = kinematics.rnea(&reduced.velocity, &reduced.basis_rate, true);
+    let h = placements.rnea(&reduced.velocity, &reduced.basis_rate, true);
     for (a, col) in columns.iter().enumerate() {
         reduced.bias[a] = col.iter().map(|&(i, si)| si * h[i]).sum();
     }
