@@ -1,7 +1,8 @@
 //! mobman's headline: the report's Chapter 5 run (Chapter 4 Simulation I trajectory, the
-//! interaction controller) on the ideal Lagrange–d'Alembert plant, on the Rapier contact plant
-//! at μ = 0.8, and on a slippery floor; a table of tracking, slip and drift, and overlay figures.
-//! Exits non-zero if any run stops early.
+//! interaction controller) on three plants: the ideal Lagrange–d'Alembert plant, the Dugoff
+//! tyre-slip plant and the Rapier contact plant, at the report's μ = 0.8 and on a slippery
+//! floor; a table of tracking, slip and drift, and overlay figures. A second table compares the
+//! two slip plants over a range of μ. Exits non-zero if any run stops early.
 //!
 //! `cargo run --release --example rapier_slip [-- --mu 0.05 --out out/rapier_slip]`
 
@@ -41,12 +42,13 @@ fn args() -> Result<Args, String> {
     Ok(a)
 }
 
-/// The Chapter 5 scenario with the Rapier plant's friction set to `friction`.
+/// The Chapter 5 scenario with the floor's friction set to `friction` on both slip plants.
 fn load(path: &Path, friction: f64) -> Result<Scenario, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut config: ScenarioFile =
         toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     config.rapier.friction = friction;
+    config.slip.mu = friction;
     let dir = path.parent().unwrap_or(Path::new("."));
     Scenario::from_config(config, &path.display().to_string(), dir).map_err(|e| e.to_string())
 }
@@ -70,35 +72,52 @@ fn run() -> Result<bool, String> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/ch5_sim1.toml");
     let grippy = load(&path, 0.8)?;
     let slippery = load(&path, args.slippery)?;
-    let case = |label: String, scenario, plant: PlantKind, mu: f64| {
-        let dir = args.out.join(format!("{plant}_mu{mu}"));
+    let case = |scenario, plant: PlantKind, mu: f64, root: &Path| {
+        let dir = root.join(format!("{plant}_mu{mu}"));
         Case {
-            label,
+            label: format!("{plant} μ={mu}"),
             scenario,
             plant,
             comparison_dir: dir.join("comparison"),
             dir,
         }
     };
-    let cases = [
-        case("analytic".into(), &grippy, PlantKind::Analytic, 0.8),
-        case("rapier μ=0.8".into(), &grippy, PlantKind::Rapier, 0.8),
-        case(
-            format!("rapier μ={}", args.slippery),
-            &slippery,
-            PlantKind::Rapier,
-            args.slippery,
-        ),
-    ];
+    let mut cases = vec![case(&grippy, PlantKind::Analytic, 0.8, &args.out)];
+    cases[0].label = "analytic (no slip)".into();
+    for (scenario, mu) in [(&grippy, 0.8), (&slippery, args.slippery)] {
+        for plant in [PlantKind::Slip, PlantKind::Rapier] {
+            cases.push(case(scenario, plant, mu, &args.out));
+        }
+    }
     let results = run_cases(&cases, true, true).map_err(|e| e.to_string())?;
     println!(
         "Chapter 5 run (Chapter 4 Sim. I trajectory, interaction controller), 12 s at 1 ms:\n"
     );
     print!("{}", cases_table(&results));
+    let mut ok = results.iter().all(|r| r.outcome.summary.failure.is_none());
+
+    // The two slip plants over a range of floors, without figures.
+    let sweep = args.out.join("mu_sweep");
+    let floors = [0.05, 0.1, 0.2, 0.4, 0.8];
+    let scenarios: Vec<Scenario> = floors
+        .iter()
+        .map(|&mu| load(&path, mu))
+        .collect::<Result<_, _>>()?;
+    let mut cases = vec![case(&grippy, PlantKind::Analytic, 0.8, &sweep)];
+    cases[0].label = "analytic (no slip)".into();
+    for (scenario, &mu) in scenarios.iter().zip(&floors) {
+        for plant in [PlantKind::Slip, PlantKind::Rapier] {
+            cases.push(case(scenario, plant, mu, &sweep));
+        }
+    }
+    let results = run_cases(&cases, false, false).map_err(|e| e.to_string())?;
+    println!("\nThe two slip plants against the floor's friction (same run):\n");
+    print!("{}", cases_table(&results));
+    ok &= results.iter().all(|r| r.outcome.summary.failure.is_none());
     println!(
         "\nslip = speed of the wheel's contact point; drift = largest distance between the platform and \
          the analytic run's.\nlogs, summaries, figures and overlays (comparison/) in {}",
         args.out.display()
     );
-    Ok(results.iter().all(|r| r.outcome.summary.failure.is_none()))
+    Ok(ok)
 }

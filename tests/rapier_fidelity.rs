@@ -176,7 +176,7 @@ fn traction_is_lost_at_the_coulomb_limit() {
 }
 
 #[test]
-fn every_scenario_runs_on_both_plants() {
+fn every_scenario_runs_on_every_plant() {
     let dir = format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"));
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("scenarios")
@@ -193,7 +193,7 @@ fn every_scenario_runs_on_both_plants() {
                 (outcome.summary.duration - s.config.simulation.duration).abs() < 1e-6,
                 "{name} on {plant} ran to the end"
             );
-            if plant == PlantKind::Rapier {
+            if plant != PlantKind::Analytic {
                 assert_eq!(
                     outcome.summary.slip.len(),
                     2,

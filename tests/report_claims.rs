@@ -121,3 +121,44 @@ fn runs_are_bit_identical() {
         .zip(&b.rows)
         .all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())));
 }
+
+/// Chapter 5: "slower convergence and long joint drift under slip", measured on the slip plant
+/// against the ideal one. At the report's tyre (C = 40034, μ = 0.8) the claim does not hold:
+/// the tyres creep by about 1e-4 m/s and the run is the ideal one to 0.1 mm. On a slippery floor
+/// (μ = 0.05) it does: later convergence and an arm that drifts by a quarter of a radian to make
+/// up for the lagging platform, and the Rapier contact plant agrees with the tyre model.
+#[test]
+fn chapter5_slip_slows_convergence_and_drifts_the_joints_only_on_a_slippery_floor() {
+    let load = |name: &str| {
+        let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let drift = |a: &RunOutcome, b: &RunOutcome, column: &str| {
+        let (x, y) = (
+            a.log.column(column).expect("a"),
+            b.log.column(column).expect("b"),
+        );
+        x.iter()
+            .zip(&y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let settle = |o: &RunOutcome| o.summary.convergence_time_10mm.expect("settles");
+    let report = load("ch5_sim1");
+    let ideal = report.run(PlantKind::Analytic, false).expect("runs");
+    let slip = report.run(PlantKind::Slip, false).expect("runs");
+    assert!((settle(&slip) - settle(&ideal)).abs() < 0.01);
+    assert!(drift(&ideal, &slip, "arm_elbow") < 1e-3);
+    assert!(drift(&ideal, &slip, "base_x") < 2e-4);
+    let slippery = load("ch5_low_friction");
+    let slip = slippery.run(PlantKind::Slip, false).expect("runs");
+    let contact = slippery.run(PlantKind::Rapier, false).expect("runs");
+    for o in [&slip, &contact] {
+        assert_eq!(o.summary.failure, None);
+        assert!(settle(o) > settle(&ideal) + 0.5, "{} s", settle(o));
+        assert!(drift(&ideal, o, "arm_elbow") > 0.3);
+        assert!(drift(&ideal, o, "base_x") > 0.05);
+    }
+    // The tyre model and the contact plant agree on where the slipping platform goes.
+    assert!(drift(&slip, &contact, "base_x") < 5e-3);
+}

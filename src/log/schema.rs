@@ -145,6 +145,23 @@ pub enum SignalKind {
         /// The wheel joint.
         wheel: String,
     },
+    /// A wheel's slip ratio κ = (r ω − V_x) / max(|V_x|, r |ω|).
+    WheelSlipRatio {
+        /// The wheel joint.
+        wheel: String,
+    },
+    /// A wheel's slip angle atan(V_y / |V_x|).
+    WheelSlipAngle {
+        /// The wheel joint.
+        wheel: String,
+    },
+    /// A tyre force component.
+    TyreForce {
+        /// The wheel joint.
+        wheel: String,
+        /// Direction.
+        direction: SlipDirection,
+    },
     /// A column of a log read without its schema.
     Unknown,
 }

@@ -3,6 +3,7 @@
 //!
 //! - [`Analytic`]: the Lagrange–d'Alembert reduced dynamics (ideal rolling without slipping).
 //! - [`Rapier`]: a Rapier multibody on a ground plane, held by wheel–ground friction contacts.
+//! - [`Slip`]: the full model with the platform free in the plane and Dugoff tyre forces.
 //!
 //! Plants are chosen by [`PlantKind`] and built by [`build_plant`] in `registry.rs`: a new plant
 //! is one new file implementing [`Plant`] plus its registration there (a variant, its settings,
@@ -11,10 +12,12 @@
 mod analytic;
 mod rapier;
 mod registry;
+mod slip;
 
 pub use analytic::Analytic;
 pub use rapier::{FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
+pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 
 use crate::log::Signal;
 use crate::model::Model;

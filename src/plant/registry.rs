@@ -4,7 +4,7 @@
 //! variant of [`PlantKind`] (its name on the command line and in logs), its settings table in
 //! [`PlantSettings`] (a scenario's `[name]` table) and one arm of [`build_plant`].
 
-use super::{Analytic, Plant, PlantError, Rapier, RapierSettings};
+use super::{Analytic, Plant, PlantError, Rapier, RapierSettings, Slip, SlipSettings};
 use crate::description::Description;
 use crate::model::Model;
 use nalgebra::DVector;
@@ -30,17 +30,20 @@ pub enum PlantKind {
     Analytic,
     /// The Rapier multibody on a ground plane with wheel–ground friction contacts.
     Rapier,
+    /// The full model with the platform free in the plane and Dugoff tyre forces (Chapter 5).
+    Slip,
 }
 
 impl PlantKind {
     /// Every plant, in the order a multi-plant run compares them.
-    pub const ALL: [PlantKind; 2] = [PlantKind::Analytic, PlantKind::Rapier];
+    pub const ALL: [PlantKind; 3] = [PlantKind::Analytic, PlantKind::Slip, PlantKind::Rapier];
 
     /// The plant's name in logs, folders and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
             PlantKind::Rapier => "rapier",
+            PlantKind::Slip => "slip",
         }
     }
 }
@@ -64,11 +67,14 @@ impl std::str::FromStr for PlantKind {
     }
 }
 
-/// Every plant's settings: each is a table of a scenario file (`[rapier]`), all optional.
+/// Every plant's settings: each is a table of a scenario file (`[rapier]`, `[slip]`), all
+/// optional.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 pub struct PlantSettings {
     /// The Rapier plant's contact and solver settings.
     pub rapier: RapierSettings,
+    /// The slip plant's tyre settings.
+    pub slip: SlipSettings,
 }
 
 impl PlantSettings {
@@ -77,6 +83,7 @@ impl PlantSettings {
         match kind {
             PlantKind::Analytic => "analytic plant, no slip".to_string(),
             PlantKind::Rapier => format!("rapier plant, μ = {}", self.rapier.friction),
+            PlantKind::Slip => format!("slip plant, μ = {}", self.slip.mu),
         }
     }
 }
@@ -130,5 +137,6 @@ pub fn build_plant(
             setup.step,
         )?),
         PlantKind::Rapier => Box::new(Rapier::new(setup, &settings.rapier)?),
+        PlantKind::Slip => Box::new(Slip::new(setup, &settings.slip)?),
     })
 }

@@ -141,6 +141,9 @@ pub struct ScenarioFile {
     /// Contact and solver settings of the Rapier plant (defaults: `RapierSettings::default()`).
     #[serde(default)]
     pub rapier: crate::plant::RapierSettings,
+    /// Tyre settings of the slip plant (defaults: the report's, `SlipSettings::default()`).
+    #[serde(default)]
+    pub slip: crate::plant::SlipSettings,
 }
 
 impl ScenarioFile {
@@ -148,6 +151,7 @@ impl ScenarioFile {
     pub fn plant_settings(&self) -> PlantSettings {
         PlantSettings {
             rapier: self.rapier.clone(),
+            slip: self.slip.clone(),
         }
     }
 }

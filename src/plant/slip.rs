@@ -1,0 +1,768 @@
+//! The slip plant (the report's Chapter 5): the platform free in the plane, each driven wheel
+//! spinning as its own coordinate, the arm coupled through the full rigid-body model, and
+//! Dugoff tyre forces at each wheel's contact point:
+//!
+//! `M(q) v' + h(q, v) = B τ + Σ_k J_c,k(q)ᵀ F_k`
+//!
+//! with `J_c,k` the Jacobian of wheel k's material point at the contact (3 × nv, world axes) and
+//! `F_k` its horizontal tyre force. There is no rolling constraint: `q` and `v` are the full
+//! model's coordinates and velocities (the planar base's three virtual joints, every joint), and
+//! mimic joints follow their masters through a constant basis `v = P w` (w: base rates and the
+//! reduced rates ν), so the equations solved are `Pᵀ M P w' = Pᵀ (B τ + Σ J_cᵀ F − h)`.
+//!
+//! **Tyre forces** (Dugoff, Fancher and Segel 1970; docs/ERRATA.md): with the slip ratio
+//! κ = (r ω − V_x) / max(|V_x|, r |ω|) and the slip angle tan α = V_y / |V_x|,
+//! `F_x0 = C_x κ / (1 + κ)`, `F_y0 = −C_y tan α / (1 + κ)`, `λ = μ F_z / (2 |F_0|)`,
+//! `f(λ) = λ (2 − λ)` for λ < 1 and 1 otherwise, `F = f(λ) F_0`, so `|F| ≤ μ F_z` always.
+//!
+//! **Regularisation at low speed: a tyre relaxation length**, as vehicle simulators do
+//! (Pacejka, *Tire and Vehicle Dynamics*, ch. 7). Slip is undefined at standstill and
+//! `∂F/∂v_slip = C/|V|` is unbounded as the speed falls, so the slip is not read off the
+//! velocities but carried as the deflection `u = (u_x, u_y)` of the contact patch against the
+//! wheel, a spring of stiffness `k = C/σ` (σ the relaxation length) with carcass damping c:
+//!
+//! `u_x' = −v_sx − (V_ref / σ) u_x`, `u_y' = −v_sy − (|V_x| / σ) u_y`,
+//! `F_lin = k u + c u'`, κ' = F_lin,x / C_x, tan α' = −F_lin,y / C_y,
+//!
+//! with `v_s` the contact point's slip velocity and `V_ref = max(|V_x|, r|ω|)`. In steady state
+//! `F_lin` is exactly `(C_x κ, −C_y tan α)`, so the force is Dugoff's; at standstill the
+//! deflection integrates the slip velocity, a damped spring that holds a robot at rest and
+//! starts it from rest without a division by zero. While the patch slides, the deflection is
+//! kept below the value whose linear force is 20 μ F_z (where Dugoff's force is 98.8 % of
+//! μ F_z), as a brush model's deflection is bounded by sliding.
+//!
+//! **Normal loads** come from the robot's mass distribution with its posture and accelerations:
+//! the vertical force and the two horizontal moments that the ground must exert for the motion
+//! (the world's wrench on the base from RNEA at the state with the previous step's
+//! accelerations) are shared among the supports, the two wheel contacts and each caster's lowest
+//! point. Three supports are statically determinate; with more the loads are those of
+//! equal-stiffness supports under a rigid platform (the least-norm solution). A support that
+//! would pull is reported in the `load_*` signal as negative: the robot would tip.
+//! Casters are frictionless.
+
+use super::{check_length, Plant, PlantError, PlantKind, Sensed};
+use crate::description::Description;
+use crate::log::{named_values, Signal, SignalKind, SlipDirection};
+use crate::model::{
+    center_of_mass, forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data,
+    Model, FIRST_JOINT, PLATFORM_BODY,
+};
+use crate::nonholonomic::{
+    cholesky_solve_in_place, reduced_from_velocity, velocity_from_reduced_into,
+};
+use nalgebra::{DMatrix, DVector, Vector3};
+use serde::Deserialize;
+
+/// Settings of the slip plant (a scenario's `[slip]` table).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlipSettings {
+    /// Longitudinal slip stiffness C_x, N (per unit slip ratio).
+    pub cx: f64,
+    /// Cornering stiffness C_y, N/rad.
+    pub cy: f64,
+    /// Tyre–ground friction coefficient μ.
+    pub mu: f64,
+    /// Relaxation length σ, m (`None`: the wheel radius).
+    pub relaxation_length: Option<f64>,
+    /// Damping ratio of the carcass spring against half the robot's mass (1: critical).
+    pub damping_ratio: f64,
+}
+
+impl Default for SlipSettings {
+    /// The report's Chapter 5 tyre: C_x = C_y = 40034, μ = 0.8; relaxation length the wheel
+    /// radius and a critically damped carcass (mobman's choices).
+    fn default() -> Self {
+        Self {
+            cx: 40034.0,
+            cy: 40034.0,
+            mu: 0.8,
+            relaxation_length: None,
+            damping_ratio: 1.0,
+        }
+    }
+}
+
+impl SlipSettings {
+    /// `Ok` if every setting is in range, else the first that is not.
+    pub fn check(&self) -> Result<(), PlantError> {
+        let bad = |setting, value: f64, fix| {
+            Err(PlantError::Setting {
+                plant: "slip",
+                setting,
+                value: value.to_string(),
+                fix,
+            })
+        };
+        for (setting, value) in [("cx", self.cx), ("cy", self.cy)] {
+            if !(value > 0.0 && value.is_finite()) {
+                return bad(setting, value, "give a positive slip stiffness in N");
+            }
+        }
+        if !(self.mu >= 0.0 && self.mu.is_finite()) {
+            return bad("mu", self.mu, "give μ ≥ 0");
+        }
+        if let Some(s) = self.relaxation_length {
+            if !(s > 0.0 && s.is_finite()) {
+                return bad("relaxation_length", s, "give a positive length in m");
+            }
+        }
+        if !(self.damping_ratio >= 0.0 && self.damping_ratio.is_finite()) {
+            return bad("damping_ratio", self.damping_ratio, "give a ratio ≥ 0");
+        }
+        Ok(())
+    }
+}
+
+/// Deflections are bounded where their linear force reaches this many μ F_z.
+const DEFLECTION_LIMIT: f64 = 20.0;
+
+/// One driven wheel of the slip plant.
+#[derive(Clone, Debug)]
+struct TyreWheel {
+    /// Coordinate (and body) of the wheel joint.
+    coordinate: usize,
+    /// A frame on the wheel body (for its Jacobian).
+    frame: usize,
+    /// Wheel centre in the wheel body frame.
+    center_in_body: Vector3<f64>,
+    radius: f64,
+    /// +1 when a positive wheel rate rolls the wheel forward.
+    forward_sign: f64,
+    /// Carcass stiffness k = C/σ, N/m (longitudinal, lateral).
+    stiffness: [f64; 2],
+    /// Carcass damping c, N s/m.
+    damping: [f64; 2],
+}
+
+/// What the tyre model gives for one wheel at one state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TyreState {
+    /// Normal load, N.
+    pub load: f64,
+    /// Slip velocity of the contact point along the wheel's heading and along its axle, m/s.
+    pub slip_velocity: [f64; 2],
+    /// Slip ratio κ = (r ω − V_x) / max(|V_x|, r |ω|) (0 at standstill).
+    pub slip_ratio: f64,
+    /// Slip angle atan(V_y / |V_x|), rad (0 at standstill).
+    pub slip_angle: f64,
+    /// Tyre force along the heading and along the axle, N.
+    pub force: [f64; 2],
+    /// Whether part of the patch slides (Dugoff's λ < 1).
+    pub sliding: bool,
+    /// Rate of the deflection state (longitudinal, lateral), m/s.
+    deflection_rate: [f64; 2],
+    /// Power of the tyre force on the contact point, F · v_c, W.
+    power: f64,
+}
+
+/// The slip plant.
+pub struct Slip {
+    model: Model,
+    data: Data,
+    settings: SlipSettings,
+    wheels: Vec<TyreWheel>,
+    /// Caster support points in the platform frame (x, y).
+    casters: Vec<Vector3<f64>>,
+    /// `v = P w`, nv × (3 + nν).
+    basis: DMatrix<f64>,
+    time: f64,
+    step: f64,
+    torques: DVector<f64>,
+    state: State,
+    /// Accelerations of the last step's first stage, for the load transfer.
+    last_acceleration: DVector<f64>,
+    /// Work of the torques and of the tyre forces since t = 0, J (integrated with the state).
+    work: [f64; 2],
+}
+
+/// The integrated state: coordinates, free rates, tyre deflections, works.
+#[derive(Clone, Debug)]
+struct State {
+    q: DVector<f64>,
+    w: DVector<f64>,
+    deflection: Vec<[f64; 2]>,
+    work: [f64; 2],
+}
+
+/// Its time derivative.
+#[derive(Clone, Debug)]
+struct Rate {
+    q: DVector<f64>,
+    w: DVector<f64>,
+    deflection: Vec<[f64; 2]>,
+    work: [f64; 2],
+}
+
+impl State {
+    fn advanced(&self, rate: &Rate, h: f64) -> State {
+        State {
+            q: &self.q + &rate.q * h,
+            w: &self.w + &rate.w * h,
+            deflection: self
+                .deflection
+                .iter()
+                .zip(&rate.deflection)
+                .map(|(u, d)| [u[0] + h * d[0], u[1] + h * d[1]])
+                .collect(),
+            work: [
+                self.work[0] + h * rate.work[0],
+                self.work[1] + h * rate.work[1],
+            ],
+        }
+    }
+}
+
+/// Dugoff's force from the linear force `F_lin = (C_x κ, −C_y tan α)` of the transient slip:
+/// `F_0 = F_lin / (1 + κ)`, `λ = μ F_z / (2 |F_0|)`, `F = f(λ) F_0`. Returns the force and λ.
+pub fn dugoff(linear: [f64; 2], cx: f64, mu: f64, load: f64) -> ([f64; 2], f64) {
+    let kappa = linear[0] / cx;
+    // κ ≥ −1 for a real slip ratio; a transient overshoot keeps the direction of F_0, and as
+    // 1 + κ → 0 the force tends to μ F_z in that direction whatever the denominator.
+    let denominator = (1.0 + kappa).max(1e-3);
+    let f0 = [linear[0] / denominator, linear[1] / denominator];
+    let magnitude = (f0[0] * f0[0] + f0[1] * f0[1]).sqrt();
+    if magnitude == 0.0 {
+        return ([0.0, 0.0], f64::INFINITY);
+    }
+    let lambda = mu * load.max(0.0) / (2.0 * magnitude);
+    let scale = if lambda < 1.0 {
+        lambda * (2.0 - lambda)
+    } else {
+        1.0
+    };
+    ([f0[0] * scale, f0[1] * scale], lambda)
+}
+
+impl Slip {
+    /// Builds the slip plant of `description`'s robot (whose model is `model`) at `q0` with
+    /// reduced rates `nu0` (velocities `S(q0) ν0`, rolling: no slip at t = 0).
+    pub fn new(setup: &super::PlantSetup, settings: &SlipSettings) -> Result<Self, PlantError> {
+        let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(PlantError::TimeStep(step));
+        }
+        check_length("q", q0.len(), &model.coordinate_names)?;
+        check_length("nu", nu0.len(), &model.reduced_names)?;
+        settings.check()?;
+        let mut data = Data::new(&model);
+        let wheels = Self::wheels(&model, &mut data, settings)?;
+        let casters = Self::casters(setup.description, &model, &mut data);
+        if casters.is_empty() {
+            return Err(PlantError::Engine(format!(
+                "the slip plant needs a support off the axle line to share the normal loads, and \
+                 {} has no caster; name one (the casters role)",
+                model.name
+            )));
+        }
+        let basis = Self::free_basis(&model);
+        let mut v0 = DVector::zeros(model.nv());
+        velocity_from_reduced_into(&model, q0, nu0, &mut v0);
+        let mut w0 = DVector::zeros(FIRST_JOINT + model.nu());
+        for i in 0..FIRST_JOINT {
+            w0[i] = v0[i];
+        }
+        for (k, value) in nu0.iter().enumerate() {
+            w0[FIRST_JOINT + k] = *value;
+        }
+        let n_wheels = wheels.len();
+        let plant = Self {
+            last_acceleration: DVector::zeros(model.nv()),
+            torques: DVector::zeros(model.nu()),
+            state: State {
+                q: q0.clone(),
+                w: w0,
+                deflection: vec![[0.0; 2]; n_wheels],
+                work: [0.0; 2],
+            },
+            work: [0.0; 2],
+            basis,
+            casters,
+            wheels,
+            settings: settings.clone(),
+            time: 0.0,
+            step,
+            data,
+            model,
+        };
+        Ok(plant)
+    }
+
+    fn wheels(
+        model: &Model,
+        data: &mut Data,
+        settings: &SlipSettings,
+    ) -> Result<Vec<TyreWheel>, PlantError> {
+        forward_kinematics(model, data, &model.neutral());
+        let root = data.world[PLATFORM_BODY];
+        let half_mass = 0.5 * model.total_mass();
+        model
+            .wheels
+            .iter()
+            .map(|w| {
+                let frame = model
+                    .frames
+                    .iter()
+                    .position(|f| f.body == w.coordinate)
+                    .ok_or_else(|| {
+                        PlantError::Engine(format!("wheel {} has no link frame", w.name))
+                    })?;
+                let body = data.world[w.coordinate];
+                let center_in_body = body
+                    .inverse()
+                    .transform_point(&root.transform_point(&w.center));
+                let sigma = settings.relaxation_length.unwrap_or(w.radius);
+                let stiffness = [settings.cx / sigma, settings.cy / sigma];
+                let damping =
+                    stiffness.map(|k| 2.0 * settings.damping_ratio * (k * half_mass).sqrt());
+                Ok(TyreWheel {
+                    coordinate: w.coordinate,
+                    frame,
+                    center_in_body,
+                    radius: w.radius,
+                    forward_sign: w.forward_sign,
+                    stiffness,
+                    damping,
+                })
+            })
+            .collect()
+    }
+
+    /// Each caster's support point in the platform frame: the centre of its lowest collision
+    /// shape at the zero configuration, on the ground.
+    fn casters(description: &Description, model: &Model, data: &mut Data) -> Vec<Vector3<f64>> {
+        let poses = description.zero_poses();
+        let _ = (model, data);
+        description
+            .roles
+            .casters
+            .iter()
+            .filter_map(|&link| {
+                description.links[link]
+                    .collisions
+                    .iter()
+                    .map(|c| poses[link].compose(&c.origin).translation)
+                    .min_by(|a, b| a.z.total_cmp(&b.z))
+            })
+            .map(|p| Vector3::new(p.x, p.y, 0.0))
+            .collect()
+    }
+
+    /// `P`: identity on the base rows, each joint row the reduced column that drives it.
+    fn free_basis(model: &Model) -> DMatrix<f64> {
+        let mut p = DMatrix::zeros(model.nv(), FIRST_JOINT + model.nu());
+        for i in 0..FIRST_JOINT {
+            p[(i, i)] = 1.0;
+        }
+        for (i, m) in model.reduced_map.iter().enumerate() {
+            if let Some(column) = m.column {
+                p[(FIRST_JOINT + i, FIRST_JOINT + column)] = m.factor;
+            }
+        }
+        p
+    }
+
+    /// The normal loads of the wheels (in order) and the casters at (q, v) with accelerations
+    /// `a`: the ground's vertical force and horizontal moments about the base origin shared by
+    /// equal-stiffness supports (statically determinate for three).
+    fn normal_loads(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Vec<f64> {
+        let wrench = {
+            rnea(&self.model, &mut self.data, q, v, &self.last_acceleration);
+            self.data.forces[0]
+        };
+        // Body 0 (the base's x joint) sits at (x, 0, 0) on the ground with world axes: its
+        // spatial force from the world is [n; f] about that point.
+        let origin = Vector3::new(q[0], 0.0, 0.0);
+        let points = self.support_points(q);
+        let (n_x, n_y, f_z) = (wrench[0], wrench[1], wrench[5]);
+        let a = DMatrix::from_fn(3, points.len(), |row, k| {
+            let r = points[k] - origin;
+            match row {
+                0 => 1.0,
+                1 => r.y,
+                _ => -r.x,
+            }
+        });
+        let b = nalgebra::Vector3::new(f_z, n_x, n_y);
+        let aat = &a * a.transpose();
+        match aat.cholesky() {
+            Some(c) => (a.transpose() * c.solve(&b)).iter().copied().collect(),
+            None => vec![f_z / points.len() as f64; points.len()],
+        }
+    }
+
+    /// World contact points of the wheels (under their centres), then the casters' support points.
+    fn support_points(&mut self, q: &DVector<f64>) -> Vec<Vector3<f64>> {
+        let k = kinematics(&self.model, &mut self.data, q);
+        let mut points: Vec<Vector3<f64>> = self
+            .wheels
+            .iter()
+            .map(|w| {
+                let c = k.body_pose(w.coordinate).transform_point(&w.center_in_body);
+                Vector3::new(c.x, c.y, 0.0)
+            })
+            .collect();
+        let root = *k.body_pose(PLATFORM_BODY);
+        points.extend(self.casters.iter().map(|c| {
+            let p = root.transform_point(&Vector3::new(c.x, c.y, -root.translation.z));
+            Vector3::new(p.x, p.y, 0.0)
+        }));
+        points
+    }
+
+    /// The tyre state of each wheel at `state` (velocities `v = P w`), and the generalized force
+    /// `Σ J_cᵀ F` of the tyre forces.
+    fn tyre_forces(&mut self, state: &State, v: &DVector<f64>) -> (Vec<TyreState>, DVector<f64>) {
+        let q = &state.q;
+        let loads = self.normal_loads(q, v);
+        let (yaw_s, yaw_c) = q[PLATFORM_BODY].sin_cos();
+        let axle_root = self.model.axle_direction;
+        let axle = Vector3::new(
+            yaw_c * axle_root.x - yaw_s * axle_root.y,
+            yaw_s * axle_root.x + yaw_c * axle_root.y,
+            0.0,
+        );
+        let forward = axle.cross(&Vector3::z());
+        let mut generalized = DVector::zeros(self.model.nv());
+        let mut tyres = Vec::with_capacity(self.wheels.len());
+        let mu = self.settings.mu;
+        let mut kin = kinematics(&self.model, &mut self.data, q);
+        for (k, w) in self.wheels.iter().enumerate() {
+            let center = kin
+                .body_pose(w.coordinate)
+                .transform_point(&w.center_in_body);
+            let contact = center - Vector3::new(0.0, 0.0, w.radius);
+            let j = kin
+                .frame_jacobian_at(w.frame, &contact)
+                .rows(0, 3)
+                .into_owned();
+            let v_contact = &j * v;
+            let v_contact = Vector3::new(v_contact[0], v_contact[1], v_contact[2]);
+            let spin = w.forward_sign * v[w.coordinate];
+            // The contact point's slip velocity; the wheel centre moves at it plus r ω.
+            let v_slip = [v_contact.dot(&forward), v_contact.dot(&axle)];
+            let v_x = v_slip[0] + w.radius * spin;
+            let v_y = v_slip[1];
+            let v_ref = v_x.abs().max(w.radius * spin.abs());
+            let sigma = self.settings.cx / w.stiffness[0];
+            let u = state.deflection[k];
+            let mut rate = [
+                -v_slip[0] - v_ref / sigma * u[0],
+                -v_slip[1] - v_x.abs() / sigma * u[1],
+            ];
+            let linear = [
+                w.stiffness[0] * u[0] + w.damping[0] * rate[0],
+                w.stiffness[1] * u[1] + w.damping[1] * rate[1],
+            ];
+            let (force, lambda) = dugoff(linear, self.settings.cx, mu, loads[k]);
+            // Sliding bounds the deflection (a brush model's patch slides instead of stretching).
+            let limit = DEFLECTION_LIMIT * mu * loads[k].max(0.0);
+            let spring = (w.stiffness[0] * u[0]).hypot(w.stiffness[1] * u[1]);
+            if spring > limit {
+                for i in 0..2 {
+                    if rate[i] * u[i] > 0.0 {
+                        rate[i] = -v_ref / sigma * u[i];
+                    }
+                }
+            }
+            let world_force = forward * force[0] + axle * force[1];
+            generalized += j.transpose() * world_force;
+            tyres.push(TyreState {
+                load: loads[k],
+                slip_velocity: v_slip,
+                slip_ratio: if v_ref > 0.0 {
+                    (w.radius * spin - v_x) / v_ref
+                } else {
+                    0.0
+                },
+                slip_angle: if v_x != 0.0 || v_y != 0.0 {
+                    v_y.atan2(v_x.abs())
+                } else {
+                    0.0
+                },
+                force,
+                sliding: lambda < 1.0,
+                deflection_rate: rate,
+                power: world_force.dot(&v_contact),
+            });
+        }
+        (tyres, generalized)
+    }
+
+    /// Time derivative of `state` with the held torques; also the tyre states it used.
+    fn rate(&mut self, state: &State) -> Result<(Rate, Vec<TyreState>), PlantError> {
+        let q = &state.q;
+        let v = &self.basis * &state.w;
+        let (tyres, generalized) = self.tyre_forces(state, &v);
+        let deflection_rates = tyres.iter().map(|t| t.deflection_rate).collect();
+        let tyre_power = tyres.iter().map(|t| t.power).sum();
+        // Joint torques on the reduced coordinates and the dynamics in the free rates w.
+        let n_free = FIRST_JOINT + self.model.nu();
+        let m = crate::model::crba(&self.model, &mut self.data, q).clone();
+        let h = crate::model::bias(&self.model, &mut self.data, q, &v).clone();
+        let p = &self.basis;
+        let mut m_free = p.transpose() * &m * p;
+        let mut rhs = p.transpose() * (generalized - h);
+        for (k, tau) in self.torques.iter().enumerate() {
+            rhs[FIRST_JOINT + k] += tau;
+        }
+        if !cholesky_solve_in_place(&mut m_free, &mut rhs) {
+            return Err(PlantError::Singular {
+                time: self.time,
+                q: named_values(&self.model.coordinate_names, q),
+            });
+        }
+        let torque_power = (0..self.model.nu())
+            .map(|k| self.torques[k] * state.w[FIRST_JOINT + k])
+            .sum::<f64>();
+        debug_assert_eq!(rhs.len(), n_free);
+        Ok((
+            Rate {
+                q: v,
+                w: rhs,
+                deflection: deflection_rates,
+                work: [torque_power, tyre_power],
+            },
+            tyres,
+        ))
+    }
+
+    /// Advances one classical RK4 step with the torques held.
+    fn rk4(&mut self) -> Result<(), PlantError> {
+        let h = self.step;
+        let s0 = self.state.clone();
+        let (k1, _) = self.rate(&s0)?;
+        let (k2, _) = self.rate(&s0.advanced(&k1, 0.5 * h))?;
+        let (k3, _) = self.rate(&s0.advanced(&k2, 0.5 * h))?;
+        let (k4, _) = self.rate(&s0.advanced(&k3, h))?;
+        let mut next = s0.clone();
+        for (k, weight) in [(&k1, 1.0), (&k2, 2.0), (&k3, 2.0), (&k4, 1.0)] {
+            next = next.advanced(k, weight * h / 6.0);
+        }
+        self.last_acceleration = &self.basis * &k1.w;
+        self.state = next;
+        self.work = self.state.work;
+        self.time += h;
+        let finite = self
+            .state
+            .q
+            .iter()
+            .chain(self.state.w.iter())
+            .all(|x| x.is_finite());
+        if finite {
+            Ok(())
+        } else {
+            Err(PlantError::NotFinite {
+                time: self.time,
+                what: "slip plant state",
+                values: named_values(&self.model.coordinate_names, &self.state.q),
+            })
+        }
+    }
+
+    /// Full velocities `v = P w`.
+    pub fn velocity(&self) -> DVector<f64> {
+        &self.basis * &self.state.w
+    }
+
+    /// Generalized coordinates.
+    pub fn q(&self) -> &DVector<f64> {
+        &self.state.q
+    }
+
+    /// Total mechanical energy of the robot (kinetic + gravitational), J.
+    pub fn energy(&mut self) -> f64 {
+        let v = self.velocity();
+        let q = self.state.q.clone();
+        kinetic_energy(&self.model, &mut self.data, &q, &v)
+            + potential_energy(&self.model, &mut self.data, &q)
+    }
+
+    /// Energy stored in the tyre carcass springs, ½ k u², J.
+    pub fn tyre_energy(&self) -> f64 {
+        self.wheels
+            .iter()
+            .zip(&self.state.deflection)
+            .map(|(w, u)| 0.5 * (w.stiffness[0] * u[0] * u[0] + w.stiffness[1] * u[1] * u[1]))
+            .sum()
+    }
+
+    /// Work of the joint torques and of the tyre forces on the robot since t = 0, J (each the
+    /// integral of its power, integrated with the state).
+    pub fn work(&self) -> [f64; 2] {
+        self.work
+    }
+
+    /// The tyre states at the current state (right, left).
+    pub fn tyres_now(&mut self) -> Vec<TyreState> {
+        let state = self.state.clone();
+        let v = self.velocity();
+        self.tyre_forces(&state, &v).0
+    }
+
+    /// Normal loads at the current state: the wheels (right, left), then the casters, N.
+    pub fn loads(&mut self) -> Vec<f64> {
+        let q = self.state.q.clone();
+        let v = self.velocity();
+        self.normal_loads(&q, &v)
+    }
+
+    /// Sets the full velocity (for tests that start the robot skidding); the reduced rates are
+    /// read off `v`, the deflections reset to zero.
+    pub fn set_velocity(&mut self, v: &DVector<f64>) -> Result<(), PlantError> {
+        check_length("v", v.len(), &self.model.coordinate_names)?;
+        for i in 0..FIRST_JOINT {
+            self.state.w[i] = v[i];
+        }
+        let nu = reduced_from_velocity(&self.model, v);
+        for (k, x) in nu.iter().enumerate() {
+            self.state.w[FIRST_JOINT + k] = *x;
+        }
+        for u in &mut self.state.deflection {
+            *u = [0.0; 2];
+        }
+        Ok(())
+    }
+
+    /// The centre of mass of the robot in the world at the current state.
+    pub fn center_of_mass(&mut self) -> Vector3<f64> {
+        let q = self.state.q.clone();
+        center_of_mass(&self.model, &mut self.data, &q)
+    }
+}
+
+impl Plant for Slip {
+    fn kind(&self) -> PlantKind {
+        PlantKind::Slip
+    }
+    fn model(&self) -> &Model {
+        &self.model
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn step_size(&self) -> f64 {
+        self.step
+    }
+    fn sense(&self) -> Sensed {
+        let v = self.velocity();
+        let nu = reduced_from_velocity(&self.model, &v);
+        Sensed {
+            time: self.time,
+            q: self.state.q.clone(),
+            v,
+            nu,
+        }
+    }
+    fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
+        check_length("torque", torques.len(), &self.model.reduced_names)?;
+        if torques.iter().any(|t| !t.is_finite()) {
+            return Err(PlantError::NotFinite {
+                time: self.time,
+                what: "torque",
+                values: named_values(
+                    &self.model.reduced_names,
+                    &DVector::from_column_slice(torques),
+                ),
+            });
+        }
+        self.torques.copy_from_slice(torques);
+        Ok(())
+    }
+    fn step(&mut self) -> Result<(), PlantError> {
+        self.rk4()
+    }
+    fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
+        let frame = self.model.end_effector?;
+        let q = self.state.q.clone();
+        Some(
+            kinematics(&self.model, &mut self.data, &q)
+                .frame_pose(frame)
+                .translation,
+        )
+    }
+    fn signals(&self) -> Vec<Signal> {
+        let mut signals = Vec::new();
+        for w in &self.model.wheels {
+            let wheel = w.name.clone();
+            let kind = |k: SignalKind| k;
+            signals.extend([
+                Signal::new(
+                    format!("load_{wheel}"),
+                    "N",
+                    kind(SignalKind::WheelLoad {
+                        wheel: wheel.clone(),
+                    }),
+                ),
+                Signal::new(
+                    format!("slip_long_{wheel}"),
+                    "m/s",
+                    SignalKind::WheelSlip {
+                        wheel: wheel.clone(),
+                        direction: SlipDirection::Longitudinal,
+                    },
+                ),
+                Signal::new(
+                    format!("slip_lat_{wheel}"),
+                    "m/s",
+                    SignalKind::WheelSlip {
+                        wheel: wheel.clone(),
+                        direction: SlipDirection::Lateral,
+                    },
+                ),
+                Signal::new(
+                    format!("sliding_{wheel}"),
+                    "1",
+                    SignalKind::WheelSliding {
+                        wheel: wheel.clone(),
+                    },
+                ),
+                Signal::new(
+                    format!("slip_ratio_{wheel}"),
+                    "1",
+                    SignalKind::WheelSlipRatio {
+                        wheel: wheel.clone(),
+                    },
+                ),
+                Signal::new(
+                    format!("slip_angle_{wheel}"),
+                    "rad",
+                    SignalKind::WheelSlipAngle {
+                        wheel: wheel.clone(),
+                    },
+                ),
+                Signal::new(
+                    format!("force_long_{wheel}"),
+                    "N",
+                    SignalKind::TyreForce {
+                        wheel: wheel.clone(),
+                        direction: SlipDirection::Longitudinal,
+                    },
+                ),
+                Signal::new(
+                    format!("force_lat_{wheel}"),
+                    "N",
+                    SignalKind::TyreForce {
+                        wheel,
+                        direction: SlipDirection::Lateral,
+                    },
+                ),
+            ]);
+        }
+        signals
+    }
+    fn signal_values(&mut self, out: &mut Vec<f64>) {
+        for t in &self.tyres_now() {
+            out.extend([
+                t.load,
+                t.slip_velocity[0],
+                t.slip_velocity[1],
+                f64::from(u8::from(t.sliding)),
+                t.slip_ratio,
+                t.slip_angle,
+                t.force[0],
+                t.force[1],
+            ]);
+        }
+    }
+}
