@@ -17,6 +17,7 @@
 //! - [`simulation`]: scenario files, the simulation loop, summaries and output files.
 //! - [`plot`]: the report's figures from a log.
 //! - [`compare`]: cross-validation of runs and multi-run studies.
+//! - [`sweep`]: grids of scenario variations run in parallel.
 //! - [`cli`]: the command line.
 //!
 //! # Example
@@ -49,4 +50,5 @@ pub mod plot;
 pub mod report;
 pub mod simulation;
 pub mod spatial;
+pub mod sweep;
 pub mod trajectory;

@@ -148,7 +148,7 @@ fn chapter5_slip_slows_convergence_and_drifts_the_joints_only_on_a_slippery_floo
     let ideal = report.run(PlantKind::Analytic, false).expect("runs");
     let slip = report.run(PlantKind::Slip, false).expect("runs");
     assert!((settle(&slip) - settle(&ideal)).abs() < 0.01);
-    assert!(drift(&ideal, &slip, "arm_elbow") < 1e-3);
+    assert!(drift(&ideal, &slip, "arm_elbow") < 1e-3, "elbow");
     assert!(drift(&ideal, &slip, "base_x") < 2e-4);
     let slippery = load("ch5_low_friction");
     let slip = slippery.run(PlantKind::Slip, false).expect("runs");

@@ -313,3 +313,31 @@ fn a_damped_inverse_carries_the_run_through_the_singularity() {
         "the tip stays within reach"
     );
 }
+
+#[test]
+fn the_traction_loop_is_the_report_pd_when_nothing_slips() {
+    // On the no-slip plant the sensed platform velocity is the encoders' and no wheel slips, so
+    // the traction loop changes nothing; the sliding-mode law does change the run.
+    let run = |law: &str| {
+        let (_dir, path) = variant("ch4_sim1", |t| {
+            t.replace("hold = 1.0", &format!("platform = \"{law}\"\nhold = 1.0"))
+                .replace("duration = 12.0", "duration = 3.0")
+        });
+        let s = Scenario::load(&path).expect("loads");
+        s.run(PlantKind::Analytic, false).expect("runs").log
+    };
+    let (pd, traction, sliding) = (run("pd"), run("traction_control"), run("sliding_mode"));
+    let x = |log: &mobman::log::Log| log.column("base_x").expect("x");
+    let worst = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(worst(&x(&pd), &x(&traction)) < 1e-9);
+    assert!(worst(&x(&pd), &x(&sliding)) > 1e-6);
+    let m = load_error("ch4_sim1", |t| {
+        t.replace("hold = 1.0", "platform = \"pid\"\nhold = 1.0")
+    });
+    assert!(m.contains("pid") && m.contains("traction_control"), "{m}");
+}

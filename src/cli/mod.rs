@@ -114,6 +114,18 @@ pub enum Command {
         #[command(flatten)]
         roles: RoleArgs,
     },
+    /// Run a grid of variations of a scenario in parallel: one row per run in sweep.csv and a
+    /// figure of the chosen metric.
+    Sweep {
+        /// The sweep file (TOML).
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Worker threads (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
         /// The run folder.
@@ -336,6 +348,17 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 out.display()
             );
             finish(&outcome.summary, text, &out)
+        }
+        Command::Sweep {
+            sweep,
+            out,
+            threads,
+        } => {
+            let loaded =
+                crate::sweep::Sweep::load(sweep).map_err(|e| CliError::Output(e.to_string()))?;
+            let rows = crate::sweep::run_sweep(&loaded, out, *threads, true)
+                .map_err(|e| CliError::Output(e.to_string()))?;
+            Ok(sweep_text(&rows, out))
         }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
@@ -737,6 +760,50 @@ fn run_scenario(
             dir: out.display().to_string(),
         })
     }
+}
+
+/// The rows of a sweep as a short table.
+fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
+    let mut text = format!(
+        "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10} {:>12} {:>12} {:>10}\n",
+        "run",
+        "plant",
+        "μ",
+        "speed",
+        "payload",
+        "platform",
+        "rms [mm]",
+        "settle [s]",
+        "platform [mm]",
+        "slip [m/s]"
+    );
+    for r in rows {
+        let v = &r.variation;
+        let m = &r.metrics;
+        text += &format!(
+            "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10.3} {:>12.3} {:>12.3} {:>10.2e}\n",
+            v.index,
+            v.plant.name(),
+            v.mu.map_or("-".to_string(), |x| x.to_string()),
+            v.speed,
+            v.payload,
+            v.platform.map_or("-", |p| p.name()),
+            m[0] * 1e3,
+            m[3],
+            m[4] * 1e3,
+            m[5]
+        );
+        if let Some(f) = &r.failure {
+            text += &format!("      stopped early: {f}\n");
+        }
+    }
+    let failed = rows.iter().filter(|r| r.failure.is_some()).count();
+    text += &format!(
+        "{} runs ({failed} stopped early); wrote sweep.csv and sweep.png/svg into {}\n",
+        rows.len(),
+        out.display()
+    );
+    text
 }
 
 /// The printed text of a run, or the error that says why it stopped early (after its outputs

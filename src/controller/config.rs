@@ -2,6 +2,7 @@
 
 use super::{
     ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
+    PlatformLaw,
 };
 use crate::model::Model;
 use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
@@ -12,7 +13,45 @@ fn default_blend() -> f64 {
     1.0
 }
 
-/// `[controller]`: which controller and its gains.
+fn default_sliding_gain() -> f64 {
+    1.0
+}
+
+fn default_boundary() -> f64 {
+    0.02
+}
+
+/// The platform law of the interaction controller, as a scenario names it.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PlatformLawKind {
+    /// The report's PD with encoder velocities.
+    #[default]
+    Pd,
+    /// The sliding-mode law with sensed platform velocities.
+    SlidingMode,
+    /// The slip-observing traction loop around the PD.
+    TractionControl,
+}
+
+impl PlatformLawKind {
+    /// The name a scenario uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlatformLawKind::Pd => "pd",
+            PlatformLawKind::SlidingMode => "sliding_mode",
+            PlatformLawKind::TractionControl => "traction_control",
+        }
+    }
+}
+
+fn default_traction_gain() -> f64 {
+    20.0
+}
+
+/// `[controller]`: which controller and its gains (read once per run: the size of the largest
+/// variant does not matter).
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerConfig {
@@ -57,6 +96,18 @@ pub enum ControllerConfig {
         /// Damped least-squares λ near singular J_m (0: stop with an error).
         #[serde(default)]
         damping: f64,
+        /// The platform law: `pd` (the report's, default), `sliding_mode` or `traction_control`.
+        #[serde(default)]
+        platform: PlatformLawKind,
+        /// K_s of the sliding-mode law, m/s² (default 1).
+        #[serde(default = "default_sliding_gain")]
+        sliding_gain: f64,
+        /// Boundary layer φ of the sliding-mode law, m/s (default 0.02).
+        #[serde(default = "default_boundary")]
+        sliding_boundary: f64,
+        /// k of the traction loop, 1/s (default 20).
+        #[serde(default = "default_traction_gain")]
+        traction_gain: f64,
     },
 }
 
@@ -96,6 +147,10 @@ impl ControllerConfig {
                 blend,
                 look_ahead,
                 damping,
+                platform,
+                sliding_gain,
+                sliding_boundary,
+                traction_gain,
             } => {
                 let mut g = [0.0; PARAMETER_COUNT];
                 g[..8].copy_from_slice(gamma);
@@ -115,6 +170,16 @@ impl ControllerConfig {
                         blend: *blend,
                         look_ahead: *look_ahead,
                         damping: *damping,
+                        platform: match platform {
+                            PlatformLawKind::Pd => PlatformLaw::Pd,
+                            PlatformLawKind::SlidingMode => PlatformLaw::SlidingMode {
+                                gain: *sliding_gain,
+                                boundary: *sliding_boundary,
+                            },
+                            PlatformLawKind::TractionControl => PlatformLaw::TractionControl {
+                                gain: *traction_gain,
+                            },
+                        },
                     },
                 )?)
             }

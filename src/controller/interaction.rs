@@ -68,6 +68,39 @@ pub struct InteractionGains {
     pub look_ahead: Option<f64>,
     /// Damped least-squares λ near singular J_m (0: stop with an error).
     pub damping: f64,
+    /// The platform's law: the report's PD, or the slip-robust sliding-mode law.
+    pub platform: PlatformLaw,
+}
+
+/// How the platform's look-ahead point is driven to its set point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlatformLaw {
+    /// The report's nonlinear PD (4.55): `X_p'' = K_p e_p + K_d e_p'`, with the look-ahead
+    /// point's velocity from the wheel encoders, `X_p' = J_p ν_w`, as the no-slip model has it.
+    Pd,
+    /// Beyond the report (its section 6.2 leaves a slip-robust platform controller as future
+    /// work; after Feng and Velinsky's sliding-mode tracking): the look-ahead point's velocity
+    /// comes from what a real robot senses of its platform, the pose estimate's rate and the
+    /// IMU's yaw rate, not from the wheels; and a sliding term acts on
+    /// `s = e_p' + K_d⁻¹ K_p e_p`: `X_p'' = K_d s + K_s sat(s / φ)`, which is the PD plus a
+    /// bounded push of `K_s` against whatever the wheels fail to deliver.
+    SlidingMode {
+        /// K_s, m/s² (both axes).
+        gain: f64,
+        /// Boundary layer φ, m/s.
+        boundary: f64,
+    },
+    /// Beyond the report: a slip-observing traction loop around the PD. From what a real robot
+    /// senses (wheel encoders, the pose estimate's rate, the IMU's yaw rate) it estimates each
+    /// wheel's slip velocity, `v_s = r φ' − v_ground` with `v_ground` the wheel centre's forward
+    /// velocity from the platform's sensed twist, and takes `k v_s / r` off that wheel's
+    /// commanded acceleration, so a spinning or locking wheel is brought back to the ground's
+    /// speed instead of being driven harder; the look-ahead point's velocity is the sensed one.
+    /// With no slip it is the PD.
+    TractionControl {
+        /// k, 1/s: how fast a wheel's slip is taken back.
+        gain: f64,
+    },
 }
 
 impl Default for InteractionGains {
@@ -94,6 +127,7 @@ impl Default for InteractionGains {
             blend: 1.0,
             look_ahead: None,
             damping: 0.0,
+            platform: PlatformLaw::Pd,
         }
     }
 }
@@ -485,7 +519,14 @@ impl Interaction {
         }
         let point_world = root.translation + root.rotation * point_body;
         let x_p = Vector2::new(point_world.x, point_world.y);
-        let x_p_dot = j_p * Vector2::new(nu[0], nu[1]);
+        let x_p_dot = match self.gains.platform {
+            PlatformLaw::Pd => j_p * Vector2::new(nu[0], nu[1]),
+            PlatformLaw::SlidingMode { .. } | PlatformLaw::TractionControl { .. } => {
+                // The platform's sensed twist: its pose estimate's rate and the yaw rate.
+                let lever = point_world - root.translation;
+                Vector2::new(v[0] - theta_dot * lever.y, v[1] + theta_dot * lever.x)
+            }
+        };
         let drift = Vector2::new(-theta_dot * x_p_dot.y, theta_dot * x_p_dot.x);
         // End-effector world velocity: the platform's motion plus the arm's (J_m in platform axes).
         let ee = geometry.ee;
@@ -512,12 +553,33 @@ impl Interaction {
         let target_rate = ee_velocity * w + (below - hold_point) * w_dot;
         let e_p = target - x_p;
         let e_p_dot = target_rate - x_p_dot;
-        let x_p_ddot = g.kp.component_mul(&e_p) + g.kd.component_mul(&e_p_dot);
+        let mut x_p_ddot = g.kp.component_mul(&e_p) + g.kd.component_mul(&e_p_dot);
+        if let PlatformLaw::SlidingMode { gain, boundary } = g.platform {
+            let s = e_p_dot + e_p.component_mul(&g.kp.component_div(&g.kd));
+            x_p_ddot += s.map(|x| gain * (x / boundary).clamp(-1.0, 1.0));
+        }
         self.set_point = target;
         self.look_ahead_point = x_p;
+        let traction = |accelerations: Vector2<f64>| match g.platform {
+            PlatformLaw::TractionControl { gain } => {
+                let mut out = accelerations;
+                for (k, wheel) in self.model.wheels.iter().enumerate() {
+                    let center = root.transform_point(&wheel.center);
+                    let lever = center - root.translation;
+                    let ground =
+                        Vector3::new(v[0] - theta_dot * lever.y, v[1] + theta_dot * lever.x, 0.0);
+                    let forward = root.rotation * self.forward;
+                    let spin = wheel.forward_sign * wheel.radius * nu[k];
+                    let slip = spin - ground.dot(&forward);
+                    out[k] -= wheel.forward_sign * gain * slip / wheel.radius;
+                }
+                out
+            }
+            _ => accelerations,
+        };
         j_p.try_inverse()
             .filter(|_| j_p.determinant().abs() >= 1e-12)
-            .map(|inv| inv * (x_p_ddot - drift))
+            .map(|inv| traction(inv * (x_p_ddot - drift)))
             .ok_or_else(|| ControlError::Singular {
                 time: sensed.time,
                 which: "platform Jacobian J_p (look-ahead distance p = 0?)",

@@ -17,8 +17,8 @@ mod interaction;
 mod io_linearization;
 mod replay;
 
-pub use config::ControllerConfig;
-pub use interaction::{Interaction, InteractionGains};
+pub use config::{ControllerConfig, PlatformLawKind};
+pub use interaction::{Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
 

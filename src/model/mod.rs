@@ -437,6 +437,15 @@ impl Model {
         }
     }
 
+    /// Adds a point mass (kg) at the origin of `frame` to the body that carries it (a payload).
+    pub fn add_point_mass(&mut self, frame: usize, mass: f64) {
+        let f = &self.frames[frame];
+        let point =
+            RigidInertia::from_com(mass, f.placement.translation, nalgebra::Matrix3::zeros());
+        let body = f.body;
+        self.bodies[body].inertia = self.bodies[body].inertia.add(&point);
+    }
+
     /// Half the axle width `d1` (distance from the axle midpoint to each wheel centre), m.
     pub fn half_axle_width(&self) -> f64 {
         let d = self.wheels[1].center - self.wheels[0].center;

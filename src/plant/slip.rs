@@ -114,6 +114,10 @@ impl SlipSettings {
     }
 }
 
+/// Speed below which the reported slip ratio and angle divide by this speed instead (m/s):
+/// they are undefined at standstill. Reporting only; the forces come from the deflections.
+const REPORTING_SPEED: f64 = 1e-2;
+
 /// Deflections are bounded where their linear force reaches this many μ F_z.
 const DEFLECTION_LIMIT: f64 = 20.0;
 
@@ -142,9 +146,9 @@ pub struct TyreState {
     pub load: f64,
     /// Slip velocity of the contact point along the wheel's heading and along its axle, m/s.
     pub slip_velocity: [f64; 2],
-    /// Slip ratio κ = (r ω − V_x) / max(|V_x|, r |ω|) (0 at standstill).
+    /// Slip ratio κ = (r ω − V_x) / max(|V_x|, r |ω|, 1 cm/s).
     pub slip_ratio: f64,
-    /// Slip angle atan(V_y / |V_x|), rad (0 at standstill).
+    /// Slip angle atan(V_y / max(|V_x|, 1 cm/s)), rad.
     pub slip_angle: f64,
     /// Tyre force along the heading and along the axle, N.
     pub force: [f64; 2],
@@ -470,16 +474,8 @@ impl Slip {
             tyres.push(TyreState {
                 load: loads[k],
                 slip_velocity: v_slip,
-                slip_ratio: if v_ref > 0.0 {
-                    (w.radius * spin - v_x) / v_ref
-                } else {
-                    0.0
-                },
-                slip_angle: if v_x != 0.0 || v_y != 0.0 {
-                    v_y.atan2(v_x.abs())
-                } else {
-                    0.0
-                },
+                slip_ratio: (w.radius * spin - v_x) / v_ref.max(REPORTING_SPEED),
+                slip_angle: v_y.atan2(v_x.abs().max(REPORTING_SPEED)),
                 force,
                 sliding: lambda < 1.0,
                 deflection_rate: rate,

@@ -476,6 +476,34 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
         ));
     }
     figures.push(Figure::new(
+        "wheel_slip",
+        "contact-point slip velocity per wheel",
+        ("t [s]", "slip [m/s]"),
+        against_time(log, schema, |k| matches!(k, K::WheelSlip { .. }), 1.0),
+        false,
+    ));
+    figures.push(Figure::new(
+        "wheel_loads",
+        "normal load per wheel",
+        ("t [s]", "load [N]"),
+        against_time(log, schema, |k| matches!(k, K::WheelLoad { .. }), 1.0),
+        false,
+    ));
+    figures.push(Figure::new(
+        "slip_ratio",
+        "slip ratio κ per wheel",
+        ("t [s]", "κ"),
+        against_time(log, schema, |k| matches!(k, K::WheelSlipRatio { .. }), 1.0),
+        false,
+    ));
+    figures.push(Figure::new(
+        "slip_angle",
+        "slip angle α per wheel",
+        ("t [s]", "α [deg]"),
+        against_time(log, schema, |k| matches!(k, K::WheelSlipAngle { .. }), deg),
+        false,
+    ));
+    figures.push(Figure::new(
         "estimates",
         "parameter estimates â",
         ("t [s]", "â [SI]"),

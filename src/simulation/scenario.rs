@@ -362,6 +362,14 @@ impl Scenario {
         })
     }
 
+    /// Adds a payload of `mass` kg at the end effector of the plant's model (the controller's
+    /// nominal model does not know it: a deliberate mismatch).
+    pub fn add_payload(&mut self, mass: f64) {
+        if let Some(frame) = self.plant_model.end_effector {
+            self.plant_model.add_point_mass(frame, mass);
+        }
+    }
+
     /// Names of the arm joints.
     pub fn arm_names(&self) -> Vec<String> {
         let m = &self.plant_model;

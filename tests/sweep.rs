@@ -1,0 +1,83 @@
+//! `mobman sweep`: every grid point runs, a failure is a row, the file is the same whatever
+//! the thread count, and typos in a sweep file are errors with their line.
+
+use mobman::sweep::{run_sweep, Sweep};
+use std::path::Path;
+
+/// A sweep of the Chapter 5 scenario cut to `duration` seconds, written beside a copy of it.
+fn sweep_file(dir: &Path, duration: f64, grid: &str) -> std::path::PathBuf {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scenario = std::fs::read_to_string(format!("{root}/scenarios/ch5_sim1.toml"))
+        .expect("read")
+        .replace("../urdf/", &format!("{root}/urdf/"))
+        .replace("duration = 12.0", &format!("duration = {duration}"));
+    std::fs::write(dir.join("ch5.toml"), scenario).expect("write");
+    let path = dir.join("sweep.toml");
+    std::fs::write(
+        &path,
+        format!("scenario = \"ch5.toml\"\nmetric = \"rms_error\"\n[grid]\n{grid}"),
+    )
+    .expect("write");
+    path
+}
+
+#[test]
+fn a_sweep_runs_every_point_keeps_failures_as_rows_and_ignores_the_thread_count() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = sweep_file(
+        dir.path(),
+        1.5,
+        "plant = [\"analytic\", \"slip\"]\nmu = [0.2, 0.8]\nspeed = [1.0, 60.0]\n",
+    );
+    let sweep = Sweep::load(&path).expect("loads");
+    assert_eq!(sweep.variations().len(), 8);
+    let one = run_sweep(&sweep, &dir.path().join("one"), 1, false).expect("runs");
+    let two = run_sweep(&sweep, &dir.path().join("two"), 2, false).expect("runs");
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!((&a.variation, &a.failure), (&b.variation, &b.failure));
+        let bits = |r: &mobman::sweep::Row| r.metrics.map(f64::to_bits);
+        assert_eq!(bits(a), bits(b), "run {}", a.variation.index);
+    }
+    let text = |d: &str| std::fs::read(dir.path().join(d).join("sweep.csv")).expect("csv");
+    assert_eq!(
+        text("one"),
+        text("two"),
+        "sweep.csv is the same on 1 and 2 threads"
+    );
+    assert!(dir.path().join("one/sweep.png").exists());
+    // 60 times faster is beyond the robot: those runs stop early and are rows with the reason.
+    for row in &one {
+        let fast = row.variation.speed > 1.0;
+        assert_eq!(row.failure.is_some(), fast, "{:?}", row.variation);
+        if !fast {
+            assert!(row.metrics[0] > 0.0 && row.metrics[0] < 0.05);
+        }
+    }
+    let csv = String::from_utf8(text("one")).expect("utf8");
+    assert_eq!(csv.lines().count(), 9);
+    assert!(csv
+        .lines()
+        .next()
+        .expect("header")
+        .starts_with("index,plant,mu,speed"));
+}
+
+#[test]
+fn sweep_file_typos_name_the_key_and_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = sweep_file(dir.path(), 1.0, "plnt = [\"slip\"]\n");
+    let message = Sweep::load(&path)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        message.contains("sweep.toml") && message.contains("plnt") && message.contains("line 4"),
+        "{message}"
+    );
+    let path = sweep_file(dir.path(), 1.0, "mu = [-0.1]\n");
+    let message = Sweep::load(&path)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("[grid] mu"), "{message}");
+}
