@@ -6,11 +6,21 @@ use std::path::Path;
 
 /// A sweep of the Chapter 5 scenario cut to `duration` seconds, written beside a copy of it.
 fn sweep_file(dir: &Path, duration: f64, grid: &str) -> std::path::PathBuf {
+    sweep_of("ch5_sim1", "duration = 12.0", dir, duration, grid)
+}
+
+fn sweep_of(
+    name: &str,
+    duration_line: &str,
+    dir: &Path,
+    duration: f64,
+    grid: &str,
+) -> std::path::PathBuf {
     let root = env!("CARGO_MANIFEST_DIR");
-    let scenario = std::fs::read_to_string(format!("{root}/scenarios/ch5_sim1.toml"))
+    let scenario = std::fs::read_to_string(format!("{root}/scenarios/{name}.toml"))
         .expect("read")
         .replace("../urdf/", &format!("{root}/urdf/"))
-        .replace("duration = 12.0", &format!("duration = {duration}"));
+        .replace(duration_line, &format!("duration = {duration}"));
     std::fs::write(dir.join("ch5.toml"), scenario).expect("write");
     let path = dir.join("sweep.toml");
     std::fs::write(
@@ -80,4 +90,27 @@ fn sweep_file_typos_name_the_key_and_line() {
         .map(|e| e.to_string())
         .unwrap_or_default();
     assert!(message.contains("[grid] mu"), "{message}");
+}
+
+#[test]
+fn a_gain_scale_makes_every_loop_that_much_faster() {
+    // Chapter 3's channels are critically damped at 5 rad/s; twice the gains (K1 × 2, K2 × 4)
+    // put them at 10 rad/s, so the error settles in about half the time.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = sweep_of(
+        "ch3_sim1",
+        "duration = 10.0",
+        dir.path(),
+        4.0,
+        "gain_scale = [1.0, 2.0]\n",
+    );
+    let rows = run_sweep(&Sweep::load(&path).expect("loads"), dir.path(), 1, false).expect("runs");
+    let settle = |i: usize| rows[i].metrics[3];
+    let ratio = settle(1) / settle(0);
+    assert!(
+        (0.4..0.65).contains(&ratio),
+        "settles at {} s against {} s",
+        settle(1),
+        settle(0)
+    );
 }

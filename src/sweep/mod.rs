@@ -13,6 +13,7 @@
 //! speed = [1.0, 3.0]                        # the trajectory run this many times faster
 //! payload = [0.0, 4.0]                      # kg at the end effector, in the plant only
 //! platform = ["pd", "traction_control"]     # the interaction controller's platform law
+//! gain_scale = [0.5, 1.0, 2.0]              # every feedback loop this many times faster
 //! ```
 //!
 //! A run that fails or diverges is a row with its reason, never the end of the sweep. Rows are
@@ -51,6 +52,10 @@ pub struct Grid {
     /// The interaction controller's platform law.
     #[serde(default)]
     pub platform: Vec<PlatformLawKind>,
+    /// Gain scale g: every feedback loop of the controller g times faster (position gains
+    /// K2, K_p times g², rate gains K1, K_d, Λ, K_D times g).
+    #[serde(default)]
+    pub gain_scale: Vec<f64>,
 }
 
 /// A sweep file.
@@ -88,6 +93,8 @@ pub struct Variation {
     pub payload: f64,
     /// Platform law, if swept.
     pub platform: Option<PlatformLawKind>,
+    /// Gain scale.
+    pub gain_scale: f64,
 }
 
 /// What went wrong with a sweep file or its outputs.
@@ -205,6 +212,9 @@ impl Sweep {
         if g.payload.iter().any(|p| !(p.is_finite() && *p >= 0.0)) {
             return bad("[grid] payload: give masses ≥ 0 in kg".into());
         }
+        if g.gain_scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+            return bad("[grid] gain_scale: give positive scales".into());
+        }
         if !g.platform.is_empty()
             && !matches!(self.base.0.controller, ControllerConfig::Interaction { .. })
         {
@@ -222,7 +232,7 @@ impl Sweep {
             ));
         }
         if let Some(x) = &self.config.x {
-            let swept = ["mu", "speed", "payload"];
+            let swept = ["mu", "speed", "payload", "gain_scale"];
             if !swept.contains(&x.as_str()) {
                 return bad(format!(
                     "x = \"{x}\": the figure's x axis is one of {}",
@@ -233,7 +243,7 @@ impl Sweep {
         Ok(())
     }
 
-    /// Every grid point, in grid order (plant slowest, then μ, speed, payload, platform).
+    /// Every grid point, in grid order (plant slowest, then μ, speed, payload, platform, gains).
     pub fn variations(&self) -> Vec<Variation> {
         let g = &self.config.grid;
         let mut out = Vec::new();
@@ -244,14 +254,17 @@ impl Sweep {
                         let platforms: Vec<Option<PlatformLawKind>> =
                             g.platform.iter().map(|&p| Some(p)).collect();
                         for platform in or_keep(&platforms, None) {
-                            out.push(Variation {
-                                index: out.len(),
-                                plant,
-                                mu,
-                                speed,
-                                payload,
-                                platform,
-                            });
+                            for gain_scale in or_keep(&g.gain_scale, 1.0) {
+                                out.push(Variation {
+                                    index: out.len(),
+                                    plant,
+                                    mu,
+                                    speed,
+                                    payload,
+                                    platform,
+                                    gain_scale,
+                                });
+                            }
                         }
                     }
                 }
@@ -298,6 +311,9 @@ impl Sweep {
         {
             *platform = p;
         }
+        if v.gain_scale != 1.0 {
+            scale_gains(&mut c.controller, v.gain_scale);
+        }
         let mut scenario = Scenario::from_config(c, file, dir)?;
         if v.payload > 0.0 {
             scenario.add_payload(v.payload);
@@ -326,6 +342,29 @@ impl Sweep {
     }
 }
 
+/// Every feedback loop `g` times faster: position gains times g², rate gains times g.
+fn scale_gains(controller: &mut ControllerConfig, g: f64) {
+    let times = |v: &mut [f64], k: f64| v.iter_mut().for_each(|x| *x *= k);
+    match controller {
+        ControllerConfig::IoLinearization { k1, k2, .. } => {
+            times(k1, g);
+            times(k2, g * g);
+        }
+        ControllerConfig::Interaction {
+            kp,
+            kd,
+            lambda,
+            kd_arm,
+            ..
+        } => {
+            times(kp, g * g);
+            times(kd, g);
+            times(lambda, g);
+            times(kd_arm, g);
+        }
+    }
+}
+
 fn metrics(s: &Summary) -> [f64; 8] {
     let (slip_rms, slip_max) = if s.slip.is_empty() {
         (f64::NAN, f64::NAN)
@@ -348,10 +387,18 @@ fn metrics(s: &Summary) -> [f64; 8] {
 
 /// The header of `sweep.csv`.
 pub fn header() -> Vec<String> {
-    let mut h: Vec<String> = ["index", "plant", "mu", "speed", "payload", "platform"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut h: Vec<String> = [
+        "index",
+        "plant",
+        "mu",
+        "speed",
+        "payload",
+        "platform",
+        "gain_scale",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     h.extend(METRICS.iter().map(|s| s.to_string()));
     h.push("failure".into());
     h
@@ -373,6 +420,7 @@ fn record(row: &Row) -> Vec<String> {
         number(v.speed),
         number(v.payload),
         v.platform.map_or(String::new(), |p| p.name().to_string()),
+        number(v.gain_scale),
     ];
     r.extend(row.metrics.iter().map(|&x| number(x)));
     r.push(row.failure.clone().unwrap_or_default());
@@ -468,6 +516,7 @@ pub fn figure(sweep: &Sweep, rows: &[Row]) -> Figure {
     let x_of = |v: &Variation| match x_name.as_str() {
         "speed" => v.speed,
         "payload" => v.payload,
+        "gain_scale" => v.gain_scale,
         _ => v.mu.unwrap_or(f64::NAN),
     };
     let metric = METRICS
@@ -504,6 +553,9 @@ pub fn figure(sweep: &Sweep, rows: &[Row]) -> Figure {
         }
         if let Some(p) = v.platform.filter(|_| g.platform.len() > 1) {
             parts.push(p.name().replace('_', " "));
+        }
+        if x_name != "gain_scale" && g.gain_scale.len() > 1 {
+            parts.push(format!("gains ×{}", v.gain_scale));
         }
         parts.join(", ")
     };
