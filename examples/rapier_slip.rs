@@ -95,6 +95,14 @@ fn run() -> Result<bool, String> {
     );
     print!("{}", cases_table(&results));
     let mut ok = results.iter().all(|r| r.outcome.summary.failure.is_none());
+    // The slippery floor, animated: the ideal run and both slip plants overlaid.
+    let gif = args.out.join("slippery.gif");
+    let slippery_dirs = [0, 3, 4].map(|i| results[i].dir.clone());
+    let frames = mobman::plot::animate_runs(&slippery_dirs, &gif, 25.0)?;
+    println!(
+        "\n{frames} frames of the slippery runs in {}",
+        gif.display()
+    );
 
     // The two slip plants over a range of floors, without figures.
     let sweep = args.out.join("mu_sweep");

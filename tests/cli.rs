@@ -441,3 +441,71 @@ fn a_missing_wheel_pair_names_the_flags() {
         "{err}"
     );
 }
+
+#[test]
+fn a_featherweight_link_under_a_large_torque_ends_with_divergence_not_nan() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = std::fs::read_to_string(common::urdf("report_ch3.urdf")).expect("read");
+    let light = urdf.replace(
+        "<mass value=\"10\"/>\n      <inertia ixx=\"0.0001\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/>",
+        "<mass value=\"1e-9\"/>\n      <inertia ixx=\"1e-13\" ixy=\"0\" ixz=\"0\" iyy=\"1e-11\" iyz=\"0\" izz=\"1e-11\"/>",
+    );
+    assert_ne!(light, urdf, "the arm link was found");
+    let path = dir.path().join("light.urdf");
+    std::fs::write(&path, light).expect("write");
+    let (ok, out, err) = mobman(&[
+        "step",
+        &path.display().to_string(),
+        "--torques",
+        "0,0,1000",
+        "--duration",
+        "1",
+    ]);
+    assert!(!ok, "{out}");
+    assert!(
+        err.contains("diverged") && err.contains("arm_pitch_rate"),
+        "{err}"
+    );
+    assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}");
+}
+
+#[test]
+fn animate_writes_a_gif_of_every_plant_of_a_run() {
+    let (_dir, path) = scenario_variant("ch5_low_friction", |t| {
+        t.replace("duration = 12.0", "duration = 1.0")
+    });
+    let out = tempfile::tempdir().expect("temp dir");
+    let run_dir = out.path().join("run");
+    let (ok, text, err) = mobman(&[
+        "run",
+        &path,
+        "--plant",
+        "analytic,slip",
+        "--no-plots",
+        "--animate",
+        "--out",
+        &run_dir.display().to_string(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(text.contains("wrote 26 frames"), "{text}");
+    let gif = run_dir.join("animation.gif");
+    let (ok, text, err) = mobman(&[
+        "animate",
+        &run_dir.join("slip").display().to_string(),
+        "--fps",
+        "10",
+        "--out",
+        &gif.display().to_string(),
+    ]);
+    assert!(ok && text.contains("wrote 11 frames"), "{text}{err}");
+    // A real GIF with those frames.
+    let file = std::fs::File::open(&gif).expect("gif");
+    let mut decoder = gif::DecodeOptions::new().read_info(file).expect("a GIF");
+    let mut frames = 0;
+    while decoder.read_next_frame().expect("frame").is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 11);
+    let (ok, _, err) = mobman(&["animate", &out.path().display().to_string()]);
+    assert!(!ok && err.contains("no run here"), "{err}");
+}

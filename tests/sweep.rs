@@ -114,3 +114,54 @@ fn a_gain_scale_makes_every_loop_that_much_faster() {
         settle(0)
     );
 }
+
+#[test]
+fn shards_merge_into_the_sweep_of_one_machine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = sweep_file(
+        dir.path(),
+        1.0,
+        "plant = [\"analytic\", \"slip\"]\nmu = [0.2, 0.5, 0.8]\n",
+    );
+    let sweep = Sweep::load(&path).expect("loads");
+    run_sweep(&sweep, &dir.path().join("whole"), 2, false).expect("runs");
+    let mut shards = Vec::new();
+    for k in 0..4 {
+        let out = dir.path().join(format!("shard_{k}"));
+        let shard = format!("{k}/4").parse().expect("shard");
+        let rows = mobman::sweep::run_sweep_with(&sweep, &out, 1, false, false, Some(shard))
+            .expect("runs");
+        assert!(rows.iter().all(|r| r.variation.index % 4 == k));
+        shards.push(out);
+    }
+    let merged = dir.path().join("merged");
+    mobman::sweep::merge(&shards, &merged).expect("merges");
+    assert_eq!(
+        std::fs::read(merged.join("sweep.csv")).expect("merged"),
+        std::fs::read(dir.path().join("whole/sweep.csv")).expect("whole"),
+        "the merged shards are byte-identical to the whole sweep"
+    );
+    assert!(merged.join("sweep.png").exists());
+    // A missing shard is named.
+    let message = mobman::sweep::merge(&shards[..3], &dir.path().join("bad"))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("in no shard"), "{message}");
+    // The Slurm job array: one task per shard and a merge that waits for them all.
+    let slurm = mobman::sweep::slurm_scripts(
+        &path,
+        &dir.path().join("cluster"),
+        4,
+        Path::new("/usr/bin/mobman"),
+    )
+    .expect("writes");
+    let array = std::fs::read_to_string(slurm.join("array.sh")).expect("array");
+    assert!(
+        array.contains("#SBATCH --array=0-3") && array.contains("--shard ${SLURM_ARRAY_TASK_ID}/4")
+    );
+    let submit = std::fs::read_to_string(slurm.join("submit.sh")).expect("submit");
+    assert!(submit.contains("--dependency=afterok:${array}"));
+    let merge = std::fs::read_to_string(slurm.join("merge.sh")).expect("merge");
+    assert!(merge.contains("sweep merge") && merge.contains("shard_3"));
+}

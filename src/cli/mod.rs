@@ -77,6 +77,9 @@ pub enum Command {
         /// Skip the figures.
         #[arg(long)]
         no_plots: bool,
+        /// Also write animation.gif (all plants overlaid for several).
+        #[arg(long)]
+        animate: bool,
         /// Roles named on the command line (they win over the scenario's [robot.roles]).
         #[command(flatten)]
         roles: RoleArgs,
@@ -115,16 +118,42 @@ pub enum Command {
         roles: RoleArgs,
     },
     /// Run a grid of variations of a scenario in parallel: one row per run in sweep.csv and a
-    /// figure of the chosen metric.
+    /// figure of the chosen metric. `mobman sweep merge DIR... --out DIR` joins shards.
     Sweep {
-        /// The sweep file (TOML).
-        sweep: PathBuf,
+        /// The sweep file (TOML); or `merge` followed by the shard folders to join.
+        #[arg(required = true, num_args = 1..)]
+        sweep: Vec<PathBuf>,
         /// Output folder.
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
         /// Worker threads (0: one per core).
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Keep the finished rows of an interrupted sweep in --out and run only the others.
+        #[arg(long)]
+        resume: bool,
+        /// Run only the K-th of N disjoint slices of the grid (K from 0), for a cluster.
+        #[arg(long)]
+        shard: Option<crate::sweep::Shard>,
+        /// Write a Slurm job array (one shard a task) and a dependent merge job into
+        /// --out/slurm instead of running.
+        #[arg(long)]
+        slurm: bool,
+        /// Number of shards of --slurm.
+        #[arg(long, default_value_t = 4)]
+        shards: usize,
+    },
+    /// Write an animated GIF of a run (or of the plants of a multi-plant run, overlaid): a top
+    /// and a side view of the robot, the paths, the wheels' slip.
+    Animate {
+        /// The run folder (or a folder of plant runs, as `run --plant a,b` writes).
+        dir: PathBuf,
+        /// The GIF (default: animation.gif in the folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Frames per simulated second.
+        #[arg(long, default_value_t = 25.0)]
+        fps: f64,
     },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
@@ -271,8 +300,10 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
     }
 }
 
-/// Runs a parsed command line, returning what to print on standard output.
+/// Runs a parsed command line, returning what to print on standard output. Ctrl-C, SIGTERM
+/// and SIGHUP stop a run or a sweep cleanly: what it has written is kept.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
+    crate::simulation::interrupt::install_handler().map_err(CliError::Output)?;
     match &cli.command {
         Command::Inspect { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
@@ -302,10 +333,31 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             plant,
             out,
             no_plots,
+            animate,
             roles,
         } => {
             let scenario = Scenario::load_with(scenario, &roles.overrides())?;
-            run_scenario(&scenario, plant, out, !*no_plots)
+            let result = run_scenario(&scenario, plant, out, !*no_plots);
+            let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
+            if *animate && wrote_outputs {
+                let gif = out.join("animation.gif");
+                let frames = crate::plot::animate(out, &gif, 25.0).map_err(CliError::Output)?;
+                let line = format!("  wrote {frames} frames into {}\n", gif.display());
+                return match result {
+                    Ok(text) => Ok(text + &line),
+                    Err(CliError::RunFailed {
+                        summary,
+                        reason,
+                        dir,
+                    }) => Err(CliError::RunFailed {
+                        summary: summary + &line,
+                        reason,
+                        dir,
+                    }),
+                    Err(e) => Err(e),
+                };
+            }
+            result
         }
         Command::Compare { a, b, out } => {
             let c = crate::compare::compare_dirs(a, b).map_err(CliError::Output)?;
@@ -353,12 +405,15 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             sweep,
             out,
             threads,
-        } => {
-            let loaded =
-                crate::sweep::Sweep::load(sweep).map_err(|e| CliError::Output(e.to_string()))?;
-            let rows = crate::sweep::run_sweep(&loaded, out, *threads, true)
-                .map_err(|e| CliError::Output(e.to_string()))?;
-            Ok(sweep_text(&rows, out))
+            resume,
+            shard,
+            slurm,
+            shards,
+        } => sweep_command(sweep, out, *threads, *resume, *shard, *slurm, *shards),
+        Command::Animate { dir, out, fps } => {
+            let out = out.clone().unwrap_or_else(|| dir.join("animation.gif"));
+            let frames = crate::plot::animate(dir, &out, *fps).map_err(CliError::Output)?;
+            Ok(format!("wrote {frames} frames into {}", out.display()))
         }
         Command::Plot { dir } => {
             let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
@@ -762,6 +817,47 @@ fn run_scenario(
     }
 }
 
+/// `mobman sweep`: run (all or one shard), merge shards, or write Slurm scripts.
+fn sweep_command(
+    paths: &[PathBuf],
+    out: &std::path::Path,
+    threads: usize,
+    resume: bool,
+    shard: Option<crate::sweep::Shard>,
+    slurm: bool,
+    shards: usize,
+) -> Result<String, CliError> {
+    let output = |e: crate::sweep::SweepError| CliError::Output(e.to_string());
+    if paths.first().is_some_and(|p| p.as_os_str() == "merge") {
+        let rows = crate::sweep::merge(&paths[1..], out).map_err(output)?;
+        return Ok(sweep_text(&rows, out));
+    }
+    let [file] = paths else {
+        return Err(CliError::Argument(
+            "give one sweep file, or `merge` and the shard folders".to_string(),
+        ));
+    };
+    let loaded = crate::sweep::Sweep::load(file).map_err(output)?;
+    if slurm {
+        if shards == 0 {
+            return Err(CliError::Argument(
+                "--shards 0: give at least one shard".into(),
+            ));
+        }
+        let mobman = std::env::current_exe().map_err(|e| CliError::Output(e.to_string()))?;
+        let dir = crate::sweep::slurm_scripts(file, out, shards, &mobman).map_err(output)?;
+        return Ok(format!(
+            "wrote array.sh ({shards} tasks, one shard each), merge.sh and submit.sh into {}; \
+             submit with `bash {}/submit.sh`",
+            dir.display(),
+            dir.display()
+        ));
+    }
+    let rows =
+        crate::sweep::run_sweep_with(&loaded, out, threads, true, resume, shard).map_err(output)?;
+    Ok(sweep_text(&rows, out))
+}
+
 /// The rows of a sweep as a short table.
 fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
     let mut text = format!(
@@ -799,7 +895,7 @@ fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
     }
     let failed = rows.iter().filter(|r| r.failure.is_some()).count();
     text += &format!(
-        "{} runs ({failed} stopped early); wrote sweep.csv and sweep.png/svg into {}\n",
+        "{} runs ({failed} stopped early); wrote sweep.csv (and, for a whole sweep, sweep.png/svg) into {}\n",
         rows.len(),
         out.display()
     );

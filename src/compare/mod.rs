@@ -303,8 +303,7 @@ pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
 pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let json = serde_json::to_string_pretty(c).map_err(|e| e.to_string())?;
-    std::fs::write(out.join("comparison.json"), json + "\n")
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    crate::log::write_atomic(&out.join("comparison.json"), (json + "\n").as_bytes())?;
     let (la, sa, summary_a) = read_run(a)?;
     let (lb, sb, summary_b) = read_run(b)?;
     let title = |s: &serde_json::Value| crate::plot::run_title(s);

@@ -59,6 +59,9 @@ pub fn run_cases(
 ) -> Result<Vec<CaseResult>, StudyError> {
     let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
     for case in cases {
+        if crate::simulation::interrupt::interrupted() && !results.is_empty() {
+            break;
+        }
         let started = Instant::now();
         let outcome = case.scenario.run(case.plant, progress)?;
         let seconds = started.elapsed().as_secs_f64();

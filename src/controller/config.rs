@@ -22,7 +22,7 @@ fn default_boundary() -> f64 {
 }
 
 /// The platform law of the interaction controller, as a scenario names it.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, serde::Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum PlatformLawKind {
     /// The report's PD with encoder velocities.

@@ -24,7 +24,9 @@ pub enum DescriptionError {
         file: String,
     },
     /// The XML is malformed or is not a URDF.
-    #[error("{file}: malformed URDF: {message}")]
+    #[error(
+        "{file}: malformed URDF: {message} (the file must be one complete XML <robot> element)"
+    )]
     Malformed {
         /// The file.
         file: String,
@@ -102,8 +104,24 @@ pub enum DescriptionError {
         /// The mass found.
         mass: f64,
     },
+    /// A link has a negative mass.
+    #[error(
+        "{file}: link '{link}' has a negative mass, {mass} kg; give its <inertial> a <mass value> \
+         ≥ 0 (0 only for a link fixed to another that carries the mass)"
+    )]
+    NegativeMass {
+        /// The file.
+        file: String,
+        /// The link.
+        link: String,
+        /// The mass found.
+        mass: f64,
+    },
     /// A link has an inertia tensor that is not physical.
-    #[error("{file}: link '{link}': non-physical inertia: {reason}")]
+    #[error(
+        "{file}: link '{link}': non-physical inertia: {reason}. Give the link's <inertia> the \
+         tensor of its real geometry (about its centre of mass, in the <inertial> frame)"
+    )]
     NonPhysicalInertia {
         /// The file.
         file: String,

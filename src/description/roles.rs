@@ -256,7 +256,13 @@ pub fn sidecar_message(text: &str, error: &toml::de::Error) -> String {
     match located {
         Some((line, column)) => {
             let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
-            format!("line {line}, column {column}: {message} (at `{source_line}`)")
+            let shown: String = source_line.chars().take(120).collect();
+            let more = if shown.len() < source_line.len() {
+                "…"
+            } else {
+                ""
+            };
+            format!("line {line}, column {column}: {message} (at `{shown}{more}`)")
         }
         None => message,
     }

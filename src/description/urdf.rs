@@ -59,8 +59,63 @@ fn shape(geometry: &urdf_rs::Geometry) -> Shape {
     }
 }
 
+/// Deepest element nesting a URDF may have (a real one nests about five deep). The XML reader
+/// recurses per level, so a deeper file is refused before it reaches it (fuzzing found a stack
+/// overflow at 3000 levels).
+pub const MAX_NESTING: usize = 64;
+
+/// The deepest element nesting of an XML text (comments, declarations and quoted attribute
+/// values skipped; a malformed text gives a lower bound, the parser reports the rest).
+fn nesting_depth(text: &str) -> usize {
+    let bytes = text.as_bytes();
+    let (mut depth, mut deepest, mut i) = (0usize, 0usize, 0usize);
+    while let Some(offset) = bytes[i..].iter().position(|&b| b == b'<') {
+        i += offset + 1;
+        let rest = &text[i..];
+        if rest.starts_with("!--") {
+            i += rest.find("-->").map_or(rest.len(), |e| e + 3);
+            continue;
+        }
+        let closing = rest.starts_with('/');
+        let special = rest.starts_with('?') || rest.starts_with('!');
+        // Find the tag's end outside quotes.
+        let mut quote = None;
+        let mut end = rest.len();
+        for (k, c) in rest.char_indices() {
+            match (quote, c) {
+                (None, '"' | '\'') => quote = Some(c),
+                (Some(q), c) if c == q => quote = None,
+                (None, '>') => {
+                    end = k;
+                    break;
+                }
+                _ => {}
+            }
+        }
+        let self_closing = rest[..end].ends_with('/');
+        if closing {
+            depth = depth.saturating_sub(1);
+        } else if !special && !self_closing {
+            depth += 1;
+            deepest = deepest.max(depth);
+        }
+        i += end.min(rest.len());
+    }
+    deepest
+}
+
 /// Parses URDF text and checks the tree structure (names, links, cycles, joint types, numbers).
 pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
+    let depth = nesting_depth(text);
+    if depth > MAX_NESTING {
+        return Err(DescriptionError::Malformed {
+            file: file.to_string(),
+            message: format!(
+                "elements are nested {depth} deep (at most {MAX_NESTING}; a URDF's elements nest \
+                 about five deep)"
+            ),
+        });
+    }
     let robot = urdf_rs::read_from_string(text).map_err(|e| DescriptionError::Malformed {
         file: file.to_string(),
         message: e.to_string(),
@@ -98,10 +153,9 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
             ],
         )?;
         if inertial.mass.value < 0.0 {
-            return Err(DescriptionError::NonPositiveMass {
+            return Err(DescriptionError::NegativeMass {
                 file: file.to_string(),
                 link: l.name.clone(),
-                joint: "(any)".to_string(),
                 mass: inertial.mass.value,
             });
         }

@@ -48,9 +48,15 @@ impl Log {
         self.rows.iter().map(|r| r[i]).collect()
     }
 
-    /// Writes the log as CSV. Values are written in Rust's shortest round-trip form, so that
+    /// Writes the log as CSV (atomically: a temporary file, then renamed). Values are written in Rust's shortest round-trip form, so that
     /// reading them back gives the same `f64` bits and the same run gives the same file.
     pub fn write_csv(&self, path: &Path) -> Result<(), std::io::Error> {
+        let tmp = temporary_beside(path);
+        self.write_csv_to(&tmp)?;
+        std::fs::rename(&tmp, path)
+    }
+
+    fn write_csv_to(&self, path: &Path) -> Result<(), std::io::Error> {
         let mut writer = csv::Writer::from_path(path).map_err(std::io::Error::other)?;
         writer
             .write_record(&self.columns)
@@ -83,6 +89,26 @@ impl Log {
         }
         Ok(Self { columns, rows })
     }
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it, so
+/// that a reader (or an interruption) never sees half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let tmp = temporary_beside(path);
+    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `dir/.name.tmp.ext` for `dir/name.ext` (keeping the extension, which some writers read).
+pub fn temporary_beside(path: &Path) -> std::path::PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "out".into(), |s| s.to_string_lossy().into_owned());
+    let name = match path.extension() {
+        Some(ext) => format!(".{stem}.tmp.{}", ext.to_string_lossy()),
+        None => format!(".{stem}.tmp"),
+    };
+    path.with_file_name(name)
 }
 
 /// `name=value, …` of a configuration or any named vector, six decimals, for messages.

@@ -274,7 +274,7 @@ impl Schema {
     /// Writes the schema as JSON (`signals.json`).
     pub fn write_json(&self, path: &Path) -> Result<(), String> {
         let json = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
-        std::fs::write(path, json + "\n").map_err(|e| format!("{}: {e}", path.display()))
+        super::write_atomic(path, (json + "\n").as_bytes())
     }
 
     /// Reads a schema written by [`Schema::write_json`].

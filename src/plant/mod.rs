@@ -58,7 +58,7 @@ pub enum PlantError {
         q: String,
     },
     /// A plant setting is out of range.
-    #[error("{plant} plant: {setting} = {value}: {fix}")]
+    #[error("{plant} plant setting {setting} = {value} (the [{plant}] table): {fix}")]
     Setting {
         /// Which plant.
         plant: &'static str,
@@ -72,6 +72,10 @@ pub enum PlantError {
     /// The engine refused the robot (a joint, a body), with what it refused.
     #[error("{0}")]
     Engine(String),
+    /// The state grew past the bounds derived from the robot (see
+    /// `simulation::DivergenceBounds`).
+    #[error("{0}")]
+    Diverged(String),
     /// The time step is not positive.
     #[error("the time step must be positive and finite, not {0} s")]
     TimeStep(f64),

@@ -5,6 +5,10 @@
 //! over it), and, for paths in the plane, one metre the same length on both axes. Desired
 //! values and true parameter values are dashed, under the solid actual curves.
 
+mod animate;
+
+pub use animate::{animate, animate_runs};
+
 use crate::log::{Axis, JointRole, Log, Schema, SignalKind};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -12,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The font is compiled in; registering it cannot fail for a valid TTF.
@@ -103,7 +107,7 @@ impl Figure {
     }
 }
 
-const COLORS: [RGBColor; 10] = [
+pub(crate) const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -231,19 +235,25 @@ where
     root.present().map_err(err)
 }
 
-/// Draws a figure as `<dir>/<name>.png` and `<dir>/<name>.svg`; returns the PNG path.
+/// Draws a figure as `<dir>/<name>.png` and `<dir>/<name>.svg` (each drawn into a temporary
+/// file, then renamed); returns the PNG path.
 pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
+    use crate::log::temporary_beside;
     register_font();
     let png = dir.join(format!("{}.png", figure.name));
     let svg = dir.join(format!("{}.svg", figure.name));
+    let (png_tmp, svg_tmp) = (temporary_beside(&png), temporary_beside(&svg));
     draw(
-        BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area(),
+        BitMapBackend::new(&png_tmp, (WIDTH, HEIGHT)).into_drawing_area(),
         figure,
     )?;
     draw(
-        SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area(),
+        SVGBackend::new(&svg_tmp, (WIDTH, HEIGHT)).into_drawing_area(),
         figure,
     )?;
+    for (tmp, path) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
+        std::fs::rename(tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     Ok(png)
 }
 

@@ -5,8 +5,10 @@
 //! - [`run`]: the loop and its [`RunConfig`].
 //! - [`summary`]: `summary.json` from a log and its schema.
 //! - [`outputs`]: the files of a run folder.
+//! - [`interrupt`]: stopping cleanly on Ctrl-C or SIGTERM.
 //! - [`open_loop`]: constant torques on the analytic plant and the energy balance.
 
+pub mod interrupt;
 pub mod open_loop;
 pub mod outputs;
 pub mod run;

@@ -1,6 +1,8 @@
 //! Open-loop integration of the analytic plant with constant torques, with its energy balance
 //! (`mobman step`): the change of mechanical energy must equal the work of the torques.
 
+use super::run::DivergenceBounds;
+use crate::log::named_values;
 use crate::model::Model;
 use crate::plant::{Analytic, PlantError};
 use nalgebra::DVector;
@@ -24,7 +26,8 @@ pub struct EnergyRow {
 
 /// Integrates the analytic plant of `model` from the zero configuration with reduced rates
 /// `nu` under constant `torques` for the whole steps of `dt` that fit in `duration`, and
-/// returns a row every `every` seconds (and the last).
+/// returns a row every `every` seconds (and the last). A state whose rates pass the robot's
+/// divergence bounds ends the integration with [`PlantError::Diverged`].
 pub fn energy_balance(
     model: &Model,
     torques: &DVector<f64>,
@@ -52,11 +55,35 @@ pub fn energy_balance(
     };
     let mut rows = vec![row(&mut plant, 0.0)];
     let mut before = DVector::zeros(model.nu());
+    let bounds = DivergenceBounds::for_model(model);
     for k in 1..=steps {
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
             before[i] = plant.q()[c];
         }
         plant.step()?;
+        let v = plant.v();
+        // The coordinate furthest past its bound names the culprit.
+        let worst = v
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (i, *x, x.abs() / bounds.rates[i]))
+            .fold(None, |best: Option<(usize, f64, f64)>, c| match best {
+                Some(b) if b.2 >= c.2 || c.2.is_nan() => Some(b),
+                _ => Some(c),
+            })
+            .filter(|w| w.2 > 1.0 || w.2.is_nan());
+        if let Some((i, x, _)) = worst {
+            return Err(PlantError::Diverged(format!(
+                "the integration diverged at t = {:.4} s: {}_rate = {x:.3e}, beyond {:.3e} ({}), \
+                 at {}; a torque this large on a body this light is not physical: check the \
+                 URDF's masses and the torques, or take a smaller step",
+                plant.time(),
+                model.coordinate_names[i],
+                bounds.rates[i],
+                bounds.derivation,
+                named_values(&model.coordinate_names, plant.q())
+            )));
+        }
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
             work += torques[i] * (plant.q()[c] - before[i]);
         }

@@ -1,4 +1,4 @@
-//! The files of a run folder: `log.csv` (one row per control step), `signals.json` (what each
+//! The files of a run folder, each written atomically (a temporary file, then renamed): `log.csv` (one row per control step), `signals.json` (what each
 //! column is: its unit and kind) and `summary.json` (the metrics).
 
 use super::RunOutcome;
@@ -17,8 +17,7 @@ pub fn write_outputs(outcome: &RunOutcome, dir: &Path) -> Result<(), String> {
     outcome.schema.write_json(&dir.join("signals.json"))?;
     let summary_path = dir.join("summary.json");
     let json = serde_json::to_string_pretty(&outcome.summary).map_err(|e| e.to_string())?;
-    std::fs::write(&summary_path, json + "\n")
-        .map_err(|e| format!("{}: {e}", summary_path.display()))
+    crate::log::write_atomic(&summary_path, (json + "\n").as_bytes())
 }
 
 /// Reads a run folder's log, schema and summary (as JSON).

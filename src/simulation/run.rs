@@ -93,6 +93,8 @@ pub struct RunConfig {
     pub plant_label: String,
     /// Show a progress bar on a terminal.
     pub progress: bool,
+    /// The scenario file, recorded in the summary.
+    pub scenario_file: Option<String>,
 }
 
 impl RunConfig {
@@ -108,6 +110,7 @@ impl RunConfig {
             coordinate_roles: coordinate_roles(model),
             plant_label: String::new(),
             progress: false,
+            scenario_file: None,
         }
     }
 }
@@ -216,7 +219,8 @@ fn run_schema(plant: &dyn Plant, controller: &dyn Controller, roles: &[JointRole
 }
 
 fn progress_bar(config: &RunConfig, steps: usize, plant: &str) -> Option<indicatif::ProgressBar> {
-    if !config.progress || config.duration <= 1.0 {
+    use std::io::IsTerminal;
+    if !config.progress || config.duration <= 1.0 || !std::io::stderr().is_terminal() {
         return None;
     }
     let bar = indicatif::ProgressBar::new(steps as u64);
@@ -228,6 +232,34 @@ fn progress_bar(config: &RunConfig, steps: usize, plant: &str) -> Option<indicat
     );
     bar.set_message(format!("{} on {plant}", config.name));
     Some(bar)
+}
+
+/// Progress as a line every few seconds of wall time, for long runs whose standard error is
+/// not a terminal (a batch job's log), where the progress bar does not show.
+struct ProgressLines {
+    active: bool,
+    last: std::time::Instant,
+    name: String,
+    duration: f64,
+}
+
+impl ProgressLines {
+    fn new(config: &RunConfig, plant: &str, no_bar: bool) -> Self {
+        use std::io::IsTerminal;
+        Self {
+            active: config.progress && no_bar && !std::io::stderr().is_terminal(),
+            last: std::time::Instant::now(),
+            name: format!("{} on {plant}", config.name),
+            duration: config.duration,
+        }
+    }
+
+    fn report(&mut self, t: f64) {
+        if self.active && self.last.elapsed().as_secs_f64() >= 5.0 {
+            self.last = std::time::Instant::now();
+            eprintln!("{}: t = {t:.2} of {:.2} s", self.name, self.duration);
+        }
+    }
 }
 
 /// Why a sensed state has diverged, if it has.
@@ -292,9 +324,15 @@ pub fn run(
     log.rows.reserve(steps + 1);
     let bar = progress_bar(config, steps, plant.name());
     let mut failure = None;
+    let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
     for k in 0..=steps {
         let sensed = plant.sense();
         let t = sensed.time;
+        if super::interrupt::interrupted() {
+            failure = Some(super::interrupt::interrupted_at(t));
+            break;
+        }
+        reporter.report(t);
         if let Some(what) = diverged_state(config, &coordinate_names, &sensed.v) {
             failure = Some(format!(
                 "the run diverged at t = {t:.4} s: {what} ({}), at {}; the plant or the \
@@ -352,6 +390,7 @@ pub fn run(
     }
     let info = RunInfo {
         scenario: config.name.clone(),
+        scenario_file: config.scenario_file.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),
         control_period: period,

@@ -430,6 +430,10 @@ impl Scenario {
         config.torque_limits = self.torque_limits();
         config.plant_label = self.config.plant_settings().label(kind);
         config.progress = progress;
+        config.scenario_file = Some(
+            std::fs::canonicalize(&self.file)
+                .map_or_else(|_| self.file.clone(), |p| p.display().to_string()),
+        );
         config
     }
 

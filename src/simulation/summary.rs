@@ -10,6 +10,8 @@ use std::collections::BTreeMap;
 pub struct Summary {
     /// Scenario name.
     pub scenario: String,
+    /// The scenario file the run came from, if any (`mobman animate` reloads its robot).
+    pub scenario_file: Option<String>,
     /// Plant name.
     pub plant: String,
     /// The plant and what distinguishes it (`rapier plant, μ = 0.8`), for titles.
@@ -76,6 +78,8 @@ pub struct WheelSlipSummary {
 pub struct RunInfo {
     /// Scenario name.
     pub scenario: String,
+    /// The scenario file, if any.
+    pub scenario_file: Option<String>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -139,6 +143,7 @@ impl Summary {
         let (max_estimate_norm, final_estimate) = estimate_metrics(log, schema);
         Summary {
             scenario: info.scenario.clone(),
+            scenario_file: info.scenario_file.clone(),
             plant: info.plant.clone(),
             plant_label: info.plant_label.clone(),
             duration: t.last().copied().unwrap_or(0.0),

@@ -1,0 +1,520 @@
+//! `mobman animate`: an animated GIF of a run, a top view and a side view of the robot drawn
+//! from its URDF collision shapes (boxes, cylinders, spheres and capsules as their projected
+//! outlines; meshes, which mobman does not read, as a cross at their origin), the desired path
+//! dashed and the end effector's path so far, and each wheel's contact slip as an arrow. A
+//! multi-plant folder (`DIR/analytic`, `DIR/slip`, `DIR/rapier`) overlays the plants in
+//! distinct colours.
+
+use super::{register_font, COLORS};
+use crate::description::Shape;
+use crate::log::{Log, SignalKind, SlipDirection};
+use crate::model::{forward_kinematics, Data, Model};
+use crate::simulation::{read_run, Scenario};
+use crate::spatial::Placement;
+use nalgebra::{DVector, Vector3};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// One run to draw: its log, the robot's model and shapes, and its label.
+struct Track {
+    label: String,
+    log: Log,
+    model: Model,
+    /// Each collision shape: the body frame it is fixed to and its pose in that body's frame.
+    shapes: Vec<(usize, Placement, Shape)>,
+    coordinates: Vec<usize>,
+    time: usize,
+    ee: Option<[usize; 3]>,
+    desired: Option<[usize; 3]>,
+    /// Per wheel: its coordinate (for the contact point) and the slip columns.
+    slips: Vec<(usize, usize, usize)>,
+}
+
+/// Arrow length per m/s of slip, m.
+const SLIP_ARROW: f64 = 2.0;
+
+impl Track {
+    fn load(dir: &Path) -> Result<Self, String> {
+        let (log, schema, summary) = read_run(dir)?;
+        let file = summary["scenario_file"].as_str().ok_or_else(|| {
+            format!(
+                "{}: the summary names no scenario file to take the robot from; rerun it with \
+                 this version of mobman",
+                dir.display()
+            )
+        })?;
+        let scenario = Scenario::load(file).map_err(|e| e.to_string())?;
+        let model = scenario.plant_model.clone();
+        let d = &scenario.description;
+        let mut shapes = Vec::new();
+        for link in &d.links {
+            let Some(frame) = model.frame_index(&link.name) else {
+                continue;
+            };
+            let f = &model.frames[frame];
+            for c in &link.collisions {
+                shapes.push((f.body, f.placement.compose(&c.origin), c.shape.clone()));
+            }
+        }
+        let column = |name: &str| {
+            log.column_index(name)
+                .ok_or_else(|| format!("{}: the log has no column '{name}'", dir.display()))
+        };
+        let coordinates = model
+            .coordinate_names
+            .iter()
+            .map(|n| column(n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let axes = |kind: fn(crate::log::Axis) -> SignalKind| {
+            let idx: Vec<usize> = crate::log::Axis::ALL
+                .iter()
+                .filter_map(|&a| schema.index_of(&kind(a)))
+                .collect();
+            <[usize; 3]>::try_from(idx).ok()
+        };
+        let slips = model
+            .wheels
+            .iter()
+            .filter_map(|w| {
+                let find = |direction| {
+                    schema.index_of(&SignalKind::WheelSlip {
+                        wheel: w.name.clone(),
+                        direction,
+                    })
+                };
+                Some((
+                    w.coordinate,
+                    find(SlipDirection::Longitudinal)?,
+                    find(SlipDirection::Lateral)?,
+                ))
+            })
+            .collect();
+        Ok(Self {
+            label: summary["plant_label"]
+                .as_str()
+                .or_else(|| summary["plant"].as_str())
+                .unwrap_or("run")
+                .to_string(),
+            time: column("t")?,
+            ee: axes(|axis| SignalKind::EndEffector { axis }),
+            desired: axes(|axis| SignalKind::EndEffectorDesired { axis }),
+            slips,
+            coordinates,
+            shapes,
+            model,
+            log,
+        })
+    }
+
+    fn q(&self, row: usize) -> DVector<f64> {
+        DVector::from_iterator(
+            self.coordinates.len(),
+            self.coordinates.iter().map(|&c| self.log.rows[row][c]),
+        )
+    }
+
+    /// The row at or before time `t`.
+    fn row_at(&self, t: f64) -> usize {
+        self.log
+            .rows
+            .partition_point(|r| r[self.time] <= t + 1e-9)
+            .saturating_sub(1)
+    }
+}
+
+/// Points on the surface of a shape at `pose` (world), enough for its projected outline.
+fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
+    let mut local = Vec::new();
+    let ring = |r: f64, z: f64, out: &mut Vec<Vector3<f64>>| {
+        for k in 0..16 {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            out.push(Vector3::new(r * a.cos(), r * a.sin(), z));
+        }
+    };
+    match *shape {
+        Shape::Box { size } => {
+            for sx in [-0.5, 0.5] {
+                for sy in [-0.5, 0.5] {
+                    for sz in [-0.5, 0.5] {
+                        local.push(Vector3::new(sx * size.x, sy * size.y, sz * size.z));
+                    }
+                }
+            }
+        }
+        Shape::Cylinder { radius, length } => {
+            ring(radius, -0.5 * length, &mut local);
+            ring(radius, 0.5 * length, &mut local);
+        }
+        Shape::Capsule { radius, length } => {
+            for z in [
+                -0.5 * length - radius,
+                -0.5 * length,
+                0.5 * length,
+                0.5 * length + radius,
+            ] {
+                let r = if z.abs() > 0.5 * length {
+                    0.3 * radius
+                } else {
+                    radius
+                };
+                ring(r, z, &mut local);
+            }
+        }
+        Shape::Sphere { radius } => {
+            ring(radius, 0.0, &mut local);
+            for k in 0..16 {
+                let a = std::f64::consts::TAU * k as f64 / 16.0;
+                local.push(Vector3::new(radius * a.cos(), 0.0, radius * a.sin()));
+                local.push(Vector3::new(0.0, radius * a.cos(), radius * a.sin()));
+            }
+        }
+        Shape::Mesh { .. } => {
+            let c = 0.02;
+            for p in [[c, 0.0, 0.0], [-c, 0.0, 0.0], [0.0, c, 0.0], [0.0, -c, 0.0]] {
+                local.push(Vector3::from(p));
+            }
+        }
+    }
+    local.iter().map(|p| pose.transform_point(p)).collect()
+}
+
+/// The convex hull of 2-D points (monotone chain), counter-clockwise.
+fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut lower: Vec<(f64, f64)> = Vec::new();
+    for &p in &points {
+        while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
+            lower.pop();
+        }
+        lower.push(p);
+    }
+    let mut upper: Vec<(f64, f64)> = Vec::new();
+    for &p in points.iter().rev() {
+        while upper.len() >= 2 && cross(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
+            upper.pop();
+        }
+        upper.push(p);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+/// The run folders of `dir`: itself if it holds a run, else its subfolders that do.
+fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    if dir.join("log.csv").exists() {
+        return Ok(vec![dir.to_path_buf()]);
+    }
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("log.csv").exists() && p.join("summary.json").exists())
+        .collect();
+    dirs.sort();
+    if dirs.is_empty() {
+        return Err(format!(
+            "{}: no run here (no log.csv, and no subfolder with one)",
+            dir.display()
+        ));
+    }
+    Ok(dirs)
+}
+
+/// Writes the animation of the run (or runs) in `dir` to `out` (a GIF) at `fps` frames per
+/// simulated second; returns the number of frames.
+pub fn animate(dir: &Path, out: &Path, fps: f64) -> Result<usize, String> {
+    animate_runs(&run_dirs(dir)?, out, fps)
+}
+
+/// [`animate`] of the given run folders, overlaid in their order's colours.
+pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, String> {
+    if !(fps > 0.0 && fps.is_finite() && fps <= 100.0) {
+        return Err(format!("fps = {fps}: give 1 to 100 frames per second"));
+    }
+    let tracks = dirs
+        .iter()
+        .map(|d| Track::load(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    let dir = dirs.first().map_or(Path::new("."), PathBuf::as_path);
+    let duration = tracks
+        .iter()
+        .filter_map(|t| t.log.rows.last().map(|r| r[t.time]))
+        .fold(0.0, f64::max);
+    let frames = (duration * fps).floor() as usize + 1;
+    register_font();
+    // The views' extents: every body origin and shape point over the run, padded.
+    let mut data: Vec<Data> = tracks.iter().map(|t| Data::new(&t.model)).collect();
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(f64::NEG_INFINITY),
+    );
+    for (t, d) in tracks.iter().zip(&mut data) {
+        for row in (0..t.log.rows.len()).step_by((t.log.rows.len() / 40).max(1)) {
+            forward_kinematics(&t.model, d, &t.q(row));
+            for (body, pose, shape) in &t.shapes {
+                for p in outline_points(shape, &d.world[*body].compose(pose)) {
+                    lo = lo.inf(&p);
+                    hi = hi.sup(&p);
+                }
+            }
+        }
+    }
+    if !lo.x.is_finite() {
+        return Err(format!(
+            "{}: the robot has no collision shapes to draw",
+            dir.display()
+        ));
+    }
+    let pad = 0.1 * (hi - lo).max() + 0.05;
+    let (lo, hi) = (lo - Vector3::repeat(pad), hi + Vector3::repeat(pad));
+    let (width, height) = (1000u32, 520u32);
+    let tmp = crate::log::temporary_beside(out);
+    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let mut encoder = gif::Encoder::new(
+        std::io::BufWriter::new(file),
+        width as u16,
+        height as u16,
+        &palette(),
+    )
+    .map_err(|e| format!("{}: {e}", out.display()))?;
+    encoder
+        .set_repeat(gif::Repeat::Infinite)
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let delay = (100.0 / fps).round().max(1.0) as u16;
+    let mut buffer = vec![0u8; (width * height * 3) as usize];
+    for frame in 0..frames {
+        let t = frame as f64 / fps;
+        draw_frame(
+            &mut buffer,
+            (width, height),
+            &tracks,
+            &mut data,
+            (lo, hi),
+            t,
+        )
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+        let indexed: Vec<u8> = buffer.chunks_exact(3).map(palette_index).collect();
+        let mut f = gif::Frame::from_indexed_pixels(width as u16, height as u16, &indexed, None);
+        f.delay = delay;
+        encoder
+            .write_frame(&f)
+            .map_err(|e| format!("{}: {e}", out.display()))?;
+    }
+    drop(encoder);
+    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    Ok(frames)
+}
+
+/// The GIF's fixed palette: a 6 × 6 × 6 colour cube and 40 greys.
+fn palette() -> Vec<u8> {
+    let mut p = Vec::with_capacity(768);
+    for r in 0..6u8 {
+        for g in 0..6u8 {
+            for b in 0..6u8 {
+                p.extend([r * 51, g * 51, b * 51]);
+            }
+        }
+    }
+    for k in 0..40u32 {
+        let v = (k * 255 / 39) as u8;
+        p.extend([v, v, v]);
+    }
+    p
+}
+
+/// The palette entry nearest to an RGB pixel (greys to the grey ramp).
+fn palette_index(rgb: &[u8]) -> u8 {
+    let (r, g, b) = (rgb[0], rgb[1], rgb[2]);
+    if r.abs_diff(g) < 8 && g.abs_diff(b) < 8 {
+        let v = (u32::from(r) + u32::from(g) + u32::from(b)) / 3;
+        return 216 + ((v * 39 + 127) / 255) as u8;
+    }
+    let q = |c: u8| (u32::from(c) + 25) / 51;
+    (q(r) * 36 + q(g) * 6 + q(b)) as u8
+}
+
+/// Draws the frame at time `t` into an RGB buffer.
+fn draw_frame(
+    buffer: &mut [u8],
+    (width, height): (u32, u32),
+    tracks: &[Track],
+    data: &mut [Data],
+    (lo, hi): (Vector3<f64>, Vector3<f64>),
+    t: f64,
+) -> Result<(), String> {
+    let root = BitMapBackend::with_buffer(buffer, (width, height)).into_drawing_area();
+    let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
+    {
+        root.fill(&WHITE).map_err(err)?;
+        let title = format!(
+            "{} at t = {t:.2} s",
+            tracks
+                .iter()
+                .map(|t| t.label.clone())
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let body = root.titled(&title, ("sans-serif", 18)).map_err(err)?;
+        let (top, side) = body.split_horizontally(width / 2);
+        for (view, area) in [(0usize, &top), (1usize, &side)] {
+            let (ax, ay) = if view == 0 { (0, 1) } else { (0, 2) };
+            let (w, h) = area.dim_in_pixel();
+            let (pw, ph) = (
+                f64::from(w.saturating_sub(70)),
+                f64::from(h.saturating_sub(60)),
+            );
+            let per_pixel = ((hi[ax] - lo[ax]) / pw).max((hi[ay] - lo[ay]) / ph);
+            let (cx, cy) = (0.5 * (lo[ax] + hi[ax]), 0.5 * (lo[ay] + hi[ay]));
+            let (hx, hy) = (0.5 * per_pixel * pw, 0.5 * per_pixel * ph);
+            let mut chart = ChartBuilder::on(area)
+                .caption(
+                    if view == 0 {
+                        "top view (x, y)"
+                    } else {
+                        "side view (x, z)"
+                    },
+                    ("sans-serif", 14),
+                )
+                .margin(8)
+                .x_label_area_size(30)
+                .y_label_area_size(45)
+                .build_cartesian_2d(cx - hx..cx + hx, cy - hy..cy + hy)
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .light_line_style(WHITE)
+                .label_style(("sans-serif", 11))
+                .draw()
+                .map_err(err)?;
+            if view == 1 {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(cx - hx, 0.0), (cx + hx, 0.0)],
+                        BLACK.stroke_width(1),
+                    )))
+                    .map_err(err)?;
+            }
+            for (k, (track, d)) in tracks.iter().zip(data.iter_mut()).enumerate() {
+                let colour = COLORS[(k + 1) % COLORS.len()];
+                let row = track.row_at(t);
+                forward_kinematics(&track.model, d, &track.q(row));
+                if view == 0 {
+                    area.draw(&Text::new(
+                        track.label.clone(),
+                        (60, 30 + 18 * k as i32),
+                        ("sans-serif", 14).into_font().color(&colour),
+                    ))
+                    .map_err(err)?;
+                }
+                // The arm as a stick figure: joint origins to the end effector.
+                let mut stick: Vec<(f64, f64)> = track
+                    .model
+                    .arm
+                    .iter()
+                    .map(|&c| {
+                        let p = d.world[c].translation;
+                        (p[ax], p[ay])
+                    })
+                    .collect();
+                if let Some(f) = track.model.end_effector {
+                    let frame = &track.model.frames[f];
+                    let p = d.world[frame.body].compose(&frame.placement).translation;
+                    stick.push((p[ax], p[ay]));
+                }
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        stick.clone(),
+                        colour.stroke_width(3),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(stick.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                    .map_err(err)?;
+                for (b, pose, shape) in &track.shapes {
+                    let pts: Vec<(f64, f64)> = outline_points(shape, &d.world[*b].compose(pose))
+                        .iter()
+                        .map(|p| (p[ax], p[ay]))
+                        .collect();
+                    let outline = hull(pts);
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(
+                            outline.clone(),
+                            colour.mix(0.15).filled(),
+                        )))
+                        .map_err(err)?;
+                    let mut closed = outline;
+                    if let Some(&first) = closed.first() {
+                        closed.push(first);
+                    }
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            closed,
+                            colour.stroke_width(1),
+                        )))
+                        .map_err(err)?;
+                }
+                let path = |cols: &Option<[usize; 3]>, upto: usize| -> Vec<(f64, f64)> {
+                    cols.map_or_else(Vec::new, |c| {
+                        track.log.rows[..=upto]
+                            .iter()
+                            .step_by(5)
+                            .map(|r| (r[c[ax]], r[c[ay]]))
+                            .collect()
+                    })
+                };
+                if k == 0 {
+                    let last = track.log.rows.len() - 1;
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            path(&track.desired, last),
+                            6,
+                            5,
+                            BLACK.mix(0.6).stroke_width(1),
+                        ))
+                        .map_err(err)?;
+                }
+                chart
+                    .draw_series(LineSeries::new(
+                        path(&track.ee, row),
+                        colour.stroke_width(2),
+                    ))
+                    .map_err(err)?;
+                if view == 0 {
+                    for &(coordinate, long, lat) in &track.slips {
+                        let Some(w) = track
+                            .model
+                            .wheels
+                            .iter()
+                            .find(|w| w.coordinate == coordinate)
+                        else {
+                            continue;
+                        };
+                        let root_pose = d.world[crate::model::PLATFORM_BODY];
+                        let c = root_pose.transform_point(&w.center);
+                        let forward =
+                            root_pose.rotation * track.model.axle_direction.cross(&Vector3::z());
+                        let axle = root_pose.rotation * track.model.axle_direction;
+                        let r = &track.log.rows[row];
+                        let v = forward * r[long] + axle * r[lat];
+                        let tip = c + v * SLIP_ARROW;
+                        chart
+                            .draw_series(std::iter::once(PathElement::new(
+                                vec![(c.x, c.y), (tip.x, tip.y)],
+                                RED.stroke_width(3),
+                            )))
+                            .map_err(err)?;
+                    }
+                }
+            }
+        }
+    }
+    root.present().map_err(err)
+}

@@ -1,0 +1,151 @@
+//! A run or a sweep stopped by a signal, sent to a real child process, keeps what it has: the
+//! run its log so far, a summary that says `interrupted` and its figures, with a non-zero exit;
+//! the sweep its finished rows, and `--resume` completes it into the file an uninterrupted
+//! sweep writes.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn mobman() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_mobman"))
+}
+
+fn signal(pid: u32, name: &str) {
+    let status = Command::new("kill")
+        .args([&format!("-{name}"), &pid.to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+}
+
+/// A copy of a shipped scenario with `duration`, in `dir`.
+fn scenario(dir: &Path, name: &str, from: &str, duration: f64) -> String {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/scenarios/{name}.toml"))
+        .expect("read")
+        .replace("../urdf/", &format!("{root}/urdf/"))
+        .replace(from, &format!("duration = {duration}"));
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("write");
+    path.display().to_string()
+}
+
+/// Waits until `path` exists (the child has started writing), at most 60 s.
+fn wait_for(path: &Path) {
+    let start = Instant::now();
+    while !path.exists() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "{} never appeared",
+            path.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn an_interrupted_run_keeps_its_log_summary_and_figures() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = scenario(dir.path(), "ch4_sim1", "duration = 12.0", 3600.0);
+    let out = dir.path().join("out");
+    let child = mobman()
+        .args(["run", &path, "--plant", "rapier", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(Duration::from_millis(1500));
+    signal(child.id(), "INT");
+    let result = child.wait_with_output().expect("ends");
+    assert!(
+        !result.status.success(),
+        "an interrupted run exits non-zero"
+    );
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(stderr.contains("interrupted at t = "), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
+            .expect("json");
+    let failure = summary["failure"].as_str().expect("a failure");
+    assert!(failure.starts_with("interrupted at t = "), "{failure}");
+    let rows = std::fs::read_to_string(out.join("log.csv"))
+        .expect("log")
+        .lines()
+        .count();
+    assert!(rows > 100, "{rows} rows kept");
+    assert!(out.join("xy_tracking.png").exists() && out.join("signals.json").exists());
+}
+
+#[test]
+fn an_interrupted_sweep_keeps_its_rows_and_resumes_into_the_same_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let scenario = scenario(dir.path(), "ch5_sim1", "duration = 12.0", 3.0);
+    let sweep = dir.path().join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "scenario = \"{scenario}\"\n[grid]\nplant = [\"slip\"]\nmu = [0.1, 0.2, 0.3, 0.4, 0.6, 0.8]\n"
+        ),
+    )
+    .expect("write");
+    let run = |out: &Path, resume: bool| {
+        let mut c = mobman();
+        c.args([
+            "sweep",
+            &sweep.display().to_string(),
+            "--threads",
+            "1",
+            "--out",
+        ])
+        .arg(out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+        if resume {
+            c.arg("--resume");
+        }
+        c
+    };
+    // The reference: the whole sweep at once.
+    let whole = dir.path().join("whole");
+    let status = run(&whole, false).status().expect("runs");
+    assert!(status.success());
+    // Interrupted after its first row, then resumed.
+    let part = dir.path().join("part");
+    let child = run(&part, false).spawn().expect("starts");
+    let csv = part.join("sweep.csv");
+    wait_for(&csv);
+    let start = Instant::now();
+    while std::fs::read_to_string(&csv)
+        .unwrap_or_default()
+        .lines()
+        .count()
+        < 2
+    {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no row finished"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    signal(child.id(), "TERM");
+    let result = child.wait_with_output().expect("ends");
+    assert!(!result.status.success());
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(stderr.contains("--resume"), "{stderr}");
+    let kept = std::fs::read_to_string(&csv).expect("csv");
+    let rows = kept.lines().count() - 1;
+    assert!((1..6).contains(&rows), "{rows} rows kept:\n{kept}");
+    assert!(
+        !kept.contains("interrupted"),
+        "interrupted runs are not kept as finished"
+    );
+    let status = run(&part, true).status().expect("runs");
+    assert!(status.success());
+    assert_eq!(
+        std::fs::read(&csv).expect("resumed"),
+        std::fs::read(whole.join("sweep.csv")).expect("whole"),
+        "the resumed sweep is the uninterrupted one"
+    );
+}

@@ -1,0 +1,1 @@
+<robot name="t"><link name="a">
