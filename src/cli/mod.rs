@@ -747,7 +747,7 @@ fn run_scenario(
     let mut plants = plants.to_vec();
     plants.dedup();
     if let [plant] = plants.as_slice() {
-        let outcome = scenario.run(*plant, true)?;
+        let outcome = scenario.run_into(*plant, true, out)?;
         crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
         let mut text = outcome.summary.text();
         if plots {

@@ -63,7 +63,7 @@ pub fn run_cases(
             break;
         }
         let started = Instant::now();
-        let outcome = case.scenario.run(case.plant, progress)?;
+        let outcome = case.scenario.run_into(case.plant, progress, &case.dir)?;
         let seconds = started.elapsed().as_secs_f64();
         write_outputs(&outcome, &case.dir).map_err(StudyError::Output)?;
         if plots {

@@ -10,10 +10,17 @@ pub fn write_outputs(outcome: &RunOutcome, dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("{}: cannot create the output folder: {e}", dir.display()))?;
     let log_path = dir.join("log.csv");
-    outcome
-        .log
-        .write_csv(&log_path)
-        .map_err(|e| format!("{}: {e}", log_path.display()))?;
+    match &outcome.log_file {
+        // Streamed: already there, or copied from where it was streamed.
+        Some(file) if *file == log_path => {}
+        Some(file) => {
+            std::fs::copy(file, &log_path).map_err(|e| format!("{}: {e}", log_path.display()))?;
+        }
+        None => outcome
+            .log
+            .write_csv(&log_path)
+            .map_err(|e| format!("{}: {e}", log_path.display()))?,
+    }
     outcome.schema.write_json(&dir.join("signals.json"))?;
     let summary_path = dir.join("summary.json");
     let json = serde_json::to_string_pretty(&outcome.summary).map_err(|e| e.to_string())?;

@@ -95,6 +95,9 @@ pub struct RunConfig {
     pub progress: bool,
     /// The scenario file, recorded in the summary.
     pub scenario_file: Option<String>,
+    /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
+    /// stays flat however long the run; the summary is then computed by reading it back).
+    pub stream: Option<std::path::PathBuf>,
 }
 
 impl RunConfig {
@@ -111,6 +114,7 @@ impl RunConfig {
             plant_label: String::new(),
             progress: false,
             scenario_file: None,
+            stream: None,
         }
     }
 }
@@ -149,8 +153,10 @@ pub fn coordinate_roles(model: &Model) -> Vec<JointRole> {
 /// early, if it did).
 #[derive(Clone, Debug)]
 pub struct RunOutcome {
-    /// The log.
+    /// The log (its columns only, when it was streamed to `log_file`).
     pub log: Log,
+    /// The file the log was streamed to, if it was.
+    pub log_file: Option<std::path::PathBuf>,
     /// What each column of the log is.
     pub schema: Schema,
     /// The metrics.
@@ -321,7 +327,19 @@ pub fn run(
     let reduced = plant.reduced_names().to_vec();
     let schema = run_schema(plant, controller, &config.coordinate_roles);
     let mut log = Log::for_schema(&schema);
-    log.rows.reserve(steps + 1);
+    let mut stream = match &config.stream {
+        Some(path) => match LogStream::create(path, &log.columns) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                return failed_before_start(log, schema, config, plant, e);
+            }
+        },
+        None => {
+            log.rows.reserve(steps + 1);
+            None
+        }
+    };
+    let mut row: Vec<f64> = Vec::with_capacity(log.columns.len());
     let bar = progress_bar(config, steps, plant.name());
     let mut failure = None;
     let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
@@ -351,7 +369,7 @@ pub fn run(
             }
         };
         let ee = plant.end_effector_position().unwrap_or_default();
-        let mut row = Vec::with_capacity(log.columns.len());
+        row.clear();
         row.push(t);
         row.extend(sensed.q.iter());
         row.extend(sensed.v.iter());
@@ -361,7 +379,15 @@ pub fn run(
         row.extend((ee - desired.position).iter());
         controller.signal_values(&mut row);
         plant.signal_values(&mut row);
-        log.rows.push(row);
+        match &mut stream {
+            Some(s) => {
+                if let Err(e) = s.write(&row) {
+                    failure = Some(e);
+                    break;
+                }
+            }
+            None => log.rows.push(row.clone()),
+        }
         if let Some(reason) =
             torque_failure(config, &reduced, &coordinate_names, &sensed.q, &tau, t)
         {
@@ -396,12 +422,101 @@ pub fn run(
         control_period: period,
         plant_step: plant.step_size(),
     };
-    let mut summary = Summary::from_log(&log, &schema, &info);
+    let (mut summary, log_file) = match stream {
+        None => (Summary::from_log(&log, &schema, &info), None),
+        Some(s) => match s.finish(&schema, &info) {
+            Ok((summary, path)) => (summary, Some(path)),
+            Err(e) => {
+                failure.get_or_insert(e);
+                (Summary::from_log(&log, &schema, &info), None)
+            }
+        },
+    };
     summary.failure = failure;
     RunOutcome {
         log,
+        log_file,
         schema,
         summary,
+    }
+}
+
+/// The outcome of a run that could not open its log.
+fn failed_before_start(
+    log: Log,
+    schema: Schema,
+    config: &RunConfig,
+    plant: &dyn Plant,
+    reason: String,
+) -> RunOutcome {
+    let info = RunInfo {
+        scenario: config.name.clone(),
+        scenario_file: config.scenario_file.clone(),
+        plant: plant.name().to_string(),
+        plant_label: config.plant_label.clone(),
+        control_period: plant.step_size() * config.substeps as f64,
+        plant_step: plant.step_size(),
+    };
+    let mut summary = Summary::from_log(&log, &schema, &info);
+    summary.failure = Some(reason);
+    RunOutcome {
+        log,
+        log_file: None,
+        schema,
+        summary,
+    }
+}
+
+/// A log written to CSV as it is made, in the same shortest round-trip form as
+/// [`Log::write_csv`] (so the file is the same either way).
+struct LogStream {
+    path: std::path::PathBuf,
+    writer: csv::Writer<std::io::BufWriter<std::fs::File>>,
+    rows: usize,
+}
+
+impl LogStream {
+    fn create(path: &std::path::Path, columns: &[String]) -> Result<Self, String> {
+        let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
+        writer
+            .write_record(columns)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            writer,
+            rows: 0,
+        })
+    }
+
+    fn write(&mut self, row: &[f64]) -> Result<(), String> {
+        self.rows += 1;
+        self.writer
+            .write_record(row.iter().map(|x| format!("{x}")))
+            .map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+
+    /// Flushes the file and summarises it, reading it back row by row.
+    fn finish(
+        mut self,
+        schema: &Schema,
+        info: &RunInfo,
+    ) -> Result<(Summary, std::path::PathBuf), String> {
+        let at = |e: &dyn std::fmt::Display| format!("{}: {e}", self.path.display());
+        self.writer.flush().map_err(|e| at(&e))?;
+        drop(self.writer);
+        let mut acc = super::summary::SummaryAccumulator::new(schema, info, self.rows);
+        let mut reader = csv::Reader::from_path(&self.path).map_err(|e| at(&e))?;
+        let mut row = Vec::with_capacity(schema.signals.len());
+        let mut record = csv::StringRecord::new();
+        while reader.read_record(&mut record).map_err(|e| at(&e))? {
+            row.clear();
+            for field in record.iter() {
+                row.push(field.parse::<f64>().map_err(|e| at(&e))?);
+            }
+            acc.push(&row);
+        }
+        Ok((acc.finish(), self.path))
     }
 }
 

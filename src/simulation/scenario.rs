@@ -450,6 +450,32 @@ impl Scenario {
         ))
     }
 
+    /// [`Scenario::run`] with the log streamed into `dir/log.csv` as it is made (the outcome's
+    /// log holds its columns only): memory stays flat however long the run.
+    pub fn run_into(
+        &self,
+        kind: PlantKind,
+        progress: bool,
+        dir: &Path,
+    ) -> Result<RunOutcome, ScenarioError> {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            ScenarioError::Log(format!(
+                "{}: cannot create the output folder: {e}",
+                dir.display()
+            ))
+        })?;
+        let mut controller = self.controller()?;
+        let mut plant = self.plant(kind)?;
+        let mut config = self.run_config(kind, progress);
+        config.stream = Some(dir.join("log.csv"));
+        Ok(run(
+            plant.as_mut(),
+            controller.as_mut(),
+            &self.config.trajectory,
+            &config,
+        ))
+    }
+
     /// Replays the torques of `log` (its `t` and `tau_<joint>` columns; `log_file` names it)
     /// open loop on the plant `kind` from the scenario's initial state, for `duration` seconds
     /// (at most the log's length). The scenario's controller is not built.

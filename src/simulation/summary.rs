@@ -123,148 +123,269 @@ fn norm(v: &[f64; 3]) -> f64 {
 impl Summary {
     /// Metrics computed from a log and its schema.
     pub fn from_log(log: &Log, schema: &Schema, info: &RunInfo) -> Self {
-        let t = schema
-            .index_of(&SignalKind::Time)
-            .map(|i| log.column_at(i))
-            .unwrap_or_default();
-        let e = vectors(log, schema, |axis| SignalKind::EndEffectorError { axis });
-        let n = e.len();
-        let quarter = (n / 4).max(1).min(n);
-        let component =
-            |range: std::ops::Range<usize>, k: usize| rms(e[range].iter().map(|v| v[k]));
-        let settles_below = |bound: f64| -> Option<f64> {
-            match (0..n).rev().find(|&i| norm(&e[i]) >= bound) {
-                Some(i) if i + 1 < n => Some(t[i + 1]),
-                Some(_) => None,
-                None => t.first().copied(),
+        let mut acc = SummaryAccumulator::new(schema, info, log.rows.len());
+        for row in &log.rows {
+            acc.push(row);
+        }
+        acc.finish()
+    }
+}
+
+/// The summary computed row by row in one pass, given the number of rows `n` (the quarters
+/// depend on it), so that a log streamed to disk can be summarised without holding it: read
+/// it back row by row. Every sum runs in row order, so the result is bit-identical to
+/// [`Summary::from_log`] of the same rows.
+pub struct SummaryAccumulator {
+    info: RunInfo,
+    schema_wheels: Vec<String>,
+    schema_arm: Vec<String>,
+    n: usize,
+    quarter: usize,
+    i: usize,
+    time: Option<usize>,
+    error: [Option<usize>; 3],
+    torques: Vec<(String, usize)>,
+    estimates: Vec<usize>,
+    steered: Option<[usize; 4]>,
+    slips: Vec<(String, usize, usize, Option<usize>)>,
+    first_t: Option<f64>,
+    last_t: f64,
+    sum_norm: f64,
+    sum_axis: [f64; 3],
+    sum_early: [f64; 3],
+    sum_late: [f64; 3],
+    max_error: f64,
+    final_error: f64,
+    settle: [Settle; 2],
+    max_torque: Vec<f64>,
+    max_rate: Vec<f64>,
+    previous_torque: Vec<f64>,
+    tracking_sum: f64,
+    tracking_n: usize,
+    max_estimate: f64,
+    final_estimate: Vec<f64>,
+    slip_sum: Vec<f64>,
+    slip_max: Vec<f64>,
+    sliding: Vec<usize>,
+}
+
+/// When the error last reached a bound, and the time of the row after.
+#[derive(Clone, Copy, Default)]
+struct Settle {
+    last_violation: Option<usize>,
+    time_after: Option<f64>,
+}
+
+impl SummaryAccumulator {
+    /// An accumulator for `n` rows of a log with this schema.
+    pub fn new(schema: &Schema, info: &RunInfo, n: usize) -> Self {
+        let error = Axis::ALL.map(|axis| schema.index_of(&SignalKind::EndEffectorError { axis }));
+        let torques: Vec<(String, usize)> = schema
+            .find(|k| matches!(k, SignalKind::Torque { .. }))
+            .filter_map(|(i, s)| match &s.kind {
+                SignalKind::Torque { joint, .. } => Some((joint.clone(), i)),
+                _ => None,
+            })
+            .collect();
+        let estimates: Vec<usize> = schema
+            .find(|k| matches!(k, SignalKind::Estimate { .. }))
+            .map(|(i, _)| i)
+            .collect();
+        let column = |kind: SignalKind| schema.index_of(&kind);
+        let steered = (|| {
+            Some([
+                column(SignalKind::SetPoint { axis: Axis::X })?,
+                column(SignalKind::SetPoint { axis: Axis::Y })?,
+                column(SignalKind::SteeredPoint { axis: Axis::X })?,
+                column(SignalKind::SteeredPoint { axis: Axis::Y })?,
+            ])
+        })();
+        let slips: Vec<(String, usize, usize, Option<usize>)> = schema
+            .slipping_wheels()
+            .into_iter()
+            .filter_map(|wheel| {
+                let slip = |direction| {
+                    schema.index_of(&SignalKind::WheelSlip {
+                        wheel: wheel.clone(),
+                        direction,
+                    })
+                };
+                let long = slip(SlipDirection::Longitudinal)?;
+                let lat = slip(SlipDirection::Lateral)?;
+                let sliding = schema.index_of(&SignalKind::WheelSliding {
+                    wheel: wheel.clone(),
+                });
+                Some((wheel, long, lat, sliding))
+            })
+            .collect();
+        let (nt, ns) = (torques.len(), slips.len());
+        Self {
+            info: info.clone(),
+            schema_wheels: schema.torque_joints(JointRole::Wheel),
+            schema_arm: schema.torque_joints(JointRole::Arm),
+            n,
+            quarter: (n / 4).max(1).min(n),
+            i: 0,
+            time: schema.index_of(&SignalKind::Time),
+            error,
+            final_estimate: vec![0.0; estimates.len()],
+            torques,
+            estimates,
+            steered,
+            slips,
+            first_t: None,
+            last_t: 0.0,
+            sum_norm: 0.0,
+            sum_axis: [0.0; 3],
+            sum_early: [0.0; 3],
+            sum_late: [0.0; 3],
+            max_error: 0.0,
+            final_error: 0.0,
+            settle: [Settle::default(); 2],
+            max_torque: vec![0.0; nt],
+            max_rate: vec![0.0; nt],
+            previous_torque: vec![0.0; nt],
+            tracking_sum: 0.0,
+            tracking_n: 0,
+            max_estimate: 0.0,
+            slip_sum: vec![0.0; ns],
+            slip_max: vec![0.0; ns],
+            sliding: vec![0; ns],
+        }
+    }
+
+    /// Takes the next row (in log order).
+    pub fn push(&mut self, row: &[f64]) {
+        let i = self.i;
+        let t = self.time.map_or(0.0, |c| row[c]);
+        self.first_t.get_or_insert(t);
+        self.last_t = t;
+        let e = self.error.map(|c| c.map_or(0.0, |c| row[c]));
+        let norm = norm(&e);
+        self.sum_norm += norm * norm;
+        for (k, component) in e.iter().enumerate() {
+            let sq = component * component;
+            self.sum_axis[k] += sq;
+            if i < self.quarter {
+                self.sum_early[k] += sq;
+            }
+            if i >= self.n - self.quarter {
+                self.sum_late[k] += sq;
+            }
+        }
+        self.max_error = self.max_error.max(norm);
+        self.final_error = norm;
+        for (settle, bound) in self.settle.iter_mut().zip([1e-3, 1e-2]) {
+            if norm >= bound {
+                settle.last_violation = Some(i);
+                settle.time_after = None;
+            } else if settle.last_violation == Some(i.wrapping_sub(1)) && i > 0 {
+                settle.time_after = Some(t);
+            }
+        }
+        let period = self.info.control_period;
+        for (k, (_, c)) in self.torques.iter().enumerate() {
+            let tau = row[*c];
+            self.max_torque[k] = self.max_torque[k].max(tau.abs());
+            if i > 0 {
+                self.max_rate[k] =
+                    self.max_rate[k].max(((tau - self.previous_torque[k]) / period).abs());
+            }
+            self.previous_torque[k] = tau;
+        }
+        if let Some([sx, sy, px, py]) = self.steered {
+            if i >= self.n / 4 {
+                let d = ((row[sx] - row[px]).powi(2) + (row[sy] - row[py]).powi(2)).sqrt();
+                self.tracking_sum += d * d;
+                self.tracking_n += 1;
+            }
+        }
+        if !self.estimates.is_empty() {
+            let norm = self
+                .estimates
+                .iter()
+                .map(|&c| row[c] * row[c])
+                .sum::<f64>()
+                .sqrt();
+            self.max_estimate = self.max_estimate.max(norm);
+            for (k, &c) in self.estimates.iter().enumerate() {
+                self.final_estimate[k] = row[c];
+            }
+        }
+        for (k, (_, long, lat, sliding)) in self.slips.iter().enumerate() {
+            let speed = (row[*long] * row[*long] + row[*lat] * row[*lat]).sqrt();
+            self.slip_sum[k] += speed * speed;
+            self.slip_max[k] = self.slip_max[k].max(speed);
+            if sliding.is_some_and(|c| row[c] > 0.5) {
+                self.sliding[k] += 1;
+            }
+        }
+        self.i += 1;
+    }
+
+    /// The summary of the rows taken.
+    pub fn finish(self) -> Summary {
+        let n = self.i;
+        let mean = |sum: f64, count: usize| {
+            if count == 0 {
+                0.0
+            } else {
+                (sum / count as f64).sqrt()
             }
         };
-        let (max_torque, max_torque_rate) = torque_metrics(log, schema, info.control_period);
-        let (max_estimate_norm, final_estimate) = estimate_metrics(log, schema);
+        let settles = |s: &Settle| match s.last_violation {
+            None => self.first_t,
+            Some(i) if i + 1 < n => s.time_after,
+            Some(_) => None,
+        };
+        let mut max_torque = BTreeMap::new();
+        let mut max_torque_rate = BTreeMap::new();
+        for (k, (joint, _)) in self.torques.iter().enumerate() {
+            max_torque.insert(joint.clone(), self.max_torque[k]);
+            max_torque_rate.insert(joint.clone(), self.max_rate[k]);
+        }
+        let mut slip = BTreeMap::new();
+        for (k, (wheel, ..)) in self.slips.iter().enumerate() {
+            slip.insert(
+                wheel.clone(),
+                WheelSlipSummary {
+                    rms: mean(self.slip_sum[k], n),
+                    max: self.slip_max[k],
+                    sliding_fraction: self.sliding[k] as f64 / n.max(1) as f64,
+                },
+            );
+        }
         Summary {
-            scenario: info.scenario.clone(),
-            scenario_file: info.scenario_file.clone(),
-            plant: info.plant.clone(),
-            plant_label: info.plant_label.clone(),
-            duration: t.last().copied().unwrap_or(0.0),
+            scenario: self.info.scenario.clone(),
+            scenario_file: self.info.scenario_file.clone(),
+            plant: self.info.plant.clone(),
+            plant_label: self.info.plant_label.clone(),
+            duration: if n == 0 { 0.0 } else { self.last_t },
             control_steps: n,
-            plant_step: info.plant_step,
-            control_period: info.control_period,
-            wheel_joints: schema.torque_joints(JointRole::Wheel),
-            arm_joints: schema.torque_joints(JointRole::Arm),
-            rms_error: rms(e.iter().map(norm)),
-            rms_error_xyz: [0, 1, 2].map(|k| component(0..n, k)),
-            rms_error_early_xyz: [0, 1, 2].map(|k| component(0..quarter, k)),
-            rms_error_late_xyz: [0, 1, 2].map(|k| component(n - quarter..n, k)),
-            max_error: e.iter().map(norm).fold(0.0, f64::max),
-            final_error: e.last().map_or(0.0, norm),
-            convergence_time_1mm: settles_below(1e-3),
-            convergence_time_10mm: settles_below(1e-2),
+            plant_step: self.info.plant_step,
+            control_period: self.info.control_period,
+            wheel_joints: self.schema_wheels.clone(),
+            arm_joints: self.schema_arm.clone(),
+            rms_error: mean(self.sum_norm, n),
+            rms_error_xyz: self.sum_axis.map(|s| mean(s, n)),
+            rms_error_early_xyz: self.sum_early.map(|s| mean(s, self.quarter)),
+            rms_error_late_xyz: self.sum_late.map(|s| mean(s, self.quarter)),
+            max_error: self.max_error,
+            final_error: if n == 0 { 0.0 } else { self.final_error },
+            convergence_time_1mm: settles(&self.settle[0]),
+            convergence_time_10mm: settles(&self.settle[1]),
             max_torque,
             max_torque_rate,
-            platform_tracking_rms: steered_point_tracking(log, schema),
-            max_estimate_norm,
-            final_estimate,
-            slip: slip_metrics(log, schema),
+            platform_tracking_rms: self
+                .steered
+                .map(|_| mean(self.tracking_sum, self.tracking_n)),
+            max_estimate_norm: (!self.estimates.is_empty()).then_some(self.max_estimate),
+            final_estimate: (!self.estimates.is_empty() && n > 0)
+                .then(|| self.final_estimate.clone()),
+            slip,
             failure: None,
         }
     }
-}
-
-/// Largest |τ| and |τ'| per joint.
-fn torque_metrics(
-    log: &Log,
-    schema: &Schema,
-    period: f64,
-) -> (BTreeMap<String, f64>, BTreeMap<String, f64>) {
-    let mut max_torque = BTreeMap::new();
-    let mut max_torque_rate = BTreeMap::new();
-    for (i, signal) in schema.find(|k| matches!(k, SignalKind::Torque { .. })) {
-        let SignalKind::Torque { joint, .. } = &signal.kind else {
-            continue;
-        };
-        let tau = log.column_at(i);
-        max_torque.insert(
-            joint.clone(),
-            tau.iter().fold(0.0_f64, |m, x| m.max(x.abs())),
-        );
-        let rate = tau
-            .windows(2)
-            .fold(0.0_f64, |m, w| m.max(((w[1] - w[0]) / period).abs()));
-        max_torque_rate.insert(joint.clone(), rate);
-    }
-    (max_torque, max_torque_rate)
-}
-
-/// RMS distance of the steered point from its set point over the last three quarters.
-fn steered_point_tracking(log: &Log, schema: &Schema) -> Option<f64> {
-    let column = |kind: SignalKind| schema.index_of(&kind);
-    let (sx, sy, px, py) = (
-        column(SignalKind::SetPoint { axis: Axis::X })?,
-        column(SignalKind::SetPoint { axis: Axis::Y })?,
-        column(SignalKind::SteeredPoint { axis: Axis::X })?,
-        column(SignalKind::SteeredPoint { axis: Axis::Y })?,
-    );
-    let n = log.rows.len();
-    Some(rms(log.rows[n / 4..].iter().map(|r| {
-        ((r[sx] - r[px]).powi(2) + (r[sy] - r[py]).powi(2)).sqrt()
-    })))
-}
-
-/// Largest norm and final value of the parameter estimates, if there are any.
-fn estimate_metrics(log: &Log, schema: &Schema) -> (Option<f64>, Option<Vec<f64>>) {
-    let columns: Vec<usize> = schema
-        .find(|k| matches!(k, SignalKind::Estimate { .. }))
-        .map(|(i, _)| i)
-        .collect();
-    if columns.is_empty() {
-        return (None, None);
-    }
-    let norm_of = |r: &Vec<f64>| columns.iter().map(|&i| r[i] * r[i]).sum::<f64>().sqrt();
-    let max = log.rows.iter().map(norm_of).fold(0.0, f64::max);
-    let last = log
-        .rows
-        .last()
-        .map(|r| columns.iter().map(|&i| r[i]).collect());
-    (Some(max), last)
-}
-
-/// Per wheel with slip signals: RMS and largest slip speed, sliding fraction.
-fn slip_metrics(log: &Log, schema: &Schema) -> BTreeMap<String, WheelSlipSummary> {
-    let n = log.rows.len();
-    let mut slip = BTreeMap::new();
-    for wheel in schema.slipping_wheels() {
-        let column = |direction| {
-            schema.index_of(&SignalKind::WheelSlip {
-                wheel: wheel.clone(),
-                direction,
-            })
-        };
-        let (Some(long), Some(lat)) = (
-            column(SlipDirection::Longitudinal),
-            column(SlipDirection::Lateral),
-        ) else {
-            continue;
-        };
-        let sliding = schema.index_of(&SignalKind::WheelSliding {
-            wheel: wheel.clone(),
-        });
-        let speed: Vec<f64> = log
-            .rows
-            .iter()
-            .map(|r| (r[long] * r[long] + r[lat] * r[lat]).sqrt())
-            .collect();
-        let sliding_steps = sliding.map_or(0, |s| log.rows.iter().filter(|r| r[s] > 0.5).count());
-        slip.insert(
-            wheel,
-            WheelSlipSummary {
-                rms: rms(speed.iter().copied()),
-                max: speed.iter().copied().fold(0.0, f64::max),
-                sliding_fraction: sliding_steps as f64 / n.max(1) as f64,
-            },
-        );
-    }
-    slip
 }
 
 impl Summary {
