@@ -468,50 +468,74 @@ fn failed_before_start(
 }
 
 /// A log written to CSV as it is made, in the same shortest round-trip form as
-/// [`Log::write_csv`] (so the file is the same either way).
+/// [`Log::write_csv`] (so the file is the same either way). Numbers need no CSV quoting, so rows
+/// are formatted straight into a reused buffer: no allocation per value.
 struct LogStream {
     path: std::path::PathBuf,
-    writer: csv::Writer<std::io::BufWriter<std::fs::File>>,
+    writer: std::io::BufWriter<std::fs::File>,
+    line: Vec<u8>,
     rows: usize,
 }
 
 impl LogStream {
     fn create(path: &std::path::Path, columns: &[String]) -> Result<Self, String> {
-        let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut writer = csv::Writer::from_writer(std::io::BufWriter::new(file));
-        writer
-            .write_record(columns)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+        let file = std::fs::File::create(path).map_err(|e| at(&e))?;
+        let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
+        // The header through the CSV writer, which quotes names that need it.
+        let mut header = csv::Writer::from_writer(Vec::new());
+        header.write_record(columns).map_err(|e| at(&e))?;
+        let header = header.into_inner().map_err(|e| at(&e))?;
+        std::io::Write::write_all(&mut writer, &header).map_err(|e| at(&e))?;
         Ok(Self {
             path: path.to_path_buf(),
             writer,
+            line: Vec::with_capacity(1024),
             rows: 0,
         })
     }
 
     fn write(&mut self, row: &[f64]) -> Result<(), String> {
+        use std::io::Write;
         self.rows += 1;
+        self.line.clear();
+        for (k, x) in row.iter().enumerate() {
+            if k > 0 {
+                self.line.push(b',');
+            }
+            // Writing into a Vec cannot fail.
+            let _ = write!(self.line, "{x}");
+        }
+        self.line.push(b'\n');
         self.writer
-            .write_record(row.iter().map(|x| format!("{x}")))
+            .write_all(&self.line)
             .map_err(|e| format!("{}: {e}", self.path.display()))
     }
 
-    /// Flushes the file and summarises it, reading it back row by row.
+    /// Flushes the file and summarises it, reading it back row by row (its rows are plain
+    /// comma-separated numbers, as written above).
     fn finish(
         mut self,
         schema: &Schema,
         info: &RunInfo,
     ) -> Result<(Summary, std::path::PathBuf), String> {
+        use std::io::{BufRead, Write};
         let at = |e: &dyn std::fmt::Display| format!("{}: {e}", self.path.display());
         self.writer.flush().map_err(|e| at(&e))?;
         drop(self.writer);
         let mut acc = super::summary::SummaryAccumulator::new(schema, info, self.rows);
-        let mut reader = csv::Reader::from_path(&self.path).map_err(|e| at(&e))?;
+        let file = std::fs::File::open(&self.path).map_err(|e| at(&e))?;
+        let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
+        let mut line = String::new();
+        reader.read_line(&mut line).map_err(|e| at(&e))?; // the header
         let mut row = Vec::with_capacity(schema.signals.len());
-        let mut record = csv::StringRecord::new();
-        while reader.read_record(&mut record).map_err(|e| at(&e))? {
+        loop {
+            line.clear();
+            if reader.read_line(&mut line).map_err(|e| at(&e))? == 0 {
+                break;
+            }
             row.clear();
-            for field in record.iter() {
+            for field in line.trim_end().split(',') {
                 row.push(field.parse::<f64>().map_err(|e| at(&e))?);
             }
             acc.push(&row);
