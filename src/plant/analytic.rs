@@ -118,17 +118,7 @@ impl Analytic {
     /// Sets the torques on the reduced coordinates (the report's `τ_u`: right wheel, left wheel,
     /// arm joints, other joints; N m or N), held over the following steps.
     pub fn set_torques(&mut self, torque: &[f64]) -> Result<(), PlantError> {
-        check_length("torque", torque.len(), &self.model.reduced_names)?;
-        if torque.iter().any(|t| !t.is_finite()) {
-            return Err(PlantError::NotFinite {
-                time: self.time,
-                what: "torque",
-                values: named(
-                    &self.model.reduced_names,
-                    &DVector::from_column_slice(torque),
-                ),
-            });
-        }
+        super::check_torques(self.time, torque, &self.model.reduced_names)?;
         self.torque.copy_from_slice(torque);
         Ok(())
     }

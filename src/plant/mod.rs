@@ -99,6 +99,59 @@ pub(crate) fn check_length(
     }
 }
 
+/// `Ok` if `torques` has one finite value per reduced coordinate of `names`, at time `time`.
+pub(crate) fn check_torques(
+    time: f64,
+    torques: &[f64],
+    names: &[String],
+) -> Result<(), PlantError> {
+    check_length("torque", torques.len(), names)?;
+    if torques.iter().all(|t| t.is_finite()) {
+        return Ok(());
+    }
+    Err(PlantError::NotFinite {
+        time,
+        what: "torque",
+        values: crate::log::named_values(names, &DVector::from_column_slice(torques)),
+    })
+}
+
+/// The four contact signals of a wheel, in the order contact plants log them: its normal load,
+/// the slip velocity of its contact point along the heading and along the axle, and whether it
+/// slides.
+pub(crate) fn wheel_contact_signals(wheel: &str) -> [Signal; 4] {
+    use crate::log::{SignalKind, SlipDirection};
+    let w = || wheel.to_string();
+    [
+        Signal::new(
+            format!("load_{wheel}"),
+            "N",
+            SignalKind::WheelLoad { wheel: w() },
+        ),
+        Signal::new(
+            format!("slip_long_{wheel}"),
+            "m/s",
+            SignalKind::WheelSlip {
+                wheel: w(),
+                direction: SlipDirection::Longitudinal,
+            },
+        ),
+        Signal::new(
+            format!("slip_lat_{wheel}"),
+            "m/s",
+            SignalKind::WheelSlip {
+                wheel: w(),
+                direction: SlipDirection::Lateral,
+            },
+        ),
+        Signal::new(
+            format!("sliding_{wheel}"),
+            "1",
+            SignalKind::WheelSliding { wheel: w() },
+        ),
+    ]
+}
+
 /// What the sensors of a plant report, as on the real robot: wheel encoder and arm joint angles
 /// and rates, and the platform pose.
 #[derive(Clone, Debug, PartialEq)]

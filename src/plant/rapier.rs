@@ -27,7 +27,7 @@
 
 use super::{check_length, Plant, PlantError, PlantKind, PlantSetup, Sensed};
 use crate::description::{Description, Shape};
-use crate::log::{named_values, Signal, SignalKind, SlipDirection};
+use crate::log::{named_values, Signal};
 use crate::model::{
     forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
 };
@@ -802,41 +802,11 @@ impl Plant for Rapier {
         Some((pose * local).translation.vector)
     }
     fn signals(&self) -> Vec<Signal> {
-        let mut signals = Vec::new();
-        for w in &self.model.wheels {
-            let wheel = w.name.clone();
-            signals.extend([
-                Signal::new(
-                    format!("load_{wheel}"),
-                    "N",
-                    SignalKind::WheelLoad {
-                        wheel: wheel.clone(),
-                    },
-                ),
-                Signal::new(
-                    format!("slip_long_{wheel}"),
-                    "m/s",
-                    SignalKind::WheelSlip {
-                        wheel: wheel.clone(),
-                        direction: SlipDirection::Longitudinal,
-                    },
-                ),
-                Signal::new(
-                    format!("slip_lat_{wheel}"),
-                    "m/s",
-                    SignalKind::WheelSlip {
-                        wheel: wheel.clone(),
-                        direction: SlipDirection::Lateral,
-                    },
-                ),
-                Signal::new(
-                    format!("sliding_{wheel}"),
-                    "1",
-                    SignalKind::WheelSliding { wheel },
-                ),
-            ]);
-        }
-        signals
+        self.model
+            .wheels
+            .iter()
+            .flat_map(|w| super::wheel_contact_signals(&w.name))
+            .collect()
     }
     fn signal_values(&mut self, out: &mut Vec<f64>) {
         out.extend_from_slice(&self.signals);

@@ -651,17 +651,7 @@ impl Plant for Slip {
         }
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
-        check_length("torque", torques.len(), &self.model.reduced_names)?;
-        if torques.iter().any(|t| !t.is_finite()) {
-            return Err(PlantError::NotFinite {
-                time: self.time,
-                what: "torque",
-                values: named_values(
-                    &self.model.reduced_names,
-                    &DVector::from_column_slice(torques),
-                ),
-            });
-        }
+        super::check_torques(self.time, torques, &self.model.reduced_names)?;
         self.torques.copy_from_slice(torques);
         Ok(())
     }
@@ -681,38 +671,8 @@ impl Plant for Slip {
         let mut signals = Vec::new();
         for w in &self.model.wheels {
             let wheel = w.name.clone();
-            let kind = |k: SignalKind| k;
+            signals.extend(super::wheel_contact_signals(&wheel));
             signals.extend([
-                Signal::new(
-                    format!("load_{wheel}"),
-                    "N",
-                    kind(SignalKind::WheelLoad {
-                        wheel: wheel.clone(),
-                    }),
-                ),
-                Signal::new(
-                    format!("slip_long_{wheel}"),
-                    "m/s",
-                    SignalKind::WheelSlip {
-                        wheel: wheel.clone(),
-                        direction: SlipDirection::Longitudinal,
-                    },
-                ),
-                Signal::new(
-                    format!("slip_lat_{wheel}"),
-                    "m/s",
-                    SignalKind::WheelSlip {
-                        wheel: wheel.clone(),
-                        direction: SlipDirection::Lateral,
-                    },
-                ),
-                Signal::new(
-                    format!("sliding_{wheel}"),
-                    "1",
-                    SignalKind::WheelSliding {
-                        wheel: wheel.clone(),
-                    },
-                ),
                 Signal::new(
                     format!("slip_ratio_{wheel}"),
                     "1",
