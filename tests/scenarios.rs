@@ -341,3 +341,75 @@ fn the_traction_loop_is_the_report_pd_when_nothing_slips() {
     });
     assert!(m.contains("pid") && m.contains("traction_control"), "{m}");
 }
+
+#[test]
+fn the_twist_controller_drives_any_robot_on_every_plant() {
+    // The report's robot and a TurtleBot-style robot with a four-joint arm and a mimicked
+    // gripper (tests/data): forward at 0.2 m/s, then a 0.4 rad/s turn, then a stop; the arm
+    // holds its posture.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let realistic = std::fs::read_to_string(shipped("twist_drive"))
+        .expect("read")
+        .replace("../urdf/report_ch4.urdf", &format!("{root}/tests/data/realistic_mm.urdf"))
+        .replace(
+            "joints = { arm_yaw = 0.0, arm_shoulder = 0.6154797086703874, arm_elbow = -1.2309594173407747 }",
+            "joints = { joint2 = 0.3, joint3 = -0.4 }",
+        )
+        .replace("v = 0.2", "v = 0.1");
+    let realistic_path = dir.path().join("realistic.toml");
+    std::fs::write(&realistic_path, realistic).expect("write");
+    // The tolerance off the ideal plant: the report's tyre (C = 40034 N, made for its 112 kg
+    // robot) creeps by a few per cent under the 2 kg robot in the turn. The Rapier plant is left
+    // out for that robot: a wheel of it loses its load in the turn there (README, known limits).
+    for (path, speed, plants, off_ideal) in [
+        (
+            shipped("twist_drive").into(),
+            0.2,
+            PlantKind::ALL.to_vec(),
+            5e-3,
+        ),
+        (
+            realistic_path,
+            0.1,
+            vec![PlantKind::Analytic, PlantKind::Slip],
+            3e-2,
+        ),
+    ] {
+        let scenario = Scenario::load(&path).expect("loads");
+        for plant in plants {
+            let o = scenario.run(plant, false).expect("runs");
+            assert_eq!(o.summary.failure, None, "{plant}");
+            let col = |name: &str| o.log.column(name).expect(name);
+            let (v, w, t) = (col("twist_v"), col("twist_omega"), col("t"));
+            let at = |time: f64| t.iter().position(|&x| x >= time).expect("time");
+            let tolerance = if plant == PlantKind::Analytic {
+                1e-3
+            } else {
+                off_ideal
+            };
+            assert!(
+                (v[at(2.5)] - speed).abs() < tolerance,
+                "{plant}: v = {}",
+                v[at(2.5)]
+            );
+            assert!(
+                (w[at(5.5)] - 0.4).abs() < tolerance,
+                "{plant}: ω = {}",
+                w[at(5.5)]
+            );
+            assert!(v[at(7.9)].abs() < tolerance && w[at(7.9)].abs() < tolerance);
+            // The shoulder holds where it started: within a milliradian on the ideal plant, a
+            // few where the platform's real accelerations differ from the nominal model's.
+            let arm = &scenario.arm_names()[1];
+            let a = col(arm);
+            let drift = a.iter().map(|x| (x - a[0]).abs()).fold(0.0, f64::max);
+            let bound = if plant == PlantKind::Analytic {
+                1e-3
+            } else {
+                1e-2
+            };
+            assert!(drift < bound, "{plant}: {arm} drifts by {drift}");
+        }
+    }
+}

@@ -2,7 +2,7 @@
 
 use super::{
     ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
-    PlatformLaw,
+    PlatformLaw, Twist, TwistCommand, TwistGains,
 };
 use crate::model::Model;
 use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
@@ -11,6 +11,14 @@ use serde::Deserialize;
 
 fn default_blend() -> f64 {
     1.0
+}
+
+fn default_wheel_bandwidth() -> f64 {
+    10.0
+}
+
+fn default_posture_frequency() -> f64 {
+    5.0
 }
 
 fn default_sliding_gain() -> f64 {
@@ -65,6 +73,18 @@ pub enum ControllerConfig {
         #[serde(default)]
         damping: f64,
     },
+    /// The baseline for any robot: a commanded platform twist, every other joint holding.
+    Twist {
+        /// The twist script: `[{ t = 0.0, v = 0.2, omega = 0.0 }, …]`, each held until the next.
+        #[serde(default)]
+        twist: Vec<TwistCommand>,
+        /// Wheel-rate loop bandwidth, 1/s (default 10).
+        #[serde(default = "default_wheel_bandwidth")]
+        wheel_bandwidth: f64,
+        /// Posture hold natural frequency, rad/s (default 5).
+        #[serde(default = "default_posture_frequency")]
+        posture_frequency: f64,
+    },
     /// Chapter 4's interaction controller.
     Interaction {
         /// Platform K_p (diagonal).
@@ -116,6 +136,7 @@ impl ControllerConfig {
     pub fn kind(&self) -> &'static str {
         match self {
             ControllerConfig::IoLinearization { .. } => "io_linearization",
+            ControllerConfig::Twist { .. } => "twist",
             ControllerConfig::Interaction { .. } => "interaction",
         }
     }
@@ -133,6 +154,18 @@ impl ControllerConfig {
                     },
                 )?)
             }
+            ControllerConfig::Twist {
+                twist,
+                wheel_bandwidth,
+                posture_frequency,
+            } => Box::new(Twist::new(
+                model,
+                TwistGains {
+                    script: twist.clone(),
+                    wheel_bandwidth: *wheel_bandwidth,
+                    posture_frequency: *posture_frequency,
+                },
+            )?),
             ControllerConfig::Interaction {
                 kp,
                 kd,

@@ -6,6 +6,8 @@
 //!   (3.33)–(3.41), for any robot with two wheels and one arm joint.
 //! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
 //!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
+//! - [`Twist`]: the baseline for any robot: the platform tracks a commanded twist (v, ω), every
+//!   other joint holds its posture.
 //! - [`Replay`]: a recorded torque history, open loop.
 //!
 //! A scenario's `[controller]` table is a [`ControllerConfig`], built by
@@ -16,11 +18,13 @@ mod config;
 mod interaction;
 mod io_linearization;
 mod replay;
+mod twist;
 
 pub use config::{ControllerConfig, PlatformLawKind};
 pub use interaction::{Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
+pub use twist::{Twist, TwistCommand, TwistGains};
 
 use crate::log::Signal;
 use crate::plant::Sensed;

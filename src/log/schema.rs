@@ -162,6 +162,14 @@ pub enum SignalKind {
         /// Direction.
         direction: SlipDirection,
     },
+    /// The platform's twist in its own frame: forward speed or yaw rate, commanded or as the
+    /// wheel encoders give it.
+    PlatformTwist {
+        /// Commanded (true) or measured.
+        desired: bool,
+        /// Yaw rate (true) or forward speed.
+        angular: bool,
+    },
     /// A column of a log read without its schema.
     Unknown,
 }

@@ -132,7 +132,9 @@ pub struct ScenarioFile {
     pub robot: RobotConfig,
     /// The controller.
     pub controller: ControllerConfig,
-    /// The desired end-effector trajectory (world frame).
+    /// The desired end-effector trajectory (world frame; optional: empty, the origin, for
+    /// controllers that do not track one).
+    #[serde(default)]
     pub trajectory: Trajectory,
     /// The initial state.
     pub initial: InitialConfig,

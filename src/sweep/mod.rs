@@ -342,7 +342,8 @@ impl Sweep {
     }
 }
 
-/// Every feedback loop `g` times faster: position gains times g², rate gains times g.
+/// Every feedback loop `g` times faster: position gains times g², rate gains times g (the twist
+/// controller's bandwidths times g).
 fn scale_gains(controller: &mut ControllerConfig, g: f64) {
     let times = |v: &mut [f64], k: f64| v.iter_mut().for_each(|x| *x *= k);
     match controller {
@@ -361,6 +362,14 @@ fn scale_gains(controller: &mut ControllerConfig, g: f64) {
             times(kd, g);
             times(lambda, g);
             times(kd_arm, g);
+        }
+        ControllerConfig::Twist {
+            wheel_bandwidth,
+            posture_frequency,
+            ..
+        } => {
+            *wheel_bandwidth *= g;
+            *posture_frequency *= g;
         }
     }
 }

@@ -1,0 +1,214 @@
+//! The baseline controller for any robot: the platform tracks a commanded twist (v, ω), as
+//! ros2_control's diff-drive controller takes velocity commands, while the arm and every other
+//! joint hold their initial posture; both through the nominal reduced model (computed torque).
+//!
+//! With the commanded wheel rates φ'_d from the rolling kinematics (`K` of
+//! [`Model::base_from_wheels`]: `(v, ω) = K_{x,θ} φ'`), the reduced accelerations asked are
+//! `φ''_c = k_w (φ'_d − φ')` for the wheels and `q''_c = ω_n² (q_0 − q) − 2 ω_n q'` for every other
+//! joint (critically damped at ω_n), and the torques `τ = M_r(q) ν''_c + b_r(q, ν)` of the
+//! nominal reduced model, which include gravity compensation.
+
+use super::{configuration, ControlError, Controller};
+use crate::log::{Signal, SignalKind};
+use crate::model::{Data, Model};
+use crate::nonholonomic::{reduced_dynamics, ReducedData};
+use crate::plant::Sensed;
+use crate::trajectory::Desired;
+use nalgebra::{DVector, Matrix2, Vector2};
+use serde::Deserialize;
+
+/// One segment of a twist script: from time `t` on (until the next), the platform's forward
+/// speed `v` (m/s) and yaw rate `omega` (rad/s).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TwistCommand {
+    /// Start of the segment, s.
+    pub t: f64,
+    /// Forward speed, m/s.
+    pub v: f64,
+    /// Yaw rate, rad/s.
+    #[serde(default)]
+    pub omega: f64,
+}
+
+/// Gains of the twist controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TwistGains {
+    /// The twist script, by start time.
+    pub script: Vec<TwistCommand>,
+    /// Bandwidth of the wheel-rate loop k_w, 1/s.
+    pub wheel_bandwidth: f64,
+    /// Natural frequency ω_n of the posture hold, rad/s.
+    pub posture_frequency: f64,
+}
+
+impl Default for TwistGains {
+    /// Standing still, wheel loop at 10/s, posture held at 5 rad/s.
+    fn default() -> Self {
+        Self {
+            script: Vec::new(),
+            wheel_bandwidth: 10.0,
+            posture_frequency: 5.0,
+        }
+    }
+}
+
+/// The twist controller with its nominal model.
+pub struct Twist {
+    model: Model,
+    data: Data,
+    reduced: ReducedData,
+    gains: TwistGains,
+    /// `(v, ω)` per unit wheel rates, inverted.
+    wheels_from_twist: Matrix2<f64>,
+    posture: Option<DVector<f64>>,
+    command: Vector2<f64>,
+    measured: Vector2<f64>,
+}
+
+impl Twist {
+    /// A controller on the nominal `model`; the script is sorted by time.
+    pub fn new(model: Model, mut gains: TwistGains) -> Result<Self, ControlError> {
+        let k = &model.base_from_wheels;
+        let twist_from_wheels = Matrix2::new(k[(0, 0)], k[(0, 1)], k[(2, 0)], k[(2, 1)]);
+        let wheels_from_twist = twist_from_wheels.try_inverse().ok_or_else(|| {
+            ControlError::Unsuitable(format!(
+                "{}: the wheels cannot command a forward speed and a yaw rate independently",
+                model.name
+            ))
+        })?;
+        for (name, value) in [
+            ("wheel_bandwidth", gains.wheel_bandwidth),
+            ("posture_frequency", gains.posture_frequency),
+        ] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(ControlError::Unsuitable(format!(
+                    "the twist controller's {name} = {value}: give a rate ≥ 0 in 1/s"
+                )));
+            }
+        }
+        if gains
+            .script
+            .iter()
+            .any(|c| !(c.t.is_finite() && c.v.is_finite() && c.omega.is_finite()))
+        {
+            return Err(ControlError::Unsuitable(
+                "the twist script has a value that is not finite".to_string(),
+            ));
+        }
+        gains.script.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Ok(Self {
+            data: Data::new(&model),
+            reduced: ReducedData::new(&model),
+            gains,
+            wheels_from_twist,
+            posture: None,
+            command: Vector2::zeros(),
+            measured: Vector2::zeros(),
+            model,
+        })
+    }
+
+    /// The commanded twist `(v, ω)` at time `t` (zero before the first segment).
+    pub fn command_at(&self, t: f64) -> Vector2<f64> {
+        self.gains
+            .script
+            .iter()
+            .rev()
+            .find(|c| c.t <= t + 1e-12)
+            .map_or(Vector2::zeros(), |c| Vector2::new(c.v, c.omega))
+    }
+}
+
+impl Controller for Twist {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        _desired: &Desired,
+        _period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
+        let (q, nu) = (&sensed.q, &sensed.nu);
+        let posture = self
+            .posture
+            .get_or_insert_with(|| {
+                DVector::from_iterator(
+                    self.model.nu(),
+                    self.model.reduced_coordinates.iter().map(|&c| q[c]),
+                )
+            })
+            .clone();
+        self.command = self.command_at(sensed.time);
+        let wheel_rates = self.wheels_from_twist * self.command;
+        let k = &self.model.base_from_wheels;
+        self.measured = Vector2::new(
+            k[(0, 0)] * nu[0] + k[(0, 1)] * nu[1],
+            k[(2, 0)] * nu[0] + k[(2, 1)] * nu[1],
+        );
+        let (kw, wn) = (self.gains.wheel_bandwidth, self.gains.posture_frequency);
+        let mut nu_ddot = DVector::zeros(self.model.nu());
+        for i in 0..self.model.nu() {
+            nu_ddot[i] = if i < 2 {
+                kw * (wheel_rates[i] - nu[i])
+            } else {
+                let c = self.model.reduced_coordinates[i];
+                wn * wn * (posture[i] - q[c]) - 2.0 * wn * nu[i]
+            };
+        }
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        let tau = &self.reduced.mass_matrix * nu_ddot + &self.reduced.bias;
+        if tau.iter().any(|t| !t.is_finite()) {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque",
+                configuration: configuration(&self.model.coordinate_names, q),
+            });
+        }
+        Ok(tau)
+    }
+
+    fn signals(&self) -> Vec<Signal> {
+        vec![
+            Signal::new(
+                "twist_v_des",
+                "m/s",
+                SignalKind::PlatformTwist {
+                    desired: true,
+                    angular: false,
+                },
+            ),
+            Signal::new(
+                "twist_omega_des",
+                "rad/s",
+                SignalKind::PlatformTwist {
+                    desired: true,
+                    angular: true,
+                },
+            ),
+            Signal::new(
+                "twist_v",
+                "m/s",
+                SignalKind::PlatformTwist {
+                    desired: false,
+                    angular: false,
+                },
+            ),
+            Signal::new(
+                "twist_omega",
+                "rad/s",
+                SignalKind::PlatformTwist {
+                    desired: false,
+                    angular: true,
+                },
+            ),
+        ]
+    }
+
+    fn signal_values(&self, out: &mut Vec<f64>) {
+        out.extend([
+            self.command.x,
+            self.command.y,
+            self.measured.x,
+            self.measured.y,
+        ]);
+    }
+}
