@@ -509,3 +509,34 @@ fn animate_writes_a_gif_of_every_plant_of_a_run() {
     let (ok, _, err) = mobman(&["animate", &out.path().display().to_string()]);
     assert!(!ok && err.contains("no run here"), "{err}");
 }
+
+#[test]
+fn step_drives_every_plant_open_loop_with_the_outputs_of_a_run() {
+    let urdf = common::urdf("report_ch4.urdf");
+    let out = tempfile::tempdir().expect("temp dir");
+    let mut finals = Vec::new();
+    for plant in ["analytic", "slip", "rapier"] {
+        let dir = out.path().join(plant);
+        let (ok, text, err) = mobman(&[
+            "step",
+            &urdf,
+            "--plant",
+            plant,
+            "--torques",
+            "2,2,0,30,8",
+            "--duration",
+            "1",
+            "--out",
+            &dir.display().to_string(),
+        ]);
+        assert!(ok, "{plant}: {err}");
+        assert!(text.contains("platform at x = "), "{text}");
+        assert!(dir.join("log.csv").exists() && dir.join("xy_tracking.png").exists());
+        let log = mobman::log::Log::read_csv(&dir.join("log.csv")).expect("log");
+        finals.push(*log.column("base_x").expect("x").last().expect("rows"));
+    }
+    // The same torques move the three plants' platforms alike (no slip at this load).
+    for x in &finals[1..] {
+        assert!((x - finals[0]).abs() < 1e-3, "{finals:?}");
+    }
+}

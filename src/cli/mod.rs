@@ -160,8 +160,9 @@ pub enum Command {
         /// The run folder.
         dir: PathBuf,
     },
-    /// Integrate the analytic (no-slip) plant with constant torques and print the trajectory
-    /// and the energy balance.
+    /// Integrate a plant with constant torques from rest: the analytic (no-slip) plant with its
+    /// trajectory and energy balance, or with --plant any plant, with the log and figures of a
+    /// run in --out.
     Step {
         /// The URDF file.
         urdf: PathBuf,
@@ -183,6 +184,12 @@ pub enum Command {
         /// Gravity g, m/s², acting along −z.
         #[arg(long, default_value_t = crate::model::STANDARD_GRAVITY, allow_hyphen_values = true)]
         gravity: f64,
+        /// Drive this plant open loop (default settings) instead of printing the energy balance.
+        #[arg(long, value_enum)]
+        plant: Option<PlantKind>,
+        /// With --plant: write log.csv, signals.json, summary.json and the figures here.
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Roles named on the command line.
         #[command(flatten)]
         roles: RoleArgs,
@@ -431,11 +438,24 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             dt,
             every,
             gravity,
+            plant,
+            out,
             roles,
         } => {
             check_gravity(*gravity)?;
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
+            if let Some(kind) = plant {
+                return step_on_plant(
+                    &description,
+                    &model,
+                    *kind,
+                    torques.as_deref(),
+                    nu.as_deref(),
+                    (*duration, *dt),
+                    out.as_deref(),
+                );
+            }
             step(
                 &model,
                 torques.as_deref(),
@@ -734,6 +754,92 @@ pub fn step(
         );
     }
     Ok(out)
+}
+
+/// `mobman step --plant`: constant torques on any plant, open loop, from rest at the zero
+/// configuration (or with reduced rates `nu`), with the outputs of a run in `out`.
+fn step_on_plant(
+    description: &Description,
+    model: &Model,
+    kind: PlantKind,
+    torques: Option<&[f64]>,
+    nu: Option<&[f64]>,
+    (duration, dt): (f64, f64),
+    out: Option<&std::path::Path>,
+) -> Result<String, CliError> {
+    for (flag, value) in [("duration", duration), ("dt", dt)] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(CliError::Argument(format!(
+                "--{flag} {value}: give a positive time in seconds"
+            )));
+        }
+    }
+    if dt > duration {
+        return Err(CliError::Argument(format!(
+            "--dt {dt} is longer than --duration {duration}: the run would have no step"
+        )));
+    }
+    let torques = match torques {
+        Some(t) => sized("torques", t, &model.reduced_names)?,
+        None => DVector::zeros(model.nu()),
+    };
+    let nu = match nu {
+        Some(n) => sized("nu", n, &model.reduced_names)?,
+        None => DVector::zeros(model.nu()),
+    };
+    let q0 = model.neutral();
+    let setup = crate::plant::PlantSetup::new(description, model, &q0, &nu, dt);
+    let mut plant =
+        crate::plant::build_plant(kind, &setup, &crate::plant::PlantSettings::default())?;
+    // The torques held from t = 0: a one-row history replayed.
+    let mut history = crate::log::Log {
+        columns: vec!["t".to_string()],
+        rows: vec![vec![0.0]],
+    };
+    for (name, tau) in model.reduced_names.iter().zip(torques.iter()) {
+        history.columns.push(format!("tau_{name}"));
+        history.rows[0].push(*tau);
+    }
+    let mut controller =
+        crate::controller::Replay::from_log(&history, &model.reduced_names, "--torques")
+            .map_err(CliError::Argument)?;
+    let mut config = crate::simulation::RunConfig::new("step", model, duration);
+    config.plant_label = crate::plant::PlantSettings::default().label(kind);
+    config.progress = true;
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::Output(format!("{}: {e}", dir.display())))?;
+        config.stream = Some(dir.join("log.csv"));
+    }
+    let outcome = crate::simulation::run(
+        plant.as_mut(),
+        &mut controller,
+        &crate::trajectory::Trajectory::default(),
+        &config,
+    );
+    let q = plant.sense().q;
+    let mut text = outcome.summary.text();
+    text += &format!(
+        "  platform at x = {:.5} m, y = {:.5} m, yaw = {:.4}° after {:.3} s\n",
+        q[0],
+        q[1],
+        q[2].to_degrees(),
+        plant.time()
+    );
+    if let Some(dir) = out {
+        crate::simulation::write_outputs(&outcome, dir).map_err(CliError::Output)?;
+        let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
+        text += &format!(
+            "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
+            files.len(),
+            dir.display()
+        );
+    }
+    finish(
+        &outcome.summary,
+        text,
+        out.unwrap_or(std::path::Path::new(".")),
+    )
 }
 
 /// `mobman run`: one plant into `out`, or several into `out/<plant>`, each compared with the
