@@ -97,7 +97,12 @@ fn run() -> Result<bool, String> {
     let mut ok = results.iter().all(|r| r.outcome.summary.failure.is_none());
     // The slippery floor, animated: the ideal run and both slip plants overlaid.
     let gif = args.out.join("slippery.gif");
-    let slippery_dirs = [0, 3, 4].map(|i| results[i].dir.clone());
+    let slippery_dirs: Vec<PathBuf> = cases
+        .iter()
+        .zip(&results)
+        .filter(|(c, _)| c.plant == PlantKind::Analytic || std::ptr::eq(c.scenario, &slippery))
+        .map(|(_, r)| r.dir.clone())
+        .collect();
     let frames = mobman::plot::animate_runs(&slippery_dirs, &gif, 25.0)?;
     println!(
         "\n{frames} frames of the slippery runs in {}",

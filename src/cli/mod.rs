@@ -697,27 +697,7 @@ pub fn step(
     dt: f64,
     every: f64,
 ) -> Result<String, CliError> {
-    for (flag, value) in [("duration", duration), ("dt", dt), ("every", every)] {
-        if !(value > 0.0 && value.is_finite()) {
-            return Err(CliError::Argument(format!(
-                "--{flag} {value}: give a positive time in seconds"
-            )));
-        }
-    }
-    if dt > duration {
-        return Err(CliError::Argument(format!(
-            "--dt {dt} is longer than --duration {duration}: the run would have no step; give a \
-             step of at most the duration"
-        )));
-    }
-    let torques = match torques {
-        Some(t) => sized("torques", t, &model.reduced_names)?,
-        None => DVector::zeros(model.nu()),
-    };
-    let nu = match nu {
-        Some(n) => sized("nu", n, &model.reduced_names)?,
-        None => DVector::zeros(model.nu()),
-    };
+    let (torques, nu) = step_inputs(model, torques, nu, duration, dt, every)?;
     let rows =
         crate::simulation::open_loop::energy_balance(model, &torques, &nu, duration, dt, every)?;
     let mut out = format!(
@@ -756,6 +736,36 @@ pub fn step(
     Ok(out)
 }
 
+/// The checked inputs of `mobman step`: positive times with a step no longer than the run, and
+/// the torques and initial rates (zero when not given), one per reduced coordinate.
+fn step_inputs(
+    model: &Model,
+    torques: Option<&[f64]>,
+    nu: Option<&[f64]>,
+    duration: f64,
+    dt: f64,
+    every: f64,
+) -> Result<(DVector<f64>, DVector<f64>), CliError> {
+    for (flag, value) in [("duration", duration), ("dt", dt), ("every", every)] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(CliError::Argument(format!(
+                "--{flag} {value}: give a positive time in seconds"
+            )));
+        }
+    }
+    if dt > duration {
+        return Err(CliError::Argument(format!(
+            "--dt {dt} is longer than --duration {duration}: the run would have no step; give a \
+             step of at most the duration"
+        )));
+    }
+    let values = |flag: &str, given: Option<&[f64]>| match given {
+        Some(v) => sized(flag, v, &model.reduced_names),
+        None => Ok(DVector::zeros(model.nu())),
+    };
+    Ok((values("torques", torques)?, values("nu", nu)?))
+}
+
 /// `mobman step --plant`: constant torques on any plant, open loop, from rest at the zero
 /// configuration (or with reduced rates `nu`), with the outputs of a run in `out`.
 fn step_on_plant(
@@ -767,26 +777,7 @@ fn step_on_plant(
     (duration, dt): (f64, f64),
     out: Option<&std::path::Path>,
 ) -> Result<String, CliError> {
-    for (flag, value) in [("duration", duration), ("dt", dt)] {
-        if !(value > 0.0 && value.is_finite()) {
-            return Err(CliError::Argument(format!(
-                "--{flag} {value}: give a positive time in seconds"
-            )));
-        }
-    }
-    if dt > duration {
-        return Err(CliError::Argument(format!(
-            "--dt {dt} is longer than --duration {duration}: the run would have no step"
-        )));
-    }
-    let torques = match torques {
-        Some(t) => sized("torques", t, &model.reduced_names)?,
-        None => DVector::zeros(model.nu()),
-    };
-    let nu = match nu {
-        Some(n) => sized("nu", n, &model.reduced_names)?,
-        None => DVector::zeros(model.nu()),
-    };
+    let (torques, nu) = step_inputs(model, torques, nu, duration, dt, dt)?;
     let q0 = model.neutral();
     let setup = crate::plant::PlantSetup::new(description, model, &q0, &nu, dt);
     let mut plant =

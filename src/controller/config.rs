@@ -43,6 +43,13 @@ pub enum PlatformLawKind {
 }
 
 impl PlatformLawKind {
+    /// Every platform law.
+    pub const ALL: [PlatformLawKind; 3] = [
+        PlatformLawKind::Pd,
+        PlatformLawKind::SlidingMode,
+        PlatformLawKind::TractionControl,
+    ];
+
     /// The name a scenario uses.
     pub fn name(self) -> &'static str {
         match self {

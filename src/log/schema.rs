@@ -170,8 +170,6 @@ pub enum SignalKind {
         /// Yaw rate (true) or forward speed.
         angular: bool,
     },
-    /// A column of a log read without its schema.
-    Unknown,
 }
 
 /// One log column: its name (the CSV header), unit and meaning.
@@ -254,29 +252,6 @@ impl Schema {
                 _ => None,
             })
             .collect()
-    }
-
-    /// A schema for columns read without one: every column `Unknown`, except the columns the
-    /// simulation loop itself writes (`t`, `tau_<joint>`), which are recognised by name.
-    pub fn unknown(columns: &[String]) -> Self {
-        Self {
-            signals: columns
-                .iter()
-                .map(|c| {
-                    let kind = if c == "t" {
-                        SignalKind::Time
-                    } else if let Some(joint) = c.strip_prefix("tau_") {
-                        SignalKind::Torque {
-                            joint: joint.to_string(),
-                            role: JointRole::Other,
-                        }
-                    } else {
-                        SignalKind::Unknown
-                    };
-                    Signal::new(c.clone(), "", kind)
-                })
-                .collect(),
-        }
     }
 
     /// Writes the schema as JSON (`signals.json`).

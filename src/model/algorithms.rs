@@ -55,8 +55,7 @@ fn update_placements(model: &Model, data: &mut Data, q: &DVector<f64>) {
 /// # Ok::<(), mobman::description::DescriptionError>(())
 /// ```
 pub struct Kinematics<'a> {
-    model: &'a Model,
-    data: &'a mut Data,
+    placements: Placements<'a>,
 }
 
 /// The joint placements `X_λ(i),i(q)` of one configuration, for RNEA and CRBA at that `q`
@@ -93,24 +92,21 @@ impl Placements<'_> {
 /// Forward kinematics at `q`, kept for reuse: see [`Kinematics`].
 pub fn kinematics<'a>(model: &'a Model, data: &'a mut Data, q: &DVector<f64>) -> Kinematics<'a> {
     forward_kinematics(model, data, q);
-    Kinematics { model, data }
+    Kinematics {
+        placements: Placements { model, data },
+    }
 }
 
 impl Kinematics<'_> {
     /// World pose of body `i`, `X_W,i(q)`.
     pub fn body_pose(&self, i: usize) -> &Placement {
-        &self.data.world[i]
+        &self.placements.data.world[i]
     }
 
     /// World pose of a frame, `X_WF(q)`.
     pub fn frame_pose(&self, frame: usize) -> Placement {
-        let f = &self.model.frames[frame];
-        self.data.world[f.body].compose(&f.placement)
-    }
-
-    /// The scratch space, read-only (body poses, and what the last method call wrote).
-    pub fn data(&self) -> &Data {
-        self.data
+        let f = &self.placements.model.frames[frame];
+        self.placements.data.world[f.body].compose(&f.placement)
     }
 
     /// [`rnea`] at this `q` (with or without gravity).
@@ -120,18 +116,18 @@ impl Kinematics<'_> {
         a: &DVector<f64>,
         with_gravity: bool,
     ) -> &DVector<f64> {
-        rnea_from_placements(self.model, self.data, v, a, with_gravity)
+        self.placements.rnea(v, a, with_gravity)
     }
 
     /// [`crba`] at this `q`.
     pub fn crba(&mut self) -> &DMatrix<f64> {
-        crba_from_placements(self.model, self.data)
+        self.placements.crba()
     }
 
     /// The Jacobian of the world point `p` attached to `frame`'s body (rows `[linear; angular]`,
     /// world axes): [`frame_jacobian`] when `p` is the frame origin.
     pub fn frame_jacobian_at(&mut self, frame: usize, p: &Vector3<f64>) -> &DMatrix<f64> {
-        frame_jacobian_from_world(self.model, self.data, frame, p)
+        frame_jacobian_from_world(self.placements.model, self.placements.data, frame, p)
     }
 }
 

@@ -44,8 +44,8 @@ use super::{check_length, Plant, PlantError, PlantKind, Sensed};
 use crate::description::Description;
 use crate::log::{named_values, Signal, SignalKind, SlipDirection};
 use crate::model::{
-    center_of_mass, forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data,
-    Model, FIRST_JOINT, PLATFORM_BODY,
+    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, Model,
+    FIRST_JOINT, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_from_velocity, velocity_from_reduced_into,
@@ -170,14 +170,14 @@ pub struct Slip {
     casters: Vec<Vector3<f64>>,
     /// `v = P w`, nv × (3 + nν).
     basis: DMatrix<f64>,
+    /// Whether `P` is the identity (no mimic joints).
+    mimic_free: bool,
     time: f64,
     step: f64,
     torques: DVector<f64>,
     state: State,
     /// Accelerations of the last step's first stage, for the load transfer.
     last_acceleration: DVector<f64>,
-    /// Work of the torques and of the tyre forces since t = 0, J (integrated with the state).
-    work: [f64; 2],
 }
 
 /// The integrated state: coordinates, free rates, tyre deflections, works.
@@ -251,7 +251,7 @@ impl Slip {
         settings.check()?;
         let mut data = Data::new(&model);
         let wheels = Self::wheels(&model, &mut data, settings)?;
-        let casters = Self::casters(setup.description, &model, &mut data);
+        let casters = Self::casters(setup.description);
         if casters.is_empty() {
             return Err(PlantError::Engine(format!(
                 "the slip plant needs a support off the axle line to share the normal loads, and \
@@ -260,6 +260,7 @@ impl Slip {
             )));
         }
         let basis = Self::free_basis(&model);
+        let mimic_free = basis.is_identity(0.0);
         let mut v0 = DVector::zeros(model.nv());
         velocity_from_reduced_into(&model, q0, nu0, &mut v0);
         let mut w0 = DVector::zeros(FIRST_JOINT + model.nu());
@@ -279,8 +280,8 @@ impl Slip {
                 deflection: vec![[0.0; 2]; n_wheels],
                 work: [0.0; 2],
             },
-            work: [0.0; 2],
             basis,
+            mimic_free,
             casters,
             wheels,
             settings: settings.clone(),
@@ -334,9 +335,8 @@ impl Slip {
 
     /// Each caster's support point in the platform frame: the centre of its lowest collision
     /// shape at the zero configuration, on the ground.
-    fn casters(description: &Description, model: &Model, data: &mut Data) -> Vec<Vector3<f64>> {
+    fn casters(description: &Description) -> Vec<Vector3<f64>> {
         let poses = description.zero_poses();
-        let _ = (model, data);
         description
             .roles
             .casters
@@ -492,13 +492,18 @@ impl Slip {
         let (tyres, generalized) = self.tyre_forces(state, &v);
         let deflection_rates = tyres.iter().map(|t| t.deflection_rate).collect();
         let tyre_power = tyres.iter().map(|t| t.power).sum();
-        // Joint torques on the reduced coordinates and the dynamics in the free rates w.
-        let n_free = FIRST_JOINT + self.model.nu();
-        let m = crate::model::crba(&self.model, &mut self.data, q).clone();
-        let h = crate::model::bias(&self.model, &mut self.data, q, &v).clone();
-        let p = &self.basis;
-        let mut m_free = p.transpose() * &m * p;
-        let mut rhs = p.transpose() * (generalized - h);
+        // Joint torques on the reduced coordinates and the dynamics in the free rates w:
+        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h) + [0; τ]. Without mimic joints P is the identity and
+        // M, h are used as they are.
+        let h = crate::model::bias(&self.model, &mut self.data, q, &v);
+        let mut rhs = generalized - h;
+        let m = crate::model::crba(&self.model, &mut self.data, q);
+        let mut m_free = if self.mimic_free {
+            m.clone()
+        } else {
+            rhs = self.basis.transpose() * rhs;
+            self.basis.transpose() * m * &self.basis
+        };
         for (k, tau) in self.torques.iter().enumerate() {
             rhs[FIRST_JOINT + k] += tau;
         }
@@ -511,7 +516,6 @@ impl Slip {
         let torque_power = (0..self.model.nu())
             .map(|k| self.torques[k] * state.w[FIRST_JOINT + k])
             .sum::<f64>();
-        debug_assert_eq!(rhs.len(), n_free);
         Ok((
             Rate {
                 q: v,
@@ -537,7 +541,6 @@ impl Slip {
         }
         self.last_acceleration = &self.basis * &k1.w;
         self.state = next;
-        self.work = self.state.work;
         self.time += h;
         let finite = self
             .state
@@ -561,11 +564,6 @@ impl Slip {
         &self.basis * &self.state.w
     }
 
-    /// Generalized coordinates.
-    pub fn q(&self) -> &DVector<f64> {
-        &self.state.q
-    }
-
     /// Total mechanical energy of the robot (kinetic + gravitational), J.
     pub fn energy(&mut self) -> f64 {
         let v = self.velocity();
@@ -574,19 +572,10 @@ impl Slip {
             + potential_energy(&self.model, &mut self.data, &q)
     }
 
-    /// Energy stored in the tyre carcass springs, ½ k u², J.
-    pub fn tyre_energy(&self) -> f64 {
-        self.wheels
-            .iter()
-            .zip(&self.state.deflection)
-            .map(|(w, u)| 0.5 * (w.stiffness[0] * u[0] * u[0] + w.stiffness[1] * u[1] * u[1]))
-            .sum()
-    }
-
     /// Work of the joint torques and of the tyre forces on the robot since t = 0, J (each the
     /// integral of its power, integrated with the state).
     pub fn work(&self) -> [f64; 2] {
-        self.work
+        self.state.work
     }
 
     /// The tyre states at the current state (right, left).
@@ -601,29 +590,6 @@ impl Slip {
         let q = self.state.q.clone();
         let v = self.velocity();
         self.normal_loads(&q, &v)
-    }
-
-    /// Sets the full velocity (for tests that start the robot skidding); the reduced rates are
-    /// read off `v`, the deflections reset to zero.
-    pub fn set_velocity(&mut self, v: &DVector<f64>) -> Result<(), PlantError> {
-        check_length("v", v.len(), &self.model.coordinate_names)?;
-        for i in 0..FIRST_JOINT {
-            self.state.w[i] = v[i];
-        }
-        let nu = reduced_from_velocity(&self.model, v);
-        for (k, x) in nu.iter().enumerate() {
-            self.state.w[FIRST_JOINT + k] = *x;
-        }
-        for u in &mut self.state.deflection {
-            *u = [0.0; 2];
-        }
-        Ok(())
-    }
-
-    /// The centre of mass of the robot in the world at the current state.
-    pub fn center_of_mass(&mut self) -> Vector3<f64> {
-        let q = self.state.q.clone();
-        center_of_mass(&self.model, &mut self.data, &q)
     }
 }
 

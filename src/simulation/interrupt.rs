@@ -4,7 +4,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Installs the handler that sets the flag (once; later calls do nothing). Without it a signal
 /// ends the process as usual.
@@ -12,7 +12,7 @@ pub fn install_handler() -> Result<(), String> {
     static INSTALLED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
     INSTALLED
         .get_or_init(|| {
-            ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst))
+            ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst))
                 .map_err(|e| format!("cannot install the signal handler: {e}"))
         })
         .clone()
@@ -20,15 +20,19 @@ pub fn install_handler() -> Result<(), String> {
 
 /// Whether a signal asked the process to stop.
 pub fn interrupted() -> bool {
-    INTERRUPTED.load(Ordering::SeqCst)
+    STOP.load(Ordering::SeqCst)
 }
 
-/// Sets the flag as a signal would (for tests and embedding programs).
-pub fn request_stop() {
-    INTERRUPTED.store(true, Ordering::SeqCst);
-}
+/// How the failure text of a run stopped by a signal starts (sweeps rerun such runs on
+/// `--resume`).
+pub const INTERRUPTED: &str = "interrupted at t = ";
 
 /// The failure text of a run stopped by a signal at time `t`.
 pub fn interrupted_at(t: f64) -> String {
-    format!("interrupted at t = {t:.4} s by a signal (Ctrl-C or SIGTERM); the log so far is kept")
+    format!("{INTERRUPTED}{t:.4} s by a signal (Ctrl-C or SIGTERM); the log so far is kept")
+}
+
+/// Whether a run's failure text says a signal stopped it.
+pub fn is_interruption(failure: &str) -> bool {
+    failure.starts_with(INTERRUPTED)
 }

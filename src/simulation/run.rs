@@ -28,12 +28,10 @@ pub struct TorqueLimits {
 pub struct DivergenceBounds {
     /// Largest platform speed and prismatic joint rate, m/s.
     pub speed: f64,
-    /// Largest yaw rate and revolute joint rate, rad/s.
-    pub angular_rate: f64,
     /// Largest |torque|, N m or N.
     pub torque: f64,
     /// Largest |rate| of each generalized coordinate: `speed` for the base position and
-    /// prismatic joints, `angular_rate` for the yaw and revolute joints.
+    /// prismatic joints, `speed` over the wheel radius for the yaw and revolute joints.
     pub rates: Vec<f64>,
     /// How the bounds were derived, for the message.
     pub derivation: String,
@@ -60,7 +58,6 @@ impl DivergenceBounds {
             .collect();
         Self {
             speed,
-            angular_rate: speed / radius,
             torque,
             rates,
             derivation: format!(

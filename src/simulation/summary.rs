@@ -90,20 +90,6 @@ pub struct RunInfo {
     pub plant_step: f64,
 }
 
-/// Root mean square (0 for no values).
-pub fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
-    for v in values {
-        sum += v * v;
-        n += 1;
-    }
-    if n == 0 {
-        0.0
-    } else {
-        (sum / n as f64).sqrt()
-    }
-}
-
 /// The columns of one three-axis kind, as rows of `[x, y, z]` (zeros where a column is missing).
 pub fn vectors(log: &Log, schema: &Schema, kind: impl Fn(Axis) -> SignalKind) -> Vec<[f64; 3]> {
     let columns: Vec<Option<usize>> = Axis::ALL

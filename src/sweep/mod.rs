@@ -128,6 +128,18 @@ pub const METRICS: [&str; 8] = [
     "duration",
 ];
 
+/// The unit and scale of each of [`METRICS`] on the sweep figure.
+const METRIC_UNITS: [(&str, f64); 8] = [
+    ("[mm]", 1e3),
+    ("[mm]", 1e3),
+    ("[mm]", 1e3),
+    ("[s]", 1.0),
+    ("[mm]", 1e3),
+    ("[m/s]", 1.0),
+    ("[m/s]", 1.0),
+    ("[s]", 1.0),
+];
+
 /// One finished run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
@@ -450,10 +462,11 @@ impl Row {
         };
         let platform = match record.get(5)? {
             "" => None,
-            "pd" => Some(PlatformLawKind::Pd),
-            "sliding_mode" => Some(PlatformLawKind::SlidingMode),
-            "traction_control" => Some(PlatformLawKind::TractionControl),
-            _ => return None,
+            name => Some(
+                PlatformLawKind::ALL
+                    .into_iter()
+                    .find(|k| k.name() == name)?,
+            ),
         };
         let mu = number(2)?;
         let mut metrics = [0.0; 8];
@@ -480,7 +493,7 @@ impl Row {
     pub fn interrupted(&self) -> bool {
         self.failure
             .as_deref()
-            .is_some_and(|f| f.starts_with("interrupted"))
+            .is_some_and(crate::simulation::interrupt::is_interruption)
     }
 }
 
@@ -834,21 +847,8 @@ pub fn figure(sweep: &Sweep, rows: &[Row]) -> Figure {
         .iter()
         .position(|m| *m == sweep.config.metric)
         .unwrap_or(0);
-    let scale = if sweep.config.metric.contains("time")
-        || sweep.config.metric == "duration"
-        || sweep.config.metric.starts_with("slip")
-    {
-        1.0
-    } else {
-        1e3
-    };
-    let unit = if scale == 1e3 {
-        "[mm]"
-    } else if sweep.config.metric.starts_with("slip") {
-        "[m/s]"
-    } else {
-        "[s]"
-    };
+    // Lengths in mm on the figure; times and slip speeds as they are.
+    let (unit, scale) = METRIC_UNITS[metric];
     // One line per combination of the other swept values: colour by all but the plant, the
     // second plant dashed.
     let others = |v: &Variation| {
