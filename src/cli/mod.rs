@@ -214,6 +214,13 @@ pub struct RoleArgs {
     /// The caster links, comma-separated (`--casters ""` for none).
     #[arg(long, value_delimiter = ',')]
     pub casters: Option<Vec<String>>,
+    /// Make non-physical inertias physical by the smallest change (printed per link) instead
+    /// of refusing them.
+    #[arg(long)]
+    pub repair_inertia: bool,
+    /// A folder to search first for `package://` meshes (repeatable).
+    #[arg(long)]
+    pub package_path: Vec<PathBuf>,
 }
 
 impl RoleArgs {
@@ -236,6 +243,13 @@ impl RoleArgs {
                 value: value.into_iter().filter(|s| !s.is_empty()).collect(),
                 origin: "--casters".into(),
             }),
+            repair_inertia: self.repair_inertia.then(|| Named {
+                value: true,
+                origin: "--repair-inertia".into(),
+            }),
+            package_paths: crate::description::mesh::PackagePaths {
+                folders: self.package_path.clone(),
+            },
         }
     }
 }
@@ -511,6 +525,7 @@ pub fn inspect(d: &Description) -> Value {
         "dofs": {"coordinates": model.nv(), "reduced": model.nu()},
         "total_mass": model.total_mass(),
         "center_of_mass": [com.x, com.y, com.z],
+        "notes": d.notes,
     })
 }
 
@@ -609,6 +624,12 @@ fn inspect_text(v: &Value) -> String {
         f(&com[1]),
         f(&com[2])
     );
+    if let Some(notes) = v["notes"].as_array().filter(|n| !n.is_empty()) {
+        out += "notes (what loading decided, repaired or could not use)\n";
+        for n in notes {
+            out += &format!("  - {}\n", s(n));
+        }
+    }
     out
 }
 

@@ -2,7 +2,7 @@
 
 use super::{
     ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
-    PlatformLaw, Twist, TwistCommand, TwistGains,
+    PlatformLaw, TaskSpace, TaskSpaceGains, Twist, TwistCommand, TwistGains, Weighting,
 };
 use crate::model::Model;
 use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
@@ -64,6 +64,14 @@ fn default_traction_gain() -> f64 {
     20.0
 }
 
+fn default_task_posture_frequency() -> f64 {
+    TaskSpaceGains::default().posture_frequency
+}
+
+fn default_limit_margin() -> f64 {
+    TaskSpaceGains::default().limit_margin
+}
+
 /// `[controller]`: which controller and its gains (read once per run: the size of the largest
 /// variant does not matter).
 #[allow(clippy::large_enum_variant)]
@@ -76,6 +84,30 @@ pub enum ControllerConfig {
         k1: [f64; 3],
         /// K2 (diagonal).
         k2: [f64; 3],
+        /// Damped least-squares λ near singularities (0: stop with an error).
+        #[serde(default)]
+        damping: f64,
+    },
+    /// Chapter 3's law for any arm: end-effector position (and orientation) through the whole
+    /// robot, redundancy in the null space.
+    TaskSpace {
+        /// K1 (diagonal).
+        k1: [f64; 3],
+        /// K2 (diagonal).
+        k2: [f64; 3],
+        /// `[K_Rp, K_Rd]`: also hold the end effector's initial orientation (needs ≥ 6
+        /// reduced coordinates).
+        #[serde(default)]
+        orientation: Option<[f64; 2]>,
+        /// `inertia` (W = M_r, default) or `identity`.
+        #[serde(default)]
+        weighting: Weighting,
+        /// Null-space posture natural frequency, rad/s (default 2).
+        #[serde(default = "default_task_posture_frequency")]
+        posture_frequency: f64,
+        /// Fraction of each joint's range next to its limits where it pushes back (default 0.1).
+        #[serde(default = "default_limit_margin")]
+        limit_margin: f64,
         /// Damped least-squares λ near singularities (0: stop with an error).
         #[serde(default)]
         damping: f64,
@@ -143,6 +175,7 @@ impl ControllerConfig {
     pub fn kind(&self) -> &'static str {
         match self {
             ControllerConfig::IoLinearization { .. } => "io_linearization",
+            ControllerConfig::TaskSpace { .. } => "task_space",
             ControllerConfig::Twist { .. } => "twist",
             ControllerConfig::Interaction { .. } => "interaction",
         }
@@ -161,6 +194,26 @@ impl ControllerConfig {
                     },
                 )?)
             }
+            ControllerConfig::TaskSpace {
+                k1,
+                k2,
+                orientation,
+                weighting,
+                posture_frequency,
+                limit_margin,
+                damping,
+            } => Box::new(TaskSpace::new(
+                model,
+                TaskSpaceGains {
+                    k1: Vector3::from(*k1),
+                    k2: Vector3::from(*k2),
+                    orientation: orientation.map(|[p, d]| (p, d)),
+                    weighting: *weighting,
+                    posture_frequency: *posture_frequency,
+                    limit_margin: *limit_margin,
+                    damping: *damping,
+                },
+            )?),
             ControllerConfig::Twist {
                 twist,
                 wheel_bandwidth,

@@ -6,6 +6,9 @@
 //!   (3.33)–(3.41), for any robot with two wheels and one arm joint.
 //! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
 //!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
+//! - [`TaskSpace`]: Chapter 3's law for any arm: the end-effector position (and orientation)
+//!   through the whole robot's `J S`, redundancy resolved by a weighted pseudo-inverse with a
+//!   posture and joint-limit task in its null space.
 //! - [`Twist`]: the baseline for any robot: the platform tracks a commanded twist (v, ω), every
 //!   other joint holds its posture.
 //! - [`Replay`]: a recorded torque history, open loop.
@@ -18,12 +21,14 @@ mod config;
 mod interaction;
 mod io_linearization;
 mod replay;
+mod task_space;
 mod twist;
 
 pub use config::{ControllerConfig, PlatformLawKind};
 pub use interaction::{Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
+pub use task_space::{TaskSpace, TaskSpaceGains, Weighting};
 pub use twist::{Twist, TwistCommand, TwistGains};
 
 use crate::log::Signal;

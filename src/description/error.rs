@@ -92,7 +92,8 @@ pub enum DescriptionError {
     /// A moving body has a mass that is not positive.
     #[error(
         "{file}: link '{link}' moves (joint '{joint}') but its mass, with every link fixed to it, is \
-         {mass} kg; give it an <inertial> with <mass value> > 0"
+         {mass} kg; give it an <inertial> with <mass value> > 0, or let mobman add a small one \
+         (--repair-inertia, or repair_inertia = true in the sidecar's [roles])"
     )]
     NonPositiveMass {
         /// The file.
@@ -120,7 +121,9 @@ pub enum DescriptionError {
     /// A link has an inertia tensor that is not physical.
     #[error(
         "{file}: link '{link}': non-physical inertia: {reason}. Give the link's <inertia> the \
-         tensor of its real geometry (about its centre of mass, in the <inertial> frame)"
+         tensor of its real geometry (about its centre of mass, in the <inertial> frame), or let \
+         mobman make the smallest change that makes it physical (--repair-inertia, or \
+         repair_inertia = true in the sidecar's [roles])"
     )]
     NonPhysicalInertia {
         /// The file.

@@ -5,6 +5,7 @@
 //! cannot decide (from command-line flags or a `<robot>.mobman.toml` sidecar file next to the URDF).
 
 mod error;
+pub mod mesh;
 pub mod roles;
 mod urdf;
 
@@ -13,6 +14,7 @@ pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
 
 use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Unit, Vector3};
+use std::sync::Arc;
 
 /// A collision primitive of a link.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,12 +43,15 @@ pub enum Shape {
         /// Radius, m.
         radius: f64,
     },
-    /// A mesh, recorded by file name only.
+    /// A mesh file.
     Mesh {
         /// The mesh file name as written in the URDF.
         filename: String,
         /// Scale factors.
         scale: Vector3<f64>,
+        /// Its distinct vertices in the collision frame, scaled (read from STL files), or why
+        /// there are none (unresolved path, unsupported format, not loaded from a string).
+        points: Result<Arc<Vec<Vector3<f64>>>, String>,
     },
 }
 
@@ -178,6 +183,61 @@ pub struct Description {
     pub root: usize,
     /// The roles: wheels, casters, arm, end effector.
     pub roles: Roles,
+    /// What loading decided or repaired and what it could not use, one sentence each (meshes
+    /// not read, inertias repaired, roles detection chose); `mobman inspect` prints them.
+    pub notes: Vec<String>,
+}
+
+/// Whether the caller or the sidecar asked for inertia repair.
+fn repair_requested(overrides: &RoleOverrides) -> bool {
+    overrides.repair_inertia.as_ref().is_some_and(|n| n.value)
+}
+
+/// Reads the geometry of every mesh collision (STL only), resolving `package://` paths; a mesh
+/// that cannot be read keeps the reason and gets a note.
+fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh::PackagePaths) {
+    // Links whose meshes were not used, per reason (a missing package is one note, not one per link).
+    let mut unused: Vec<(String, Vec<String>)> = Vec::new();
+    for link in &mut tree.links {
+        for c in &mut link.collisions {
+            let Shape::Mesh {
+                filename,
+                scale,
+                points,
+            } = &mut c.shape
+            else {
+                continue;
+            };
+            let loaded = mesh::resolve(filename, folder, packages).and_then(|path| {
+                let is_stl = path
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+                if !is_stl {
+                    return Err(format!(
+                        "{} is not an STL file (mobman reads only STL meshes); convert it, or \
+                         give the link a primitive collision",
+                        path.display()
+                    ));
+                }
+                mesh::read_stl(&path)
+            });
+            *points = loaded.map(|p| Arc::new(p.iter().map(|v| v.component_mul(scale)).collect()));
+            if let Err(why) = points {
+                let why = why.replace(filename.as_str(), "the file");
+                let entry = format!("{} ({filename})", link.name);
+                match unused.iter_mut().find(|(w, _)| *w == why) {
+                    Some((_, links)) => links.push(entry),
+                    None => unused.push((why, vec![entry])),
+                }
+            }
+        }
+    }
+    for (why, links) in unused {
+        tree.notes.push(format!(
+            "collision meshes not used (no Rapier collider, no radius, no outline) of links {}: {why}",
+            links.join(", ")
+        ));
+    }
 }
 
 impl Description {
@@ -218,7 +278,9 @@ impl Description {
         let sidecar_path = roles::sidecar_path(path);
         let mut merged = roles::RoleOverrides::from_sidecar(&sidecar_path)?.unwrap_or_default();
         merged.merge_from(overrides);
-        let tree = urdf::parse(&text, &file)?;
+        let mut tree = urdf::parse(&text, &file, repair_requested(&merged))?;
+        let folder = path.parent().unwrap_or(std::path::Path::new("."));
+        load_meshes(&mut tree, folder, &merged.package_paths);
         Self::finish(tree, file, &merged, &sidecar_path.display().to_string())
     }
 
@@ -228,7 +290,7 @@ impl Description {
         source: &str,
         overrides: &RoleOverrides,
     ) -> Result<Self, DescriptionError> {
-        let tree = urdf::parse(text, source)?;
+        let tree = urdf::parse(text, source, repair_requested(overrides))?;
         Self::finish(
             tree,
             source.to_string(),
@@ -250,9 +312,13 @@ impl Description {
             joints: tree.joints,
             root: tree.root,
             roles: Roles::default(),
+            notes: tree.notes,
         };
-        description.roles = roles::assign(&description, overrides, sidecar)?;
-        urdf::check_inertias(&description)?;
+        let (roles, role_notes) = roles::assign(&description, overrides, sidecar)?;
+        description.roles = roles;
+        description.notes.extend(role_notes);
+        let repaired = urdf::check_inertias(&mut description, repair_requested(overrides))?;
+        description.notes.extend(repaired);
         Ok(description)
     }
 

@@ -120,6 +120,10 @@ pub struct RoleOverrides {
     pub end_effector: Option<Named<String>>,
     /// Caster link names (an empty list: no casters).
     pub casters: Option<Named<Vec<String>>>,
+    /// Repair non-physical inertias instead of refusing them (`--repair-inertia`).
+    pub repair_inertia: Option<Named<bool>>,
+    /// Folders in which `package://` mesh paths are looked for first (`--package-path`).
+    pub package_paths: super::mesh::PackagePaths,
 }
 
 #[derive(Deserialize)]
@@ -143,6 +147,10 @@ pub struct RoleTable {
     pub end_effector: Option<String>,
     /// Caster link names.
     pub casters: Option<Vec<String>>,
+    /// Repair non-physical inertias (the smallest change that makes them physical, printed).
+    pub repair_inertia: Option<bool>,
+    /// Folders searched first for `package://` meshes (relative to the file's folder).
+    pub package_path: Option<Vec<String>>,
 }
 
 impl RoleTable {
@@ -166,6 +174,23 @@ impl RoleTable {
                 value,
                 origin: origin.to_string(),
             }),
+            repair_inertia: self.repair_inertia.map(|value| Named {
+                value,
+                origin: origin.to_string(),
+            }),
+            package_paths: super::mesh::PackagePaths {
+                folders: self
+                    .package_path
+                    .iter()
+                    .flatten()
+                    .map(|f| {
+                        Path::new(origin)
+                            .parent()
+                            .unwrap_or(Path::new("."))
+                            .join(f)
+                    })
+                    .collect(),
+            },
         }
     }
 }
@@ -219,6 +244,12 @@ impl RoleOverrides {
         if other.casters.is_some() {
             self.casters = other.casters.clone();
         }
+        if other.repair_inertia.is_some() {
+            self.repair_inertia = other.repair_inertia.clone();
+        }
+        let mut folders = other.package_paths.folders.clone();
+        folders.append(&mut self.package_paths.folders);
+        self.package_paths.folders = folders;
     }
 }
 
@@ -352,23 +383,45 @@ fn rigid_group(d: &Description, link: usize) -> Vec<usize> {
     group
 }
 
-/// The round collision of a wheel joint's child: (radius, centre in the root frame).
+/// The round collision of a wheel joint's child: (radius, centre in the root frame, which
+/// shape gave it). A mesh gives the largest distance of its vertices from the joint axis and
+/// the middle of their extent along it.
 fn wheel_shape(
     d: &Description,
     poses: &[Placement],
     joint: usize,
     axis_root: &Vector3<f64>,
-) -> Option<(f64, Vector3<f64>)> {
+) -> Option<(f64, Vector3<f64>, String)> {
+    let axis_point = poses[d.joints[joint].child].translation;
+    let a = axis_root.normalize();
     for link in rigid_group(d, d.joints[joint].child) {
         for c in &d.links[link].collisions {
             let pose = poses[link].compose(&c.origin);
-            match c.shape {
-                Shape::Sphere { radius } => return Some((radius, pose.translation)),
+            match &c.shape {
+                Shape::Sphere { radius } => {
+                    return Some((*radius, pose.translation, "its sphere collision".into()))
+                }
                 Shape::Cylinder { radius, .. } => {
                     let cylinder_axis = pose.rotation.column(2).into_owned();
                     if cylinder_axis.dot(axis_root).abs() > 0.999 {
-                        return Some((radius, pose.translation));
+                        return Some((*radius, pose.translation, "its cylinder collision".into()));
                     }
+                }
+                Shape::Mesh {
+                    filename,
+                    points: Ok(points),
+                    ..
+                } => {
+                    let (mut radius, mut low, mut high) = (0.0_f64, f64::INFINITY, f64::NEG_INFINITY);
+                    for p in points.iter() {
+                        let r = pose.transform_point(p) - axis_point;
+                        let along = a.dot(&r);
+                        radius = radius.max((r - a * along).norm());
+                        low = low.min(along);
+                        high = high.max(along);
+                    }
+                    let center = axis_point + a * (0.5 * (low + high));
+                    return Some((radius, center, format!("its mesh {filename}")));
                 }
                 _ => {}
             }
@@ -377,22 +430,43 @@ fn wheel_shape(
     None
 }
 
+/// Why a wheel link's meshes gave no radius (for the error message), if it has meshes.
+fn mesh_problems(d: &Description, joint: usize) -> String {
+    let mut out = String::new();
+    for link in rigid_group(d, d.joints[joint].child) {
+        for c in &d.links[link].collisions {
+            if let Shape::Mesh {
+                points: Err(why), ..
+            } = &c.shape
+            {
+                out.push_str(&format!(" (its mesh could not be read: {why})"));
+            }
+        }
+    }
+    out
+}
+
 /// Lowest point (z in the root frame) of a collision shape, `None` for meshes.
 fn lowest_point(shape: &Shape, pose: &Placement) -> Option<f64> {
     let r = &pose.rotation;
     let z = pose.translation.z;
     let rz = r.row(2).into_owned();
-    match *shape {
-        Shape::Sphere { radius } => Some(z - radius),
-        Shape::Box { size } => {
+    match shape {
+        &Shape::Sphere { radius } => Some(z - radius),
+        &Shape::Box { size } => {
             Some(z - 0.5 * (rz[0].abs() * size.x + rz[1].abs() * size.y + rz[2].abs() * size.z))
         }
-        Shape::Cylinder { radius, length } => {
+        &Shape::Cylinder { radius, length } => {
             let c = rz[2].abs();
             Some(z - 0.5 * length * c - radius * (1.0 - c * c).max(0.0).sqrt())
         }
-        Shape::Capsule { radius, length } => Some(z - 0.5 * length * rz[2].abs() - radius),
-        Shape::Mesh { .. } => None,
+        &Shape::Capsule { radius, length } => Some(z - 0.5 * length * rz[2].abs() - radius),
+        Shape::Mesh { points, .. } => points.as_ref().ok().and_then(|points| {
+            points
+                .iter()
+                .map(|p| pose.transform_point(p).z)
+                .min_by(f64::total_cmp)
+        }),
     }
 }
 
@@ -402,6 +476,8 @@ struct WheelCandidate {
     radius: f64,
     center: Vector3<f64>,
     axis: Vector3<f64>,
+    /// Which shape gave the radius (or "named").
+    radius_from: String,
 }
 
 fn wheel_candidate(
@@ -434,17 +510,17 @@ fn wheel_candidate(
             axis_root.x, axis_root.y, axis_root.z
         ));
     }
-    let (radius, center) =
+    let (radius, center, radius_from) =
         match (radius_override, wheel_shape(d, poses, joint, &axis_root)) {
-            (Some(r), Some((_, c))) => (r, c),
-            (Some(r), None) => (r, pose.translation),
+            (Some(r), Some((_, c, _))) => (r, c, "named".to_string()),
+            (Some(r), None) => (r, pose.translation, "named".to_string()),
             (None, Some(found)) => found,
-            (None, None) => return Err(
-                "its link has no sphere collision and no cylinder collision along the joint axis \
-                 from which to take the radius; name the wheel_radius role (in the sidecar file, \
-                 in a scenario's [robot.roles] or on the command line)"
-                    .to_string(),
-            ),
+            (None, None) => return Err(format!(
+                "its link has no sphere collision, no cylinder collision along the joint axis and \
+                 no readable STL mesh from which to take the radius{}; name the wheel_radius role \
+                 (in the sidecar file, in a scenario's [robot.roles] or on the command line)",
+                mesh_problems(d, joint)
+            )),
         };
     if !(radius > 0.0 && radius.is_finite()) {
         return Err(format!("its radius {radius} is not positive"));
@@ -457,6 +533,7 @@ fn wheel_candidate(
         radius,
         center,
         axis: axis_root,
+        radius_from,
     })
 }
 
@@ -491,7 +568,7 @@ pub(super) fn assign(
     d: &Description,
     overrides: &RoleOverrides,
     sidecar: &str,
-) -> Result<Roles, DescriptionError> {
+) -> Result<(Roles, Vec<String>), DescriptionError> {
     let poses = d.zero_poses();
     let pair = wheels(d, &poses, overrides, sidecar)?;
     let wheel_joints = [pair.right.joint, pair.left.joint];
@@ -506,16 +583,80 @@ pub(super) fn assign(
     };
     let (arm, end_effector, end_effector_source) =
         arm(d, overrides, sidecar, &free, &locked_joints)?;
-    let other_joints = (0..d.joints.len())
+    let other_joints: Vec<usize> = (0..d.joints.len())
         .filter(|&j| free(j) && !arm.contains(&j))
         .collect();
+    let names = |joints: &[usize]| -> String {
+        joints
+            .iter()
+            .map(|&j| d.joints[j].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut notes = vec![format!(
+        "driven wheels: right '{}' ({}), left '{}' ({}); radius {:.4} m from {}; track {:.4} m",
+        d.joints[pair.right.joint].name,
+        pair.right_source,
+        d.joints[pair.left.joint].name,
+        pair.left_source,
+        pair.right.radius,
+        pair.right.radius_from,
+        (pair.left.center - pair.right.center).norm()
+    )];
+    let link_names = |links: &[usize]| -> String {
+        links
+            .iter()
+            .map(|&l| d.links[l].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    notes.push(match casters.as_slice() {
+        [] => "no caster: nothing but the two wheels reaches the ground plane at the zero \
+               configuration, so the platform rests on its wheels alone (the analytic plants do \
+               not mind; on the Rapier plant it tips onto whatever touches first). Name the \
+               casters if a link should carry load"
+            .to_string(),
+        list if list.contains(&d.root) => format!(
+            "supports ({casters_source}): {} (the platform's own collision reaches the ground, \
+             as casters inside a base mesh do: a frictionless support in the Rapier plant)",
+            link_names(list)
+        ),
+        list => format!("casters ({casters_source}): {}", link_names(list)),
+    });
+    if !locked_joints.is_empty() {
+        notes.push(format!(
+            "locked (fixed in the analytic model, free in the Rapier plant): {}",
+            names(&locked_joints)
+        ));
+    }
+    match end_effector {
+        Some(ee) => notes.push(format!(
+            "arm: {} joint(s) {} to the end effector '{}' ({end_effector_source})",
+            arm.len(),
+            names(&arm),
+            d.links[ee].name
+        )),
+        None => notes.push("no arm: no movable joint outside the wheels and casters".into()),
+    }
+    if !other_joints.is_empty() {
+        notes.push(format!(
+            "other joints (held at their initial position unless a scenario drives them): {}",
+            names(&other_joints)
+        ));
+    }
+    let mimics: Vec<usize> = (0..d.joints.len())
+        .filter(|&j| d.joints[j].mimic.is_some())
+        .collect();
+    if !mimics.is_empty() {
+        notes.push(format!("mimic joints (follow their master): {}", names(&mimics)));
+    }
     let wheel = |c: &WheelCandidate| Wheel {
         joint: c.joint,
         radius: c.radius,
         center: c.center,
         axis: c.axis,
     };
-    Ok(Roles {
+    let roles = Roles {
         right_wheel: wheel(&pair.right),
         left_wheel: wheel(&pair.left),
         right_wheel_source: pair.right_source,
@@ -529,7 +670,8 @@ pub(super) fn assign(
         end_effector,
         end_effector_source,
         other_joints,
-    })
+    };
+    Ok((roles, notes))
 }
 
 /// The driven wheel pair, checked coaxial, right on −y, on one ground plane.
@@ -645,13 +787,17 @@ fn detect_wheels(
     sidecar: &str,
 ) -> Result<(WheelCandidate, WheelCandidate), DescriptionError> {
     let file = d.source.clone();
-    let candidates: Vec<WheelCandidate> = d
-        .joints
-        .iter()
-        .enumerate()
-        .filter(|(_, j)| matches!(j.kind, JointKind::Continuous { .. }) && j.mimic.is_none())
-        .filter_map(|(i, _)| wheel_candidate(d, poses, i, radius_override).ok())
-        .collect();
+    let mut candidates: Vec<WheelCandidate> = Vec::new();
+    let mut refused: Vec<String> = Vec::new();
+    for (i, j) in d.joints.iter().enumerate() {
+        if !matches!(j.kind, JointKind::Continuous { .. }) || j.mimic.is_some() {
+            continue;
+        }
+        match wheel_candidate(d, poses, i, radius_override) {
+            Ok(c) => candidates.push(c),
+            Err(why) => refused.push(format!("{}: {why}", j.name)),
+        }
+    }
     let mut pairs = Vec::new();
     for i in 0..candidates.len() {
         for k in i + 1..candidates.len() {
@@ -677,8 +823,10 @@ fn detect_wheels(
             detail: coaxial_problem(&candidates[0], &candidates[1]).unwrap_or_default(),
         }),
         [] => {
-            let detail = if candidates.is_empty() {
-                "no joint qualifies".to_string()
+            let detail = if candidates.is_empty() && refused.is_empty() {
+                "no joint qualifies (there is no continuous joint)".to_string()
+            } else if candidates.is_empty() {
+                format!("no joint qualifies ({})", refused.join("; "))
             } else {
                 let names: Vec<String> = candidates.iter().map(name).collect();
                 format!("the candidates {} form no coaxial pair", names.join(", "))
@@ -798,49 +946,49 @@ fn arm(
             RoleSource::Named(named.origin.clone()),
         ));
     }
-    let branches: Vec<Vec<usize>> = (0..d.links.len())
-        .filter(|&l| d.child_joints(l).next().is_none())
-        .map(free_path)
-        .filter(|p| !p.is_empty())
-        .collect();
-    let mut chain: Vec<usize> = branches.first().cloned().unwrap_or_default();
-    for branch in &branches[1.min(branches.len())..] {
-        let common = chain.iter().zip(branch).take_while(|(a, b)| a == b).count();
-        chain.truncate(common);
-    }
-    if chain.is_empty() && !branches.is_empty() {
-        let firsts: Vec<String> = branches
-            .iter()
-            .map(|b| d.joints[b[0]].name.clone())
-            .collect::<std::collections::BTreeSet<_>>()
-            .into_iter()
-            .collect();
-        return Err(DescriptionError::AmbiguousArm {
-            file,
-            detail: format!(
-                "the movable joints form separate branches starting at {}, so the arm is not \
-                 one chain",
-                firsts.join(", ")
-            ),
-            sidecar: sidecar.to_string(),
-        });
-    }
     let mimicked: Vec<&str> = d
         .joints
         .iter()
         .filter_map(|j| j.mimic.as_ref().map(|m| m.joint.as_str()))
         .collect();
-    while let Some(&last) = chain.last() {
-        let name = d.joints[last].name.to_lowercase();
-        let gripper = mimicked.contains(&d.joints[last].name.as_str())
+    let is_gripper = |j: usize| {
+        let name = d.joints[j].name.to_lowercase();
+        mimicked.contains(&d.joints[j].name.as_str())
             || name.contains("finger")
-            || name.contains("gripper");
-        if gripper && chain.len() > 1 {
+            || name.contains("gripper")
+    };
+    // One candidate chain per leaf link: its free joints, trailing gripper joints left out.
+    let mut chains: Vec<Vec<usize>> = Vec::new();
+    for leaf in (0..d.links.len()).filter(|&l| d.child_joints(l).next().is_none()) {
+        let mut chain = free_path(leaf);
+        while chain.len() > 1 && chain.last().is_some_and(|&j| is_gripper(j)) {
             chain.pop();
-        } else {
-            break;
+        }
+        if !chain.is_empty() && !chains.contains(&chain) {
+            chains.push(chain);
         }
     }
+    // The arm is the longest candidate (others are prefixes of it or shorter branches: a head, a
+    // torso-mounted sensor); two longest candidates that differ are ambiguous.
+    let longest = chains.iter().map(Vec::len).max().unwrap_or(0);
+    let top_chains: Vec<&Vec<usize>> = chains.iter().filter(|c| c.len() == longest).collect();
+    if top_chains.len() > 1 {
+        let ends: Vec<String> = top_chains
+            .iter()
+            .filter_map(|c| c.last().map(|&j| d.joints[j].name.clone()))
+            .collect();
+        return Err(DescriptionError::AmbiguousArm {
+            file,
+            detail: format!(
+                "{} chains of {longest} movable joints end at joints {}, so the arm is not one \
+                 chain",
+                top_chains.len(),
+                ends.join(", ")
+            ),
+            sidecar: sidecar.to_string(),
+        });
+    }
+    let chain: Vec<usize> = top_chains.first().map(|c| (*c).clone()).unwrap_or_default();
     let Some(&last) = chain.last() else {
         return Ok((Vec::new(), None, RoleSource::Detected));
     };

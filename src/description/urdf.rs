@@ -11,6 +11,7 @@ pub(super) struct Tree {
     pub links: Vec<Link>,
     pub joints: Vec<Joint>,
     pub root: usize,
+    pub notes: Vec<String>,
 }
 
 fn finite(
@@ -55,6 +56,7 @@ fn shape(geometry: &urdf_rs::Geometry) -> Shape {
         urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
             filename: filename.clone(),
             scale: scale.map_or(Vector3::new(1.0, 1.0, 1.0), |s| Vector3::from(s.0)),
+            points: Err("not loaded".to_string()),
         },
     }
 }
@@ -105,7 +107,8 @@ fn nesting_depth(text: &str) -> usize {
 }
 
 /// Parses URDF text and checks the tree structure (names, links, cycles, joint types, numbers).
-pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
+pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, DescriptionError> {
+    let mut notes = Vec::new();
     let depth = nesting_depth(text);
     if depth > MAX_NESTING {
         return Err(DescriptionError::Malformed {
@@ -163,7 +166,14 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
         let tensor = Matrix3::new(
             it.ixx, it.ixy, it.ixz, it.ixy, it.iyy, it.iyz, it.ixz, it.iyz, it.izz,
         );
-        check_tensor(file, &l.name, inertial.mass.value, &tensor, false)?;
+        let tensor = match check_tensor(file, &l.name, inertial.mass.value, &tensor, false) {
+            Err(_) if repair => {
+                let (fixed, note) = repair_tensor(inertial.mass.value, &tensor, false);
+                notes.push(format!("link '{}' <inertia>: {note}", l.name));
+                fixed
+            }
+            other => other.map(|()| tensor)?,
+        };
         // Inertia about the link origin, link axes: the inertial frame may be rotated.
         let about_com = frame.rotation * tensor * frame.rotation.transpose();
         let inertia = RigidInertia::from_com(inertial.mass.value, frame.translation, about_com);
@@ -325,6 +335,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<Tree, DescriptionError> {
         links,
         joints,
         root,
+        notes,
     })
 }
 
@@ -405,9 +416,56 @@ fn check_tensor(
     Ok(())
 }
 
+/// Principal moments and axes of a symmetric tensor, moments ascending.
+fn principal(tensor: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>) {
+    let eigen = SymmetricEigen::new(*tensor);
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+    let moments = order.map(|k| eigen.eigenvalues[k]);
+    let axes = Matrix3::from_columns(&order.map(|k| eigen.eigenvectors.column(k).into_owned()));
+    (moments, axes)
+}
+
+/// The smallest change of an inertia tensor (about the centre of mass) that makes it physical:
+/// in its principal axes, a moment below the floor `max(1e-3 I_max, m · (1 mm)²)` (`strict`) or
+/// below zero is raised to it, then a broken triangle inequality `I1 + I2 ≥ I3` is closed by
+/// raising `I1` and `I2` by half the deficit each. Returns the tensor and a note with the
+/// moments before and after.
+pub(super) fn repair_tensor(mass: f64, tensor: &Matrix3<f64>, strict: bool) -> (Matrix3<f64>, String) {
+    let symmetric = 0.5 * (tensor + tensor.transpose());
+    let (before, axes) = principal(&symmetric);
+    let floor = (1e-3 * before[2].max(0.0)).max(mass * 1e-6);
+    let mut p = before;
+    for m in &mut p {
+        if *m < 0.0 || (strict && *m < floor) {
+            *m = floor;
+        }
+    }
+    let deficit = p[2] - p[0] - p[1];
+    if deficit > 0.0 {
+        p[0] += 0.5 * deficit;
+        p[1] += 0.5 * deficit;
+    }
+    let fixed = axes * Matrix3::from_diagonal(&Vector3::from(p)) * axes.transpose();
+    let note = format!(
+        "inertia repaired: principal moments ({:.3e}, {:.3e}, {:.3e}) → ({:.3e}, {:.3e}, \
+         {:.3e}) kg m² (mass {mass} kg), the smallest change that makes it physical",
+        before[0], before[1], before[2], p[0], p[1], p[2]
+    );
+    (fixed, note)
+}
+
 /// Checks every body that moves, after fixed joints (and locked caster joints) are merged: a
-/// positive mass and a positive-definite, physical inertia.
-pub(super) fn check_inertias(description: &Description) -> Result<(), DescriptionError> {
+/// positive mass and a positive-definite, physical inertia. With `repair`, a body that fails is
+/// changed as little as makes it pass instead (a massless body gets 10⁻⁴ of the robot's mass as
+/// a 1 cm bead at its frame origin; a tensor is changed by [`repair_tensor`]): the change goes
+/// into the body's own link and a note per body is returned.
+pub(super) fn check_inertias(
+    description: &mut Description,
+    repair: bool,
+) -> Result<Vec<String>, DescriptionError> {
+    let mut notes = Vec::new();
+    let total_mass = description.total_mass();
     let poses = description.zero_poses();
     let mut composite: HashMap<usize, RigidInertia> = HashMap::new();
     for (i, link) in description.links.iter().enumerate() {
@@ -419,7 +477,7 @@ pub(super) fn check_inertias(description: &Description) -> Result<(), Descriptio
     let mut owners: Vec<usize> = composite.keys().copied().collect();
     owners.sort_unstable();
     for owner in owners {
-        let inertia = composite[&owner];
+        let mut inertia = composite[&owner];
         let (joint, name) = match description.parent_joint(owner) {
             Some(j) => (
                 description.joints[j].name.clone(),
@@ -431,20 +489,37 @@ pub(super) fn check_inertias(description: &Description) -> Result<(), Descriptio
             ),
         };
         if inertia.mass <= 0.0 {
-            return Err(DescriptionError::NonPositiveMass {
-                file: description.source.clone(),
-                link: name,
-                joint,
-                mass: inertia.mass,
-            });
+            if !repair || !(total_mass > 0.0) {
+                return Err(DescriptionError::NonPositiveMass {
+                    file: description.source.clone(),
+                    link: name,
+                    joint,
+                    mass: inertia.mass,
+                });
+            }
+            let mass = 1e-4 * total_mass;
+            let bead = RigidInertia::from_com(mass, Vector3::zeros(), Matrix3::identity() * mass * 1e-4);
+            description.links[owner].inertia = description.links[owner].inertia.add(&bead);
+            inertia = inertia.add(&bead);
+            notes.push(format!(
+                "link '{name}' moves (joint '{joint}') without mass: given {mass:.3e} kg (10⁻⁴ of \
+                 the robot's) as a 1 cm bead at its frame origin"
+            ));
         }
-        check_tensor(
-            &description.source,
-            &name,
-            inertia.mass,
-            &inertia.inertia_about_com(),
-            true,
-        )?;
+        let about_com = inertia.inertia_about_com();
+        if let Err(e) = check_tensor(&description.source, &name, inertia.mass, &about_com, true) {
+            if !repair {
+                return Err(e);
+            }
+            let (fixed, note) = repair_tensor(inertia.mass, &about_com, true);
+            let delta = RigidInertia {
+                mass: 0.0,
+                first_moment: Vector3::zeros(),
+                rotational: fixed - about_com,
+            };
+            description.links[owner].inertia = description.links[owner].inertia.add(&delta);
+            notes.push(format!("link '{name}' (with the links fixed to it): {note}"));
+        }
     }
-    Ok(())
+    Ok(notes)
 }

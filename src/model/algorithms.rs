@@ -408,6 +408,21 @@ pub fn frame_classical_acceleration(
     a: &DVector<f64>,
     frame: usize,
 ) -> Vector3<f64> {
+    frame_accelerations(model, data, q, v, a, frame).0
+}
+
+/// The classical linear acceleration of a frame origin ([`frame_classical_acceleration`]) and
+/// the angular acceleration of the frame, both in world axes: `[p''; ω'] = J a + J' v`. The
+/// angular part is `R_WB α` (a body's angular acceleration is the same in any frame attached
+/// to it, since `ω × ω = 0`).
+pub fn frame_accelerations(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    frame: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
     rnea_with_gravity(model, data, q, v, a, false);
     forward_kinematics(model, data, q);
     let f = &model.frames[frame];
@@ -417,5 +432,6 @@ pub fn frame_classical_acceleration(
     let alpha = crate::spatial::angular(&acc);
     let point_velocity = linear(&vel) + w.cross(&r);
     let body = linear(&acc) + alpha.cross(&r) + w.cross(&point_velocity);
-    data.world[f.body].rotation * body
+    let rotation = data.world[f.body].rotation;
+    (rotation * body, rotation * alpha)
 }

@@ -163,7 +163,18 @@ pub struct Model {
     /// and for joints without one), N m or N. The simulation uses the smallest limit of the
     /// reduced coordinates as the default torque limit.
     pub effort_limits: Vec<f64>,
+    /// Position limits `(lower, upper)` of each coordinate from `<limit lower upper>` (infinite
+    /// for the base and for continuous joints), rad or m.
+    pub position_limits: Vec<(f64, f64)>,
+    /// Viscous damping `d` of each coordinate from `<dynamics damping>`, N m s/rad or N s/m.
+    pub joint_damping: Vec<f64>,
+    /// Coulomb friction `f` of each coordinate from `<dynamics friction>`, N m or N.
+    pub joint_friction: Vec<f64>,
 }
+
+/// Joint rate (rad/s or m/s) over which Coulomb friction `f tanh(q'/ε)` rises to its full value:
+/// the regularization that keeps the analytic plants smooth (Rapier's friction is exact).
+pub const FRICTION_VELOCITY: f64 = 1e-2;
 
 /// Standard gravity, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -174,6 +185,9 @@ struct Tree {
     bodies: Vec<Body>,
     coordinate_names: Vec<String>,
     effort_limits: Vec<f64>,
+    position_limits: Vec<(f64, f64)>,
+    joint_damping: Vec<f64>,
+    joint_friction: Vec<f64>,
     body_of_link: Vec<Option<usize>>,
     joint_coordinate: Vec<Option<usize>>,
 }
@@ -220,6 +234,9 @@ impl Model {
             reduced_coordinates,
             base_from_wheels,
             effort_limits: tree.effort_limits,
+            position_limits: tree.position_limits,
+            joint_damping: tree.joint_damping,
+            joint_friction: tree.joint_friction,
         }
     }
 
@@ -256,6 +273,9 @@ impl Model {
         let mut coordinate_names: Vec<String> =
             vec!["base_x".into(), "base_y".into(), "base_yaw".into()];
         let mut effort_limits = vec![f64::INFINITY; FIRST_JOINT];
+        let mut position_limits = vec![(f64::NEG_INFINITY, f64::INFINITY); FIRST_JOINT];
+        let mut joint_damping = vec![0.0; FIRST_JOINT];
+        let mut joint_friction = vec![0.0; FIRST_JOINT];
         let mut body_of_link = vec![None; d.links.len()];
         body_of_link[d.root] = Some(PLATFORM_BODY);
         let mut joint_coordinate = vec![None; d.joints.len()];
@@ -294,11 +314,24 @@ impl Model {
             });
             coordinate_names.push(joint.name.clone());
             effort_limits.push(joint.effort_limit);
+            position_limits.push(match joint.kind {
+                JointKind::Revolute { lower, upper, .. } | JointKind::Prismatic { lower, upper, .. }
+                    if lower < upper =>
+                {
+                    (lower, upper)
+                }
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            });
+            joint_damping.push(joint.damping.max(0.0));
+            joint_friction.push(joint.friction.max(0.0));
         }
         Tree {
             bodies,
             coordinate_names,
             effort_limits,
+            position_limits,
+            joint_damping,
+            joint_friction,
             body_of_link,
             joint_coordinate,
         }
@@ -383,6 +416,18 @@ impl Model {
             }
         }
         map
+    }
+
+    /// The generalized force with which joint `i`'s `<dynamics>` resists its rate `v`:
+    /// `d v + f tanh(v / ε)` ([`FRICTION_VELOCITY`] ε), to be subtracted from the applied force.
+    #[inline]
+    pub fn joint_resistance(&self, i: usize, v: f64) -> f64 {
+        self.joint_damping[i] * v + self.joint_friction[i] * (v / FRICTION_VELOCITY).tanh()
+    }
+
+    /// Whether any joint has `<dynamics>` damping or friction.
+    pub fn has_joint_resistance(&self) -> bool {
+        self.joint_damping.iter().chain(&self.joint_friction).any(|&x| x > 0.0)
     }
 
     /// Number of generalized coordinates (= velocities).

@@ -140,7 +140,9 @@ impl ReducedData {
 }
 
 /// The reduced dynamics at `(q, ν)`: `reduced.mass_matrix = Sᵀ M S` and
-/// `reduced.bias = Sᵀ (M S' ν + h(q, S ν))`, so that `mass_matrix ν' + bias = Sᵀ τ`.
+/// `reduced.bias = Sᵀ (M S' ν + h(q, S ν) + r(S ν))`, so that `mass_matrix ν' + bias = Sᵀ τ`,
+/// where `r_i = d_i v_i + f_i tanh(v_i/ε)` is the joints' `<dynamics>` resistance
+/// ([`Model::joint_resistance`]; zero for joints without it).
 /// `M S' ν + h` is one RNEA call with `v = S ν` and `a = S' ν`; the products with `S` use its
 /// sparsity (a few non-zeros per column).
 pub fn reduced_dynamics(
@@ -179,8 +181,12 @@ pub fn reduced_dynamics(
         }
     }
     let h = placements.rnea(&reduced.velocity, &reduced.basis_rate, true);
+    let v = &reduced.velocity;
     for (a, col) in columns.iter().enumerate() {
-        reduced.bias[a] = col.iter().map(|&(i, si)| si * h[i]).sum();
+        reduced.bias[a] = col
+            .iter()
+            .map(|&(i, si)| si * (h[i] + model.joint_resistance(i, v[i])))
+            .sum();
     }
 }
 

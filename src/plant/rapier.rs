@@ -22,6 +22,15 @@
 //!   crept sideways by ω × 0.35 m/s while its wheels showed no slip (0.24 m after 0.76 rad of turn
 //!   in place). With the frame at the centre of mass the two velocities coincide; sensing converts
 //!   back to the URDF root frame. `tests/rapier_plant.rs` pins it.
+//! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits;
+//!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
+//!   force-based velocity motor towards zero whose force is capped at the friction (exact
+//!   Coulomb friction with stiction). **Mimic joints** are coupled by a stiff spring–damper
+//!   between the follower and its master, `τ = −k e − c e'`, `e = q − (m q_master + o)`, with the
+//!   reaction `−m τ` on the master (power-consistent), `k = M_ii ω²`, `c = 2 M_ii ω`,
+//!   `ω = 0.2 / dt`: critically damped, explicit and stable (ω dt < 1).
+//! - Collision meshes of casters (and of a base whose mesh reaches the ground) are convex hulls
+//!   of their STL vertices.
 //! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
 //!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
 
@@ -139,6 +148,10 @@ impl RapierSettings {
     }
 }
 
+/// Joint rate at which the friction motor of a joint with `<dynamics friction>` reaches its
+/// cap (rad/s or m/s): far below any rate of interest, so the cap is Coulomb friction.
+pub const FRICTION_MOTOR_VELOCITY: f64 = 1e-4;
+
 /// Contact-point speed above which a wheel counts as sliding, m/s.
 pub const SLIDING_SPEED: f64 = 1e-3;
 
@@ -173,6 +186,23 @@ pub struct Rapier {
     friction: f64,
     yaw: f64,
     signals: Vec<f64>,
+    mimics: Vec<MimicCoupling>,
+    /// Coordinates and velocities after the last step (for the mimic couplings).
+    last_state: (DVector<f64>, DVector<f64>),
+}
+
+/// Ratio ω dt of a mimic coupling's natural frequency to the step rate.
+pub const MIMIC_COUPLING_RATIO: f64 = 0.2;
+
+/// A mimic joint held to its master by a spring–damper.
+#[derive(Clone, Debug)]
+struct MimicCoupling {
+    follower: usize,
+    master: usize,
+    multiplier: f64,
+    offset: f64,
+    stiffness: f64,
+    damping: f64,
 }
 
 fn to_iso(p: &Placement) -> Isometry3<f64> {
@@ -264,6 +294,7 @@ impl Rapier {
         p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
 
         let mut data = Data::new(&model);
+        let mimics = Self::mimic_couplings(&model, &mut data, q0, step);
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
         let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies)?;
         Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0)?;
@@ -291,10 +322,39 @@ impl Rapier {
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
             signals: vec![0.0; 8],
+            mimics,
+            last_state: (DVector::zeros(0), DVector::zeros(0)),
             model,
         };
         plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
+        plant.last_state = plant.state();
         Ok(plant)
+    }
+
+    /// The spring–damper of every mimic joint (a coordinate whose reduced column belongs to
+    /// another coordinate), sized by its diagonal inertia at `q0`.
+    fn mimic_couplings(
+        model: &Model,
+        data: &mut Data,
+        q0: &DVector<f64>,
+        step: f64,
+    ) -> Vec<MimicCoupling> {
+        let m = crate::model::crba(model, data, q0).clone();
+        let omega = MIMIC_COUPLING_RATIO / step;
+        (FIRST_JOINT..model.nv())
+            .filter_map(|i| {
+                let map = model.reduced_map[i - FIRST_JOINT];
+                let master = model.reduced_coordinates[map.column?];
+                (master != i).then(|| MimicCoupling {
+                    follower: i,
+                    master,
+                    multiplier: map.factor,
+                    offset: map.offset,
+                    stiffness: m[(i, i)] * omega * omega,
+                    damping: 2.0 * m[(i, i)] * omega,
+                })
+            })
+            .collect()
     }
 
     /// One dynamic Rapier body per model body from the platform on, at the initial base pose
@@ -351,7 +411,23 @@ impl Rapier {
                 JointModel::Prismatic(a) => (JointAxesMask::LOCKED_PRISMATIC_AXES, a.into_inner()),
             };
             let align = x_to(&axis);
-            let joint = GenericJointBuilder::new(mask)
+            let free_axis = match b.joint {
+                JointModel::Revolute(_) => JointAxis::AngX,
+                JointModel::Prismatic(_) => JointAxis::LinX,
+            };
+            let mut builder = GenericJointBuilder::new(mask);
+            let (lower, upper) = model.position_limits[i];
+            if lower.is_finite() && upper.is_finite() {
+                builder = builder.limits(free_axis, [lower, upper]);
+            }
+            let friction = model.joint_friction[i];
+            if friction > 0.0 {
+                builder = builder
+                    .motor_model(free_axis, MotorModel::ForceBased)
+                    .motor_velocity(free_axis, 0.0, friction / FRICTION_MOTOR_VELOCITY)
+                    .motor_max_force(free_axis, friction);
+            }
+            let joint = builder
                 .local_frame1(to_pose(
                     &frames[parent]
                         .inverse()
@@ -386,7 +462,7 @@ impl Rapier {
         Ok((multibody, links))
     }
 
-    /// Zero damping, no self contacts; the joints displaced to `q0` and the initial root and
+    /// The URDF's damping (zero when it gives none, not Rapier's default), no self contacts; the joints displaced to `q0` and the initial root and
     /// joint velocities from `ν0` (the free root's linear DoFs are its centre of mass's velocity).
     fn set_initial_state(
         world: &mut PhysicsWorld,
@@ -405,17 +481,19 @@ impl Rapier {
             .get_multibody_mut(multibody)
             .ok_or_else(|| PlantError::Engine("the robot's multibody is missing".into()))?;
         mb.set_self_contacts_enabled(false);
-        mb.damping_mut().fill(0.0);
         let mut displacement = vec![0.0; mb.ndofs()];
         let mut velocity = vec![0.0; mb.ndofs()];
         let mut v0 = DVector::zeros(model.nv());
         crate::nonholonomic::velocity_from_reduced_into(model, q0, nu0, &mut v0);
+        let mut damping = vec![0.0; mb.ndofs()];
         for i in FIRST_JOINT..model.nv() {
             if let Some(link) = links[i].and_then(|l| mb.link(l)) {
                 displacement[link.assembly_id()] = q0[i];
                 velocity[link.assembly_id()] = v0[i];
+                damping[link.assembly_id()] = model.joint_damping[i];
             }
         }
+        mb.damping_mut().copy_from_slice(&damping);
         mb.apply_displacements(&displacement);
         if mb.root().joint().ndofs() == 6 {
             // v_C = v_O + ω × (p_C − p_O).
@@ -494,15 +572,25 @@ impl Rapier {
             let f = &model.frames[frame];
             let body = f.body.max(PLATFORM_BODY);
             for c in &description.links[caster].collisions {
-                let shape = match c.shape {
-                    Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => {
+                let shape = match &c.shape {
+                    &Shape::Sphere { radius } | &Shape::Cylinder { radius, .. } => {
                         ColliderBuilder::ball(radius)
                     }
-                    Shape::Box { size } => {
+                    &Shape::Box { size } => {
                         ColliderBuilder::cuboid(0.5 * size.x, 0.5 * size.y, 0.5 * size.z)
                     }
-                    Shape::Capsule { radius, length } => {
+                    &Shape::Capsule { radius, length } => {
                         ColliderBuilder::capsule_z(0.5 * length, radius)
+                    }
+                    Shape::Mesh {
+                        points: Ok(points),
+                        ..
+                    } => {
+                        let points: Vec<Vector> = points.iter().map(vec3).collect();
+                        match ColliderBuilder::convex_hull(&points) {
+                            Some(hull) => hull,
+                            None => continue,
+                        }
                     }
                     Shape::Mesh { .. } => continue,
                 };
@@ -601,40 +689,60 @@ impl Rapier {
                 b.reset_torques(false);
             }
         }
-        for (k, &coordinate) in self.model.reduced_coordinates.iter().enumerate() {
-            let tau = self.torques[k];
-            if tau == 0.0 {
-                continue;
-            }
-            let body = &self.model.bodies[coordinate];
-            let (Some(child), Some(parent)) = (
-                self.handles[coordinate],
-                body.parent.and_then(|p| self.handles[p]),
-            ) else {
-                continue;
-            };
-            let Some(child_pose) = self.body_pose(coordinate) else {
-                continue;
-            };
-            match body.joint {
-                JointModel::Revolute(axis) => {
-                    let a = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
-                    if let Some(b) = self.world.bodies.get_mut(child) {
-                        b.add_torque(a, true);
-                    }
-                    if let Some(b) = self.world.bodies.get_mut(parent) {
-                        b.add_torque(-a, true);
-                    }
+        for k in 0..self.torques.len() {
+            let coordinate = self.model.reduced_coordinates[k];
+            self.apply_generalized_force(coordinate, self.torques[k]);
+        }
+        let (q, v) = &self.last_state;
+        let couplings: Vec<(usize, usize, f64, f64)> = self
+            .mimics
+            .iter()
+            .map(|c| {
+                let e = q[c.follower] - (c.multiplier * q[c.master] + c.offset);
+                let e_dot = v[c.follower] - c.multiplier * v[c.master];
+                (c.follower, c.master, c.multiplier, -c.stiffness * e - c.damping * e_dot)
+            })
+            .collect();
+        for (follower, master, multiplier, tau) in couplings {
+            self.apply_generalized_force(follower, tau);
+            self.apply_generalized_force(master, -multiplier * tau);
+        }
+    }
+
+    /// Applies the generalized force `tau` of one joint coordinate as an equal and opposite
+    /// pair of body torques (revolute) or forces (prismatic) on its child and parent links.
+    fn apply_generalized_force(&mut self, coordinate: usize, tau: f64) {
+        if tau == 0.0 {
+            return;
+        }
+        let body = &self.model.bodies[coordinate];
+        let (Some(child), Some(parent)) = (
+            self.handles[coordinate],
+            body.parent.and_then(|p| self.handles[p]),
+        ) else {
+            return;
+        };
+        let Some(child_pose) = self.body_pose(coordinate) else {
+            return;
+        };
+        match body.joint {
+            JointModel::Revolute(axis) => {
+                let a = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
+                if let Some(b) = self.world.bodies.get_mut(child) {
+                    b.add_torque(a, true);
                 }
-                JointModel::Prismatic(axis) => {
-                    let f = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
-                    let point = vec3(&child_pose.translation.vector);
-                    if let Some(b) = self.world.bodies.get_mut(child) {
-                        b.add_force_at_point(f, point, true);
-                    }
-                    if let Some(b) = self.world.bodies.get_mut(parent) {
-                        b.add_force_at_point(-f, point, true);
-                    }
+                if let Some(b) = self.world.bodies.get_mut(parent) {
+                    b.add_torque(-a, true);
+                }
+            }
+            JointModel::Prismatic(axis) => {
+                let f = vec3(&(child_pose.rotation * axis.into_inner())) * tau;
+                let point = vec3(&child_pose.translation.vector);
+                if let Some(b) = self.world.bodies.get_mut(child) {
+                    b.add_force_at_point(f, point, true);
+                }
+                if let Some(b) = self.world.bodies.get_mut(parent) {
+                    b.add_force_at_point(-f, point, true);
                 }
             }
         }
@@ -792,6 +900,7 @@ impl Plant for Rapier {
             });
         }
         self.signals = self.wheel_signals(&q, &v);
+        self.last_state = (q, v);
         Ok(())
     }
     fn end_effector_position(&mut self) -> Option<Vector3<f64>> {

@@ -41,10 +41,10 @@
 //! Casters are frictionless.
 
 use super::{check_length, Plant, PlantError, PlantKind, Sensed};
-use crate::description::Description;
+use crate::description::{Description, Shape};
 use crate::log::{named_values, Signal, SignalKind, SlipDirection};
 use crate::model::{
-    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, Model,
+    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, JointModel, Model,
     FIRST_JOINT, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
@@ -251,6 +251,7 @@ impl Slip {
         settings.check()?;
         let mut data = Data::new(&model);
         let wheels = Self::wheels(&model, &mut data, settings)?;
+        Self::check_tyre_stiffness(&model, &wheels, settings, step)?;
         let casters = Self::casters(setup.description);
         if casters.is_empty() {
             return Err(PlantError::Engine(format!(
@@ -333,23 +334,92 @@ impl Slip {
             .collect()
     }
 
-    /// Each caster's support point in the platform frame: the centre of its lowest collision
-    /// shape at the zero configuration, on the ground.
+    /// Refuses a tyre too stiff for the step: the wheel's spin against its carcass spring is an
+    /// oscillator of `ω = √(k / m_w)` with a damping rate `c / m_w` (`m_w = I_w / r²`, the wheel's
+    /// inertia about its axle seen at the contact), and RK4 is stable only while both times the
+    /// step stay below about 2.5. Light wheels with the report's tyre (made for a 100 kg class
+    /// robot) fail this at 1 ms: the message gives a tyre and a step that pass.
+    fn check_tyre_stiffness(
+        model: &Model,
+        wheels: &[TyreWheel],
+        settings: &SlipSettings,
+        step: f64,
+    ) -> Result<(), PlantError> {
+        const LIMIT: f64 = 2.5;
+        for w in wheels {
+            let body = &model.bodies[w.coordinate];
+            let JointModel::Revolute(axis) = body.joint else {
+                continue;
+            };
+            let inertia = axis.dot(&(body.inertia.rotational * axis.into_inner()));
+            let m_w = inertia / (w.radius * w.radius);
+            if !(m_w > 0.0) {
+                continue;
+            }
+            let k = w.stiffness[0].max(w.stiffness[1]);
+            let c = w.damping[0].max(w.damping[1]);
+            let rate = (k / m_w).sqrt().max(c / m_w);
+            if rate * step > LIMIT {
+                let wheel = &model.coordinate_names[w.coordinate];
+                let scale = (LIMIT / (rate * step)).powi(2);
+                return Err(PlantError::Engine(format!(
+                    "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
+                     spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
+                     of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 needs rate × step \
+                     ≤ {LIMIT}. Give the [slip] table cx and cy below {:.3e} N (or damping_ratio \
+                     lower, or a relaxation_length longer), or a plant_step below {:.3e} s",
+                    settings.cx.max(settings.cy) * scale,
+                    LIMIT / rate
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The support points of the casters in the platform frame, on the ground: the centre of
+    /// each caster's lowest collision shape at the zero configuration, or, for a mesh (a base
+    /// whose mesh holds the casters), every vertex within 2 mm of its lowest point, at least
+    /// 1 cm apart.
     fn casters(description: &Description) -> Vec<Vector3<f64>> {
         let poses = description.zero_poses();
-        description
-            .roles
-            .casters
-            .iter()
-            .filter_map(|&link| {
-                description.links[link]
-                    .collisions
-                    .iter()
-                    .map(|c| poses[link].compose(&c.origin).translation)
-                    .min_by(|a, b| a.z.total_cmp(&b.z))
-            })
-            .map(|p| Vector3::new(p.x, p.y, 0.0))
-            .collect()
+        let mut supports: Vec<Vector3<f64>> = Vec::new();
+        for &link in &description.roles.casters {
+            let lowest = description.links[link]
+                .collisions
+                .iter()
+                .map(|c| poses[link].compose(&c.origin))
+                .min_by(|a, b| a.translation.z.total_cmp(&b.translation.z));
+            let Some(pose) = lowest else {
+                continue;
+            };
+            let mesh_points: Option<Vec<Vector3<f64>>> = description.links[link]
+                .collisions
+                .iter()
+                .find_map(|c| match &c.shape {
+                    Shape::Mesh {
+                        points: Ok(points), ..
+                    } => {
+                        let pose = poses[link].compose(&c.origin);
+                        Some(points.iter().map(|p| pose.transform_point(p)).collect())
+                    }
+                    _ => None,
+                });
+            match mesh_points {
+                Some(points) => {
+                    let low = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+                    for p in points.iter().filter(|p| p.z <= low + 2e-3) {
+                        if supports.iter().all(|s| (s.xy() - p.xy()).norm() >= 1e-2) {
+                            supports.push(Vector3::new(p.x, p.y, 0.0));
+                        }
+                    }
+                }
+                None => {
+                    let p = pose.translation;
+                    supports.push(Vector3::new(p.x, p.y, 0.0));
+                }
+            }
+        }
+        supports
     }
 
     /// `P`: identity on the base rows, each joint row the reduced column that drives it.
@@ -493,10 +563,13 @@ impl Slip {
         let deflection_rates = tyres.iter().map(|t| t.deflection_rate).collect();
         let tyre_power = tyres.iter().map(|t| t.power).sum();
         // Joint torques on the reduced coordinates and the dynamics in the free rates w:
-        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h) + [0; τ]. Without mimic joints P is the identity and
+        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h − r) + [0; τ], r the joints' <dynamics> resistance. Without mimic joints P is the identity and
         // M, h are used as they are.
         let h = crate::model::bias(&self.model, &mut self.data, q, &v);
         let mut rhs = generalized - h;
+        for i in FIRST_JOINT..v.len() {
+            rhs[i] -= self.model.joint_resistance(i, v[i]);
+        }
         let m = crate::model::crba(&self.model, &mut self.data, q);
         let mut m_free = if self.mimic_free {
             m.clone()

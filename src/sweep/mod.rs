@@ -363,6 +363,21 @@ fn scale_gains(controller: &mut ControllerConfig, g: f64) {
             times(k1, g);
             times(k2, g * g);
         }
+        ControllerConfig::TaskSpace {
+            k1,
+            k2,
+            orientation,
+            posture_frequency,
+            ..
+        } => {
+            times(k1, g);
+            times(k2, g * g);
+            if let Some([kp, kd]) = orientation {
+                *kp *= g * g;
+                *kd *= g;
+            }
+            *posture_frequency *= g;
+        }
         ControllerConfig::Interaction {
             kp,
             kd,

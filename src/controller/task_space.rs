@@ -1,0 +1,317 @@
+//! The task-space controller for any arm on the platform: Chapter 3's input-output
+//! linearization (3.33)–(3.41) generalized to any number of reduced coordinates.
+//!
+//! The task is the end-effector position `y` (3 rows) and, when asked, its orientation `R`
+//! (3 more rows), with `[y'; ω] = J_u ν`, `J_u = J S` of the whole robot (wheels and every
+//! joint together, 3×nν or 6×nν). The commanded task acceleration is
+//!
+//! `u = y_d'' − K1 (y' − y_d') − K2 (y − y_d)`,  `u_R = −K_Rd ω − K_Rp log(R R_0ᵀ)`
+//!
+//! (the orientation held at its initial value `R_0`). Redundancy is resolved by the weighted
+//! pseudo-inverse `J⁺ = W⁻¹ J_uᵀ (J_u W⁻¹ J_uᵀ)⁻¹` with a null-space task:
+//!
+//! `ν' = J⁺ (u − J_u' ν) + (1 − J⁺ J_u) ν'_0`,  `τ = M_r ν' + b_r`,
+//!
+//! where `W` is the reduced mass matrix `M_r` (the dynamically consistent inverse: the least
+//! kinetic-energy-weighted acceleration) or the identity, and the null-space acceleration
+//! `ν'_0` holds every joint at its initial posture (`ω_n² (q_0 − q) − 2 ω_n q'`, critically
+//! damped at ω_n), damps the wheels (`−2 ω_n φ'`), and pushes away from position limits within
+//! a margin of their range. Joints the end effector does not depend on (a head, fingers) have
+//! zero columns in `J_u`, so the null-space task alone holds them: a PD servo with gravity
+//! compensation from the nominal model. Torques are saturated at the URDF's effort limits.
+//!
+//! With three reduced coordinates and the position task, `J_u` is square, `J⁺ = J_u⁻¹` and the
+//! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
+//! 1e-9 against [`super::IoLinearization`]).
+
+use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
+use crate::log::{Axis, Signal, SignalKind};
+use crate::model::{frame_accelerations, frame_jacobian, frame_placement, Data, Model};
+use crate::nonholonomic::{reduced_dynamics, ReducedData};
+use crate::plant::Sensed;
+use crate::trajectory::Desired;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use serde::Deserialize;
+
+/// The weighting `W` of the pseudo-inverse.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Weighting {
+    /// `W = M_r`, the reduced mass matrix: the dynamically consistent inverse.
+    #[default]
+    Inertia,
+    /// `W = 1`: the least-squares accelerations.
+    Identity,
+}
+
+/// Gains of the task-space controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskSpaceGains {
+    /// Velocity gain K1 (diagonal), 1/s.
+    pub k1: Vector3<f64>,
+    /// Position gain K2 (diagonal), 1/s².
+    pub k2: Vector3<f64>,
+    /// Track the orientation too (held at its initial value), with these `(K_Rp, K_Rd)`.
+    pub orientation: Option<(f64, f64)>,
+    /// The pseudo-inverse weighting.
+    pub weighting: Weighting,
+    /// Natural frequency ω_n of the null-space posture task, rad/s.
+    pub posture_frequency: f64,
+    /// Fraction of a joint's range next to each limit in which the limit pushes back.
+    pub limit_margin: f64,
+    /// Damping λ of the damped least-squares inverse near singularities (0: stop with an error).
+    pub damping: f64,
+}
+
+impl Default for TaskSpaceGains {
+    /// The report's K1 = 10, K2 = 25 (critically damped at 5 rad/s), position only, inertia
+    /// weighting, posture at 2 rad/s, limits within 10 % of the range, no damping.
+    fn default() -> Self {
+        Self {
+            k1: Vector3::repeat(10.0),
+            k2: Vector3::repeat(25.0),
+            orientation: None,
+            weighting: Weighting::Inertia,
+            posture_frequency: 2.0,
+            limit_margin: 0.1,
+            damping: 0.0,
+        }
+    }
+}
+
+/// The task-space controller with its nominal model.
+pub struct TaskSpace {
+    model: Model,
+    data: Data,
+    reduced: ReducedData,
+    gains: TaskSpaceGains,
+    frame: usize,
+    /// Coordinates and rates of the posture held in the null space (the first sensed state).
+    posture: Option<DVector<f64>>,
+    initial_rotation: Matrix3<f64>,
+    /// Whether each reduced column is a wheel.
+    wheel_column: Vec<bool>,
+    last_u: Vector3<f64>,
+    saturated: f64,
+}
+
+impl TaskSpace {
+    /// A controller on the nominal `model`, which needs an end effector and at least as many
+    /// reduced coordinates as task rows (3, or 6 with orientation).
+    pub fn new(model: Model, gains: TaskSpaceGains) -> Result<Self, ControlError> {
+        let frame = model.end_effector.ok_or_else(|| {
+            ControlError::Unsuitable(format!(
+                "{} has no arm, so no end effector for the task-space controller",
+                model.name
+            ))
+        })?;
+        let rows = if gains.orientation.is_some() { 6 } else { 3 };
+        if model.nu() < rows {
+            return Err(ControlError::Unsuitable(format!(
+                "the task-space controller tracks {rows} end-effector rows but {} has only {} \
+                 reduced coordinates ({}); track the position only",
+                model.name,
+                model.nu(),
+                model.reduced_names.join(", ")
+            )));
+        }
+        for (name, value) in [
+            ("posture_frequency", gains.posture_frequency),
+            ("limit_margin", gains.limit_margin),
+            ("damping", gains.damping),
+        ] {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(ControlError::Unsuitable(format!(
+                    "the task-space controller's {name} must be ≥ 0, not {value}"
+                )));
+            }
+        }
+        let wheel_column = model
+            .reduced_coordinates
+            .iter()
+            .map(|c| model.wheels.iter().any(|w| w.coordinate == *c))
+            .collect();
+        Ok(Self {
+            data: Data::new(&model),
+            reduced: ReducedData::new(&model),
+            model,
+            gains,
+            frame,
+            posture: None,
+            initial_rotation: Matrix3::identity(),
+            wheel_column,
+            last_u: Vector3::zeros(),
+            saturated: 0.0,
+        })
+    }
+
+    /// The null-space acceleration `ν'_0`: posture hold, wheel damping, limit push.
+    fn null_space_task(&self, q: &DVector<f64>, nu: &DVector<f64>, q0: &DVector<f64>) -> DVector<f64> {
+        let wn = self.gains.posture_frequency;
+        let mut a = DVector::zeros(nu.len());
+        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            if self.wheel_column[k] {
+                a[k] = -2.0 * wn * nu[k];
+                continue;
+            }
+            a[k] = wn * wn * (q0[c] - q[c]) - 2.0 * wn * nu[k];
+            let (lower, upper) = self.model.position_limits[c];
+            let margin = self.gains.limit_margin * (upper - lower);
+            if margin > 0.0 && margin.is_finite() {
+                // A spring at 4 ω_n that starts at the edge of the margin.
+                let stiffness = 16.0 * wn * wn;
+                if q[c] < lower + margin {
+                    a[k] += stiffness * (lower + margin - q[c]);
+                } else if q[c] > upper - margin {
+                    a[k] -= stiffness * (q[c] - (upper - margin));
+                }
+            }
+        }
+        a
+    }
+}
+
+/// `log(R)` as a rotation vector (axis times angle), robust near the identity: with
+/// `w = vee(R − Rᵀ)/2 = sin θ · axis` and `cos θ = (tr R − 1)/2`, `θ = atan2(|w|, cos θ)` and the
+/// vector is `θ w / |w|` (`w` itself as θ → 0).
+fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
+    let w = 0.5
+        * Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        );
+    let sin = w.norm();
+    let cos = 0.5 * (r.trace() - 1.0);
+    let angle = sin.atan2(cos);
+    if sin < 1e-12 {
+        w
+    } else {
+        w * (angle / sin)
+    }
+}
+
+impl Controller for TaskSpace {
+    fn control(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        _period: f64,
+    ) -> Result<DVector<f64>, ControlError> {
+        let (q, nu) = (&sensed.q, &sensed.nu);
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        let pose = frame_placement(&self.model, &mut self.data, q, self.frame);
+        if self.posture.is_none() {
+            self.posture = Some(q.clone());
+            self.initial_rotation = pose.rotation;
+        }
+        let rows = if self.gains.orientation.is_some() { 6 } else { 3 };
+        let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
+        // J rows are [linear; angular]: the task takes the first `rows`.
+        let j_u: DMatrix<f64> = j.rows(0, rows) * &self.reduced.basis;
+        let task_rate = &j_u * nu;
+        let (drift_linear, drift_angular) = frame_accelerations(
+            &self.model,
+            &mut self.data,
+            q,
+            &self.reduced.velocity,
+            &self.reduced.basis_rate,
+            self.frame,
+        );
+        let g = &self.gains;
+        let y_dot = Vector3::new(task_rate[0], task_rate[1], task_rate[2]);
+        let e = pose.translation - desired.position;
+        let e_dot = y_dot - desired.velocity;
+        let u = desired.acceleration - g.k1.component_mul(&e_dot) - g.k2.component_mul(&e);
+        self.last_u = u;
+        let mut rhs = DVector::zeros(rows);
+        rhs.rows_mut(0, 3).copy_from(&(u - drift_linear));
+        if let Some((kp, kd)) = g.orientation {
+            let omega = Vector3::new(task_rate[3], task_rate[4], task_rate[5]);
+            let error = rotation_vector(&(pose.rotation * self.initial_rotation.transpose()));
+            let u_r = -kd * omega - kp * error;
+            rhs.rows_mut(3, 3).copy_from(&(u_r - drift_angular));
+        }
+        let configuration_now = || configuration(&self.model.coordinate_names, q);
+        // Conditioning of the task Jacobian.
+        let singular_values = j_u.clone().svd(false, false).singular_values;
+        let sigma = singular_values.min();
+        if !(sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0) && g.damping == 0.0 {
+            return Err(ControlError::Singular {
+                time: sensed.time,
+                which: "end-effector Jacobian J S",
+                sigma,
+                configuration: configuration_now(),
+            });
+        }
+        // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is.
+        let w_inv_jt = match g.weighting {
+            Weighting::Identity => j_u.transpose(),
+            Weighting::Inertia => {
+                let chol = self.reduced.mass_matrix.clone().cholesky().ok_or_else(|| {
+                    ControlError::NotFinite {
+                        time: sensed.time,
+                        what: "reduced mass matrix (not positive definite)",
+                        configuration: configuration_now(),
+                    }
+                })?;
+                chol.solve(&j_u.transpose())
+            }
+        };
+        let mut gram = &j_u * &w_inv_jt;
+        for i in 0..rows {
+            gram[(i, i)] += g.damping * g.damping;
+        }
+        let gram_inv = gram
+            .try_inverse()
+            .ok_or_else(|| ControlError::Singular {
+                time: sensed.time,
+                which: "end-effector Jacobian J S",
+                sigma,
+                configuration: configuration_now(),
+            })?;
+        let pseudo_inverse = &w_inv_jt * gram_inv;
+        let task = &pseudo_inverse * rhs;
+        let posture = self.posture.clone().unwrap_or_else(|| q.clone());
+        let null = self.null_space_task(q, nu, &posture);
+        let projected = &null - &pseudo_inverse * (&j_u * &null);
+        let nu_dot = task + projected;
+        let mut tau = &self.reduced.mass_matrix * nu_dot + &self.reduced.bias;
+        if tau.iter().any(|t| !t.is_finite()) {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque",
+                configuration: configuration_now(),
+            });
+        }
+        self.saturated = 0.0;
+        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            let limit = self.model.effort_limits[c];
+            if tau[k].abs() > limit {
+                tau[k] = tau[k].clamp(-limit, limit);
+                self.saturated += 1.0;
+            }
+        }
+        Ok(tau)
+    }
+
+    fn signals(&self) -> Vec<Signal> {
+        let mut out: Vec<Signal> = Axis::ALL
+            .iter()
+            .map(|&axis| {
+                Signal::new(
+                    format!("u_{}", axis.name()),
+                    "m/s^2",
+                    SignalKind::Command { axis },
+                )
+            })
+            .collect();
+        out.push(Signal::new("saturated_joints", "1", SignalKind::Internal));
+        out
+    }
+
+    fn signal_values(&self, out: &mut Vec<f64>) {
+        out.extend(self.last_u.iter());
+        out.push(self.saturated);
+    }
+}
