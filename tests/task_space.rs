@@ -30,7 +30,11 @@ fn sensed(model: &Model, rng: &mut Rng) -> Sensed {
 
 fn desired(rng: &mut Rng) -> Desired {
     Desired {
-        position: Vector3::new(rng.uniform(0.5, 1.5), rng.uniform(-0.5, 0.5), rng.uniform(0.3, 0.8)),
+        position: Vector3::new(
+            rng.uniform(0.5, 1.5),
+            rng.uniform(-0.5, 0.5),
+            rng.uniform(0.3, 0.8),
+        ),
         velocity: Vector3::new(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), 0.0),
         acceleration: Vector3::new(rng.uniform(-0.1, 0.1), 0.0, rng.uniform(-0.1, 0.1)),
     }
@@ -46,13 +50,17 @@ fn on_the_chapter3_robot_it_is_the_reports_law_to_1e_9() {
         for _ in 0..200 {
             let s = sensed(&model, &mut rng);
             let goal = desired(&mut rng);
-            let mut report = IoLinearization::new(model.clone(), IoLinearizationGains::default()).unwrap();
+            let mut report =
+                IoLinearization::new(model.clone(), IoLinearizationGains::default()).unwrap();
             let gains = TaskSpaceGains {
                 weighting,
                 ..TaskSpaceGains::default()
             };
             let mut general = TaskSpace::new(model.clone(), gains).unwrap();
-            let (a, b) = (report.control(&s, &goal, 1e-3), general.control(&s, &goal, 1e-3));
+            let (a, b) = (
+                report.control(&s, &goal, 1e-3),
+                general.control(&s, &goal, 1e-3),
+            );
             assert_eq!(a.is_ok(), b.is_ok(), "both refuse the same singular states");
             let (Ok(a), Ok(b)) = (a, b) else {
                 continue;
@@ -75,7 +83,10 @@ fn check_exact_task(file: &str, orientation: bool) {
     let d = Description::from_urdf_file(file).unwrap();
     let mut model = Model::new(&d);
     // No saturation here: random states ask torques beyond the URDF's effort limits.
-    model.effort_limits.iter_mut().for_each(|l| *l = f64::INFINITY);
+    model
+        .effort_limits
+        .iter_mut()
+        .for_each(|l| *l = f64::INFINITY);
     let frame = model.end_effector.unwrap();
     let mut rng = Rng::new(7);
     let mut data = Data::new(&model);
@@ -93,7 +104,12 @@ fn check_exact_task(file: &str, orientation: bool) {
             continue;
         };
         reduced_dynamics(&model, &mut data, &mut reduced, &s.q, &s.nu);
-        let nu_dot = reduced.mass_matrix.clone().lu().solve(&(tau - &reduced.bias)).unwrap();
+        let nu_dot = reduced
+            .mass_matrix
+            .clone()
+            .lu()
+            .solve(&(tau - &reduced.bias))
+            .unwrap();
         let j = frame_jacobian(&model, &mut data, &s.q, frame).clone() * &reduced.basis;
         let (drift, drift_angular) = frame_accelerations(
             &model,
@@ -111,14 +127,20 @@ fn check_exact_task(file: &str, orientation: bool) {
                 - 10.0 * (rate[a] - goal.velocity[a])
                 - 25.0 * (y[a] - goal.position[a]);
             let got = achieved[a] + drift[a];
-            assert!((got - u).abs() < 1e-7 * u.abs().max(1.0), "{file}: axis {a}: {got} vs {u}");
+            assert!(
+                (got - u).abs() < 1e-7 * u.abs().max(1.0),
+                "{file}: axis {a}: {got} vs {u}"
+            );
         }
         if orientation {
             // The orientation is held at the first sensed one, so u_R = −K_Rd ω.
             for a in 0..3 {
                 let u = -10.0 * rate[3 + a];
                 let got = achieved[3 + a] + drift_angular[a];
-                assert!((got - u).abs() < 1e-7 * u.abs().max(1.0), "{file}: ω axis {a}: {got} vs {u}");
+                assert!(
+                    (got - u).abs() < 1e-7 * u.abs().max(1.0),
+                    "{file}: ω axis {a}: {got} vs {u}"
+                );
             }
         }
         checked += 1;
@@ -145,6 +167,9 @@ fn too_few_coordinates_for_orientation_is_refused() {
         orientation: Some((25.0, 10.0)),
         ..TaskSpaceGains::default()
     };
-    let err = TaskSpace::new(Model::new(&d), gains).err().unwrap().to_string();
+    let err = TaskSpace::new(Model::new(&d), gains)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("tracks 6 end-effector rows"), "{err}");
 }

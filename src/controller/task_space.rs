@@ -146,7 +146,12 @@ impl TaskSpace {
     }
 
     /// The null-space acceleration `ν'_0`: posture hold, wheel damping, limit push.
-    fn null_space_task(&self, q: &DVector<f64>, nu: &DVector<f64>, q0: &DVector<f64>) -> DVector<f64> {
+    fn null_space_task(
+        &self,
+        q: &DVector<f64>,
+        nu: &DVector<f64>,
+        q0: &DVector<f64>,
+    ) -> DVector<f64> {
         let wn = self.gains.posture_frequency;
         let mut a = DVector::zeros(nu.len());
         for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
@@ -205,7 +210,11 @@ impl Controller for TaskSpace {
             self.posture = Some(q.clone());
             self.initial_rotation = pose.rotation;
         }
-        let rows = if self.gains.orientation.is_some() { 6 } else { 3 };
+        let rows = if self.gains.orientation.is_some() {
+            6
+        } else {
+            3
+        };
         let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
         // J rows are [linear; angular]: the task takes the first `rows`.
         let j_u: DMatrix<f64> = j.rows(0, rows) * &self.reduced.basis;
@@ -262,14 +271,12 @@ impl Controller for TaskSpace {
         for i in 0..rows {
             gram[(i, i)] += g.damping * g.damping;
         }
-        let gram_inv = gram
-            .try_inverse()
-            .ok_or_else(|| ControlError::Singular {
-                time: sensed.time,
-                which: "end-effector Jacobian J S",
-                sigma,
-                configuration: configuration_now(),
-            })?;
+        let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
+            time: sensed.time,
+            which: "end-effector Jacobian J S",
+            sigma,
+            configuration: configuration_now(),
+        })?;
         let pseudo_inverse = &w_inv_jt * gram_inv;
         let task = &pseudo_inverse * rhs;
         let posture = self.posture.clone().unwrap_or_else(|| q.clone());

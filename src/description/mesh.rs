@@ -51,7 +51,10 @@ fn find_package_below(folder: &Path, name: &str, depth: usize) -> Option<PathBuf
         .collect();
     children.sort();
     if depth == PACKAGE_SEARCH_DEPTH {
-        if let Some(named) = children.iter().find(|c| c.file_name().is_some_and(|f| f == name)) {
+        if let Some(named) = children
+            .iter()
+            .find(|c| c.file_name().is_some_and(|f| f == name))
+        {
             return Some(named.clone());
         }
     }
@@ -309,6 +312,9 @@ mod tests {
             &PackagePaths::default(),
         )
         .unwrap_err();
-        assert!(no_file.contains("has no file meshes/wheel.stl"), "{no_file}");
+        assert!(
+            no_file.contains("has no file meshes/wheel.stl"),
+            "{no_file}"
+        );
     }
 }

@@ -183,12 +183,7 @@ impl RoleTable {
                     .package_path
                     .iter()
                     .flatten()
-                    .map(|f| {
-                        Path::new(origin)
-                            .parent()
-                            .unwrap_or(Path::new("."))
-                            .join(f)
-                    })
+                    .map(|f| Path::new(origin).parent().unwrap_or(Path::new(".")).join(f))
                     .collect(),
             },
         }
@@ -412,7 +407,8 @@ fn wheel_shape(
                     points: Ok(points),
                     ..
                 } => {
-                    let (mut radius, mut low, mut high) = (0.0_f64, f64::INFINITY, f64::NEG_INFINITY);
+                    let (mut radius, mut low, mut high) =
+                        (0.0_f64, f64::INFINITY, f64::NEG_INFINITY);
                     for p in points.iter() {
                         let r = pose.transform_point(p) - axis_point;
                         let along = a.dot(&r);
@@ -515,12 +511,14 @@ fn wheel_candidate(
             (Some(r), Some((_, c, _))) => (r, c, "named".to_string()),
             (Some(r), None) => (r, pose.translation, "named".to_string()),
             (None, Some(found)) => found,
-            (None, None) => return Err(format!(
+            (None, None) => {
+                return Err(format!(
                 "its link has no sphere collision, no cylinder collision along the joint axis and \
                  no readable STL mesh from which to take the radius{}; name the wheel_radius role \
                  (in the sidecar file, in a scenario's [robot.roles] or on the command line)",
                 mesh_problems(d, joint)
-            )),
+            ))
+            }
         };
     if !(radius > 0.0 && radius.is_finite()) {
         return Err(format!("its radius {radius} is not positive"));
@@ -648,7 +646,10 @@ pub(super) fn assign(
         .filter(|&j| d.joints[j].mimic.is_some())
         .collect();
     if !mimics.is_empty() {
-        notes.push(format!("mimic joints (follow their master): {}", names(&mimics)));
+        notes.push(format!(
+            "mimic joints (follow their master): {}",
+            names(&mimics)
+        ));
     }
     let wheel = |c: &WheelCandidate| Wheel {
         joint: c.joint,

@@ -431,7 +431,11 @@ fn principal(tensor: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>) {
 /// below zero is raised to it, then a broken triangle inequality `I1 + I2 ≥ I3` is closed by
 /// raising `I1` and `I2` by half the deficit each. Returns the tensor and a note with the
 /// moments before and after.
-pub(super) fn repair_tensor(mass: f64, tensor: &Matrix3<f64>, strict: bool) -> (Matrix3<f64>, String) {
+pub(super) fn repair_tensor(
+    mass: f64,
+    tensor: &Matrix3<f64>,
+    strict: bool,
+) -> (Matrix3<f64>, String) {
     let symmetric = 0.5 * (tensor + tensor.transpose());
     let (before, axes) = principal(&symmetric);
     let floor = (1e-3 * before[2].max(0.0)).max(mass * 1e-6);
@@ -489,7 +493,7 @@ pub(super) fn check_inertias(
             ),
         };
         if inertia.mass <= 0.0 {
-            if !repair || !(total_mass > 0.0) {
+            if !repair || total_mass.is_nan() || total_mass <= 0.0 {
                 return Err(DescriptionError::NonPositiveMass {
                     file: description.source.clone(),
                     link: name,
@@ -498,7 +502,8 @@ pub(super) fn check_inertias(
                 });
             }
             let mass = 1e-4 * total_mass;
-            let bead = RigidInertia::from_com(mass, Vector3::zeros(), Matrix3::identity() * mass * 1e-4);
+            let bead =
+                RigidInertia::from_com(mass, Vector3::zeros(), Matrix3::identity() * mass * 1e-4);
             description.links[owner].inertia = description.links[owner].inertia.add(&bead);
             inertia = inertia.add(&bead);
             notes.push(format!(
@@ -518,7 +523,9 @@ pub(super) fn check_inertias(
                 rotational: fixed - about_com,
             };
             description.links[owner].inertia = description.links[owner].inertia.add(&delta);
-            notes.push(format!("link '{name}' (with the links fixed to it): {note}"));
+            notes.push(format!(
+                "link '{name}' (with the links fixed to it): {note}"
+            ));
         }
     }
     Ok(notes)

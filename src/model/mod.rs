@@ -315,7 +315,8 @@ impl Model {
             coordinate_names.push(joint.name.clone());
             effort_limits.push(joint.effort_limit);
             position_limits.push(match joint.kind {
-                JointKind::Revolute { lower, upper, .. } | JointKind::Prismatic { lower, upper, .. }
+                JointKind::Revolute { lower, upper, .. }
+                | JointKind::Prismatic { lower, upper, .. }
                     if lower < upper =>
                 {
                     (lower, upper)
@@ -427,7 +428,10 @@ impl Model {
 
     /// Whether any joint has `<dynamics>` damping or friction.
     pub fn has_joint_resistance(&self) -> bool {
-        self.joint_damping.iter().chain(&self.joint_friction).any(|&x| x > 0.0)
+        self.joint_damping
+            .iter()
+            .chain(&self.joint_friction)
+            .any(|&x| x > 0.0)
     }
 
     /// Number of generalized coordinates (= velocities).

@@ -583,8 +583,7 @@ impl Rapier {
                         ColliderBuilder::capsule_z(0.5 * length, radius)
                     }
                     Shape::Mesh {
-                        points: Ok(points),
-                        ..
+                        points: Ok(points), ..
                     } => {
                         let points: Vec<Vector> = points.iter().map(vec3).collect();
                         match ColliderBuilder::convex_hull(&points) {
@@ -700,7 +699,12 @@ impl Rapier {
             .map(|c| {
                 let e = q[c.follower] - (c.multiplier * q[c.master] + c.offset);
                 let e_dot = v[c.follower] - c.multiplier * v[c.master];
-                (c.follower, c.master, c.multiplier, -c.stiffness * e - c.damping * e_dot)
+                (
+                    c.follower,
+                    c.master,
+                    c.multiplier,
+                    -c.stiffness * e - c.damping * e_dot,
+                )
             })
             .collect();
         for (follower, master, multiplier, tau) in couplings {

@@ -44,8 +44,8 @@ use super::{check_length, Plant, PlantError, PlantKind, Sensed};
 use crate::description::{Description, Shape};
 use crate::log::{named_values, Signal, SignalKind, SlipDirection};
 use crate::model::{
-    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, JointModel, Model,
-    FIRST_JOINT, PLATFORM_BODY,
+    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, JointModel,
+    Model, FIRST_JOINT, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_from_velocity, velocity_from_reduced_into,
@@ -353,7 +353,7 @@ impl Slip {
             };
             let inertia = axis.dot(&(body.inertia.rotational * axis.into_inner()));
             let m_w = inertia / (w.radius * w.radius);
-            if !(m_w > 0.0) {
+            if m_w.is_nan() || m_w <= 0.0 {
                 continue;
             }
             let k = w.stiffness[0].max(w.stiffness[1]);
