@@ -12,6 +12,7 @@
 //! - [`nonholonomic`]: the rolling constraint, its basis and the reduced dynamics.
 //! - [`report`]: the report's closed-form models, corrected (docs/ERRATA.md).
 //! - [`trajectory`]: desired end-effector trajectories with exact derivatives.
+//! - [`check`]: plausibility checks of a robot description (`mobman check`).
 //! - [`plant`]: plants that integrate the dynamics, and their registry.
 //! - [`controller`]: the report's controllers behind one trait, and their registry.
 //! - [`simulation`]: scenario files, the simulation loop, summaries and output files.
@@ -38,6 +39,7 @@
 // Errors carry the file, element and fix as strings; they are built once, on a cold path.
 #![allow(clippy::result_large_err)]
 
+pub mod check;
 pub mod cli;
 pub mod compare;
 pub mod controller;

@@ -37,6 +37,18 @@ pub enum Command {
         #[command(flatten)]
         roles: RoleArgs,
     },
+    /// A plausibility report before trusting a simulation: inertias against geometry, loads
+    /// at rest, tip-over margins, effort limits against gravity, suspicious <dynamics>.
+    Check {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Roles named on the command line.
+        #[command(flatten)]
+        roles: RoleArgs,
+    },
     /// Print M(q), h(q, v), g(q), S(q) and the reduced dynamics at one state as one JSON object.
     Dynamics {
         /// The URDF file.
@@ -326,6 +338,15 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
 pub fn run(cli: &Cli) -> Result<String, CliError> {
     crate::simulation::interrupt::install_handler().map_err(CliError::Output)?;
     match &cli.command {
+        Command::Check { urdf, json, roles } => {
+            let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
+            let report = crate::check::check(&description);
+            Ok(if *json {
+                serde_json::to_string_pretty(&report).unwrap_or_default()
+            } else {
+                report.text()
+            })
+        }
         Command::Inspect { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let report = inspect(&description);

@@ -180,7 +180,7 @@ pub enum DescriptionError {
     /// No pair of driven wheels was found.
     #[error(
         "{file}: no pair of driven wheels found: {detail}. A driven wheel is a continuous joint on \
-         the platform with a horizontal axis and a cylinder or sphere collision; name the \
+         the platform with a horizontal axis and a cylinder, sphere or STL mesh collision; name the \
          right_wheel and left_wheel roles (in {sidecar}, a scenario's [robot.roles], or on the \
          command line)"
     )]

@@ -412,6 +412,52 @@ impl Description {
         current
     }
 
+    /// The support points of the casters in the root link frame, on the ground: the centre of
+    /// each caster's lowest collision shape at the zero configuration, or, for a mesh (a base
+    /// whose mesh holds the casters), every vertex within 2 mm of its lowest point, at least
+    /// 1 cm apart.
+    pub fn caster_support_points(&self) -> Vec<Vector3<f64>> {
+        let poses = self.zero_poses();
+        let mut supports: Vec<Vector3<f64>> = Vec::new();
+        for &link in &self.roles.casters {
+            let lowest = self.links[link]
+                .collisions
+                .iter()
+                .map(|c| poses[link].compose(&c.origin))
+                .min_by(|a, b| a.translation.z.total_cmp(&b.translation.z));
+            let Some(pose) = lowest else {
+                continue;
+            };
+            let mesh_points: Option<Vec<Vector3<f64>>> = self.links[link]
+                .collisions
+                .iter()
+                .find_map(|c| match &c.shape {
+                    Shape::Mesh {
+                        points: Ok(points), ..
+                    } => {
+                        let pose = poses[link].compose(&c.origin);
+                        Some(points.iter().map(|p| pose.transform_point(p)).collect())
+                    }
+                    _ => None,
+                });
+            match mesh_points {
+                Some(points) => {
+                    let low = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+                    for p in points.iter().filter(|p| p.z <= low + 2e-3) {
+                        if supports.iter().all(|s| (s.xy() - p.xy()).norm() >= 1e-2) {
+                            supports.push(Vector3::new(p.x, p.y, 0.0));
+                        }
+                    }
+                }
+                None => {
+                    let p = pose.translation;
+                    supports.push(Vector3::new(p.x, p.y, 0.0));
+                }
+            }
+        }
+        supports
+    }
+
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
         self.links.iter().map(|l| l.inertia.mass).sum()

@@ -41,7 +41,6 @@
 //! Casters are frictionless.
 
 use super::{check_length, Plant, PlantError, PlantKind, Sensed};
-use crate::description::{Description, Shape};
 use crate::log::{named_values, Signal, SignalKind, SlipDirection};
 use crate::model::{
     forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, JointModel,
@@ -252,7 +251,7 @@ impl Slip {
         let mut data = Data::new(&model);
         let wheels = Self::wheels(&model, &mut data, settings)?;
         Self::check_tyre_stiffness(&model, &wheels, settings, step)?;
-        let casters = Self::casters(setup.description);
+        let casters = setup.description.caster_support_points();
         if casters.is_empty() {
             return Err(PlantError::Engine(format!(
                 "the slip plant needs a support off the axle line to share the normal loads, and \
@@ -374,52 +373,6 @@ impl Slip {
             }
         }
         Ok(())
-    }
-
-    /// The support points of the casters in the platform frame, on the ground: the centre of
-    /// each caster's lowest collision shape at the zero configuration, or, for a mesh (a base
-    /// whose mesh holds the casters), every vertex within 2 mm of its lowest point, at least
-    /// 1 cm apart.
-    fn casters(description: &Description) -> Vec<Vector3<f64>> {
-        let poses = description.zero_poses();
-        let mut supports: Vec<Vector3<f64>> = Vec::new();
-        for &link in &description.roles.casters {
-            let lowest = description.links[link]
-                .collisions
-                .iter()
-                .map(|c| poses[link].compose(&c.origin))
-                .min_by(|a, b| a.translation.z.total_cmp(&b.translation.z));
-            let Some(pose) = lowest else {
-                continue;
-            };
-            let mesh_points: Option<Vec<Vector3<f64>>> = description.links[link]
-                .collisions
-                .iter()
-                .find_map(|c| match &c.shape {
-                    Shape::Mesh {
-                        points: Ok(points), ..
-                    } => {
-                        let pose = poses[link].compose(&c.origin);
-                        Some(points.iter().map(|p| pose.transform_point(p)).collect())
-                    }
-                    _ => None,
-                });
-            match mesh_points {
-                Some(points) => {
-                    let low = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-                    for p in points.iter().filter(|p| p.z <= low + 2e-3) {
-                        if supports.iter().all(|s| (s.xy() - p.xy()).norm() >= 1e-2) {
-                            supports.push(Vector3::new(p.x, p.y, 0.0));
-                        }
-                    }
-                }
-                None => {
-                    let p = pose.translation;
-                    supports.push(Vector3::new(p.x, p.y, 0.0));
-                }
-            }
-        }
-        supports
     }
 
     /// `P`: identity on the base rows, each joint row the reduced column that drives it.
