@@ -540,3 +540,61 @@ fn step_drives_every_plant_open_loop_with_the_outputs_of_a_run() {
         assert!((x - finals[0]).abs() < 1e-3, "{finals:?}");
     }
 }
+
+#[test]
+fn check_reports_loads_margins_and_warnings() {
+    let big = common::urdf("big_mm_description/urdf/big_mm.urdf");
+    let (ok, text, err) = mobman(&["check", &big]);
+    assert!(ok, "{err}");
+    assert!(text.contains("no warnings"), "{text}");
+    let (ok, json, _) = mobman(&["check", &big, "--json"]);
+    assert!(ok);
+    let v: Value = serde_json::from_str(&json).expect("json");
+    let loads = v["loads"].as_array().expect("loads");
+    assert_eq!(
+        loads.len(),
+        4,
+        "two wheels and the base mesh's two caster bumps"
+    );
+    let total: f64 = loads.iter().map(|l| l[1].as_f64().unwrap()).sum();
+    let weight = v["mass"].as_f64().unwrap() * 9.81;
+    assert!(
+        (total - weight).abs() < 1e-6 * weight,
+        "{total} vs {weight}"
+    );
+    assert!(v["tip_over"].as_array().unwrap().len() == 4);
+    // The TurtleBot-style test robot's caster carries an inertia no 5 g part can have.
+    let realistic = common::data("realistic_mm.urdf");
+    let (ok, text, _) = mobman(&["check", &realistic]);
+    assert!(ok);
+    assert!(text.contains("link 'caster_back_link'"), "{text}");
+    assert!(text.contains("no <limit effort>"), "{text}");
+}
+
+#[test]
+fn inspect_notes_what_loading_decided() {
+    let big = common::urdf("big_mm_description/urdf/big_mm.urdf");
+    let (ok, text, err) = mobman(&["inspect", &big]);
+    assert!(ok, "{err}");
+    assert!(text.contains("radius 0.1000 m from its mesh"), "{text}");
+    assert!(text.contains("inertia repaired"), "{text}");
+    // --repair-inertia and --package-path reach the loader.
+    let dir = tempfile::tempdir().unwrap();
+    let lone = dir.path().join("big_mm.urdf");
+    std::fs::copy(&big, &lone).unwrap();
+    let lone = lone.display().to_string();
+    let (ok, _, err) = mobman(&["inspect", &lone]);
+    assert!(!ok && err.contains("--package-path"), "{err}");
+    let packages = common::urdf("");
+    let (ok, _, err) = mobman(&["inspect", &lone, "--package-path", &packages]);
+    assert!(!ok && err.contains("--repair-inertia"), "{err}");
+    let (ok, text, err) = mobman(&[
+        "inspect",
+        &lone,
+        "--package-path",
+        &packages,
+        "--repair-inertia",
+    ]);
+    assert!(ok, "{err}");
+    assert!(text.contains("inertia repaired"), "{text}");
+}

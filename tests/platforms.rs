@@ -255,6 +255,7 @@ fn rapier_couples_the_mimicked_finger_and_honours_limits() {
     };
     let settings = RapierSettings {
         fixed_base: true,
+        joint_limits: true,
         ..RapierSettings::default()
     };
     let mut plant = Rapier::new(&setup, &settings).unwrap();

@@ -322,3 +322,28 @@ impl Controller for TaskSpace {
         out.push(self.saturated);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::rotation_vector;
+    use nalgebra::{Rotation3, Vector3};
+
+    #[test]
+    fn rotation_vectors_are_right_near_the_identity_and_far_from_it() {
+        for v in [
+            Vector3::new(1e-9, -2e-9, 3e-9),
+            Vector3::new(0.3, -0.2, 0.1),
+            Vector3::new(0.0, 0.0, 3.0),
+        ] {
+            let r = Rotation3::from_scaled_axis(v).into_inner();
+            assert!(
+                (rotation_vector(&r) - v).norm() < 1e-12 * v.norm().max(1.0),
+                "{v}"
+            );
+        }
+        // A matrix a hair off orthogonal near the identity stays finite (acos would not).
+        let mut r = nalgebra::Matrix3::identity();
+        r[(0, 0)] += 1e-15;
+        assert!(rotation_vector(&r).iter().all(|x| x.is_finite()));
+    }
+}

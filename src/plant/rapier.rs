@@ -22,7 +22,8 @@
 //!   crept sideways by ω × 0.35 m/s while its wheels showed no slip (0.24 m after 0.76 rad of turn
 //!   in place). With the frame at the centre of mass the two velocities coincide; sensing converts
 //!   back to the URDF root frame. `tests/rapier_plant.rs` pins it.
-//! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits;
+//! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (with
+//!   `joint_limits = true`, see [`RapierSettings::joint_limits`]);
 //!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
 //!   force-based velocity motor towards zero whose force is capped at the friction (exact
 //!   Coulomb friction with stiction). **Mimic joints** are coupled by a stiff spring–damper
@@ -65,6 +66,11 @@ pub struct RapierSettings {
     pub friction_model: FrictionModel,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
+    /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default: with the
+    /// report robot's arm limits as constraints (never reached), Rapier's single-iteration
+    /// solver measured a sliding friction of 0.36 instead of μ = 0.2 in the traction test, so
+    /// the report's fidelity numbers are taken without them; the shipped platforms turn it on.
+    pub joint_limits: bool,
 }
 
 impl Default for RapierSettings {
@@ -78,6 +84,7 @@ impl Default for RapierSettings {
             contact_damping_ratio: 10.0,
             friction_model: FrictionModel::Coulomb,
             fixed_base: false,
+            joint_limits: false,
         }
     }
 }
@@ -296,7 +303,8 @@ impl Rapier {
         let mut data = Data::new(&model);
         let mimics = Self::mimic_couplings(&model, &mut data, q0, step);
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
-        let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies)?;
+        let (multibody, links) =
+            Self::insert_joints(&mut world, &model, &bodies, settings.joint_limits)?;
         Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0)?;
         let ground = world.insert_collider(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
@@ -401,6 +409,7 @@ impl Rapier {
         world: &mut PhysicsWorld,
         model: &Model,
         bodies: &Bodies,
+        joint_limits: bool,
     ) -> Result<(MultibodyIndex, Vec<Option<usize>>), PlantError> {
         let frames = &bodies.frames;
         for i in FIRST_JOINT..model.nv() {
@@ -417,7 +426,7 @@ impl Rapier {
             };
             let mut builder = GenericJointBuilder::new(mask);
             let (lower, upper) = model.position_limits[i];
-            if lower.is_finite() && upper.is_finite() {
+            if joint_limits && lower.is_finite() && upper.is_finite() {
                 builder = builder.limits(free_axis, [lower, upper]);
             }
             let friction = model.joint_friction[i];
