@@ -356,11 +356,14 @@ fn the_twist_controller_drives_any_robot_on_every_plant() {
             "joints = { arm_yaw = 0.0, arm_shoulder = 0.6154797086703874, arm_elbow = -1.2309594173407747 }",
             "joints = { joint2 = 0.3, joint3 = -0.4 }",
         )
-        .replace("v = 0.2", "v = 0.1");
+        .replace("v = 0.2", "v = 0.1")
+        // A tyre for this robot: the report's (C = 40034 N, made for its 112 kg robot) is too
+        // stiff for these 21 g cm² wheels at a 1 ms step and the slip plant refuses it.
+        + "\n[slip]\ncx = 15.0\ncy = 15.0\n";
     let realistic_path = dir.path().join("realistic.toml");
     std::fs::write(&realistic_path, realistic).expect("write");
-    // The tolerance off the ideal plant: the report's tyre (C = 40034 N, made for its 112 kg
-    // robot) creeps by a few per cent under the 2 kg robot in the turn. The Rapier plant is left
+    // The tolerance off the ideal plant: the soft tyre creeps by a few per cent under the 2 kg
+    // robot in the turn. The Rapier plant is left
     // out for that robot: a wheel of it loses its load in the turn there (README, known limits).
     for (path, speed, plants, off_ideal) in [
         (
