@@ -218,3 +218,44 @@ fn total_mass_and_com_match_the_description() {
     let m = model("report_ch4.urdf", 9.81);
     assert!((m.total_mass() - (90.0 + 10.0 + 12.0)).abs() < 1e-12);
 }
+
+#[test]
+fn the_parameter_regressors_equal_the_general_model() {
+    use mobman::model::regressor::{model_parameters, rnea_regressor, slotine_li_regressor};
+    let mut rng = Rng::new(11);
+    let mut all = models();
+    for file in ["mini_mm.urdf", "big_mm_description/urdf/big_mm.urdf"] {
+        all.push(Model::new(
+            &Description::from_urdf_file(common::urdf(file)).expect("loads"),
+        ));
+    }
+    for model in all {
+        let mut data = Data::new(&model);
+        let pi = model_parameters(&model);
+        for _ in 0..20 {
+            let (q, v) = random_state(&model, &mut rng);
+            let (v_r, a_r) = random_state(&model, &mut rng);
+            // Y(q, v, a) π is RNEA.
+            let y = rnea_regressor(&model, &mut data, &q, &v, &a_r, true);
+            let tau = rnea(&model, &mut data, &q, &v, &a_r).clone();
+            let s = scale_of(tau.iter(), 1.0);
+            assert!(
+                (&y * &pi - &tau).amax() < 1e-10 * s,
+                "{}: RNEA regressor",
+                model.name
+            );
+            // Y_SL π = M a_r + C(q, v) v_r + g with the Christoffel C.
+            let y = slotine_li_regressor(&model, &mut data, &q, &v, &v_r, &a_r);
+            let m = crba(&model, &mut data, &q).clone();
+            let c = coriolis_matrix(&model, &mut data, &q, &v).clone();
+            let g = gravity(&model, &mut data, &q).clone();
+            let expected = &m * &a_r + &c * &v_r + g;
+            let s = scale_of(expected.iter(), 1.0);
+            assert!(
+                (&y * &pi - &expected).amax() < 1e-10 * s,
+                "{}: Slotine–Li regressor",
+                model.name
+            );
+        }
+    }
+}

@@ -177,7 +177,7 @@ fn scenario(name: &str, duration: f64) -> (tempfile::TempDir, Scenario) {
 }
 
 #[test]
-fn task_space_control_tracks_on_every_plant() {
+fn task_space_and_interaction_control_track_on_every_plant() {
     // (scenario, plant, largest rms end-effector error in m over 3 s)
     for (name, plant, bound) in [
         ("mini_reach", PlantKind::Analytic, 2e-3),
@@ -186,6 +186,13 @@ fn task_space_control_tracks_on_every_plant() {
         ("big_reach", PlantKind::Analytic, 6e-3),
         ("big_reach", PlantKind::Slip, 6e-3),
         ("big_reach", PlantKind::Rapier, 3e-2),
+        // Chapter 4's interaction controller with the chain arm law (adaptive, 25 % low start).
+        ("mini_interaction", PlantKind::Analytic, 1e-3),
+        ("mini_interaction", PlantKind::Slip, 1e-3),
+        ("mini_interaction", PlantKind::Rapier, 1e-3),
+        ("big_interaction", PlantKind::Analytic, 6e-3),
+        ("big_interaction", PlantKind::Slip, 6e-3),
+        ("big_interaction", PlantKind::Rapier, 6e-3),
     ] {
         let (_dir, s) = scenario(name, 3.0);
         let outcome = s.run(plant, false).unwrap();
@@ -195,6 +202,7 @@ fn task_space_control_tracks_on_every_plant() {
             "{name} on {plant:?}: {:?}",
             summary.failure
         );
+        println!("{name} on {plant:?}: rms error {:.3e} m", summary.rms_error);
         assert!(
             summary.rms_error < bound,
             "{name} on {plant:?}: rms error {} m",

@@ -1,8 +1,9 @@
 //! The controller registry: a scenario's `[controller]` table and the constructor of each kind.
 
 use super::{
-    ControlError, Controller, Interaction, InteractionGains, IoLinearization, IoLinearizationGains,
-    PlatformLaw, TaskSpace, TaskSpaceGains, Twist, TwistCommand, TwistGains, Weighting,
+    ArmLawKind, ChainGains, ControlError, Controller, Interaction, InteractionGains,
+    IoLinearization, IoLinearizationGains, PlatformLaw, TaskSpace, TaskSpaceGains, Twist,
+    TwistCommand, TwistGains, Weighting,
 };
 use crate::model::Model;
 use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
@@ -62,6 +63,23 @@ impl PlatformLawKind {
 
 fn default_traction_gain() -> f64 {
     20.0
+}
+
+fn default_report_gamma() -> [f64; 8] {
+    let g = InteractionGains::default().gamma;
+    std::array::from_fn(|i| g[i])
+}
+
+fn default_chain_gamma() -> [f64; 3] {
+    ChainGains::default().gamma
+}
+
+fn default_chain_weighting() -> Weighting {
+    ChainGains::default().weighting
+}
+
+fn default_hold_frequency() -> f64 {
+    ChainGains::default().hold_frequency
 }
 
 fn default_task_posture_frequency() -> f64 {
@@ -132,9 +150,11 @@ pub enum ControllerConfig {
         kd: [f64; 2],
         /// Λ (diagonal).
         lambda: [f64; 3],
-        /// Arm K_D (diagonal).
-        kd_arm: [f64; 3],
-        /// Γ for the report's eight parameters.
+        /// Arm K_D (diagonal): three values for the report's arm law, one per arm joint (or one
+        /// for all) for the chain law.
+        kd_arm: Vec<f64>,
+        /// Γ for the report's eight parameters (default: the report's).
+        #[serde(default = "default_report_gamma")]
         gamma: [f64; 8],
         /// Γ for the two axial-inertia parameters (default 0: not adapted).
         #[serde(default)]
@@ -167,6 +187,25 @@ pub enum ControllerConfig {
         /// k of the traction loop, 1/s (default 20).
         #[serde(default = "default_traction_gain")]
         traction_gain: f64,
+        /// `auto` (the report's law for a yaw–pitch–pitch arm, the chain law otherwise),
+        /// `report` or `chain`.
+        #[serde(default)]
+        arm_law: ArmLawKind,
+        /// Chain law: Γ of each body's mass, first moment and rotational inertia.
+        #[serde(default = "default_chain_gamma")]
+        gamma_chain: [f64; 3],
+        /// Chain law: the links whose parameters adapt (default: every one the arm carries).
+        #[serde(default)]
+        adapt_links: Option<Vec<String>>,
+        /// Chain law: `identity` (default) or `inertia` weighting of a redundant arm.
+        #[serde(default = "default_chain_weighting")]
+        weighting: Weighting,
+        /// Chain law: null-space posture rate of a redundant arm, 1/s (default 2).
+        #[serde(default = "default_task_posture_frequency")]
+        posture_frequency: f64,
+        /// Natural frequency of the PD holding joints outside the law (head, fingers), rad/s.
+        #[serde(default = "default_hold_frequency")]
+        hold_frequency: f64,
     },
 }
 
@@ -244,7 +283,26 @@ impl ControllerConfig {
                 sliding_gain,
                 sliding_boundary,
                 traction_gain,
+                arm_law,
+                gamma_chain,
+                adapt_links,
+                weighting,
+                posture_frequency,
+                hold_frequency,
             } => {
+                let chain = ChainGains {
+                    kd: kd_arm.clone(),
+                    gamma: *gamma_chain,
+                    adapt_links: adapt_links.clone(),
+                    weighting: *weighting,
+                    posture_frequency: *posture_frequency,
+                    hold_frequency: *hold_frequency,
+                };
+                let kd_report = match kd_arm.as_slice() {
+                    [a, b, c] => Vector3::new(*a, *b, *c),
+                    [a] => Vector3::repeat(*a),
+                    _ => Vector3::repeat(f64::NAN),
+                };
                 let mut g = [0.0; PARAMETER_COUNT];
                 g[..8].copy_from_slice(gamma);
                 g[8..].copy_from_slice(gamma_axial);
@@ -254,7 +312,7 @@ impl ControllerConfig {
                         kp: Vector2::from(*kp),
                         kd: Vector2::from(*kd),
                         lambda: Vector3::from(*lambda),
-                        kd_arm: Vector3::from(*kd_arm),
+                        kd_arm: kd_report,
                         gamma: ArmParameters::from_column_slice(&g),
                         sigma0: *sigma0,
                         a0: *a0,
@@ -273,6 +331,8 @@ impl ControllerConfig {
                                 gain: *traction_gain,
                             },
                         },
+                        arm_law: *arm_law,
+                        chain,
                     },
                 )?)
             }

@@ -22,6 +22,9 @@
 //! The arm must be yaw–pitch–pitch like the report's (first axis vertical, the other two
 //! horizontal and parallel, the links perpendicular to them); either direction of each axis works.
 
+use super::chain::{
+    chain_kinematics, desired_in_platform, ChainArm, ChainGains, Geometry, PlatformTarget,
+};
 #[cfg(doc)]
 use super::solve_square;
 use super::{configuration, ControlError, Controller};
@@ -34,7 +37,6 @@ use crate::nonholonomic::{
 };
 use crate::plant::Sensed;
 use crate::report::chapter4::{Arm, ArmParameters, Regressor};
-use crate::spatial::Placement;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix2, Matrix3, Vector2, Vector3};
 
@@ -70,6 +72,24 @@ pub struct InteractionGains {
     pub damping: f64,
     /// The platform's law: the report's PD, or the slip-robust sliding-mode law.
     pub platform: PlatformLaw,
+    /// Which arm law: the report's closed form for a yaw–pitch–pitch arm, or the model's
+    /// regressor for any chain ([`ArmLawKind::Auto`]: the report's where it applies).
+    pub arm_law: ArmLawKind,
+    /// Gains of the arm law for any chain.
+    pub chain: ChainGains,
+}
+
+/// Which arm law the interaction controller uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmLawKind {
+    /// The report's law where the arm is yaw–pitch–pitch, the chain law otherwise.
+    #[default]
+    Auto,
+    /// The report's closed-form regressor (4.48), for a yaw–pitch–pitch arm only.
+    Report,
+    /// The general model's Slotine–Li regressor, ten parameters per body the arm carries.
+    Chain,
 }
 
 /// How the platform's look-ahead point is driven to its set point.
@@ -128,6 +148,8 @@ impl Default for InteractionGains {
             look_ahead: None,
             damping: 0.0,
             platform: PlatformLaw::Pd,
+            arm_law: ArmLawKind::Auto,
+            chain: ChainGains::default(),
         }
     }
 }
@@ -143,67 +165,87 @@ pub struct Interaction {
     nu_dot: DVector<f64>,
     gains: InteractionGains,
     frame: usize,
-    arm_coordinates: [usize; 3],
-    arm_columns: [Option<usize>; 3],
-    signs: Vector3<f64>,
+    arm_coordinates: Vec<usize>,
+    arm_columns: Vec<Option<usize>>,
+    /// Reduced columns of the joints in no role of the law (a head, fingers), held by a PD.
+    held_columns: Vec<usize>,
+    arm: ArmLaw,
     axle_mid: Vector3<f64>,
     forward: Vector3<f64>,
     look_ahead: f64,
-    nominal: ArmParameters,
-    estimate: ArmParameters,
-    a0: f64,
     hold_point: Option<Vector2<f64>>,
+    /// The configuration the held joints keep (the first sensed one).
+    posture: Option<DVector<f64>>,
     // Signals of the last step.
-    sigma: f64,
     set_point: Vector2<f64>,
     look_ahead_point: Vector2<f64>,
     arm_error: Vector3<f64>,
 }
 
+/// The arm law in use and its adaptive state.
+enum ArmLaw {
+    Report(ReportArm),
+    Chain(Box<ChainArm>),
+}
+
+/// The report's yaw–pitch–pitch arm: its joint signs against the report's conventions and
+/// the estimate of its parameter vector `a`.
+struct ReportArm {
+    signs: Vector3<f64>,
+    nominal: ArmParameters,
+    estimate: ArmParameters,
+    a0: f64,
+    sigma: f64,
+}
+
 fn unsuitable(model: &Model, why: &str) -> ControlError {
     ControlError::Unsuitable(format!(
-        "the interaction controller needs a yaw–pitch–pitch arm like the report's Chapter 4 robot; \
-         in {}: {why}",
+        "the interaction controller's report arm law needs a yaw–pitch–pitch arm like the \
+         report's Chapter 4 robot (arm_law = \"chain\" takes any arm); in {}: {why}",
         model.name
     ))
 }
 
-impl Interaction {
-    /// A controller on the nominal `model` (its arm parameters give `a`; the estimate starts at
-    /// `estimate_scale · a`).
-    pub fn new(model: Model, gains: InteractionGains) -> Result<Self, ControlError> {
+impl ReportArm {
+    /// The report's arm from the model's geometry at zero, and the optimal-posture reach
+    /// (4.12)–(4.14) from its first joint.
+    fn new(
+        model: &Model,
+        data: &mut Data,
+        frame: usize,
+        gains: &InteractionGains,
+    ) -> Result<(Self, f64), ControlError> {
         if model.arm.len() != 3 {
             return Err(unsuitable(
-                &model,
+                model,
                 &format!("the arm has {} joints", model.arm.len()),
             ));
         }
-        let frame = model
-            .end_effector
-            .ok_or_else(|| unsuitable(&model, "there is no end effector"))?;
-        let arm_coordinates = [model.arm[0], model.arm[1], model.arm[2]];
-        let arm_columns = arm_coordinates.map(|c| model.reduced_column(c));
-        // Geometry at the zero configuration, in the platform (root) frame.
-        let mut data = Data::new(&model);
+        if gains.kd_arm.iter().any(|k| !k.is_finite()) {
+            return Err(unsuitable(
+                model,
+                "kd_arm needs three values (or one for all)",
+            ));
+        }
         let q0 = model.neutral();
-        forward_kinematics(&model, &mut data, &q0);
+        forward_kinematics(model, data, &q0);
         let root = data.world[PLATFORM_BODY];
         let in_root = |i: usize| root.inverse().compose(&data.world[i]);
         let axis_of = |i: usize| match model.bodies[i].joint {
             JointModel::Revolute(a) => Some(in_root(i).rotation * a.into_inner()),
             JointModel::Prismatic(_) => None,
         };
-        let [b1, b2, b3] = arm_coordinates;
+        let [b1, b2, b3] = [model.arm[0], model.arm[1], model.arm[2]];
         let (Some(a1), Some(a2), Some(a3)) = (axis_of(b1), axis_of(b2), axis_of(b3)) else {
-            return Err(unsuitable(&model, "an arm joint is prismatic"));
+            return Err(unsuitable(model, "an arm joint is prismatic"));
         };
         let tolerance = 1e-6;
         if a1.z.abs() < 1.0 - tolerance {
-            return Err(unsuitable(&model, "the first arm joint is not vertical"));
+            return Err(unsuitable(model, "the first arm joint is not vertical"));
         }
         if a2.y.abs() < 1.0 - tolerance || a3.y.abs() < 1.0 - tolerance {
             return Err(unsuitable(
-                &model,
+                model,
                 "the second and third arm joints are not parallel to the axle",
             ));
         }
@@ -220,7 +262,7 @@ impl Interaction {
             |v: &Vector3<f64>| v.y.abs() < tolerance && v.z.abs() < tolerance && v.x > 0.0;
         if !horizontal(&l2_vec) || !horizontal(&l3_vec) {
             return Err(unsuitable(
-                &model,
+                model,
                 "at the zero configuration links 2 and 3 must point forward (+x of the platform) horizontally",
             ));
         }
@@ -249,18 +291,88 @@ impl Interaction {
             gravity: g,
         };
         let nominal = arm.parameters();
-        // Optimal posture (4.12)–(4.14): cos q5 from (4.14), q4 from (4.12), reach ρ = L2 c4 + L3 c45.
-        let (s2, s3) = (l2 * l2 + l3 * l3, l2 * l3);
-        let c5 = (((s2 * s2) + 12.0 * s3 * s3).sqrt() - s2) / (6.0 * s3);
-        let q5 = c5.clamp(-1.0, 1.0).acos();
-        let q4 = (-l3 * q5.sin()).atan2(l2 + l3 * c5);
-        let reach = l2 * q4.cos() + l3 * (q4 + q5).cos();
-        let mid = 0.5 * (model.wheels[0].center + model.wheels[1].center);
-        let forward = model.axle_direction.cross(&Vector3::z());
-        let arm_base_ahead = (in_root(b1).translation - mid).dot(&forward);
-        let look_ahead = gains.look_ahead.unwrap_or(arm_base_ahead + reach);
+        let reach = report_reach(l2, l3);
         let a0 = gains.a0.unwrap_or(2.0 * nominal.norm());
         let estimate = nominal * gains.estimate_scale;
+        Ok((
+            Self {
+                signs,
+                nominal,
+                estimate,
+                a0,
+                sigma: 0.0,
+            },
+            reach,
+        ))
+    }
+}
+
+/// The horizontal reach of the report's optimal posture (4.12)–(4.14): `cos q5` from (4.14),
+/// `q4` from (4.12), `ρ = L2 c4 + L3 c45`.
+pub fn report_reach(l2: f64, l3: f64) -> f64 {
+    let (s2, s3) = (l2 * l2 + l3 * l3, l2 * l3);
+    let c5 = (((s2 * s2) + 12.0 * s3 * s3).sqrt() - s2) / (6.0 * s3);
+    let q5 = c5.clamp(-1.0, 1.0).acos();
+    let q4 = (-l3 * q5.sin()).atan2(l2 + l3 * c5);
+    l2 * q4.cos() + l3 * (q4 + q5).cos()
+}
+
+/// The switching σ-modification (4.29)–(4.30): 0 below `a0`, rising to σ0 at `2 a0`.
+pub(super) fn sigma_modification(norm: f64, a0: f64, sigma0: f64) -> f64 {
+    if norm < a0 {
+        0.0
+    } else if norm < 2.0 * a0 {
+        sigma0 * (norm / a0 - 1.0)
+    } else {
+        sigma0
+    }
+}
+
+impl Interaction {
+    /// A controller on the nominal `model` (its arm parameters give `a`; the estimate starts at
+    /// `estimate_scale · a`).
+    pub fn new(model: Model, gains: InteractionGains) -> Result<Self, ControlError> {
+        let frame = model.end_effector.ok_or_else(|| {
+            ControlError::Unsuitable(format!(
+                "the interaction controller needs an arm; {} has no end effector",
+                model.name
+            ))
+        })?;
+        let arm_coordinates = model.arm.clone();
+        let arm_columns: Vec<Option<usize>> = arm_coordinates
+            .iter()
+            .map(|&c| model.reduced_column(c))
+            .collect();
+        let held_columns = (2..model.nu())
+            .filter(|k| !arm_columns.contains(&Some(*k)))
+            .collect();
+        let mut data = Data::new(&model);
+        let (arm, reach) = match gains.arm_law {
+            ArmLawKind::Report => {
+                let (arm, reach) = ReportArm::new(&model, &mut data, frame, &gains)?;
+                (ArmLaw::Report(arm), reach)
+            }
+            ArmLawKind::Chain => {
+                let (arm, reach) = ChainArm::new(&model, frame, &gains)?;
+                (ArmLaw::Chain(Box::new(arm)), reach)
+            }
+            ArmLawKind::Auto => match ReportArm::new(&model, &mut data, frame, &gains) {
+                Ok((arm, reach)) => (ArmLaw::Report(arm), reach),
+                Err(_) => {
+                    let (arm, reach) = ChainArm::new(&model, frame, &gains)?;
+                    (ArmLaw::Chain(Box::new(arm)), reach)
+                }
+            },
+        };
+        let q0 = model.neutral();
+        forward_kinematics(&model, &mut data, &q0);
+        let root = data.world[PLATFORM_BODY];
+        let first = arm_coordinates[0];
+        let base_in_root = root.inverse().compose(&data.world[first]).translation;
+        let mid = 0.5 * (model.wheels[0].center + model.wheels[1].center);
+        let forward = model.axle_direction.cross(&Vector3::z());
+        let arm_base_ahead = (base_in_root - mid).dot(&forward);
+        let look_ahead = gains.look_ahead.unwrap_or(arm_base_ahead + reach);
         Ok(Self {
             reduced: ReducedData::new(&model),
             acceleration: DVector::zeros(model.nv()),
@@ -270,15 +382,13 @@ impl Interaction {
             frame,
             arm_coordinates,
             arm_columns,
-            signs,
+            held_columns,
+            arm,
             axle_mid: mid,
             forward,
             look_ahead,
-            nominal,
-            estimate,
-            a0,
             hold_point: None,
-            sigma: 0.0,
+            posture: None,
             set_point: Vector2::zeros(),
             look_ahead_point: Vector2::zeros(),
             arm_error: Vector3::zeros(),
@@ -291,47 +401,26 @@ impl Interaction {
         self.look_ahead
     }
 
-    /// The nominal parameter vector `a` (from the controller's model).
-    pub fn nominal_parameters(&self) -> &ArmParameters {
-        &self.nominal
+    /// The nominal parameters (the report's `a`, or ten per body the arm carries).
+    pub fn nominal_parameters(&self) -> &[f64] {
+        match &self.arm {
+            ArmLaw::Report(r) => r.nominal.as_slice(),
+            ArmLaw::Chain(c) => c.nominal().as_slice(),
+        }
     }
 
-    /// The current estimate `â`.
-    pub fn estimate(&self) -> &ArmParameters {
-        &self.estimate
+    /// The current estimate.
+    pub fn estimate(&self) -> &[f64] {
+        match &self.arm {
+            ArmLaw::Report(r) => r.estimate.as_slice(),
+            ArmLaw::Chain(c) => c.estimate().as_slice(),
+        }
     }
-}
 
-/// Arm kinematics: `J_m` and its rate `J_m'` in platform axes (columns: the arm joints), for
-/// the arm moving with `qa_dot` on a platform held still (the arm-base frame of
-/// (4.39)–(4.46)). For revolute joint k with world axis a_k at origin o_k and the tip at p:
-/// column k = a_k × (p − o_k), and its rate a_k' × (p − o_k) + a_k × (p' − o_k'), with
-/// a_k' = ω_(k−1) × a_k, exactly (no differences).
-fn arm_kinematics(geometry: &Geometry, qa_dot: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let rt = geometry.root.rotation.transpose();
-    let (axes, origins, tip) = (&geometry.axes, &geometry.origins, &geometry.ee);
-    // Velocities from the arm joints alone: tip, joint origins, and body angular velocities.
-    let point_velocity = |x: &Vector3<f64>, upto: usize| {
-        (0..upto).fold(Vector3::zeros(), |acc, j| {
-            acc + axes[j].cross(&(x - origins[j])) * qa_dot[j]
-        })
-    };
-    let tip_velocity = point_velocity(tip, 3);
-    let mut j = Matrix3::zeros();
-    let mut j_dot = Matrix3::zeros();
-    let mut omega_parent = Vector3::zeros();
-    for k in 0..3 {
-        let lever = tip - origins[k];
-        let axis_rate = omega_parent.cross(&axes[k]);
-        let origin_velocity = point_velocity(&origins[k], k);
-        j.set_column(k, &(rt * axes[k].cross(&lever)));
-        j_dot.set_column(
-            k,
-            &(rt * (axis_rate.cross(&lever) + axes[k].cross(&(tip_velocity - origin_velocity)))),
-        );
-        omega_parent += axes[k] * qa_dot[k];
+    /// Whether the report's closed-form arm law is in use (else the chain law).
+    pub fn uses_report_arm(&self) -> bool {
+        matches!(self.arm, ArmLaw::Report(_))
     }
-    (j, j_dot)
 }
 
 /// A factored 3 × 3 Jacobian: LU when it is well conditioned (σ_min ≥ [`super::SINGULAR_RATIO`]
@@ -366,49 +455,31 @@ impl Factored3 {
     }
 }
 
-fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
-    let (s, c) = theta.sin_cos();
-    let rt = Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
-    let d = Matrix3::new(-s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0);
-    let dd = Matrix3::new(-c, -s, 0.0, s, -c, 0.0, 0.0, 0.0, 0.0);
-    (rt, d, dd)
-}
-
-/// The robot's geometry at the sensed configuration that both laws need, from one
-/// forward-kinematics pass.
-struct Geometry {
-    /// Pose of the platform (root link) frame in the world.
-    root: Placement,
-    /// World position of the first arm joint (the arm base).
-    arm_base: Vector3<f64>,
-    /// World position of the end effector.
-    ee: Vector3<f64>,
-    /// World axis and origin of each arm joint.
-    axes: [Vector3<f64>; 3],
-    origins: [Vector3<f64>; 3],
-}
-
-/// What the arm law asks: its torques and the reference acceleration `q_r''` of the arm
-/// joints, and the arm Jacobian with the joint rates (the end effector's velocity on the
-/// platform is `R J_m q_a'`).
-struct ArmCommand {
-    torques: Vector3<f64>,
-    qr_ddot: Vector3<f64>,
-    j_m: Matrix3<f64>,
-    qa_dot: Vector3<f64>,
+/// What the arm law asks: the torques and the reference accelerations `q_r''` of the arm
+/// joints, and the end effector's velocity from the arm alone, in platform axes (`J_m q_a'`).
+pub(super) struct ArmCommand {
+    pub(super) torques: DVector<f64>,
+    pub(super) qr_ddot: DVector<f64>,
+    pub(super) ee_velocity: Vector3<f64>,
 }
 
 impl Interaction {
     fn geometry(&mut self, q: &DVector<f64>) -> Geometry {
         let k = kinematics(&self.model, &mut self.data, q);
-        let mut axes = [Vector3::zeros(); 3];
-        let mut origins = [Vector3::zeros(); 3];
-        for (i, &b) in self.arm_coordinates.iter().enumerate() {
-            let axis = match self.model.bodies[b].joint {
-                JointModel::Revolute(a) | JointModel::Prismatic(a) => a.into_inner(),
+        let n = self.arm_coordinates.len();
+        let (mut axes, mut origins, mut prismatic) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
+        for &b in &self.arm_coordinates {
+            let (axis, is_prismatic) = match self.model.bodies[b].joint {
+                JointModel::Revolute(a) => (a.into_inner(), false),
+                JointModel::Prismatic(a) => (a.into_inner(), true),
             };
-            axes[i] = k.body_pose(b).rotation * axis;
-            origins[i] = k.body_pose(b).translation;
+            axes.push(k.body_pose(b).rotation * axis);
+            origins.push(k.body_pose(b).translation);
+            prismatic.push(is_prismatic);
         }
         Geometry {
             root: *k.body_pose(PLATFORM_BODY),
@@ -416,11 +487,10 @@ impl Interaction {
             ee: k.frame_pose(self.frame).translation,
             axes,
             origins,
+            prismatic,
         }
     }
 
-    /// The arm: the desired point in the arm-base frame (4.39)–(4.46), the Slotine–Li law
-    /// (4.31)–(4.37) on the regressor, and the σ-modified adaptation (4.29)–(4.30) over `period`.
     fn arm_law(
         &mut self,
         sensed: &Sensed,
@@ -428,27 +498,45 @@ impl Interaction {
         geometry: &Geometry,
         period: f64,
     ) -> Result<ArmCommand, ControlError> {
+        let target = desired_in_platform(sensed, desired, geometry);
+        match &mut self.arm {
+            ArmLaw::Report(_) => self.report_arm_law(sensed, &target, geometry, period),
+            ArmLaw::Chain(chain) => {
+                let command = chain.law(
+                    &self.model,
+                    &mut self.data,
+                    sensed,
+                    &target,
+                    geometry,
+                    &self.gains,
+                    period,
+                )?;
+                self.arm_error = command.1;
+                Ok(command.0)
+            }
+        }
+    }
+
+    /// The report's arm law: the Slotine–Li law (4.31)–(4.37) on the closed-form regressor
+    /// (4.48), and the σ-modified adaptation (4.29)–(4.30) over `period`.
+    fn report_arm_law(
+        &mut self,
+        sensed: &Sensed,
+        target: &PlatformTarget,
+        geometry: &Geometry,
+        period: f64,
+    ) -> Result<ArmCommand, ControlError> {
+        let ArmLaw::Report(report) = &mut self.arm else {
+            unreachable!("called for the report arm only");
+        };
         let (q, v) = (&sensed.q, &sensed.v);
-        let theta = q[PLATFORM_BODY];
-        let theta_dot = v[PLATFORM_BODY];
-        let root_velocity = Vector3::new(v[0], v[1], 0.0);
-        let spin = Vector3::new(0.0, 0.0, theta_dot);
-        let (rt, drt, ddrt) = yaw_transpose(theta);
-        let arm_base = geometry.arm_base;
-        let base_velocity = root_velocity + spin.cross(&(arm_base - geometry.root.translation));
-        let base_acceleration = spin.cross(&base_velocity);
-        let rel = desired.position - arm_base;
-        let rel_dot = desired.velocity - base_velocity;
-        let rel_ddot = desired.acceleration - base_acceleration;
-        let x_d = rt * rel;
-        let x_d_dot = drt * rel * theta_dot + rt * rel_dot;
-        let x_d_ddot = ddrt * rel * (theta_dot * theta_dot)
-            + drt * rel_dot * (2.0 * theta_dot)
-            + rt * rel_ddot;
-        let x_e = rt * (geometry.ee - arm_base);
+        let (x_d, x_d_dot, x_d_ddot) = (target.position, target.velocity, target.acceleration);
+        let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
         let qa = Vector3::from_fn(|k, _| q[self.arm_coordinates[k]]);
         let qa_dot = Vector3::from_fn(|k, _| v[self.arm_coordinates[k]]);
-        let (j_m, j_m_dot) = arm_kinematics(geometry, &qa_dot);
+        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
+        let j_m = Matrix3::from_iterator(j.iter().copied());
+        let j_m_dot = Matrix3::from_iterator(j_dot.iter().copied());
         let e_m = x_e - x_d;
         let e_m_dot = j_m * qa_dot - x_d_dot;
         let g = &self.gains;
@@ -466,33 +554,25 @@ impl Interaction {
         let qr_ddot = inverse.solve(&(x_r_ddot - j_m_dot * qr_dot));
         let s = qa_dot - qr_dot;
         // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
-        let sg = self.signs;
+        let sg = report.signs;
         let y: Regressor = Arm::regressor_at(
             &qa.component_mul(&sg),
             &qa_dot.component_mul(&sg),
             &qr_dot.component_mul(&sg),
             &qr_ddot.component_mul(&sg),
         );
-        let torques = (y * self.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
+        let torques = (y * report.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
         // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
-        let norm = self.estimate.norm();
-        self.sigma = if norm < self.a0 {
-            0.0
-        } else if norm < 2.0 * self.a0 {
-            g.sigma0 * (norm / self.a0 - 1.0)
-        } else {
-            g.sigma0
-        };
+        report.sigma = sigma_modification(report.estimate.norm(), report.a0, g.sigma0);
         let s_report = s.component_mul(&sg);
-        let rate = -(g.gamma.component_mul(&self.estimate)) * self.sigma
+        let rate = -(g.gamma.component_mul(&report.estimate)) * report.sigma
             - g.gamma.component_mul(&(y.transpose() * s_report));
-        self.estimate += rate * period;
+        report.estimate += rate * period;
         self.arm_error = e_m;
         Ok(ArmCommand {
-            torques,
-            qr_ddot,
-            j_m,
-            qa_dot,
+            torques: DVector::from_column_slice(torques.as_slice()),
+            qr_ddot: DVector::from_column_slice(qr_ddot.as_slice()),
+            ee_velocity: j_m * qa_dot,
         })
     }
 
@@ -534,7 +614,7 @@ impl Interaction {
             let spin = Vector3::new(0.0, 0.0, theta_dot);
             let v = Vector3::new(v[0], v[1], 0.0)
                 + spin.cross(&(ee - root.translation))
-                + root.rotation * (arm.j_m * arm.qa_dot);
+                + root.rotation * arm.ee_velocity;
             Vector2::new(v.x, v.y)
         };
         let hold_point = *self.hold_point.get_or_insert(x_p);
@@ -608,6 +688,14 @@ impl Interaction {
                 nu_dot[*c] = arm.qr_ddot[k];
             }
         }
+        // Joints in no role of the law hold their first sensed position, critically damped at
+        // the chain law's posture frequency, through the same inverse-dynamics pass.
+        let posture = self.posture.get_or_insert_with(|| q.clone());
+        let wn = self.gains.chain.hold_frequency;
+        for &column in &self.held_columns {
+            let c = self.model.reduced_coordinates[column];
+            nu_dot[column] = wn * wn * (posture[c] - q[c]) - 2.0 * wn * nu[column];
+        }
         let r = &mut self.reduced;
         constraint_basis_into(&self.model, q, &mut r.basis);
         velocity_from_reduced_into(&self.model, q, nu, &mut r.velocity);
@@ -619,6 +707,9 @@ impl Interaction {
         let mut tau = DVector::zeros(self.model.nu());
         tau[0] = r.basis.column(0).dot(inverse);
         tau[1] = r.basis.column(1).dot(inverse);
+        for &column in &self.held_columns {
+            tau[column] = r.basis.column(column).dot(inverse);
+        }
         for (k, column) in self.arm_columns.iter().enumerate() {
             if let Some(c) = column {
                 tau[*c] = arm.torques[k];
@@ -641,7 +732,7 @@ impl Controller for Interaction {
         let tau = self.torques(&sensed.q, &sensed.nu, &wheel_acceleration, &arm);
         if tau
             .iter()
-            .chain(self.estimate.iter())
+            .chain(self.estimate().iter())
             .any(|x| !x.is_finite())
         {
             return Err(ControlError::NotFinite {
@@ -677,15 +768,20 @@ impl Controller for Interaction {
             ));
         }
         signals.push(Signal::new("sigma", "1", SignalKind::Internal));
-        for (i, &nominal) in self.nominal.iter().enumerate() {
-            signals.push(Signal::new(
-                format!("a_hat_{}", i + 1),
-                "SI",
-                SignalKind::Estimate {
-                    index: i + 1,
-                    nominal,
-                },
-            ));
+        match &self.arm {
+            ArmLaw::Report(report) => {
+                for (i, &nominal) in report.nominal.iter().enumerate() {
+                    signals.push(Signal::new(
+                        format!("a_hat_{}", i + 1),
+                        "SI",
+                        SignalKind::Estimate {
+                            index: i + 1,
+                            nominal,
+                        },
+                    ));
+                }
+            }
+            ArmLaw::Chain(chain) => signals.extend(chain.signals(&self.model)),
         }
         signals
     }
@@ -699,8 +795,13 @@ impl Controller for Interaction {
             self.arm_error.x,
             self.arm_error.y,
             self.arm_error.z,
-            self.sigma,
         ]);
-        out.extend(self.estimate.iter());
+        match &self.arm {
+            ArmLaw::Report(report) => {
+                out.push(report.sigma);
+                out.extend(report.estimate.iter());
+            }
+            ArmLaw::Chain(chain) => chain.signal_values(out),
+        }
     }
 }

@@ -5,7 +5,8 @@
 //! - [`IoLinearization`]: Chapter 3's input-output linearization of the end effector
 //!   (3.33)–(3.41), for any robot with two wheels and one arm joint.
 //! - [`Interaction`]: Chapter 4's interaction controller, Slotine–Li robust adaptive control of
-//!   a yaw–pitch–pitch arm plus nonlinear PD control of the platform's look-ahead point.
+//!   the arm (the report's closed form for a yaw–pitch–pitch arm, the general model's regressor
+//!   for any chain in `chain.rs`) plus nonlinear PD control of the platform's look-ahead point.
 //! - [`TaskSpace`]: Chapter 3's law for any arm: the end-effector position (and orientation)
 //!   through the whole robot's `J S`, redundancy resolved by a weighted pseudo-inverse with a
 //!   posture and joint-limit task in its null space.
@@ -17,6 +18,7 @@
 //! [`ControllerConfig::build`] in `config.rs`: a new controller is one new file implementing
 //! [`Controller`] plus its variant and constructor there.
 
+mod chain;
 mod config;
 mod interaction;
 mod io_linearization;
@@ -24,8 +26,9 @@ mod replay;
 mod task_space;
 mod twist;
 
+pub use chain::{optimal_reach, ChainArm, ChainGains};
 pub use config::{ControllerConfig, PlatformLawKind};
-pub use interaction::{Interaction, InteractionGains, PlatformLaw};
+pub use interaction::{report_reach, ArmLawKind, Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
 pub use task_space::{TaskSpace, TaskSpaceGains, Weighting};

@@ -11,6 +11,7 @@
 //! revolute z), so every body has exactly one degree of freedom and body `i` carries coordinate `i`.
 
 pub mod algorithms;
+pub mod regressor;
 
 pub use algorithms::*;
 

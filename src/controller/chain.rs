@@ -1,0 +1,502 @@
+//! Chapter 4's arm law for any chain: the interaction controller's Slotine–Li robust adaptive
+//! control (4.31)–(4.37) with the σ-modification (4.29)–(4.30), on the general model's
+//! regressor ([`crate::model::regressor`]) instead of the report's closed form (4.48).
+//!
+//! In the arm-base frame (the platform's axes, origin at the first arm joint), with the desired
+//! point brought there by (4.39)–(4.46) as the report does, `e = x_e − x_d`,
+//! `x_r' = x_d' − Λ e`, `x_r'' = x_d'' − Λ e'` and the arm's position Jacobian `J` (3 × n, the arm
+//! joints on a platform held still) with its rate `J'`:
+//!
+//! `q_r' = J⁺ x_r' + (1 − J⁺J) z'`,  `q_r'' = J⁺ (x_r'' − J' q_r') + (1 − J⁺J) z''`,
+//!
+//! `J⁺ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + λ² 1)⁻¹` (`W` the arm's block of the mass matrix, or 1), with the
+//! posture `z' = −ω_n (q − q_0)`, `z'' = −ω_n q'` in the null space (redundancy resolved as in the
+//! task-space controller); for three joints `J⁺ = J⁻¹` and the law is the report's. Then
+//! `s = q' − q_r'`, `τ = Y(q, q', q_r', q_r'') π̂ − K_D s` and `π̂' = −σ Γ π̂ − Γ Yᵀ s`, where `Y` is the
+//! Slotine–Li regressor of the arm on a still platform, over the ten parameters of every body
+//! the arm carries (or those of the named links; the others stay at their nominal values).
+//!
+//! The look-ahead distance where (4.12)–(4.14) do not apply: the posture that maximizes the
+//! manipulability `w = √det(J Jᵀ)` (4.9), found numerically, and its horizontal reach from the
+//! arm base. On the report's arm it reproduces (4.12)–(4.14) (tested).
+
+use super::interaction::{sigma_modification, ArmCommand, InteractionGains};
+use super::task_space::Weighting;
+use super::{configuration, ControlError, SINGULAR_RATIO};
+use crate::log::{Signal, SignalKind};
+use crate::model::regressor::{model_parameters, slotine_li_regressor, BODY_PARAMETERS};
+use crate::model::{crba, kinematics, Data, JointModel, Model, PLATFORM_BODY};
+use crate::plant::Sensed;
+use crate::spatial::Placement;
+use crate::trajectory::Desired;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// Gains of the arm law for any chain (and of the joints outside it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainGains {
+    /// K_D per arm joint (one value: every joint), N m s.
+    pub kd: Vec<f64>,
+    /// Γ for each body's mass, first moment and rotational inertia (per unit of each).
+    pub gamma: [f64; 3],
+    /// Links whose parameters adapt (`None`: every body the arm carries).
+    pub adapt_links: Option<Vec<String>>,
+    /// The pseudo-inverse weighting of redundant arms.
+    pub weighting: Weighting,
+    /// Null-space posture rate ω_n of redundant arms, 1/s.
+    pub posture_frequency: f64,
+    /// Natural frequency of the PD that holds the joints outside the law (a head, fingers), rad/s.
+    pub hold_frequency: f64,
+}
+
+impl Default for ChainGains {
+    /// K_D = 5 N m s on every joint, Γ = (0.1, 0.01, 0.001), every carried body adapting,
+    /// identity weighting (the arm's own mass block would send the motion into light wrist
+    /// rolls: on `big_interaction` the forearm roll swung 3.9 rad and hit its limit), posture
+    /// at 2 /s, held joints at 5 rad/s.
+    fn default() -> Self {
+        Self {
+            kd: vec![5.0],
+            gamma: [0.1, 0.01, 0.001],
+            adapt_links: None,
+            weighting: Weighting::Identity,
+            posture_frequency: 2.0,
+            hold_frequency: 5.0,
+        }
+    }
+}
+
+/// The robot's geometry at the sensed configuration that both arm laws and the platform law
+/// need, from one forward-kinematics pass.
+pub(super) struct Geometry {
+    /// Pose of the platform (root link) frame in the world.
+    pub(super) root: Placement,
+    /// World position of the first arm joint (the arm base).
+    pub(super) arm_base: Vector3<f64>,
+    /// World position of the end effector.
+    pub(super) ee: Vector3<f64>,
+    /// World axis and origin of each arm joint, and whether it is prismatic.
+    pub(super) axes: Vec<Vector3<f64>>,
+    pub(super) origins: Vec<Vector3<f64>>,
+    pub(super) prismatic: Vec<bool>,
+}
+
+/// The desired point in the arm-base frame, (4.39)–(4.46).
+pub(super) struct PlatformTarget {
+    pub(super) position: Vector3<f64>,
+    pub(super) velocity: Vector3<f64>,
+    pub(super) acceleration: Vector3<f64>,
+    /// `Rᵀ(θ)`: world to platform axes.
+    pub(super) rotation_transpose: Matrix3<f64>,
+}
+
+fn yaw_transpose(theta: f64) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+    let (s, c) = theta.sin_cos();
+    let rt = Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
+    let d = Matrix3::new(-s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0);
+    let dd = Matrix3::new(-c, -s, 0.0, s, -c, 0.0, 0.0, 0.0, 0.0);
+    (rt, d, dd)
+}
+
+/// The desired point, velocity and acceleration in the arm-base frame (4.39)–(4.46). The
+/// platform's accelerations are not sensed: its body-frame twist is held constant.
+pub(super) fn desired_in_platform(
+    sensed: &Sensed,
+    desired: &Desired,
+    geometry: &Geometry,
+) -> PlatformTarget {
+    let (q, v) = (&sensed.q, &sensed.v);
+    let theta = q[PLATFORM_BODY];
+    let theta_dot = v[PLATFORM_BODY];
+    let root_velocity = Vector3::new(v[0], v[1], 0.0);
+    let spin = Vector3::new(0.0, 0.0, theta_dot);
+    let (rt, drt, ddrt) = yaw_transpose(theta);
+    let arm_base = geometry.arm_base;
+    let base_velocity = root_velocity + spin.cross(&(arm_base - geometry.root.translation));
+    let base_acceleration = spin.cross(&base_velocity);
+    let rel = desired.position - arm_base;
+    let rel_dot = desired.velocity - base_velocity;
+    let rel_ddot = desired.acceleration - base_acceleration;
+    PlatformTarget {
+        position: rt * rel,
+        velocity: drt * rel * theta_dot + rt * rel_dot,
+        acceleration: ddrt * rel * (theta_dot * theta_dot)
+            + drt * rel_dot * (2.0 * theta_dot)
+            + rt * rel_ddot,
+        rotation_transpose: rt,
+    }
+}
+
+/// The arm's position Jacobian `J` and its rate `J'` in platform axes (columns: the arm
+/// joints), for the arm moving with `qa_dot` on a platform held still. For a revolute joint k
+/// with world axis a_k at origin o_k and the tip at p: column k = a_k × (p − o_k), rate
+/// a_k' × (p − o_k) + a_k × (p' − o_k'); for a prismatic one a_k and a_k'; a_k' = ω_(k−1) × a_k,
+/// exactly (no differences).
+pub(super) fn chain_kinematics(
+    geometry: &Geometry,
+    qa_dot: &[f64],
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let rt = geometry.root.rotation.transpose();
+    let (axes, origins, tip) = (&geometry.axes, &geometry.origins, &geometry.ee);
+    let n = axes.len();
+    let joint_velocity = |j: usize, x: &Vector3<f64>| {
+        if geometry.prismatic[j] {
+            axes[j] * qa_dot[j]
+        } else {
+            axes[j].cross(&(x - origins[j])) * qa_dot[j]
+        }
+    };
+    let point_velocity = |x: &Vector3<f64>, upto: usize| {
+        (0..upto).fold(Vector3::zeros(), |acc, j| acc + joint_velocity(j, x))
+    };
+    let tip_velocity = point_velocity(tip, n);
+    let mut jacobian = DMatrix::zeros(3, n);
+    let mut rate = DMatrix::zeros(3, n);
+    let mut omega_parent = Vector3::zeros();
+    for k in 0..n {
+        let axis_rate = omega_parent.cross(&axes[k]);
+        if geometry.prismatic[k] {
+            jacobian.set_column(k, &(rt * axes[k]));
+            rate.set_column(k, &(rt * axis_rate));
+        } else {
+            let lever = tip - origins[k];
+            let origin_velocity = point_velocity(&origins[k], k);
+            jacobian.set_column(k, &(rt * axes[k].cross(&lever)));
+            rate.set_column(
+                k,
+                &(rt * (axis_rate.cross(&lever)
+                    + axes[k].cross(&(tip_velocity - origin_velocity)))),
+            );
+            omega_parent += axes[k] * qa_dot[k];
+        }
+    }
+    (jacobian, rate)
+}
+
+/// The chain arm law's state: which parameters it estimates and their estimates.
+pub struct ChainArm {
+    /// Bodies the arm carries (their parameters enter the regressor).
+    carried: Vec<usize>,
+    /// Columns of the full regressor for the carried bodies' parameters.
+    columns: Vec<usize>,
+    nominal: DVector<f64>,
+    estimate: DVector<f64>,
+    gamma: DVector<f64>,
+    kd: DVector<f64>,
+    a0: f64,
+    sigma: f64,
+    posture: Option<DVector<f64>>,
+}
+
+/// The manipulability `√det(J Jᵀ)` (4.9) of the arm's position Jacobian at `q`.
+fn manipulability(model: &Model, data: &mut Data, q: &DVector<f64>, frame: usize) -> f64 {
+    let j = crate::model::frame_jacobian(model, data, q, frame);
+    let arm = DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
+    (&arm * arm.transpose()).determinant().max(0.0).sqrt()
+}
+
+/// The arm posture of largest manipulability (4.9) within the joint limits, by gradient ascent
+/// with a backtracking line search from a few deterministic starts, and the end effector's
+/// horizontal distance from the arm base there: the reach the look-ahead point is set to.
+pub fn optimal_reach(model: &Model, frame: usize) -> (f64, DVector<f64>) {
+    let mut data = Data::new(model);
+    let arm = &model.arm;
+    let n = arm.len();
+    let clamp = |q: &mut DVector<f64>| {
+        for &c in arm {
+            let (lo, hi) = model.position_limits[c];
+            q[c] = q[c].clamp(lo, hi);
+        }
+    };
+    let mut best = (f64::NEG_INFINITY, model.neutral());
+    for start in 0..4 {
+        let mut q = model.neutral();
+        for (k, &c) in arm.iter().enumerate() {
+            let (lo, hi) = model.position_limits[c];
+            let middle = if lo.is_finite() && hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                0.0
+            };
+            let nudge = match model.bodies[c].joint {
+                JointModel::Revolute(_) => 0.5 * if (k + start) % 2 == 0 { 1.0 } else { -1.0 },
+                JointModel::Prismatic(_) => 0.0,
+            };
+            q[c] = middle + if k == 0 { 0.0 } else { nudge };
+        }
+        clamp(&mut q);
+        let mut w = manipulability(model, &mut data, &q, frame);
+        let mut step = 0.1;
+        for _ in 0..2000 {
+            let h = 1e-6;
+            let mut gradient = DVector::zeros(n);
+            for (k, &c) in arm.iter().enumerate() {
+                let (mut plus, mut minus) = (q.clone(), q.clone());
+                plus[c] += h;
+                minus[c] -= h;
+                gradient[k] = (manipulability(model, &mut data, &plus, frame)
+                    - manipulability(model, &mut data, &minus, frame))
+                    / (2.0 * h);
+            }
+            let norm = gradient.norm();
+            if norm < 1e-12 {
+                break;
+            }
+            let mut improved = false;
+            while step > 1e-12 {
+                let mut trial = q.clone();
+                for (k, &c) in arm.iter().enumerate() {
+                    trial[c] += step * gradient[k] / norm;
+                }
+                clamp(&mut trial);
+                let wt = manipulability(model, &mut data, &trial, frame);
+                if wt > w {
+                    q = trial;
+                    w = wt;
+                    step *= 2.0;
+                    improved = true;
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !improved {
+                break;
+            }
+        }
+        if w > best.0 {
+            best = (w, q);
+        }
+    }
+    let q = best.1;
+    let k = kinematics(model, &mut data, &q);
+    let base = k.body_pose(arm[0]).translation;
+    let ee = k.frame_pose(frame).translation;
+    ((ee - base).xy().norm(), q)
+}
+
+impl ChainArm {
+    /// The law on the nominal `model`: its carried bodies, their nominal parameters (the
+    /// estimate starts at `estimate_scale` times them), and the optimal-posture reach.
+    pub(super) fn new(
+        model: &Model,
+        frame: usize,
+        gains: &InteractionGains,
+    ) -> Result<(Self, f64), ControlError> {
+        let chain = &gains.chain;
+        let n = model.arm.len();
+        let first = model.arm[0];
+        let carries = |mut body: usize| loop {
+            if body == first {
+                return true;
+            }
+            match model.bodies[body].parent {
+                Some(p) => body = p,
+                None => return false,
+            }
+        };
+        let carried: Vec<usize> = (0..model.nv()).filter(|&b| carries(b)).collect();
+        let adapted: Vec<usize> = match &chain.adapt_links {
+            None => carried.clone(),
+            Some(names) => {
+                let mut out = Vec::new();
+                for name in names {
+                    let body = carried
+                        .iter()
+                        .copied()
+                        .find(|&b| model.bodies[b].name == *name)
+                        .ok_or_else(|| {
+                            let bodies: Vec<&str> = carried
+                                .iter()
+                                .map(|&b| model.bodies[b].name.as_str())
+                                .collect();
+                            ControlError::Unsuitable(format!(
+                                "adapt_links names '{name}', which is not a moving link the arm \
+                                 carries ({})",
+                                bodies.join(", ")
+                            ))
+                        })?;
+                    out.push(body);
+                }
+                out
+            }
+        };
+        let kd = match chain.kd.len() {
+            1 => DVector::from_element(n, chain.kd[0]),
+            len if len == n => DVector::from_column_slice(&chain.kd),
+            len => return Err(ControlError::Unsuitable(format!(
+                "kd_arm has {len} values; the arm of {} has {n} joints (give {n}, or one for all)",
+                model.name
+            ))),
+        };
+        let all = model_parameters(model);
+        let mut columns = Vec::new();
+        let mut gamma = Vec::new();
+        for &b in &carried {
+            for p in 0..BODY_PARAMETERS {
+                columns.push(BODY_PARAMETERS * b + p);
+                let g = match p {
+                    0 => chain.gamma[0],
+                    1..=3 => chain.gamma[1],
+                    _ => chain.gamma[2],
+                };
+                gamma.push(if adapted.contains(&b) { g } else { 0.0 });
+            }
+        }
+        let nominal = DVector::from_iterator(columns.len(), columns.iter().map(|&c| all[c]));
+        let (reach, _) = optimal_reach(model, frame);
+        let a0 = gains.a0.unwrap_or(2.0 * nominal.norm());
+        Ok((
+            Self {
+                carried,
+                columns,
+                estimate: &nominal * gains.estimate_scale,
+                nominal,
+                gamma: DVector::from_vec(gamma),
+                kd,
+                a0,
+                sigma: 0.0,
+                posture: None,
+            },
+            reach,
+        ))
+    }
+
+    /// The nominal parameters, ten per carried body.
+    pub fn nominal(&self) -> &DVector<f64> {
+        &self.nominal
+    }
+
+    /// The current estimate.
+    pub fn estimate(&self) -> &DVector<f64> {
+        &self.estimate
+    }
+
+    /// The arm law at the sensed state: the torques, the reference accelerations and the arm's
+    /// end-effector velocity, and the tracking error `e` in platform axes.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn law(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        sensed: &Sensed,
+        target: &PlatformTarget,
+        geometry: &Geometry,
+        gains: &InteractionGains,
+        period: f64,
+    ) -> Result<(ArmCommand, Vector3<f64>), ControlError> {
+        let (q, v) = (&sensed.q, &sensed.v);
+        let arm = &model.arm;
+        let n = arm.len();
+        let qa = DVector::from_iterator(n, arm.iter().map(|&c| q[c]));
+        let qa_dot = DVector::from_iterator(n, arm.iter().map(|&c| v[c]));
+        let posture = self.posture.get_or_insert_with(|| qa.clone()).clone();
+        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
+        let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
+        let e = x_e - target.position;
+        let e_dot = &j * &qa_dot - target.velocity;
+        let lambda = &gains.lambda;
+        let x_r_dot = target.velocity - lambda.component_mul(&e);
+        let x_r_ddot = DVector::from_column_slice(
+            (target.acceleration
+                - lambda.component_mul(&Vector3::new(e_dot[0], e_dot[1], e_dot[2])))
+            .as_slice(),
+        );
+        let configuration_now = || configuration(&model.coordinate_names, q);
+        let singular_values = j.clone().svd(false, false).singular_values;
+        let sigma_min = singular_values.min();
+        let well_conditioned =
+            sigma_min >= SINGULAR_RATIO * singular_values.max() && sigma_min > 0.0;
+        if !well_conditioned && gains.damping == 0.0 {
+            return Err(ControlError::Singular {
+                time: sensed.time,
+                which: "arm Jacobian J_m",
+                sigma: sigma_min,
+                configuration: configuration_now(),
+            });
+        }
+        let w_inv_jt = match gains.chain.weighting {
+            Weighting::Identity => j.transpose(),
+            Weighting::Inertia => {
+                let m = crba(model, data, q);
+                let block = DMatrix::from_fn(n, n, |r, c| m[(arm[r], arm[c])]);
+                block
+                    .cholesky()
+                    .ok_or_else(|| ControlError::NotFinite {
+                        time: sensed.time,
+                        what: "arm mass matrix (not positive definite)",
+                        configuration: configuration_now(),
+                    })?
+                    .solve(&j.transpose())
+            }
+        };
+        let mut gram = &j * &w_inv_jt;
+        for i in 0..3 {
+            gram[(i, i)] += gains.damping * gains.damping;
+        }
+        let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
+            time: sensed.time,
+            which: "arm Jacobian J_m",
+            sigma: sigma_min,
+            configuration: configuration_now(),
+        })?;
+        let pseudo_inverse = &w_inv_jt * gram_inv;
+        let projector = DMatrix::identity(n, n) - &pseudo_inverse * &j;
+        let wn = gains.chain.posture_frequency;
+        let z_dot = (&qa - &posture) * (-wn);
+        let z_ddot = &qa_dot * (-wn);
+        let x_r_dot = DVector::from_column_slice(x_r_dot.as_slice());
+        let qr_dot = &pseudo_inverse * &x_r_dot + &projector * z_dot;
+        let qr_ddot = &pseudo_inverse * (x_r_ddot - &j_dot * &qr_dot) + &projector * z_ddot;
+        let s = &qa_dot - &qr_dot;
+        // The regressor of the arm on a still platform: only the arm coordinates move.
+        let nv = model.nv();
+        let (mut v_arm, mut v_r, mut a_r) =
+            (DVector::zeros(nv), DVector::zeros(nv), DVector::zeros(nv));
+        for (k, &c) in arm.iter().enumerate() {
+            v_arm[c] = qa_dot[k];
+            v_r[c] = qr_dot[k];
+            a_r[c] = qr_ddot[k];
+        }
+        let full = slotine_li_regressor(model, data, q, &v_arm, &v_r, &a_r);
+        let y = DMatrix::from_fn(n, self.columns.len(), |r, c| {
+            full[(arm[r], self.columns[c])]
+        });
+        let torques = &y * &self.estimate - self.kd.component_mul(&s);
+        self.sigma = sigma_modification(self.estimate.norm(), self.a0, gains.sigma0);
+        let rate = -(self.gamma.component_mul(&self.estimate)) * self.sigma
+            - self.gamma.component_mul(&(y.transpose() * &s));
+        self.estimate += rate * period;
+        let ee_velocity = &j * &qa_dot;
+        Ok((
+            ArmCommand {
+                torques,
+                qr_ddot,
+                ee_velocity: Vector3::new(ee_velocity[0], ee_velocity[1], ee_velocity[2]),
+            },
+            e,
+        ))
+    }
+
+    /// σ and the estimated mass of every carried body.
+    pub(super) fn signals(&self, model: &Model) -> Vec<Signal> {
+        self.carried
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| {
+                Signal::new(
+                    format!("m_hat_{}", model.bodies[b].name),
+                    "kg",
+                    SignalKind::Estimate {
+                        index: i + 1,
+                        nominal: self.nominal[BODY_PARAMETERS * i],
+                    },
+                )
+            })
+            .collect()
+    }
+
+    /// Values of [`ChainArm::signals`], after σ.
+    pub(super) fn signal_values(&self, out: &mut Vec<f64>) {
+        out.push(self.sigma);
+        out.extend((0..self.carried.len()).map(|i| self.estimate[BODY_PARAMETERS * i]));
+    }
+}

@@ -1,0 +1,139 @@
+//! Inertial-parameter regressors: the dynamics written as `Y π`, linear in ten parameters per
+//! body (Atkeson, An and Hollerbach's identification form; Slotine and Li's adaptive form).
+//!
+//! A body's parameters, about its frame origin in its own axes, are
+//! `π_i = [m, h_x, h_y, h_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz]` (`h = m c`, `I` about the
+//! origin): exactly the fields of [`RigidInertia`], so `π` of a model is read off its bodies.
+//! The body force of RNEA, `f_i = I_i a_i + v_i ×* I_i v_i`, is linear in `π_i`; its 6 × 10
+//! regressor carried up the tree with the force transforms gives the rows of every ancestor.
+
+use super::{Data, Model};
+use crate::spatial::{cross_force, cross_motion, spatial, RigidInertia};
+use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
+
+/// Inertial parameters per body.
+pub const BODY_PARAMETERS: usize = 10;
+
+/// `π_i` of a body: `[m, h_x, h_y, h_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz]`.
+pub fn body_parameters(inertia: &RigidInertia) -> [f64; BODY_PARAMETERS] {
+    let (h, i) = (inertia.first_moment, inertia.rotational);
+    [
+        inertia.mass,
+        h.x,
+        h.y,
+        h.z,
+        i[(0, 0)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 1)],
+        i[(1, 2)],
+        i[(2, 2)],
+    ]
+}
+
+/// The rigid inertia of parameters `p` (the inverse of [`body_parameters`]; any values, also
+/// non-physical ones, as an adaptive estimate may hold).
+pub fn inertia_from_parameters(p: &[f64]) -> RigidInertia {
+    RigidInertia {
+        mass: p[0],
+        first_moment: Vector3::new(p[1], p[2], p[3]),
+        rotational: Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]),
+    }
+}
+
+/// `π` of the whole model, body after body (10 nv entries; the virtual base bodies are zero).
+pub fn model_parameters(model: &Model) -> DVector<f64> {
+    let mut pi = DVector::zeros(BODY_PARAMETERS * model.nv());
+    for (i, body) in model.bodies.iter().enumerate() {
+        let p = body_parameters(&body.inertia);
+        pi.rows_mut(BODY_PARAMETERS * i, BODY_PARAMETERS)
+            .copy_from_slice(&p);
+    }
+    pi
+}
+
+/// The 6 × 10 regressor of a body force `I(π) a + v ×* (I(π) v)`.
+fn force_regressor(a: &Vector6<f64>, v: &Vector6<f64>) -> SMatrix<f64, 6, BODY_PARAMETERS> {
+    let mut k = SMatrix::<f64, 6, BODY_PARAMETERS>::zeros();
+    let mut unit = [0.0; BODY_PARAMETERS];
+    for j in 0..BODY_PARAMETERS {
+        unit[j] = 1.0;
+        let inertia = inertia_from_parameters(&unit);
+        unit[j] = 0.0;
+        k.set_column(j, &(inertia.apply(a) + cross_force(v, &inertia.apply(v))));
+    }
+    k
+}
+
+/// The RNEA regressor: `Y(q, v, a) π = RNEA(q, v, a)` for every `π` (gravity included when
+/// `with_gravity`), nv × 10 nv, the columns of body `i` at `10 i`.
+pub fn rnea_regressor(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    with_gravity: bool,
+) -> DMatrix<f64> {
+    let n = model.nv();
+    let g = if with_gravity {
+        model.gravity
+    } else {
+        Vector3::zeros()
+    };
+    let a_world = spatial(&Vector3::zeros(), &(-g));
+    for (i, body) in model.bodies.iter().enumerate() {
+        let x = body.tree_placement.compose(&body.joint.placement(q[i]));
+        data.placements[i] = x;
+        let s = body.joint.motion_subspace();
+        let v_joint = s * v[i];
+        let (v_parent, a_parent) = match body.parent {
+            Some(p) => (data.velocities[p], data.accelerations[p]),
+            None => (Vector6::zeros(), a_world),
+        };
+        let vi = x.motion_to_child(&v_parent) + v_joint;
+        data.velocities[i] = vi;
+        data.accelerations[i] =
+            x.motion_to_child(&a_parent) + s * a[i] + cross_motion(&vi, &v_joint);
+    }
+    let mut y = DMatrix::zeros(n, BODY_PARAMETERS * n);
+    for i in 0..n {
+        let mut f = force_regressor(&data.accelerations[i], &data.velocities[i]);
+        let mut j = i;
+        loop {
+            let s = model.bodies[j].joint.motion_subspace();
+            for c in 0..BODY_PARAMETERS {
+                y[(j, BODY_PARAMETERS * i + c)] = s.dot(&f.column(c));
+            }
+            let Some(parent) = model.bodies[j].parent else {
+                break;
+            };
+            for c in 0..BODY_PARAMETERS {
+                let column: Vector6<f64> = f.column(c).into_owned();
+                f.set_column(c, &data.placements[j].force_to_parent(&column));
+            }
+            j = parent;
+        }
+    }
+    y
+}
+
+/// The Slotine–Li regressor: `Y(q, v, v_r, a_r) π = M(q) a_r + C(q, v) v_r + g(q)` with the
+/// Christoffel `C` (so that `M' − 2C` is skew, as the adaptive law's proof needs). `C(q, v) v_r`
+/// is the polarized bias, `¼ [b(v + v_r) − b(v − v_r)]` with `b(u) = C(q, u) u` (RNEA without
+/// gravity at zero acceleration), exact since `C(q, v) w` is symmetric and bilinear in `(v, w)`.
+pub fn slotine_li_regressor(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    v_r: &DVector<f64>,
+    a_r: &DVector<f64>,
+) -> DMatrix<f64> {
+    let zero = DVector::zeros(model.nv());
+    let mut y = rnea_regressor(model, data, q, &zero, a_r, true);
+    let plus = rnea_regressor(model, data, q, &(v + v_r), &zero, false);
+    let minus = rnea_regressor(model, data, q, &(v - v_r), &zero, false);
+    y += (plus - minus) * 0.25;
+    y
+}
