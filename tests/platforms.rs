@@ -291,6 +291,7 @@ fn rapier_couples_the_mimicked_finger_and_honours_limits() {
         furthest > 0.014,
         "the finger opened to its limit: {furthest}"
     );
+    println!("mimic coupling error {worst:.3e} m");
     // The follower stays within 0.5 mm of its master (of a 15 mm stroke).
     assert!(worst < 5e-4, "mimic coupling error {worst} m");
 }

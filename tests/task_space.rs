@@ -173,3 +173,64 @@ fn too_few_coordinates_for_orientation_is_refused() {
         .to_string();
     assert!(err.contains("tracks 6 end-effector rows"), "{err}");
 }
+
+#[test]
+fn the_manipulability_task_climbs_w_in_the_null_space() {
+    // At rest on the desired point (u = 0, no drift) with no posture task, ν' is the projected
+    // manipulability gradient alone: the end effector does not accelerate, and w grows along ν'.
+    let d = Description::from_urdf_file(urdf("mini_mm.urdf")).unwrap();
+    let mut model = Model::new(&d);
+    model.gravity = Vector3::zeros();
+    let frame = model.end_effector.unwrap();
+    let mut q = model.neutral();
+    for (name, value) in [("joint2", 0.6), ("joint3", 1.3), ("joint4", 0.9)] {
+        q[model.coordinate_index(name).unwrap()] = value;
+    }
+    let mut data = Data::new(&model);
+    let here = mobman::model::frame_placement(&model, &mut data, &q, frame).translation;
+    let s = Sensed {
+        time: 0.0,
+        v: DVector::zeros(model.nv()),
+        nu: DVector::zeros(model.nu()),
+        q: q.clone(),
+    };
+    let goal = Desired {
+        position: here,
+        velocity: Vector3::zeros(),
+        acceleration: Vector3::zeros(),
+    };
+    let gains = TaskSpaceGains {
+        posture_frequency: 0.0,
+        limit_margin: 0.0,
+        manipulability: 100.0,
+        weighting: Weighting::Identity,
+        ..TaskSpaceGains::default()
+    };
+    let mut controller = TaskSpace::new(model.clone(), gains).unwrap();
+    let tau = controller.control(&s, &goal, 1e-3).unwrap();
+    let mut reduced = ReducedData::new(&model);
+    reduced_dynamics(&model, &mut data, &mut reduced, &q, &s.nu);
+    let nu_dot = reduced
+        .mass_matrix
+        .clone()
+        .lu()
+        .solve(&(tau - &reduced.bias))
+        .unwrap();
+    let j = frame_jacobian(&model, &mut data, &q, frame).rows(0, 3) * &reduced.basis;
+    assert!(
+        (&j * &nu_dot).amax() < 1e-9,
+        "the end effector stays: {}",
+        &j * &nu_dot
+    );
+    assert!(nu_dot.amax() > 1e-3, "the null space moves: {nu_dot}");
+    let w = |q: &DVector<f64>, data: &mut Data| {
+        let j = frame_jacobian(&model, data, q, frame).clone();
+        let arm = nalgebra::DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
+        (&arm * arm.transpose()).determinant().sqrt()
+    };
+    let mut stepped = q.clone();
+    let mut v = DVector::zeros(model.nv());
+    velocity_from_reduced_into(&model, &q, &nu_dot, &mut v);
+    stepped += v * 1e-3;
+    assert!(w(&stepped, &mut data) > w(&q, &mut data), "w grows");
+}

@@ -188,7 +188,12 @@ pub struct ChainArm {
 }
 
 /// The manipulability `√det(J Jᵀ)` (4.9) of the arm's position Jacobian at `q`.
-fn manipulability(model: &Model, data: &mut Data, q: &DVector<f64>, frame: usize) -> f64 {
+pub(super) fn manipulability(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    frame: usize,
+) -> f64 {
     let j = crate::model::frame_jacobian(model, data, q, frame);
     let arm = DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
     (&arm * arm.transpose()).determinant().max(0.0).sqrt()
@@ -322,10 +327,12 @@ impl ChainArm {
         let kd = match chain.kd.len() {
             1 => DVector::from_element(n, chain.kd[0]),
             len if len == n => DVector::from_column_slice(&chain.kd),
-            len => return Err(ControlError::Unsuitable(format!(
+            len => {
+                return Err(ControlError::Unsuitable(format!(
                 "kd_arm has {len} values; the arm of {} has {n} joints (give {n}, or one for all)",
                 model.name
-            ))),
+            )))
+            }
         };
         let all = model_parameters(model);
         let mut columns = Vec::new();

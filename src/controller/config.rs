@@ -126,6 +126,9 @@ pub enum ControllerConfig {
         /// Fraction of each joint's range next to its limits where it pushes back (default 0.1).
         #[serde(default = "default_limit_margin")]
         limit_margin: f64,
+        /// Gain of the manipulability gradient in the null space (default 0: none).
+        #[serde(default)]
+        manipulability: f64,
         /// Damped least-squares λ near singularities (0: stop with an error).
         #[serde(default)]
         damping: f64,
@@ -240,6 +243,7 @@ impl ControllerConfig {
                 weighting,
                 posture_frequency,
                 limit_margin,
+                manipulability,
                 damping,
             } => Box::new(TaskSpace::new(
                 model,
@@ -250,6 +254,7 @@ impl ControllerConfig {
                     weighting: *weighting,
                     posture_frequency: *posture_frequency,
                     limit_margin: *limit_margin,
+                    manipulability: *manipulability,
                     damping: *damping,
                 },
             )?),

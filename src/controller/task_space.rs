@@ -24,6 +24,7 @@
 //! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
 //! 1e-9 against [`super::IoLinearization`]).
 
+use super::chain::manipulability;
 use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{frame_accelerations, frame_jacobian, frame_placement, Data, Model};
@@ -59,6 +60,9 @@ pub struct TaskSpaceGains {
     pub posture_frequency: f64,
     /// Fraction of a joint's range next to each limit in which the limit pushes back.
     pub limit_margin: f64,
+    /// Gain k_w of the manipulability task in the null space, `ν'_0 += k_w ∇_q w` over the arm
+    /// joints, `w = √det(J Jᵀ)` of the arm's position Jacobian (0: none), 1/s² per unit of w.
+    pub manipulability: f64,
     /// Damping λ of the damped least-squares inverse near singularities (0: stop with an error).
     pub damping: f64,
 }
@@ -74,6 +78,7 @@ impl Default for TaskSpaceGains {
             weighting: Weighting::Inertia,
             posture_frequency: 2.0,
             limit_margin: 0.1,
+            manipulability: 0.0,
             damping: 0.0,
         }
     }
@@ -118,6 +123,7 @@ impl TaskSpace {
         for (name, value) in [
             ("posture_frequency", gains.posture_frequency),
             ("limit_margin", gains.limit_margin),
+            ("manipulability", gains.manipulability),
             ("damping", gains.damping),
         ] {
             if !(value >= 0.0 && value.is_finite()) {
@@ -145,9 +151,10 @@ impl TaskSpace {
         })
     }
 
-    /// The null-space acceleration `ν'_0`: posture hold, wheel damping, limit push.
+    /// The null-space acceleration `ν'_0`: posture hold, wheel damping, limit push, and the
+    /// manipulability gradient (central differences, 1e-6 rad or m).
     fn null_space_task(
-        &self,
+        &mut self,
         q: &DVector<f64>,
         nu: &DVector<f64>,
         q0: &DVector<f64>,
@@ -170,6 +177,21 @@ impl TaskSpace {
                 } else if q[c] > upper - margin {
                     a[k] -= stiffness * (q[c] - (upper - margin));
                 }
+            }
+        }
+        if self.gains.manipulability > 0.0 && !self.model.arm.is_empty() {
+            let h = 1e-6;
+            let mut probe = q.clone();
+            for &c in &self.model.arm {
+                let Some(k) = self.model.reduced_column(c) else {
+                    continue;
+                };
+                probe[c] = q[c] + h;
+                let plus = manipulability(&self.model, &mut self.data, &probe, self.frame);
+                probe[c] = q[c] - h;
+                let minus = manipulability(&self.model, &mut self.data, &probe, self.frame);
+                probe[c] = q[c];
+                a[k] += self.gains.manipulability * (plus - minus) / (2.0 * h);
             }
         }
         a
@@ -210,6 +232,8 @@ impl Controller for TaskSpace {
             self.posture = Some(q.clone());
             self.initial_rotation = pose.rotation;
         }
+        let posture = self.posture.clone().unwrap_or_else(|| q.clone());
+        let null = self.null_space_task(q, nu, &posture);
         let rows = if self.gains.orientation.is_some() {
             6
         } else {
@@ -279,8 +303,6 @@ impl Controller for TaskSpace {
         })?;
         let pseudo_inverse = &w_inv_jt * gram_inv;
         let task = &pseudo_inverse * rhs;
-        let posture = self.posture.clone().unwrap_or_else(|| q.clone());
-        let null = self.null_space_task(q, nu, &posture);
         let projected = &null - &pseudo_inverse * (&j_u * &null);
         let nu_dot = task + projected;
         let mut tau = &self.reduced.mass_matrix * nu_dot + &self.reduced.bias;

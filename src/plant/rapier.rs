@@ -26,10 +26,9 @@
 //!   `joint_limits = true`, see [`RapierSettings::joint_limits`]);
 //!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
 //!   force-based velocity motor towards zero whose force is capped at the friction (exact
-//!   Coulomb friction with stiction). **Mimic joints** are coupled by a stiff spring–damper
-//!   between the follower and its master, `τ = −k e − c e'`, `e = q − (m q_master + o)`, with the
-//!   reaction `−m τ` on the master (power-consistent), `k = M_ii ω²`, `c = 2 M_ii ω`,
-//!   `ω = 0.2 / dt`: critically damped, explicit and stable (ω dt < 1).
+//!   Coulomb friction with stiction). **Mimic joints** are held to their master by Rapier's
+//!   multibody DoF coupling, the velocity-level equality `q = m q_master + o` solved with the
+//!   contacts (its constraint force acts on both joints).
 //! - Collision meshes of casters (and of a base whose mesh reaches the ground) are convex hulls
 //!   of their STL vertices.
 //! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
@@ -193,23 +192,6 @@ pub struct Rapier {
     friction: f64,
     yaw: f64,
     signals: Vec<f64>,
-    mimics: Vec<MimicCoupling>,
-    /// Coordinates and velocities after the last step (for the mimic couplings).
-    last_state: (DVector<f64>, DVector<f64>),
-}
-
-/// Ratio ω dt of a mimic coupling's natural frequency to the step rate.
-pub const MIMIC_COUPLING_RATIO: f64 = 0.2;
-
-/// A mimic joint held to its master by a spring–damper.
-#[derive(Clone, Debug)]
-struct MimicCoupling {
-    follower: usize,
-    master: usize,
-    multiplier: f64,
-    offset: f64,
-    stiffness: f64,
-    damping: f64,
 }
 
 fn to_iso(p: &Placement) -> Isometry3<f64> {
@@ -301,7 +283,6 @@ impl Rapier {
         p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
 
         let mut data = Data::new(&model);
-        let mimics = Self::mimic_couplings(&model, &mut data, q0, step);
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
         let (multibody, links) =
             Self::insert_joints(&mut world, &model, &bodies, settings.joint_limits)?;
@@ -330,39 +311,10 @@ impl Rapier {
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
             signals: vec![0.0; 8],
-            mimics,
-            last_state: (DVector::zeros(0), DVector::zeros(0)),
             model,
         };
         plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
-        plant.last_state = plant.state();
         Ok(plant)
-    }
-
-    /// The spring–damper of every mimic joint (a coordinate whose reduced column belongs to
-    /// another coordinate), sized by its diagonal inertia at `q0`.
-    fn mimic_couplings(
-        model: &Model,
-        data: &mut Data,
-        q0: &DVector<f64>,
-        step: f64,
-    ) -> Vec<MimicCoupling> {
-        let m = crate::model::crba(model, data, q0).clone();
-        let omega = MIMIC_COUPLING_RATIO / step;
-        (FIRST_JOINT..model.nv())
-            .filter_map(|i| {
-                let map = model.reduced_map[i - FIRST_JOINT];
-                let master = model.reduced_coordinates[map.column?];
-                (master != i).then(|| MimicCoupling {
-                    follower: i,
-                    master,
-                    multiplier: map.factor,
-                    offset: map.offset,
-                    stiffness: m[(i, i)] * omega * omega,
-                    damping: 2.0 * m[(i, i)] * omega,
-                })
-            })
-            .collect()
     }
 
     /// One dynamic Rapier body per model body from the platform on, at the initial base pose
@@ -503,6 +455,31 @@ impl Rapier {
             }
         }
         mb.damping_mut().copy_from_slice(&damping);
+        // Mimic joints: a coordinate whose reduced column belongs to another coordinate.
+        for i in FIRST_JOINT..model.nv() {
+            let map = model.reduced_map[i - FIRST_JOINT];
+            let Some(column) = map.column else { continue };
+            let master = model.reduced_coordinates[column];
+            let (Some(link1), Some(link2)) = (links[master], links[i]) else {
+                continue;
+            };
+            let axis = |c: usize| match model.bodies[c].joint {
+                JointModel::Revolute(_) => 3,
+                JointModel::Prismatic(_) => 0,
+            };
+            if master != i {
+                mb.add_dof_coupling(MultibodyDofCoupling {
+                    link1,
+                    dof1: 0,
+                    axis1: axis(master),
+                    link2,
+                    dof2: 0,
+                    axis2: axis(i),
+                    coeff: map.factor,
+                    offset: map.offset,
+                });
+            }
+        }
         mb.apply_displacements(&displacement);
         if mb.root().joint().ndofs() == 6 {
             // v_C = v_O + ω × (p_C − p_O).
@@ -701,25 +678,6 @@ impl Rapier {
             let coordinate = self.model.reduced_coordinates[k];
             self.apply_generalized_force(coordinate, self.torques[k]);
         }
-        let (q, v) = &self.last_state;
-        let couplings: Vec<(usize, usize, f64, f64)> = self
-            .mimics
-            .iter()
-            .map(|c| {
-                let e = q[c.follower] - (c.multiplier * q[c.master] + c.offset);
-                let e_dot = v[c.follower] - c.multiplier * v[c.master];
-                (
-                    c.follower,
-                    c.master,
-                    c.multiplier,
-                    -c.stiffness * e - c.damping * e_dot,
-                )
-            })
-            .collect();
-        for (follower, master, multiplier, tau) in couplings {
-            self.apply_generalized_force(follower, tau);
-            self.apply_generalized_force(master, -multiplier * tau);
-        }
     }
 
     /// Applies the generalized force `tau` of one joint coordinate as an equal and opposite
@@ -913,7 +871,6 @@ impl Plant for Rapier {
             });
         }
         self.signals = self.wheel_signals(&q, &v);
-        self.last_state = (q, v);
         Ok(())
     }
     fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
