@@ -1,6 +1,6 @@
 //! `mobman animate`: an animated GIF of a run, a top view and a side view of the robot drawn
 //! from its URDF collision shapes (boxes, cylinders, spheres and capsules as their projected
-//! outlines; meshes, which mobman does not read, as a cross at their origin), the desired path
+//! outlines; STL meshes by their vertices, unreadable meshes as a cross at their origin), the desired path
 //! dashed and the end effector's path so far, and each wheel's contact slip as an arrow. A
 //! multi-plant folder (`DIR/analytic`, `DIR/slip`, `DIR/rapier`) overlays the plants in
 //! distinct colours.
@@ -131,8 +131,8 @@ fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
             out.push(Vector3::new(r * a.cos(), r * a.sin(), z));
         }
     };
-    match *shape {
-        Shape::Box { size } => {
+    match shape {
+        &Shape::Box { size } => {
             for sx in [-0.5, 0.5] {
                 for sy in [-0.5, 0.5] {
                     for sz in [-0.5, 0.5] {
@@ -141,11 +141,11 @@ fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
                 }
             }
         }
-        Shape::Cylinder { radius, length } => {
+        &Shape::Cylinder { radius, length } => {
             ring(radius, -0.5 * length, &mut local);
             ring(radius, 0.5 * length, &mut local);
         }
-        Shape::Capsule { radius, length } => {
+        &Shape::Capsule { radius, length } => {
             for z in [
                 -0.5 * length - radius,
                 -0.5 * length,
@@ -160,7 +160,7 @@ fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
                 ring(r, z, &mut local);
             }
         }
-        Shape::Sphere { radius } => {
+        &Shape::Sphere { radius } => {
             ring(radius, 0.0, &mut local);
             for k in 0..16 {
                 let a = std::f64::consts::TAU * k as f64 / 16.0;
@@ -168,6 +168,11 @@ fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
                 local.push(Vector3::new(0.0, radius * a.cos(), radius * a.sin()));
             }
         }
+        // A read mesh is outlined by its vertices (the projection's hull); one that could not be
+        // read is drawn as a cross at its origin.
+        Shape::Mesh {
+            points: Ok(points), ..
+        } => local.extend(points.iter()),
         Shape::Mesh { .. } => {
             let c = 0.02;
             for p in [[c, 0.0, 0.0], [-c, 0.0, 0.0], [0.0, c, 0.0], [0.0, -c, 0.0]] {
@@ -517,4 +522,37 @@ fn draw_frame(
         }
     }
     root.present().map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    #[test]
+    fn a_read_mesh_is_outlined_by_its_vertices() {
+        let square = vec![
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(1.0, 1.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(0.5, 0.5, 0.0),
+        ];
+        let mesh = Shape::Mesh {
+            filename: "square.stl".into(),
+            scale: Vector3::repeat(1.0),
+            points: Ok(Arc::new(square)),
+        };
+        let pose = Placement::from_translation(Vector3::new(2.0, 0.0, 0.0));
+        let points = outline_points(&mesh, &pose);
+        let outline = hull(points.iter().map(|p| (p.x, p.y)).collect());
+        assert_eq!(outline.len(), 4, "the inner vertex is not on the outline");
+        assert!(outline.contains(&(3.0, 1.0)));
+        let unread = Shape::Mesh {
+            filename: "missing.dae".into(),
+            scale: Vector3::repeat(1.0),
+            points: Err("not read".into()),
+        };
+        assert_eq!(outline_points(&unread, &pose).len(), 4, "a cross");
+    }
 }
