@@ -416,3 +416,43 @@ fn the_twist_controller_drives_any_robot_on_every_plant() {
         }
     }
 }
+
+#[test]
+fn summary_only_and_log_period_runs_agree_with_the_full_log() {
+    let (_dir, path) = variant("ch4_sim1", |t| {
+        t.replace("duration = 12.0", "duration = 1.0")
+    });
+    let scenario = Scenario::load(&path).expect("loads");
+    let full = scenario.run(PlantKind::Analytic, false).expect("runs");
+    let quick = scenario.run_summary(PlantKind::Analytic).expect("runs");
+    assert!(quick.log.rows.is_empty(), "no rows kept");
+    let json = |s: &mobman::simulation::Summary| serde_json::to_string(s).expect("json");
+    assert_eq!(
+        json(&full.summary),
+        json(&quick.summary),
+        "bit-identical summaries"
+    );
+    // Every 10 ms: 101 rows of the same values as every tenth row of the full log.
+    let (_dir2, path) = variant("ch4_sim1", |t| {
+        t.replace("duration = 12.0", "duration = 1.0").replace(
+            "plant_step = 0.001",
+            "plant_step = 0.001\nlog_period = 0.01",
+        )
+    });
+    let sparse = Scenario::load(&path).expect("loads");
+    let sparse = sparse.run(PlantKind::Analytic, false).expect("runs");
+    assert_eq!(sparse.log.rows.len(), 101);
+    for (k, row) in sparse.log.rows.iter().enumerate() {
+        assert_eq!(row, &full.log.rows[10 * k]);
+    }
+    let m = load_error("ch4_sim1", |t| {
+        t.replace(
+            "plant_step = 0.001",
+            "plant_step = 0.001\nlog_period = 0.0015",
+        )
+    });
+    assert!(
+        m.contains("log_period = 0.0015 s is not a whole multiple"),
+        "{m}"
+    );
+}

@@ -95,6 +95,12 @@ pub struct RunConfig {
     /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
     /// stays flat however long the run; the summary is then computed by reading it back).
     pub stream: Option<std::path::PathBuf>,
+    /// Log every this many control steps (1: every one; the last step is always logged). The
+    /// summary covers the logged rows.
+    pub log_every: usize,
+    /// Keep no log at all, only the summary of every control step (for sweeps): no row is
+    /// formatted, stored or written.
+    pub summary_only: bool,
 }
 
 impl RunConfig {
@@ -112,6 +118,8 @@ impl RunConfig {
             progress: false,
             scenario_file: None,
             stream: None,
+            log_every: 1,
+            summary_only: false,
         }
     }
 }
@@ -324,7 +332,26 @@ pub fn run(
     let reduced = plant.reduced_names().to_vec();
     let schema = run_schema(plant, controller, &config.coordinate_roles);
     let mut log = Log::for_schema(&schema);
-    let mut stream = match &config.stream {
+    let info = RunInfo {
+        scenario: config.name.clone(),
+        scenario_file: config.scenario_file.clone(),
+        plant: plant.name().to_string(),
+        plant_label: config.plant_label.clone(),
+        control_period: period,
+        plant_step: plant.step_size(),
+    };
+    let every = if config.summary_only {
+        1
+    } else {
+        config.log_every.max(1)
+    };
+    let logged = |k: usize| k % every == 0 || k == steps;
+    let expected_rows = (0..=steps).filter(|&k| logged(k)).count();
+    // The summary, accumulated as rows are made: bit-identical to summarising the written log
+    // (its numbers round-trip exactly), so a complete run never reads its log back.
+    let mut online = super::summary::SummaryAccumulator::new(&schema, &info, expected_rows);
+    let mut rows_made = 0;
+    let mut stream = match config.stream.as_ref().filter(|_| !config.summary_only) {
         Some(path) => match LogStream::create(path, &log.columns) {
             Ok(s) => Some(s),
             Err(e) => {
@@ -332,7 +359,9 @@ pub fn run(
             }
         },
         None => {
-            log.rows.reserve(steps + 1);
+            if !config.summary_only {
+                log.rows.reserve(expected_rows);
+            }
             None
         }
     };
@@ -376,14 +405,19 @@ pub fn run(
         row.extend((ee - desired.position).iter());
         controller.signal_values(&mut row);
         plant.signal_values(&mut row);
-        match &mut stream {
-            Some(s) => {
-                if let Err(e) = s.write(&row) {
-                    failure = Some(e);
-                    break;
+        if logged(k) {
+            online.push(&row);
+            rows_made += 1;
+            match &mut stream {
+                Some(s) => {
+                    if let Err(e) = s.write(&row) {
+                        failure = Some(e);
+                        break;
+                    }
                 }
+                None if config.summary_only => {}
+                None => log.rows.push(row.clone()),
             }
-            None => log.rows.push(row.clone()),
         }
         if let Some(reason) =
             torque_failure(config, &reduced, &coordinate_names, &sensed.q, &tau, t)
@@ -411,17 +445,12 @@ pub fn run(
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let info = RunInfo {
-        scenario: config.name.clone(),
-        scenario_file: config.scenario_file.clone(),
-        plant: plant.name().to_string(),
-        plant_label: config.plant_label.clone(),
-        control_period: period,
-        plant_step: plant.step_size(),
-    };
+    let complete = rows_made == expected_rows;
     let (mut summary, log_file) = match stream {
+        // A summary-only run that stopped early keeps the quarters of the planned run.
+        None if config.summary_only || complete => (online.finish(), None),
         None => (Summary::from_log(&log, &schema, &info), None),
-        Some(s) => match s.finish(&schema, &info) {
+        Some(s) => match s.finish(&schema, &info, complete.then_some(online)) {
             Ok((summary, path)) => (summary, Some(path)),
             Err(e) => {
                 failure.get_or_insert(e);
@@ -509,17 +538,22 @@ impl LogStream {
             .map_err(|e| format!("{}: {e}", self.path.display()))
     }
 
-    /// Flushes the file and summarises it, reading it back row by row (its rows are plain
-    /// comma-separated numbers, as written above).
+    /// Flushes the file and summarises it: with the online summary of a complete run as it
+    /// is, else (a run that stopped early, whose quarters differ from the planned run's) by
+    /// reading it back row by row (its rows are plain comma-separated numbers, as written above).
     fn finish(
         mut self,
         schema: &Schema,
         info: &RunInfo,
+        online: Option<super::summary::SummaryAccumulator>,
     ) -> Result<(Summary, std::path::PathBuf), String> {
         use std::io::{BufRead, Write};
         let at = |e: &dyn std::fmt::Display| format!("{}: {e}", self.path.display());
         self.writer.flush().map_err(|e| at(&e))?;
         drop(self.writer);
+        if let Some(online) = online {
+            return Ok((online.finish(), self.path));
+        }
         let mut acc = super::summary::SummaryAccumulator::new(schema, info, self.rows);
         let file = std::fs::File::open(&self.path).map_err(|e| at(&e))?;
         let mut reader = std::io::BufReader::with_capacity(1 << 16, file);

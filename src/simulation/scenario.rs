@@ -117,6 +117,9 @@ pub struct SimulationConfig {
     pub plant_step: f64,
     /// Largest allowed |torque| on any joint, N m: a run that needs more stops with an error.
     pub torque_limit: Option<f64>,
+    /// Log a row every this many seconds (a whole multiple of `control_period`; default: every
+    /// control step). The summary covers the logged rows.
+    pub log_period: Option<f64>,
 }
 
 /// A whole scenario file.
@@ -265,6 +268,19 @@ impl Scenario {
                  have no control step; give a duration of at least one control period",
                 s.control_period, s.duration
             )));
+        }
+        if let Some(log_period) = s.log_period {
+            let ratio = log_period / s.control_period;
+            if !(log_period > 0.0 && log_period.is_finite())
+                || (ratio - ratio.round()).abs() > 1e-6
+                || ratio.round() < 1.0
+            {
+                return Err(invalid(format!(
+                    "[simulation] log_period = {log_period} s is not a whole multiple of \
+                     control_period = {} s",
+                    s.control_period
+                )));
+            }
         }
         if let Some(limit) = s.torque_limit {
             if limit.is_nan() || limit <= 0.0 {
@@ -429,6 +445,10 @@ impl Scenario {
             self.config.simulation.duration,
         );
         config.substeps = self.substeps;
+        let sim = &self.config.simulation;
+        config.log_every = sim
+            .log_period
+            .map_or(1, |p| (p / sim.control_period).round().max(1.0) as usize);
         config.torque_limits = self.torque_limits();
         config.plant_label = self.config.plant_settings().label(kind);
         config.progress = progress;
@@ -449,6 +469,21 @@ impl Scenario {
             controller.as_mut(),
             &self.config.trajectory,
             &self.run_config(kind, progress),
+        ))
+    }
+
+    /// [`Scenario::run`] keeping no log, only the summary of every control step (what a sweep
+    /// needs): nothing is formatted, stored or written per step.
+    pub fn run_summary(&self, kind: PlantKind) -> Result<RunOutcome, ScenarioError> {
+        let mut controller = self.controller()?;
+        let mut plant = self.plant(kind)?;
+        let mut config = self.run_config(kind, false);
+        config.summary_only = true;
+        Ok(run(
+            plant.as_mut(),
+            controller.as_mut(),
+            &self.config.trajectory,
+            &config,
         ))
     }
 

@@ -337,7 +337,7 @@ impl Sweep {
     pub fn run_one(&self, v: &Variation) -> Row {
         let outcome = self
             .scenario(v)
-            .and_then(|s| s.run(v.plant, false))
+            .and_then(|s| s.run_summary(v.plant))
             .map_err(|e| e.to_string());
         match outcome {
             Ok(o) => Row {
