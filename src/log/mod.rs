@@ -57,16 +57,18 @@ impl Log {
     }
 
     fn write_csv_to(&self, path: &Path) -> Result<(), std::io::Error> {
+        use std::io::Write;
         let mut writer = csv::Writer::from_path(path).map_err(std::io::Error::other)?;
         writer
             .write_record(&self.columns)
             .map_err(std::io::Error::other)?;
+        let mut out = writer.into_inner().map_err(|e| e.into_error())?;
+        let mut line = Vec::with_capacity(1024);
         for row in &self.rows {
-            writer
-                .write_record(row.iter().map(|x| format!("{x}")))
-                .map_err(std::io::Error::other)?;
+            push_row(&mut line, row);
+            out.write_all(&line)?;
         }
-        writer.flush()
+        out.flush()
     }
 
     /// Reads a CSV log written by [`Log::write_csv`] (or any CSV with a header of names and
@@ -89,6 +91,30 @@ impl Log {
         }
         Ok(Self { columns, rows })
     }
+}
+
+/// Appends `x` to `out` in `ryu`'s shortest round-trip form (`1.0`, `0.25`, `1e-7`,
+/// `-1.3818690494385332e15`): the fewest digits that read back to the same `f64`, several times
+/// faster than `core::fmt` (which spells the same values without exponents and, in ties of the
+/// 17th digit, sometimes with the other digit). `NaN`, `inf` and `-inf` as Rust writes them.
+pub fn push_number(out: &mut Vec<u8>, x: f64) {
+    if x.is_finite() {
+        out.extend_from_slice(ryu::Buffer::new().format_finite(x).as_bytes());
+    } else {
+        out.extend_from_slice(format!("{x}").as_bytes());
+    }
+}
+
+/// `line` := the CSV row of `values` (numbers need no quoting), newline included.
+pub fn push_row(line: &mut Vec<u8>, values: &[f64]) {
+    line.clear();
+    for (k, &x) in values.iter().enumerate() {
+        if k > 0 {
+            line.push(b',');
+        }
+        push_number(line, x);
+    }
+    line.push(b'\n');
 }
 
 /// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it, so
@@ -119,4 +145,59 @@ pub fn named_values(names: &[String], values: &DVector<f64>) -> String {
         .map(|(n, v)| format!("{n}={v:.6}"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+#[cfg(test)]
+mod number_tests {
+    use super::push_number;
+
+    fn check(x: f64) {
+        let mut out = Vec::new();
+        push_number(&mut out, x);
+        let text = String::from_utf8(out).unwrap();
+        let back: f64 = text.parse().unwrap();
+        assert!(
+            back.to_bits() == x.to_bits() || (x.is_nan() && back.is_nan()),
+            "{x:e} ({:#x}) written as {text}",
+            x.to_bits()
+        );
+        // Never longer than Rust's own shortest digits (plus the exponent's few characters).
+        assert!(text.len() <= format!("{x:e}").len() + 2, "{text} vs {x:e}");
+    }
+
+    #[test]
+    fn numbers_read_back_to_the_same_bits() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            1e-7,
+            1.5e-300,
+            5e-324,
+            1e21,
+            1.7976931348623157e308,
+            123456.789,
+            0.3,
+            9007199254740993.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            check(x);
+        }
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..500_000 {
+            check(f64::from_bits(next()));
+            let magnitude = 10f64.powi((next() % 40) as i32 - 20);
+            check(magnitude * ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5));
+        }
+    }
 }

@@ -495,7 +495,7 @@ fn failed_before_start(
 
 /// A log written to CSV as it is made, in the same shortest round-trip form as
 /// [`Log::write_csv`] (so the file is the same either way). Numbers need no CSV quoting, so rows
-/// are formatted straight into a reused buffer: no allocation per value.
+/// are formatted straight into a reused buffer ([`crate::log::push_row`]): no allocation per value.
 struct LogStream {
     path: std::path::PathBuf,
     writer: std::io::BufWriter<std::fs::File>,
@@ -524,15 +524,7 @@ impl LogStream {
     fn write(&mut self, row: &[f64]) -> Result<(), String> {
         use std::io::Write;
         self.rows += 1;
-        self.line.clear();
-        for (k, x) in row.iter().enumerate() {
-            if k > 0 {
-                self.line.push(b',');
-            }
-            // Writing into a Vec cannot fail.
-            let _ = write!(self.line, "{x}");
-        }
-        self.line.push(b'\n');
+        crate::log::push_row(&mut self.line, row);
         self.writer
             .write_all(&self.line)
             .map_err(|e| format!("{}: {e}", self.path.display()))
