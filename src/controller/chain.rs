@@ -20,8 +20,7 @@
 //! manipulability `w = √det(J Jᵀ)` (4.9), found numerically, and its horizontal reach from the
 //! arm base. On the report's arm it reproduces (4.12)–(4.14) (tested).
 
-use super::interaction::{sigma_modification, ArmCommand, InteractionGains};
-use super::task_space::Weighting;
+use super::task_space::{manipulability, Weighting};
 use super::{configuration, ControlError, SINGULAR_RATIO};
 use crate::log::{Signal, SignalKind};
 use crate::model::regressor::{model_parameters, slotine_li_regressor, BODY_PARAMETERS};
@@ -63,6 +62,40 @@ impl Default for ChainGains {
             hold_frequency: 5.0,
         }
     }
+}
+
+/// What an arm law asks: the torques and the reference accelerations `q_r''` of the arm
+/// joints, and the end effector's velocity from the arm alone, in platform axes (`J_m q_a'`).
+pub(super) struct ArmCommand {
+    pub(super) torques: DVector<f64>,
+    pub(super) qr_ddot: DVector<f64>,
+    pub(super) ee_velocity: Vector3<f64>,
+}
+
+/// The switching σ-modification (4.29)–(4.30): 0 below `a0`, rising to σ0 at `2 a0`.
+pub(super) fn sigma_modification(norm: f64, a0: f64, sigma0: f64) -> f64 {
+    if norm < a0 {
+        0.0
+    } else if norm < 2.0 * a0 {
+        sigma0 * (norm / a0 - 1.0)
+    } else {
+        sigma0
+    }
+}
+
+/// What the chain law takes from the interaction controller's gains.
+pub(super) struct ChainSettings<'a> {
+    pub(super) chain: &'a ChainGains,
+    /// Λ (diagonal), 1/s.
+    pub(super) lambda: Vector3<f64>,
+    /// σ0 of the σ-modification.
+    pub(super) sigma0: f64,
+    /// a0 of the σ-modification (`None`: twice the nominal parameters' norm).
+    pub(super) a0: Option<f64>,
+    /// π̂(0) = estimate_scale · π.
+    pub(super) estimate_scale: f64,
+    /// Damped least-squares λ (0: stop at a singular arm Jacobian).
+    pub(super) damping: f64,
 }
 
 /// The robot's geometry at the sensed configuration that both arm laws and the platform law
@@ -187,18 +220,6 @@ pub struct ChainArm {
     posture: Option<DVector<f64>>,
 }
 
-/// The manipulability `√det(J Jᵀ)` (4.9) of the arm's position Jacobian at `q`.
-pub(super) fn manipulability(
-    model: &Model,
-    data: &mut Data,
-    q: &DVector<f64>,
-    frame: usize,
-) -> f64 {
-    let j = crate::model::frame_jacobian(model, data, q, frame);
-    let arm = DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
-    (&arm * arm.transpose()).determinant().max(0.0).sqrt()
-}
-
 /// The arm posture of largest manipulability (4.9) within the joint limits, by gradient ascent
 /// with a backtracking line search from a few deterministic starts, and the end effector's
 /// horizontal distance from the arm base there: the reach the look-ahead point is set to.
@@ -284,9 +305,9 @@ impl ChainArm {
     pub(super) fn new(
         model: &Model,
         frame: usize,
-        gains: &InteractionGains,
+        gains: &ChainSettings,
     ) -> Result<(Self, f64), ControlError> {
-        let chain = &gains.chain;
+        let chain = gains.chain;
         let n = model.arm.len();
         let first = model.arm[0];
         let carries = |mut body: usize| loop {
@@ -387,7 +408,7 @@ impl ChainArm {
         sensed: &Sensed,
         target: &PlatformTarget,
         geometry: &Geometry,
-        gains: &InteractionGains,
+        gains: &ChainSettings,
         period: f64,
     ) -> Result<(ArmCommand, Vector3<f64>), ControlError> {
         let (q, v) = (&sensed.q, &sensed.v);

@@ -23,7 +23,8 @@
 //! horizontal and parallel, the links perpendicular to them); either direction of each axis works.
 
 use super::chain::{
-    chain_kinematics, desired_in_platform, ChainArm, ChainGains, Geometry, PlatformTarget,
+    chain_kinematics, desired_in_platform, sigma_modification, ArmCommand, ChainArm, ChainGains,
+    ChainSettings, Geometry, PlatformTarget,
 };
 #[cfg(doc)]
 use super::solve_square;
@@ -317,14 +318,17 @@ pub fn report_reach(l2: f64, l3: f64) -> f64 {
     l2 * q4.cos() + l3 * (q4 + q5).cos()
 }
 
-/// The switching σ-modification (4.29)–(4.30): 0 below `a0`, rising to σ0 at `2 a0`.
-pub(super) fn sigma_modification(norm: f64, a0: f64, sigma0: f64) -> f64 {
-    if norm < a0 {
-        0.0
-    } else if norm < 2.0 * a0 {
-        sigma0 * (norm / a0 - 1.0)
-    } else {
-        sigma0
+impl InteractionGains {
+    /// What the chain arm law takes from these gains.
+    fn chain_settings(&self) -> ChainSettings<'_> {
+        ChainSettings {
+            chain: &self.chain,
+            lambda: self.lambda,
+            sigma0: self.sigma0,
+            a0: self.a0,
+            estimate_scale: self.estimate_scale,
+            damping: self.damping,
+        }
     }
 }
 
@@ -353,13 +357,13 @@ impl Interaction {
                 (ArmLaw::Report(arm), reach)
             }
             ArmLawKind::Chain => {
-                let (arm, reach) = ChainArm::new(&model, frame, &gains)?;
+                let (arm, reach) = ChainArm::new(&model, frame, &gains.chain_settings())?;
                 (ArmLaw::Chain(Box::new(arm)), reach)
             }
             ArmLawKind::Auto => match ReportArm::new(&model, &mut data, frame, &gains) {
                 Ok((arm, reach)) => (ArmLaw::Report(arm), reach),
                 Err(_) => {
-                    let (arm, reach) = ChainArm::new(&model, frame, &gains)?;
+                    let (arm, reach) = ChainArm::new(&model, frame, &gains.chain_settings())?;
                     (ArmLaw::Chain(Box::new(arm)), reach)
                 }
             },
@@ -455,14 +459,6 @@ impl Factored3 {
     }
 }
 
-/// What the arm law asks: the torques and the reference accelerations `q_r''` of the arm
-/// joints, and the end effector's velocity from the arm alone, in platform axes (`J_m q_a'`).
-pub(super) struct ArmCommand {
-    pub(super) torques: DVector<f64>,
-    pub(super) qr_ddot: DVector<f64>,
-    pub(super) ee_velocity: Vector3<f64>,
-}
-
 impl Interaction {
     fn geometry(&mut self, q: &DVector<f64>) -> Geometry {
         let k = kinematics(&self.model, &mut self.data, q);
@@ -508,7 +504,7 @@ impl Interaction {
                     sensed,
                     &target,
                     geometry,
-                    &self.gains,
+                    &self.gains.chain_settings(),
                     period,
                 )?;
                 self.arm_error = command.1;

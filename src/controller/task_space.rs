@@ -24,7 +24,6 @@
 //! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
 //! 1e-9 against [`super::IoLinearization`]).
 
-use super::chain::manipulability;
 use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{frame_accelerations, frame_jacobian, frame_placement, Data, Model};
@@ -196,6 +195,18 @@ impl TaskSpace {
         }
         a
     }
+}
+
+/// The manipulability `√det(J Jᵀ)` (4.9) of the arm's position Jacobian at `q`.
+pub(super) fn manipulability(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    frame: usize,
+) -> f64 {
+    let j = crate::model::frame_jacobian(model, data, q, frame);
+    let arm = DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
+    (&arm * arm.transpose()).determinant().max(0.0).sqrt()
 }
 
 /// `log(R)` as a rotation vector (axis times angle), robust near the identity: with

@@ -8,7 +8,7 @@
 //! regressor carried up the tree with the force transforms gives the rows of every ancestor.
 
 use super::{Data, Model};
-use crate::spatial::{cross_force, cross_motion, spatial, RigidInertia};
+use crate::spatial::{cross_force, RigidInertia};
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 /// Inertial parameters per body.
@@ -76,26 +76,8 @@ pub fn rnea_regressor(
     with_gravity: bool,
 ) -> DMatrix<f64> {
     let n = model.nv();
-    let g = if with_gravity {
-        model.gravity
-    } else {
-        Vector3::zeros()
-    };
-    let a_world = spatial(&Vector3::zeros(), &(-g));
-    for (i, body) in model.bodies.iter().enumerate() {
-        let x = body.tree_placement.compose(&body.joint.placement(q[i]));
-        data.placements[i] = x;
-        let s = body.joint.motion_subspace();
-        let v_joint = s * v[i];
-        let (v_parent, a_parent) = match body.parent {
-            Some(p) => (data.velocities[p], data.accelerations[p]),
-            None => (Vector6::zeros(), a_world),
-        };
-        let vi = x.motion_to_child(&v_parent) + v_joint;
-        data.velocities[i] = vi;
-        data.accelerations[i] =
-            x.motion_to_child(&a_parent) + s * a[i] + cross_motion(&vi, &v_joint);
-    }
+    // The forward pass of RNEA: each body's velocity and acceleration (and its placement).
+    super::rnea_with_gravity(model, data, q, v, a, with_gravity);
     let mut y = DMatrix::zeros(n, BODY_PARAMETERS * n);
     for i in 0..n {
         let mut f = force_regressor(&data.accelerations[i], &data.velocities[i]);
