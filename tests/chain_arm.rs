@@ -28,7 +28,6 @@ fn gains(law: ArmLawKind) -> InteractionGains {
     };
     g.gamma.fill(0.0);
     g.chain.gamma = [0.0; 3];
-    g.chain.kd = g.kd_arm.iter().copied().collect();
     g
 }
 
@@ -95,14 +94,15 @@ fn the_numerical_optimal_posture_is_the_reports_closed_form() {
 fn auto_takes_the_chain_law_for_other_arms_and_names_bad_links() {
     for file in ["mini_mm.urdf", "big_mm_description/urdf/big_mm.urdf"] {
         let model = Model::new(&Description::from_urdf_file(urdf(file)).unwrap());
-        let c = Interaction::new(model.clone(), InteractionGains::default()).unwrap();
+        let gains = InteractionGains {
+            kd_arm: vec![1.0],
+            ..InteractionGains::default()
+        };
+        let c = Interaction::new(model.clone(), gains.clone()).unwrap();
         assert!(!c.uses_report_arm(), "{file}");
         assert!(c.look_ahead() > 0.0, "{file}: {}", c.look_ahead());
-        let mut g = InteractionGains::default();
-        g.chain = mobman::controller::ChainGains {
-            adapt_links: Some(vec!["no_such_link".into()]),
-            ..g.chain
-        };
+        let mut g = gains;
+        g.chain.adapt_links = Some(vec!["no_such_link".into()]);
         let err = Interaction::new(model, g).err().unwrap().to_string();
         assert!(err.contains("no_such_link"), "{err}");
     }

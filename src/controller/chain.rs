@@ -33,8 +33,6 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 /// Gains of the arm law for any chain (and of the joints outside it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChainGains {
-    /// K_D per arm joint (one value: every joint), N m s.
-    pub kd: Vec<f64>,
     /// Γ for each body's mass, first moment and rotational inertia (per unit of each).
     pub gamma: [f64; 3],
     /// Links whose parameters adapt (`None`: every body the arm carries).
@@ -48,13 +46,12 @@ pub struct ChainGains {
 }
 
 impl Default for ChainGains {
-    /// K_D = 5 N m s on every joint, Γ = (0.1, 0.01, 0.001), every carried body adapting,
+    /// Γ = (0.1, 0.01, 0.001), every carried body adapting,
     /// identity weighting (the arm's own mass block would send the motion into light wrist
     /// rolls: on `big_interaction` the forearm roll swung 3.9 rad and hit its limit), posture
     /// at 2 /s, held joints at 5 rad/s.
     fn default() -> Self {
         Self {
-            kd: vec![5.0],
             gamma: [0.1, 0.01, 0.001],
             adapt_links: None,
             weighting: Weighting::Identity,
@@ -86,6 +83,8 @@ pub(super) fn sigma_modification(norm: f64, a0: f64, sigma0: f64) -> f64 {
 /// What the chain law takes from the interaction controller's gains.
 pub(super) struct ChainSettings<'a> {
     pub(super) chain: &'a ChainGains,
+    /// K_D per arm joint, or one for all.
+    pub(super) kd_arm: &'a [f64],
     /// Λ (diagonal), 1/s.
     pub(super) lambda: Vector3<f64>,
     /// σ0 of the σ-modification.
@@ -345,9 +344,9 @@ impl ChainArm {
                 out
             }
         };
-        let kd = match chain.kd.len() {
-            1 => DVector::from_element(n, chain.kd[0]),
-            len if len == n => DVector::from_column_slice(&chain.kd),
+        let kd = match gains.kd_arm.len() {
+            1 => DVector::from_element(n, gains.kd_arm[0]),
+            len if len == n => DVector::from_column_slice(gains.kd_arm),
             len => {
                 return Err(ControlError::Unsuitable(format!(
                 "kd_arm has {len} values; the arm of {} has {n} joints (give {n}, or one for all)",

@@ -296,17 +296,11 @@ impl ControllerConfig {
                 hold_frequency,
             } => {
                 let chain = ChainGains {
-                    kd: kd_arm.clone(),
                     gamma: *gamma_chain,
                     adapt_links: adapt_links.clone(),
                     weighting: *weighting,
                     posture_frequency: *posture_frequency,
                     hold_frequency: *hold_frequency,
-                };
-                let kd_report = match kd_arm.as_slice() {
-                    [a, b, c] => Vector3::new(*a, *b, *c),
-                    [a] => Vector3::repeat(*a),
-                    _ => Vector3::repeat(f64::NAN),
                 };
                 let mut g = [0.0; PARAMETER_COUNT];
                 g[..8].copy_from_slice(gamma);
@@ -317,7 +311,7 @@ impl ControllerConfig {
                         kp: Vector2::from(*kp),
                         kd: Vector2::from(*kd),
                         lambda: Vector3::from(*lambda),
-                        kd_arm: kd_report,
+                        kd_arm: kd_arm.clone(),
                         gamma: ArmParameters::from_column_slice(&g),
                         sigma0: *sigma0,
                         a0: *a0,

@@ -51,8 +51,8 @@ pub struct InteractionGains {
     pub kd: Vector2<f64>,
     /// Cartesian reference gain Λ (diagonal), 1/s.
     pub lambda: Vector3<f64>,
-    /// Arm feedback gain K_D (diagonal), N m s.
-    pub kd_arm: Vector3<f64>,
+    /// Arm feedback gain K_D (diagonal), N m s: one value per arm joint, or one for all.
+    pub kd_arm: Vec<f64>,
     /// Adaptation gains Γ (diagonal, one per parameter of `a`).
     pub gamma: ArmParameters,
     /// σ-modification rate σ0.
@@ -139,7 +139,7 @@ impl Default for InteractionGains {
             kp: Vector2::repeat(35.0),
             kd: Vector2::repeat(25.0),
             lambda: Vector3::new(20.0, 35.0, 45.0),
-            kd_arm: Vector3::new(10.0, 15.0, 5.0),
+            kd_arm: vec![10.0, 15.0, 5.0],
             gamma,
             sigma0: 0.1,
             a0: None,
@@ -186,13 +186,14 @@ pub struct Interaction {
 /// The arm law in use and its adaptive state.
 enum ArmLaw {
     Report(ReportArm),
-    Chain(Box<ChainArm>),
+    Chain(ChainArm),
 }
 
 /// The report's yaw–pitch–pitch arm: its joint signs against the report's conventions and
 /// the estimate of its parameter vector `a`.
 struct ReportArm {
     signs: Vector3<f64>,
+    kd: Vector3<f64>,
     nominal: ArmParameters,
     estimate: ArmParameters,
     a0: f64,
@@ -222,12 +223,19 @@ impl ReportArm {
                 &format!("the arm has {} joints", model.arm.len()),
             ));
         }
-        if gains.kd_arm.iter().any(|k| !k.is_finite()) {
-            return Err(unsuitable(
-                model,
-                "kd_arm needs three values (or one for all)",
-            ));
-        }
+        let kd = match *gains.kd_arm.as_slice() {
+            [k] => Vector3::repeat(k),
+            [k1, k2, k3] => Vector3::new(k1, k2, k3),
+            ref other => {
+                return Err(unsuitable(
+                    model,
+                    &format!(
+                        "kd_arm has {} values; give three (or one for all)",
+                        other.len()
+                    ),
+                ))
+            }
+        };
         let q0 = model.neutral();
         forward_kinematics(model, data, &q0);
         let root = data.world[PLATFORM_BODY];
@@ -298,12 +306,75 @@ impl ReportArm {
         Ok((
             Self {
                 signs,
+                kd,
                 nominal,
                 estimate,
                 a0,
                 sigma: 0.0,
             },
             reach,
+        ))
+    }
+
+    /// The report's arm law: the Slotine–Li law (4.31)–(4.37) on the closed-form regressor
+    /// (4.48), and the σ-modified adaptation (4.29)–(4.30) over `period`.
+    #[allow(clippy::too_many_arguments)]
+    fn law(
+        &mut self,
+        model: &Model,
+        arm_coordinates: &[usize],
+        g: &InteractionGains,
+        sensed: &Sensed,
+        target: &PlatformTarget,
+        geometry: &Geometry,
+        period: f64,
+    ) -> Result<(ArmCommand, Vector3<f64>), ControlError> {
+        let report = self;
+        let (q, v) = (&sensed.q, &sensed.v);
+        let (x_d, x_d_dot, x_d_ddot) = (target.position, target.velocity, target.acceleration);
+        let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
+        let qa = Vector3::from_fn(|k, _| q[arm_coordinates[k]]);
+        let qa_dot = Vector3::from_fn(|k, _| v[arm_coordinates[k]]);
+        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
+        let j_m = Matrix3::from_iterator(j.iter().copied());
+        let j_m_dot = Matrix3::from_iterator(j_dot.iter().copied());
+        let e_m = x_e - x_d;
+        let e_m_dot = j_m * qa_dot - x_d_dot;
+        let x_r_dot = x_d_dot - g.lambda.component_mul(&e_m);
+        let x_r_ddot = x_d_ddot - g.lambda.component_mul(&e_m_dot);
+        let singular = |sigma| ControlError::Singular {
+            time: sensed.time,
+            which: "arm Jacobian J_m",
+            sigma,
+            configuration: configuration(&model.coordinate_names, q),
+        };
+        // q_r' = J⁻¹ x_r' and q_r'' = J⁻¹ (x_r'' − J' q_r'), (4.36)–(4.37), on one factorization.
+        let inverse = Factored3::new(&j_m, g.damping).map_err(singular)?;
+        let qr_dot = inverse.solve(&x_r_dot);
+        let qr_ddot = inverse.solve(&(x_r_ddot - j_m_dot * qr_dot));
+        let s = qa_dot - qr_dot;
+        // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
+        let sg = report.signs;
+        let y: Regressor = Arm::regressor_at(
+            &qa.component_mul(&sg),
+            &qa_dot.component_mul(&sg),
+            &qr_dot.component_mul(&sg),
+            &qr_ddot.component_mul(&sg),
+        );
+        let torques = (y * report.estimate).component_mul(&sg) - report.kd.component_mul(&s);
+        // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
+        report.sigma = sigma_modification(report.estimate.norm(), report.a0, g.sigma0);
+        let s_report = s.component_mul(&sg);
+        let rate = -(g.gamma.component_mul(&report.estimate)) * report.sigma
+            - g.gamma.component_mul(&(y.transpose() * s_report));
+        report.estimate += rate * period;
+        Ok((
+            ArmCommand {
+                torques: DVector::from_column_slice(torques.as_slice()),
+                qr_ddot: DVector::from_column_slice(qr_ddot.as_slice()),
+                ee_velocity: j_m * qa_dot,
+            },
+            e_m,
         ))
     }
 }
@@ -323,6 +394,7 @@ impl InteractionGains {
     fn chain_settings(&self) -> ChainSettings<'_> {
         ChainSettings {
             chain: &self.chain,
+            kd_arm: &self.kd_arm,
             lambda: self.lambda,
             sigma0: self.sigma0,
             a0: self.a0,
@@ -358,13 +430,13 @@ impl Interaction {
             }
             ArmLawKind::Chain => {
                 let (arm, reach) = ChainArm::new(&model, frame, &gains.chain_settings())?;
-                (ArmLaw::Chain(Box::new(arm)), reach)
+                (ArmLaw::Chain(arm), reach)
             }
             ArmLawKind::Auto => match ReportArm::new(&model, &mut data, frame, &gains) {
                 Ok((arm, reach)) => (ArmLaw::Report(arm), reach),
                 Err(_) => {
                     let (arm, reach) = ChainArm::new(&model, frame, &gains.chain_settings())?;
-                    (ArmLaw::Chain(Box::new(arm)), reach)
+                    (ArmLaw::Chain(arm), reach)
                 }
             },
         };
@@ -496,7 +568,19 @@ impl Interaction {
     ) -> Result<ArmCommand, ControlError> {
         let target = desired_in_platform(sensed, desired, geometry);
         match &mut self.arm {
-            ArmLaw::Report(_) => self.report_arm_law(sensed, &target, geometry, period),
+            ArmLaw::Report(report) => {
+                let command = report.law(
+                    &self.model,
+                    &self.arm_coordinates,
+                    &self.gains,
+                    sensed,
+                    &target,
+                    geometry,
+                    period,
+                )?;
+                self.arm_error = command.1;
+                Ok(command.0)
+            }
             ArmLaw::Chain(chain) => {
                 let command = chain.law(
                     &self.model,
@@ -511,65 +595,6 @@ impl Interaction {
                 Ok(command.0)
             }
         }
-    }
-
-    /// The report's arm law: the Slotine–Li law (4.31)–(4.37) on the closed-form regressor
-    /// (4.48), and the σ-modified adaptation (4.29)–(4.30) over `period`.
-    fn report_arm_law(
-        &mut self,
-        sensed: &Sensed,
-        target: &PlatformTarget,
-        geometry: &Geometry,
-        period: f64,
-    ) -> Result<ArmCommand, ControlError> {
-        let ArmLaw::Report(report) = &mut self.arm else {
-            unreachable!("called for the report arm only");
-        };
-        let (q, v) = (&sensed.q, &sensed.v);
-        let (x_d, x_d_dot, x_d_ddot) = (target.position, target.velocity, target.acceleration);
-        let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
-        let qa = Vector3::from_fn(|k, _| q[self.arm_coordinates[k]]);
-        let qa_dot = Vector3::from_fn(|k, _| v[self.arm_coordinates[k]]);
-        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
-        let j_m = Matrix3::from_iterator(j.iter().copied());
-        let j_m_dot = Matrix3::from_iterator(j_dot.iter().copied());
-        let e_m = x_e - x_d;
-        let e_m_dot = j_m * qa_dot - x_d_dot;
-        let g = &self.gains;
-        let x_r_dot = x_d_dot - g.lambda.component_mul(&e_m);
-        let x_r_ddot = x_d_ddot - g.lambda.component_mul(&e_m_dot);
-        let singular = |sigma| ControlError::Singular {
-            time: sensed.time,
-            which: "arm Jacobian J_m",
-            sigma,
-            configuration: configuration(&self.model.coordinate_names, q),
-        };
-        // q_r' = J⁻¹ x_r' and q_r'' = J⁻¹ (x_r'' − J' q_r'), (4.36)–(4.37), on one factorization.
-        let inverse = Factored3::new(&j_m, g.damping).map_err(singular)?;
-        let qr_dot = inverse.solve(&x_r_dot);
-        let qr_ddot = inverse.solve(&(x_r_ddot - j_m_dot * qr_dot));
-        let s = qa_dot - qr_dot;
-        // Report coordinates (pitch about −y): flip the joints whose axis points the other way.
-        let sg = report.signs;
-        let y: Regressor = Arm::regressor_at(
-            &qa.component_mul(&sg),
-            &qa_dot.component_mul(&sg),
-            &qr_dot.component_mul(&sg),
-            &qr_ddot.component_mul(&sg),
-        );
-        let torques = (y * report.estimate).component_mul(&sg) - g.kd_arm.component_mul(&s);
-        // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
-        report.sigma = sigma_modification(report.estimate.norm(), report.a0, g.sigma0);
-        let s_report = s.component_mul(&sg);
-        let rate = -(g.gamma.component_mul(&report.estimate)) * report.sigma
-            - g.gamma.component_mul(&(y.transpose() * s_report));
-        report.estimate += rate * period;
-        self.arm_error = e_m;
-        Ok(ArmCommand {
-            torques: DVector::from_column_slice(torques.as_slice()),
-            qr_ddot: DVector::from_column_slice(qr_ddot.as_slice()),
-            ee_velocity: j_m * qa_dot,
-        })
     }
 
     /// The platform: nonlinear PD of the look-ahead point (4.52)–(4.55) towards the set point;
