@@ -19,7 +19,7 @@
 //!   usual step), Coulomb friction at or above the effort limit (the joint cannot move), joints
 //!   without an effort limit.
 
-use crate::description::{Description, Shape};
+use crate::description::Description;
 use crate::model::{center_of_mass, crba, gravity, Data, JointModel, Model, FIRST_JOINT};
 use crate::nonholonomic::constraint_basis;
 use nalgebra::{DMatrix, DVector, Vector2, Vector3};
@@ -61,28 +61,6 @@ pub struct CheckReport {
     pub warnings: Vec<String>,
 }
 
-/// Corners of a collision shape's local bounding box.
-fn local_corners(shape: &Shape) -> Vec<Vector3<f64>> {
-    let half = match shape {
-        Shape::Box { size } => size / 2.0,
-        Shape::Sphere { radius } => Vector3::repeat(*radius),
-        Shape::Cylinder { radius, length } => Vector3::new(*radius, *radius, length / 2.0),
-        Shape::Capsule { radius, length } => Vector3::new(*radius, *radius, length / 2.0 + radius),
-        Shape::Mesh { points, .. } => {
-            return points.as_ref().map(|p| p.to_vec()).unwrap_or_default();
-        }
-    };
-    let mut corners = Vec::with_capacity(8);
-    for sx in [-1.0, 1.0] {
-        for sy in [-1.0, 1.0] {
-            for sz in [-1.0, 1.0] {
-                corners.push(Vector3::new(sx * half.x, sy * half.y, sz * half.z));
-            }
-        }
-    }
-    corners
-}
-
 fn inertia_warnings(d: &Description, warnings: &mut Vec<String>) {
     for link in &d.links {
         let mass = link.inertia.mass;
@@ -90,7 +68,8 @@ fn inertia_warnings(d: &Description, warnings: &mut Vec<String>) {
             .collisions
             .iter()
             .flat_map(|c| {
-                local_corners(&c.shape)
+                c.shape
+                    .surface_points()
                     .into_iter()
                     .map(move |p| c.origin.transform_point(&p))
             })

@@ -415,7 +415,7 @@ impl ChainArm {
         let n = arm.len();
         let qa = DVector::from_iterator(n, arm.iter().map(|&c| q[c]));
         let qa_dot = DVector::from_iterator(n, arm.iter().map(|&c| v[c]));
-        let posture = self.posture.get_or_insert_with(|| qa.clone()).clone();
+        let posture = self.posture.get_or_insert_with(|| qa.clone());
         let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
         let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
         let e = x_e - target.position;
@@ -468,7 +468,7 @@ impl ChainArm {
         let pseudo_inverse = &w_inv_jt * gram_inv;
         let projector = DMatrix::identity(n, n) - &pseudo_inverse * &j;
         let wn = gains.chain.posture_frequency;
-        let z_dot = (&qa - &posture) * (-wn);
+        let z_dot = (&qa - &*posture) * (-wn);
         let z_ddot = &qa_dot * (-wn);
         let x_r_dot = DVector::from_column_slice(x_r_dot.as_slice());
         let qr_dot = &pseudo_inverse * &x_r_dot + &projector * z_dot;

@@ -55,6 +55,64 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// Points on the surface of the shape in its own frame, enough for its projected outline
+    /// and its bounding box (corners of a box, rings of 16 around cylinders, capsules and
+    /// spheres, a mesh's vertices); none for a mesh that could not be read.
+    pub fn surface_points(&self) -> Vec<Vector3<f64>> {
+        let mut local = Vec::new();
+        let ring = |r: f64, z: f64, out: &mut Vec<Vector3<f64>>| {
+            for k in 0..16 {
+                let a = std::f64::consts::TAU * k as f64 / 16.0;
+                out.push(Vector3::new(r * a.cos(), r * a.sin(), z));
+            }
+        };
+        match self {
+            &Shape::Box { size } => {
+                for sx in [-0.5, 0.5] {
+                    for sy in [-0.5, 0.5] {
+                        for sz in [-0.5, 0.5] {
+                            local.push(Vector3::new(sx * size.x, sy * size.y, sz * size.z));
+                        }
+                    }
+                }
+            }
+            &Shape::Cylinder { radius, length } => {
+                ring(radius, -0.5 * length, &mut local);
+                ring(radius, 0.5 * length, &mut local);
+            }
+            &Shape::Capsule { radius, length } => {
+                for z in [
+                    -0.5 * length - radius,
+                    -0.5 * length,
+                    0.5 * length,
+                    0.5 * length + radius,
+                ] {
+                    let r = if z.abs() > 0.5 * length {
+                        0.3 * radius
+                    } else {
+                        radius
+                    };
+                    ring(r, z, &mut local);
+                }
+            }
+            &Shape::Sphere { radius } => {
+                ring(radius, 0.0, &mut local);
+                for k in 0..16 {
+                    let a = std::f64::consts::TAU * k as f64 / 16.0;
+                    local.push(Vector3::new(radius * a.cos(), 0.0, radius * a.sin()));
+                    local.push(Vector3::new(0.0, radius * a.cos(), radius * a.sin()));
+                }
+            }
+            Shape::Mesh {
+                points: Ok(points), ..
+            } => local.extend(points.iter()),
+            Shape::Mesh { .. } => {}
+        }
+        local
+    }
+}
+
 /// A collision element: a shape at a pose in the link frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Collision {

@@ -122,62 +122,14 @@ impl Track {
     }
 }
 
-/// Points on the surface of a shape at `pose` (world), enough for its projected outline.
+/// Points on the surface of a shape at `pose` (world), enough for its projected outline
+/// ([`Shape::surface_points`]); a mesh that could not be read is a cross at its origin.
 fn outline_points(shape: &Shape, pose: &Placement) -> Vec<Vector3<f64>> {
-    let mut local = Vec::new();
-    let ring = |r: f64, z: f64, out: &mut Vec<Vector3<f64>>| {
-        for k in 0..16 {
-            let a = std::f64::consts::TAU * k as f64 / 16.0;
-            out.push(Vector3::new(r * a.cos(), r * a.sin(), z));
-        }
-    };
-    match shape {
-        &Shape::Box { size } => {
-            for sx in [-0.5, 0.5] {
-                for sy in [-0.5, 0.5] {
-                    for sz in [-0.5, 0.5] {
-                        local.push(Vector3::new(sx * size.x, sy * size.y, sz * size.z));
-                    }
-                }
-            }
-        }
-        &Shape::Cylinder { radius, length } => {
-            ring(radius, -0.5 * length, &mut local);
-            ring(radius, 0.5 * length, &mut local);
-        }
-        &Shape::Capsule { radius, length } => {
-            for z in [
-                -0.5 * length - radius,
-                -0.5 * length,
-                0.5 * length,
-                0.5 * length + radius,
-            ] {
-                let r = if z.abs() > 0.5 * length {
-                    0.3 * radius
-                } else {
-                    radius
-                };
-                ring(r, z, &mut local);
-            }
-        }
-        &Shape::Sphere { radius } => {
-            ring(radius, 0.0, &mut local);
-            for k in 0..16 {
-                let a = std::f64::consts::TAU * k as f64 / 16.0;
-                local.push(Vector3::new(radius * a.cos(), 0.0, radius * a.sin()));
-                local.push(Vector3::new(0.0, radius * a.cos(), radius * a.sin()));
-            }
-        }
-        // A read mesh is outlined by its vertices (the projection's hull); one that could not be
-        // read is drawn as a cross at its origin.
-        Shape::Mesh {
-            points: Ok(points), ..
-        } => local.extend(points.iter()),
-        Shape::Mesh { .. } => {
-            let c = 0.02;
-            for p in [[c, 0.0, 0.0], [-c, 0.0, 0.0], [0.0, c, 0.0], [0.0, -c, 0.0]] {
-                local.push(Vector3::from(p));
-            }
+    let mut local = shape.surface_points();
+    if local.is_empty() {
+        let c = 0.02;
+        for p in [[c, 0.0, 0.0], [-c, 0.0, 0.0], [0.0, c, 0.0], [0.0, -c, 0.0]] {
+            local.push(Vector3::from(p));
         }
     }
     local.iter().map(|p| pose.transform_point(p)).collect()
