@@ -1,0 +1,159 @@
+//! The vendored, patched rapier3d-f64 (`vendor/`) against the published crate it patches.
+//!
+//! `tests/data/rapier_reference/*.csv` hold every scenario's closed-loop Rapier trajectory
+//! (coordinates and rates every 0.1 s) as the **published** rapier3d-f64 0.36.1 computed it,
+//! before any patch. The exact patches (kinematics reuse, block-sparse mass matrix, reused
+//! factorization) must reproduce them to roundoff; the explicit Coriolis option, which changes
+//! the integrator, must stay within the bounds stated here (and in `vendor/README.md`).
+//!
+//! Regenerating the references is only meaningful with the published crate: remove the
+//! `[patch]` line of `Cargo.toml`, run `MOBMAN_BLESS=1 cargo test --test rapier_vendor`, restore
+//! the line (`vendor/README.md` says so too).
+
+use mobman::log::SignalKind;
+use mobman::plant::PlantKind;
+use mobman::simulation::Scenario;
+use std::path::{Path, PathBuf};
+
+/// Sampling period of the references, s.
+const SAMPLE_PERIOD: f64 = 0.1;
+/// The references cover at most this much of each scenario, s.
+const HORIZON: f64 = 6.0;
+
+fn scenario_files() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("scenarios folder")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn reference_file(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/rapier_reference")
+        .join(format!("{name}.csv"))
+}
+
+/// A sampled trajectory: the column names and rows (`t` first).
+struct Trajectory {
+    columns: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+/// Runs `file` on the Rapier plant for at most [`HORIZON`] and samples its coordinates and rates.
+fn rapier_trajectory(file: &Path) -> (String, Trajectory) {
+    let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
+    s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
+    let out = s.run(PlantKind::Rapier, false).unwrap_or_else(|e| panic!("{e}"));
+    let name = s.config.name.clone();
+    let keep: Vec<usize> = out
+        .schema
+        .signals
+        .iter()
+        .enumerate()
+        .filter(|(_, sig)| {
+            matches!(
+                sig.kind,
+                SignalKind::Time | SignalKind::Coordinate { .. } | SignalKind::Rate { .. }
+            )
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let every = (SAMPLE_PERIOD / s.config.simulation.control_period).round() as usize;
+    let rows = out
+        .log
+        .rows
+        .iter()
+        .step_by(every.max(1))
+        .map(|r| keep.iter().map(|&i| r[i]).collect())
+        .collect();
+    let columns = keep.iter().map(|&i| out.log.columns[i].clone()).collect();
+    (name, Trajectory { columns, rows })
+}
+
+fn write(path: &Path, t: &Trajectory) {
+    let mut text = String::from("# closed-loop Rapier trajectory from the published rapier3d-f64 0.36.1 (unpatched)\n");
+    text += &t.columns.join(",");
+    text.push('\n');
+    for r in &t.rows {
+        let cells: Vec<String> = r.iter().map(|v| format!("{v:?}")).collect();
+        text += &cells.join(",");
+        text.push('\n');
+    }
+    std::fs::create_dir_all(path.parent().expect("parent")).expect("folder");
+    std::fs::write(path, text).expect("write reference");
+}
+
+fn read(path: &Path) -> Trajectory {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (bless it with the published crate, see this file's header)",
+            path.display()
+        )
+    });
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let columns = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().expect("number")).collect())
+        .collect();
+    Trajectory { columns, rows }
+}
+
+/// Largest difference over the sampled rows, separately for coordinates (m or rad) and rates.
+fn deviation(reference: &Trajectory, run: &Trajectory) -> (f64, f64) {
+    assert_eq!(reference.columns, run.columns, "same columns");
+    assert_eq!(reference.rows.len(), run.rows.len(), "same samples");
+    let (mut dq, mut dv) = (0.0f64, 0.0f64);
+    for (a, b) in reference.rows.iter().zip(&run.rows) {
+        for (j, name) in reference.columns.iter().enumerate().skip(1) {
+            let d = (a[j] - b[j]).abs();
+            assert!(d.is_finite(), "{name} is not finite");
+            if name.ends_with("_rate") {
+                dv = dv.max(d);
+            } else {
+                dq = dq.max(d);
+            }
+        }
+    }
+    (dq, dv)
+}
+
+/// Bless the references (only with the published crate) or compare the implicit default.
+#[test]
+fn exact_patches_reproduce_the_published_crate() {
+    let bless = std::env::var_os("MOBMAN_BLESS").is_some();
+    let mut table = Vec::new();
+    for file in scenario_files() {
+        let (name, run) = rapier_trajectory(&file);
+        let path = reference_file(&name);
+        if bless {
+            write(&path, &run);
+            continue;
+        }
+        let (dq, dv) = deviation(&read(&path), &run);
+        table.push((name, dq, dv));
+    }
+    for (name, dq, dv) in &table {
+        println!("{name:>20}: coordinates {dq:.1e}, rates {dv:.1e}");
+    }
+    for (name, dq, dv) in &table {
+        assert!(
+            *dq < EXACT_COORDINATES && *dv < EXACT_RATES,
+            "{name}: the patched Rapier departs from the published one by {dq:e} (coordinates) \
+             and {dv:e} (rates)"
+        );
+    }
+}
+
+/// Roundoff bound of the exact patches on coordinates (m or rad) over the references' horizon.
+const EXACT_COORDINATES: f64 = 1e-9;
+/// Roundoff bound of the exact patches on rates.
+const EXACT_RATES: f64 = 1e-7;
