@@ -43,11 +43,15 @@ struct Trajectory {
     rows: Vec<Vec<f64>>,
 }
 
-/// Runs `file` on the Rapier plant for at most [`HORIZON`] and samples its coordinates and rates.
-fn rapier_trajectory(file: &Path) -> (String, Trajectory) {
+/// Runs `file` on the Rapier plant for at most [`HORIZON`], with the platform's initial `x`
+/// moved by `dx` m, and samples its coordinates and rates.
+fn rapier_trajectory(file: &Path, dx: f64) -> (String, Trajectory) {
     let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
-    let out = s.run(PlantKind::Rapier, false).unwrap_or_else(|e| panic!("{e}"));
+    s.q0[0] += dx;
+    let out = s
+        .run(PlantKind::Rapier, false)
+        .unwrap_or_else(|e| panic!("{e}"));
     let name = s.config.name.clone();
     let keep: Vec<usize> = out
         .schema
@@ -75,7 +79,9 @@ fn rapier_trajectory(file: &Path) -> (String, Trajectory) {
 }
 
 fn write(path: &Path, t: &Trajectory) {
-    let mut text = String::from("# closed-loop Rapier trajectory from the published rapier3d-f64 0.36.1 (unpatched)\n");
+    let mut text = String::from(
+        "# closed-loop Rapier trajectory from the published rapier3d-f64 0.36.1 (unpatched)\n",
+    );
     text += &t.columns.join(",");
     text.push('\n');
     for r in &t.rows {
@@ -126,29 +132,49 @@ fn deviation(reference: &Trajectory, run: &Trajectory) -> (f64, f64) {
     (dq, dv)
 }
 
+/// How far a run moves when its initial state moves by roundoff: the scenario's own
+/// sensitivity, which bounds what any roundoff-level change (a reordered sum) can be expected
+/// to do.
+const PERTURBATION: f64 = 1e-12;
+
 /// Bless the references (only with the published crate) or compare the implicit default.
+///
+/// Scenarios whose trajectory a [`PERTURBATION`] of the initial state moves by less than 1e-9
+/// (well conditioned) must match the published crate to [`EXACT_COORDINATES`] and
+/// [`EXACT_RATES`]. The others (stick–slip transitions: the Chapter 3 runs, the new platforms'
+/// drives) amplify roundoff to millimetres within seconds under the published crate as under
+/// the patched one; for them the patched run may depart from the reference by no more than
+/// [`CHAOTIC_FACTOR`] times what the perturbation does.
 #[test]
 fn exact_patches_reproduce_the_published_crate() {
     let bless = std::env::var_os("MOBMAN_BLESS").is_some();
     let mut table = Vec::new();
     for file in scenario_files() {
-        let (name, run) = rapier_trajectory(&file);
+        let (name, run) = rapier_trajectory(&file, 0.0);
         let path = reference_file(&name);
         if bless {
             write(&path, &run);
             continue;
         }
         let (dq, dv) = deviation(&read(&path), &run);
-        table.push((name, dq, dv));
+        let (_, perturbed) = rapier_trajectory(&file, PERTURBATION);
+        let (sq, sv) = deviation(&run, &perturbed);
+        table.push((name, dq, dv, sq, sv));
     }
-    for (name, dq, dv) in &table {
-        println!("{name:>20}: coordinates {dq:.1e}, rates {dv:.1e}");
+    println!("scenario: patched vs published (coordinates, rates) | 1e-12 m perturbation");
+    for (name, dq, dv, sq, sv) in &table {
+        println!("{name:>20}: {dq:.1e} {dv:.1e} | {sq:.1e} {sv:.1e}");
     }
-    for (name, dq, dv) in &table {
+    for (name, dq, dv, sq, sv) in &table {
+        let (bq, bv) = if *sq < 1e-9 {
+            (EXACT_COORDINATES, EXACT_RATES)
+        } else {
+            (CHAOTIC_FACTOR * sq, CHAOTIC_FACTOR * sv)
+        };
         assert!(
-            *dq < EXACT_COORDINATES && *dv < EXACT_RATES,
+            dq <= &bq && dv <= &bv,
             "{name}: the patched Rapier departs from the published one by {dq:e} (coordinates) \
-             and {dv:e} (rates)"
+             and {dv:e} (rates), bounds {bq:e} and {bv:e}"
         );
     }
 }
@@ -157,3 +183,5 @@ fn exact_patches_reproduce_the_published_crate() {
 const EXACT_COORDINATES: f64 = 1e-9;
 /// Roundoff bound of the exact patches on rates.
 const EXACT_RATES: f64 = 1e-7;
+/// On roundoff-sensitive scenarios: bound on the departure, relative to the perturbation's.
+const CHAOTIC_FACTOR: f64 = 100.0;

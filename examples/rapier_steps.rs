@@ -1,0 +1,35 @@
+//! Steps the Rapier plant of the Chapter 4 robot (Sim. III) `N` times under constant torques
+//! (the `rapier` bench's bare step), for instruction counts that do not depend on the machine's
+//! load: `valgrind --tool=callgrind target/release/examples/rapier_steps 2000` minus the same
+//! with 1000 gives the instructions of 1000 steps (`vendor/README.md` reports them).
+//!
+//! `cargo run --release --example rapier_steps -- N`
+
+use mobman::plant::{Plant, PlantSetup, Rapier};
+use mobman::simulation::Scenario;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let steps: usize = args.next().map_or(Ok(1000), |a| a.parse())?;
+    let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
+    let s = Scenario::load(&path)?;
+    let setup = PlantSetup {
+        description: &s.description,
+        model: &s.plant_model,
+        q0: &s.q0,
+        nu0: &s.nu0,
+        step: s.config.simulation.plant_step,
+    };
+    let mut plant = Rapier::new(&setup, &s.config.rapier)?;
+    let torques = [0.5, 0.4, 0.0, 35.0, 10.0];
+    for _ in 0..steps {
+        plant.set_torques(&torques)?;
+        plant.step()?;
+    }
+    let q = plant.sense().q;
+    println!(
+        "{steps} steps: x = {:.9} m, y = {:.9} m, yaw = {:.9} rad",
+        q[0], q[1], q[2]
+    );
+    Ok(())
+}
