@@ -2,17 +2,18 @@
 //! Run with `cargo bench --bench rapier`; each iteration is 1000 control steps (1 s simulated).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use mobman::plant::{Plant, PlantKind, PlantSetup, Rapier};
+use mobman::plant::{CoriolisTreatment, Plant, PlantKind, PlantSetup, Rapier};
 use mobman::simulation::{run, Scenario};
 use std::hint::black_box;
 
-fn scenario(substeps: usize) -> Scenario {
+fn scenario(substeps: usize, coriolis: CoriolisTreatment) -> Scenario {
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = match Scenario::load(&path) {
         Ok(s) => s,
         Err(e) => panic!("{e}"),
     };
     s.config.rapier.substeps = substeps;
+    s.config.rapier.coriolis = coriolis;
     s
 }
 
@@ -31,36 +32,39 @@ fn plant(s: &Scenario) -> Rapier {
 }
 
 fn rapier(c: &mut Criterion) {
-    for substeps in [1, 4] {
-        let s = scenario(substeps);
+    for (substeps, coriolis) in [
+        (1, CoriolisTreatment::Implicit),
+        (1, CoriolisTreatment::Explicit),
+        (4, CoriolisTreatment::Implicit),
+    ] {
+        let s = scenario(substeps, coriolis);
+        let variant = match coriolis {
+            CoriolisTreatment::Implicit => format!("substeps {substeps}"),
+            CoriolisTreatment::Explicit => format!("substeps {substeps}, explicit coriolis"),
+        };
         let torques = vec![0.5, 0.4, 0.0, 35.0, 10.0];
         let mut config = s.run_config(PlantKind::Rapier, false);
         config.duration = 0.999;
         config.substeps = 1;
-        c.bench_function(
-            &format!("rapier/bare step x1000 (substeps {substeps})"),
-            |b| {
-                b.iter_batched(
-                    || plant(&s),
-                    |mut p| {
-                        for _ in 0..1000 {
-                            if let Err(e) = p.set_torques(&torques) {
-                                panic!("{e}");
-                            }
-                            if let Err(e) = p.step() {
-                                panic!("{e}");
-                            }
+        c.bench_function(&format!("rapier/bare step x1000 ({variant})"), |b| {
+            b.iter_batched(
+                || plant(&s),
+                |mut p| {
+                    for _ in 0..1000 {
+                        if let Err(e) = p.set_torques(&torques) {
+                            panic!("{e}");
                         }
-                        black_box(p.sense().q[0])
-                    },
-                    BatchSize::LargeInput,
-                )
-            },
-        );
+                        if let Err(e) = p.step() {
+                            panic!("{e}");
+                        }
+                    }
+                    black_box(p.sense().q[0])
+                },
+                BatchSize::LargeInput,
+            )
+        });
         c.bench_function(
-            &format!(
-                "rapier/loop step x1000: sense+control+actuate+step+log (substeps {substeps})"
-            ),
+            &format!("rapier/loop step x1000: sense+control+actuate+step+log ({variant})"),
             |b| {
                 b.iter_batched(
                     || {

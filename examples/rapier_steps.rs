@@ -3,16 +3,20 @@
 //! load: `valgrind --tool=callgrind target/release/examples/rapier_steps 2000` minus the same
 //! with 1000 gives the instructions of 1000 steps (`vendor/README.md` reports them).
 //!
-//! `cargo run --release --example rapier_steps -- N`
+//! `cargo run --release --example rapier_steps -- N [explicit]`
 
-use mobman::plant::{Plant, PlantSetup, Rapier};
+use mobman::plant::{CoriolisTreatment, Plant, PlantSetup, Rapier};
 use mobman::simulation::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let steps: usize = args.next().map_or(Ok(1000), |a| a.parse())?;
+    let explicit = args.next().is_some_and(|a| a == "explicit");
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
-    let s = Scenario::load(&path)?;
+    let mut s = Scenario::load(&path)?;
+    if explicit {
+        s.config.rapier.coriolis = CoriolisTreatment::Explicit;
+    }
     let setup = PlantSetup {
         description: &s.description,
         model: &s.plant_model,

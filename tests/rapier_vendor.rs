@@ -11,7 +11,7 @@
 //! the line (`vendor/README.md` says so too).
 
 use mobman::log::SignalKind;
-use mobman::plant::PlantKind;
+use mobman::plant::{CoriolisTreatment, PlantKind};
 use mobman::simulation::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -45,9 +45,10 @@ struct Trajectory {
 
 /// Runs `file` on the Rapier plant for at most [`HORIZON`], with the platform's initial `x`
 /// moved by `dx` m, and samples its coordinates and rates.
-fn rapier_trajectory(file: &Path, dx: f64) -> (String, Trajectory) {
+fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (String, Trajectory) {
     let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
+    s.config.rapier.coriolis = coriolis;
     s.q0[0] += dx;
     let out = s
         .run(PlantKind::Rapier, false)
@@ -150,14 +151,14 @@ fn exact_patches_reproduce_the_published_crate() {
     let bless = std::env::var_os("MOBMAN_BLESS").is_some();
     let mut table = Vec::new();
     for file in scenario_files() {
-        let (name, run) = rapier_trajectory(&file, 0.0);
+        let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Implicit);
         let path = reference_file(&name);
         if bless {
             write(&path, &run);
             continue;
         }
         let (dq, dv) = deviation(&read(&path), &run);
-        let (_, perturbed) = rapier_trajectory(&file, PERTURBATION);
+        let (_, perturbed) = rapier_trajectory(&file, PERTURBATION, CoriolisTreatment::Implicit);
         let (sq, sv) = deviation(&run, &perturbed);
         table.push((name, dq, dv, sq, sv));
     }
@@ -185,3 +186,51 @@ const EXACT_COORDINATES: f64 = 1e-9;
 const EXACT_RATES: f64 = 1e-7;
 /// On roundoff-sensitive scenarios: bound on the departure, relative to the perturbation's.
 const CHAOTIC_FACTOR: f64 = 100.0;
+
+/// The explicit Coriolis option (patch 0003) against the published crate's semi-implicit
+/// trajectories: a first-order change in the step. Bounds (over the references' horizon, on
+/// every coordinate including wheel angles): [`EXPLICIT_COORDINATES`] and [`EXPLICIT_RATES`] on
+/// well-conditioned scenarios; on the roundoff-sensitive ones (see
+/// [`exact_patches_reproduce_the_published_crate`]) only [`CHAOTIC_COORDINATES`] and
+/// [`CHAOTIC_RATES`], the size of what a 1e-12 m perturbation already does to them.
+#[test]
+fn explicit_coriolis_stays_near_the_published_crate() {
+    let mut table = Vec::new();
+    for file in scenario_files() {
+        let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Explicit);
+        let (dq, dv) = deviation(&read(&reference_file(&name)), &run);
+        let (_, perturbed) = rapier_trajectory(&file, PERTURBATION, CoriolisTreatment::Explicit);
+        let (sq, _) = deviation(&run, &perturbed);
+        table.push((name, dq, dv, sq < 1e-9));
+    }
+    println!("scenario: explicit Coriolis vs published (coordinates, rates)");
+    for (name, dq, dv, conditioned) in &table {
+        let class = if *conditioned {
+            ""
+        } else {
+            " (roundoff-sensitive)"
+        };
+        println!("{name:>20}: {dq:.1e} {dv:.1e}{class}");
+    }
+    for (name, dq, dv, conditioned) in &table {
+        let (bq, bv) = if *conditioned {
+            (EXPLICIT_COORDINATES, EXPLICIT_RATES)
+        } else {
+            (CHAOTIC_COORDINATES, CHAOTIC_RATES)
+        };
+        assert!(
+            dq <= &bq && dv <= &bv,
+            "{name}: explicit Coriolis departs from the published crate by {dq:e} \
+             (coordinates) and {dv:e} (rates), bounds {bq:e} and {bv:e}"
+        );
+    }
+}
+
+/// Explicit Coriolis, well-conditioned scenarios: coordinates (m or rad).
+const EXPLICIT_COORDINATES: f64 = 1.2e-2;
+/// Explicit Coriolis, well-conditioned scenarios: rates.
+const EXPLICIT_RATES: f64 = 5e-2;
+/// Explicit Coriolis, roundoff-sensitive scenarios: coordinates.
+const CHAOTIC_COORDINATES: f64 = 0.25;
+/// Explicit Coriolis, roundoff-sensitive scenarios: rates.
+const CHAOTIC_RATES: f64 = 2.0;

@@ -15,7 +15,7 @@ mod registry;
 mod slip;
 
 pub use analytic::Analytic;
-pub use rapier::{FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
+pub use rapier::{CoriolisTreatment, FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 

@@ -70,6 +70,12 @@ pub struct RapierSettings {
     /// solver measured a sliding friction of 0.36 instead of μ = 0.2 in the traction test, so
     /// the report's fidelity numbers are taken without them; the shipped platforms turn it on.
     pub joint_limits: bool,
+    /// How Rapier treats the multibody's Coriolis, centrifugal and gyroscopic forces:
+    /// `implicit` (Rapier's semi-implicit default) or `explicit` (the vendored patch 0003:
+    /// one mass matrix and one factorization per step instead of two; measured in
+    /// `vendor/README.md` to cost 0.7× and to stay within a bounded distance of the default on
+    /// every scenario).
+    pub coriolis: CoriolisTreatment,
 }
 
 impl Default for RapierSettings {
@@ -84,8 +90,22 @@ impl Default for RapierSettings {
             friction_model: FrictionModel::Coulomb,
             fixed_base: false,
             joint_limits: false,
+            coriolis: CoriolisTreatment::Implicit,
         }
     }
+}
+
+/// How the Rapier multibody integrates its velocity-dependent forces (a scenario's
+/// `[rapier] coriolis`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CoriolisTreatment {
+    /// Rapier's default: their velocity derivative enters a second, unsymmetric matrix each
+    /// step (semi-implicit), with an energy guard.
+    #[default]
+    Implicit,
+    /// Evaluated at the step's start velocities and solved with the mass matrix alone.
+    Explicit,
 }
 
 /// Rapier's friction models (a scenario's `[rapier] friction_model`).
@@ -286,7 +306,15 @@ impl Rapier {
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
         let (multibody, links) =
             Self::insert_joints(&mut world, &model, &bodies, settings.joint_limits)?;
-        Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0)?;
+        Self::set_initial_state(
+            &mut world,
+            &model,
+            multibody,
+            &links,
+            q0,
+            nu0,
+            settings.coriolis,
+        )?;
         let ground = world.insert_collider(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
                 .friction(settings.friction),
@@ -432,6 +460,7 @@ impl Rapier {
         links: &[Option<usize>],
         q0: &DVector<f64>,
         nu0: &DVector<f64>,
+        coriolis: CoriolisTreatment,
     ) -> Result<(), PlantError> {
         let PhysicsWorld {
             multibody_joints,
@@ -442,6 +471,7 @@ impl Rapier {
             .get_multibody_mut(multibody)
             .ok_or_else(|| PlantError::Engine("the robot's multibody is missing".into()))?;
         mb.set_self_contacts_enabled(false);
+        mb.set_explicit_velocity_terms(coriolis == CoriolisTreatment::Explicit);
         let mut displacement = vec![0.0; mb.ndofs()];
         let mut velocity = vec![0.0; mb.ndofs()];
         let mut v0 = DVector::zeros(model.nv());
