@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release --example rapier_steps -- N [explicit]`
 
-use mobman::plant::{CoriolisTreatment, Plant, PlantSetup, Rapier};
+use mobman::plant::{CoriolisTreatment, PlantKind};
 use mobman::simulation::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -17,14 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if explicit {
         s.config.rapier.coriolis = CoriolisTreatment::Explicit;
     }
-    let setup = PlantSetup {
-        description: &s.description,
-        model: &s.plant_model,
-        q0: &s.q0,
-        nu0: &s.nu0,
-        step: s.config.simulation.plant_step,
-    };
-    let mut plant = Rapier::new(&setup, &s.config.rapier)?;
+    let mut plant = s.plant(PlantKind::Rapier)?;
     let torques = [0.5, 0.4, 0.0, 35.0, 10.0];
     for _ in 0..steps {
         plant.set_torques(&torques)?;
