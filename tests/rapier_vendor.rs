@@ -6,9 +6,9 @@
 //! factorization) must reproduce them to roundoff; the explicit Coriolis option, which changes
 //! the integrator, must stay within the bounds stated here (and in `vendor/README.md`).
 //!
-//! Regenerating the references is only meaningful with the published crate: remove the
-//! `[patch]` line of `Cargo.toml`, run `MOBMAN_BLESS=1 cargo test --test rapier_vendor`, restore
-//! the line (`vendor/README.md` says so too).
+//! Regenerating the references is only meaningful with a published crate. These were written
+//! by `MOBMAN_BLESS=1 cargo test --test rapier_vendor` at commit 42c5490, the last before the
+//! vendored copy; `vendor/README.md` says how to redo it after a Rapier version change.
 
 use mobman::log::SignalKind;
 use mobman::plant::{CoriolisTreatment, PlantKind};

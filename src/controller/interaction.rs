@@ -408,12 +408,7 @@ impl Interaction {
     /// A controller on the nominal `model` (its arm parameters give `a`; the estimate starts at
     /// `estimate_scale · a`).
     pub fn new(model: Model, gains: InteractionGains) -> Result<Self, ControlError> {
-        let frame = model.end_effector.ok_or_else(|| {
-            ControlError::Unsuitable(format!(
-                "the interaction controller needs an arm; {} has no end effector",
-                model.name
-            ))
-        })?;
+        let frame = super::end_effector(&model, "interaction controller")?;
         let arm_coordinates = model.arm.clone();
         let arm_columns: Vec<Option<usize>> = arm_coordinates
             .iter()

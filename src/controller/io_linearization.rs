@@ -66,12 +66,7 @@ impl IoLinearization {
                 model.reduced_names.join(", ")
             )));
         }
-        let frame = model.end_effector.ok_or_else(|| {
-            ControlError::Unsuitable(format!(
-                "{} has no arm, so no end effector to control",
-                model.name
-            ))
-        })?;
+        let frame = super::end_effector(&model, "input-output linearizing controller")?;
         Ok(Self {
             data: Data::new(&model),
             reduced: ReducedData::new(&model),

@@ -98,6 +98,19 @@ pub trait Controller {
 
 pub(crate) use crate::log::named_values as configuration;
 
+/// The end-effector frame of `model`, or the error that `controller` needs an arm.
+pub(crate) fn end_effector(
+    model: &crate::model::Model,
+    controller: &str,
+) -> Result<usize, ControlError> {
+    model.end_effector.ok_or_else(|| {
+        ControlError::Unsuitable(format!(
+            "{} has no arm, so no end effector for the {controller}",
+            model.name
+        ))
+    })
+}
+
 /// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-3;
 

@@ -103,12 +103,7 @@ impl TaskSpace {
     /// A controller on the nominal `model`, which needs an end effector and at least as many
     /// reduced coordinates as task rows (3, or 6 with orientation).
     pub fn new(model: Model, gains: TaskSpaceGains) -> Result<Self, ControlError> {
-        let frame = model.end_effector.ok_or_else(|| {
-            ControlError::Unsuitable(format!(
-                "{} has no arm, so no end effector for the task-space controller",
-                model.name
-            ))
-        })?;
+        let frame = super::end_effector(&model, "task-space controller")?;
         let rows = if gains.orientation.is_some() { 6 } else { 3 };
         if model.nu() < rows {
             return Err(ControlError::Unsuitable(format!(

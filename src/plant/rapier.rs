@@ -73,8 +73,8 @@ pub struct RapierSettings {
     /// How Rapier treats the multibody's Coriolis, centrifugal and gyroscopic forces:
     /// `implicit` (Rapier's semi-implicit default) or `explicit` (the vendored patch 0003:
     /// one mass matrix and one factorization per step instead of two; measured in
-    /// `vendor/README.md` to cost 0.7× and to stay within a bounded distance of the default on
-    /// every scenario).
+    /// `vendor/README.md` at 0.67× the instructions of the default step, and tested to stay
+    /// within stated bounds of the default on every scenario).
     pub coriolis: CoriolisTreatment,
 }
 
