@@ -456,3 +456,52 @@ fn summary_only_and_log_period_runs_agree_with_the_full_log() {
         "{m}"
     );
 }
+
+#[test]
+fn a_streamed_log_is_byte_for_byte_the_written_log() {
+    // 1001 rows, streamed as they are made and written at the end.
+    let (dir, path) = variant("ch4_sim1", |t| {
+        t.replace("duration = 12.0", "duration = 1.0")
+    });
+    let scenario = Scenario::load(&path).expect("loads");
+    let kept = scenario.run(PlantKind::Analytic, false).expect("runs");
+    let written = dir.path().join("kept.csv");
+    kept.log.write_csv(&written).expect("writes");
+    let out = dir.path().join("streamed");
+    let streamed = scenario
+        .run_into(PlantKind::Analytic, false, &out)
+        .expect("runs");
+    assert_eq!(streamed.summary.failure, None);
+    assert_eq!(kept.log.rows.len(), 1001);
+    let read = |p: &std::path::Path| std::fs::read(p).expect("read");
+    assert!(
+        read(&written) == read(&out.join("log.csv")),
+        "the streamed log.csv differs from the kept log written at the end"
+    );
+    let json = |s: &mobman::simulation::Summary| serde_json::to_string(s).expect("json");
+    assert_eq!(json(&kept.summary), json(&streamed.summary));
+}
+
+#[test]
+fn a_log_that_cannot_be_written_stops_the_run_and_names_the_file() {
+    let full = std::path::Path::new("/dev/full");
+    if !full.exists() {
+        return; // Linux only
+    }
+    let scenario = Scenario::load(shipped("ch4_sim1")).expect("loads");
+    let mut config = scenario.run_config(PlantKind::Analytic, false);
+    config.stream = Some(full.to_path_buf());
+    let mut plant = scenario.plant(PlantKind::Analytic).expect("plant");
+    let mut controller = scenario.controller().expect("controller");
+    let out = mobman::simulation::run(
+        plant.as_mut(),
+        controller.as_mut(),
+        &scenario.config.trajectory,
+        &config,
+    );
+    let failure = out.summary.failure.expect("the run reports the failed log");
+    assert!(
+        failure.contains("/dev/full") && failure.contains("space"),
+        "{failure}"
+    );
+}
