@@ -6,7 +6,8 @@ mod common;
 
 use mobman::model::{bias, crba, frame_jacobian, gravity, rnea, Data};
 use mobman::nonholonomic::{reduced_dynamics, ReducedData};
-use mobman::plant::Analytic;
+use mobman::plant::{Analytic, PlantKind};
+use mobman::simulation::{run, Scenario};
 use nalgebra::DVector;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -75,4 +76,90 @@ fn hot_paths_do_not_allocate() {
         }
     });
     assert_eq!(count, 0, "1000 plant steps allocated {count} times");
+}
+
+/// Heap allocations per control step of a whole closed-loop run of `scenario` (sensing,
+/// control, logging and the plant step): the difference between a run of 0.4 s and one of
+/// 0.2 s, so what a run allocates once (its schema, buffers, the plant) cancels.
+fn allocations_per_step(scenario: &str, kind: PlantKind, stream: bool) -> f64 {
+    let path = format!("{}/scenarios/{scenario}.toml", env!("CARGO_MANIFEST_DIR"));
+    let s = Scenario::load(&path).expect("shipped scenario loads");
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let mut counts = Vec::new();
+    for duration in [0.2, 0.4] {
+        let mut plant = s.plant(kind).expect("plant");
+        let mut controller = s.controller().expect("controller");
+        let mut config = s.run_config(kind, false);
+        config.duration = duration;
+        config.summary_only = !stream;
+        config.stream = stream.then(|| dir.path().join(format!("{duration}.csv")));
+        counts.push(allocations_during(|| {
+            let outcome = run(
+                plant.as_mut(),
+                controller.as_mut(),
+                &s.config.trajectory,
+                &config,
+            );
+            assert_eq!(outcome.summary.failure, None);
+        }));
+    }
+    (counts[1] as f64 - counts[0] as f64) / (0.2 / s.config.simulation.control_period)
+}
+
+#[test]
+fn closed_loops_allocate_nothing_per_step() {
+    // Every shipped controller kind on the analytic plant (whose step allocates nothing):
+    // input-output linearization, the interaction controller with the report's arm law and
+    // with the chain law, the task-space controller (position only, and position and
+    // orientation with inertia weighting), the twist baseline. Logged to memory-less summaries
+    // and streamed to a file.
+    for scenario in [
+        "ch3_sim1",
+        "ch4_sim3",
+        "big_interaction",
+        "mini_reach",
+        "big_reach",
+        "mini_drive",
+    ] {
+        for stream in [false, true] {
+            let per_step = allocations_per_step(scenario, PlantKind::Analytic, stream);
+            assert_eq!(
+                per_step, 0.0,
+                "{scenario} (log streamed: {stream}) allocates {per_step} times per step"
+            );
+        }
+    }
+}
+
+#[test]
+fn sensing_allocates_nothing_on_any_plant() {
+    let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
+    let s = Scenario::load(&path).expect("shipped scenario loads");
+    for kind in [PlantKind::Analytic, PlantKind::Slip, PlantKind::Rapier] {
+        let mut plant = s.plant(kind).expect("plant");
+        let torques = vec![0.3; plant.reduced_names().len()];
+        for _ in 0..10 {
+            plant.set_torques(&torques).expect("torques");
+            plant.step().expect("step");
+        }
+        let mut sensed = mobman::plant::Sensed::zeros(plant.model());
+        let mut row = Vec::with_capacity(64);
+        let count = allocations_during(|| {
+            for _ in 0..100 {
+                plant.sense_into(&mut sensed);
+                std::hint::black_box(plant.end_effector_position());
+                if kind != PlantKind::Slip {
+                    // The slip plant's tyre signals come from its allocating tyre model.
+                    row.clear();
+                    plant.signal_values(&mut row);
+                }
+            }
+        });
+        assert_eq!(count, 0, "{kind:?}: sensing allocated {count} times");
+        assert_eq!(
+            sensed,
+            plant.sense(),
+            "{kind:?}: sense_into and sense differ"
+        );
+    }
 }

@@ -23,7 +23,9 @@
 use super::task_space::{manipulability, Weighting};
 use super::{configuration, ControlError, SINGULAR_RATIO};
 use crate::log::{Signal, SignalKind};
-use crate::model::regressor::{model_parameters, slotine_li_regressor, BODY_PARAMETERS};
+use crate::model::regressor::{
+    model_parameters, slotine_li_regressor_into, RegressorWork, BODY_PARAMETERS,
+};
 use crate::model::{crba, kinematics, Data, JointModel, Model, PLATFORM_BODY};
 use crate::plant::Sensed;
 use crate::spatial::Placement;
@@ -63,10 +65,22 @@ impl Default for ChainGains {
 
 /// What an arm law asks: the torques and the reference accelerations `q_r''` of the arm
 /// joints, and the end effector's velocity from the arm alone, in platform axes (`J_m q_a'`).
+#[derive(Default)]
 pub(super) struct ArmCommand {
     pub(super) torques: DVector<f64>,
     pub(super) qr_ddot: DVector<f64>,
     pub(super) ee_velocity: Vector3<f64>,
+}
+
+impl ArmCommand {
+    /// A command for an arm of `n` joints.
+    pub(super) fn new(n: usize) -> Self {
+        Self {
+            torques: DVector::zeros(n),
+            qr_ddot: DVector::zeros(n),
+            ee_velocity: Vector3::zeros(),
+        }
+    }
 }
 
 /// The switching σ-modification (4.29)–(4.30): 0 below `a0`, rising to σ0 at `2 a0`.
@@ -98,7 +112,9 @@ pub(super) struct ChainSettings<'a> {
 }
 
 /// The robot's geometry at the sensed configuration that both arm laws and the platform law
-/// need, from one forward-kinematics pass.
+/// need, from one forward-kinematics pass (refilled in place every control step), with the
+/// arm's position Jacobian and its rate in platform axes ([`chain_kinematics`]).
+#[derive(Default)]
 pub(super) struct Geometry {
     /// Pose of the platform (root link) frame in the world.
     pub(super) root: Placement,
@@ -110,6 +126,26 @@ pub(super) struct Geometry {
     pub(super) axes: Vec<Vector3<f64>>,
     pub(super) origins: Vec<Vector3<f64>>,
     pub(super) prismatic: Vec<bool>,
+    /// The sensed arm joint rates `q_a'`.
+    pub(super) arm_rates: Vec<f64>,
+    /// `J` (3 × n) and `J'` of [`chain_kinematics`] at `q_a'`.
+    pub(super) jacobian: DMatrix<f64>,
+    pub(super) jacobian_rate: DMatrix<f64>,
+}
+
+impl Geometry {
+    /// Room for an arm of `n` joints.
+    pub(super) fn new(n: usize) -> Self {
+        Self {
+            axes: Vec::with_capacity(n),
+            origins: Vec::with_capacity(n),
+            prismatic: Vec::with_capacity(n),
+            arm_rates: Vec::with_capacity(n),
+            jacobian: DMatrix::zeros(3, n),
+            jacobian_rate: DMatrix::zeros(3, n),
+            ..Self::default()
+        }
+    }
 }
 
 /// The desired point in the arm-base frame, (4.39)–(4.46).
@@ -159,14 +195,14 @@ pub(super) fn desired_in_platform(
 }
 
 /// The arm's position Jacobian `J` and its rate `J'` in platform axes (columns: the arm
-/// joints), for the arm moving with `qa_dot` on a platform held still. For a revolute joint k
+/// joints), for the arm moving with `q_a'` (`geometry.arm_rates`) on a platform held still. For a revolute joint k
 /// with world axis a_k at origin o_k and the tip at p: column k = a_k × (p − o_k), rate
 /// a_k' × (p − o_k) + a_k × (p' − o_k'); for a prismatic one a_k and a_k'; a_k' = ω_(k−1) × a_k,
-/// exactly (no differences).
-pub(super) fn chain_kinematics(
-    geometry: &Geometry,
-    qa_dot: &[f64],
-) -> (DMatrix<f64>, DMatrix<f64>) {
+/// exactly (no differences). Written into `geometry.jacobian` and `geometry.jacobian_rate`.
+pub(super) fn chain_kinematics(geometry: &mut Geometry) {
+    let mut jacobian = std::mem::take(&mut geometry.jacobian);
+    let mut rate = std::mem::take(&mut geometry.jacobian_rate);
+    let qa_dot = &geometry.arm_rates;
     let rt = geometry.root.rotation.transpose();
     let (axes, origins, tip) = (&geometry.axes, &geometry.origins, &geometry.ee);
     let n = axes.len();
@@ -181,8 +217,6 @@ pub(super) fn chain_kinematics(
         (0..upto).fold(Vector3::zeros(), |acc, j| acc + joint_velocity(j, x))
     };
     let tip_velocity = point_velocity(tip, n);
-    let mut jacobian = DMatrix::zeros(3, n);
-    let mut rate = DMatrix::zeros(3, n);
     let mut omega_parent = Vector3::zeros();
     for k in 0..n {
         let axis_rate = omega_parent.cross(&axes[k]);
@@ -201,7 +235,8 @@ pub(super) fn chain_kinematics(
             omega_parent += axes[k] * qa_dot[k];
         }
     }
-    (jacobian, rate)
+    geometry.jacobian = jacobian;
+    geometry.jacobian_rate = rate;
 }
 
 /// The chain arm law's state: which parameters it estimates and their estimates.
@@ -217,6 +252,59 @@ pub struct ChainArm {
     a0: f64,
     sigma: f64,
     posture: Option<DVector<f64>>,
+    scratch: Box<ChainScratch>,
+}
+
+/// The chain law's intermediates, kept between control steps so that a step allocates nothing.
+struct ChainScratch {
+    qa: DVector<f64>,
+    qa_dot: DVector<f64>,
+    /// `W⁻¹ Jᵀ` (n × 3), `J⁺` (n × 3) and `1 − J⁺ J` (n × n).
+    w_inv_jt: DMatrix<f64>,
+    pseudo_inverse: DMatrix<f64>,
+    projector: DMatrix<f64>,
+    /// The arm's block of the mass matrix (for the inertia weighting).
+    block: DMatrix<f64>,
+    z_dot: DVector<f64>,
+    z_ddot: DVector<f64>,
+    null_motion: DVector<f64>,
+    qr_dot: DVector<f64>,
+    s: DVector<f64>,
+    /// Full-size rates of the regressor: the arm's `q'`, `q_r'`, `q_r''`, zero elsewhere.
+    v_arm: DVector<f64>,
+    v_r: DVector<f64>,
+    a_r: DVector<f64>,
+    regressor_work: RegressorWork,
+    /// The full regressor (nv × 10 nv), its arm rows and adapted columns (n × p), and `Yᵀ s`.
+    full: DMatrix<f64>,
+    y: DMatrix<f64>,
+    y_s: DVector<f64>,
+}
+
+impl ChainScratch {
+    fn new(model: &Model, parameters: usize) -> Self {
+        let (n, nv) = (model.arm.len(), model.nv());
+        Self {
+            qa: DVector::zeros(n),
+            qa_dot: DVector::zeros(n),
+            w_inv_jt: DMatrix::zeros(n, 3),
+            pseudo_inverse: DMatrix::zeros(n, 3),
+            projector: DMatrix::zeros(n, n),
+            block: DMatrix::zeros(n, n),
+            z_dot: DVector::zeros(n),
+            z_ddot: DVector::zeros(n),
+            null_motion: DVector::zeros(n),
+            qr_dot: DVector::zeros(n),
+            s: DVector::zeros(n),
+            v_arm: DVector::zeros(nv),
+            v_r: DVector::zeros(nv),
+            a_r: DVector::zeros(nv),
+            regressor_work: RegressorWork::new(model),
+            full: DMatrix::zeros(nv, BODY_PARAMETERS * nv),
+            y: DMatrix::zeros(n, parameters),
+            y_s: DVector::zeros(parameters),
+        }
+    }
 }
 
 /// The arm posture of largest manipulability (4.9) within the joint limits, by gradient ascent
@@ -370,6 +458,7 @@ impl ChainArm {
         }
         let nominal = DVector::from_iterator(columns.len(), columns.iter().map(|&c| all[c]));
         let (reach, _) = optimal_reach(model, frame);
+        let columns_len = columns.len();
         let a0 = gains.a0.unwrap_or(2.0 * nominal.norm());
         Ok((
             Self {
@@ -382,6 +471,7 @@ impl ChainArm {
                 a0,
                 sigma: 0.0,
                 posture: None,
+                scratch: Box::new(ChainScratch::new(model, columns_len)),
             },
             reach,
         ))
@@ -397,8 +487,9 @@ impl ChainArm {
         &self.estimate
     }
 
-    /// The arm law at the sensed state: the torques, the reference accelerations and the arm's
-    /// end-effector velocity, and the tracking error `e` in platform axes.
+    /// The arm law at the sensed state into `command` (the torques, the reference
+    /// accelerations and the arm's end-effector velocity); returns the tracking error `e` in
+    /// platform axes. Every intermediate lives in the law's reused scratch space.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn law(
         &mut self,
@@ -409,29 +500,33 @@ impl ChainArm {
         geometry: &Geometry,
         gains: &ChainSettings,
         period: f64,
-    ) -> Result<(ArmCommand, Vector3<f64>), ControlError> {
+        command: &mut ArmCommand,
+    ) -> Result<Vector3<f64>, ControlError> {
         let (q, v) = (&sensed.q, &sensed.v);
         let arm = &model.arm;
         let n = arm.len();
-        let qa = DVector::from_iterator(n, arm.iter().map(|&c| q[c]));
-        let qa_dot = DVector::from_iterator(n, arm.iter().map(|&c| v[c]));
+        let w = &mut self.scratch;
+        for (k, &c) in arm.iter().enumerate() {
+            w.qa[k] = q[c];
+            w.qa_dot[k] = v[c];
+        }
+        let (qa, qa_dot) = (&w.qa, &w.qa_dot);
         let posture = self.posture.get_or_insert_with(|| qa.clone());
-        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
+        let (j, j_dot) = (&geometry.jacobian, &geometry.jacobian_rate);
         let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
         let e = x_e - target.position;
-        let e_dot = &j * &qa_dot - target.velocity;
+        let mut j_qa_dot = Vector3::zeros();
+        j_qa_dot.gemv(1.0, j, qa_dot, 0.0);
+        let e_dot = j_qa_dot - target.velocity;
         let lambda = &gains.lambda;
         let x_r_dot = target.velocity - lambda.component_mul(&e);
-        let x_r_ddot = DVector::from_column_slice(
-            (target.acceleration
-                - lambda.component_mul(&Vector3::new(e_dot[0], e_dot[1], e_dot[2])))
-            .as_slice(),
-        );
+        let x_r_ddot = target.acceleration - lambda.component_mul(&e_dot);
         let configuration_now = || configuration(&model.coordinate_names, q);
-        let singular_values = j.clone().svd(false, false).singular_values;
-        let sigma_min = singular_values.min();
-        let well_conditioned =
-            sigma_min >= SINGULAR_RATIO * singular_values.max() && sigma_min > 0.0;
+        // The singular values of J from those of the 3 × 3 J Jᵀ (a conditioning test only).
+        let jjt = Matrix3::from_fn(|r, c| j.row(r).dot(&j.row(c)));
+        let eigenvalues = jjt.symmetric_eigenvalues().map(|x| x.max(0.0).sqrt());
+        let (sigma_min, sigma_max) = (eigenvalues.min(), eigenvalues.max());
+        let well_conditioned = sigma_min >= SINGULAR_RATIO * sigma_max && sigma_min > 0.0;
         if !well_conditioned && gains.damping == 0.0 {
             return Err(ControlError::Singular {
                 time: sensed.time,
@@ -440,22 +535,29 @@ impl ChainArm {
                 configuration: configuration_now(),
             });
         }
-        let w_inv_jt = match gains.chain.weighting {
-            Weighting::Identity => j.transpose(),
-            Weighting::Inertia => {
-                let m = crba(model, data, q);
-                let block = DMatrix::from_fn(n, n, |r, c| m[(arm[r], arm[c])]);
-                block
-                    .cholesky()
-                    .ok_or_else(|| ControlError::NotFinite {
-                        time: sensed.time,
-                        what: "arm mass matrix (not positive definite)",
-                        configuration: configuration_now(),
-                    })?
-                    .solve(&j.transpose())
+        // W⁻¹ Jᵀ
+        j.transpose_to(&mut w.w_inv_jt);
+        if let Weighting::Inertia = gains.chain.weighting {
+            let m = crba(model, data, q);
+            for r in 0..n {
+                for c in 0..n {
+                    w.block[(r, c)] = m[(arm[r], arm[c])];
+                }
             }
-        };
-        let mut gram = &j * &w_inv_jt;
+            let cholesky = nalgebra::Cholesky::new(std::mem::take(&mut w.block));
+            let Some(cholesky) = cholesky else {
+                w.block = DMatrix::zeros(n, n);
+                return Err(ControlError::NotFinite {
+                    time: sensed.time,
+                    what: "arm mass matrix (not positive definite)",
+                    configuration: configuration_now(),
+                });
+            };
+            cholesky.solve_mut(&mut w.w_inv_jt);
+            w.block = cholesky.unpack();
+        }
+        let mut gram = Matrix3::zeros();
+        gram.gemm(1.0, j, &w.w_inv_jt, 0.0);
         for i in 0..3 {
             gram[(i, i)] += gains.damping * gains.damping;
         }
@@ -465,42 +567,71 @@ impl ChainArm {
             sigma: sigma_min,
             configuration: configuration_now(),
         })?;
-        let pseudo_inverse = &w_inv_jt * gram_inv;
-        let projector = DMatrix::identity(n, n) - &pseudo_inverse * &j;
-        let wn = gains.chain.posture_frequency;
-        let z_dot = (&qa - &*posture) * (-wn);
-        let z_ddot = &qa_dot * (-wn);
-        let x_r_dot = DVector::from_column_slice(x_r_dot.as_slice());
-        let qr_dot = &pseudo_inverse * &x_r_dot + &projector * z_dot;
-        let qr_ddot = &pseudo_inverse * (x_r_ddot - &j_dot * &qr_dot) + &projector * z_ddot;
-        let s = &qa_dot - &qr_dot;
-        // The regressor of the arm on a still platform: only the arm coordinates move.
-        let nv = model.nv();
-        let (mut v_arm, mut v_r, mut a_r) =
-            (DVector::zeros(nv), DVector::zeros(nv), DVector::zeros(nv));
-        for (k, &c) in arm.iter().enumerate() {
-            v_arm[c] = qa_dot[k];
-            v_r[c] = qr_dot[k];
-            a_r[c] = qr_ddot[k];
+        // J⁺ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + λ² 1)⁻¹ and the null-space projector 1 − J⁺ J.
+        w.pseudo_inverse.gemm(1.0, &w.w_inv_jt, &gram_inv, 0.0);
+        w.projector.gemm(-1.0, &w.pseudo_inverse, j, 0.0);
+        for i in 0..n {
+            w.projector[(i, i)] += 1.0;
         }
-        let full = slotine_li_regressor(model, data, q, &v_arm, &v_r, &a_r);
-        let y = DMatrix::from_fn(n, self.columns.len(), |r, c| {
-            full[(arm[r], self.columns[c])]
-        });
-        let torques = &y * &self.estimate - self.kd.component_mul(&s);
+        let wn = gains.chain.posture_frequency;
+        for k in 0..n {
+            w.z_dot[k] = (qa[k] - posture[k]) * (-wn);
+            w.z_ddot[k] = qa_dot[k] * (-wn);
+        }
+        // q_r' = J⁺ x_r' + (1 − J⁺J) z',  q_r'' = J⁺ (x_r'' − J' q_r') + (1 − J⁺J) z''
+        let qr_dot = &mut w.qr_dot;
+        qr_dot.gemv(1.0, &w.pseudo_inverse, &x_r_dot, 0.0);
+        w.null_motion.gemv(1.0, &w.projector, &w.z_dot, 0.0);
+        *qr_dot += &w.null_motion;
+        let mut j_dot_qr_dot = Vector3::zeros();
+        j_dot_qr_dot.gemv(1.0, j_dot, qr_dot, 0.0);
+        let qr_ddot = &mut command.qr_ddot;
+        qr_ddot.gemv(1.0, &w.pseudo_inverse, &(x_r_ddot - j_dot_qr_dot), 0.0);
+        w.null_motion.gemv(1.0, &w.projector, &w.z_ddot, 0.0);
+        *qr_ddot += &w.null_motion;
+        for k in 0..n {
+            w.s[k] = qa_dot[k] - qr_dot[k];
+        }
+        // The regressor of the arm on a still platform: only the arm coordinates move.
+        for (k, &c) in arm.iter().enumerate() {
+            w.v_arm[c] = qa_dot[k];
+            w.v_r[c] = qr_dot[k];
+            w.a_r[c] = qr_ddot[k];
+        }
+        slotine_li_regressor_into(
+            model,
+            data,
+            q,
+            &w.v_arm,
+            &w.v_r,
+            &w.a_r,
+            &mut w.regressor_work,
+            &mut w.full,
+        );
+        for (r, &row) in arm.iter().enumerate() {
+            for (c, &column) in self.columns.iter().enumerate() {
+                w.y[(r, c)] = w.full[(row, column)];
+            }
+        }
+        // τ = Y π̂ − K_D s
+        command.torques.gemv(1.0, &w.y, &self.estimate, 0.0);
+        for k in 0..n {
+            command.torques[k] -= self.kd[k] * w.s[k];
+        }
+        // π̂' = −σ Γ π̂ − Γ Yᵀ s (Yᵀ s summed row after row, as the product with Yᵀ does)
         self.sigma = sigma_modification(self.estimate.norm(), self.a0, gains.sigma0);
-        let rate = -(self.gamma.component_mul(&self.estimate)) * self.sigma
-            - self.gamma.component_mul(&(y.transpose() * &s));
-        self.estimate += rate * period;
-        let ee_velocity = &j * &qa_dot;
-        Ok((
-            ArmCommand {
-                torques,
-                qr_ddot,
-                ee_velocity: Vector3::new(ee_velocity[0], ee_velocity[1], ee_velocity[2]),
-            },
-            e,
-        ))
+        for (c, out) in w.y_s.iter_mut().enumerate() {
+            *out = w.y[(0, c)] * w.s[0];
+            for r in 1..n {
+                *out += w.y[(r, c)] * w.s[r];
+            }
+        }
+        for c in 0..self.estimate.len() {
+            let rate = -(self.gamma[c] * self.estimate[c]) * self.sigma - self.gamma[c] * w.y_s[c];
+            self.estimate[c] += rate * period;
+        }
+        command.ee_velocity = j_qa_dot;
+        Ok(e)
     }
 
     /// σ and the estimated mass of every carried body.

@@ -26,8 +26,7 @@ use super::chain::{
     chain_kinematics, desired_in_platform, sigma_modification, ArmCommand, ChainArm, ChainGains,
     ChainSettings, Geometry, PlatformTarget,
 };
-#[cfg(doc)]
-use super::solve_square;
+use super::Factored3;
 use super::{configuration, ControlError, Controller};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{
@@ -177,6 +176,9 @@ pub struct Interaction {
     hold_point: Option<Vector2<f64>>,
     /// The configuration the held joints keep (the first sensed one).
     posture: Option<DVector<f64>>,
+    /// The geometry and the arm command of the current control step, reused.
+    geometry: Geometry,
+    command: ArmCommand,
     // Signals of the last step.
     set_point: Vector2<f64>,
     look_ahead_point: Vector2<f64>,
@@ -328,16 +330,16 @@ impl ReportArm {
         target: &PlatformTarget,
         geometry: &Geometry,
         period: f64,
-    ) -> Result<(ArmCommand, Vector3<f64>), ControlError> {
+        command: &mut ArmCommand,
+    ) -> Result<Vector3<f64>, ControlError> {
         let report = self;
         let (q, v) = (&sensed.q, &sensed.v);
         let (x_d, x_d_dot, x_d_ddot) = (target.position, target.velocity, target.acceleration);
         let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
         let qa = Vector3::from_fn(|k, _| q[arm_coordinates[k]]);
         let qa_dot = Vector3::from_fn(|k, _| v[arm_coordinates[k]]);
-        let (j, j_dot) = chain_kinematics(geometry, qa_dot.as_slice());
-        let j_m = Matrix3::from_iterator(j.iter().copied());
-        let j_m_dot = Matrix3::from_iterator(j_dot.iter().copied());
+        let j_m = Matrix3::from_iterator(geometry.jacobian.iter().copied());
+        let j_m_dot = Matrix3::from_iterator(geometry.jacobian_rate.iter().copied());
         let e_m = x_e - x_d;
         let e_m_dot = j_m * qa_dot - x_d_dot;
         let x_r_dot = x_d_dot - g.lambda.component_mul(&e_m);
@@ -368,14 +370,10 @@ impl ReportArm {
         let rate = -(g.gamma.component_mul(&report.estimate)) * report.sigma
             - g.gamma.component_mul(&(y.transpose() * s_report));
         report.estimate += rate * period;
-        Ok((
-            ArmCommand {
-                torques: DVector::from_column_slice(torques.as_slice()),
-                qr_ddot: DVector::from_column_slice(qr_ddot.as_slice()),
-                ee_velocity: j_m * qa_dot,
-            },
-            e_m,
-        ))
+        command.torques.copy_from_slice(torques.as_slice());
+        command.qr_ddot.copy_from_slice(qr_ddot.as_slice());
+        command.ee_velocity = j_m * qa_dot;
+        Ok(e_m)
     }
 }
 
@@ -460,6 +458,8 @@ impl Interaction {
             look_ahead,
             hold_point: None,
             posture: None,
+            geometry: Geometry::new(model.arm.len()),
+            command: ArmCommand::new(model.arm.len()),
             set_point: Vector2::zeros(),
             look_ahead_point: Vector2::zeros(),
             arm_error: Vector3::zeros(),
@@ -494,64 +494,58 @@ impl Interaction {
     }
 }
 
-/// A factored 3 × 3 Jacobian: LU when it is well conditioned (σ_min ≥ [`super::SINGULAR_RATIO`]
-/// σ_max, as [`solve_square`] tests), damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ` when `damping` λ > 0.
-enum Factored3 {
-    Exact(nalgebra::LU<f64, nalgebra::U3, nalgebra::U3>),
-    Damped(nalgebra::Cholesky<f64, nalgebra::U3>, Matrix3<f64>),
-}
-
-impl Factored3 {
-    /// Factors `j` once (one SVD for the conditioning test); the error is the smallest singular value.
-    fn new(j: &Matrix3<f64>, damping: f64) -> Result<Self, f64> {
-        let singular_values = j.svd_unordered(false, false).singular_values;
-        let sigma = singular_values.min();
-        if sigma >= super::SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
-            return Ok(Self::Exact(j.lu()));
-        }
-        if damping > 0.0 {
-            let a = j.transpose() * j + Matrix3::identity() * (damping * damping);
-            if let Some(c) = a.cholesky() {
-                return Ok(Self::Damped(c, j.transpose()));
-            }
-        }
-        Err(sigma)
-    }
-
-    fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
-        match self {
-            Self::Exact(lu) => lu.solve(b).unwrap_or_else(Vector3::zeros),
-            Self::Damped(c, jt) => c.solve(&(jt * b)),
-        }
-    }
-}
-
 impl Interaction {
-    fn geometry(&mut self, q: &DVector<f64>) -> Geometry {
-        let k = kinematics(&self.model, &mut self.data, q);
-        let n = self.arm_coordinates.len();
-        let (mut axes, mut origins, mut prismatic) = (
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-        );
+    /// One control step on lent buffers: geometry, arm law, platform law, torques into `tau`.
+    fn control_with(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        period: f64,
+        geometry: &mut Geometry,
+        command: &mut ArmCommand,
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
+        self.fill_geometry(sensed, geometry);
+        self.arm_law(sensed, desired, geometry, period, command)?;
+        let wheel_acceleration = self.platform_law(sensed, geometry, command)?;
+        self.torques(&sensed.q, &sensed.nu, &wheel_acceleration, command, tau);
+        if tau
+            .iter()
+            .chain(self.estimate().iter())
+            .any(|x| !x.is_finite())
+        {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque or parameter estimate",
+                configuration: configuration(&self.model.coordinate_names, &sensed.q),
+            });
+        }
+        Ok(())
+    }
+
+    /// The geometry at the sensed state, into `g` (one forward-kinematics pass, then the arm
+    /// Jacobian and its rate at the sensed arm rates).
+    fn fill_geometry(&mut self, sensed: &Sensed, g: &mut Geometry) {
+        let k = kinematics(&self.model, &mut self.data, &sensed.q);
+        g.axes.clear();
+        g.origins.clear();
+        g.prismatic.clear();
         for &b in &self.arm_coordinates {
             let (axis, is_prismatic) = match self.model.bodies[b].joint {
                 JointModel::Revolute(a) => (a.into_inner(), false),
                 JointModel::Prismatic(a) => (a.into_inner(), true),
             };
-            axes.push(k.body_pose(b).rotation * axis);
-            origins.push(k.body_pose(b).translation);
-            prismatic.push(is_prismatic);
+            g.axes.push(k.body_pose(b).rotation * axis);
+            g.origins.push(k.body_pose(b).translation);
+            g.prismatic.push(is_prismatic);
         }
-        Geometry {
-            root: *k.body_pose(PLATFORM_BODY),
-            arm_base: origins[0],
-            ee: k.frame_pose(self.frame).translation,
-            axes,
-            origins,
-            prismatic,
-        }
+        g.root = *k.body_pose(PLATFORM_BODY);
+        g.arm_base = g.origins[0];
+        g.ee = k.frame_pose(self.frame).translation;
+        g.arm_rates.clear();
+        g.arm_rates
+            .extend(self.arm_coordinates.iter().map(|&c| sensed.v[c]));
+        chain_kinematics(g);
     }
 
     fn arm_law(
@@ -560,36 +554,32 @@ impl Interaction {
         desired: &Desired,
         geometry: &Geometry,
         period: f64,
-    ) -> Result<ArmCommand, ControlError> {
+        command: &mut ArmCommand,
+    ) -> Result<(), ControlError> {
         let target = desired_in_platform(sensed, desired, geometry);
-        match &mut self.arm {
-            ArmLaw::Report(report) => {
-                let command = report.law(
-                    &self.model,
-                    &self.arm_coordinates,
-                    &self.gains,
-                    sensed,
-                    &target,
-                    geometry,
-                    period,
-                )?;
-                self.arm_error = command.1;
-                Ok(command.0)
-            }
-            ArmLaw::Chain(chain) => {
-                let command = chain.law(
-                    &self.model,
-                    &mut self.data,
-                    sensed,
-                    &target,
-                    geometry,
-                    &self.gains.chain_settings(),
-                    period,
-                )?;
-                self.arm_error = command.1;
-                Ok(command.0)
-            }
-        }
+        self.arm_error = match &mut self.arm {
+            ArmLaw::Report(report) => report.law(
+                &self.model,
+                &self.arm_coordinates,
+                &self.gains,
+                sensed,
+                &target,
+                geometry,
+                period,
+                command,
+            )?,
+            ArmLaw::Chain(chain) => chain.law(
+                &self.model,
+                &mut self.data,
+                sensed,
+                &target,
+                geometry,
+                &self.gains.chain_settings(),
+                period,
+                command,
+            )?,
+        };
+        Ok(())
     }
 
     /// The platform: nonlinear PD of the look-ahead point (4.52)–(4.55) towards the set point;
@@ -694,7 +684,8 @@ impl Interaction {
         nu: &DVector<f64>,
         wheel_acceleration: &Vector2<f64>,
         arm: &ArmCommand,
-    ) -> DVector<f64> {
+        tau: &mut DVector<f64>,
+    ) {
         let nu_dot = &mut self.nu_dot;
         nu_dot.fill(0.0);
         nu_dot[0] = wheel_acceleration.x;
@@ -720,7 +711,7 @@ impl Interaction {
         self.acceleration.gemv(1.0, &r.basis, nu_dot, 1.0);
         let mut k = placements(&self.model, &mut self.data, q);
         let inverse = k.rnea(&r.velocity, &self.acceleration, true);
-        let mut tau = DVector::zeros(self.model.nu());
+        tau.fill(0.0);
         tau[0] = r.basis.column(0).dot(inverse);
         tau[1] = r.basis.column(1).dot(inverse);
         for &column in &self.held_columns {
@@ -731,33 +722,24 @@ impl Interaction {
                 tau[*c] = arm.torques[k];
             }
         }
-        tau
     }
 }
 
 impl Controller for Interaction {
-    fn control(
+    fn control_into(
         &mut self,
         sensed: &Sensed,
         desired: &Desired,
         period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
-        let geometry = self.geometry(&sensed.q);
-        let arm = self.arm_law(sensed, desired, &geometry, period)?;
-        let wheel_acceleration = self.platform_law(sensed, &geometry, &arm)?;
-        let tau = self.torques(&sensed.q, &sensed.nu, &wheel_acceleration, &arm);
-        if tau
-            .iter()
-            .chain(self.estimate().iter())
-            .any(|x| !x.is_finite())
-        {
-            return Err(ControlError::NotFinite {
-                time: sensed.time,
-                what: "torque or parameter estimate",
-                configuration: configuration(&self.model.coordinate_names, &sensed.q),
-            });
-        }
-        Ok(tau)
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
+        // The step's geometry and arm command live in reused buffers, lent out for the step.
+        let mut geometry = std::mem::take(&mut self.geometry);
+        let mut command = std::mem::take(&mut self.command);
+        let result = self.control_with(sensed, desired, period, &mut geometry, &mut command, tau);
+        self.geometry = geometry;
+        self.command = command;
+        result
     }
 
     fn signals(&self) -> Vec<Signal> {

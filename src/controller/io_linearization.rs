@@ -11,13 +11,13 @@
 //! general model, so the law works for any robot with two wheels and one arm joint. The heading
 //! is the zero dynamics.
 
-use super::{configuration, solve_square, ControlError, Controller};
+use super::{configuration, ControlError, Controller, Factored3};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{frame_classical_acceleration, frame_jacobian, frame_placement, Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::plant::Sensed;
 use crate::trajectory::Desired;
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 
 /// Gains of the input-output linearizing controller.
 #[derive(Clone, Debug, PartialEq)]
@@ -79,21 +79,21 @@ impl IoLinearization {
 }
 
 impl Controller for IoLinearization {
-    fn control(
+    fn control_into(
         &mut self,
         sensed: &Sensed,
         desired: &Desired,
         _period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
         let (model, q, nu) = (&self.model, &sensed.q, &sensed.nu);
         reduced_dynamics(model, &mut self.data, &mut self.reduced, q, nu);
         let y = frame_placement(model, &mut self.data, q, self.frame).translation;
-        let j = frame_jacobian(model, &mut self.data, q, self.frame)
-            .rows(0, 3)
-            .into_owned();
-        let j_u: DMatrix<f64> = &j * &self.reduced.basis;
-        let y_dot = &j_u * nu;
-        let y_dot = Vector3::new(y_dot[0], y_dot[1], y_dot[2]);
+        // J_u = J_v S (3 × 3: the controller has three reduced coordinates).
+        let j = frame_jacobian(model, &mut self.data, q, self.frame).rows(0, 3);
+        let mut j_u = Matrix3::zeros();
+        j_u.gemm(1.0, &j, &self.reduced.basis, 0.0);
+        let y_dot = j_u * Vector3::new(nu[0], nu[1], nu[2]);
         // J_u' ν: the end-effector acceleration when ν' = 0, i.e. q'' = S' ν.
         let drift = frame_classical_acceleration(
             model,
@@ -108,15 +108,16 @@ impl Controller for IoLinearization {
         let e_dot = y_dot - desired.velocity;
         let u = desired.acceleration - g.k1.component_mul(&e_dot) - g.k2.component_mul(&e);
         self.last_u = u;
-        let rhs = DVector::from_column_slice((u - drift).as_slice());
-        let nu_dot =
-            solve_square(&j_u, &rhs, g.damping).map_err(|sigma| ControlError::Singular {
-                time: sensed.time,
-                which: "end-effector Jacobian J S",
-                sigma,
-                configuration: configuration(&model.coordinate_names, q),
-            })?;
-        let tau = &self.reduced.mass_matrix * nu_dot + &self.reduced.bias;
+        // ν' = J_u⁻¹ (u − J_u' ν), τ = M_ν ν' + h_ν
+        let inverse = Factored3::new(&j_u, g.damping).map_err(|sigma| ControlError::Singular {
+            time: sensed.time,
+            which: "end-effector Jacobian J S",
+            sigma,
+            configuration: configuration(&model.coordinate_names, q),
+        })?;
+        let nu_dot = inverse.solve(&(u - drift));
+        self.reduced.mass_matrix.mul_to(&nu_dot, tau);
+        *tau += &self.reduced.bias;
         if tau.iter().any(|t| !t.is_finite()) {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
@@ -124,7 +125,7 @@ impl Controller for IoLinearization {
                 configuration: configuration(&model.coordinate_names, q),
             });
         }
-        Ok(tau)
+        Ok(())
     }
 
     fn signals(&self) -> Vec<Signal> {

@@ -37,7 +37,7 @@ pub use twist::{Twist, TwistCommand, TwistGains};
 use crate::log::Signal;
 use crate::plant::Sensed;
 use crate::trajectory::Desired;
-use nalgebra::DVector;
+use nalgebra::{DVector, Matrix3, Vector3};
 use thiserror::Error;
 
 /// Why a controller cannot produce torques.
@@ -77,14 +77,28 @@ pub enum ControlError {
 /// A feedback controller.
 pub trait Controller {
     /// Torques on the reduced coordinates (the plant's `reduced_names` order) for the sensed
-    /// state and the desired end-effector point; `period` is the control period (s), over which
-    /// internal states (adaptive estimates) are integrated.
+    /// state and the desired end-effector point, written into `torques` (one per reduced rate,
+    /// `sensed.nu.len()`); `period` is the control period (s), over which internal states
+    /// (adaptive estimates) are integrated. The closed loop calls this every control step with
+    /// the same `torques`: the shipped controllers allocate nothing here.
+    fn control_into(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        period: f64,
+        torques: &mut DVector<f64>,
+    ) -> Result<(), ControlError>;
+    /// [`Controller::control_into`] into a new vector.
     fn control(
         &mut self,
         sensed: &Sensed,
         desired: &Desired,
         period: f64,
-    ) -> Result<DVector<f64>, ControlError>;
+    ) -> Result<DVector<f64>, ControlError> {
+        let mut torques = DVector::zeros(sensed.nu.len());
+        self.control_into(sensed, desired, period, &mut torques)?;
+        Ok(torques)
+    }
     /// The controller's own log signals, with their kinds.
     fn signals(&self) -> Vec<Signal> {
         Vec::new()
@@ -111,30 +125,53 @@ pub(crate) fn end_effector(
     })
 }
 
+/// `out = a b`, one matrix-vector product per column of `b`: the same arithmetic nalgebra uses
+/// for small products, without the heap packing buffer its large-matrix kernel allocates.
+pub(crate) fn product_by_columns<SA, SB>(
+    out: &mut nalgebra::DMatrix<f64>,
+    a: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SA>,
+    b: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SB>,
+) where
+    SA: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    SB: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
+{
+    for c in 0..b.ncols() {
+        out.column_mut(c).gemv(1.0, a, &b.column(c), 0.0);
+    }
+}
+
 /// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-3;
 
-/// Solves `J x = b` for a square `J`: exactly when its smallest singular value is at least
-/// [`SINGULAR_RATIO`] times its largest, by damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ b` when
-/// `damping` λ > 0, and returns the smallest singular value as the error otherwise.
-pub(crate) fn solve_square(
-    j: &nalgebra::DMatrix<f64>,
-    b: &DVector<f64>,
-    damping: f64,
-) -> Result<DVector<f64>, f64> {
-    let singular_values = j.clone().svd(false, false).singular_values;
-    let sigma = singular_values.min();
-    if sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
-        if let Some(x) = j.clone().lu().solve(b) {
-            return Ok(x);
+/// A factored 3 × 3 Jacobian, to solve `J x = b` on the stack: LU when it is well conditioned
+/// (σ_min ≥ [`SINGULAR_RATIO`] σ_max), damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ b` when `damping`
+/// λ > 0; otherwise the smallest singular value σ_min is the error.
+pub(crate) enum Factored3 {
+    Exact(nalgebra::LU<f64, nalgebra::U3, nalgebra::U3>),
+    Damped(nalgebra::Cholesky<f64, nalgebra::U3>, Matrix3<f64>),
+}
+
+impl Factored3 {
+    /// Factors `j` once (one SVD for the conditioning test); the error is the smallest singular value.
+    pub(crate) fn new(j: &Matrix3<f64>, damping: f64) -> Result<Self, f64> {
+        let singular_values = j.svd_unordered(false, false).singular_values;
+        let sigma = singular_values.min();
+        if sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
+            return Ok(Self::Exact(j.lu()));
+        }
+        if damping > 0.0 {
+            let a = j.transpose() * j + Matrix3::identity() * (damping * damping);
+            if let Some(c) = a.cholesky() {
+                return Ok(Self::Damped(c, j.transpose()));
+            }
+        }
+        Err(sigma)
+    }
+
+    pub(crate) fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            Self::Exact(lu) => lu.solve(b).unwrap_or_else(Vector3::zeros),
+            Self::Damped(c, jt) => c.solve(&(jt * b)),
         }
     }
-    if damping > 0.0 {
-        let n = j.ncols();
-        let a = j.transpose() * j + nalgebra::DMatrix::identity(n, n) * (damping * damping);
-        if let Some(x) = a.cholesky().map(|c| c.solve(&(j.transpose() * b))) {
-            return Ok(x);
-        }
-    }
-    Err(sigma)
 }

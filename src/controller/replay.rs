@@ -39,20 +39,22 @@ impl Replay {
 }
 
 impl Controller for Replay {
-    fn control(
+    fn control_into(
         &mut self,
         sensed: &Sensed,
         _desired: &Desired,
         _period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
+        torques: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
         // The last recorded row at or before the current time (zero-order hold).
         let i = self
             .times
             .partition_point(|&t| t <= sensed.time + 1e-9)
             .saturating_sub(1);
-        self.torques
-            .get(i)
-            .cloned()
-            .ok_or_else(|| ControlError::Unsuitable("the replayed log has no torques".to_string()))
+        let row = self.torques.get(i).ok_or_else(|| {
+            ControlError::Unsuitable("the replayed log has no torques".to_string())
+        })?;
+        torques.copy_from(row);
+        Ok(())
     }
 }

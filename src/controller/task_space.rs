@@ -24,7 +24,7 @@
 //! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
 //! 1e-9 against [`super::IoLinearization`]).
 
-use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
+use super::{configuration, product_by_columns, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{frame_accelerations, frame_jacobian, frame_placement, Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
@@ -97,6 +97,53 @@ pub struct TaskSpace {
     wheel_column: Vec<bool>,
     last_u: Vector3<f64>,
     saturated: f64,
+    scratch: TaskScratch,
+}
+
+/// The task-space law's intermediates, kept between control steps so that a step allocates
+/// nothing (`r` task rows, `n` reduced coordinates; the default is empty, for lending).
+#[derive(Default)]
+struct TaskScratch {
+    /// `J_u = J S` (r × n), its rate `J_u ν` (r) and the task acceleration asked (r).
+    j_u: DMatrix<f64>,
+    task_rate: DVector<f64>,
+    rhs: DVector<f64>,
+    /// `W⁻¹ J_uᵀ` (n × r), the Gram matrix `J_u W⁻¹ J_uᵀ + λ² 1` (r × r), the pseudo-inverse
+    /// `J⁺` (n × r) and its transpose (r × n), solved for.
+    w_inv_jt: DMatrix<f64>,
+    gram: DMatrix<f64>,
+    pseudo_inverse: DMatrix<f64>,
+    pseudo_inverse_t: DMatrix<f64>,
+    /// A copy of `M_r` to factor.
+    mass: DMatrix<f64>,
+    /// The null-space task ν'_0 and its projection, the configuration probe of its gradient.
+    null: DVector<f64>,
+    task_null: DVector<f64>,
+    probe: DVector<f64>,
+    /// ν' and its pieces.
+    nu_dot: DVector<f64>,
+    projected: DVector<f64>,
+}
+
+impl TaskScratch {
+    fn new(model: &Model, rows: usize) -> Self {
+        let n = model.nu();
+        Self {
+            j_u: DMatrix::zeros(rows, n),
+            task_rate: DVector::zeros(rows),
+            rhs: DVector::zeros(rows),
+            w_inv_jt: DMatrix::zeros(n, rows),
+            gram: DMatrix::zeros(rows, rows),
+            pseudo_inverse: DMatrix::zeros(n, rows),
+            pseudo_inverse_t: DMatrix::zeros(rows, n),
+            mass: DMatrix::zeros(n, n),
+            null: DVector::zeros(n),
+            task_null: DVector::zeros(rows),
+            probe: DVector::zeros(model.nv()),
+            nu_dot: DVector::zeros(n),
+            projected: DVector::zeros(n),
+        }
+    }
 }
 
 impl TaskSpace {
@@ -134,7 +181,6 @@ impl TaskSpace {
         Ok(Self {
             data: Data::new(&model),
             reduced: ReducedData::new(&model),
-            model,
             gains,
             frame,
             posture: None,
@@ -142,19 +188,134 @@ impl TaskSpace {
             wheel_column,
             last_u: Vector3::zeros(),
             saturated: 0.0,
+            scratch: TaskScratch::new(&model, rows),
+            model,
         })
     }
 
-    /// The null-space acceleration `ν'_0`: posture hold, wheel damping, limit push, and the
-    /// manipulability gradient (central differences, 1e-6 rad or m).
+    /// One control step on the lent scratch `w`, torques into `tau`.
+    fn control_with(
+        &mut self,
+        sensed: &Sensed,
+        desired: &Desired,
+        w: &mut TaskScratch,
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
+        let (q, nu) = (&sensed.q, &sensed.nu);
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        let pose = frame_placement(&self.model, &mut self.data, q, self.frame);
+        if self.posture.is_none() {
+            self.posture = Some(q.clone());
+            self.initial_rotation = pose.rotation;
+        }
+        self.null_space_task(q, nu, &mut w.null, &mut w.probe);
+        let rows = w.rhs.len();
+        let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
+        // J rows are [linear; angular]: the task takes the first `rows`.
+        product_by_columns(&mut w.j_u, &j.rows(0, rows), &self.reduced.basis);
+        w.task_rate.gemv(1.0, &w.j_u, nu, 0.0);
+        let (drift_linear, drift_angular) = frame_accelerations(
+            &self.model,
+            &mut self.data,
+            q,
+            &self.reduced.velocity,
+            &self.reduced.basis_rate,
+            self.frame,
+        );
+        let g = &self.gains;
+        let task_rate = &w.task_rate;
+        let y_dot = Vector3::new(task_rate[0], task_rate[1], task_rate[2]);
+        let e = pose.translation - desired.position;
+        let e_dot = y_dot - desired.velocity;
+        let u = desired.acceleration - g.k1.component_mul(&e_dot) - g.k2.component_mul(&e);
+        self.last_u = u;
+        w.rhs.rows_mut(0, 3).copy_from(&(u - drift_linear));
+        if let Some((kp, kd)) = g.orientation {
+            let omega = Vector3::new(task_rate[3], task_rate[4], task_rate[5]);
+            let error = rotation_vector(&(pose.rotation * self.initial_rotation.transpose()));
+            let u_r = -kd * omega - kp * error;
+            w.rhs.rows_mut(3, 3).copy_from(&(u_r - drift_angular));
+        }
+        let configuration_now = || configuration(&self.model.coordinate_names, q);
+        // Conditioning of the task Jacobian: its singular values from J_u J_uᵀ.
+        let (sigma_min, sigma_max) = singular_value_range(&w.j_u);
+        if !(sigma_min >= SINGULAR_RATIO * sigma_max && sigma_min > 0.0) && g.damping == 0.0 {
+            return Err(ControlError::Singular {
+                time: sensed.time,
+                which: "end-effector Jacobian J S",
+                sigma: sigma_min,
+                configuration: configuration_now(),
+            });
+        }
+        // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is.
+        w.j_u.transpose_to(&mut w.w_inv_jt);
+        if let Weighting::Inertia = g.weighting {
+            w.mass.copy_from(&self.reduced.mass_matrix);
+            let not_definite = || ControlError::NotFinite {
+                time: sensed.time,
+                what: "reduced mass matrix (not positive definite)",
+                configuration: configuration_now(),
+            };
+            let mass = std::mem::take(&mut w.mass);
+            let chol = nalgebra::Cholesky::new(mass).ok_or_else(not_definite)?;
+            chol.solve_mut(&mut w.w_inv_jt);
+            w.mass = chol.unpack();
+        }
+        // J⁺ = W⁻¹ Jᵀ G⁻¹ with the Gram matrix G = J W⁻¹ Jᵀ + λ² 1 (symmetric positive
+        // definite): J⁺ᵀ = G⁻¹ (W⁻¹ Jᵀ)ᵀ by one Cholesky solve.
+        product_by_columns(&mut w.gram, &w.j_u, &w.w_inv_jt);
+        for i in 0..rows {
+            w.gram[(i, i)] += g.damping * g.damping;
+        }
+        let gram = std::mem::take(&mut w.gram);
+        let chol = nalgebra::Cholesky::new(gram).ok_or_else(|| ControlError::Singular {
+            time: sensed.time,
+            which: "end-effector Jacobian J S",
+            sigma: sigma_min,
+            configuration: configuration_now(),
+        })?;
+        w.w_inv_jt.transpose_to(&mut w.pseudo_inverse_t);
+        chol.solve_mut(&mut w.pseudo_inverse_t);
+        w.gram = chol.unpack();
+        w.pseudo_inverse_t.transpose_to(&mut w.pseudo_inverse);
+        // ν' = J⁺ rhs + (1 − J⁺ J) ν'_0
+        w.nu_dot.gemv(1.0, &w.pseudo_inverse, &w.rhs, 0.0);
+        w.task_null.gemv(1.0, &w.j_u, &w.null, 0.0);
+        w.projected.copy_from(&w.null);
+        w.projected.gemv(-1.0, &w.pseudo_inverse, &w.task_null, 1.0);
+        w.nu_dot += &w.projected;
+        // τ = M_r ν' + h_r
+        self.reduced.mass_matrix.mul_to(&w.nu_dot, tau);
+        *tau += &self.reduced.bias;
+        if tau.iter().any(|t| !t.is_finite()) {
+            return Err(ControlError::NotFinite {
+                time: sensed.time,
+                what: "torque",
+                configuration: configuration_now(),
+            });
+        }
+        self.saturated = 0.0;
+        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            let limit = self.model.effort_limits[c];
+            if tau[k].abs() > limit {
+                tau[k] = tau[k].clamp(-limit, limit);
+                self.saturated += 1.0;
+            }
+        }
+        Ok(())
+    }
+
+    /// The null-space acceleration `ν'_0` into `a`: posture hold, wheel damping, limit push,
+    /// and the manipulability gradient (central differences, 1e-6 rad or m; `probe` is scratch).
     fn null_space_task(
         &mut self,
         q: &DVector<f64>,
         nu: &DVector<f64>,
-        q0: &DVector<f64>,
-    ) -> DVector<f64> {
+        a: &mut DVector<f64>,
+        probe: &mut DVector<f64>,
+    ) {
         let wn = self.gains.posture_frequency;
-        let mut a = DVector::zeros(nu.len());
+        let q0 = self.posture.as_ref().unwrap_or(q);
         for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
             if self.wheel_column[k] {
                 a[k] = -2.0 * wn * nu[k];
@@ -175,20 +336,19 @@ impl TaskSpace {
         }
         if self.gains.manipulability > 0.0 && !self.model.arm.is_empty() {
             let h = 1e-6;
-            let mut probe = q.clone();
+            probe.copy_from(q);
             for &c in &self.model.arm {
                 let Some(k) = self.model.reduced_column(c) else {
                     continue;
                 };
                 probe[c] = q[c] + h;
-                let plus = manipulability(&self.model, &mut self.data, &probe, self.frame);
+                let plus = manipulability(&self.model, &mut self.data, probe, self.frame);
                 probe[c] = q[c] - h;
-                let minus = manipulability(&self.model, &mut self.data, &probe, self.frame);
+                let minus = manipulability(&self.model, &mut self.data, probe, self.frame);
                 probe[c] = q[c];
                 a[k] += self.gains.manipulability * (plus - minus) / (2.0 * h);
             }
         }
-        a
     }
 }
 
@@ -200,8 +360,43 @@ pub(super) fn manipulability(
     frame: usize,
 ) -> f64 {
     let j = crate::model::frame_jacobian(model, data, q, frame);
-    let arm = DMatrix::from_fn(3, model.arm.len(), |r, c| j[(r, model.arm[c])]);
-    (&arm * arm.transpose()).determinant().max(0.0).sqrt()
+    // J Jᵀ over the arm's columns, summed column after column as the matrix product does.
+    let mut jjt = Matrix3::zeros();
+    for (k, &c) in model.arm.iter().enumerate() {
+        for r in 0..3 {
+            for s in 0..3 {
+                let term = j[(r, c)] * j[(s, c)];
+                jjt[(r, s)] = if k == 0 { term } else { jjt[(r, s)] + term };
+            }
+        }
+    }
+    jjt.determinant().max(0.0).sqrt()
+}
+
+/// The smallest and largest singular values of a task Jacobian of 3 or 6 rows (the square
+/// roots of the eigenvalues of `J Jᵀ`, on the stack), for the conditioning test.
+fn singular_value_range(j: &DMatrix<f64>) -> (f64, f64) {
+    let gram = |r: usize, c: usize| j.row(r).dot(&j.row(c));
+    let eigenvalues: &[f64] = match j.nrows() {
+        3 => {
+            &nalgebra::Matrix3::from_fn(gram)
+                .symmetric_eigenvalues()
+                .data
+                .0[0]
+        }
+        _ => {
+            &nalgebra::Matrix6::from_fn(gram)
+                .symmetric_eigenvalues()
+                .data
+                .0[0]
+        }
+    };
+    let sigma = |x: f64| x.max(0.0).sqrt();
+    eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0), |(lo, hi), &x| {
+            (lo.min(sigma(x)), hi.max(sigma(x)))
+        })
 }
 
 /// `log(R)` as a rotation vector (axis times angle), robust near the identity: with
@@ -225,109 +420,17 @@ fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 impl Controller for TaskSpace {
-    fn control(
+    fn control_into(
         &mut self,
         sensed: &Sensed,
         desired: &Desired,
         _period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
-        let (q, nu) = (&sensed.q, &sensed.nu);
-        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
-        let pose = frame_placement(&self.model, &mut self.data, q, self.frame);
-        if self.posture.is_none() {
-            self.posture = Some(q.clone());
-            self.initial_rotation = pose.rotation;
-        }
-        let posture = self.posture.clone().unwrap_or_else(|| q.clone());
-        let null = self.null_space_task(q, nu, &posture);
-        let rows = if self.gains.orientation.is_some() {
-            6
-        } else {
-            3
-        };
-        let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
-        // J rows are [linear; angular]: the task takes the first `rows`.
-        let j_u: DMatrix<f64> = j.rows(0, rows) * &self.reduced.basis;
-        let task_rate = &j_u * nu;
-        let (drift_linear, drift_angular) = frame_accelerations(
-            &self.model,
-            &mut self.data,
-            q,
-            &self.reduced.velocity,
-            &self.reduced.basis_rate,
-            self.frame,
-        );
-        let g = &self.gains;
-        let y_dot = Vector3::new(task_rate[0], task_rate[1], task_rate[2]);
-        let e = pose.translation - desired.position;
-        let e_dot = y_dot - desired.velocity;
-        let u = desired.acceleration - g.k1.component_mul(&e_dot) - g.k2.component_mul(&e);
-        self.last_u = u;
-        let mut rhs = DVector::zeros(rows);
-        rhs.rows_mut(0, 3).copy_from(&(u - drift_linear));
-        if let Some((kp, kd)) = g.orientation {
-            let omega = Vector3::new(task_rate[3], task_rate[4], task_rate[5]);
-            let error = rotation_vector(&(pose.rotation * self.initial_rotation.transpose()));
-            let u_r = -kd * omega - kp * error;
-            rhs.rows_mut(3, 3).copy_from(&(u_r - drift_angular));
-        }
-        let configuration_now = || configuration(&self.model.coordinate_names, q);
-        // Conditioning of the task Jacobian.
-        let singular_values = j_u.clone().svd(false, false).singular_values;
-        let sigma = singular_values.min();
-        if !(sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0) && g.damping == 0.0 {
-            return Err(ControlError::Singular {
-                time: sensed.time,
-                which: "end-effector Jacobian J S",
-                sigma,
-                configuration: configuration_now(),
-            });
-        }
-        // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is.
-        let w_inv_jt = match g.weighting {
-            Weighting::Identity => j_u.transpose(),
-            Weighting::Inertia => {
-                let chol = self.reduced.mass_matrix.clone().cholesky().ok_or_else(|| {
-                    ControlError::NotFinite {
-                        time: sensed.time,
-                        what: "reduced mass matrix (not positive definite)",
-                        configuration: configuration_now(),
-                    }
-                })?;
-                chol.solve(&j_u.transpose())
-            }
-        };
-        let mut gram = &j_u * &w_inv_jt;
-        for i in 0..rows {
-            gram[(i, i)] += g.damping * g.damping;
-        }
-        let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
-            time: sensed.time,
-            which: "end-effector Jacobian J S",
-            sigma,
-            configuration: configuration_now(),
-        })?;
-        let pseudo_inverse = &w_inv_jt * gram_inv;
-        let task = &pseudo_inverse * rhs;
-        let projected = &null - &pseudo_inverse * (&j_u * &null);
-        let nu_dot = task + projected;
-        let mut tau = &self.reduced.mass_matrix * nu_dot + &self.reduced.bias;
-        if tau.iter().any(|t| !t.is_finite()) {
-            return Err(ControlError::NotFinite {
-                time: sensed.time,
-                what: "torque",
-                configuration: configuration_now(),
-            });
-        }
-        self.saturated = 0.0;
-        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
-            let limit = self.model.effort_limits[c];
-            if tau[k].abs() > limit {
-                tau[k] = tau[k].clamp(-limit, limit);
-                self.saturated += 1.0;
-            }
-        }
-        Ok(tau)
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
+        let mut w = std::mem::take(&mut self.scratch);
+        let result = self.control_with(sensed, desired, &mut w, tau);
+        self.scratch = w;
+        result
     }
 
     fn signals(&self) -> Vec<Signal> {

@@ -62,6 +62,8 @@ pub struct Twist {
     /// `(v, ω)` per unit wheel rates, inverted.
     wheels_from_twist: Matrix2<f64>,
     posture: Option<DVector<f64>>,
+    /// The reduced accelerations commanded (scratch).
+    acceleration: DVector<f64>,
     command: Vector2<f64>,
     measured: Vector2<f64>,
 }
@@ -103,6 +105,7 @@ impl Twist {
             gains,
             wheels_from_twist,
             posture: None,
+            acceleration: DVector::zeros(model.nu()),
             command: Vector2::zeros(),
             measured: Vector2::zeros(),
             model,
@@ -121,23 +124,21 @@ impl Twist {
 }
 
 impl Controller for Twist {
-    fn control(
+    fn control_into(
         &mut self,
         sensed: &Sensed,
         _desired: &Desired,
         _period: f64,
-    ) -> Result<DVector<f64>, ControlError> {
+        tau: &mut DVector<f64>,
+    ) -> Result<(), ControlError> {
         let (q, nu) = (&sensed.q, &sensed.nu);
-        let posture = self
-            .posture
-            .get_or_insert_with(|| {
-                DVector::from_iterator(
-                    self.model.nu(),
-                    self.model.reduced_coordinates.iter().map(|&c| q[c]),
-                )
-            })
-            .clone();
         self.command = self.command_at(sensed.time);
+        let posture = self.posture.get_or_insert_with(|| {
+            DVector::from_iterator(
+                self.model.nu(),
+                self.model.reduced_coordinates.iter().map(|&c| q[c]),
+            )
+        });
         let wheel_rates = self.wheels_from_twist * self.command;
         let k = &self.model.base_from_wheels;
         self.measured = Vector2::new(
@@ -145,7 +146,7 @@ impl Controller for Twist {
             k[(2, 0)] * nu[0] + k[(2, 1)] * nu[1],
         );
         let (kw, wn) = (self.gains.wheel_bandwidth, self.gains.posture_frequency);
-        let mut nu_ddot = DVector::zeros(self.model.nu());
+        let nu_ddot = &mut self.acceleration;
         for i in 0..self.model.nu() {
             nu_ddot[i] = if i < 2 {
                 kw * (wheel_rates[i] - nu[i])
@@ -155,7 +156,9 @@ impl Controller for Twist {
             };
         }
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
-        let tau = &self.reduced.mass_matrix * nu_ddot + &self.reduced.bias;
+        // τ = M_ν ν'' + h_ν
+        self.reduced.mass_matrix.mul_to(nu_ddot, tau);
+        *tau += &self.reduced.bias;
         if tau.iter().any(|t| !t.is_finite()) {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
@@ -163,7 +166,7 @@ impl Controller for Twist {
                 configuration: configuration(&self.model.coordinate_names, q),
             });
         }
-        Ok(tau)
+        Ok(())
     }
 
     fn signals(&self) -> Vec<Signal> {

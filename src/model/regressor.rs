@@ -76,9 +76,25 @@ pub fn rnea_regressor(
     with_gravity: bool,
 ) -> DMatrix<f64> {
     let n = model.nv();
+    let mut y = DMatrix::zeros(n, BODY_PARAMETERS * n);
+    rnea_regressor_into(model, data, q, v, a, with_gravity, &mut y);
+    y
+}
+
+/// [`rnea_regressor`] into `y` (nv × 10 nv), without allocating.
+pub fn rnea_regressor_into(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    a: &DVector<f64>,
+    with_gravity: bool,
+    y: &mut DMatrix<f64>,
+) {
+    let n = model.nv();
     // The forward pass of RNEA: each body's velocity and acceleration (and its placement).
     super::rnea_with_gravity(model, data, q, v, a, with_gravity);
-    let mut y = DMatrix::zeros(n, BODY_PARAMETERS * n);
+    y.fill(0.0);
     for i in 0..n {
         let mut f = force_regressor(&data.accelerations[i], &data.velocities[i]);
         let mut j = i;
@@ -97,7 +113,6 @@ pub fn rnea_regressor(
             j = parent;
         }
     }
-    y
 }
 
 /// The Slotine–Li regressor: `Y(q, v, v_r, a_r) π = M(q) a_r + C(q, v) v_r + g(q)` with the
@@ -112,10 +127,70 @@ pub fn slotine_li_regressor(
     v_r: &DVector<f64>,
     a_r: &DVector<f64>,
 ) -> DMatrix<f64> {
-    let zero = DVector::zeros(model.nv());
-    let mut y = rnea_regressor(model, data, q, &zero, a_r, true);
-    let plus = rnea_regressor(model, data, q, &(v + v_r), &zero, false);
-    let minus = rnea_regressor(model, data, q, &(v - v_r), &zero, false);
-    y += (plus - minus) * 0.25;
+    let mut work = RegressorWork::new(model);
+    let mut y = DMatrix::zeros(model.nv(), BODY_PARAMETERS * model.nv());
+    slotine_li_regressor_into(model, data, q, v, v_r, a_r, &mut work, &mut y);
     y
+}
+
+/// Scratch space of [`slotine_li_regressor_into`].
+#[derive(Clone, Debug)]
+pub struct RegressorWork {
+    zero: DVector<f64>,
+    velocity: DVector<f64>,
+    plus: DMatrix<f64>,
+    minus: DMatrix<f64>,
+}
+
+impl RegressorWork {
+    /// Room for the regressors of `model`.
+    pub fn new(model: &Model) -> Self {
+        let n = model.nv();
+        Self {
+            zero: DVector::zeros(n),
+            velocity: DVector::zeros(n),
+            plus: DMatrix::zeros(n, BODY_PARAMETERS * n),
+            minus: DMatrix::zeros(n, BODY_PARAMETERS * n),
+        }
+    }
+}
+
+/// [`slotine_li_regressor`] into `y` (nv × 10 nv) on the scratch `work`, without allocating.
+#[allow(clippy::too_many_arguments)]
+pub fn slotine_li_regressor_into(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    v_r: &DVector<f64>,
+    a_r: &DVector<f64>,
+    work: &mut RegressorWork,
+    y: &mut DMatrix<f64>,
+) {
+    rnea_regressor_into(model, data, q, &work.zero, a_r, true, y);
+    work.velocity.copy_from(v);
+    work.velocity += v_r;
+    rnea_regressor_into(
+        model,
+        data,
+        q,
+        &work.velocity,
+        &work.zero,
+        false,
+        &mut work.plus,
+    );
+    work.velocity.copy_from(v);
+    work.velocity -= v_r;
+    rnea_regressor_into(
+        model,
+        data,
+        q,
+        &work.velocity,
+        &work.zero,
+        false,
+        &mut work.minus,
+    );
+    for ((out, plus), minus) in y.iter_mut().zip(work.plus.iter()).zip(work.minus.iter()) {
+        *out += (plus - minus) * 0.25;
+    }
 }

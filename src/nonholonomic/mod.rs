@@ -97,6 +97,13 @@ pub fn reduced_from_velocity(model: &Model, v: &DVector<f64>) -> DVector<f64> {
     DVector::from_iterator(model.nu(), model.reduced_coordinates.iter().map(|&c| v[c]))
 }
 
+/// [`reduced_from_velocity`] into `nu` (of length `model.nu()`).
+pub fn reduced_from_velocity_into(model: &Model, v: &DVector<f64>, nu: &mut DVector<f64>) {
+    for (out, &c) in nu.iter_mut().zip(&model.reduced_coordinates) {
+        *out = v[c];
+    }
+}
+
 /// Scratch space for the reduced dynamics.
 #[derive(Clone, Debug)]
 pub struct ReducedData {

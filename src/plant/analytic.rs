@@ -219,13 +219,11 @@ impl Plant for Analytic {
     fn step_size(&self) -> f64 {
         self.step
     }
-    fn sense(&self) -> Sensed {
-        Sensed {
-            time: self.time,
-            q: self.q.clone(),
-            v: self.v(),
-            nu: self.nu.clone(),
-        }
+    fn sense_into(&self, sensed: &mut Sensed) {
+        sensed.time = self.time;
+        sensed.q.copy_from(&self.q);
+        velocity_from_reduced_into(&self.model, &self.q, &self.nu, &mut sensed.v);
+        sensed.nu.copy_from(&self.nu);
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
         Analytic::set_torques(self, torques)

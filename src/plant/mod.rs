@@ -167,6 +167,18 @@ pub struct Sensed {
     pub nu: DVector<f64>,
 }
 
+impl Sensed {
+    /// A zero state sized for `model`, to be filled by [`Plant::sense_into`].
+    pub fn zeros(model: &Model) -> Self {
+        Self {
+            time: 0.0,
+            q: DVector::zeros(model.nv()),
+            v: DVector::zeros(model.nv()),
+            nu: DVector::zeros(model.nu()),
+        }
+    }
+}
+
 /// A plant driven by joint torques.
 pub trait Plant {
     /// Which plant this is.
@@ -189,8 +201,15 @@ pub trait Plant {
     fn time(&self) -> f64;
     /// Integration step, s.
     fn step_size(&self) -> f64;
-    /// The sensed state.
-    fn sense(&self) -> Sensed;
+    /// The sensed state, written into `sensed` (sized by [`Sensed::zeros`] for this plant's
+    /// model): what the closed loop calls every step, without allocating.
+    fn sense_into(&self, sensed: &mut Sensed);
+    /// The sensed state as a new value ([`Plant::sense_into`] into a fresh [`Sensed`]).
+    fn sense(&self) -> Sensed {
+        let mut sensed = Sensed::zeros(self.model());
+        self.sense_into(&mut sensed);
+        sensed
+    }
     /// Sets the torques on the reduced coordinates (N m), held until changed.
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError>;
     /// Advances one step.

@@ -212,6 +212,11 @@ pub struct Rapier {
     friction: f64,
     yaw: f64,
     signals: Vec<f64>,
+    /// The state after the last step (scratch for the finite check and the wheel signals).
+    state_q: DVector<f64>,
+    state_v: DVector<f64>,
+    /// The 6-D velocity of a wheel's contact frame (scratch for the wheel signals).
+    contact_twist: DVector<f64>,
 }
 
 fn to_iso(p: &Placement) -> Isometry3<f64> {
@@ -339,6 +344,9 @@ impl Rapier {
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
             signals: vec![0.0; 8],
+            state_q: DVector::zeros(model.nv()),
+            state_v: DVector::zeros(model.nv()),
+            contact_twist: DVector::zeros(6),
             model,
         };
         plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
@@ -749,13 +757,14 @@ impl Rapier {
         }
     }
 
-    /// Full coordinates and velocities from the multibody state.
-    fn state(&self) -> (DVector<f64>, DVector<f64>) {
+    /// Full coordinates and velocities from the multibody state, into `q` and `v` (of the
+    /// model's size).
+    fn state_into(&self, q: &mut DVector<f64>, v: &mut DVector<f64>) {
         let n = self.model.nv();
-        let mut q = DVector::zeros(n);
-        let mut v = DVector::zeros(n);
+        q.fill(0.0);
+        v.fill(0.0);
         let Some(mb) = self.multibody() else {
-            return (q, v);
+            return;
         };
         if let Some(pose) = self.root_pose() {
             q[0] = pose.translation.x;
@@ -789,13 +798,12 @@ impl Rapier {
                 v[i] = gv[link.assembly_id()];
             }
         }
-        (q, v)
     }
 
     /// Per wheel: normal load (N), longitudinal and lateral slip velocity of the contact point
     /// (m/s) and whether the friction force is at the Coulomb limit.
-    fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Vec<f64> {
-        let mut out = Vec::with_capacity(8);
+    fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) {
+        self.signals.clear();
         let (s, c) = q[PLATFORM_BODY].sin_cos();
         let axle_root = self.model.axle_direction;
         let axle = Vector3::new(
@@ -827,7 +835,8 @@ impl Rapier {
             // Velocity of the wheel's material point at the contact, from the multibody state.
             let x = kinematics.frame_pose(w.frame);
             let j = kinematics.frame_jacobian_at(w.frame, &x.translation);
-            let jv = j * v;
+            let jv = &mut self.contact_twist;
+            j.mul_to(v, jv);
             let (v_origin, omega) = (
                 Vector3::new(jv[0], jv[1], jv[2]),
                 Vector3::new(jv[3], jv[4], jv[5]),
@@ -841,14 +850,13 @@ impl Rapier {
             let saturated = load > 0.0 && tangential >= 0.999 * self.friction * load;
             let sliding =
                 slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
-            out.extend([
+            self.signals.extend([
                 load,
                 v_contact.dot(&forward),
                 v_contact.dot(&axle),
                 f64::from(u8::from(sliding)),
             ]);
         }
-        out
     }
 }
 
@@ -865,15 +873,10 @@ impl Plant for Rapier {
     fn step_size(&self) -> f64 {
         self.step
     }
-    fn sense(&self) -> Sensed {
-        let (q, v) = self.state();
-        let nu = crate::nonholonomic::reduced_from_velocity(&self.model, &v);
-        Sensed {
-            time: self.time,
-            q,
-            v,
-            nu,
-        }
+    fn sense_into(&self, sensed: &mut Sensed) {
+        sensed.time = self.time;
+        self.state_into(&mut sensed.q, &mut sensed.v);
+        crate::nonholonomic::reduced_from_velocity_into(&self.model, &sensed.v, &mut sensed.nu);
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
         check_length("torque", torques.len(), &self.model.reduced_names)?;
@@ -892,16 +895,22 @@ impl Plant for Rapier {
         self.world.step();
         self.time += self.step;
         self.yaw = self.measured_yaw(self.yaw);
-        let (q, v) = self.state();
-        if q.iter().chain(v.iter()).any(|x| !x.is_finite()) {
-            return Err(PlantError::NotFinite {
-                time: self.time,
-                what: "Rapier state",
-                values: named_values(&self.model.coordinate_names, &q),
-            });
+        let (mut q, mut v) = (
+            std::mem::take(&mut self.state_q),
+            std::mem::take(&mut self.state_v),
+        );
+        self.state_into(&mut q, &mut v);
+        let finite = q.iter().chain(v.iter()).all(|x| x.is_finite());
+        if finite {
+            self.wheel_signals(&q, &v);
         }
-        self.signals = self.wheel_signals(&q, &v);
-        Ok(())
+        let error = (!finite).then(|| PlantError::NotFinite {
+            time: self.time,
+            what: "Rapier state",
+            values: named_values(&self.model.coordinate_names, &q),
+        });
+        (self.state_q, self.state_v) = (q, v);
+        error.map_or(Ok(()), Err)
     }
     fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
         let frame = self.model.end_effector?;

@@ -47,7 +47,7 @@ use crate::model::{
     Model, FIRST_JOINT, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
-    cholesky_solve_in_place, reduced_from_velocity, velocity_from_reduced_into,
+    cholesky_solve_in_place, reduced_from_velocity_into, velocity_from_reduced_into,
 };
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Deserialize;
@@ -632,15 +632,11 @@ impl Plant for Slip {
     fn step_size(&self) -> f64 {
         self.step
     }
-    fn sense(&self) -> Sensed {
-        let v = self.velocity();
-        let nu = reduced_from_velocity(&self.model, &v);
-        Sensed {
-            time: self.time,
-            q: self.state.q.clone(),
-            v,
-            nu,
-        }
+    fn sense_into(&self, sensed: &mut Sensed) {
+        sensed.time = self.time;
+        sensed.q.copy_from(&self.state.q);
+        self.basis.mul_to(&self.state.w, &mut sensed.v);
+        reduced_from_velocity_into(&self.model, &sensed.v, &mut sensed.nu);
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
         super::check_torques(self.time, torques, &self.model.reduced_names)?;
@@ -652,9 +648,8 @@ impl Plant for Slip {
     }
     fn end_effector_position(&mut self) -> Option<Vector3<f64>> {
         let frame = self.model.end_effector?;
-        let q = self.state.q.clone();
         Some(
-            kinematics(&self.model, &mut self.data, &q)
+            kinematics(&self.model, &mut self.data, &self.state.q)
                 .frame_pose(frame)
                 .translation,
         )

@@ -9,8 +9,9 @@ use super::summary::{RunInfo, Summary};
 use crate::controller::Controller;
 use crate::log::{named_values, Axis, JointRole, Log, Schema, Signal, SignalKind};
 use crate::model::{JointModel, Model, FIRST_JOINT, STANDARD_GRAVITY};
-use crate::plant::Plant;
+use crate::plant::{Plant, Sensed};
 use crate::trajectory::Trajectory;
+use nalgebra::DVector;
 
 /// Per-joint torque limits and where they come from.
 #[derive(Clone, Debug, PartialEq)]
@@ -366,11 +367,14 @@ pub fn run(
         }
     };
     let mut row: Vec<f64> = Vec::with_capacity(log.columns.len());
+    // The sensed state and the torques live in buffers reused every control step.
+    let mut sensed = Sensed::zeros(plant.model());
+    let mut tau = DVector::zeros(plant.model().nu());
     let bar = progress_bar(config, steps, plant.name());
     let mut failure = None;
     let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
     for k in 0..=steps {
-        let sensed = plant.sense();
+        plant.sense_into(&mut sensed);
         let t = sensed.time;
         if super::interrupt::interrupted() {
             failure = Some(super::interrupt::interrupted_at(t));
@@ -387,13 +391,10 @@ pub fn run(
             break;
         }
         let desired = trajectory.at(t);
-        let tau = match controller.control(&sensed, &desired, period) {
-            Ok(tau) => tau,
-            Err(e) => {
-                failure = Some(e.to_string());
-                break;
-            }
-        };
+        if let Err(e) = controller.control_into(&sensed, &desired, period, &mut tau) {
+            failure = Some(e.to_string());
+            break;
+        }
         let ee = plant.end_effector_position().unwrap_or_default();
         row.clear();
         row.push(t);
