@@ -3,7 +3,7 @@
 //! load: `valgrind --tool=callgrind target/release/examples/rapier_steps 2000` minus the same
 //! with 1000 gives the instructions of 1000 steps (`vendor/README.md` reports them).
 //!
-//! `cargo run --release --example rapier_steps -- N [explicit]`
+//! `cargo run --release --example rapier_steps -- N [implicit|explicit] [CONTACT_FREQUENCY_HZ]`
 
 use mobman::plant::{CoriolisTreatment, PlantKind};
 use mobman::simulation::Scenario;
@@ -12,10 +12,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let steps: usize = args.next().map_or(Ok(1000), |a| a.parse())?;
     let explicit = args.next().is_some_and(|a| a == "explicit");
+    let contact_frequency: Option<f64> = args.next().map(|a| a.parse()).transpose()?;
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = Scenario::load(&path)?;
     if explicit {
         s.config.rapier.coriolis = CoriolisTreatment::Explicit;
+    }
+    if let Some(hz) = contact_frequency {
+        s.config.rapier.contact_frequency = hz;
     }
     let mut plant = s.plant(PlantKind::Rapier)?;
     let torques = [0.5, 0.4, 0.0, 35.0, 10.0];

@@ -17,6 +17,8 @@ use std::path::{Path, PathBuf};
 
 /// Sampling period of the references, s.
 const SAMPLE_PERIOD: f64 = 0.1;
+/// The contact frequency of the references (the default before 200 Hz), Hz.
+const REFERENCE_CONTACT_FREQUENCY: f64 = 60.0;
 /// The references cover at most this much of each scenario, s.
 const HORIZON: f64 = 6.0;
 
@@ -49,6 +51,8 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
     s.config.rapier.coriolis = coriolis;
+    // The references were computed at the contact frequency that was the default then.
+    s.config.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
     s.q0[0] += dx;
     let out = s
         .run(PlantKind::Rapier, false)

@@ -85,7 +85,7 @@ impl Default for RapierSettings {
             caster_friction: 0.0,
             substeps: 1,
             warmstart: 1.0,
-            contact_frequency: 60.0,
+            contact_frequency: 200.0,
             contact_damping_ratio: 10.0,
             friction_model: FrictionModel::Coulomb,
             fixed_base: false,
@@ -212,9 +212,11 @@ pub struct Rapier {
     friction: f64,
     yaw: f64,
     signals: Vec<f64>,
-    /// The state after the last step (scratch for the finite check and the wheel signals).
+    /// The state after the last step (for the finite check and the wheel signals), and the
+    /// coordinates at its start: the configuration at which Rapier built that step's contacts.
     state_q: DVector<f64>,
     state_v: DVector<f64>,
+    step_start_q: DVector<f64>,
     /// The 6-D velocity of a wheel's contact frame (scratch for the wheel signals).
     contact_twist: DVector<f64>,
 }
@@ -346,10 +348,14 @@ impl Rapier {
             signals: vec![0.0; 8],
             state_q: DVector::zeros(model.nv()),
             state_v: DVector::zeros(model.nv()),
+            step_start_q: DVector::zeros(model.nv()),
             contact_twist: DVector::zeros(6),
             model,
         };
         plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
+        let (mut q, mut v) = (plant.state_q.clone(), plant.state_v.clone());
+        plant.state_into(&mut q, &mut v);
+        (plant.state_q, plant.state_v) = (q, v);
         Ok(plant)
     }
 
@@ -801,7 +807,12 @@ impl Rapier {
     }
 
     /// Per wheel: normal load (N), longitudinal and lateral slip velocity of the contact point
-    /// (m/s) and whether the friction force is at the Coulomb limit.
+    /// (m/s) and whether the friction force is at the Coulomb limit. The velocity is that of
+    /// the wheel's material point below its centre, `J(q_k) v_(k+1)`: the step's new rates at
+    /// the configuration `q` of the step's start, where Rapier built the contact constraints it
+    /// solved for them. (At the step's end configuration a gripping wheel would show a spurious
+    /// sideways velocity of `dt` times the centripetal acceleration, 1e-5 m/s on Ch. 4 Sim. III,
+    /// from the turn during the step, not from sliding.)
     fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) {
         self.signals.clear();
         let (s, c) = q[PLATFORM_BODY].sin_cos();
@@ -895,15 +906,19 @@ impl Plant for Rapier {
         self.world.step();
         self.time += self.step;
         self.yaw = self.measured_yaw(self.yaw);
-        let (mut q, mut v) = (
+        // The step started where the last one ended.
+        std::mem::swap(&mut self.step_start_q, &mut self.state_q);
+        let (mut q, mut v, start) = (
             std::mem::take(&mut self.state_q),
             std::mem::take(&mut self.state_v),
+            std::mem::take(&mut self.step_start_q),
         );
         self.state_into(&mut q, &mut v);
         let finite = q.iter().chain(v.iter()).all(|x| x.is_finite());
         if finite {
-            self.wheel_signals(&q, &v);
+            self.wheel_signals(&start, &v);
         }
+        self.step_start_q = start;
         let error = (!finite).then(|| PlantError::NotFinite {
             time: self.time,
             what: "Rapier state",
