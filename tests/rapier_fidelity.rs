@@ -211,3 +211,43 @@ fn every_scenario_runs_on_every_plant() {
     assert!(slip("ch5_fast") > 1e-3);
     assert!(slip("ch5_sim1") < 1e-3);
 }
+
+/// RMS over the run after its first 20 ms (the robot settling onto its contacts) of a logged
+/// column.
+fn rms_after_settling(o: &RunOutcome, column: &str) -> f64 {
+    let (t, x) = (
+        o.log.column("t").expect("t"),
+        o.log.column(column).expect(column),
+    );
+    let after: Vec<f64> = t
+        .iter()
+        .zip(&x)
+        .filter(|(t, _)| **t >= 0.02)
+        .map(|(_, x)| *x)
+        .collect();
+    (after.iter().map(|x| x * x).sum::<f64>() / after.len() as f64).sqrt()
+}
+
+#[test]
+fn gripping_wheels_creep_below_1e_5_m_per_s() {
+    // Chapter 4 Sim. III (an arc: the platform turns and accelerates), 4 s. The creep along the
+    // wheel is the soft contact's smaller rolling radius (×10 at the former 60 Hz contact); the
+    // sideways one would be dt × the centripetal acceleration (1.1e-5 m/s) if the contact
+    // velocity were taken at the step's end configuration instead of its start.
+    let mut s = scenario("ch4_sim3");
+    s.config.simulation.duration = 4.0;
+    let o = s.run(PlantKind::Rapier, false).expect("runs");
+    assert_eq!(o.summary.failure, None);
+    for wheel in ["right_wheel_joint", "left_wheel_joint"] {
+        let along = rms_after_settling(&o, &format!("slip_long_{wheel}"));
+        let across = rms_after_settling(&o, &format!("slip_lat_{wheel}"));
+        assert!(
+            along.hypot(across) < 1e-5,
+            "{wheel}: {along:e} along, {across:e} across"
+        );
+        assert!(
+            across < 2e-6,
+            "{wheel}: {across:e} m/s across (the sensor artefact?)"
+        );
+    }
+}
