@@ -79,6 +79,23 @@ fn whole_run(c: &mut Criterion) {
         &config,
     )
     .log;
+    let mut line = Vec::with_capacity(4096);
+    c.bench_function(
+        &format!(
+            "run/log formatting alone (into memory) x1000 rows of {} columns",
+            log.columns.len()
+        ),
+        |b| {
+            b.iter(|| {
+                let mut bytes = 0;
+                for row in &log.rows {
+                    mobman::log::push_row(&mut line, row);
+                    bytes += line.len();
+                }
+                black_box(bytes)
+            })
+        },
+    );
     let path = dir.path().join("writer.csv");
     c.bench_function(
         &format!(
