@@ -2,7 +2,7 @@
 //! with the run's summary metrics and its output files.
 //!
 //! - [`scenario`]: scenario files (TOML) and what they build: plants, controllers, runs, replays.
-//! - [`run`]: the loop and its [`RunConfig`].
+//! - [`run()`]: the loop and its [`RunConfig`].
 //! - [`summary`]: `summary.json` from a log and its schema.
 //! - [`outputs`]: the files of a run folder.
 //! - [`interrupt`]: stopping cleanly on Ctrl-C or SIGTERM.
