@@ -21,7 +21,7 @@
 //! arm base. On the report's arm it reproduces (4.12)–(4.14) (tested).
 
 use super::task_space::{manipulability, Weighting};
-use super::{configuration, ControlError, SINGULAR_RATIO};
+use super::{clearly_well_conditioned, configuration, ControlError, SINGULAR_RATIO};
 use crate::log::{Signal, SignalKind};
 use crate::model::regressor::{
     model_parameters, slotine_li_regressor_into, RegressorWork, BODY_PARAMETERS,
@@ -522,16 +522,21 @@ impl ChainArm {
         let x_r_dot = target.velocity - lambda.component_mul(&e);
         let x_r_ddot = target.acceleration - lambda.component_mul(&e_dot);
         let configuration_now = || configuration(&model.coordinate_names, q);
-        // The singular values of J from those of the 3 × 3 J Jᵀ (a conditioning test only).
+        // Conditioning: the singular values of J from those of the 3 × 3 J Jᵀ, computed only
+        // where the cheap bound cannot decide (or for an error message).
         let jjt = Matrix3::from_fn(|r, c| j.row(r).dot(&j.row(c)));
-        let eigenvalues = jjt.symmetric_eigenvalues().map(|x| x.max(0.0).sqrt());
-        let (sigma_min, sigma_max) = (eigenvalues.min(), eigenvalues.max());
-        let well_conditioned = sigma_min >= SINGULAR_RATIO * sigma_max && sigma_min > 0.0;
+        let singular_values = || jjt.symmetric_eigenvalues().map(|x| x.max(0.0).sqrt());
+        let sigma_min = || singular_values().min();
+        let well_conditioned =
+            clearly_well_conditioned(jjt.determinant().max(0.0).sqrt(), jjt.trace()) || {
+                let sigma = singular_values();
+                sigma.min() >= SINGULAR_RATIO * sigma.max() && sigma.min() > 0.0
+            };
         if !well_conditioned && gains.damping == 0.0 {
             return Err(ControlError::Singular {
                 time: sensed.time,
                 which: "arm Jacobian J_m",
-                sigma: sigma_min,
+                sigma: sigma_min(),
                 configuration: configuration_now(),
             });
         }
@@ -564,7 +569,7 @@ impl ChainArm {
         let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
             time: sensed.time,
             which: "arm Jacobian J_m",
-            sigma: sigma_min,
+            sigma: sigma_min(),
             configuration: configuration_now(),
         })?;
         // J⁺ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + λ² 1)⁻¹ and the null-space projector 1 − J⁺ J.

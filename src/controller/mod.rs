@@ -143,6 +143,15 @@ pub(crate) fn product_by_columns<SA, SB>(
 /// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-3;
 
+/// Whether a matrix of three rows whose singular values multiply to `product` (`|det J|` for a
+/// square `J`, `√det(J Jᵀ)` otherwise) and square to `frobenius_squared` in sum (`‖J‖_F²`) is
+/// certainly well conditioned, σ_min ≥ [`SINGULAR_RATIO`] σ_max: since σ_max ≤ ‖J‖_F and
+/// σ_min ≥ σ1 σ2 σ3 / σ_max², σ_min / σ_max ≥ product / ‖J‖_F³. `false` leaves the decision to an
+/// SVD; `true` is never wrong, so the test only skips work.
+pub(crate) fn clearly_well_conditioned(product: f64, frobenius_squared: f64) -> bool {
+    product > 0.0 && product >= SINGULAR_RATIO * frobenius_squared * frobenius_squared.sqrt()
+}
+
 /// A factored 3 × 3 Jacobian, to solve `J x = b` on the stack: LU when it is well conditioned
 /// (σ_min ≥ [`SINGULAR_RATIO`] σ_max), damped least squares `(JᵀJ + λ²I)⁻¹ Jᵀ b` when `damping`
 /// λ > 0; otherwise the smallest singular value σ_min is the error.
@@ -152,8 +161,12 @@ pub(crate) enum Factored3 {
 }
 
 impl Factored3 {
-    /// Factors `j` once (one SVD for the conditioning test); the error is the smallest singular value.
+    /// Factors `j` once; the error is the smallest singular value. The conditioning test needs
+    /// an SVD only when [`clearly_well_conditioned`] cannot decide it.
     pub(crate) fn new(j: &Matrix3<f64>, damping: f64) -> Result<Self, f64> {
+        if clearly_well_conditioned(j.determinant().abs(), j.norm_squared()) {
+            return Ok(Self::Exact(j.lu()));
+        }
         let singular_values = j.svd_unordered(false, false).singular_values;
         let sigma = singular_values.min();
         if sigma >= SINGULAR_RATIO * singular_values.max() && sigma > 0.0 {
@@ -173,5 +186,63 @@ impl Factored3 {
             Self::Exact(lu) => lu.solve(b).unwrap_or_else(Vector3::zeros),
             Self::Damped(c, jt) => c.solve(&(jt * b)),
         }
+    }
+}
+
+#[cfg(test)]
+mod conditioning_tests {
+    use super::{clearly_well_conditioned, Factored3, SINGULAR_RATIO};
+    use nalgebra::{Matrix3, Matrix3x4, Rotation3, Vector3};
+
+    #[test]
+    fn the_cheap_conditioning_bound_is_never_wrong() {
+        // Matrices of known singular values (rotations around a diagonal of σ1 ≥ … spread over
+        // nine decades), square and of three rows by four columns.
+        let mut state = 0x2545_F491_4F6C_DD1D_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut decided, mut comfortable) = (0, 0);
+        for _ in 0..20_000 {
+            let mut axis = || Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 6.0;
+            let (u, v) = (
+                Rotation3::from_scaled_axis(axis()),
+                Rotation3::from_scaled_axis(axis()),
+            );
+            let sigma = Vector3::new(1.0, 10f64.powf(-4.5 * next()), 10f64.powf(-9.0 * next()));
+            let j: Matrix3<f64> = u.matrix() * Matrix3::from_diagonal(&sigma) * v.matrix();
+            let ratio = sigma.min() / sigma.max();
+            let truly_well = ratio >= SINGULAR_RATIO;
+            let clear = clearly_well_conditioned(j.determinant().abs(), j.norm_squared());
+            if clear {
+                assert!(truly_well, "the bound passed a ratio of {ratio:e}");
+            }
+            if ratio >= 0.1 {
+                comfortable += 1;
+                decided += usize::from(clear);
+            }
+            // The factorization decides exactly as the SVD does.
+            assert_eq!(
+                Factored3::new(&j, 0.0).is_ok(),
+                truly_well || (ratio - SINGULAR_RATIO).abs() < 1e-9,
+                "ratio {ratio:e}"
+            );
+            // Three rows, four columns: the product of the singular values is √det(J Jᵀ).
+            let mut wide = Matrix3x4::zeros();
+            wide.fixed_columns_mut::<3>(0).copy_from(&j);
+            let g = wide * wide.transpose();
+            if clearly_well_conditioned(g.determinant().max(0.0).sqrt(), g.trace()) {
+                assert!(truly_well, "the bound passed a ratio of {ratio:e} (3 × 4)");
+            }
+        }
+        // It spares the SVD whenever the singular values are within a factor of ten (the
+        // report's arm in its workspace), and needs it only nearer the threshold.
+        assert!(
+            comfortable > 100 && decided == comfortable,
+            "decided {decided} of {comfortable}"
+        );
     }
 }
