@@ -108,7 +108,8 @@ fn allocations_per_step(scenario: &str, kind: PlantKind, stream: bool) -> f64 {
 
 #[test]
 fn closed_loops_allocate_nothing_per_step() {
-    // Every shipped controller kind on the analytic plant (whose step allocates nothing):
+    // Every shipped controller kind on the analytic and slip plants (whose steps allocate
+    // nothing):
     // input-output linearization, the interaction controller with the report's arm law and
     // with the chain law, the task-space controller (position only, and position and
     // orientation with inertia weighting), the twist baseline. Logged to memory-less summaries
@@ -121,11 +122,15 @@ fn closed_loops_allocate_nothing_per_step() {
         "big_reach",
         "mini_drive",
     ] {
-        for stream in [false, true] {
-            let per_step = allocations_per_step(scenario, PlantKind::Analytic, stream);
+        for (kind, stream) in [
+            (PlantKind::Analytic, false),
+            (PlantKind::Analytic, true),
+            (PlantKind::Slip, false),
+        ] {
+            let per_step = allocations_per_step(scenario, kind, stream);
             assert_eq!(
                 per_step, 0.0,
-                "{scenario} (log streamed: {stream}) allocates {per_step} times per step"
+                "{scenario} on {kind:?} (log streamed: {stream}) allocates {per_step} times per step"
             );
         }
     }
@@ -148,11 +153,8 @@ fn sensing_allocates_nothing_on_any_plant() {
             for _ in 0..100 {
                 plant.sense_into(&mut sensed);
                 std::hint::black_box(plant.end_effector_position());
-                if kind != PlantKind::Slip {
-                    // The slip plant's tyre signals come from its allocating tyre model.
-                    row.clear();
-                    plant.signal_values(&mut row);
-                }
+                row.clear();
+                plant.signal_values(&mut row);
             }
         });
         assert_eq!(count, 0, "{kind:?}: sensing allocated {count} times");

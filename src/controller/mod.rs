@@ -125,21 +125,6 @@ pub(crate) fn end_effector(
     })
 }
 
-/// `out = a b`, one matrix-vector product per column of `b`: the same arithmetic nalgebra uses
-/// for small products, without the heap packing buffer its large-matrix kernel allocates.
-pub(crate) fn product_by_columns<SA, SB>(
-    out: &mut nalgebra::DMatrix<f64>,
-    a: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SA>,
-    b: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SB>,
-) where
-    SA: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
-    SB: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
-{
-    for c in 0..b.ncols() {
-        out.column_mut(c).gemv(1.0, a, &b.column(c), 0.0);
-    }
-}
-
 /// Conditioning below which a Jacobian counts as singular: σ_min < SINGULAR_RATIO · σ_max.
 pub const SINGULAR_RATIO: f64 = 1e-3;
 

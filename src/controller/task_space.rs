@@ -24,9 +24,11 @@
 //! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
 //! 1e-9 against [`super::IoLinearization`]).
 
-use super::{configuration, product_by_columns, ControlError, Controller, SINGULAR_RATIO};
+use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{Axis, Signal, SignalKind};
-use crate::model::{frame_accelerations, frame_jacobian, frame_placement, Data, Model};
+use crate::model::{
+    frame_accelerations, frame_jacobian, frame_placement, product_by_columns, Data, Model,
+};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::plant::Sensed;
 use crate::trajectory::Desired;

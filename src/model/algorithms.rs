@@ -435,3 +435,18 @@ pub fn frame_accelerations(
     let rotation = data.world[f.body].rotation;
     (rotation * body, rotation * alpha)
 }
+
+/// `out = a b`, one matrix-vector product per column of `b`: the same arithmetic nalgebra uses
+/// for small products, without the heap packing buffer its large-matrix kernel allocates.
+pub fn product_by_columns<SA, SB>(
+    out: &mut nalgebra::DMatrix<f64>,
+    a: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SA>,
+    b: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, SB>,
+) where
+    SA: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    SB: nalgebra::Storage<f64, nalgebra::Dyn, nalgebra::Dyn>,
+{
+    for c in 0..b.ncols() {
+        out.column_mut(c).gemv(1.0, a, &b.column(c), 0.0);
+    }
+}

@@ -43,8 +43,8 @@
 use super::{check_length, Plant, PlantError, PlantKind, Sensed};
 use crate::log::{named_values, Signal, SignalKind, SlipDirection};
 use crate::model::{
-    forward_kinematics, kinematics, kinetic_energy, potential_energy, rnea, Data, JointModel,
-    Model, FIRST_JOINT, PLATFORM_BODY,
+    forward_kinematics, kinematics, kinetic_energy, potential_energy, product_by_columns, rnea,
+    Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_from_velocity_into, velocity_from_reduced_into,
@@ -177,10 +177,37 @@ pub struct Slip {
     state: State,
     /// Accelerations of the last step's first stage, for the load transfer.
     last_acceleration: DVector<f64>,
+    /// `Pᵀ` (for robots with mimic joints).
+    basis_transpose: DMatrix<f64>,
+    /// The step's intermediates, reused: a step allocates nothing.
+    work: SlipWork,
+}
+
+/// The slip plant's scratch space: the Runge–Kutta stages and everything a rate evaluation
+/// computes on the way.
+#[derive(Default)]
+struct SlipWork {
+    /// The stage state and the four stage rates.
+    stage: State,
+    rates: [Rate; 4],
+    /// The tyre states of the last rate evaluation.
+    tyres: Vec<TyreState>,
+    /// `v = P w`, the tyre forces' generalized force, the right-hand side and the matrix of the
+    /// free dynamics.
+    v: DVector<f64>,
+    generalized: DVector<f64>,
+    rhs: DVector<f64>,
+    m_free: DMatrix<f64>,
+    /// `Pᵀ M` (mimic joints).
+    pt_m: DMatrix<f64>,
+    /// Support points, the 3 × N load-sharing matrix and the loads.
+    points: Vec<Vector3<f64>>,
+    shares: DMatrix<f64>,
+    loads: Vec<f64>,
 }
 
 /// The integrated state: coordinates, free rates, tyre deflections, works.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct State {
     q: DVector<f64>,
     w: DVector<f64>,
@@ -189,7 +216,7 @@ struct State {
 }
 
 /// Its time derivative.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct Rate {
     q: DVector<f64>,
     w: DVector<f64>,
@@ -198,20 +225,54 @@ struct Rate {
 }
 
 impl State {
-    fn advanced(&self, rate: &Rate, h: f64) -> State {
-        State {
-            q: &self.q + &rate.q * h,
-            w: &self.w + &rate.w * h,
-            deflection: self
-                .deflection
-                .iter()
-                .zip(&rate.deflection)
-                .map(|(u, d)| [u[0] + h * d[0], u[1] + h * d[1]])
-                .collect(),
-            work: [
-                self.work[0] + h * rate.work[0],
-                self.work[1] + h * rate.work[1],
-            ],
+    /// `out := self + h · rate` (of the same sizes).
+    fn advanced_into(&self, rate: &Rate, h: f64, out: &mut State) {
+        for ((o, x), r) in out.q.iter_mut().zip(self.q.iter()).zip(rate.q.iter()) {
+            *o = x + r * h;
+        }
+        for ((o, x), r) in out.w.iter_mut().zip(self.w.iter()).zip(rate.w.iter()) {
+            *o = x + r * h;
+        }
+        for ((o, u), d) in out
+            .deflection
+            .iter_mut()
+            .zip(&self.deflection)
+            .zip(&rate.deflection)
+        {
+            *o = [u[0] + h * d[0], u[1] + h * d[1]];
+        }
+        out.work = [
+            self.work[0] + h * rate.work[0],
+            self.work[1] + h * rate.work[1],
+        ];
+    }
+
+    /// `self += h · rate`.
+    fn advance(&mut self, rate: &Rate, h: f64) {
+        for (x, r) in self.q.iter_mut().zip(rate.q.iter()) {
+            *x += r * h;
+        }
+        for (x, r) in self.w.iter_mut().zip(rate.w.iter()) {
+            *x += r * h;
+        }
+        for (u, d) in self.deflection.iter_mut().zip(&rate.deflection) {
+            *u = [u[0] + h * d[0], u[1] + h * d[1]];
+        }
+        self.work = [
+            self.work[0] + h * rate.work[0],
+            self.work[1] + h * rate.work[1],
+        ];
+    }
+}
+
+impl Rate {
+    /// A zero rate of `state`'s sizes.
+    fn zeros_like(state: &State) -> Self {
+        Self {
+            q: DVector::zeros(state.q.len()),
+            w: DVector::zeros(state.w.len()),
+            deflection: vec![[0.0; 2]; state.deflection.len()],
+            work: [0.0; 2],
         }
     }
 }
@@ -271,15 +332,32 @@ impl Slip {
             w0[FIRST_JOINT + k] = *value;
         }
         let n_wheels = wheels.len();
+        let state = State {
+            q: q0.clone(),
+            w: w0,
+            deflection: vec![[0.0; 2]; n_wheels],
+            work: [0.0; 2],
+        };
+        let (nv, nw, supports) = (model.nv(), state.w.len(), n_wheels + casters.len());
+        let work = SlipWork {
+            stage: state.clone(),
+            rates: std::array::from_fn(|_| Rate::zeros_like(&state)),
+            tyres: Vec::with_capacity(n_wheels),
+            v: DVector::zeros(nv),
+            generalized: DVector::zeros(nv),
+            rhs: DVector::zeros(nv),
+            m_free: DMatrix::zeros(nw, nw),
+            pt_m: DMatrix::zeros(nw, nv),
+            points: Vec::with_capacity(supports),
+            shares: DMatrix::zeros(3, supports),
+            loads: Vec::with_capacity(supports),
+        };
         let plant = Self {
             last_acceleration: DVector::zeros(model.nv()),
             torques: DVector::zeros(model.nu()),
-            state: State {
-                q: q0.clone(),
-                w: w0,
-                deflection: vec![[0.0; 2]; n_wheels],
-                work: [0.0; 2],
-            },
+            state,
+            basis_transpose: basis.transpose(),
+            work,
             basis,
             mimic_free,
             casters,
@@ -390,9 +468,9 @@ impl Slip {
     }
 
     /// The normal loads of the wheels (in order) and the casters at (q, v) with accelerations
-    /// `a`: the ground's vertical force and horizontal moments about the base origin shared by
-    /// equal-stiffness supports (statically determinate for three).
-    fn normal_loads(&mut self, q: &DVector<f64>, v: &DVector<f64>) -> Vec<f64> {
+    /// `a`, into `work.loads`: the ground's vertical force and horizontal moments about the
+    /// base origin shared by equal-stiffness supports (statically determinate for three).
+    fn normal_loads_into(&mut self, q: &DVector<f64>, v: &DVector<f64>, work: &mut SlipWork) {
         let wrench = {
             rnea(&self.model, &mut self.data, q, v, &self.last_acceleration);
             self.data.forces[0]
@@ -400,48 +478,64 @@ impl Slip {
         // Body 0 (the base's x joint) sits at (x, 0, 0) on the ground with world axes: its
         // spatial force from the world is [n; f] about that point.
         let origin = Vector3::new(q[0], 0.0, 0.0);
-        let points = self.support_points(q);
+        self.support_points_into(q, &mut work.points);
+        let points = &work.points;
         let (n_x, n_y, f_z) = (wrench[0], wrench[1], wrench[5]);
-        let a = DMatrix::from_fn(3, points.len(), |row, k| {
-            let r = points[k] - origin;
-            match row {
-                0 => 1.0,
-                1 => r.y,
-                _ => -r.x,
-            }
-        });
+        let a = &mut work.shares;
+        for (k, point) in points.iter().enumerate() {
+            let r = point - origin;
+            a[(0, k)] = 1.0;
+            a[(1, k)] = r.y;
+            a[(2, k)] = -r.x;
+        }
         let b = nalgebra::Vector3::new(f_z, n_x, n_y);
-        let aat = &a * a.transpose();
+        // A Aᵀ and Aᵀ x, summed in the order of the matrix products they replace.
+        let mut aat = nalgebra::Matrix3::zeros();
+        for row in 0..3 {
+            for col in 0..3 {
+                aat[(row, col)] = a[(row, 0)] * a[(col, 0)];
+                for k in 1..points.len() {
+                    aat[(row, col)] += a[(row, k)] * a[(col, k)];
+                }
+            }
+        }
+        work.loads.clear();
         match aat.cholesky() {
-            Some(c) => (a.transpose() * c.solve(&b)).iter().copied().collect(),
-            None => vec![f_z / points.len() as f64; points.len()],
+            Some(c) => {
+                let x = c.solve(&b);
+                work.loads.extend(
+                    (0..points.len())
+                        .map(|k| a[(0, k)] * x[0] + a[(1, k)] * x[1] + a[(2, k)] * x[2]),
+                );
+            }
+            None => work
+                .loads
+                .extend(std::iter::repeat_n(f_z / points.len() as f64, points.len())),
         }
     }
 
-    /// World contact points of the wheels (under their centres), then the casters' support points.
-    fn support_points(&mut self, q: &DVector<f64>) -> Vec<Vector3<f64>> {
+    /// World contact points of the wheels (under their centres), then the casters' support
+    /// points, into `points`.
+    fn support_points_into(&mut self, q: &DVector<f64>, points: &mut Vec<Vector3<f64>>) {
         let k = kinematics(&self.model, &mut self.data, q);
-        let mut points: Vec<Vector3<f64>> = self
-            .wheels
-            .iter()
-            .map(|w| {
-                let c = k.body_pose(w.coordinate).transform_point(&w.center_in_body);
-                Vector3::new(c.x, c.y, 0.0)
-            })
-            .collect();
+        points.clear();
+        points.extend(self.wheels.iter().map(|w| {
+            let c = k.body_pose(w.coordinate).transform_point(&w.center_in_body);
+            Vector3::new(c.x, c.y, 0.0)
+        }));
         let root = *k.body_pose(PLATFORM_BODY);
         points.extend(self.casters.iter().map(|c| {
             let p = root.transform_point(&Vector3::new(c.x, c.y, -root.translation.z));
             Vector3::new(p.x, p.y, 0.0)
         }));
-        points
     }
 
-    /// The tyre state of each wheel at `state` (velocities `v = P w`), and the generalized force
-    /// `Σ J_cᵀ F` of the tyre forces.
-    fn tyre_forces(&mut self, state: &State, v: &DVector<f64>) -> (Vec<TyreState>, DVector<f64>) {
+    /// The tyre state of each wheel at `state` (velocities `work.v = P w`) into `work.tyres`,
+    /// and the generalized force `Σ J_cᵀ F` of the tyre forces into `work.generalized`.
+    fn tyre_forces_into(&mut self, state: &State, work: &mut SlipWork) {
         let q = &state.q;
-        let loads = self.normal_loads(q, v);
+        let v = std::mem::take(&mut work.v);
+        self.normal_loads_into(q, &v, work);
         let (yaw_s, yaw_c) = q[PLATFORM_BODY].sin_cos();
         let axle_root = self.model.axle_direction;
         let axle = Vector3::new(
@@ -450,8 +544,10 @@ impl Slip {
             0.0,
         );
         let forward = axle.cross(&Vector3::z());
-        let mut generalized = DVector::zeros(self.model.nv());
-        let mut tyres = Vec::with_capacity(self.wheels.len());
+        let generalized = &mut work.generalized;
+        generalized.fill(0.0);
+        work.tyres.clear();
+        let loads = &work.loads;
         let mu = self.settings.mu;
         let mut kin = kinematics(&self.model, &mut self.data, q);
         for (k, w) in self.wheels.iter().enumerate() {
@@ -459,12 +555,9 @@ impl Slip {
                 .body_pose(w.coordinate)
                 .transform_point(&w.center_in_body);
             let contact = center - Vector3::new(0.0, 0.0, w.radius);
-            let j = kin
-                .frame_jacobian_at(w.frame, &contact)
-                .rows(0, 3)
-                .into_owned();
-            let v_contact = &j * v;
-            let v_contact = Vector3::new(v_contact[0], v_contact[1], v_contact[2]);
+            let j = kin.frame_jacobian_at(w.frame, &contact).rows(0, 3);
+            let mut v_contact = Vector3::zeros();
+            v_contact.gemv(1.0, &j, &v, 0.0);
             let spin = w.forward_sign * v[w.coordinate];
             // The contact point's slip velocity; the wheel centre moves at it plus r ω.
             let v_slip = [v_contact.dot(&forward), v_contact.dot(&axle)];
@@ -493,8 +586,13 @@ impl Slip {
                 }
             }
             let world_force = forward * force[0] + axle * force[1];
-            generalized += j.transpose() * world_force;
-            tyres.push(TyreState {
+            // Σ J_cᵀ F, each entry summed over the three rows as the product with Jᵀ does.
+            for (i, g) in generalized.iter_mut().enumerate() {
+                *g += j[(0, i)] * world_force[0]
+                    + j[(1, i)] * world_force[1]
+                    + j[(2, i)] * world_force[2];
+            }
+            work.tyres.push(TyreState {
                 load: loads[k],
                 slip_velocity: v_slip,
                 slip_ratio: (w.radius * spin - v_x) / v_ref.max(REPORTING_SPEED),
@@ -505,35 +603,51 @@ impl Slip {
                 power: world_force.dot(&v_contact),
             });
         }
-        (tyres, generalized)
+        work.v = v;
     }
 
-    /// Time derivative of `state` with the held torques; also the tyre states it used.
-    fn rate(&mut self, state: &State) -> Result<(Rate, Vec<TyreState>), PlantError> {
+    /// Time derivative of `state` with the held torques into `out`; the tyre states it used
+    /// are left in `work.tyres`.
+    fn rate_into(
+        &mut self,
+        state: &State,
+        out: &mut Rate,
+        work: &mut SlipWork,
+    ) -> Result<(), PlantError> {
         let q = &state.q;
-        let v = &self.basis * &state.w;
-        let (tyres, generalized) = self.tyre_forces(state, &v);
-        let deflection_rates = tyres.iter().map(|t| t.deflection_rate).collect();
-        let tyre_power = tyres.iter().map(|t| t.power).sum();
+        self.basis.mul_to(&state.w, &mut work.v);
+        self.tyre_forces_into(state, work);
+        let v = &work.v;
+        for (d, t) in out.deflection.iter_mut().zip(&work.tyres) {
+            *d = t.deflection_rate;
+        }
+        let tyre_power = work.tyres.iter().map(|t| t.power).sum();
         // Joint torques on the reduced coordinates and the dynamics in the free rates w:
-        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h − r) + [0; τ], r the joints' <dynamics> resistance. Without mimic joints P is the identity and
-        // M, h are used as they are.
-        let h = crate::model::bias(&self.model, &mut self.data, q, &v);
-        let mut rhs = generalized - h;
+        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h − r) + [0; τ], r the joints' <dynamics> resistance.
+        // Without mimic joints P is the identity and M, h are used as they are.
+        let h = crate::model::bias(&self.model, &mut self.data, q, v);
+        let rhs = &mut work.rhs;
+        for ((r, g), h) in rhs.iter_mut().zip(work.generalized.iter()).zip(h.iter()) {
+            *r = g - h;
+        }
         for i in FIRST_JOINT..v.len() {
             rhs[i] -= self.model.joint_resistance(i, v[i]);
         }
         let m = crate::model::crba(&self.model, &mut self.data, q);
-        let mut m_free = if self.mimic_free {
-            m.clone()
+        let free_rhs = &mut out.w;
+        if self.mimic_free {
+            work.m_free.copy_from(m);
+            free_rhs.copy_from(rhs);
         } else {
-            rhs = self.basis.transpose() * rhs;
-            self.basis.transpose() * m * &self.basis
-        };
-        for (k, tau) in self.torques.iter().enumerate() {
-            rhs[FIRST_JOINT + k] += tau;
+            self.basis_transpose.mul_to(rhs, free_rhs);
+            // Pᵀ M P, column by column (no heap packing buffer).
+            product_by_columns(&mut work.pt_m, &self.basis_transpose, m);
+            product_by_columns(&mut work.m_free, &work.pt_m, &self.basis);
         }
-        if !cholesky_solve_in_place(&mut m_free, &mut rhs) {
+        for (k, tau) in self.torques.iter().enumerate() {
+            free_rhs[FIRST_JOINT + k] += tau;
+        }
+        if !cholesky_solve_in_place(&mut work.m_free, free_rhs) {
             return Err(PlantError::Singular {
                 time: self.time,
                 q: named_values(&self.model.coordinate_names, q),
@@ -542,31 +656,18 @@ impl Slip {
         let torque_power = (0..self.model.nu())
             .map(|k| self.torques[k] * state.w[FIRST_JOINT + k])
             .sum::<f64>();
-        Ok((
-            Rate {
-                q: v,
-                w: rhs,
-                deflection: deflection_rates,
-                work: [torque_power, tyre_power],
-            },
-            tyres,
-        ))
+        out.q.copy_from(v);
+        out.work = [torque_power, tyre_power];
+        Ok(())
     }
 
     /// Advances one classical RK4 step with the torques held.
     fn rk4(&mut self) -> Result<(), PlantError> {
         let h = self.step;
-        let s0 = self.state.clone();
-        let (k1, _) = self.rate(&s0)?;
-        let (k2, _) = self.rate(&s0.advanced(&k1, 0.5 * h))?;
-        let (k3, _) = self.rate(&s0.advanced(&k2, 0.5 * h))?;
-        let (k4, _) = self.rate(&s0.advanced(&k3, h))?;
-        let mut next = s0.clone();
-        for (k, weight) in [(&k1, 1.0), (&k2, 2.0), (&k3, 2.0), (&k4, 1.0)] {
-            next = next.advanced(k, weight * h / 6.0);
-        }
-        self.last_acceleration = &self.basis * &k1.w;
-        self.state = next;
+        let mut work = std::mem::take(&mut self.work);
+        let result = self.rk4_with(h, &mut work);
+        self.work = work;
+        result?;
         self.time += h;
         let finite = self
             .state
@@ -583,6 +684,32 @@ impl Slip {
                 values: named_values(&self.model.coordinate_names, &self.state.q),
             })
         }
+    }
+
+    /// The four stages and the update of the state, on the scratch `work` (the state is left
+    /// as it was if a stage fails).
+    fn rk4_with(&mut self, h: f64, work: &mut SlipWork) -> Result<(), PlantError> {
+        let mut s0 = std::mem::take(&mut self.state);
+        let mut stage = std::mem::take(&mut work.stage);
+        let mut rates = std::mem::take(&mut work.rates);
+        let mut result = self.rate_into(&s0, &mut rates[0], work);
+        for (k, fraction) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
+            if result.is_err() {
+                break;
+            }
+            s0.advanced_into(&rates[k - 1], fraction * h, &mut stage);
+            result = self.rate_into(&stage, &mut rates[k], work);
+        }
+        if result.is_ok() {
+            for (k, weight) in rates.iter().zip([1.0, 2.0, 2.0, 1.0]) {
+                s0.advance(k, weight * h / 6.0);
+            }
+            self.basis.mul_to(&rates[0].w, &mut self.last_acceleration);
+        }
+        self.state = s0;
+        work.stage = stage;
+        work.rates = rates;
+        result
     }
 
     /// Full velocities `v = P w`.
@@ -606,16 +733,28 @@ impl Slip {
 
     /// The tyre states at the current state (right, left).
     pub fn tyres_now(&mut self) -> Vec<TyreState> {
-        let state = self.state.clone();
-        let v = self.velocity();
-        self.tyre_forces(&state, &v).0
+        self.current_tyres();
+        self.work.tyres.clone()
+    }
+
+    /// The tyre states at the current state, into `self.work.tyres`.
+    fn current_tyres(&mut self) {
+        let mut work = std::mem::take(&mut self.work);
+        let state = std::mem::take(&mut self.state);
+        self.basis.mul_to(&state.w, &mut work.v);
+        self.tyre_forces_into(&state, &mut work);
+        self.state = state;
+        self.work = work;
     }
 
     /// Normal loads at the current state: the wheels (right, left), then the casters, N.
     pub fn loads(&mut self) -> Vec<f64> {
-        let q = self.state.q.clone();
-        let v = self.velocity();
-        self.normal_loads(&q, &v)
+        let mut work = std::mem::take(&mut self.work);
+        let (q, v) = (self.state.q.clone(), self.velocity());
+        self.normal_loads_into(&q, &v, &mut work);
+        let loads = work.loads.clone();
+        self.work = work;
+        loads
     }
 }
 
@@ -695,7 +834,8 @@ impl Plant for Slip {
         signals
     }
     fn signal_values(&mut self, out: &mut Vec<f64>) {
-        for t in &self.tyres_now() {
+        self.current_tyres();
+        for t in &self.work.tyres {
             out.extend([
                 t.load,
                 t.slip_velocity[0],
