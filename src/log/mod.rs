@@ -99,27 +99,13 @@ impl Log {
     }
 }
 
-/// Appends `x` to `out` in the shortest round-trip form (`1.0`, `0.25`, `1e-7`,
-/// `-1.3818690494385332e15`): the fewest digits that read back to the same `f64`, as `ryu`
-/// spells them. The digits come from `zmij` (the Żmij algorithm: the same shortest digits as
-/// Ryū, in about half its time), which writes a positive exponent as `e+15`; the `+` is dropped
-/// so that logs stay byte-identical to those of earlier releases. Several times faster than
-/// `core::fmt` (which spells the same values without exponents and, in ties of the 17th digit,
-/// sometimes with the other digit). `NaN`, `inf` and `-inf` as Rust writes them.
+/// Appends `x` to `out` in `ryu`'s shortest round-trip form (`1.0`, `0.25`, `1e-7`,
+/// `-1.3818690494385332e15`): the fewest digits that read back to the same `f64`, several times
+/// faster than `core::fmt` (which spells the same values without exponents and, in ties of the
+/// 17th digit, sometimes with the other digit). `NaN`, `inf` and `-inf` as Rust writes them.
 pub fn push_number(out: &mut Vec<u8>, x: f64) {
     if x.is_finite() {
-        let mut buffer = zmij::Buffer::new();
-        let text = buffer.format_finite(x).as_bytes();
-        // A `+` can only follow the `e` of an exponent of at most three digits.
-        let tail = text.len().saturating_sub(5);
-        match text[tail..].iter().position(|&b| b == b'+') {
-            Some(at) => {
-                let plus = tail + at;
-                out.extend_from_slice(&text[..plus]);
-                out.extend_from_slice(&text[plus + 1..]);
-            }
-            None => out.extend_from_slice(text),
-        }
+        out.extend_from_slice(ryu::Buffer::new().format_finite(x).as_bytes());
     } else {
         out.extend_from_slice(format!("{x}").as_bytes());
     }
@@ -183,11 +169,6 @@ mod number_tests {
         );
         // Never longer than Rust's own shortest digits (plus the exponent's few characters).
         assert!(text.len() <= format!("{x:e}").len() + 2, "{text} vs {x:e}");
-        // Spelled exactly as Ryū spells it (the form of every earlier log), by an independent
-        // implementation of the shortest round trip.
-        if x.is_finite() {
-            assert_eq!(text, ryu::Buffer::new().format_finite(x), "{x:e}");
-        }
     }
 
     #[test]

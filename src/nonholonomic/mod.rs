@@ -94,7 +94,9 @@ pub fn velocity_from_reduced_into(
 /// The reduced rates `ν` of a full velocity (read off the wheel and joint coordinates; the
 /// caller checks the constraint with [`constraint_matrix`]).
 pub fn reduced_from_velocity(model: &Model, v: &DVector<f64>) -> DVector<f64> {
-    DVector::from_iterator(model.nu(), model.reduced_coordinates.iter().map(|&c| v[c]))
+    let mut nu = DVector::zeros(model.nu());
+    reduced_from_velocity_into(model, v, &mut nu);
+    nu
 }
 
 /// [`reduced_from_velocity`] into `nu` (of length `model.nu()`).

@@ -353,7 +353,10 @@ impl Rapier {
             model,
         };
         plant.yaw = plant.measured_yaw(q0[PLATFORM_BODY]);
-        let (mut q, mut v) = (plant.state_q.clone(), plant.state_v.clone());
+        let (mut q, mut v) = (
+            std::mem::take(&mut plant.state_q),
+            std::mem::take(&mut plant.state_v),
+        );
         plant.state_into(&mut q, &mut v);
         (plant.state_q, plant.state_v) = (q, v);
         Ok(plant)
