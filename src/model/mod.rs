@@ -423,8 +423,16 @@ impl Model {
     /// The generalized force with which joint `i`'s `<dynamics>` resists its rate `v`:
     /// `d v + f tanh(v / ε)` ([`FRICTION_VELOCITY`] ε), to be subtracted from the applied force.
     #[inline]
+    ///
+    /// Without friction (`f = +0`) the `tanh` is not evaluated: `d v + 0 · tanh(v / ε)` has the
+    /// bits of `d v` (the zero term carries the sign of `v`, as `d v` does when `d = 0`), so this
+    /// saves the most expensive function of the reduced dynamics at no change of any result.
     pub fn joint_resistance(&self, i: usize, v: f64) -> f64 {
-        self.joint_damping[i] * v + self.joint_friction[i] * (v / FRICTION_VELOCITY).tanh()
+        let friction = self.joint_friction[i];
+        if friction == 0.0 && friction.is_sign_positive() {
+            return self.joint_damping[i] * v;
+        }
+        self.joint_damping[i] * v + friction * (v / FRICTION_VELOCITY).tanh()
     }
 
     /// Whether any joint has `<dynamics>` damping or friction.
