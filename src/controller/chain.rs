@@ -23,10 +23,8 @@
 use super::task_space::{manipulability, Weighting};
 use super::{clearly_well_conditioned, configuration, ControlError, SINGULAR_RATIO};
 use crate::log::{Signal, SignalKind};
-use crate::model::regressor::{
-    model_parameters, slotine_li_regressor_into, RegressorWork, BODY_PARAMETERS,
-};
-use crate::model::{crba, kinematics, Data, JointModel, Model, PLATFORM_BODY};
+use crate::model::regressor::{model_parameters, RegressorWork, BODY_PARAMETERS};
+use crate::model::{kinematics, Data, JointModel, Kinematics, Model, PLATFORM_BODY};
 use crate::plant::Sensed;
 use crate::spatial::Placement;
 use crate::trajectory::Desired;
@@ -489,12 +487,14 @@ impl ChainArm {
 
     /// The arm law at the sensed state into `command` (the torques, the reference
     /// accelerations and the arm's end-effector velocity); returns the tracking error `e` in
-    /// platform axes. Every intermediate lives in the law's reused scratch space.
+    /// platform axes. `fk` is the step's forward-kinematics pass at the sensed `q` (the mass
+    /// matrix and the regressor reuse its placements). Every intermediate lives in the law's
+    /// reused scratch space.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn law(
         &mut self,
         model: &Model,
-        data: &mut Data,
+        fk: &mut Kinematics,
         sensed: &Sensed,
         target: &PlatformTarget,
         geometry: &Geometry,
@@ -543,7 +543,7 @@ impl ChainArm {
         // W⁻¹ Jᵀ
         j.transpose_to(&mut w.w_inv_jt);
         if let Weighting::Inertia = gains.chain.weighting {
-            let m = crba(model, data, q);
+            let m = fk.crba();
             for r in 0..n {
                 for c in 0..n {
                     w.block[(r, c)] = m[(arm[r], arm[c])];
@@ -603,10 +603,7 @@ impl ChainArm {
             w.v_r[c] = qr_dot[k];
             w.a_r[c] = qr_ddot[k];
         }
-        slotine_li_regressor_into(
-            model,
-            data,
-            q,
+        fk.placements().slotine_li_regressor_into(
             &w.v_arm,
             &w.v_r,
             &w.a_r,

@@ -30,7 +30,7 @@ use super::Factored3;
 use super::{configuration, ControlError, Controller};
 use crate::log::{Axis, Signal, SignalKind};
 use crate::model::{
-    forward_kinematics, kinematics, placements, Data, JointModel, Model, PLATFORM_BODY,
+    forward_kinematics, kinematics, Data, JointModel, Kinematics, Model, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
     basis_derivative_times_nu_into, constraint_basis_into, velocity_from_reduced_into, ReducedData,
@@ -39,6 +39,7 @@ use crate::plant::Sensed;
 use crate::report::chapter4::{Arm, ArmParameters, Regressor};
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix2, Matrix3, Vector2, Vector3};
+use std::sync::Arc;
 
 /// Gains and settings of the interaction controller (report values in `scenarios/`; the
 /// [`Default`] is the report's Chapter 4 set).
@@ -156,7 +157,9 @@ impl Default for InteractionGains {
 
 /// The Chapter 4 controller with its nominal model and adaptive estimate.
 pub struct Interaction {
-    model: Model,
+    /// Shared with the step's [`Kinematics`] borrow, so one forward-kinematics pass serves the
+    /// whole control step while the law's methods take `&mut self`.
+    model: Arc<Model>,
     data: Data,
     reduced: ReducedData,
     /// Full acceleration `S ν' + S' ν` handed to inverse dynamics.
@@ -463,7 +466,7 @@ impl Interaction {
             set_point: Vector2::zeros(),
             look_ahead_point: Vector2::zeros(),
             arm_error: Vector3::zeros(),
-            model,
+            model: Arc::new(model),
         })
     }
 
@@ -505,10 +508,21 @@ impl Interaction {
         command: &mut ArmCommand,
         tau: &mut DVector<f64>,
     ) -> Result<(), ControlError> {
-        self.fill_geometry(sensed, geometry);
-        self.arm_law(sensed, desired, geometry, period, command)?;
-        let wheel_acceleration = self.platform_law(sensed, geometry, command)?;
-        self.torques(&sensed.q, &sensed.nu, &wheel_acceleration, command, tau);
+        // One forward-kinematics pass at the sensed q serves the step: the geometry, the chain
+        // law's mass matrix and regressor, and the wheels' inverse dynamics.
+        let model = Arc::clone(&self.model);
+        let mut data = std::mem::replace(&mut self.data, Data::empty());
+        let mut fk = kinematics(&model, &mut data, &sensed.q);
+        self.fill_geometry(&fk, sensed, geometry);
+        let step = self
+            .arm_law(&mut fk, sensed, desired, geometry, period, command)
+            .and_then(|()| self.platform_law(sensed, geometry, command))
+            .map(|wheel_acceleration| {
+                self.torques(&mut fk, sensed, &wheel_acceleration, command, tau);
+            });
+        drop(fk);
+        self.data = data;
+        step?;
         if tau
             .iter()
             .chain(self.estimate().iter())
@@ -523,10 +537,9 @@ impl Interaction {
         Ok(())
     }
 
-    /// The geometry at the sensed state, into `g` (one forward-kinematics pass, then the arm
-    /// Jacobian and its rate at the sensed arm rates).
-    fn fill_geometry(&mut self, sensed: &Sensed, g: &mut Geometry) {
-        let k = kinematics(&self.model, &mut self.data, &sensed.q);
+    /// The geometry at the sensed state, into `g` (from the step's forward-kinematics pass: the
+    /// arm Jacobian and its rate at the sensed arm rates).
+    fn fill_geometry(&self, fk: &Kinematics, sensed: &Sensed, g: &mut Geometry) {
         g.axes.clear();
         g.origins.clear();
         g.prismatic.clear();
@@ -535,21 +548,23 @@ impl Interaction {
                 JointModel::Revolute(a) => (a.into_inner(), false),
                 JointModel::Prismatic(a) => (a.into_inner(), true),
             };
-            g.axes.push(k.body_pose(b).rotation * axis);
-            g.origins.push(k.body_pose(b).translation);
+            g.axes.push(fk.body_pose(b).rotation * axis);
+            g.origins.push(fk.body_pose(b).translation);
             g.prismatic.push(is_prismatic);
         }
-        g.root = *k.body_pose(PLATFORM_BODY);
+        g.root = *fk.body_pose(PLATFORM_BODY);
         g.arm_base = g.origins[0];
-        g.ee = k.frame_pose(self.frame).translation;
+        g.ee = fk.frame_pose(self.frame).translation;
         g.arm_rates.clear();
         g.arm_rates
             .extend(self.arm_coordinates.iter().map(|&c| sensed.v[c]));
         chain_kinematics(g);
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn arm_law(
         &mut self,
+        fk: &mut Kinematics,
         sensed: &Sensed,
         desired: &Desired,
         geometry: &Geometry,
@@ -570,7 +585,7 @@ impl Interaction {
             )?,
             ArmLaw::Chain(chain) => chain.law(
                 &self.model,
-                &mut self.data,
+                fk,
                 sensed,
                 &target,
                 geometry,
@@ -680,12 +695,13 @@ impl Interaction {
     /// arm law's.
     fn torques(
         &mut self,
-        q: &DVector<f64>,
-        nu: &DVector<f64>,
+        fk: &mut Kinematics,
+        sensed: &Sensed,
         wheel_acceleration: &Vector2<f64>,
         arm: &ArmCommand,
         tau: &mut DVector<f64>,
     ) {
+        let (q, nu) = (&sensed.q, &sensed.nu);
         let nu_dot = &mut self.nu_dot;
         nu_dot.fill(0.0);
         nu_dot[0] = wheel_acceleration.x;
@@ -709,8 +725,7 @@ impl Interaction {
         basis_derivative_times_nu_into(&r.velocity, &mut r.basis_rate);
         self.acceleration.copy_from(&r.basis_rate);
         self.acceleration.gemv(1.0, &r.basis, nu_dot, 1.0);
-        let mut k = placements(&self.model, &mut self.data, q);
-        let inverse = k.rnea(&r.velocity, &self.acceleration, true);
+        let inverse = fk.rnea(&r.velocity, &self.acceleration, true);
         tau.fill(0.0);
         tau[0] = r.basis.column(0).dot(inverse);
         tau[1] = r.basis.column(1).dot(inverse);

@@ -87,6 +87,12 @@ impl Placements<'_> {
     pub fn crba(&mut self) -> &DMatrix<f64> {
         crba_from_placements(self.model, self.data)
     }
+
+    /// The model and the scratch space, for the algorithms of sibling modules (the regressors)
+    /// that run on these placements.
+    pub(super) fn parts(&mut self) -> (&Model, &mut Data) {
+        (self.model, self.data)
+    }
 }
 
 /// Forward kinematics at `q`, kept for reuse: see [`Kinematics`].
@@ -97,7 +103,7 @@ pub fn kinematics<'a>(model: &'a Model, data: &'a mut Data, q: &DVector<f64>) ->
     }
 }
 
-impl Kinematics<'_> {
+impl<'a> Kinematics<'a> {
     /// World pose of body `i`, `X_W,i(q)`.
     pub fn body_pose(&self, i: usize) -> &Placement {
         &self.placements.data.world[i]
@@ -122,6 +128,12 @@ impl Kinematics<'_> {
     /// [`crba`] at this `q`.
     pub fn crba(&mut self) -> &DMatrix<f64> {
         self.placements.crba()
+    }
+
+    /// The joint placements of this pass, for the algorithms that need only them (RNEA, CRBA,
+    /// the regressors of [`crate::model::regressor`]) without recomputing them.
+    pub fn placements(&mut self) -> &mut Placements<'a> {
+        &mut self.placements
     }
 
     /// The Jacobian of the world point `p` attached to `frame`'s body (rows `[linear; angular]`,

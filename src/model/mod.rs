@@ -585,6 +585,23 @@ pub struct Data {
 }
 
 impl Data {
+    /// Scratch space for no model (no allocation): a placeholder while a `Data` is lent out.
+    pub fn empty() -> Self {
+        Self {
+            placements: Vec::new(),
+            world: Vec::new(),
+            velocities: Vec::new(),
+            accelerations: Vec::new(),
+            forces: Vec::new(),
+            composite: Vec::new(),
+            mass_matrix: DMatrix::zeros(0, 0),
+            tau: DVector::zeros(0),
+            coriolis: DMatrix::zeros(0, 0),
+            jacobian: DMatrix::zeros(6, 0),
+            work: [DVector::zeros(0), DVector::zeros(0), DVector::zeros(0)],
+        }
+    }
+
     /// Scratch space sized for `model`.
     pub fn new(model: &Model) -> Self {
         let n = model.nv();

@@ -7,7 +7,7 @@
 //! The body force of RNEA, `f_i = I_i a_i + v_i ×* I_i v_i`, is linear in `π_i`; its 6 × 10
 //! regressor carried up the tree with the force transforms gives the rows of every ancestor.
 
-use super::{Data, Model};
+use super::{placements, Data, Model, Placements};
 use crate::spatial::{cross_force, RigidInertia};
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
@@ -91,28 +91,7 @@ pub fn rnea_regressor_into(
     with_gravity: bool,
     y: &mut DMatrix<f64>,
 ) {
-    let n = model.nv();
-    // The forward pass of RNEA: each body's velocity and acceleration (and its placement).
-    super::rnea_with_gravity(model, data, q, v, a, with_gravity);
-    y.fill(0.0);
-    for i in 0..n {
-        let mut f = force_regressor(&data.accelerations[i], &data.velocities[i]);
-        let mut j = i;
-        loop {
-            let s = model.bodies[j].joint.motion_subspace();
-            for c in 0..BODY_PARAMETERS {
-                y[(j, BODY_PARAMETERS * i + c)] = s.dot(&f.column(c));
-            }
-            let Some(parent) = model.bodies[j].parent else {
-                break;
-            };
-            for c in 0..BODY_PARAMETERS {
-                let column: Vector6<f64> = f.column(c).into_owned();
-                f.set_column(c, &data.placements[j].force_to_parent(&column));
-            }
-            j = parent;
-        }
-    }
+    placements(model, data, q).rnea_regressor_into(v, a, with_gravity, y);
 }
 
 /// The Slotine–Li regressor: `Y(q, v, v_r, a_r) π = M(q) a_r + C(q, v) v_r + g(q)` with the
@@ -167,30 +146,64 @@ pub fn slotine_li_regressor_into(
     work: &mut RegressorWork,
     y: &mut DMatrix<f64>,
 ) {
-    rnea_regressor_into(model, data, q, &work.zero, a_r, true, y);
-    work.velocity.copy_from(v);
-    work.velocity += v_r;
-    rnea_regressor_into(
-        model,
-        data,
-        q,
-        &work.velocity,
-        &work.zero,
-        false,
-        &mut work.plus,
-    );
-    work.velocity.copy_from(v);
-    work.velocity -= v_r;
-    rnea_regressor_into(
-        model,
-        data,
-        q,
-        &work.velocity,
-        &work.zero,
-        false,
-        &mut work.minus,
-    );
-    for ((out, plus), minus) in y.iter_mut().zip(work.plus.iter()).zip(work.minus.iter()) {
-        *out += (plus - minus) * 0.25;
+    placements(model, data, q).slotine_li_regressor_into(v, v_r, a_r, work, y);
+}
+
+/// The regressors at the configuration of these placements (the joint placements are not
+/// recomputed: a controller that has run forward kinematics for its step reuses them, through
+/// [`Kinematics::placements`](super::Kinematics::placements)).
+impl Placements<'_> {
+    /// [`rnea_regressor_into`] at this `q`.
+    pub fn rnea_regressor_into(
+        &mut self,
+        v: &DVector<f64>,
+        a: &DVector<f64>,
+        with_gravity: bool,
+        y: &mut DMatrix<f64>,
+    ) {
+        // The forward pass of RNEA: each body's velocity and acceleration.
+        self.rnea(v, a, with_gravity);
+        let (model, data) = self.parts();
+        let n = model.nv();
+        y.fill(0.0);
+        for i in 0..n {
+            let mut f = force_regressor(&data.accelerations[i], &data.velocities[i]);
+            let mut j = i;
+            loop {
+                let s = model.bodies[j].joint.motion_subspace();
+                for c in 0..BODY_PARAMETERS {
+                    y[(j, BODY_PARAMETERS * i + c)] = s.dot(&f.column(c));
+                }
+                let Some(parent) = model.bodies[j].parent else {
+                    break;
+                };
+                for c in 0..BODY_PARAMETERS {
+                    let column: Vector6<f64> = f.column(c).into_owned();
+                    f.set_column(c, &data.placements[j].force_to_parent(&column));
+                }
+                j = parent;
+            }
+        }
+    }
+
+    /// [`slotine_li_regressor_into`] at this `q`.
+    pub fn slotine_li_regressor_into(
+        &mut self,
+        v: &DVector<f64>,
+        v_r: &DVector<f64>,
+        a_r: &DVector<f64>,
+        work: &mut RegressorWork,
+        y: &mut DMatrix<f64>,
+    ) {
+        self.rnea_regressor_into(&work.zero, a_r, true, y);
+        work.velocity.copy_from(v);
+        work.velocity += v_r;
+        self.rnea_regressor_into(&work.velocity, &work.zero, false, &mut work.plus);
+        work.velocity.copy_from(v);
+        work.velocity -= v_r;
+        self.rnea_regressor_into(&work.velocity, &work.zero, false, &mut work.minus);
+        for ((out, plus), minus) in y.iter_mut().zip(work.plus.iter()).zip(work.minus.iter()) {
+            *out += (plus - minus) * 0.25;
+        }
     }
 }
