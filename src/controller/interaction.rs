@@ -520,7 +520,6 @@ impl Interaction {
             .map(|wheel_acceleration| {
                 self.torques(&mut fk, sensed, &wheel_acceleration, command, tau);
             });
-        drop(fk);
         self.data = data;
         step?;
         if tau
