@@ -84,6 +84,12 @@ fn hot_paths_do_not_allocate() {
 fn allocations_per_step(scenario: &str, kind: PlantKind, stream: bool) -> f64 {
     let path = format!("{}/scenarios/{scenario}.toml", env!("CARGO_MANIFEST_DIR"));
     let s = Scenario::load(&path).expect("shipped scenario loads");
+    allocations_per_step_of(&s, kind, stream)
+}
+
+/// Allocations per control step of a closed-loop run of `s` (the difference of a 0.4 s and a
+/// 0.2 s run, so the setup cancels).
+fn allocations_per_step_of(s: &Scenario, kind: PlantKind, stream: bool) -> f64 {
     let dir = tempfile::tempdir().expect("temporary folder");
     let mut counts = Vec::new();
     for duration in [0.2, 0.4] {
@@ -164,4 +170,28 @@ fn sensing_allocates_nothing_on_any_plant() {
             "{kind:?}: sense_into and sense differ"
         );
     }
+}
+
+#[test]
+fn rapier_closed_loop_allocates_only_in_its_factorizations() {
+    // The Rapier plant in closed loop (the interaction controller, summary only): mobman's
+    // side allocates nothing, and the patched rapier3d-f64 (vendor/README.md) only what
+    // nalgebra's `LU::new` takes per factorization, its matrix and its permutation (two
+    // factorizations a step by default, one with explicit velocity terms), and one more. A
+    // debug build adds the allocations of Rapier's own consistency checks.
+    let checks = if cfg!(debug_assertions) { 3.0 } else { 0.0 };
+    let per_step = allocations_per_step("ch4_sim3", PlantKind::Rapier, false);
+    let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut s = Scenario::load(&path).expect("shipped scenario loads");
+    s.config.rapier.coriolis = mobman::plant::CoriolisTreatment::Explicit;
+    let per_step_explicit = allocations_per_step_of(&s, PlantKind::Rapier, false);
+    eprintln!("allocations per step: default {per_step}, explicit {per_step_explicit}");
+    assert!(
+        per_step <= 5.0 + checks,
+        "the default Rapier step allocates {per_step} times per step"
+    );
+    assert!(
+        per_step_explicit <= 3.0 + checks,
+        "the explicit Rapier step allocates {per_step_explicit} times per step"
+    );
 }
