@@ -43,7 +43,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         other => return Err(format!("unknown mode {other:?}").into()),
     }
     let mut controller = s.controller()?;
-    let outcome = run(p.as_mut(), controller.as_mut(), &s.config.trajectory, &config);
+    let outcome = run(
+        p.as_mut(),
+        controller.as_mut(),
+        &s.config.trajectory,
+        &config,
+    );
     println!(
         "{steps} closed-loop steps ({mode}): rms error {:.9} m",
         outcome.summary.rms_error
