@@ -422,11 +422,11 @@ impl Model {
 
     /// The generalized force with which joint `i`'s `<dynamics>` resists its rate `v`:
     /// `d v + f tanh(v / ε)` ([`FRICTION_VELOCITY`] ε), to be subtracted from the applied force.
-    #[inline]
     ///
     /// Without friction (`f = +0`) the `tanh` is not evaluated: `d v + 0 · tanh(v / ε)` has the
     /// bits of `d v` (the zero term carries the sign of `v`, as `d v` does when `d = 0`), so this
     /// saves the most expensive function of the reduced dynamics at no change of any result.
+    #[inline]
     pub fn joint_resistance(&self, i: usize, v: f64) -> f64 {
         let friction = self.joint_friction[i];
         if friction == 0.0 && friction.is_sign_positive() {
