@@ -173,12 +173,12 @@ fn sensing_allocates_nothing_on_any_plant() {
 }
 
 #[test]
-fn rapier_closed_loop_allocates_only_in_its_factorizations() {
-    // The Rapier plant in closed loop (the interaction controller, summary only): mobman's
-    // side allocates nothing, and the patched rapier3d-f64 (vendor/README.md) only what
-    // nalgebra's `LU::new` takes per factorization, its matrix and its permutation (two
-    // factorizations a step by default, one with explicit velocity terms), and one more. A
-    // debug build adds the allocations of Rapier's own consistency checks.
+fn rapier_closed_loop_allocates_nothing_per_step() {
+    // The Rapier plant in closed loop (the interaction controller, summary only), with the
+    // semi-implicit default and with explicit velocity terms: neither mobman's side nor the
+    // patched rapier3d-f64 (vendor/README.md: its factorizations and its solver's stage sync
+    // reuse their storage) allocates. A debug build adds the allocations of Rapier's own
+    // consistency checks.
     let checks = if cfg!(debug_assertions) { 3.0 } else { 0.0 };
     let per_step = allocations_per_step("ch4_sim3", PlantKind::Rapier, false);
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
@@ -187,11 +187,11 @@ fn rapier_closed_loop_allocates_only_in_its_factorizations() {
     let per_step_explicit = allocations_per_step_of(&s, PlantKind::Rapier, false);
     eprintln!("allocations per step: default {per_step}, explicit {per_step_explicit}");
     assert!(
-        per_step <= 5.0 + checks,
+        per_step <= checks,
         "the default Rapier step allocates {per_step} times per step"
     );
     assert!(
-        per_step_explicit <= 3.0 + checks,
+        per_step_explicit <= checks,
         "the explicit Rapier step allocates {per_step_explicit} times per step"
     );
 }
