@@ -5,12 +5,13 @@
 //! the reference; how far apart the two references are is the floor below which a difference
 //! says nothing (it is large on the stick–slip scenarios, which roundoff alone moves by mm).
 //!
-//! Prints, per scenario, the largest deviation of the coordinates (m or rad) from the
-//! semi-implicit 0.1 ms reference, sampled every 0.1 s, and writes the table as CSV.
+//! Prints, per scenario, the largest deviation of the platform position (mm) and of the arm's
+//! joint angles (mrad) from the semi-implicit 0.1 ms reference, sampled every 0.1 s, and writes
+//! the table as CSV.
 //!
 //! `cargo run --release --example coriolis_accuracy [-- --out out/coriolis_accuracy.csv]`
 
-use mobman::log::SignalKind;
+use mobman::log::{JointRole, SignalKind};
 use mobman::plant::{CoriolisTreatment, PlantKind};
 use mobman::simulation::Scenario;
 use rayon::prelude::*;
@@ -24,10 +25,14 @@ const SAMPLE_PERIOD: f64 = 0.1;
 /// Substeps of the reference runs.
 const REFERENCE_SUBSTEPS: usize = 10;
 
-/// Coordinates sampled every [`SAMPLE_PERIOD`].
-type Samples = Vec<Vec<f64>>;
+/// What a run is compared by, sampled every [`SAMPLE_PERIOD`]: the platform position (m) and
+/// the arm's joint angles (rad).
+struct Samples {
+    platform: Vec<[f64; 2]>,
+    arm: Vec<Vec<f64>>,
+}
 
-fn sampled_coordinates(
+fn sampled(
     file: &Path,
     coriolis: CoriolisTreatment,
     substeps: usize,
@@ -41,48 +46,66 @@ fn sampled_coordinates(
     let out = s
         .run(PlantKind::Rapier, false)
         .map_err(|e| format!("{}: {e}", file.display()))?;
-    let keep: Vec<usize> = out
+    let column = |name: &str| out.log.columns.iter().position(|c| c == name);
+    let (Some(x), Some(y)) = (column("base_x"), column("base_y")) else {
+        return Err(format!("{}: no base_x/base_y in the log", file.display()));
+    };
+    let arm: Vec<usize> = out
         .schema
         .signals
         .iter()
         .enumerate()
-        .filter(|(_, sig)| matches!(sig.kind, SignalKind::Coordinate { .. }))
+        .filter(|(_, sig)| {
+            matches!(
+                sig.kind,
+                SignalKind::Coordinate {
+                    role: JointRole::Arm
+                }
+            )
+        })
         .map(|(i, _)| i)
         .collect();
     let every = ((SAMPLE_PERIOD / period).round() as usize).max(1);
-    let rows = out
-        .log
-        .rows
-        .iter()
-        .step_by(every)
-        .map(|r| keep.iter().map(|&i| r[i]).collect())
-        .collect();
-    Ok((s.config.name.clone(), rows))
+    let rows = || out.log.rows.iter().step_by(every);
+    let samples = Samples {
+        platform: rows().map(|r| [r[x], r[y]]).collect(),
+        arm: rows()
+            .map(|r| arm.iter().map(|&i| r[i]).collect())
+            .collect(),
+    };
+    Ok((s.config.name.clone(), samples))
 }
 
-/// The largest coordinate difference over the common samples.
-fn deviation(a: &Samples, b: &Samples) -> f64 {
-    a.iter()
-        .zip(b)
+/// The largest platform distance (m) and arm joint difference (rad) over the common samples.
+fn deviation(a: &Samples, b: &Samples) -> (f64, f64) {
+    let platform = a
+        .platform
+        .iter()
+        .zip(&b.platform)
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .fold(0.0, f64::max);
+    let arm = a
+        .arm
+        .iter()
+        .zip(&b.arm)
         .flat_map(|(ra, rb)| ra.iter().zip(rb).map(|(x, y)| (x - y).abs()))
-        .fold(0.0, f64::max)
+        .fold(0.0, f64::max);
+    (platform, arm)
 }
 
 struct Row {
     name: String,
     /// Semi-implicit 0.1 ms against explicit 0.1 ms: the references' own spread.
-    floor: f64,
-    semi_implicit: f64,
-    explicit: f64,
+    floor: (f64, f64),
+    semi_implicit: (f64, f64),
+    explicit: (f64, f64),
 }
 
 fn measure(file: &Path) -> Result<Row, String> {
-    let (name, reference) =
-        sampled_coordinates(file, CoriolisTreatment::Implicit, REFERENCE_SUBSTEPS)?;
-    let (_, explicit_reference) =
-        sampled_coordinates(file, CoriolisTreatment::Explicit, REFERENCE_SUBSTEPS)?;
-    let (_, semi_implicit) = sampled_coordinates(file, CoriolisTreatment::Implicit, 1)?;
-    let (_, explicit) = sampled_coordinates(file, CoriolisTreatment::Explicit, 1)?;
+    let (name, reference) = sampled(file, CoriolisTreatment::Implicit, REFERENCE_SUBSTEPS)?;
+    let (_, explicit_reference) = sampled(file, CoriolisTreatment::Explicit, REFERENCE_SUBSTEPS)?;
+    let (_, semi_implicit) = sampled(file, CoriolisTreatment::Implicit, 1)?;
+    let (_, explicit) = sampled(file, CoriolisTreatment::Explicit, 1)?;
     Ok(Row {
         name,
         floor: deviation(&reference, &explicit_reference),
@@ -121,32 +144,44 @@ fn main() -> ExitCode {
     );
     let rows: Vec<Result<Row, String>> = files.par_iter().map(|f| measure(f)).collect();
 
-    let mut csv = String::from("scenario,reference_spread,semi_implicit_1ms,explicit_1ms\n");
-    println!(
-        "largest coordinate deviation from the semi-implicit 0.1 ms run (m or rad), first {HORIZON} s"
+    let mut csv = String::from(
+        "scenario,spread_platform_m,spread_arm_rad,implicit_platform_m,implicit_arm_rad,explicit_platform_m,explicit_arm_rad\n",
     );
     println!(
-        "{:<22} {:>14} {:>16} {:>13}  closer",
-        "scenario", "refs' spread", "semi-implicit 1ms", "explicit 1ms"
+        "largest deviation from the semi-implicit 0.1 ms run over the first {HORIZON} s: platform position (mm) / arm joints (mrad)"
     );
+    println!(
+        "{:<18} {:>19} {:>19} {:>19}  platform closer",
+        "scenario", "0.1 ms runs apart", "semi-implicit 1 ms", "explicit 1 ms"
+    );
+    let mm = |(p, a): (f64, f64)| format!("{:.4} / {:.4}", 1e3 * p, 1e3 * a);
     let mut failed = false;
     for row in rows {
         match row {
             Ok(r) => {
-                let closer = if r.floor >= r.semi_implicit.min(r.explicit) {
-                    "(below the spread)"
-                } else if r.explicit <= r.semi_implicit {
+                let closer = if r.floor.0 >= r.semi_implicit.0.min(r.explicit.0) {
+                    "(within the spread)"
+                } else if r.explicit.0 <= r.semi_implicit.0 {
                     "explicit"
                 } else {
                     "semi-implicit"
                 };
                 println!(
-                    "{:<22} {:>14.3e} {:>16.3e} {:>13.3e}  {closer}",
-                    r.name, r.floor, r.semi_implicit, r.explicit
+                    "{:<18} {:>19} {:>19} {:>19}  {closer}",
+                    r.name,
+                    mm(r.floor),
+                    mm(r.semi_implicit),
+                    mm(r.explicit)
                 );
                 csv += &format!(
-                    "{},{:e},{:e},{:e}\n",
-                    r.name, r.floor, r.semi_implicit, r.explicit
+                    "{},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+                    r.name,
+                    r.floor.0,
+                    r.floor.1,
+                    r.semi_implicit.0,
+                    r.semi_implicit.1,
+                    r.explicit.0,
+                    r.explicit.1
                 );
             }
             Err(e) => {
