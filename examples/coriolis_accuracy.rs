@@ -46,25 +46,23 @@ fn sampled(
     let out = s
         .run(PlantKind::Rapier, false)
         .map_err(|e| format!("{}: {e}", file.display()))?;
-    let column = |name: &str| out.log.columns.iter().position(|c| c == name);
-    let (Some(x), Some(y)) = (column("base_x"), column("base_y")) else {
-        return Err(format!("{}: no base_x/base_y in the log", file.display()));
+    // The base coordinates come in the order x, y, yaw.
+    let coordinates_of = |role: JointRole| -> Vec<usize> {
+        out.schema
+            .find(|kind| *kind == SignalKind::Coordinate { role })
+            .map(|(i, _)| i)
+            .collect()
     };
-    let arm: Vec<usize> = out
-        .schema
-        .signals
-        .iter()
-        .enumerate()
-        .filter(|(_, sig)| {
-            matches!(
-                sig.kind,
-                SignalKind::Coordinate {
-                    role: JointRole::Arm
-                }
-            )
-        })
-        .map(|(i, _)| i)
-        .collect();
+    let (base, arm) = (
+        coordinates_of(JointRole::Base),
+        coordinates_of(JointRole::Arm),
+    );
+    let [x, y, ..] = base[..] else {
+        return Err(format!(
+            "{}: the log has no base coordinates",
+            file.display()
+        ));
+    };
     let every = ((SAMPLE_PERIOD / period).round() as usize).max(1);
     let rows = || out.log.rows.iter().step_by(every);
     let samples = Samples {
