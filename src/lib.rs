@@ -6,7 +6,8 @@
 //! Control of Mobile Manipulators".
 //!
 //! Layers, each importing only those above it in this list:
-//! - [`spatial`]: spatial (6D) algebra; [`log`]: logs and their signal schema.
+//! - [`spatial`]: spatial (6D) algebra; [`log`]: logs and their signal schema;
+//!   [`diagnostics`]: the wording of user errors (TOML positions, did-you-mean).
 //! - [`description`]: URDF → checked description with the roles of a mobile manipulator.
 //! - [`model`]: the general rigid-body model and its algorithms (FK, Jacobians, CRBA, RNEA).
 //! - [`nonholonomic`]: the rolling constraint, its basis and the reduced dynamics.
@@ -44,6 +45,7 @@ pub mod cli;
 pub mod compare;
 pub mod controller;
 pub mod description;
+pub mod diagnostics;
 pub mod log;
 pub mod model;
 pub mod nonholonomic;

@@ -17,7 +17,7 @@ fn main() -> ExitCode {
                 let _ = writeln!(std::io::stdout().lock(), "{summary}");
             }
             let _ = writeln!(std::io::stderr().lock(), "error: {e}");
-            ExitCode::FAILURE
+            ExitCode::from(e.exit_code())
         }
     }
 }

@@ -123,11 +123,11 @@ fn bad_inputs_are_errors_not_panics() {
     let nu = DVector::zeros(model.nu());
     assert!(matches!(
         Analytic::new(model.clone(), q.clone(), nu.clone(), 0.0),
-        Err(PlantError::TimeStep(_))
+        Err(PlantError::TimeStep { .. })
     ));
     assert!(matches!(
         Analytic::new(model.clone(), DVector::zeros(2), nu.clone(), 1e-3),
-        Err(PlantError::Length { what: "q", .. })
+        Err(PlantError::Length { ref what, .. }) if what == "q"
     ));
     let mut bad = q.clone();
     bad[0] = f64::NAN;

@@ -63,13 +63,16 @@ fn an_interrupted_run_keeps_its_log_summary_and_figures() {
         !result.status.success(),
         "an interrupted run exits non-zero"
     );
-    let stderr = String::from_utf8_lossy(&result.stderr);
-    assert!(stderr.contains("interrupted at t = "), "{stderr}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary"))
             .expect("json");
-    let failure = summary["failure"].as_str().expect("a failure");
-    assert!(failure.starts_with("interrupted at t = "), "{failure}");
+    assert_eq!(summary["failure"]["kind"], "interrupted", "{summary}");
+    assert!(summary["failure"]["t"].as_f64().expect("its time") > 0.0);
+    assert_eq!(
+        result.status.code(),
+        Some(130),
+        "an interrupted run exits with 130"
+    );
     let rows = std::fs::read_to_string(out.join("log.csv"))
         .expect("log")
         .lines()
@@ -131,9 +134,11 @@ fn an_interrupted_sweep_keeps_its_rows_and_resumes_into_the_same_file() {
     }
     signal(child.id(), "TERM");
     let result = child.wait_with_output().expect("ends");
-    assert!(!result.status.success());
-    let stderr = String::from_utf8_lossy(&result.stderr);
-    assert!(stderr.contains("--resume"), "{stderr}");
+    assert_eq!(
+        result.status.code(),
+        Some(130),
+        "an interrupted sweep exits with 130"
+    );
     let kept = std::fs::read_to_string(&csv).expect("csv");
     let rows = kept.lines().count() - 1;
     assert!((1..6).contains(&rows), "{rows} rows kept:\n{kept}");

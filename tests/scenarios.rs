@@ -2,6 +2,7 @@
 //! run that fails keeps its log; `mobman run` and `mobman plot` write what they promise.
 
 use mobman::plant::PlantKind;
+use mobman::simulation::RunFailure;
 use mobman::simulation::Scenario;
 use std::process::Command;
 
@@ -103,12 +104,22 @@ fn a_torque_beyond_the_limit_stops_the_run_and_keeps_the_log() {
     let scenario = Scenario::load(&path).expect("loads");
     let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
     let failure = outcome.summary.failure.expect("stops");
-    assert!(
-        failure.contains("torque_limit 50")
-            && failure.contains("at t = ")
-            && failure.contains("arm_pitch="),
-        "{failure}"
-    );
+    match &failure {
+        RunFailure::TorqueLimit {
+            value,
+            limit,
+            origin,
+            configuration,
+            ..
+        } => assert!(
+            value.abs() > 50.0
+                && *limit == 50.0
+                && origin == "the scenario's torque_limit"
+                && configuration.contains("arm_pitch="),
+            "{failure:?}"
+        ),
+        other => panic!("not a torque limit: {other:?}"),
+    }
     assert!(!outcome.log.rows.is_empty());
 }
 
@@ -126,10 +137,17 @@ fn an_unreachable_target_stops_at_the_singularity_with_a_clear_error() {
     let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
     let failure = outcome.summary.failure.expect("stops");
     assert!(
-        failure.contains("at t = ")
-            && (failure.contains("singular") || failure.contains("not finite")),
-        "{failure}"
+        matches!(
+            failure,
+            RunFailure::Singular { .. }
+                | RunFailure::Control {
+                    error: mobman::controller::ControlError::NotFinite { .. },
+                    ..
+                }
+        ),
+        "{failure:?}"
     );
+    assert!(failure.time() > 0.0);
     assert!(outcome.log.rows.len() > 10);
 }
 
@@ -501,7 +519,7 @@ fn a_log_that_cannot_be_written_stops_the_run_and_names_the_file() {
     );
     let failure = out.summary.failure.expect("the run reports the failed log");
     assert!(
-        failure.contains("/dev/full") && failure.contains("space"),
-        "{failure}"
+        matches!(&failure, RunFailure::Io { path, .. } if path.contains("/dev/full")),
+        "{failure:?}"
     );
 }

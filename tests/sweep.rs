@@ -45,7 +45,12 @@ fn a_sweep_runs_every_point_keeps_failures_as_rows_and_ignores_the_thread_count(
     let two = run_sweep(&sweep, &dir.path().join("two"), 2, false).expect("runs");
     for (a, b) in one.iter().zip(&two) {
         assert_eq!((&a.variation, &a.failure), (&b.variation, &b.failure));
-        let bits = |r: &mobman::sweep::Row| r.metrics.map(f64::to_bits);
+        let bits = |r: &mobman::sweep::Row| {
+            mobman::sweep::Metrics::names()
+                .iter()
+                .map(|m| r.metrics.get(m).map(f64::to_bits))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(bits(a), bits(b), "run {}", a.variation.index);
     }
     let text = |d: &str| std::fs::read(dir.path().join(d).join("sweep.csv")).expect("csv");
@@ -60,7 +65,8 @@ fn a_sweep_runs_every_point_keeps_failures_as_rows_and_ignores_the_thread_count(
         let fast = row.variation.speed > 1.0;
         assert_eq!(row.failure.is_some(), fast, "{:?}", row.variation);
         if !fast {
-            assert!(row.metrics[0] > 0.0 && row.metrics[0] < 0.05);
+            let rms = row.metrics.rms_error.expect("defined");
+            assert!(rms > 0.0 && rms < 0.05);
         }
     }
     let csv = String::from_utf8(text("one")).expect("utf8");
@@ -105,7 +111,7 @@ fn a_gain_scale_makes_every_loop_that_much_faster() {
         "gain_scale = [1.0, 2.0]\n",
     );
     let rows = run_sweep(&Sweep::load(&path).expect("loads"), dir.path(), 1, false).expect("runs");
-    let settle = |i: usize| rows[i].metrics[3];
+    let settle = |i: usize| rows[i].metrics.convergence_time_10mm.expect("settles");
     let ratio = settle(1) / settle(0);
     assert!(
         (0.4..0.65).contains(&ratio),

@@ -289,16 +289,47 @@ pub enum CliError {
         summary: String,
         /// Why.
         reason: String,
+        /// Whether a signal stopped it.
+        interrupted: bool,
         /// The output folder.
         dir: String,
     },
     /// Writing outputs failed.
     #[error("{0}")]
     Output(String),
+    /// A sweep could not run, or was interrupted.
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
     /// The rolling constraint does not allow a given velocity.
     #[error("--v: {0}")]
     Constraint(#[from] crate::nonholonomic::ConstraintViolation),
 }
+
+/// The exit status of a command that did not succeed: [`EXIT_ERROR`] for bad input or an
+/// output that could not be written, [`EXIT_RUN_FAILED`] for a run that stopped early (its
+/// outputs were written) and [`EXIT_INTERRUPTED`] for one a signal stopped.
+impl CliError {
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::RunFailed {
+                interrupted: true, ..
+            } => EXIT_INTERRUPTED,
+            CliError::RunFailed { .. } => EXIT_RUN_FAILED,
+            CliError::Sweep(crate::sweep::SweepError::Interrupted { .. }) => EXIT_INTERRUPTED,
+            _ => EXIT_ERROR,
+        }
+    }
+}
+
+/// Exit status of bad input (a URDF, a scenario, a flag) or an output that could not be
+/// written: nothing ran, or what ran could not be kept. (Clap's own usage errors exit with 2.)
+pub const EXIT_ERROR: u8 = 1;
+/// Exit status of a run (or a plant of a multi-plant run) that stopped early: its outputs were
+/// written and its summary says why (`failure` in `summary.json`).
+pub const EXIT_RUN_FAILED: u8 = 3;
+/// Exit status of a run or sweep stopped by a signal (128 + SIGINT), its outputs kept.
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 impl From<StudyError> for CliError {
     fn from(e: StudyError) -> Self {
@@ -390,10 +421,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                     Err(CliError::RunFailed {
                         summary,
                         reason,
+                        interrupted,
                         dir,
                     }) => Err(CliError::RunFailed {
                         summary: summary + &line,
                         reason,
+                        interrupted,
                         dir,
                     }),
                     Err(e) => Err(e),
@@ -861,7 +894,9 @@ fn step_on_plant(
     );
     if let Some(dir) = out {
         crate::simulation::write_outputs(&outcome, dir).map_err(CliError::Output)?;
-        let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
+        let record = crate::simulation::RunRecord::of(&outcome, dir)
+            .map_err(|e| CliError::Output(e.to_string()))?;
+        let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
         text += &format!(
             "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
             files.len(),
@@ -890,7 +925,9 @@ fn run_scenario(
         crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
         let mut text = outcome.summary.text();
         if plots {
-            let files = crate::plot::plot_run(out).map_err(CliError::Output)?;
+            let record = crate::simulation::RunRecord::of(&outcome, out)
+                .map_err(|e| CliError::Output(e.to_string()))?;
+            let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
             text += &format!(
                 "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
                 files.len(),
@@ -935,25 +972,26 @@ fn run_scenario(
     }
     text += "\n";
     text += &cases_table(&results);
-    let failures: Vec<String> = results
+    let failures: Vec<&crate::simulation::RunFailure> = results
         .iter()
-        .filter_map(|r| {
-            r.outcome
-                .summary
-                .failure
-                .as_ref()
-                .map(|f| format!("{}: {f}", r.outcome.summary.plant))
-        })
+        .filter_map(|r| r.outcome.summary.failure.as_ref())
         .collect();
     if failures.is_empty() {
-        Ok(text)
-    } else {
-        Err(CliError::RunFailed {
-            summary: text,
-            reason: failures.join("; "),
-            dir: out.display().to_string(),
-        })
+        return Ok(text);
     }
+    let reasons: Vec<String> = results
+        .iter()
+        .filter_map(|r| {
+            let s = &r.outcome.summary;
+            s.failure.as_ref().map(|f| format!("{}: {f}", s.plant))
+        })
+        .collect();
+    Err(CliError::RunFailed {
+        summary: text,
+        reason: reasons.join("; "),
+        interrupted: failures.iter().any(|f| f.is_interruption()),
+        dir: out.display().to_string(),
+    })
 }
 
 /// `mobman sweep`: run (all or one shard), merge shards, or write Slurm scripts.
@@ -966,7 +1004,7 @@ fn sweep_command(
     slurm: bool,
     shards: usize,
 ) -> Result<String, CliError> {
-    let output = |e: crate::sweep::SweepError| CliError::Output(e.to_string());
+    let output = CliError::Sweep;
     if paths.first().is_some_and(|p| p.as_os_str() == "merge") {
         let rows = crate::sweep::merge(&paths[1..], out).map_err(output)?;
         return Ok(sweep_text(&rows, out));
@@ -1012,6 +1050,8 @@ fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
         "platform [mm]",
         "slip [m/s]"
     );
+    let mm = |x: Option<f64>| x.map_or(f64::NAN, |x| x * 1e3);
+    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
     for r in rows {
         let v = &r.variation;
         let m = &r.metrics;
@@ -1023,13 +1063,13 @@ fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
             v.speed,
             v.payload,
             v.platform.map_or("-", |p| p.name()),
-            m[0] * 1e3,
-            m[3],
-            m[4] * 1e3,
-            m[5]
+            mm(m.rms_error),
+            nan(m.convergence_time_10mm),
+            mm(m.platform_tracking_rms),
+            nan(m.slip_rms)
         );
         if let Some(f) = &r.failure {
-            text += &format!("      stopped early: {f}\n");
+            text += &format!("      stopped early ({}): {}\n", f.kind, f.message);
         }
     }
     let failed = rows.iter().filter(|r| r.failure.is_some()).count();
@@ -1045,9 +1085,10 @@ fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
 /// were written).
 fn finish(summary: &Summary, text: String, out: &std::path::Path) -> Result<String, CliError> {
     match &summary.failure {
-        Some(reason) => Err(CliError::RunFailed {
+        Some(failure) => Err(CliError::RunFailed {
             summary: text,
-            reason: reason.clone(),
+            reason: failure.to_string(),
+            interrupted: failure.is_interruption(),
             dir: out.display().to_string(),
         }),
         None => Ok(text),

@@ -8,8 +8,8 @@ pub use study::{cases_table, run_cases, Case, CaseResult, StudyError};
 
 use crate::log::{JointRole, Log, Schema, SignalKind, SlipDirection};
 use crate::plot::{save, series, Figure, Series};
-use crate::simulation::read_run;
 use crate::simulation::summary::vectors;
+use crate::simulation::RunRecord;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -262,38 +262,39 @@ fn platform_drift(a: Run, b: Run, n: usize) -> Result<Vec<f64>, String> {
         .collect())
 }
 
-fn label(dir: &Path, summary: &serde_json::Value) -> String {
-    format!(
-        "{} ({})",
-        dir.display(),
-        summary["plant"].as_str().unwrap_or("run")
-    )
+fn read(dir: &Path) -> Result<RunRecord, String> {
+    RunRecord::read(dir).map_err(|e| e.to_string())
+}
+
+fn label(record: &RunRecord) -> String {
+    format!("{} ({})", record.dir.display(), record.summary.plant)
 }
 
 /// Compares two run folders; warns when they are runs of different scenarios.
 pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
-    let (la, sa, summary_a) = read_run(a)?;
-    let (lb, sb, summary_b) = read_run(b)?;
-    let (label_a, label_b) = (label(a, &summary_a), label(b, &summary_b));
+    compare_records(&read(a)?, &read(b)?)
+}
+
+/// Compares two runs; warns when they are runs of different scenarios.
+pub fn compare_records(ra: &RunRecord, rb: &RunRecord) -> Result<Comparison, String> {
+    let (label_a, label_b) = (label(ra), label(rb));
     let mut c = compare_runs(
         Run {
-            log: &la,
-            schema: &sa,
+            log: &ra.log,
+            schema: &ra.schema,
             label: &label_a,
         },
         Run {
-            log: &lb,
-            schema: &sb,
+            log: &rb.log,
+            schema: &rb.schema,
             label: &label_b,
         },
     )?;
-    let scenario = |s: &serde_json::Value| s["scenario"].as_str().unwrap_or("").to_string();
-    if scenario(&summary_a) != scenario(&summary_b) {
+    let (sa, sb) = (&ra.summary.scenario, &rb.summary.scenario);
+    if sa != sb {
         c.warning = Some(format!(
-            "the runs are of different scenarios ({} and {}): their differences mix the \
-             scenarios with the plants",
-            scenario(&summary_a),
-            scenario(&summary_b)
+            "the runs are of different scenarios ({sa} and {sb}): their differences mix the \
+             scenarios with the plants"
         ));
     }
     Ok(c)
@@ -301,22 +302,29 @@ pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
 
 /// Writes `comparison.json` and overlay figures of the run folders `a` and `b` into `out`.
 pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Result<(), String> {
+    write_record_comparison(c, &read(a)?, &read(b)?, out)
+}
+
+/// Writes `comparison.json` and overlay figures of the runs `ra` and `rb` into `out`.
+pub fn write_record_comparison(
+    c: &Comparison,
+    ra: &RunRecord,
+    rb: &RunRecord,
+    out: &Path,
+) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let json = serde_json::to_string_pretty(c).map_err(|e| e.to_string())?;
     crate::log::write_atomic(&out.join("comparison.json"), (json + "\n").as_bytes())?;
-    let (la, sa, summary_a) = read_run(a)?;
-    let (lb, sb, summary_b) = read_run(b)?;
-    let title = |s: &serde_json::Value| crate::plot::run_title(s);
     let figures = overlay_figures(
         Run {
-            log: &la,
-            schema: &sa,
-            label: &title(&summary_a),
+            log: &ra.log,
+            schema: &ra.schema,
+            label: &ra.title(),
         },
         Run {
-            log: &lb,
-            schema: &sb,
-            label: &title(&summary_b),
+            log: &rb.log,
+            schema: &rb.schema,
+            label: &rb.title(),
         },
     )?;
     for figure in figures {

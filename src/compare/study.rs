@@ -2,8 +2,9 @@
 //! folder, every later run compared with the first. `mobman run --plant analytic,rapier` and the
 //! `rapier_slip` example are both studies.
 
-use super::{compare_dirs, write_comparison, Comparison};
+use super::{compare_records, write_record_comparison, Comparison};
 use crate::plant::PlantKind;
+use crate::simulation::RunRecord;
 use crate::simulation::{write_outputs, RunOutcome, Scenario, ScenarioError};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -58,6 +59,7 @@ pub fn run_cases(
     progress: bool,
 ) -> Result<Vec<CaseResult>, StudyError> {
     let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
+    let mut first: Option<RunRecord> = None;
     for case in cases {
         if crate::simulation::interrupt::interrupted() && !results.is_empty() {
             break;
@@ -66,18 +68,21 @@ pub fn run_cases(
         let outcome = case.scenario.run_into(case.plant, progress, &case.dir)?;
         let seconds = started.elapsed().as_secs_f64();
         write_outputs(&outcome, &case.dir).map_err(StudyError::Output)?;
+        let record =
+            RunRecord::of(&outcome, &case.dir).map_err(|e| StudyError::Output(e.to_string()))?;
         if plots {
-            crate::plot::plot_run(&case.dir).map_err(StudyError::Output)?;
+            crate::plot::plot_record(&record).map_err(StudyError::Output)?;
         }
-        let comparison = match results.first() {
+        let comparison = match &first {
             Some(first) => {
-                let c = compare_dirs(&first.dir, &case.dir).map_err(StudyError::Output)?;
-                write_comparison(&c, &first.dir, &case.dir, &case.comparison_dir)
+                let c = compare_records(first, &record).map_err(StudyError::Output)?;
+                write_record_comparison(&c, first, &record, &case.comparison_dir)
                     .map_err(StudyError::Output)?;
                 Some(c)
             }
             None => None,
         };
+        first.get_or_insert(record);
         results.push(CaseResult {
             label: case.label.clone(),
             outcome,

@@ -419,11 +419,13 @@ impl ChainArm {
                                 .iter()
                                 .map(|&b| model.bodies[b].name.as_str())
                                 .collect();
-                            ControlError::Unsuitable(format!(
+                            ControlError::Unsuitable {
+                                reason: format!(
                                 "adapt_links names '{name}', which is not a moving link the arm \
                                  carries ({})",
                                 bodies.join(", ")
-                            ))
+                            ),
+                            }
                         })?;
                     out.push(body);
                 }
@@ -434,10 +436,12 @@ impl ChainArm {
             1 => DVector::from_element(n, gains.kd_arm[0]),
             len if len == n => DVector::from_column_slice(gains.kd_arm),
             len => {
-                return Err(ControlError::Unsuitable(format!(
+                return Err(ControlError::Unsuitable {
+                    reason: format!(
                 "kd_arm has {len} values; the arm of {} has {n} joints (give {n}, or one for all)",
                 model.name
-            )))
+            ),
+                })
             }
         };
         let all = model_parameters(model);
@@ -535,7 +539,7 @@ impl ChainArm {
         if !well_conditioned && gains.damping == 0.0 {
             return Err(ControlError::Singular {
                 time: sensed.time,
-                which: "arm Jacobian J_m",
+                which: "arm Jacobian J_m".into(),
                 sigma: sigma_min(),
                 configuration: configuration_now(),
             });
@@ -554,7 +558,7 @@ impl ChainArm {
                 w.block = DMatrix::zeros(n, n);
                 return Err(ControlError::NotFinite {
                     time: sensed.time,
-                    what: "arm mass matrix (not positive definite)",
+                    what: "arm mass matrix (not positive definite)".into(),
                     configuration: configuration_now(),
                 });
             };
@@ -568,7 +572,7 @@ impl ChainArm {
         }
         let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
             time: sensed.time,
-            which: "arm Jacobian J_m",
+            which: "arm Jacobian J_m".into(),
             sigma: sigma_min(),
             configuration: configuration_now(),
         })?;

@@ -213,6 +213,62 @@ pub enum ControllerConfig {
 }
 
 impl ControllerConfig {
+    /// Every feedback loop `g` times faster: position gains times g², rate gains times g (the
+    /// twist controller's bandwidths times g).
+    pub fn scale_gains(&mut self, g: f64) {
+        let times = |v: &mut [f64], k: f64| v.iter_mut().for_each(|x| *x *= k);
+        match self {
+            ControllerConfig::IoLinearization { k1, k2, .. } => {
+                times(k1, g);
+                times(k2, g * g);
+            }
+            ControllerConfig::TaskSpace {
+                k1,
+                k2,
+                orientation,
+                posture_frequency,
+                ..
+            } => {
+                times(k1, g);
+                times(k2, g * g);
+                if let Some([kp, kd]) = orientation {
+                    *kp *= g * g;
+                    *kd *= g;
+                }
+                *posture_frequency *= g;
+            }
+            ControllerConfig::Interaction {
+                kp,
+                kd,
+                lambda,
+                kd_arm,
+                ..
+            } => {
+                times(kp, g * g);
+                times(kd, g);
+                times(lambda, g);
+                times(kd_arm, g);
+            }
+            ControllerConfig::Twist {
+                wheel_bandwidth,
+                posture_frequency,
+                ..
+            } => {
+                *wheel_bandwidth *= g;
+                *posture_frequency *= g;
+            }
+        }
+    }
+
+    /// Timings for a task run `s` times faster: the interaction controller's platform hold and
+    /// blend times over `s` (the other controllers have none).
+    pub fn scale_speed(&mut self, s: f64) {
+        if let ControllerConfig::Interaction { hold, blend, .. } = self {
+            *hold /= s;
+            *blend /= s;
+        }
+    }
+
     /// The controller's name as a scenario spells it (`kind = "..."`).
     pub fn kind(&self) -> &'static str {
         match self {

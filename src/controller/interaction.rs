@@ -206,11 +206,13 @@ struct ReportArm {
 }
 
 fn unsuitable(model: &Model, why: &str) -> ControlError {
-    ControlError::Unsuitable(format!(
-        "the interaction controller's report arm law needs a yaw–pitch–pitch arm like the \
+    ControlError::Unsuitable {
+        reason: format!(
+            "the interaction controller's report arm law needs a yaw–pitch–pitch arm like the \
          report's Chapter 4 robot (arm_law = \"chain\" takes any arm); in {}: {why}",
-        model.name
-    ))
+            model.name
+        ),
+    }
 }
 
 impl ReportArm {
@@ -349,7 +351,7 @@ impl ReportArm {
         let x_r_ddot = x_d_ddot - g.lambda.component_mul(&e_m_dot);
         let singular = |sigma| ControlError::Singular {
             time: sensed.time,
-            which: "arm Jacobian J_m",
+            which: "arm Jacobian J_m".into(),
             sigma,
             configuration: configuration(&model.coordinate_names, q),
         };
@@ -529,7 +531,7 @@ impl Interaction {
         {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
-                what: "torque or parameter estimate",
+                what: "torque or parameter estimate".into(),
                 configuration: configuration(&self.model.coordinate_names, &sensed.q),
             });
         }
@@ -682,7 +684,7 @@ impl Interaction {
             .map(|inv| traction(inv * (x_p_ddot - drift)))
             .ok_or_else(|| ControlError::Singular {
                 time: sensed.time,
-                which: "platform Jacobian J_p (look-ahead distance p = 0?)",
+                which: "platform Jacobian J_p (look-ahead distance p = 0?)".into(),
                 sigma: j_p.determinant().abs().sqrt(),
                 configuration: configuration(&self.model.coordinate_names, q),
             })

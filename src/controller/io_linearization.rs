@@ -58,13 +58,13 @@ impl IoLinearization {
     /// (two wheels and one arm joint) and an end effector.
     pub fn new(model: Model, gains: IoLinearizationGains) -> Result<Self, ControlError> {
         if model.nu() != 3 {
-            return Err(ControlError::Unsuitable(format!(
+            return Err(ControlError::Unsuitable { reason: format!(
                 "the input-output linearizing controller needs exactly three reduced coordinates \
                  (two wheels and one arm joint) to match the three end-effector outputs; {} has {} ({})",
                 model.name,
                 model.nu(),
                 model.reduced_names.join(", ")
-            )));
+            ) });
         }
         let frame = super::end_effector(&model, "input-output linearizing controller")?;
         Ok(Self {
@@ -111,7 +111,7 @@ impl Controller for IoLinearization {
         // ν' = J_u⁻¹ (u − J_u' ν), τ = M_ν ν' + h_ν
         let inverse = Factored3::new(&j_u, g.damping).map_err(|sigma| ControlError::Singular {
             time: sensed.time,
-            which: "end-effector Jacobian J S",
+            which: "end-effector Jacobian J S".into(),
             sigma,
             configuration: configuration(&model.coordinate_names, q),
         })?;
@@ -121,7 +121,7 @@ impl Controller for IoLinearization {
         if tau.iter().any(|t| !t.is_finite()) {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
-                what: "torque",
+                what: "torque".into(),
                 configuration: configuration(&model.coordinate_names, q),
             });
         }

@@ -38,10 +38,14 @@ use crate::log::Signal;
 use crate::plant::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use thiserror::Error;
 
-/// Why a controller cannot produce torques.
-#[derive(Debug, Error, PartialEq)]
+/// Why a controller cannot produce torques. It is serialized into `summary.json` (tagged by
+/// `error`) when it stops a run.
+#[derive(Clone, Debug, Error, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "error", rename_all = "snake_case")]
 pub enum ControlError {
     /// A Jacobian became (near) singular.
     #[error(
@@ -53,22 +57,25 @@ pub enum ControlError {
         /// Simulated time, s.
         time: f64,
         /// Which matrix.
-        which: &'static str,
+        which: Cow<'static, str>,
         /// Its smallest singular value.
         sigma: f64,
         /// The configuration with names.
         configuration: String,
     },
     /// The controller does not fit the robot.
-    #[error("{0}")]
-    Unsuitable(String),
+    #[error("{reason}")]
+    Unsuitable {
+        /// Why, with what to change.
+        reason: String,
+    },
     /// A value became NaN or infinite.
     #[error("at t = {time:.4} s the controller's {what} is not finite at {configuration}")]
     NotFinite {
         /// Simulated time, s.
         time: f64,
         /// Which quantity.
-        what: &'static str,
+        what: Cow<'static, str>,
         /// The configuration with names.
         configuration: String,
     },
@@ -117,11 +124,11 @@ pub(crate) fn end_effector(
     model: &crate::model::Model,
     controller: &str,
 ) -> Result<usize, ControlError> {
-    model.end_effector.ok_or_else(|| {
-        ControlError::Unsuitable(format!(
+    model.end_effector.ok_or_else(|| ControlError::Unsuitable {
+        reason: format!(
             "{} has no arm, so no end effector for the {controller}",
             model.name
-        ))
+        ),
     })
 }
 

@@ -51,9 +51,12 @@ impl Controller for Replay {
             .times
             .partition_point(|&t| t <= sensed.time + 1e-9)
             .saturating_sub(1);
-        let row = self.torques.get(i).ok_or_else(|| {
-            ControlError::Unsuitable("the replayed log has no torques".to_string())
-        })?;
+        let row = self
+            .torques
+            .get(i)
+            .ok_or_else(|| ControlError::Unsuitable {
+                reason: "the replayed log has no torques".to_string(),
+            })?;
         torques.copy_from(row);
         Ok(())
     }

@@ -155,13 +155,15 @@ impl TaskSpace {
         let frame = super::end_effector(&model, "task-space controller")?;
         let rows = if gains.orientation.is_some() { 6 } else { 3 };
         if model.nu() < rows {
-            return Err(ControlError::Unsuitable(format!(
-                "the task-space controller tracks {rows} end-effector rows but {} has only {} \
+            return Err(ControlError::Unsuitable {
+                reason: format!(
+                    "the task-space controller tracks {rows} end-effector rows but {} has only {} \
                  reduced coordinates ({}); track the position only",
-                model.name,
-                model.nu(),
-                model.reduced_names.join(", ")
-            )));
+                    model.name,
+                    model.nu(),
+                    model.reduced_names.join(", ")
+                ),
+            });
         }
         for (name, value) in [
             ("posture_frequency", gains.posture_frequency),
@@ -170,9 +172,9 @@ impl TaskSpace {
             ("damping", gains.damping),
         ] {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(ControlError::Unsuitable(format!(
-                    "the task-space controller's {name} must be ≥ 0, not {value}"
-                )));
+                return Err(ControlError::Unsuitable {
+                    reason: format!("the task-space controller's {name} must be ≥ 0, not {value}"),
+                });
             }
         }
         let wheel_column = model
@@ -244,7 +246,7 @@ impl TaskSpace {
         if !(sigma_min >= SINGULAR_RATIO * sigma_max && sigma_min > 0.0) && g.damping == 0.0 {
             return Err(ControlError::Singular {
                 time: sensed.time,
-                which: "end-effector Jacobian J S",
+                which: "end-effector Jacobian J S".into(),
                 sigma: sigma_min,
                 configuration: configuration_now(),
             });
@@ -255,7 +257,7 @@ impl TaskSpace {
             w.mass.copy_from(&self.reduced.mass_matrix);
             let not_definite = || ControlError::NotFinite {
                 time: sensed.time,
-                what: "reduced mass matrix (not positive definite)",
+                what: "reduced mass matrix (not positive definite)".into(),
                 configuration: configuration_now(),
             };
             let mass = std::mem::take(&mut w.mass);
@@ -272,7 +274,7 @@ impl TaskSpace {
         let gram = std::mem::take(&mut w.gram);
         let chol = nalgebra::Cholesky::new(gram).ok_or_else(|| ControlError::Singular {
             time: sensed.time,
-            which: "end-effector Jacobian J S",
+            which: "end-effector Jacobian J S".into(),
             sigma: sigma_min,
             configuration: configuration_now(),
         })?;
@@ -292,7 +294,7 @@ impl TaskSpace {
         if tau.iter().any(|t| !t.is_finite()) {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
-                what: "torque",
+                what: "torque".into(),
                 configuration: configuration_now(),
             });
         }

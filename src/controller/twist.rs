@@ -73,20 +73,25 @@ impl Twist {
     pub fn new(model: Model, mut gains: TwistGains) -> Result<Self, ControlError> {
         let k = &model.base_from_wheels;
         let twist_from_wheels = Matrix2::new(k[(0, 0)], k[(0, 1)], k[(2, 0)], k[(2, 1)]);
-        let wheels_from_twist = twist_from_wheels.try_inverse().ok_or_else(|| {
-            ControlError::Unsuitable(format!(
+        let wheels_from_twist =
+            twist_from_wheels
+                .try_inverse()
+                .ok_or_else(|| ControlError::Unsuitable {
+                    reason: format!(
                 "{}: the wheels cannot command a forward speed and a yaw rate independently",
                 model.name
-            ))
-        })?;
+            ),
+                })?;
         for (name, value) in [
             ("wheel_bandwidth", gains.wheel_bandwidth),
             ("posture_frequency", gains.posture_frequency),
         ] {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(ControlError::Unsuitable(format!(
-                    "the twist controller's {name} = {value}: give a rate ≥ 0 in 1/s"
-                )));
+                return Err(ControlError::Unsuitable {
+                    reason: format!(
+                        "the twist controller's {name} = {value}: give a rate ≥ 0 in 1/s"
+                    ),
+                });
             }
         }
         if gains
@@ -94,9 +99,9 @@ impl Twist {
             .iter()
             .any(|c| !(c.t.is_finite() && c.v.is_finite() && c.omega.is_finite()))
         {
-            return Err(ControlError::Unsuitable(
-                "the twist script has a value that is not finite".to_string(),
-            ));
+            return Err(ControlError::Unsuitable {
+                reason: "the twist script has a value that is not finite".to_string(),
+            });
         }
         gains.script.sort_by(|a, b| a.t.total_cmp(&b.t));
         Ok(Self {
@@ -162,7 +167,7 @@ impl Controller for Twist {
         if tau.iter().any(|t| !t.is_finite()) {
             return Err(ControlError::NotFinite {
                 time: sensed.time,
-                what: "torque",
+                what: "torque".into(),
                 configuration: configuration(&self.model.coordinate_names, q),
             });
         }

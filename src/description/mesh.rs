@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 const PACKAGE_SEARCH_DEPTH: usize = 4;
 
 /// Where to look for `package://` paths, besides the URDF's own folder.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PackagePaths {
     /// Folders named by the user, searched first.
     pub folders: Vec<PathBuf>,

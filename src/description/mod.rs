@@ -12,6 +12,23 @@ mod urdf;
 pub use error::DescriptionError;
 pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
 
+/// Where a robot was loaded from: its URDF and the roles named for it, everything
+/// [`Description::from_urdf_file_with`] needs to load it again as it was (a run records it).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RobotSource {
+    /// The URDF file.
+    pub urdf: std::path::PathBuf,
+    /// The roles named for it (by a scenario's `[robot.roles]` and the command line).
+    pub roles: RoleOverrides,
+}
+
+impl RobotSource {
+    /// Loads the robot again.
+    pub fn load(&self) -> Result<Description, DescriptionError> {
+        Description::from_urdf_file_with(&self.urdf, &self.roles)
+    }
+}
+
 use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Unit, Vector3};
 use std::sync::Arc;

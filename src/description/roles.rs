@@ -21,9 +21,10 @@
 //!   They stay coordinates of the model; mimic joints follow their master.
 
 use super::{Description, DescriptionError, JointKind, Shape};
+use crate::diagnostics::{closest, toml_message};
 use crate::spatial::Placement;
 use nalgebra::Vector3;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Largest |z| of a unit axis still taken as horizontal.
@@ -99,7 +100,7 @@ pub struct Roles {
 }
 
 /// A role value with where it came from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Named<T> {
     /// The value.
     pub value: T,
@@ -107,8 +108,9 @@ pub struct Named<T> {
     pub origin: String,
 }
 
-/// Roles named by the user, overriding detection.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Roles named by the user, overriding detection (recorded in a run's `summary.json`, so that
+/// `animate` loads the robot as the run did).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RoleOverrides {
     /// Right wheel joint name.
     pub right_wheel: Option<Named<String>>,
@@ -217,7 +219,7 @@ impl RoleOverrides {
         };
         let parsed: SidecarFile = toml::from_str(&text).map_err(|e| DescriptionError::Sidecar {
             file: file.clone(),
-            message: sidecar_message(&text, &e),
+            message: toml_message(&text, &e),
         })?;
         Ok(Some(parsed.roles.overrides(&file)))
     }
@@ -246,77 +248,6 @@ impl RoleOverrides {
         folders.append(&mut self.package_paths.folders);
         self.package_paths.folders = folders;
     }
-}
-
-/// A TOML error with its line and column (1-based) and the offending line. For an unknown key
-/// the parser points at its table; the key's own line is found and reported instead.
-pub fn sidecar_message(text: &str, error: &toml::de::Error) -> String {
-    let message = error.message().trim().to_string();
-    let unknown_key = message
-        .strip_prefix("unknown field `")
-        .and_then(|rest| rest.split('`').next());
-    let key_line = unknown_key.and_then(|key| {
-        text.lines().position(|l| {
-            let l = l.trim_start();
-            l.strip_prefix(key)
-                .is_some_and(|r| r.trim_start().starts_with('='))
-        })
-    });
-    let located = match (key_line, error.span()) {
-        (Some(line), _) => Some((
-            line + 1,
-            text.lines()
-                .nth(line)
-                .map_or(0, |l| l.len() - l.trim_start().len())
-                + 1,
-        )),
-        (None, Some(span)) => {
-            let before = &text[..span.start.min(text.len())];
-            Some((
-                before.matches('\n').count() + 1,
-                before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1,
-            ))
-        }
-        (None, None) => None,
-    };
-    match located {
-        Some((line, column)) => {
-            let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
-            let shown: String = source_line.chars().take(120).collect();
-            let more = if shown.len() < source_line.len() {
-                "…"
-            } else {
-                ""
-            };
-            format!("line {line}, column {column}: {message} (at `{shown}{more}`)")
-        }
-        None => message,
-    }
-}
-
-/// ` (did you mean 'x'?)` for the candidate nearest to `name` by edit distance, if close.
-pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
-    let distance = |a: &str, b: &str| {
-        let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-        let mut row: Vec<usize> = (0..=b.len()).collect();
-        for i in 1..=a.len() {
-            let mut previous = row[0];
-            row[0] = i;
-            for j in 1..=b.len() {
-                let current = row[j];
-                row[j] = (row[j] + 1)
-                    .min(row[j - 1] + 1)
-                    .min(previous + usize::from(a[i - 1] != b[j - 1]));
-                previous = current;
-            }
-        }
-        row[b.len()]
-    };
-    candidates
-        .map(|c| (distance(name, c), c))
-        .filter(|(d, c)| *d <= 3.max(c.len() / 3))
-        .min()
-        .map_or(String::new(), |(_, c)| format!(" (did you mean '{c}'?)"))
 }
 
 /// `--end-effector` (a flag, as the command line names its origin), `scenario.toml: [robot.roles]

@@ -58,7 +58,7 @@ impl Analytic {
         step: f64,
     ) -> Result<Self, PlantError> {
         if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep(step));
+            return Err(PlantError::TimeStep { step });
         }
         check_length("q", q.len(), &model.coordinate_names)?;
         check_length("nu", nu.len(), &model.reduced_names)?;
@@ -177,7 +177,7 @@ impl Analytic {
         }
         Err(PlantError::NotFinite {
             time: self.time,
-            what: "state",
+            what: "state".into(),
             values: format!(
                 "{}; {}",
                 named(&self.model.coordinate_names, &self.q),

@@ -22,16 +22,20 @@ pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 use crate::log::Signal;
 use crate::model::Model;
 use nalgebra::{DVector, Vector3};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use thiserror::Error;
 
-/// Why a plant cannot be built or cannot go on.
-#[derive(Debug, Error, PartialEq)]
+/// Why a plant cannot be built or cannot go on. It is serialized into `summary.json` (tagged by
+/// `error`) when it stops a run.
+#[derive(Clone, Debug, Error, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "error", rename_all = "snake_case")]
 pub enum PlantError {
     /// A vector has the wrong length.
     #[error("{what} has {got} entries, the model needs {expected} ({names})")]
     Length {
         /// Which vector.
-        what: &'static str,
+        what: Cow<'static, str>,
         /// Its length.
         got: usize,
         /// The length needed.
@@ -45,7 +49,7 @@ pub enum PlantError {
         /// Simulated time, s.
         time: f64,
         /// Which quantity.
-        what: &'static str,
+        what: Cow<'static, str>,
         /// Its values with names.
         values: String,
     },
@@ -61,24 +65,33 @@ pub enum PlantError {
     #[error("{plant} plant setting {setting} = {value} (the [{plant}] table): {fix}")]
     Setting {
         /// Which plant.
-        plant: &'static str,
+        plant: Cow<'static, str>,
         /// The setting's name.
-        setting: &'static str,
+        setting: Cow<'static, str>,
         /// Its value.
         value: String,
         /// What to give instead.
-        fix: &'static str,
+        fix: Cow<'static, str>,
     },
     /// The engine refused the robot (a joint, a body), with what it refused.
-    #[error("{0}")]
-    Engine(String),
+    #[error("{reason}")]
+    Engine {
+        /// What it refused.
+        reason: String,
+    },
     /// The state grew past the bounds derived from the robot (see
     /// `simulation::DivergenceBounds`).
-    #[error("{0}")]
-    Diverged(String),
+    #[error("{reason}")]
+    Diverged {
+        /// Which quantity passed which bound, where.
+        reason: String,
+    },
     /// The time step is not positive.
-    #[error("the time step must be positive and finite, not {0} s")]
-    TimeStep(f64),
+    #[error("the time step must be positive and finite, not {step} s")]
+    TimeStep {
+        /// The step given, s.
+        step: f64,
+    },
 }
 
 /// `Ok` if a vector has the length the model needs, else a [`PlantError::Length`] naming the entries.
@@ -91,7 +104,7 @@ pub(crate) fn check_length(
         Ok(())
     } else {
         Err(PlantError::Length {
-            what,
+            what: what.into(),
             got,
             expected: names.len(),
             names: names.join(", "),
@@ -111,7 +124,7 @@ pub(crate) fn check_torques(
     }
     Err(PlantError::NotFinite {
         time,
-        what: "torque",
+        what: "torque".into(),
         values: crate::log::named_values(names, &DVector::from_column_slice(torques)),
     })
 }

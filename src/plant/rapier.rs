@@ -44,6 +44,7 @@ use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 use serde::Deserialize;
+use std::borrow::Cow;
 
 /// Contact and solver settings of the Rapier plant (a scenario's `[rapier]` table).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -134,10 +135,10 @@ impl RapierSettings {
     pub fn check(&self) -> Result<(), PlantError> {
         let bad = |setting, value: f64, fix| {
             Err(PlantError::Setting {
-                plant: "rapier",
-                setting,
+                plant: "rapier".into(),
+                setting: Cow::Borrowed(setting),
                 value: value.to_string(),
-                fix,
+                fix: Cow::Borrowed(fix),
             })
         };
         if self.substeps == 0 {
@@ -262,8 +263,9 @@ struct Bodies {
 
 impl Bodies {
     fn handle(&self, i: usize) -> Result<RigidBodyHandle, PlantError> {
-        self.handles[i]
-            .ok_or_else(|| PlantError::Engine(format!("model body {i} has no Rapier body")))
+        self.handles[i].ok_or_else(|| PlantError::Engine {
+            reason: format!("model body {i} has no Rapier body"),
+        })
     }
 }
 
@@ -294,7 +296,7 @@ impl Rapier {
     pub fn new(setup: &PlantSetup, settings: &RapierSettings) -> Result<Self, PlantError> {
         let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
         if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep(step));
+            return Err(PlantError::TimeStep { step });
         }
         check_length("q", q0.len(), &model.coordinate_names)?;
         check_length("nu", nu0.len(), &model.reduced_names)?;
@@ -445,18 +447,17 @@ impl Rapier {
                 .build();
             world
                 .insert_multibody_joint(bodies.handle(parent)?, bodies.handle(i)?, joint)
-                .ok_or_else(|| {
-                    PlantError::Engine(format!(
-                        "Rapier refused the joint that moves link {}",
-                        b.name
-                    ))
+                .ok_or_else(|| PlantError::Engine {
+                    reason: format!("Rapier refused the joint that moves link {}", b.name),
                 })?;
         }
         let root = bodies.handle(PLATFORM_BODY)?;
         let multibody = world
             .multibody_joints
             .rigid_body_link(root)
-            .ok_or_else(|| PlantError::Engine("the platform is not part of a multibody".into()))?
+            .ok_or_else(|| PlantError::Engine {
+                reason: "the platform is not part of a multibody".into(),
+            })?
             .multibody;
         let links = (0..model.nv())
             .map(|i| {
@@ -486,7 +487,9 @@ impl Rapier {
         } = world;
         let mb = multibody_joints
             .get_multibody_mut(multibody)
-            .ok_or_else(|| PlantError::Engine("the robot's multibody is missing".into()))?;
+            .ok_or_else(|| PlantError::Engine {
+                reason: "the robot's multibody is missing".into(),
+            })?;
         mb.set_self_contacts_enabled(false);
         mb.set_explicit_velocity_terms(coriolis == CoriolisTreatment::Explicit);
         let mut displacement = vec![0.0; mb.ndofs()];
@@ -563,7 +566,9 @@ impl Rapier {
             let link = description.joints[role.joint].child;
             let frame = model
                 .frame_index(&description.links[link].name)
-                .ok_or_else(|| PlantError::Engine(format!("wheel {} has no link frame", w.name)))?;
+                .ok_or_else(|| PlantError::Engine {
+                    reason: format!("wheel {} has no link frame", w.name),
+                })?;
             let f = &model.frames[frame];
             // Wheel centre in the wheel link frame (the root-frame centre at the zero configuration).
             let center_in_frame = zero_poses[link].inverse().transform_point(&w.center);
@@ -582,9 +587,10 @@ impl Rapier {
                 radius: w.radius,
             });
         }
-        let [right, left]: [WheelContact; 2] = wheels
-            .try_into()
-            .map_err(|_| PlantError::Engine("the model needs two wheels".into()))?;
+        let [right, left]: [WheelContact; 2] =
+            wheels.try_into().map_err(|_| PlantError::Engine {
+                reason: "the model needs two wheels".into(),
+            })?;
         Ok([right, left])
     }
 
@@ -599,9 +605,9 @@ impl Rapier {
     ) -> Result<(), PlantError> {
         for &caster in &description.roles.casters {
             let name = &description.links[caster].name;
-            let frame = model
-                .frame_index(name)
-                .ok_or_else(|| PlantError::Engine(format!("caster {name} has no link frame")))?;
+            let frame = model.frame_index(name).ok_or_else(|| PlantError::Engine {
+                reason: format!("caster {name} has no link frame"),
+            })?;
             let f = &model.frames[frame];
             let body = f.body.max(PLATFORM_BODY);
             for c in &description.links[caster].collisions {
@@ -897,7 +903,7 @@ impl Plant for Rapier {
         if torques.iter().any(|t| !t.is_finite()) {
             return Err(PlantError::NotFinite {
                 time: self.time,
-                what: "torque",
+                what: "torque".into(),
                 values: format!("{torques:?}"),
             });
         }
@@ -924,7 +930,7 @@ impl Plant for Rapier {
         self.step_start_q = start;
         let error = (!finite).then(|| PlantError::NotFinite {
             time: self.time,
-            what: "Rapier state",
+            what: "Rapier state".into(),
             values: named_values(&self.model.coordinate_names, &q),
         });
         (self.state_q, self.state_v) = (q, v);

@@ -78,6 +78,14 @@ pub struct PlantSettings {
 }
 
 impl PlantSettings {
+    /// The floor's friction coefficient μ in every contact plant (the Rapier plant's `friction`,
+    /// the slip plant's `mu`).
+    pub fn set_friction(&mut self, mu: f64) {
+        let PlantSettings { rapier, slip } = self;
+        rapier.friction = mu;
+        slip.mu = mu;
+    }
+
     /// What distinguishes a plant in a figure's title: its name and, for a contact plant, μ.
     pub fn label(&self, kind: PlantKind) -> String {
         match kind {

@@ -51,6 +51,7 @@ use crate::nonholonomic::{
 };
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Deserialize;
+use std::borrow::Cow;
 
 /// Settings of the slip plant (a scenario's `[slip]` table).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -87,10 +88,10 @@ impl SlipSettings {
     pub fn check(&self) -> Result<(), PlantError> {
         let bad = |setting, value: f64, fix| {
             Err(PlantError::Setting {
-                plant: "slip",
-                setting,
+                plant: "slip".into(),
+                setting: Cow::Borrowed(setting),
                 value: value.to_string(),
-                fix,
+                fix: Cow::Borrowed(fix),
             })
         };
         for (setting, value) in [("cx", self.cx), ("cy", self.cy)] {
@@ -304,7 +305,7 @@ impl Slip {
     pub fn new(setup: &super::PlantSetup, settings: &SlipSettings) -> Result<Self, PlantError> {
         let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
         if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep(step));
+            return Err(PlantError::TimeStep { step });
         }
         check_length("q", q0.len(), &model.coordinate_names)?;
         check_length("nu", nu0.len(), &model.reduced_names)?;
@@ -314,11 +315,13 @@ impl Slip {
         Self::check_tyre_stiffness(&model, &wheels, settings, step)?;
         let casters = setup.description.caster_support_points();
         if casters.is_empty() {
-            return Err(PlantError::Engine(format!(
+            return Err(PlantError::Engine {
+                reason: format!(
                 "the slip plant needs a support off the axle line to share the normal loads, and \
                  {} has no caster; name one (the casters role)",
                 model.name
-            )));
+            ),
+            });
         }
         let basis = Self::free_basis(&model);
         let mimic_free = basis.is_identity(0.0);
@@ -387,8 +390,8 @@ impl Slip {
                     .frames
                     .iter()
                     .position(|f| f.body == w.coordinate)
-                    .ok_or_else(|| {
-                        PlantError::Engine(format!("wheel {} has no link frame", w.name))
+                    .ok_or_else(|| PlantError::Engine {
+                        reason: format!("wheel {} has no link frame", w.name),
                     })?;
                 let body = data.world[w.coordinate];
                 let center_in_body = body
@@ -439,7 +442,7 @@ impl Slip {
             if rate * step > LIMIT {
                 let wheel = &model.coordinate_names[w.coordinate];
                 let scale = (LIMIT / (rate * step)).powi(2);
-                return Err(PlantError::Engine(format!(
+                return Err(PlantError::Engine { reason: format!(
                     "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
                      spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
                      of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 needs rate × step \
@@ -447,7 +450,7 @@ impl Slip {
                      lower, or a relaxation_length longer), or a plant_step below {:.3e} s",
                     settings.cx.max(settings.cy) * scale,
                     LIMIT / rate
-                )));
+                ) });
             }
         }
         Ok(())
@@ -680,7 +683,7 @@ impl Slip {
         } else {
             Err(PlantError::NotFinite {
                 time: self.time,
-                what: "slip plant state",
+                what: "slip plant state".into(),
                 values: named_values(&self.model.coordinate_names, &self.state.q),
             })
         }

@@ -9,7 +9,7 @@ use super::{register_font, COLORS};
 use crate::description::Shape;
 use crate::log::{Log, SignalKind, SlipDirection};
 use crate::model::{forward_kinematics, Data, Model};
-use crate::simulation::{read_run, Scenario};
+use crate::simulation::RunRecord;
 use crate::spatial::Placement;
 use nalgebra::{DVector, Vector3};
 use plotters::prelude::*;
@@ -35,17 +35,11 @@ const SLIP_ARROW: f64 = 2.0;
 
 impl Track {
     fn load(dir: &Path) -> Result<Self, String> {
-        let (log, schema, summary) = read_run(dir)?;
-        let file = summary["scenario_file"].as_str().ok_or_else(|| {
-            format!(
-                "{}: the summary names no scenario file to take the robot from; rerun it with \
-                 this version of mobman",
-                dir.display()
-            )
-        })?;
-        let scenario = Scenario::load(file).map_err(|e| e.to_string())?;
-        let model = scenario.plant_model.clone();
-        let d = &scenario.description;
+        let record = RunRecord::read(dir).map_err(|e| e.to_string())?;
+        let description = record.description().map_err(|e| e.to_string())?;
+        let d = &description;
+        let model = Model::new(d);
+        let (log, schema) = (&record.log, &record.schema);
         let mut shapes = Vec::new();
         for link in &d.links {
             let Some(frame) = model.frame_index(&link.name) else {
@@ -90,11 +84,7 @@ impl Track {
             })
             .collect();
         Ok(Self {
-            label: summary["plant_label"]
-                .as_str()
-                .or_else(|| summary["plant"].as_str())
-                .unwrap_or("run")
-                .to_string(),
+            label: record.plant_label().to_string(),
             time: column("t")?,
             ee: axes(|axis| SignalKind::EndEffector { axis }),
             desired: axes(|axis| SignalKind::EndEffectorDesired { axis }),
@@ -102,7 +92,7 @@ impl Track {
             coordinates,
             shapes,
             model,
-            log,
+            log: record.log.clone(),
         })
     }
 

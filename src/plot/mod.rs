@@ -527,24 +527,16 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
     figures
 }
 
-/// The title of a run's figures from its summary: `scenario (plant label)`.
-pub fn run_title(summary: &serde_json::Value) -> String {
-    let label = summary["plant_label"]
-        .as_str()
-        .filter(|l| !l.is_empty())
-        .or_else(|| summary["plant"].as_str())
-        .unwrap_or("plant");
-    format!(
-        "{} ({label})",
-        summary["scenario"].as_str().unwrap_or("run")
-    )
-}
-
 /// Redraws every figure of a run folder from its `log.csv`, `signals.json` and `summary.json`.
 pub fn plot_run(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let (log, schema, summary) = crate::simulation::read_run(dir)?;
-    report_figures(&log, &schema, &run_title(&summary))
+    let record = crate::simulation::RunRecord::read(dir).map_err(|e| e.to_string())?;
+    plot_record(&record)
+}
+
+/// Draws every figure of a run into its folder.
+pub fn plot_record(record: &crate::simulation::RunRecord) -> Result<Vec<PathBuf>, String> {
+    report_figures(&record.log, &record.schema, &record.title())
         .iter()
-        .map(|f| save(f, dir))
+        .map(|f| save(f, &record.dir))
         .collect()
 }

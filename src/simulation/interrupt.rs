@@ -22,17 +22,3 @@ pub fn install_handler() -> Result<(), String> {
 pub fn interrupted() -> bool {
     STOP.load(Ordering::SeqCst)
 }
-
-/// How the failure text of a run stopped by a signal starts (sweeps rerun such runs on
-/// `--resume`).
-pub const INTERRUPTED: &str = "interrupted at t = ";
-
-/// The failure text of a run stopped by a signal at time `t`.
-pub fn interrupted_at(t: f64) -> String {
-    format!("{INTERRUPTED}{t:.4} s by a signal (Ctrl-C or SIGTERM); the log so far is kept")
-}
-
-/// Whether a run's failure text says a signal stopped it.
-pub fn is_interruption(failure: &str) -> bool {
-    failure.starts_with(INTERRUPTED)
-}

@@ -4,19 +4,24 @@
 //! - [`scenario`]: scenario files (TOML) and what they build: plants, controllers, runs, replays.
 //! - [`run()`]: the loop and its [`RunConfig`].
 //! - [`summary`]: `summary.json` from a log and its schema.
-//! - [`outputs`]: the files of a run folder.
+//! - [`outputs`]: the files of a run folder; [`record`]: a run folder read back as types.
+//! - [`failure`]: why a run stopped early, typed ([`RunFailure`]).
 //! - [`interrupt`]: stopping cleanly on Ctrl-C or SIGTERM.
 //! - [`open_loop`]: constant torques on the analytic plant and the energy balance.
 
+pub mod failure;
 pub mod interrupt;
 pub mod open_loop;
 pub mod outputs;
+pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod summary;
 
 pub use crate::log::Log;
-pub use outputs::{read_run, write_outputs};
+pub use failure::{FailureKind, RunFailure};
+pub use outputs::write_outputs;
+pub use record::{RecordError, RunRecord};
 pub use run::{run, DivergenceBounds, RunConfig, RunOutcome, TorqueLimits};
 pub use scenario::{Scenario, ScenarioError, ScenarioFile};
 pub use summary::{Summary, WheelSlipSummary};

@@ -73,7 +73,8 @@ pub fn energy_balance(
             })
             .filter(|w| w.2 > 1.0 || w.2.is_nan());
         if let Some((i, x, _)) = worst {
-            return Err(PlantError::Diverged(format!(
+            return Err(PlantError::Diverged {
+                reason: format!(
                 "the integration diverged at t = {:.4} s: {}_rate = {x:.3e}, beyond {:.3e} ({}), \
                  at {}; a torque this large on a body this light is not physical: check the \
                  URDF's masses and the torques, or take a smaller step",
@@ -82,7 +83,8 @@ pub fn energy_balance(
                 bounds.rates[i],
                 bounds.derivation,
                 named_values(&model.coordinate_names, plant.q())
-            )));
+            ),
+            });
         }
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
             work += torques[i] * (plant.q()[c] - before[i]);

@@ -5,6 +5,7 @@
 //! torques are computed. The log is deterministic: the same scenario gives bit-identical rows
 //! on one machine.
 
+use super::failure::RunFailure;
 use super::summary::{RunInfo, Summary};
 use crate::controller::Controller;
 use crate::log::{named_values, Axis, JointRole, Log, Schema, Signal, SignalKind};
@@ -93,6 +94,9 @@ pub struct RunConfig {
     pub progress: bool,
     /// The scenario file, recorded in the summary.
     pub scenario_file: Option<String>,
+    /// Where the robot was loaded from, recorded in the summary (figures and animations load
+    /// it again from there).
+    pub robot: Option<crate::description::RobotSource>,
     /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
     /// stays flat however long the run; the summary is then computed by reading it back).
     pub stream: Option<std::path::PathBuf>,
@@ -118,6 +122,7 @@ impl RunConfig {
             plant_label: String::new(),
             progress: false,
             scenario_file: None,
+            robot: None,
             stream: None,
             log_every: 1,
             summary_only: false,
@@ -274,21 +279,20 @@ impl ProgressLines {
     }
 }
 
-/// Why a sensed state has diverged, if it has.
-fn diverged_state(
-    config: &RunConfig,
-    names: &[String],
-    v: &nalgebra::DVector<f64>,
-) -> Option<String> {
+/// Why a sensed state has diverged at time `t`, if it has.
+fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> Option<RunFailure> {
     let b = &config.divergence;
-    v.iter().enumerate().find_map(|(i, &x)| {
+    sensed.v.iter().enumerate().find_map(|(i, &x)| {
         let bound = b.rates.get(i).copied().unwrap_or(b.speed);
         let unit = if bound == b.speed { "m/s" } else { "rad/s" };
-        (!x.is_finite() || x.abs() > bound).then(|| {
-            format!(
-                "{}_rate = {x:.3e} {unit}, beyond {bound:.3e} {unit}",
-                names[i]
-            )
+        (!x.is_finite() || x.abs() > bound).then(|| RunFailure::Diverged {
+            t: sensed.time,
+            quantity: format!("{}_rate", names[i]),
+            value: x,
+            bound,
+            unit: unit.to_string(),
+            derivation: b.derivation.clone(),
+            configuration: named_values(names, &sensed.q),
         })
     })
 }
@@ -336,6 +340,7 @@ pub fn run(
     let info = RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
+        robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),
         control_period: period,
@@ -377,22 +382,17 @@ pub fn run(
         plant.sense_into(&mut sensed);
         let t = sensed.time;
         if super::interrupt::interrupted() {
-            failure = Some(super::interrupt::interrupted_at(t));
+            failure = Some(RunFailure::Interrupted { t });
             break;
         }
         reporter.report(t);
-        if let Some(what) = diverged_state(config, &coordinate_names, &sensed.v) {
-            failure = Some(format!(
-                "the run diverged at t = {t:.4} s: {what} ({}), at {}; the plant or the \
-                 controller is unstable here: lower the gains or the plant step",
-                config.divergence.derivation,
-                named_values(&coordinate_names, &sensed.q)
-            ));
+        if let Some(diverged) = diverged_state(config, &coordinate_names, &sensed) {
+            failure = Some(diverged);
             break;
         }
         let desired = trajectory.at(t);
         if let Err(e) = controller.control_into(&sensed, &desired, period, &mut tau) {
-            failure = Some(e.to_string());
+            failure = Some(RunFailure::from_control(t, e));
             break;
         }
         let ee = plant.end_effector_position().unwrap_or_default();
@@ -412,7 +412,7 @@ pub fn run(
             match &mut stream {
                 Some(s) => {
                     if let Err(e) = s.write(&row) {
-                        failure = Some(e);
+                        failure = Some(s.failure(t, &e));
                         break;
                     }
                 }
@@ -429,12 +429,12 @@ pub fn run(
         if k == steps {
             break;
         }
-        if let Err(e) = plant.set_torques(tau.as_slice()) {
-            failure = Some(e.to_string());
+        if let Err(error) = plant.set_torques(tau.as_slice()) {
+            failure = Some(RunFailure::Plant { t, error });
             break;
         }
-        if let Some(e) = (0..config.substeps).find_map(|_| plant.step().err()) {
-            failure = Some(e.to_string());
+        if let Some(error) = (0..config.substeps).find_map(|_| plant.step().err()) {
+            failure = Some(RunFailure::Plant { t, error });
             break;
         }
         if let Some(bar) = &bar {
@@ -451,7 +451,7 @@ pub fn run(
         // A summary-only run that stopped early keeps the quarters of the planned run.
         None if config.summary_only || complete => (online.finish(), None),
         None => (Summary::from_log(&log, &schema, &info), None),
-        Some(s) => match s.finish(&schema, &info, complete.then_some(online)) {
+        Some(s) => match s.finish(&schema, &info, complete.then_some(online), sensed.time) {
             Ok((summary, path)) => (summary, Some(path)),
             Err(e) => {
                 failure.get_or_insert(e);
@@ -474,11 +474,12 @@ fn failed_before_start(
     schema: Schema,
     config: &RunConfig,
     plant: &dyn Plant,
-    reason: String,
+    reason: RunFailure,
 ) -> RunOutcome {
     let info = RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
+        robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),
         control_period: plant.step_size() * config.substeps as f64,
@@ -505,8 +506,12 @@ struct LogStream {
 }
 
 impl LogStream {
-    fn create(path: &std::path::Path, columns: &[String]) -> Result<Self, String> {
-        let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    fn create(path: &std::path::Path, columns: &[String]) -> Result<Self, RunFailure> {
+        let at = |e: &dyn std::fmt::Display| RunFailure::Io {
+            t: 0.0,
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
         let file = std::fs::File::create(path).map_err(|e| at(&e))?;
         let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
         // The header through the CSV writer, which quotes names that need it.
@@ -522,13 +527,20 @@ impl LogStream {
         })
     }
 
-    fn write(&mut self, row: &[f64]) -> Result<(), String> {
+    fn write(&mut self, row: &[f64]) -> Result<(), std::io::Error> {
         use std::io::Write;
         self.rows += 1;
         crate::log::push_row(&mut self.line, row);
-        self.writer
-            .write_all(&self.line)
-            .map_err(|e| format!("{}: {e}", self.path.display()))
+        self.writer.write_all(&self.line)
+    }
+
+    /// The failure of writing this log at time `t`.
+    fn failure(&self, t: f64, error: &dyn std::fmt::Display) -> RunFailure {
+        RunFailure::Io {
+            t,
+            path: self.path.display().to_string(),
+            message: error.to_string(),
+        }
     }
 
     /// Flushes the file and summarises it: with the online summary of a complete run as it
@@ -539,9 +551,15 @@ impl LogStream {
         schema: &Schema,
         info: &RunInfo,
         online: Option<super::summary::SummaryAccumulator>,
-    ) -> Result<(Summary, std::path::PathBuf), String> {
+        t: f64,
+    ) -> Result<(Summary, std::path::PathBuf), RunFailure> {
         use std::io::{BufRead, Write};
-        let at = |e: &dyn std::fmt::Display| format!("{}: {e}", self.path.display());
+        let path = self.path.display().to_string();
+        let at = |e: &dyn std::fmt::Display| RunFailure::Io {
+            t,
+            path: path.clone(),
+            message: e.to_string(),
+        };
         self.writer.flush().map_err(|e| at(&e))?;
         drop(self.writer);
         if let Some(online) = online {
@@ -576,28 +594,30 @@ fn torque_failure(
     q: &nalgebra::DVector<f64>,
     tau: &nalgebra::DVector<f64>,
     t: f64,
-) -> Option<String> {
+) -> Option<RunFailure> {
     let bound = config.divergence.torque;
-    if let Some((i, value)) = tau.iter().enumerate().find(|(_, x)| x.abs() > bound) {
-        return Some(format!(
-            "the run diverged at t = {t:.4} s: the controller asks {value:.3e} N m of {}, beyond \
-             {bound:.3e} N m ({}), at {}; the plant or the controller is unstable here: lower \
-             the gains or the plant step",
-            reduced[i],
-            config.divergence.derivation,
-            named_values(coordinates, q)
-        ));
+    if let Some((i, &value)) = tau.iter().enumerate().find(|(_, x)| x.abs() > bound) {
+        return Some(RunFailure::Diverged {
+            t,
+            quantity: format!("tau_{}", reduced[i]),
+            value,
+            bound,
+            unit: "N m".to_string(),
+            derivation: config.divergence.derivation.clone(),
+            configuration: named_values(coordinates, q),
+        });
     }
     let limits = config.torque_limits.as_ref()?;
-    let (i, value) = tau
+    let (i, &value) = tau
         .iter()
         .enumerate()
         .find(|(i, x)| x.abs() > limits.limits.get(*i).copied().unwrap_or(f64::INFINITY))?;
-    Some(format!(
-        "at t = {t:.4} s the controller asks {value:.3} N m of {}, beyond {} {} N m, at {}",
-        reduced[i],
-        limits.origin,
-        limits.limits[i],
-        named_values(coordinates, q)
-    ))
+    Some(RunFailure::TorqueLimit {
+        t,
+        joint: reduced[i].clone(),
+        value,
+        limit: limits.limits[i],
+        origin: limits.origin.clone(),
+        configuration: named_values(coordinates, q),
+    })
 }

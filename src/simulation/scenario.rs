@@ -4,7 +4,7 @@
 use super::run::{effort_limits, run, RunConfig, RunOutcome, TorqueLimits};
 use crate::controller::{ControlError, Controller, ControllerConfig, Replay};
 use crate::description::roles::RoleTable;
-use crate::description::{Description, DescriptionError, RoleOverrides};
+use crate::description::{Description, DescriptionError, RobotSource, RoleOverrides};
 use crate::log::Log;
 use crate::model::{Model, FIRST_JOINT};
 use crate::plant::{build_plant, Plant, PlantError, PlantKind, PlantSettings, PlantSetup};
@@ -159,6 +159,13 @@ impl ScenarioFile {
             slip: self.slip.clone(),
         }
     }
+
+    /// Replaces the scenario's plant tables by `settings`.
+    pub fn set_plant_settings(&mut self, settings: PlantSettings) {
+        let PlantSettings { rapier, slip } = settings;
+        self.rapier = rapier;
+        self.slip = slip;
+    }
 }
 
 /// A loaded, checked scenario with its models.
@@ -169,6 +176,8 @@ pub struct Scenario {
     pub config: ScenarioFile,
     /// The plant's description.
     pub description: Description,
+    /// Where it was loaded from, with the roles named for it.
+    pub robot: RobotSource,
     /// The plant's model.
     pub plant_model: Model,
     /// The controller's nominal model.
@@ -182,7 +191,7 @@ pub struct Scenario {
 }
 
 fn closest(name: &str, names: &[String]) -> String {
-    crate::description::roles::closest(name, names.iter().map(String::as_str))
+    crate::diagnostics::closest(name, names.iter().map(String::as_str))
 }
 
 impl Scenario {
@@ -216,7 +225,7 @@ impl Scenario {
         })?;
         let config: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
             file: file.clone(),
-            message: crate::description::roles::sidecar_message(&text, &e),
+            message: crate::diagnostics::toml_message(&text, &e),
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::from_config_with(config, &file, dir, roles)
@@ -314,6 +323,10 @@ impl Scenario {
             })
         };
         let description = load(&config.robot.urdf)?;
+        let robot = RobotSource {
+            urdf: dir.join(&config.robot.urdf),
+            roles: named.clone(),
+        };
         let plant_model = Model::with_gravity(&description, config.robot.gravity);
         let controller_model = match &config.robot.controller_urdf {
             Some(p) => Model::with_gravity(&load(p)?, config.robot.gravity),
@@ -372,6 +385,7 @@ impl Scenario {
             file: file.to_string(),
             config,
             description,
+            robot,
             plant_model,
             controller_model,
             q0,
@@ -456,6 +470,11 @@ impl Scenario {
             std::fs::canonicalize(&self.file)
                 .map_or_else(|_| self.file.clone(), |p| p.display().to_string()),
         );
+        let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+        config.robot = Some(RobotSource {
+            urdf: absolute(&self.robot.urdf),
+            roles: self.robot.roles.clone(),
+        });
         config
     }
 

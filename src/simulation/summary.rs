@@ -1,17 +1,22 @@
 //! Metrics of a run (`summary.json`), computed from its log through the signal schema: the
 //! generic code here finds a controller's or a plant's signals by their kind.
 
+use super::failure::RunFailure;
 use crate::log::{Axis, JointRole, Log, Schema, SignalKind, SlipDirection};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// Metrics of a run (`summary.json`).
-#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+/// Metrics of a run (`summary.json`), read back by [`super::RunRecord::read`].
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     /// Scenario name.
     pub scenario: String,
-    /// The scenario file the run came from, if any (`mobman animate` reloads its robot).
+    /// The scenario file the run came from, if any.
     pub scenario_file: Option<String>,
+    /// Where the robot was loaded from, with the roles named for it (`mobman animate` loads
+    /// it again from there).
+    #[serde(default)]
+    pub robot: Option<crate::description::RobotSource>,
     /// Plant name.
     pub plant: String,
     /// The plant and what distinguishes it (`rapier plant, μ = 0.8`), for titles.
@@ -58,12 +63,14 @@ pub struct Summary {
     /// Per wheel of a contact plant: RMS and largest contact-point slip speed (m/s) and the
     /// fraction of control steps it was sliding.
     pub slip: BTreeMap<String, WheelSlipSummary>,
-    /// Why the run stopped early, if it did.
-    pub failure: Option<String>,
+    /// Why the run stopped early, if it did: a tagged object with its `kind`, its time `t`, the
+    /// numbers it names and a `message`.
+    #[serde(with = "super::failure::tagged")]
+    pub failure: Option<RunFailure>,
 }
 
 /// Slip of one wheel over a run.
-#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct WheelSlipSummary {
     /// RMS of the contact point's speed, m/s.
     pub rms: f64,
@@ -80,6 +87,8 @@ pub struct RunInfo {
     pub scenario: String,
     /// The scenario file, if any.
     pub scenario_file: Option<String>,
+    /// Where the robot was loaded from.
+    pub robot: Option<crate::description::RobotSource>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -344,6 +353,7 @@ impl SummaryAccumulator {
         Summary {
             scenario: self.info.scenario.clone(),
             scenario_file: self.info.scenario_file.clone(),
+            robot: self.info.robot.clone(),
             plant: self.info.plant.clone(),
             plant_label: self.info.plant_label.clone(),
             duration: if n == 0 { 0.0 } else { self.last_t },

@@ -150,6 +150,21 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// The same path run `s` times faster: every rate and frequency times `s` (so the point
+    /// reached at time t / s is the one the original reaches at t).
+    pub fn scale_speed(&mut self, s: f64) {
+        for term in self.x.iter_mut().chain(&mut self.y).chain(&mut self.z) {
+            match term {
+                Term::Constant { .. } => {}
+                Term::Ramp { rate } => *rate *= s,
+                Term::Sine { frequency, .. } | Term::Cosine { frequency, .. } => *frequency *= s,
+            }
+        }
+        for arc in &mut self.arc {
+            arc.rate *= s;
+        }
+    }
+
     /// A trajectory of per-axis sums (no arcs).
     pub fn new(x: Vec<Term>, y: Vec<Term>, z: Vec<Term>) -> Self {
         Self {

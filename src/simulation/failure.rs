@@ -1,0 +1,359 @@
+//! Why a run stopped before its end: [`RunFailure`], one variant per cause with the time and the
+//! numbers it names. `summary.json` carries it as a tagged object beside its human message:
+//!
+//! ```json
+//! "failure": { "kind": "torque_limit", "t": 1.234, "joint": "arm_pitch", "value": 61.2,
+//!              "limit": 50.0, "origin": "the scenario's torque_limit", "configuration": "…",
+//!              "message": "at t = 1.2340 s the controller asks 61.200 N m of arm_pitch, …" }
+//! ```
+//!
+//! Code decides by variant ([`RunFailure::kind`]), never by the message's text.
+
+use crate::controller::ControlError;
+use crate::plant::PlantError;
+use serde::{Deserialize, Serialize};
+
+/// Why a run stopped before its end. The variants still to come (a robot that tips over, a
+/// wheel that lifts, a joint past its limit, an arm in the floor) join this enum, so match it
+/// with a wildcard arm outside the crate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum RunFailure {
+    /// A sensed rate or a commanded torque passed the bounds derived from the robot
+    /// ([`super::DivergenceBounds`]): the plant or the controller blew up.
+    #[error(
+        "the run diverged at t = {t:.4} s: {quantity} = {value:.3e} {unit}, beyond {bound:.3e} \
+         {unit} ({derivation}), at {configuration}; the plant or the controller is unstable \
+         here: lower the gains or the plant step"
+    )]
+    Diverged {
+        /// Simulated time, s.
+        t: f64,
+        /// The log column that diverged (`base_x_rate`, `tau_arm_pitch`).
+        quantity: String,
+        /// Its value.
+        value: f64,
+        /// The bound it passed.
+        bound: f64,
+        /// Their unit.
+        unit: String,
+        /// How the bounds were derived.
+        derivation: String,
+        /// The configuration, `name=value, …`.
+        configuration: String,
+    },
+    /// The controller asked more torque of a joint than its limit.
+    #[error(
+        "at t = {t:.4} s the controller asks {value:.3} N m of {joint}, beyond {origin} {limit} \
+         N m, at {configuration}"
+    )]
+    TorqueLimit {
+        /// Simulated time, s.
+        t: f64,
+        /// The joint.
+        joint: String,
+        /// The torque asked, N m or N.
+        value: f64,
+        /// Its limit, N m or N.
+        limit: f64,
+        /// Where the limit comes from (`the scenario's torque_limit`, `the URDF's effort limit`).
+        origin: String,
+        /// The configuration, `name=value, …`.
+        configuration: String,
+    },
+    /// A Jacobian the controller inverts became singular.
+    #[error(
+        "at t = {t:.4} s the {which} is singular (smallest singular value {sigma:.3e}, below 1e-3 \
+         of the largest) at {configuration}; the report's controller divides by it. Give the \
+         controller a damping λ > 0 for a damped least-squares inverse, or change the trajectory"
+    )]
+    Singular {
+        /// Simulated time, s.
+        t: f64,
+        /// Which matrix.
+        which: String,
+        /// Its smallest singular value.
+        sigma: f64,
+        /// The configuration, `name=value, …`.
+        configuration: String,
+    },
+    /// The controller could not produce torques for another reason.
+    #[error("{error}")]
+    Control {
+        /// Simulated time, s.
+        t: f64,
+        /// What went wrong.
+        error: ControlError,
+    },
+    /// The plant refused the torques or could not step.
+    #[error("{error}")]
+    Plant {
+        /// Simulated time, s.
+        t: f64,
+        /// What went wrong.
+        error: PlantError,
+    },
+    /// A signal (Ctrl-C, SIGTERM, SIGHUP) stopped the run; the log so far is kept.
+    #[error("interrupted at t = {t:.4} s by a signal (Ctrl-C or SIGTERM); the log so far is kept")]
+    Interrupted {
+        /// Simulated time, s.
+        t: f64,
+    },
+    /// The log could not be written.
+    #[error("{path}: {message}")]
+    Io {
+        /// Simulated time, s.
+        t: f64,
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+}
+
+/// The kind of a [`RunFailure`], without its numbers: what a sweep row keeps (`failure_kind` in
+/// `sweep.csv`), plus [`FailureKind::Setup`] for a grid point whose scenario could not be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// [`RunFailure::Diverged`].
+    Diverged,
+    /// [`RunFailure::TorqueLimit`].
+    TorqueLimit,
+    /// [`RunFailure::Singular`].
+    Singular,
+    /// [`RunFailure::Control`].
+    Control,
+    /// [`RunFailure::Plant`].
+    Plant,
+    /// [`RunFailure::Interrupted`].
+    Interrupted,
+    /// [`RunFailure::Io`].
+    Io,
+    /// The run could not start: its scenario or plant could not be built.
+    Setup,
+}
+
+impl FailureKind {
+    /// Every kind.
+    pub const ALL: [FailureKind; 8] = [
+        FailureKind::Diverged,
+        FailureKind::TorqueLimit,
+        FailureKind::Singular,
+        FailureKind::Control,
+        FailureKind::Plant,
+        FailureKind::Interrupted,
+        FailureKind::Io,
+        FailureKind::Setup,
+    ];
+
+    /// Its name in `summary.json` and `sweep.csv` (`torque_limit`).
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::Diverged => "diverged",
+            FailureKind::TorqueLimit => "torque_limit",
+            FailureKind::Singular => "singular",
+            FailureKind::Control => "control",
+            FailureKind::Plant => "plant",
+            FailureKind::Interrupted => "interrupted",
+            FailureKind::Io => "io",
+            FailureKind::Setup => "setup",
+        }
+    }
+
+    /// The kind of this name, if it is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+impl std::fmt::Display for FailureKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl RunFailure {
+    /// Its kind.
+    pub fn kind(&self) -> FailureKind {
+        match self {
+            RunFailure::Diverged { .. } => FailureKind::Diverged,
+            RunFailure::TorqueLimit { .. } => FailureKind::TorqueLimit,
+            RunFailure::Singular { .. } => FailureKind::Singular,
+            RunFailure::Control { .. } => FailureKind::Control,
+            RunFailure::Plant { .. } => FailureKind::Plant,
+            RunFailure::Interrupted { .. } => FailureKind::Interrupted,
+            RunFailure::Io { .. } => FailureKind::Io,
+        }
+    }
+
+    /// The simulated time at which the run stopped, s.
+    pub fn time(&self) -> f64 {
+        match self {
+            RunFailure::Diverged { t, .. }
+            | RunFailure::TorqueLimit { t, .. }
+            | RunFailure::Singular { t, .. }
+            | RunFailure::Control { t, .. }
+            | RunFailure::Plant { t, .. }
+            | RunFailure::Interrupted { t }
+            | RunFailure::Io { t, .. } => *t,
+        }
+    }
+
+    /// Whether a signal stopped the run (a sweep runs it again on `--resume`).
+    pub fn is_interruption(&self) -> bool {
+        self.kind() == FailureKind::Interrupted
+    }
+
+    /// The failure of a controller at time `t`: a singular Jacobian is [`RunFailure::Singular`],
+    /// anything else [`RunFailure::Control`].
+    pub fn from_control(t: f64, error: ControlError) -> Self {
+        match error {
+            ControlError::Singular {
+                time,
+                which,
+                sigma,
+                configuration,
+            } => RunFailure::Singular {
+                t: time,
+                which: which.into_owned(),
+                sigma,
+                configuration,
+            },
+            error => RunFailure::Control { t, error },
+        }
+    }
+}
+
+/// `summary.json`'s `failure`: the tagged [`RunFailure`] with its message beside it (the message
+/// is for people and is not read back).
+pub(crate) mod tagged {
+    use super::RunFailure;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize)]
+    struct Out<'a> {
+        #[serde(flatten)]
+        failure: &'a RunFailure,
+        message: String,
+    }
+
+    #[derive(Deserialize)]
+    struct In {
+        #[serde(flatten)]
+        failure: RunFailure,
+    }
+
+    pub fn serialize<S: Serializer>(
+        failure: &Option<RunFailure>,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        failure
+            .as_ref()
+            .map(|failure| Out {
+                failure,
+                message: failure.to_string(),
+            })
+            .serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Option<RunFailure>, D::Error> {
+        Ok(Option::<In>::deserialize(deserializer)?.map(|i| i.failure))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn examples() -> Vec<RunFailure> {
+        vec![
+            RunFailure::Diverged {
+                t: 1.5,
+                quantity: "base_x_rate".into(),
+                value: 1e9,
+                bound: 340.0,
+                unit: "m/s".into(),
+                derivation: "bounds from …".into(),
+                configuration: "base_x=1".into(),
+            },
+            RunFailure::TorqueLimit {
+                t: 0.25,
+                joint: "arm_pitch".into(),
+                value: 61.2,
+                limit: 50.0,
+                origin: "the scenario's torque_limit".into(),
+                configuration: "arm_pitch=0.1".into(),
+            },
+            RunFailure::from_control(
+                2.0,
+                ControlError::Singular {
+                    time: 2.0,
+                    which: "arm Jacobian J_m".into(),
+                    sigma: 1e-9,
+                    configuration: "q".into(),
+                },
+            ),
+            RunFailure::from_control(
+                2.0,
+                ControlError::Unsuitable {
+                    reason: "no arm".into(),
+                },
+            ),
+            RunFailure::Plant {
+                t: 0.1,
+                error: PlantError::NotFinite {
+                    time: 0.1,
+                    what: "Rapier state".into(),
+                    values: "base_x=NaN".into(),
+                },
+            },
+            RunFailure::Interrupted { t: 3.25 },
+            RunFailure::Io {
+                t: 0.0,
+                path: "/dev/full".into(),
+                message: "No space left on device".into(),
+            },
+        ]
+    }
+
+    #[derive(Serialize, Deserialize, PartialEq, Debug)]
+    struct Holder {
+        #[serde(with = "tagged")]
+        failure: Option<RunFailure>,
+    }
+
+    #[test]
+    fn every_failure_round_trips_through_its_tagged_json_with_its_message() {
+        let mut kinds = Vec::new();
+        for failure in examples() {
+            let holder = Holder {
+                failure: Some(failure.clone()),
+            };
+            let json = serde_json::to_value(&holder).unwrap();
+            assert_eq!(json["failure"]["kind"], failure.kind().name());
+            assert_eq!(json["failure"]["message"], failure.to_string());
+            assert_eq!(json["failure"]["t"], failure.time());
+            let back: Holder = serde_json::from_value(json).unwrap();
+            assert_eq!(back, holder);
+            kinds.push(failure.kind());
+        }
+        let none: Holder = serde_json::from_str(r#"{"failure": null}"#).unwrap();
+        assert_eq!(none.failure, None);
+        // Every kind but the setup one (which only a sweep row has) is exercised above.
+        for kind in FailureKind::ALL {
+            assert_eq!(FailureKind::from_name(kind.name()), Some(kind));
+            assert!(
+                kind == FailureKind::Setup || kinds.contains(&kind),
+                "{kind}"
+            );
+        }
+        assert!(matches!(
+            examples()[2],
+            RunFailure::Singular { ref which, .. } if which == "arm Jacobian J_m"
+        ));
+    }
+}
