@@ -14,6 +14,7 @@
 //! - [`report`]: the report's closed-form models, corrected (docs/ERRATA.md).
 //! - [`trajectory`]: desired end-effector trajectories with exact derivatives.
 //! - [`check`]: plausibility checks of a robot description (`mobman check`).
+//! - [`sensing`]: what a plant's sensors report to a controller.
 //! - [`plant`]: plants that integrate the dynamics, and their registry.
 //! - [`controller`]: the report's controllers behind one trait, and their registry.
 //! - [`simulation`]: scenario files, the simulation loop, summaries and output files.
@@ -52,6 +53,7 @@ pub mod nonholonomic;
 pub mod plant;
 pub mod plot;
 pub mod report;
+pub mod sensing;
 pub mod simulation;
 pub mod spatial;
 pub mod sweep;

@@ -154,13 +154,15 @@ fn sensing_allocates_nothing_on_any_plant() {
             plant.step().expect("step");
         }
         let mut sensed = mobman::plant::Sensed::zeros(plant.model());
-        let mut row = Vec::with_capacity(64);
+        let mut schema = mobman::log::SchemaBuilder::new();
+        plant.declare_signals(&mut schema);
+        let mut row = mobman::log::RowSink::for_schema(&schema.finish());
         let count = allocations_during(|| {
             for _ in 0..100 {
                 plant.sense_into(&mut sensed);
                 std::hint::black_box(plant.end_effector_position());
-                row.clear();
-                plant.signal_values(&mut row);
+                row.start_row();
+                plant.write_signals(&mut row);
             }
         });
         assert_eq!(count, 0, "{kind:?}: sensing allocated {count} times");

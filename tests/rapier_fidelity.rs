@@ -115,8 +115,11 @@ fn traction_is_lost_at_the_coulomb_limit() {
         let mut ideal =
             mobman::plant::Analytic::new(model.clone(), q0.clone(), DVector::zeros(model.nu()), dt)
                 .expect("builds");
-        let names: Vec<String> = plant.signals().into_iter().map(|s| s.name).collect();
-        let index = |name: &str| names.iter().position(|n| n == name).expect("signal");
+        let mut schema = mobman::log::SchemaBuilder::new();
+        plant.declare_signals(&mut schema);
+        let schema = schema.finish();
+        let mut row = mobman::log::RowSink::for_schema(&schema);
+        let index = |name: &str| schema.index_of_name(name).expect("signal");
         let (load_r, long_r, lat_r) = (
             index("load_right_wheel_joint"),
             index("slip_long_right_wheel_joint"),
@@ -134,8 +137,9 @@ fn traction_is_lost_at_the_coulomb_limit() {
             Plant::set_torques(&mut ideal, &t).expect("torques");
             plant.step().expect("step");
             Plant::step(&mut ideal).expect("step");
-            let mut s = Vec::new();
-            plant.signal_values(&mut s);
+            row.start_row();
+            plant.write_signals(&mut row);
+            let s = row.values();
             let (rate_ideal, rate_rapier) = (ideal.nu()[0], plant.sense().nu[0]);
             let needed = (t[0] - wheel_inertia * (rate_ideal - previous_ideal) / dt) / r;
             let friction_rapier = (t[0] - wheel_inertia * (rate_rapier - previous_rapier) / dt) / r;

@@ -1,16 +1,30 @@
 //! The `mobman` command line: a thin layer over the library that parses flags, maps them onto
-//! library calls and formats the results.
+//! library calls and formats the results. This file holds the flags, the errors and the
+//! dispatch; each command's body is in a file of its own.
+//!
+//! - `inspect.rs`: the typed report of `mobman inspect`;
+//! - `dynamics.rs`: `mobman dynamics`;
+//! - `step.rs`: `mobman step` (open loop, the energy balance or any plant);
+//! - `run.rs`: `mobman run` (one plant or several, compared) and the end of every run command;
+//! - `sweep.rs`: `mobman sweep` and its `merge` and `slurm` subcommands.
 
-use crate::compare::{cases_table, run_cases, Case, StudyError};
+mod dynamics;
+mod inspect;
+mod run;
+mod step;
+mod sweep;
+
+pub use dynamics::dynamics;
+pub use inspect::InspectReport;
+pub use step::step;
+
+use crate::compare::StudyError;
 use crate::description::roles::Named;
-use crate::description::{Description, RoleOverrides, RoleSource};
-use crate::model::{bias, center_of_mass, crba, gravity, Data, Model};
-use crate::nonholonomic::{checked_reduced_rates, constraint_basis, reduced_dynamics, ReducedData};
+use crate::description::{Description, RoleOverrides};
+use crate::model::Model;
 use crate::plant::PlantKind;
-use crate::simulation::{Scenario, Summary};
+use crate::simulation::Scenario;
 use clap::{Args, Parser, Subcommand};
-use nalgebra::{DMatrix, DVector};
-use serde_json::{json, Value};
 use std::path::PathBuf;
 
 /// mobman: co-simulation of wheeled mobile manipulators.
@@ -130,31 +144,9 @@ pub enum Command {
         roles: RoleArgs,
     },
     /// Run a grid of variations of a scenario in parallel: one row per run in sweep.csv and a
-    /// figure of the chosen metric. `mobman sweep merge DIR... --out DIR` joins shards.
-    Sweep {
-        /// The sweep file (TOML); or `merge` followed by the shard folders to join.
-        #[arg(required = true, num_args = 1..)]
-        sweep: Vec<PathBuf>,
-        /// Output folder.
-        #[arg(long, default_value = "out/sweep")]
-        out: PathBuf,
-        /// Worker threads (0: one per core).
-        #[arg(long, default_value_t = 0)]
-        threads: usize,
-        /// Keep the finished rows of an interrupted sweep in --out and run only the others.
-        #[arg(long)]
-        resume: bool,
-        /// Run only the K-th of N disjoint slices of the grid (K from 0), for a cluster.
-        #[arg(long)]
-        shard: Option<crate::sweep::Shard>,
-        /// Write a Slurm job array (one shard a task) and a dependent merge job into
-        /// --out/slurm instead of running.
-        #[arg(long)]
-        slurm: bool,
-        /// Number of shards of --slurm.
-        #[arg(long, default_value_t = 4)]
-        shards: usize,
-    },
+    /// figure of the chosen metric. `mobman sweep merge DIR... --out DIR` joins shards;
+    /// `mobman sweep slurm SWEEP --shards N` writes Slurm job scripts.
+    Sweep(SweepArgs),
     /// Write an animated GIF of a run (or of the plants of a multi-plant run, overlaid): a top
     /// and a side view of the robot, the paths, the wheels' slip.
     Animate {
@@ -205,6 +197,62 @@ pub enum Command {
         /// Roles named on the command line.
         #[command(flatten)]
         roles: RoleArgs,
+    },
+}
+
+/// `mobman sweep`: run a sweep file, or one of its subcommands.
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepArgs {
+    /// Join shards, or write Slurm job scripts, instead of running.
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
+    /// The sweep file (TOML).
+    #[arg(required = true)]
+    pub sweep: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out/sweep")]
+    pub out: PathBuf,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// Keep the finished rows of an interrupted sweep in --out and run only the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only the K-th of N disjoint slices of the grid (K from 0), for a cluster.
+    #[arg(long)]
+    pub shard: Option<crate::sweep::Shard>,
+    /// Write the Slurm job scripts instead of running (as `mobman sweep slurm`).
+    #[arg(long)]
+    pub slurm: bool,
+    /// Number of shards of --slurm.
+    #[arg(long, default_value_t = 4)]
+    pub shards: usize,
+}
+
+/// The subcommands of `mobman sweep`.
+#[derive(Subcommand, Debug)]
+pub enum SweepAction {
+    /// Join the shard folders of one `--shard K/N` split (each written by `mobman sweep
+    /// --shard K/N`) into the sweep.csv and figure of the whole sweep.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true, num_args = 1..)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+    /// Write a Slurm job array (one shard a task) and a dependent merge job into --out/slurm.
+    Slurm {
+        /// The sweep file (TOML).
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+        /// Number of shards.
+        #[arg(long, default_value_t = 4)]
+        shards: usize,
     },
 }
 
@@ -363,7 +411,6 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
         )))
     }
 }
-
 /// Runs a parsed command line, returning what to print on standard output. Ctrl-C, SIGTERM
 /// and SIGHUP stop a run or a sweep cleanly: what it has written is kept.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
@@ -380,11 +427,11 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         }
         Command::Inspect { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
-            let report = inspect(&description);
+            let report = InspectReport::of(&description);
             Ok(if *json {
                 serde_json::to_string_pretty(&report).unwrap_or_default()
             } else {
-                inspect_text(&report)
+                report.text()
             })
         }
         Command::Dynamics {
@@ -410,7 +457,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             roles,
         } => {
             let scenario = Scenario::load_with(scenario, &roles.overrides())?;
-            let result = run_scenario(&scenario, plant, out, !*no_plots);
+            let result = run::run_scenario(&scenario, plant, out, !*no_plots);
             let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
             if *animate && wrote_outputs {
                 let gif = out.join("animation.gif");
@@ -474,17 +521,9 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 "  wrote the replay's log.csv, signals.json and summary.json into {}\n",
                 out.display()
             );
-            finish(&outcome.summary, text, &out)
+            run::finish(&outcome.summary, text, &out)
         }
-        Command::Sweep {
-            sweep,
-            out,
-            threads,
-            resume,
-            shard,
-            slurm,
-            shards,
-        } => sweep_command(sweep, out, *threads, *resume, *shard, *slurm, *shards),
+        Command::Sweep(args) => sweep::sweep_command(args),
         Command::Animate { dir, out, fps } => {
             let out = out.clone().unwrap_or_else(|| dir.join("animation.gif"));
             let frames = crate::plot::animate(dir, &out, *fps).map_err(CliError::Output)?;
@@ -514,7 +553,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
             if let Some(kind) = plant {
-                return step_on_plant(
+                return step::step_on_plant(
                     &description,
                     &model,
                     *kind,
@@ -533,564 +572,5 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 *every,
             )
         }
-    }
-}
-
-fn names(d: &Description, joints: &[usize]) -> Vec<String> {
-    joints.iter().map(|&j| d.joints[j].name.clone()).collect()
-}
-
-fn source(s: &RoleSource) -> String {
-    s.to_string()
-}
-
-/// The facts `mobman inspect` prints, as JSON.
-pub fn inspect(d: &Description) -> Value {
-    let model = Model::new(d);
-    let mut data = Data::new(&model);
-    let r = &d.roles;
-    let com = center_of_mass(&model, &mut data, &model.neutral());
-    let mimic: Vec<Value> = d
-        .joints
-        .iter()
-        .filter_map(|j| {
-            j.mimic.as_ref().map(|m| {
-                json!({"joint": j.name, "follows": m.joint, "multiplier": m.multiplier, "offset": m.offset})
-            })
-        })
-        .collect();
-    json!({
-        "robot": d.robot_name,
-        "file": d.source,
-        "root_link": d.links[d.root].name,
-        "right_wheel": {"joint": d.joints[r.right_wheel.joint].name, "source": source(&r.right_wheel_source)},
-        "left_wheel": {"joint": d.joints[r.left_wheel.joint].name, "source": source(&r.left_wheel_source)},
-        "wheel_radius": {"value": r.right_wheel.radius, "left": r.left_wheel.radius, "source": source(&r.radius_source)},
-        "axle_width": 2.0 * model.half_axle_width(),
-        "base_height": if model.base_height.abs() < 1e-12 { 0.0 } else { model.base_height },
-        "casters": {"links": r.casters.iter().map(|&l| d.links[l].name.clone()).collect::<Vec<_>>(), "source": source(&r.casters_source)},
-        "locked_joints": names(d, &r.locked_joints),
-        "arm": names(d, &r.arm),
-        "end_effector": {"link": r.end_effector.map(|l| d.links[l].name.clone()), "source": source(&r.end_effector_source)},
-        "other_joints": names(d, &r.other_joints),
-        "mimic": mimic,
-        "coordinates": model.coordinate_names,
-        "reduced_coordinates": model.reduced_names,
-        "dofs": {"coordinates": model.nv(), "reduced": model.nu()},
-        "total_mass": model.total_mass(),
-        "center_of_mass": [com.x, com.y, com.z],
-        "notes": d.notes,
-    })
-}
-
-fn inspect_text(v: &Value) -> String {
-    let s = |v: &Value| match v {
-        Value::String(s) => s.clone(),
-        Value::Null => "-".to_string(),
-        Value::Array(a) if a.is_empty() => "-".to_string(),
-        Value::Array(a) => a
-            .iter()
-            .map(|x| x.as_str().map_or(x.to_string(), str::to_string))
-            .collect::<Vec<_>>()
-            .join(", "),
-        other => other.to_string(),
-    };
-    let f = |v: &Value| v.as_f64().unwrap_or(f64::NAN);
-    let mimic: Vec<String> = v["mimic"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .map(|m| {
-                    format!(
-                        "{} = {}·{} + {}",
-                        s(&m["joint"]),
-                        m["multiplier"],
-                        s(&m["follows"]),
-                        m["offset"]
-                    )
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    let com = &v["center_of_mass"];
-    let mut out = String::new();
-    out += &format!("robot {} ({})\n", s(&v["robot"]), s(&v["file"]));
-    out += &format!("  root link       {}\n", s(&v["root_link"]));
-    out += &format!(
-        "  right wheel     {}  ({})\n",
-        s(&v["right_wheel"]["joint"]),
-        s(&v["right_wheel"]["source"])
-    );
-    out += &format!(
-        "  left wheel      {}  ({})\n",
-        s(&v["left_wheel"]["joint"]),
-        s(&v["left_wheel"]["source"])
-    );
-    out += &format!(
-        "  wheel radius    {:.4} m  ({})\n",
-        f(&v["wheel_radius"]["value"]),
-        s(&v["wheel_radius"]["source"])
-    );
-    out += &format!(
-        "  axle width      {:.4} m  (d1 = {:.4} m)\n",
-        f(&v["axle_width"]),
-        0.5 * f(&v["axle_width"])
-    );
-    out += &format!(
-        "  base height     {:.4} m  (root link frame above the ground)\n",
-        f(&v["base_height"])
-    );
-    out += &format!(
-        "  casters         {}  ({})\n",
-        s(&v["casters"]["links"]),
-        s(&v["casters"]["source"])
-    );
-    out += &format!("  locked joints   {}\n", s(&v["locked_joints"]));
-    out += &format!("  arm             {}\n", s(&v["arm"]));
-    out += &format!(
-        "  end effector    {}  ({})\n",
-        s(&v["end_effector"]["link"]),
-        s(&v["end_effector"]["source"])
-    );
-    out += &format!("  other joints    {}\n", s(&v["other_joints"]));
-    out += &format!(
-        "  mimic           {}\n",
-        if mimic.is_empty() {
-            "-".to_string()
-        } else {
-            mimic.join("; ")
-        }
-    );
-    out += &format!(
-        "  coordinates     {} : {}\n",
-        v["dofs"]["coordinates"],
-        s(&v["coordinates"])
-    );
-    out += &format!(
-        "  reduced (ν)     {} : {}\n",
-        v["dofs"]["reduced"],
-        s(&v["reduced_coordinates"])
-    );
-    out += &format!("  total mass      {:.4} kg\n", f(&v["total_mass"]));
-    out += &format!(
-        "  centre of mass  ({:.4}, {:.4}, {:.4}) m  (zero configuration, world frame, root above the origin)\n",
-        f(&com[0]),
-        f(&com[1]),
-        f(&com[2])
-    );
-    if let Some(notes) = v["notes"].as_array().filter(|n| !n.is_empty()) {
-        out += "notes (what loading decided, repaired or could not use)\n";
-        for n in notes {
-            out += &format!("  - {}\n", s(n));
-        }
-    }
-    out
-}
-
-fn rows(m: &DMatrix<f64>) -> Value {
-    Value::Array(
-        (0..m.nrows())
-            .map(|i| json!((0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()))
-            .collect(),
-    )
-}
-
-fn vector(v: &DVector<f64>) -> Value {
-    json!(v.iter().copied().collect::<Vec<_>>())
-}
-
-fn sized(what: &str, values: &[f64], names: &[String]) -> Result<DVector<f64>, CliError> {
-    if values.len() != names.len() {
-        return Err(CliError::Argument(format!(
-            "--{what} has {} values, the model needs {}: {}",
-            values.len(),
-            names.len(),
-            names.join(", ")
-        )));
-    }
-    if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(CliError::Argument(format!(
-            "--{what}: {} = {x} is not finite",
-            names[i]
-        )));
-    }
-    Ok(DVector::from_column_slice(values))
-}
-
-/// `mobman dynamics`: the JSON object of the dynamics at one state.
-pub fn dynamics(
-    model: &Model,
-    q: Option<&[f64]>,
-    v: Option<&[f64]>,
-    nu: Option<&[f64]>,
-) -> Result<Value, CliError> {
-    let q = match q {
-        Some(q) => sized("q", q, &model.coordinate_names)?,
-        None => model.neutral(),
-    };
-    let s = constraint_basis(model, &q);
-    let (v, nu) = match (v, nu) {
-        (Some(v), _) => {
-            let v = sized("v", v, &model.coordinate_names)?;
-            let nu = checked_reduced_rates(model, &q, &v)?;
-            (v, nu)
-        }
-        (None, Some(nu)) => {
-            let nu = sized("nu", nu, &model.reduced_names)?;
-            (&s * &nu, nu)
-        }
-        (None, None) => (DVector::zeros(model.nv()), DVector::zeros(model.nu())),
-    };
-    let mut data = Data::new(model);
-    let mut reduced = ReducedData::new(model);
-    let m = crba(model, &mut data, &q).clone();
-    let h = bias(model, &mut data, &q, &v).clone();
-    let g = gravity(model, &mut data, &q).clone();
-    reduced_dynamics(model, &mut data, &mut reduced, &q, &nu);
-    Ok(json!({
-        "coordinates": model.coordinate_names,
-        "q": vector(&q),
-        "v": vector(&v),
-        "mass_matrix": rows(&m),
-        "bias": vector(&h),
-        "gravity": vector(&g),
-        "constraint_basis": rows(&s),
-        "reduced_coordinates": model.reduced_names,
-        "nu": vector(&nu),
-        "reduced_mass_matrix": rows(&reduced.mass_matrix),
-        "reduced_bias": vector(&reduced.bias),
-        "gravity_acceleration": -model.gravity.z,
-    }))
-}
-
-/// `mobman step`: integrate with constant torques and print a table and the energy balance.
-pub fn step(
-    model: &Model,
-    torques: Option<&[f64]>,
-    nu: Option<&[f64]>,
-    duration: f64,
-    dt: f64,
-    every: f64,
-) -> Result<String, CliError> {
-    let (torques, nu) = step_inputs(model, torques, nu, duration, dt, every)?;
-    let rows =
-        crate::simulation::open_loop::energy_balance(model, &torques, &nu, duration, dt, every)?;
-    let mut out = format!(
-        "{} on the analytic (no-slip) plant, dt = {dt} s, torques ({}) = ({})\n",
-        model.name,
-        model.reduced_names.join(", "),
-        torques
-            .iter()
-            .map(|t| format!("{t}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    out += &format!(
-        "{:>8} {:>10} {:>10} {:>10} {:>12} {:>12}\n",
-        "t [s]", "x [m]", "y [m]", "yaw [deg]", "energy [J]", "work [J]"
-    );
-    for r in &rows {
-        out += &format!(
-            "{:>8.3} {:>10.5} {:>10.5} {:>10.4} {:>12.6} {:>12.6}\n",
-            r.time,
-            r.x,
-            r.y,
-            r.yaw.to_degrees(),
-            r.energy_change,
-            r.work
-        );
-    }
-    if let Some(last) = rows.last() {
-        out += &format!(
-            "energy change {:.9} J, work of the torques {:.9} J, difference {:.3e} J\n",
-            last.energy_change,
-            last.work,
-            (last.energy_change - last.work).abs()
-        );
-    }
-    Ok(out)
-}
-
-/// The checked inputs of `mobman step`: positive times with a step no longer than the run, and
-/// the torques and initial rates (zero when not given), one per reduced coordinate.
-fn step_inputs(
-    model: &Model,
-    torques: Option<&[f64]>,
-    nu: Option<&[f64]>,
-    duration: f64,
-    dt: f64,
-    every: f64,
-) -> Result<(DVector<f64>, DVector<f64>), CliError> {
-    for (flag, value) in [("duration", duration), ("dt", dt), ("every", every)] {
-        if !(value > 0.0 && value.is_finite()) {
-            return Err(CliError::Argument(format!(
-                "--{flag} {value}: give a positive time in seconds"
-            )));
-        }
-    }
-    if dt > duration {
-        return Err(CliError::Argument(format!(
-            "--dt {dt} is longer than --duration {duration}: the run would have no step; give a \
-             step of at most the duration"
-        )));
-    }
-    let values = |flag: &str, given: Option<&[f64]>| match given {
-        Some(v) => sized(flag, v, &model.reduced_names),
-        None => Ok(DVector::zeros(model.nu())),
-    };
-    Ok((values("torques", torques)?, values("nu", nu)?))
-}
-
-/// `mobman step --plant`: constant torques on any plant, open loop, from rest at the zero
-/// configuration (or with reduced rates `nu`), with the outputs of a run in `out`.
-fn step_on_plant(
-    description: &Description,
-    model: &Model,
-    kind: PlantKind,
-    torques: Option<&[f64]>,
-    nu: Option<&[f64]>,
-    (duration, dt): (f64, f64),
-    out: Option<&std::path::Path>,
-) -> Result<String, CliError> {
-    let (torques, nu) = step_inputs(model, torques, nu, duration, dt, dt)?;
-    let q0 = model.neutral();
-    let setup = crate::plant::PlantSetup::new(description, model, &q0, &nu, dt);
-    let mut plant =
-        crate::plant::build_plant(kind, &setup, &crate::plant::PlantSettings::default())?;
-    // The torques held from t = 0: a one-row history replayed.
-    let mut history = crate::log::Log {
-        columns: vec!["t".to_string()],
-        rows: vec![vec![0.0]],
-    };
-    for (name, tau) in model.reduced_names.iter().zip(torques.iter()) {
-        history.columns.push(format!("tau_{name}"));
-        history.rows[0].push(*tau);
-    }
-    let mut controller =
-        crate::controller::Replay::from_log(&history, &model.reduced_names, "--torques")
-            .map_err(CliError::Argument)?;
-    let mut config = crate::simulation::RunConfig::new("step", model, duration);
-    config.plant_label = crate::plant::PlantSettings::default().label(kind);
-    config.progress = true;
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Output(format!("{}: {e}", dir.display())))?;
-        config.stream = Some(dir.join("log.csv"));
-    }
-    let outcome = crate::simulation::run(
-        plant.as_mut(),
-        &mut controller,
-        &crate::trajectory::Trajectory::default(),
-        &config,
-    );
-    let q = plant.sense().q;
-    let mut text = outcome.summary.text();
-    text += &format!(
-        "  platform at x = {:.5} m, y = {:.5} m, yaw = {:.4}° after {:.3} s\n",
-        q[0],
-        q[1],
-        q[2].to_degrees(),
-        plant.time()
-    );
-    if let Some(dir) = out {
-        crate::simulation::write_outputs(&outcome, dir).map_err(CliError::Output)?;
-        let record = crate::simulation::RunRecord::of(&outcome, dir)
-            .map_err(|e| CliError::Output(e.to_string()))?;
-        let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
-        text += &format!(
-            "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
-            files.len(),
-            dir.display()
-        );
-    }
-    finish(
-        &outcome.summary,
-        text,
-        out.unwrap_or(std::path::Path::new(".")),
-    )
-}
-
-/// `mobman run`: one plant into `out`, or several into `out/<plant>`, each compared with the
-/// first (into `out` for two plants, `out/<first>_vs_<other>` for more).
-fn run_scenario(
-    scenario: &Scenario,
-    plants: &[PlantKind],
-    out: &std::path::Path,
-    plots: bool,
-) -> Result<String, CliError> {
-    let mut plants = plants.to_vec();
-    plants.dedup();
-    if let [plant] = plants.as_slice() {
-        let outcome = scenario.run_into(*plant, true, out)?;
-        crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
-        let mut text = outcome.summary.text();
-        if plots {
-            let record = crate::simulation::RunRecord::of(&outcome, out)
-                .map_err(|e| CliError::Output(e.to_string()))?;
-            let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
-            text += &format!(
-                "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
-                files.len(),
-                out.display()
-            );
-        } else {
-            text += &format!(
-                "  wrote log.csv, signals.json and summary.json into {}\n",
-                out.display()
-            );
-        }
-        return finish(&outcome.summary, text, out);
-    }
-    let first = plants.first().copied().unwrap_or(PlantKind::Analytic);
-    let cases: Vec<Case> = plants
-        .iter()
-        .map(|&p| Case {
-            label: scenario.config.plant_settings().label(p),
-            scenario,
-            plant: p,
-            dir: out.join(p.name()),
-            comparison_dir: if plants.len() == 2 {
-                out.to_path_buf()
-            } else {
-                out.join(format!("{first}_vs_{p}"))
-            },
-        })
-        .collect();
-    let results = run_cases(&cases, plots, true)?;
-    let mut text = String::new();
-    for r in &results {
-        text += &r.outcome.summary.text();
-    }
-    for (r, case) in results.iter().zip(&cases) {
-        if let Some(c) = &r.comparison {
-            text += &c.text();
-            text += &format!(
-                "  wrote the comparison (comparison.json and overlay figures) into {}\n",
-                case.comparison_dir.display()
-            );
-        }
-    }
-    text += "\n";
-    text += &cases_table(&results);
-    let failures: Vec<&crate::simulation::RunFailure> = results
-        .iter()
-        .filter_map(|r| r.outcome.summary.failure.as_ref())
-        .collect();
-    if failures.is_empty() {
-        return Ok(text);
-    }
-    let reasons: Vec<String> = results
-        .iter()
-        .filter_map(|r| {
-            let s = &r.outcome.summary;
-            s.failure.as_ref().map(|f| format!("{}: {f}", s.plant))
-        })
-        .collect();
-    Err(CliError::RunFailed {
-        summary: text,
-        reason: reasons.join("; "),
-        interrupted: failures.iter().any(|f| f.is_interruption()),
-        dir: out.display().to_string(),
-    })
-}
-
-/// `mobman sweep`: run (all or one shard), merge shards, or write Slurm scripts.
-fn sweep_command(
-    paths: &[PathBuf],
-    out: &std::path::Path,
-    threads: usize,
-    resume: bool,
-    shard: Option<crate::sweep::Shard>,
-    slurm: bool,
-    shards: usize,
-) -> Result<String, CliError> {
-    let output = CliError::Sweep;
-    if paths.first().is_some_and(|p| p.as_os_str() == "merge") {
-        let rows = crate::sweep::merge(&paths[1..], out).map_err(output)?;
-        return Ok(sweep_text(&rows, out));
-    }
-    let [file] = paths else {
-        return Err(CliError::Argument(
-            "give one sweep file, or `merge` and the shard folders".to_string(),
-        ));
-    };
-    let loaded = crate::sweep::Sweep::load(file).map_err(output)?;
-    if slurm {
-        if shards == 0 {
-            return Err(CliError::Argument(
-                "--shards 0: give at least one shard".into(),
-            ));
-        }
-        let mobman = std::env::current_exe().map_err(|e| CliError::Output(e.to_string()))?;
-        let dir = crate::sweep::slurm_scripts(file, out, shards, &mobman).map_err(output)?;
-        return Ok(format!(
-            "wrote array.sh ({shards} tasks, one shard each), merge.sh and submit.sh into {}; \
-             submit with `bash {}/submit.sh`",
-            dir.display(),
-            dir.display()
-        ));
-    }
-    let rows =
-        crate::sweep::run_sweep_with(&loaded, out, threads, true, resume, shard).map_err(output)?;
-    Ok(sweep_text(&rows, out))
-}
-
-/// The rows of a sweep as a short table.
-fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
-    let mut text = format!(
-        "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10} {:>12} {:>12} {:>10}\n",
-        "run",
-        "plant",
-        "μ",
-        "speed",
-        "payload",
-        "platform",
-        "rms [mm]",
-        "settle [s]",
-        "platform [mm]",
-        "slip [m/s]"
-    );
-    let mm = |x: Option<f64>| x.map_or(f64::NAN, |x| x * 1e3);
-    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
-    for r in rows {
-        let v = &r.variation;
-        let m = &r.metrics;
-        text += &format!(
-            "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10.3} {:>12.3} {:>12.3} {:>10.2e}\n",
-            v.index,
-            v.plant.name(),
-            v.mu.map_or("-".to_string(), |x| x.to_string()),
-            v.speed,
-            v.payload,
-            v.platform.map_or("-", |p| p.name()),
-            mm(m.rms_error),
-            nan(m.convergence_time_10mm),
-            mm(m.platform_tracking_rms),
-            nan(m.slip_rms)
-        );
-        if let Some(f) = &r.failure {
-            text += &format!("      stopped early ({}): {}\n", f.kind, f.message);
-        }
-    }
-    let failed = rows.iter().filter(|r| r.failure.is_some()).count();
-    text += &format!(
-        "{} runs ({failed} stopped early); wrote sweep.csv (and, for a whole sweep, sweep.png/svg) into {}\n",
-        rows.len(),
-        out.display()
-    );
-    text
-}
-
-/// The printed text of a run, or the error that says why it stopped early (after its outputs
-/// were written).
-fn finish(summary: &Summary, text: String, out: &std::path::Path) -> Result<String, CliError> {
-    match &summary.failure {
-        Some(failure) => Err(CliError::RunFailed {
-            summary: text,
-            reason: failure.to_string(),
-            interrupted: failure.is_interruption(),
-            dir: out.display().to_string(),
-        }),
-        None => Ok(text),
     }
 }

@@ -25,7 +25,7 @@ use super::{clearly_well_conditioned, configuration, ControlError, SINGULAR_RATI
 use crate::log::{Signal, SignalKind};
 use crate::model::regressor::{model_parameters, RegressorWork, BODY_PARAMETERS};
 use crate::model::{kinematics, Data, JointModel, Kinematics, Model, PLATFORM_BODY};
-use crate::plant::Sensed;
+use crate::sensing::Sensed;
 use crate::spatial::Placement;
 use crate::trajectory::Desired;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -248,7 +248,7 @@ pub struct ChainArm {
     gamma: DVector<f64>,
     kd: DVector<f64>,
     a0: f64,
-    sigma: f64,
+    pub(super) sigma: f64,
     posture: Option<DVector<f64>>,
     scratch: Box<ChainScratch>,
 }
@@ -640,7 +640,7 @@ impl ChainArm {
         Ok(e)
     }
 
-    /// σ and the estimated mass of every carried body.
+    /// The estimated mass of every carried body.
     pub(super) fn signals(&self, model: &Model) -> Vec<Signal> {
         self.carried
             .iter()
@@ -658,9 +658,8 @@ impl ChainArm {
             .collect()
     }
 
-    /// Values of [`ChainArm::signals`], after σ.
-    pub(super) fn signal_values(&self, out: &mut Vec<f64>) {
-        out.push(self.sigma);
-        out.extend((0..self.carried.len()).map(|i| self.estimate[BODY_PARAMETERS * i]));
+    /// Values of [`ChainArm::signals`]: the estimated mass of every carried body.
+    pub(super) fn estimated_masses(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.carried.len()).map(|i| self.estimate[BODY_PARAMETERS * i])
     }
 }

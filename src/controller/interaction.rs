@@ -28,15 +28,15 @@ use super::chain::{
 };
 use super::Factored3;
 use super::{configuration, ControlError, Controller};
-use crate::log::{Axis, Signal, SignalKind};
+use crate::log::{Axis, RowSink, SchemaBuilder, Signal, SignalId, SignalKind, SignalRange};
 use crate::model::{
     forward_kinematics, kinematics, Data, JointModel, Kinematics, Model, PLATFORM_BODY,
 };
 use crate::nonholonomic::{
     basis_derivative_times_nu_into, constraint_basis_into, velocity_from_reduced_into, ReducedData,
 };
-use crate::plant::Sensed;
 use crate::report::chapter4::{Arm, ArmParameters, Regressor};
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix2, Matrix3, Vector2, Vector3};
 use std::sync::Arc;
@@ -155,8 +155,20 @@ impl Default for InteractionGains {
     }
 }
 
+/// The handles of the interaction controller's signals.
+#[derive(Clone, Copy, Debug)]
+struct InteractionSignals {
+    set_point: SignalRange,
+    look_ahead: SignalRange,
+    arm_error: SignalRange,
+    sigma: SignalId,
+    estimates: SignalRange,
+}
+
 /// The Chapter 4 controller with its nominal model and adaptive estimate.
 pub struct Interaction {
+    /// The handles of its signals, once declared.
+    signals: Option<InteractionSignals>,
     /// Shared with the step's [`Kinematics`] borrow, so one forward-kinematics pass serves the
     /// whole control step while the law's methods take `&mut self`.
     model: Arc<Model>,
@@ -448,6 +460,7 @@ impl Interaction {
         let arm_base_ahead = (base_in_root - mid).dot(&forward);
         let look_ahead = gains.look_ahead.unwrap_or(arm_base_ahead + reach);
         Ok(Self {
+            signals: None,
             reduced: ReducedData::new(&model),
             acceleration: DVector::zeros(model.nv()),
             nu_dot: DVector::zeros(model.nu()),
@@ -758,64 +771,66 @@ impl Controller for Interaction {
         result
     }
 
-    fn signals(&self) -> Vec<Signal> {
-        let mut signals = Vec::new();
-        for axis in [Axis::X, Axis::Y] {
-            signals.push(Signal::new(
-                format!("set_point_{}", axis.name()),
-                "m",
-                SignalKind::SetPoint { axis },
-            ));
-        }
-        for axis in [Axis::X, Axis::Y] {
-            signals.push(Signal::new(
-                format!("look_ahead_{}", axis.name()),
-                "m",
-                SignalKind::SteeredPoint { axis },
-            ));
-        }
-        for axis in Axis::ALL {
-            signals.push(Signal::new(
-                format!("arm_err_{}", axis.name()),
-                "m",
-                SignalKind::ControllerError { axis },
-            ));
-        }
-        signals.push(Signal::new("sigma", "1", SignalKind::Internal));
-        match &self.arm {
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        let point = |prefix: &str, axes: &[Axis], kind: fn(Axis) -> SignalKind| {
+            axes.iter()
+                .map(|&axis| Signal::new(format!("{prefix}_{}", axis.name()), "m", kind(axis)))
+                .collect::<Vec<_>>()
+        };
+        let planar = [Axis::X, Axis::Y];
+        let set_point = schema.declare_range(point("set_point", &planar, |axis| {
+            SignalKind::SetPoint { axis }
+        }));
+        let look_ahead = schema.declare_range(point("look_ahead", &planar, |axis| {
+            SignalKind::SteeredPoint { axis }
+        }));
+        let arm_error = schema.declare_range(point("arm_err", &Axis::ALL, |axis| {
+            SignalKind::ControllerError { axis }
+        }));
+        let sigma = schema.declare("sigma", "1", SignalKind::Internal);
+        let estimates = match &self.arm {
             ArmLaw::Report(report) => {
-                for (i, &nominal) in report.nominal.iter().enumerate() {
-                    signals.push(Signal::new(
+                schema.declare_range(report.nominal.iter().enumerate().map(|(i, &nominal)| {
+                    Signal::new(
                         format!("a_hat_{}", i + 1),
                         "SI",
                         SignalKind::Estimate {
                             index: i + 1,
                             nominal,
                         },
-                    ));
-                }
+                    )
+                }))
             }
-            ArmLaw::Chain(chain) => signals.extend(chain.signals(&self.model)),
-        }
-        signals
+            ArmLaw::Chain(chain) => schema.declare_range(chain.signals(&self.model)),
+        };
+        self.signals = Some(InteractionSignals {
+            set_point,
+            look_ahead,
+            arm_error,
+            sigma,
+            estimates,
+        });
     }
 
-    fn signal_values(&self, out: &mut Vec<f64>) {
-        out.extend([
-            self.set_point.x,
-            self.set_point.y,
-            self.look_ahead_point.x,
-            self.look_ahead_point.y,
-            self.arm_error.x,
-            self.arm_error.y,
-            self.arm_error.z,
-        ]);
+    fn write_signals(&self, row: &mut RowSink) {
+        let Some(h) = &self.signals else {
+            return;
+        };
+        row.write_range(h.set_point, [self.set_point.x, self.set_point.y]);
+        row.write_range(
+            h.look_ahead,
+            [self.look_ahead_point.x, self.look_ahead_point.y],
+        );
+        row.write_range(h.arm_error, self.arm_error.iter().copied());
         match &self.arm {
             ArmLaw::Report(report) => {
-                out.push(report.sigma);
-                out.extend(report.estimate.iter());
+                row.write(h.sigma, report.sigma);
+                row.write_range(h.estimates, report.estimate.iter().copied());
             }
-            ArmLaw::Chain(chain) => chain.signal_values(out),
+            ArmLaw::Chain(chain) => {
+                row.write(h.sigma, chain.sigma);
+                row.write_range(h.estimates, chain.estimated_masses());
+            }
         }
     }
 }

@@ -12,10 +12,10 @@
 //! is the zero dynamics.
 
 use super::{configuration, ControlError, Controller, Factored3};
-use crate::log::{Axis, Signal, SignalKind};
+use crate::log::{RowSink, SchemaBuilder, SignalRange};
 use crate::model::{frame_classical_acceleration, frame_jacobian, frame_placement, Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
-use crate::plant::Sensed;
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix3, Vector3};
 
@@ -51,6 +51,7 @@ pub struct IoLinearization {
     gains: IoLinearizationGains,
     frame: usize,
     last_u: Vector3<f64>,
+    command_signals: SignalRange,
 }
 
 impl IoLinearization {
@@ -74,6 +75,7 @@ impl IoLinearization {
             gains,
             frame,
             last_u: Vector3::zeros(),
+            command_signals: SignalRange::default(),
         })
     }
 }
@@ -128,20 +130,11 @@ impl Controller for IoLinearization {
         Ok(())
     }
 
-    fn signals(&self) -> Vec<Signal> {
-        Axis::ALL
-            .iter()
-            .map(|&axis| {
-                Signal::new(
-                    format!("u_{}", axis.name()),
-                    "m/s^2",
-                    SignalKind::Command { axis },
-                )
-            })
-            .collect()
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        self.command_signals = super::declare_command(schema);
     }
 
-    fn signal_values(&self, out: &mut Vec<f64>) {
-        out.extend(self.last_u.iter());
+    fn write_signals(&self, row: &mut RowSink) {
+        row.write_range(self.command_signals, self.last_u.iter().copied());
     }
 }

@@ -34,8 +34,8 @@ pub use replay::Replay;
 pub use task_space::{TaskSpace, TaskSpaceGains, Weighting};
 pub use twist::{Twist, TwistCommand, TwistGains};
 
-use crate::log::Signal;
-use crate::plant::Sensed;
+use crate::log::{RowSink, SchemaBuilder};
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -106,18 +106,31 @@ pub trait Controller {
         self.control_into(sensed, desired, period, &mut torques)?;
         Ok(torques)
     }
-    /// The controller's own log signals, with their kinds.
-    fn signals(&self) -> Vec<Signal> {
-        Vec::new()
+    /// Declares the controller's own log signals on `schema` and keeps their handles for
+    /// [`Controller::write_signals`].
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        let _ = schema;
     }
-    /// Appends the values of [`Controller::signals`] after the last call to
-    /// [`Controller::control`] to `out`, in that order.
-    fn signal_values(&self, out: &mut Vec<f64>) {
-        let _ = out;
+    /// Writes the values of the declared signals after the last call to
+    /// [`Controller::control_into`] into `row`.
+    fn write_signals(&self, row: &mut RowSink) {
+        let _ = row;
     }
 }
 
 pub(crate) use crate::log::named_values as configuration;
+
+/// Declares the three components `u_x, u_y, u_z` of an outer-loop acceleration command.
+pub(crate) fn declare_command(schema: &mut SchemaBuilder) -> crate::log::SignalRange {
+    use crate::log::{Axis, Signal, SignalKind};
+    schema.declare_range(Axis::ALL.map(|axis| {
+        Signal::new(
+            format!("u_{}", axis.name()),
+            "m/s^2",
+            SignalKind::Command { axis },
+        )
+    }))
+}
 
 /// The end-effector frame of `model`, or the error that `controller` needs an arm.
 pub(crate) fn end_effector(

@@ -2,7 +2,7 @@
 //! each control period: the same inputs on any plant, for comparing plants without feedback.
 
 use super::{ControlError, Controller};
-use crate::plant::Sensed;
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::DVector;
 

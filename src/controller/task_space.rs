@@ -25,12 +25,12 @@
 //! 1e-9 against [`super::IoLinearization`]).
 
 use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
-use crate::log::{Axis, Signal, SignalKind};
+use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind, SignalRange};
 use crate::model::{
     frame_accelerations, frame_jacobian, frame_placement, product_by_columns, Data, Model,
 };
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
-use crate::plant::Sensed;
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::Deserialize;
@@ -98,6 +98,8 @@ pub struct TaskSpace {
     /// Whether each reduced column is a wheel.
     wheel_column: Vec<bool>,
     last_u: Vector3<f64>,
+    command_signals: SignalRange,
+    saturated_signal: Option<SignalId>,
     saturated: f64,
     scratch: TaskScratch,
 }
@@ -191,6 +193,8 @@ impl TaskSpace {
             initial_rotation: Matrix3::identity(),
             wheel_column,
             last_u: Vector3::zeros(),
+            command_signals: SignalRange::default(),
+            saturated_signal: None,
             saturated: 0.0,
             scratch: TaskScratch::new(&model, rows),
             model,
@@ -437,24 +441,16 @@ impl Controller for TaskSpace {
         result
     }
 
-    fn signals(&self) -> Vec<Signal> {
-        let mut out: Vec<Signal> = Axis::ALL
-            .iter()
-            .map(|&axis| {
-                Signal::new(
-                    format!("u_{}", axis.name()),
-                    "m/s^2",
-                    SignalKind::Command { axis },
-                )
-            })
-            .collect();
-        out.push(Signal::new("saturated_joints", "1", SignalKind::Internal));
-        out
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        self.command_signals = super::declare_command(schema);
+        self.saturated_signal = Some(schema.declare("saturated_joints", "1", SignalKind::Internal));
     }
 
-    fn signal_values(&self, out: &mut Vec<f64>) {
-        out.extend(self.last_u.iter());
-        out.push(self.saturated);
+    fn write_signals(&self, row: &mut RowSink) {
+        row.write_range(self.command_signals, self.last_u.iter().copied());
+        if let Some(id) = self.saturated_signal {
+            row.write(id, self.saturated);
+        }
     }
 }
 

@@ -9,10 +9,10 @@
 //! nominal reduced model, which include gravity compensation.
 
 use super::{configuration, ControlError, Controller};
-use crate::log::{Signal, SignalKind};
+use crate::log::{RowSink, SchemaBuilder, Signal, SignalKind, SignalRange};
 use crate::model::{Data, Model};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
-use crate::plant::Sensed;
+use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::{DVector, Matrix2, Vector2};
 use serde::Deserialize;
@@ -66,6 +66,8 @@ pub struct Twist {
     acceleration: DVector<f64>,
     command: Vector2<f64>,
     measured: Vector2<f64>,
+    /// Commanded and measured (v, ω), once declared.
+    twist_signals: SignalRange,
 }
 
 impl Twist {
@@ -105,6 +107,7 @@ impl Twist {
         }
         gains.script.sort_by(|a, b| a.t.total_cmp(&b.t));
         Ok(Self {
+            twist_signals: SignalRange::default(),
             data: Data::new(&model),
             reduced: ReducedData::new(&model),
             gains,
@@ -174,49 +177,27 @@ impl Controller for Twist {
         Ok(())
     }
 
-    fn signals(&self) -> Vec<Signal> {
-        vec![
-            Signal::new(
-                "twist_v_des",
-                "m/s",
-                SignalKind::PlatformTwist {
-                    desired: true,
-                    angular: false,
-                },
-            ),
-            Signal::new(
-                "twist_omega_des",
-                "rad/s",
-                SignalKind::PlatformTwist {
-                    desired: true,
-                    angular: true,
-                },
-            ),
-            Signal::new(
-                "twist_v",
-                "m/s",
-                SignalKind::PlatformTwist {
-                    desired: false,
-                    angular: false,
-                },
-            ),
-            Signal::new(
-                "twist_omega",
-                "rad/s",
-                SignalKind::PlatformTwist {
-                    desired: false,
-                    angular: true,
-                },
-            ),
-        ]
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        let twist = |name: &str, unit: &str, desired, angular| {
+            Signal::new(name, unit, SignalKind::PlatformTwist { desired, angular })
+        };
+        self.twist_signals = schema.declare_range([
+            twist("twist_v_des", "m/s", true, false),
+            twist("twist_omega_des", "rad/s", true, true),
+            twist("twist_v", "m/s", false, false),
+            twist("twist_omega", "rad/s", false, true),
+        ]);
     }
 
-    fn signal_values(&self, out: &mut Vec<f64>) {
-        out.extend([
-            self.command.x,
-            self.command.y,
-            self.measured.x,
-            self.measured.y,
-        ]);
+    fn write_signals(&self, row: &mut RowSink) {
+        row.write_range(
+            self.twist_signals,
+            [
+                self.command.x,
+                self.command.y,
+                self.measured.x,
+                self.measured.y,
+            ],
+        );
     }
 }

@@ -2,13 +2,16 @@
 //! [`Schema`] (what each column means: its unit and [`SignalKind`], `signals.json` on disk).
 //!
 //! Summaries, figures and comparisons find signals by their kind, never by a controller's or a
-//! plant's column name: a new controller or plant declares its signals once
-//! ([`crate::controller::Controller::signals`], [`crate::plant::Plant::signals`]) and the
-//! generic code picks them up. This module sits below plants, controllers and the simulation.
+//! plant's column name: a new controller or plant declares its signals once on a
+//! [`SchemaBuilder`] ([`crate::controller::Controller::declare_signals`],
+//! [`crate::plant::Plant::declare_signals`]), keeps their handles and writes their values through
+//! them into a [`RowSink`]; the generic code picks them up. This module sits below plants, controllers and the simulation.
 
 mod schema;
+mod sink;
 
 pub use schema::{Axis, JointRole, Schema, Signal, SignalKind, SlipDirection};
+pub use sink::{RowSink, SchemaBuilder, SignalId, SignalRange};
 
 use nalgebra::DVector;
 use std::path::Path;

@@ -207,8 +207,8 @@ enum Stage {
 }
 
 impl Plant for Analytic {
-    fn kind(&self) -> PlantKind {
-        PlantKind::Analytic
+    fn name(&self) -> &str {
+        PlantKind::Analytic.name()
     }
     fn model(&self) -> &Model {
         &self.model

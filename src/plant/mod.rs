@@ -14,12 +14,14 @@ mod rapier;
 mod registry;
 mod slip;
 
+/// What a plant's sensors report (defined below the plants, so that controllers need not import them).
+pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
 pub use rapier::{CoriolisTreatment, FrictionModel, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 
-use crate::log::Signal;
+use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind};
 use crate::model::Model;
 use nalgebra::{DVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -129,77 +131,76 @@ pub(crate) fn check_torques(
     })
 }
 
-/// The four contact signals of a wheel, in the order contact plants log them: its normal load,
-/// the slip velocity of its contact point along the heading and along the axle, and whether it
-/// slides.
-pub(crate) fn wheel_contact_signals(wheel: &str) -> [Signal; 4] {
-    use crate::log::{SignalKind, SlipDirection};
-    let w = || wheel.to_string();
-    [
-        Signal::new(
-            format!("load_{wheel}"),
-            "N",
-            SignalKind::WheelLoad { wheel: w() },
-        ),
-        Signal::new(
-            format!("slip_long_{wheel}"),
-            "m/s",
-            SignalKind::WheelSlip {
-                wheel: w(),
-                direction: SlipDirection::Longitudinal,
-            },
-        ),
-        Signal::new(
-            format!("slip_lat_{wheel}"),
-            "m/s",
-            SignalKind::WheelSlip {
-                wheel: w(),
-                direction: SlipDirection::Lateral,
-            },
-        ),
-        Signal::new(
-            format!("sliding_{wheel}"),
-            "1",
-            SignalKind::WheelSliding { wheel: w() },
-        ),
-    ]
+/// What a contact plant knows of a wheel's contact after a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactReading {
+    /// Normal load, N.
+    pub load: f64,
+    /// Slip velocity of the contact point along the heading, m/s.
+    pub slip_longitudinal: f64,
+    /// Slip velocity of the contact point along the axle, m/s.
+    pub slip_lateral: f64,
+    /// Whether the wheel slides.
+    pub sliding: bool,
 }
 
-/// What the sensors of a plant report, as on the real robot: wheel encoder and arm joint angles
-/// and rates, and the platform pose.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sensed {
-    /// Simulated time, s.
-    pub time: f64,
-    /// Generalized coordinates (platform pose `base_x, base_y, base_yaw`, then joint angles), in
-    /// the order of the plant's `coordinate_names`.
-    pub q: DVector<f64>,
-    /// Full velocities (platform world-frame x', y', yaw rate, then joint rates).
-    pub v: DVector<f64>,
-    /// Reduced rates ν (wheel and arm joint rates), in the order of `reduced_names`.
-    pub nu: DVector<f64>,
+/// The handles of a wheel's four contact signals (`load_`, `slip_long_`, `slip_lat_`,
+/// `sliding_<wheel>`), as every contact plant logs them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ContactSignals {
+    load: SignalId,
+    slip_longitudinal: SignalId,
+    slip_lateral: SignalId,
+    sliding: SignalId,
 }
 
-impl Sensed {
-    /// A zero state sized for `model`, to be filled by [`Plant::sense_into`].
-    pub fn zeros(model: &Model) -> Self {
+impl ContactSignals {
+    /// Declares the contact signals of `wheel`.
+    pub(crate) fn declare(schema: &mut SchemaBuilder, wheel: &str) -> Self {
+        use crate::log::SlipDirection;
+        let w = || wheel.to_string();
+        let slip = |direction| SignalKind::WheelSlip {
+            wheel: w(),
+            direction,
+        };
         Self {
-            time: 0.0,
-            q: DVector::zeros(model.nv()),
-            v: DVector::zeros(model.nv()),
-            nu: DVector::zeros(model.nu()),
+            load: schema.declare(
+                format!("load_{wheel}"),
+                "N",
+                SignalKind::WheelLoad { wheel: w() },
+            ),
+            slip_longitudinal: schema.declare(
+                format!("slip_long_{wheel}"),
+                "m/s",
+                slip(SlipDirection::Longitudinal),
+            ),
+            slip_lateral: schema.declare(
+                format!("slip_lat_{wheel}"),
+                "m/s",
+                slip(SlipDirection::Lateral),
+            ),
+            sliding: schema.declare(
+                format!("sliding_{wheel}"),
+                "1",
+                SignalKind::WheelSliding { wheel: w() },
+            ),
         }
+    }
+
+    /// Writes a reading.
+    pub(crate) fn write(&self, row: &mut RowSink, c: &ContactReading) {
+        row.write(self.load, c.load);
+        row.write(self.slip_longitudinal, c.slip_longitudinal);
+        row.write(self.slip_lateral, c.slip_lateral);
+        row.write(self.sliding, f64::from(u8::from(c.sliding)));
     }
 }
 
 /// A plant driven by joint torques.
 pub trait Plant {
-    /// Which plant this is.
-    fn kind(&self) -> PlantKind;
-    /// A short name for logs (`analytic`, `rapier`).
-    fn name(&self) -> &'static str {
-        self.kind().name()
-    }
+    /// A short name for logs and folders (`analytic`, `rapier`; a plant of your own names
+    /// itself).
+    fn name(&self) -> &str;
     /// The model of the robot the plant simulates (its coordinates, names and geometry).
     fn model(&self) -> &Model;
     /// Names of the generalized coordinates.
@@ -229,12 +230,13 @@ pub trait Plant {
     fn step(&mut self) -> Result<(), PlantError>;
     /// Actual end-effector position in the world (the truth, not a sensor), if there is an arm.
     fn end_effector_position(&mut self) -> Option<Vector3<f64>>;
-    /// The plant's own log signals (wheel loads and slip for a contact plant), with their kinds.
-    fn signals(&self) -> Vec<Signal> {
-        Vec::new()
+    /// Declares the plant's own log signals (wheel loads and slip for a contact plant) on
+    /// `schema` and keeps their handles for [`Plant::write_signals`].
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        let _ = schema;
     }
-    /// Appends the values of [`Plant::signals`] after the last step to `out`, in that order.
-    fn signal_values(&mut self, out: &mut Vec<f64>) {
-        let _ = out;
+    /// Writes the values of the declared signals after the last step into `row`.
+    fn write_signals(&mut self, row: &mut RowSink) {
+        let _ = row;
     }
 }

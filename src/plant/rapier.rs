@@ -34,9 +34,11 @@
 //! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
 //!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
 
-use super::{check_length, Plant, PlantError, PlantKind, PlantSetup, Sensed};
+use super::{
+    check_length, ContactReading, ContactSignals, Plant, PlantError, PlantKind, PlantSetup, Sensed,
+};
 use crate::description::{Description, Shape};
-use crate::log::{named_values, Signal};
+use crate::log::{named_values, RowSink, SchemaBuilder};
 use crate::model::{
     forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
 };
@@ -212,7 +214,9 @@ pub struct Rapier {
     step: f64,
     friction: f64,
     yaw: f64,
-    signals: Vec<f64>,
+    /// Each wheel's contact after the last step, and the handles of its signals once declared.
+    contacts: [ContactReading; 2],
+    contact_signals: Vec<ContactSignals>,
     /// The state after the last step (for the finite check and the wheel signals), and the
     /// coordinates at its start: the configuration at which Rapier built that step's contacts.
     state_q: DVector<f64>,
@@ -347,7 +351,8 @@ impl Rapier {
             step,
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
-            signals: vec![0.0; 8],
+            contacts: [ContactReading::default(); 2],
+            contact_signals: Vec::new(),
             state_q: DVector::zeros(model.nv()),
             state_v: DVector::zeros(model.nv()),
             step_start_q: DVector::zeros(model.nv()),
@@ -711,8 +716,8 @@ impl Rapier {
                 total += pair.total_impulse().z.abs() / self.step;
             }
         }
-        let wheel = |k: usize| self.signals.get(4 * k).copied().unwrap_or(0.0);
-        (wheel(0), wheel(1), total - wheel(0) - wheel(1))
+        let [right, left] = self.contacts.map(|c| c.load);
+        (right, left, total - right - left)
     }
 
     /// Height of the platform's root frame above the ground, m.
@@ -823,7 +828,6 @@ impl Rapier {
     /// sideways velocity of `dt` times the centripetal acceleration, 1e-5 m/s on Ch. 4 Sim. III,
     /// from the turn during the step, not from sliding.)
     fn wheel_signals(&mut self, q: &DVector<f64>, v: &DVector<f64>) {
-        self.signals.clear();
         let (s, c) = q[PLATFORM_BODY].sin_cos();
         let axle_root = self.model.axle_direction;
         let axle = Vector3::new(
@@ -870,19 +874,19 @@ impl Rapier {
             let saturated = load > 0.0 && tangential >= 0.999 * self.friction * load;
             let sliding =
                 slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
-            self.signals.extend([
+            self.contacts[k] = ContactReading {
                 load,
-                v_contact.dot(&forward),
-                v_contact.dot(&axle),
-                f64::from(u8::from(sliding)),
-            ]);
+                slip_longitudinal: v_contact.dot(&forward),
+                slip_lateral: v_contact.dot(&axle),
+                sliding,
+            };
         }
     }
 }
 
 impl Plant for Rapier {
-    fn kind(&self) -> PlantKind {
-        PlantKind::Rapier
+    fn name(&self) -> &str {
+        PlantKind::Rapier.name()
     }
     fn model(&self) -> &Model {
         &self.model
@@ -943,14 +947,17 @@ impl Plant for Rapier {
         let local = to_iso(&f.placement);
         Some((pose * local).translation.vector)
     }
-    fn signals(&self) -> Vec<Signal> {
-        self.model
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        self.contact_signals = self
+            .model
             .wheels
             .iter()
-            .flat_map(|w| super::wheel_contact_signals(&w.name))
-            .collect()
+            .map(|w| ContactSignals::declare(schema, &w.name))
+            .collect();
     }
-    fn signal_values(&mut self, out: &mut Vec<f64>) {
-        out.extend_from_slice(&self.signals);
+    fn write_signals(&mut self, row: &mut RowSink) {
+        for (handles, contact) in self.contact_signals.iter().zip(&self.contacts) {
+            handles.write(row, contact);
+        }
     }
 }

@@ -40,8 +40,8 @@
 //! would pull is reported in the `load_*` signal as negative: the robot would tip.
 //! Casters are frictionless.
 
-use super::{check_length, Plant, PlantError, PlantKind, Sensed};
-use crate::log::{named_values, Signal, SignalKind, SlipDirection};
+use super::{check_length, ContactReading, ContactSignals, Plant, PlantError, PlantKind, Sensed};
+use crate::log::{named_values, RowSink, SchemaBuilder, SignalId, SignalKind, SlipDirection};
 use crate::model::{
     forward_kinematics, kinematics, kinetic_energy, potential_energy, product_by_columns, rnea,
     Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
@@ -160,8 +160,72 @@ pub struct TyreState {
     power: f64,
 }
 
+/// The handles of a tyre's signals: the contact signals of every contact plant, then its slip
+/// ratio and angle and its force components.
+#[derive(Clone, Copy, Debug)]
+struct TyreSignals {
+    contact: ContactSignals,
+    slip_ratio: SignalId,
+    slip_angle: SignalId,
+    force_longitudinal: SignalId,
+    force_lateral: SignalId,
+}
+
+impl TyreSignals {
+    fn declare(schema: &mut SchemaBuilder, wheel: &str) -> Self {
+        let w = || wheel.to_string();
+        Self {
+            contact: ContactSignals::declare(schema, wheel),
+            slip_ratio: schema.declare(
+                format!("slip_ratio_{wheel}"),
+                "1",
+                SignalKind::WheelSlipRatio { wheel: w() },
+            ),
+            slip_angle: schema.declare(
+                format!("slip_angle_{wheel}"),
+                "rad",
+                SignalKind::WheelSlipAngle { wheel: w() },
+            ),
+            force_longitudinal: schema.declare(
+                format!("force_long_{wheel}"),
+                "N",
+                SignalKind::TyreForce {
+                    wheel: w(),
+                    direction: SlipDirection::Longitudinal,
+                },
+            ),
+            force_lateral: schema.declare(
+                format!("force_lat_{wheel}"),
+                "N",
+                SignalKind::TyreForce {
+                    wheel: w(),
+                    direction: SlipDirection::Lateral,
+                },
+            ),
+        }
+    }
+
+    fn write(&self, row: &mut RowSink, t: &TyreState) {
+        self.contact.write(
+            row,
+            &ContactReading {
+                load: t.load,
+                slip_longitudinal: t.slip_velocity[0],
+                slip_lateral: t.slip_velocity[1],
+                sliding: t.sliding,
+            },
+        );
+        row.write(self.slip_ratio, t.slip_ratio);
+        row.write(self.slip_angle, t.slip_angle);
+        row.write(self.force_longitudinal, t.force[0]);
+        row.write(self.force_lateral, t.force[1]);
+    }
+}
+
 /// The slip plant.
 pub struct Slip {
+    /// The handles of each tyre's signals, once declared.
+    tyre_signals: Vec<TyreSignals>,
     model: Model,
     data: Data,
     settings: SlipSettings,
@@ -356,6 +420,7 @@ impl Slip {
             loads: Vec::with_capacity(supports),
         };
         let plant = Self {
+            tyre_signals: Vec::new(),
             last_acceleration: DVector::zeros(model.nv()),
             torques: DVector::zeros(model.nu()),
             state,
@@ -762,8 +827,8 @@ impl Slip {
 }
 
 impl Plant for Slip {
-    fn kind(&self) -> PlantKind {
-        PlantKind::Slip
+    fn name(&self) -> &str {
+        PlantKind::Slip.name()
     }
     fn model(&self) -> &Model {
         &self.model
@@ -796,59 +861,18 @@ impl Plant for Slip {
                 .translation,
         )
     }
-    fn signals(&self) -> Vec<Signal> {
-        let mut signals = Vec::new();
-        for w in &self.model.wheels {
-            let wheel = w.name.clone();
-            signals.extend(super::wheel_contact_signals(&wheel));
-            signals.extend([
-                Signal::new(
-                    format!("slip_ratio_{wheel}"),
-                    "1",
-                    SignalKind::WheelSlipRatio {
-                        wheel: wheel.clone(),
-                    },
-                ),
-                Signal::new(
-                    format!("slip_angle_{wheel}"),
-                    "rad",
-                    SignalKind::WheelSlipAngle {
-                        wheel: wheel.clone(),
-                    },
-                ),
-                Signal::new(
-                    format!("force_long_{wheel}"),
-                    "N",
-                    SignalKind::TyreForce {
-                        wheel: wheel.clone(),
-                        direction: SlipDirection::Longitudinal,
-                    },
-                ),
-                Signal::new(
-                    format!("force_lat_{wheel}"),
-                    "N",
-                    SignalKind::TyreForce {
-                        wheel,
-                        direction: SlipDirection::Lateral,
-                    },
-                ),
-            ]);
-        }
-        signals
+    fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
+        self.tyre_signals = self
+            .model
+            .wheels
+            .iter()
+            .map(|w| TyreSignals::declare(schema, &w.name))
+            .collect();
     }
-    fn signal_values(&mut self, out: &mut Vec<f64>) {
+    fn write_signals(&mut self, row: &mut RowSink) {
         self.current_tyres();
-        for t in &self.work.tyres {
-            out.extend([
-                t.load,
-                t.slip_velocity[0],
-                t.slip_velocity[1],
-                f64::from(u8::from(t.sliding)),
-                t.slip_ratio,
-                t.slip_angle,
-                t.force[0],
-                t.force[1],
-            ]);
+        for (handles, tyre) in self.tyre_signals.iter().zip(&self.work.tyres) {
+            handles.write(row, tyre);
         }
     }
 }

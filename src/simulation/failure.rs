@@ -101,14 +101,14 @@ pub enum RunFailure {
         t: f64,
     },
     /// The log could not be written.
-    #[error("{path}: {message}")]
+    #[error("{path}: {error}")]
     Io {
         /// Simulated time, s.
         t: f64,
         /// The file.
         path: String,
-        /// The system's message.
-        message: String,
+        /// The system's message (not `message`, which `summary.json` gives every failure).
+        error: String,
     },
 }
 
@@ -315,7 +315,7 @@ mod tests {
             RunFailure::Io {
                 t: 0.0,
                 path: "/dev/full".into(),
-                message: "No space left on device".into(),
+                error: "No space left on device".into(),
             },
         ]
     }

@@ -8,7 +8,10 @@
 use super::failure::RunFailure;
 use super::summary::{RunInfo, Summary};
 use crate::controller::Controller;
-use crate::log::{named_values, Axis, JointRole, Log, Schema, Signal, SignalKind};
+use crate::log::{
+    named_values, Axis, JointRole, Log, RowSink, Schema, SchemaBuilder, Signal, SignalId,
+    SignalKind, SignalRange,
+};
 use crate::model::{JointModel, Model, FIRST_JOINT, STANDARD_GRAVITY};
 use crate::plant::{Plant, Sensed};
 use crate::trajectory::Trajectory;
@@ -174,65 +177,89 @@ pub struct RunOutcome {
     pub summary: Summary,
 }
 
-/// The schema of a run's log: time, coordinates, rates, torques, end effector (actual,
-/// desired, error), then the controller's and the plant's own signals.
-fn run_schema(plant: &dyn Plant, controller: &dyn Controller, roles: &[JointRole]) -> Schema {
-    let coordinates = plant.coordinate_names();
-    let role_of = |name: &str| {
-        coordinates
-            .iter()
-            .position(|c| c == name)
-            .and_then(|i| roles.get(i).copied())
-            .unwrap_or(JointRole::Other)
-    };
-    let unit = |role: JointRole| {
-        if role == JointRole::Base {
-            "m or rad"
-        } else {
-            "rad or m"
-        }
-    };
-    let mut signals = vec![Signal::new("t", "s", SignalKind::Time)];
-    for c in coordinates {
-        let role = role_of(c);
-        signals.push(Signal::new(
-            c.clone(),
-            unit(role),
-            SignalKind::Coordinate { role },
-        ));
+/// The handles of the loop's own signals: time, coordinates, rates, torques, end effector
+/// (actual, desired, error).
+struct LoopSignals {
+    time: SignalId,
+    coordinates: SignalRange,
+    rates: SignalRange,
+    torques: SignalRange,
+    end_effector: SignalRange,
+    desired: SignalRange,
+    error: SignalRange,
+}
+
+impl LoopSignals {
+    /// Declares the loop's signals, then lets the controller and the plant declare theirs: the
+    /// run's schema.
+    fn declare(
+        plant: &mut dyn Plant,
+        controller: &mut dyn Controller,
+        roles: &[JointRole],
+    ) -> (Self, Schema) {
+        let coordinates = plant.coordinate_names().to_vec();
+        let role_of = |name: &str| {
+            coordinates
+                .iter()
+                .position(|c| c == name)
+                .and_then(|i| roles.get(i).copied())
+                .unwrap_or(JointRole::Other)
+        };
+        let unit = |role: JointRole| {
+            if role == JointRole::Base {
+                "m or rad"
+            } else {
+                "rad or m"
+            }
+        };
+        let mut schema = SchemaBuilder::new();
+        let time = schema.declare("t", "s", SignalKind::Time);
+        let coordinate_signals = schema.declare_range(coordinates.iter().map(|c| {
+            let role = role_of(c);
+            Signal::new(c.clone(), unit(role), SignalKind::Coordinate { role })
+        }));
+        let rates = schema.declare_range(coordinates.iter().map(|c| {
+            Signal::new(
+                format!("{c}_rate"),
+                "per s",
+                SignalKind::Rate {
+                    coordinate: c.clone(),
+                    role: role_of(c),
+                },
+            )
+        }));
+        let torques = schema.declare_range(plant.reduced_names().iter().map(|joint| {
+            Signal::new(
+                format!("tau_{joint}"),
+                "N m or N",
+                SignalKind::Torque {
+                    joint: joint.clone(),
+                    role: role_of(joint),
+                },
+            )
+        }));
+        let mut axes = |prefix: &str, kind: fn(Axis) -> SignalKind| {
+            schema.declare_range(
+                Axis::ALL
+                    .map(|axis| Signal::new(format!("{prefix}_{}", axis.name()), "m", kind(axis))),
+            )
+        };
+        let end_effector = axes("ee", |axis| SignalKind::EndEffector { axis });
+        let desired = axes("ee_des", |axis| SignalKind::EndEffectorDesired { axis });
+        let error = axes("ee_err", |axis| SignalKind::EndEffectorError { axis });
+        controller.declare_signals(&mut schema);
+        plant.declare_signals(&mut schema);
+        let handles = Self {
+            time,
+            coordinates: coordinate_signals,
+            rates,
+            torques,
+            end_effector,
+            desired,
+            error,
+        };
+        (handles, schema.finish())
     }
-    for c in coordinates {
-        let role = role_of(c);
-        signals.push(Signal::new(
-            format!("{c}_rate"),
-            "per s",
-            SignalKind::Rate {
-                coordinate: c.clone(),
-                role,
-            },
-        ));
-    }
-    for joint in plant.reduced_names() {
-        signals.push(Signal::new(
-            format!("tau_{joint}"),
-            "N m or N",
-            SignalKind::Torque {
-                joint: joint.clone(),
-                role: role_of(joint),
-            },
-        ));
-    }
-    let axes = |prefix: &str, kind: fn(Axis) -> SignalKind| {
-        Axis::ALL.map(|axis| Signal::new(format!("{prefix}_{}", axis.name()), "m", kind(axis)))
-    };
-    signals.extend(axes("ee", |axis| SignalKind::EndEffector { axis }));
-    signals.extend(axes("ee_des", |axis| SignalKind::EndEffectorDesired {
-        axis,
-    }));
-    signals.extend(axes("ee_err", |axis| SignalKind::EndEffectorError { axis }));
-    signals.extend(controller.signals());
-    signals.extend(plant.signals());
-    Schema { signals }
 }
 
 fn progress_bar(config: &RunConfig, steps: usize, plant: &str) -> Option<indicatif::ProgressBar> {
@@ -335,7 +362,7 @@ pub fn run(
     let steps = (config.duration / period + 1e-9).floor() as usize;
     let coordinate_names = plant.coordinate_names().to_vec();
     let reduced = plant.reduced_names().to_vec();
-    let schema = run_schema(plant, controller, &config.coordinate_roles);
+    let (signals, schema) = LoopSignals::declare(plant, controller, &config.coordinate_roles);
     let mut log = Log::for_schema(&schema);
     let info = RunInfo {
         scenario: config.name.clone(),
@@ -371,7 +398,7 @@ pub fn run(
             None
         }
     };
-    let mut row: Vec<f64> = Vec::with_capacity(log.columns.len());
+    let mut row = RowSink::for_schema(&schema);
     // The sensed state and the torques live in buffers reused every control step.
     let mut sensed = Sensed::zeros(plant.model());
     let mut tau = DVector::zeros(plant.model().nu());
@@ -396,28 +423,29 @@ pub fn run(
             break;
         }
         let ee = plant.end_effector_position().unwrap_or_default();
-        row.clear();
-        row.push(t);
-        row.extend(sensed.q.iter());
-        row.extend(sensed.v.iter());
-        row.extend(tau.iter());
-        row.extend(ee.iter());
-        row.extend(desired.position.iter());
-        row.extend((ee - desired.position).iter());
-        controller.signal_values(&mut row);
-        plant.signal_values(&mut row);
+        row.start_row();
+        row.write(signals.time, t);
+        row.write_range(signals.coordinates, sensed.q.iter().copied());
+        row.write_range(signals.rates, sensed.v.iter().copied());
+        row.write_range(signals.torques, tau.iter().copied());
+        row.write_range(signals.end_effector, ee.iter().copied());
+        row.write_range(signals.desired, desired.position.iter().copied());
+        row.write_range(signals.error, (ee - desired.position).iter().copied());
+        controller.write_signals(&mut row);
+        plant.write_signals(&mut row);
         if logged(k) {
-            online.push(&row);
+            let row = row.values();
+            online.push(row);
             rows_made += 1;
             match &mut stream {
                 Some(s) => {
-                    if let Err(e) = s.write(&row) {
+                    if let Err(e) = s.write(row) {
                         failure = Some(s.failure(t, &e));
                         break;
                     }
                 }
                 None if config.summary_only => {}
-                None => log.rows.push(row.clone()),
+                None => log.rows.push(row.to_vec()),
             }
         }
         if let Some(reason) =
@@ -510,7 +538,7 @@ impl LogStream {
         let at = |e: &dyn std::fmt::Display| RunFailure::Io {
             t: 0.0,
             path: path.display().to_string(),
-            message: e.to_string(),
+            error: e.to_string(),
         };
         let file = std::fs::File::create(path).map_err(|e| at(&e))?;
         let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
@@ -539,7 +567,7 @@ impl LogStream {
         RunFailure::Io {
             t,
             path: self.path.display().to_string(),
-            message: error.to_string(),
+            error: error.to_string(),
         }
     }
 
@@ -558,7 +586,7 @@ impl LogStream {
         let at = |e: &dyn std::fmt::Display| RunFailure::Io {
             t,
             path: path.clone(),
-            message: e.to_string(),
+            error: e.to_string(),
         };
         self.writer.flush().map_err(|e| at(&e))?;
         drop(self.writer);

@@ -277,7 +277,7 @@ impl Sweep {
             );
         }
         let names = Metrics::names();
-        if !names.iter().any(|m| *m == self.config.metric) {
+        if !names.contains(&self.config.metric) {
             return bad(format!(
                 "metric = \"{}\" is not a metric of sweep.csv ({}){}",
                 self.config.metric,

@@ -1,0 +1,109 @@
+//! `mobman run`: a scenario on one plant, or on several compared with the first; and the end of
+//! every command that runs (its printed summary, or the error that says why it stopped early).
+
+use super::CliError;
+use crate::compare::{cases_table, run_cases, Case};
+use crate::plant::PlantKind;
+use crate::simulation::{Scenario, Summary};
+
+/// `mobman run`: one plant into `out`, or several into `out/<plant>`, each compared with the
+/// first (into `out` for two plants, `out/<first>_vs_<other>` for more).
+pub(super) fn run_scenario(
+    scenario: &Scenario,
+    plants: &[PlantKind],
+    out: &std::path::Path,
+    plots: bool,
+) -> Result<String, CliError> {
+    let mut plants = plants.to_vec();
+    plants.dedup();
+    if let [plant] = plants.as_slice() {
+        let outcome = scenario.run_into(*plant, true, out)?;
+        crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
+        let mut text = outcome.summary.text();
+        if plots {
+            let record = crate::simulation::RunRecord::of(&outcome, out)
+                .map_err(|e| CliError::Output(e.to_string()))?;
+            let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
+            text += &format!(
+                "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
+                files.len(),
+                out.display()
+            );
+        } else {
+            text += &format!(
+                "  wrote log.csv, signals.json and summary.json into {}\n",
+                out.display()
+            );
+        }
+        return finish(&outcome.summary, text, out);
+    }
+    let first = plants.first().copied().unwrap_or(PlantKind::Analytic);
+    let cases: Vec<Case> = plants
+        .iter()
+        .map(|&p| Case {
+            label: scenario.config.plant_settings().label(p),
+            scenario,
+            plant: p,
+            dir: out.join(p.name()),
+            comparison_dir: if plants.len() == 2 {
+                out.to_path_buf()
+            } else {
+                out.join(format!("{first}_vs_{p}"))
+            },
+        })
+        .collect();
+    let results = run_cases(&cases, plots, true)?;
+    let mut text = String::new();
+    for r in &results {
+        text += &r.outcome.summary.text();
+    }
+    for (r, case) in results.iter().zip(&cases) {
+        if let Some(c) = &r.comparison {
+            text += &c.text();
+            text += &format!(
+                "  wrote the comparison (comparison.json and overlay figures) into {}\n",
+                case.comparison_dir.display()
+            );
+        }
+    }
+    text += "\n";
+    text += &cases_table(&results);
+    let failures: Vec<&crate::simulation::RunFailure> = results
+        .iter()
+        .filter_map(|r| r.outcome.summary.failure.as_ref())
+        .collect();
+    if failures.is_empty() {
+        return Ok(text);
+    }
+    let reasons: Vec<String> = results
+        .iter()
+        .filter_map(|r| {
+            let s = &r.outcome.summary;
+            s.failure.as_ref().map(|f| format!("{}: {f}", s.plant))
+        })
+        .collect();
+    Err(CliError::RunFailed {
+        summary: text,
+        reason: reasons.join("; "),
+        interrupted: failures.iter().any(|f| f.is_interruption()),
+        dir: out.display().to_string(),
+    })
+}
+
+/// The printed text of a run, or the error that says why it stopped early (after its outputs
+/// were written).
+pub(super) fn finish(
+    summary: &Summary,
+    text: String,
+    out: &std::path::Path,
+) -> Result<String, CliError> {
+    match &summary.failure {
+        Some(failure) => Err(CliError::RunFailed {
+            summary: text,
+            reason: failure.to_string(),
+            interrupted: failure.is_interruption(),
+            dir: out.display().to_string(),
+        }),
+        None => Ok(text),
+    }
+}

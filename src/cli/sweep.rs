@@ -1,0 +1,98 @@
+//! `mobman sweep`: run a sweep (all of it or one shard), merge shards, or write Slurm scripts.
+
+use super::CliError;
+use super::{SweepAction, SweepArgs};
+use std::path::Path;
+
+/// `mobman sweep`: run (all or one shard), merge shards, or write Slurm scripts.
+pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
+    match &args.action {
+        Some(SweepAction::Merge { dirs, out }) => {
+            let rows = crate::sweep::merge(dirs, out)?;
+            Ok(sweep_text(&rows, out))
+        }
+        Some(SweepAction::Slurm { sweep, out, shards }) => slurm(sweep, out, *shards),
+        None => {
+            let file = args.sweep.as_ref().ok_or_else(|| {
+                CliError::Argument("give a sweep file, or `merge` and the shard folders".into())
+            })?;
+            if args.slurm {
+                return slurm(file, &args.out, args.shards);
+            }
+            let loaded = crate::sweep::Sweep::load(file)?;
+            let rows = crate::sweep::run_sweep_with(
+                &loaded,
+                &args.out,
+                args.threads,
+                true,
+                args.resume,
+                args.shard,
+            )?;
+            Ok(sweep_text(&rows, &args.out))
+        }
+    }
+}
+
+/// `mobman sweep slurm`: the job scripts of a sweep in `shards` shards.
+fn slurm(file: &Path, out: &Path, shards: usize) -> Result<String, CliError> {
+    crate::sweep::Sweep::load(file)?;
+    if shards == 0 {
+        return Err(CliError::Argument(
+            "--shards 0: give at least one shard".into(),
+        ));
+    }
+    let mobman = std::env::current_exe().map_err(|e| CliError::Output(e.to_string()))?;
+    let dir = crate::sweep::slurm_scripts(file, out, shards, &mobman)?;
+    Ok(format!(
+        "wrote array.sh ({shards} tasks, one shard each), merge.sh and submit.sh into {}; \
+         submit with `bash {}/submit.sh`",
+        dir.display(),
+        dir.display()
+    ))
+}
+
+/// The rows of a sweep as a short table.
+fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
+    let mut text = format!(
+        "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10} {:>12} {:>12} {:>10}\n",
+        "run",
+        "plant",
+        "μ",
+        "speed",
+        "payload",
+        "platform",
+        "rms [mm]",
+        "settle [s]",
+        "platform [mm]",
+        "slip [m/s]"
+    );
+    let mm = |x: Option<f64>| x.map_or(f64::NAN, |x| x * 1e3);
+    let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    for r in rows {
+        let v = &r.variation;
+        let m = &r.metrics;
+        text += &format!(
+            "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10.3} {:>12.3} {:>12.3} {:>10.2e}\n",
+            v.index,
+            v.plant.name(),
+            v.mu.map_or("-".to_string(), |x| x.to_string()),
+            v.speed,
+            v.payload,
+            v.platform.map_or("-", |p| p.name()),
+            mm(m.rms_error),
+            nan(m.convergence_time_10mm),
+            mm(m.platform_tracking_rms),
+            nan(m.slip_rms)
+        );
+        if let Some(f) = &r.failure {
+            text += &format!("      stopped early ({}): {}\n", f.kind, f.message);
+        }
+    }
+    let failed = rows.iter().filter(|r| r.failure.is_some()).count();
+    text += &format!(
+        "{} runs ({failed} stopped early); wrote sweep.csv (and, for a whole sweep, sweep.png/svg) into {}\n",
+        rows.len(),
+        out.display()
+    );
+    text
+}

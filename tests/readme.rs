@@ -1,0 +1,86 @@
+//! Every concrete `mobman …` command that the README and the docs show runs as written and
+//! succeeds: the lines of their `sh` blocks and the inline commands without placeholders
+//! (`SCENARIO`, `DIR`, `[--flag]`, `<name>`, `…` mark a synopsis, not a command).
+
+use std::path::Path;
+use std::process::Command;
+
+/// The commands of one Markdown file.
+fn commands(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut in_sh = false;
+    for line in text.lines() {
+        if line.starts_with("```") {
+            in_sh = line == "```sh" && !in_sh;
+            continue;
+        }
+        if in_sh {
+            let command = line.split(" #").next().unwrap_or("").trim();
+            if command.starts_with("mobman ") {
+                out.push(command.to_string());
+            }
+        } else {
+            // Spans closed on their line only (a span broken over two lines is prose).
+            let pieces: Vec<&str> = line.split('`').collect();
+            for i in (1..pieces.len().saturating_sub(1)).step_by(2) {
+                if pieces[i].starts_with("mobman ") {
+                    out.push(pieces[i].to_string());
+                }
+            }
+        }
+    }
+    out.retain(|c| {
+        let placeholder = c.split_whitespace().any(|w| {
+            w.len() >= 3
+                && w.chars()
+                    .all(|ch| ch.is_ascii_uppercase() || ch == '_' || ch == '.')
+        });
+        let synopsis = ['[', '<', '…', '|'].iter().any(|m| c.contains(*m)) || c.contains("...");
+        // A bare subcommand named in prose is not a command line.
+        !placeholder && !synopsis && c.split_whitespace().count() > 2
+    });
+    out
+}
+
+#[test]
+fn every_command_of_the_readme_and_the_docs_runs_as_written() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("README.md")];
+    let mut docs: Vec<_> = std::fs::read_dir(root.join("docs"))
+        .expect("docs")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    files.extend(docs);
+    // A fresh folder holding the repository's inputs, as a clone has them.
+    let dir = tempfile::tempdir().expect("temp dir");
+    for folder in ["scenarios", "sweeps", "urdf", "tests"] {
+        std::os::unix::fs::symlink(root.join(folder), dir.path().join(folder)).expect("link");
+    }
+    let mut ran = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).expect("reads");
+        for command in commands(&text) {
+            if ran.contains(&command) {
+                continue;
+            }
+            let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+            let output = Command::new(env!("CARGO_BIN_EXE_mobman"))
+                .args(&args)
+                .current_dir(dir.path())
+                .output()
+                .expect("starts");
+            assert!(
+                output.status.success(),
+                "{}: `{command}` failed ({}):\n{}",
+                file.display(),
+                output.status,
+                String::from_utf8_lossy(&output.stderr)
+            );
+            ran.push(command);
+        }
+    }
+    // The README's tour alone has ten.
+    assert!(ran.len() >= 10, "ran only {ran:#?}");
+}
