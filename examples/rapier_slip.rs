@@ -103,7 +103,8 @@ fn run() -> Result<bool, String> {
         .filter(|(c, _)| c.plant == PlantKind::Analytic || std::ptr::eq(c.scenario, &slippery))
         .map(|(_, r)| r.dir.clone())
         .collect();
-    let frames = mobman::plot::animate_runs(&slippery_dirs, &gif, 25.0)?;
+    let frames =
+        mobman::plot::animate_runs(&slippery_dirs, &gif, 25.0).map_err(|e| e.to_string())?;
     println!(
         "\n{frames} frames of the slippery runs in {}",
         gif.display()

@@ -342,9 +342,21 @@ pub enum CliError {
         /// The output folder.
         dir: String,
     },
-    /// Writing outputs failed.
+    /// A file could not be read or written.
+    #[error(transparent)]
+    File(#[from] crate::log::FileError),
+    /// A run folder could not be read.
+    #[error(transparent)]
+    Record(#[from] crate::simulation::RecordError),
+    /// A figure or an animation could not be made.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    /// Two runs could not be compared.
+    #[error(transparent)]
+    Compare(#[from] crate::compare::CompareError),
+    /// The signal handler could not be installed.
     #[error("{0}")]
-    Output(String),
+    Signals(String),
     /// A sweep could not run, or was interrupted.
     #[error(transparent)]
     Sweep(#[from] crate::sweep::SweepError),
@@ -383,7 +395,10 @@ impl From<StudyError> for CliError {
     fn from(e: StudyError) -> Self {
         match e {
             StudyError::Scenario(e) => CliError::Scenario(e),
-            StudyError::Output(e) => CliError::Output(e),
+            StudyError::File(e) => CliError::File(e),
+            StudyError::Record(e) => CliError::Record(e),
+            StudyError::Plot(e) => CliError::Plot(e),
+            StudyError::Compare(e) => CliError::Compare(e),
         }
     }
 }
@@ -414,7 +429,7 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
 /// Runs a parsed command line, returning what to print on standard output. Ctrl-C, SIGTERM
 /// and SIGHUP stop a run or a sweep cleanly: what it has written is kept.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
-    crate::simulation::interrupt::install_handler().map_err(CliError::Output)?;
+    crate::simulation::interrupt::install_handler().map_err(CliError::Signals)?;
     match &cli.command {
         Command::Check { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
@@ -461,7 +476,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
             if *animate && wrote_outputs {
                 let gif = out.join("animation.gif");
-                let frames = crate::plot::animate(out, &gif, 25.0).map_err(CliError::Output)?;
+                let frames = crate::plot::animate(out, &gif, 25.0)?;
                 let line = format!("  wrote {frames} frames into {}\n", gif.display());
                 return match result {
                     Ok(text) => Ok(text + &line),
@@ -482,11 +497,11 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             result
         }
         Command::Compare { a, b, out } => {
-            let c = crate::compare::compare_dirs(a, b).map_err(CliError::Output)?;
+            let c = crate::compare::compare_dirs(a, b)?;
             let out = out
                 .clone()
                 .unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
-            crate::compare::write_comparison(&c, a, b, &out).map_err(CliError::Output)?;
+            crate::compare::write_comparison(&c, a, b, &out)?;
             Ok(format!(
                 "{}  wrote comparison.json and overlay figures into {}",
                 c.text(),
@@ -507,7 +522,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 )));
             }
             let scenario = Scenario::load_with(scenario, &roles.overrides())?;
-            let recorded = crate::log::Log::read_csv(log).map_err(CliError::Output)?;
+            let recorded = crate::log::Log::read_csv(log)?;
             let outcome =
                 scenario.replay(&recorded, &log.display().to_string(), *plant, *duration)?;
             let out = out.clone().unwrap_or_else(|| {
@@ -515,7 +530,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                     .unwrap_or(std::path::Path::new("."))
                     .join(format!("replay_{plant}"))
             });
-            crate::simulation::write_outputs(&outcome, &out).map_err(CliError::Output)?;
+            crate::simulation::write_outputs(&outcome, &out)?;
             let mut text = outcome.summary.text();
             text += &format!(
                 "  wrote the replay's log.csv, signals.json and summary.json into {}\n",
@@ -526,11 +541,11 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Sweep(args) => sweep::sweep_command(args),
         Command::Animate { dir, out, fps } => {
             let out = out.clone().unwrap_or_else(|| dir.join("animation.gif"));
-            let frames = crate::plot::animate(dir, &out, *fps).map_err(CliError::Output)?;
+            let frames = crate::plot::animate(dir, &out, *fps)?;
             Ok(format!("wrote {frames} frames into {}", out.display()))
         }
         Command::Plot { dir } => {
-            let files = crate::plot::plot_run(dir).map_err(CliError::Output)?;
+            let files = crate::plot::plot_run(dir)?;
             Ok(format!(
                 "wrote {} figures (PNG and SVG) into {}",
                 files.len(),

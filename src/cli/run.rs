@@ -18,12 +18,11 @@ pub(super) fn run_scenario(
     plants.dedup();
     if let [plant] = plants.as_slice() {
         let outcome = scenario.run_into(*plant, true, out)?;
-        crate::simulation::write_outputs(&outcome, out).map_err(CliError::Output)?;
+        crate::simulation::write_outputs(&outcome, out)?;
         let mut text = outcome.summary.text();
         if plots {
-            let record = crate::simulation::RunRecord::of(&outcome, out)
-                .map_err(|e| CliError::Output(e.to_string()))?;
-            let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
+            let record = crate::simulation::RunRecord::of(&outcome, out)?;
+            let files = crate::plot::plot_record(&record)?;
             text += &format!(
                 "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
                 files.len(),

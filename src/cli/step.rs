@@ -112,14 +112,12 @@ pub(super) fn step_on_plant(
         history.rows[0].push(*tau);
     }
     let mut controller =
-        crate::controller::Replay::from_log(&history, &model.reduced_names, "--torques")
-            .map_err(CliError::Argument)?;
+        crate::controller::Replay::from_log(&history, &model.reduced_names, "--torques")?;
     let mut config = crate::simulation::RunConfig::new("step", model, duration);
     config.plant_label = crate::plant::PlantSettings::default().label(kind);
     config.progress = true;
     if let Some(dir) = out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Output(format!("{}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir).map_err(|e| crate::log::FileError::new(dir, e))?;
         config.stream = Some(dir.join("log.csv"));
     }
     let outcome = crate::simulation::run(
@@ -138,10 +136,9 @@ pub(super) fn step_on_plant(
         plant.time()
     );
     if let Some(dir) = out {
-        crate::simulation::write_outputs(&outcome, dir).map_err(CliError::Output)?;
-        let record = crate::simulation::RunRecord::of(&outcome, dir)
-            .map_err(|e| CliError::Output(e.to_string()))?;
-        let files = crate::plot::plot_record(&record).map_err(CliError::Output)?;
+        crate::simulation::write_outputs(&outcome, dir)?;
+        let record = crate::simulation::RunRecord::of(&outcome, dir)?;
+        let files = crate::plot::plot_record(&record)?;
         text += &format!(
             "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
             files.len(),

@@ -41,7 +41,8 @@ fn slurm(file: &Path, out: &Path, shards: usize) -> Result<String, CliError> {
             "--shards 0: give at least one shard".into(),
         ));
     }
-    let mobman = std::env::current_exe().map_err(|e| CliError::Output(e.to_string()))?;
+    let mobman =
+        std::env::current_exe().map_err(|e| crate::log::FileError::new(Path::new("mobman"), e))?;
     let dir = crate::sweep::slurm_scripts(file, out, shards, &mobman)?;
     Ok(format!(
         "wrote array.sh ({shards} tasks, one shard each), merge.sh and submit.sh into {}; \

@@ -9,10 +9,45 @@ pub use study::{cases_table, run_cases, Case, CaseResult, StudyError};
 use crate::log::{JointRole, Log, Schema, SignalKind, SlipDirection};
 use crate::plot::{save, series, Figure, Series};
 use crate::simulation::summary::vectors;
-use crate::simulation::RunRecord;
+use crate::simulation::{RecordError, RunRecord};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::Path;
+
+/// Why two runs cannot be compared, or their comparison not written.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// A run folder could not be read.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    /// A run lacks a signal the comparison needs.
+    #[error("{run}: the log has no {what} column")]
+    MissingSignal {
+        /// The run.
+        run: String,
+        /// Which signal.
+        what: String,
+    },
+    /// A log has no rows.
+    #[error("one of the logs is empty")]
+    Empty,
+    /// The runs are not on the same time grid.
+    #[error("the runs are not on the same time grid (t = {a} against {b} at row {row}); compare runs of one scenario")]
+    TimeGrid {
+        /// Run A's time.
+        a: f64,
+        /// Run B's time.
+        b: f64,
+        /// The CSV row.
+        row: usize,
+    },
+    /// An output could not be written.
+    #[error(transparent)]
+    File(#[from] crate::log::FileError),
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+}
 
 /// RMS and maximum of a difference.
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
@@ -134,40 +169,45 @@ pub struct Run<'a> {
 }
 
 impl Run<'_> {
-    fn column(&self, kind: &SignalKind, n: usize) -> Result<Vec<f64>, String> {
+    fn column(&self, kind: &SignalKind, n: usize) -> Result<Vec<f64>, CompareError> {
         let i = self
             .schema
             .index_of(kind)
-            .ok_or_else(|| format!("{}: the log has no {kind:?} column", self.label))?;
+            .ok_or_else(|| CompareError::MissingSignal {
+                run: self.label.to_string(),
+                what: format!("{kind:?}"),
+            })?;
         Ok(self.log.rows[..n].iter().map(|r| r[i]).collect())
     }
 
-    fn base(&self, name: &str, n: usize) -> Result<Vec<f64>, String> {
+    fn base(&self, name: &str, n: usize) -> Result<Vec<f64>, CompareError> {
         let i = self
             .schema
             .index_of_name(name)
-            .ok_or_else(|| format!("{}: the log has no column '{name}'", self.label))?;
+            .ok_or_else(|| CompareError::MissingSignal {
+                run: self.label.to_string(),
+                what: format!("'{name}'"),
+            })?;
         Ok(self.log.rows[..n].iter().map(|r| r[i]).collect())
     }
 }
 
 /// Compares two runs of the same scenario (same control steps).
-pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, String> {
+pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, CompareError> {
     let (ta, tb) = (
         a.column(&SignalKind::Time, a.log.rows.len())?,
         b.column(&SignalKind::Time, b.log.rows.len())?,
     );
     let n = ta.len().min(tb.len());
     if n == 0 {
-        return Err("one of the logs is empty".to_string());
+        return Err(CompareError::Empty);
     }
     if let Some(i) = (0..n).find(|&i| (ta[i] - tb[i]).abs() > 1e-9) {
-        return Err(format!(
-            "the runs are not on the same time grid (t = {} against {} at row {}); compare runs of one scenario",
-            ta[i],
-            tb[i],
-            i + 2
-        ));
+        return Err(CompareError::TimeGrid {
+            a: ta[i],
+            b: tb[i],
+            row: i + 2,
+        });
     }
     let norm = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let ee = |r: &Run| vectors(r.log, r.schema, |axis| SignalKind::EndEffector { axis });
@@ -254,7 +294,7 @@ pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, String> {
 }
 
 /// Distance between the two platforms' root frames at each of the first `n` control steps, m.
-fn platform_drift(a: Run, b: Run, n: usize) -> Result<Vec<f64>, String> {
+fn platform_drift(a: Run, b: Run, n: usize) -> Result<Vec<f64>, CompareError> {
     let (xa, ya) = (a.base("base_x", n)?, a.base("base_y", n)?);
     let (xb, yb) = (b.base("base_x", n)?, b.base("base_y", n)?);
     Ok((0..n)
@@ -262,8 +302,8 @@ fn platform_drift(a: Run, b: Run, n: usize) -> Result<Vec<f64>, String> {
         .collect())
 }
 
-fn read(dir: &Path) -> Result<RunRecord, String> {
-    RunRecord::read(dir).map_err(|e| e.to_string())
+fn read(dir: &Path) -> Result<RunRecord, CompareError> {
+    Ok(RunRecord::read(dir)?)
 }
 
 fn label(record: &RunRecord) -> String {
@@ -271,12 +311,12 @@ fn label(record: &RunRecord) -> String {
 }
 
 /// Compares two run folders; warns when they are runs of different scenarios.
-pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, String> {
+pub fn compare_dirs(a: &Path, b: &Path) -> Result<Comparison, CompareError> {
     compare_records(&read(a)?, &read(b)?)
 }
 
 /// Compares two runs; warns when they are runs of different scenarios.
-pub fn compare_records(ra: &RunRecord, rb: &RunRecord) -> Result<Comparison, String> {
+pub fn compare_records(ra: &RunRecord, rb: &RunRecord) -> Result<Comparison, CompareError> {
     let (label_a, label_b) = (label(ra), label(rb));
     let mut c = compare_runs(
         Run {
@@ -301,7 +341,12 @@ pub fn compare_records(ra: &RunRecord, rb: &RunRecord) -> Result<Comparison, Str
 }
 
 /// Writes `comparison.json` and overlay figures of the run folders `a` and `b` into `out`.
-pub fn write_comparison(c: &Comparison, a: &Path, b: &Path, out: &Path) -> Result<(), String> {
+pub fn write_comparison(
+    c: &Comparison,
+    a: &Path,
+    b: &Path,
+    out: &Path,
+) -> Result<(), CompareError> {
     write_record_comparison(c, &read(a)?, &read(b)?, out)
 }
 
@@ -311,9 +356,9 @@ pub fn write_record_comparison(
     ra: &RunRecord,
     rb: &RunRecord,
     out: &Path,
-) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let json = serde_json::to_string_pretty(c).map_err(|e| e.to_string())?;
+) -> Result<(), CompareError> {
+    std::fs::create_dir_all(out).map_err(|e| crate::log::FileError::new(out, e))?;
+    let json = serde_json::to_string_pretty(c).map_err(|e| crate::log::FileError::new(out, e))?;
     crate::log::write_atomic(&out.join("comparison.json"), (json + "\n").as_bytes())?;
     let figures = overlay_figures(
         Run {
@@ -335,7 +380,7 @@ pub fn write_record_comparison(
 
 /// Overlays of two runs (labelled by scenario and plant): end-effector path, platform path,
 /// heading, z error, the platforms' drift apart over time, and the slip of either.
-pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, String> {
+pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
     let short = |l: &str| {
         l.split_once(" (")
             .map_or(l.to_string(), |(_, p)| p.trim_end_matches(')').to_string())

@@ -45,9 +45,18 @@ pub enum StudyError {
     /// A plant or controller could not be built.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
-    /// An output could not be written or read back.
-    #[error("{0}")]
-    Output(String),
+    /// An output could not be written.
+    #[error(transparent)]
+    File(#[from] crate::log::FileError),
+    /// A run just written could not be read back.
+    #[error(transparent)]
+    Record(#[from] crate::simulation::RecordError),
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    /// Two runs could not be compared.
+    #[error(transparent)]
+    Compare(#[from] super::CompareError),
 }
 
 /// Runs every case, writing its log, schema, summary and (with `plots`) figures into its
@@ -67,17 +76,15 @@ pub fn run_cases(
         let started = Instant::now();
         let outcome = case.scenario.run_into(case.plant, progress, &case.dir)?;
         let seconds = started.elapsed().as_secs_f64();
-        write_outputs(&outcome, &case.dir).map_err(StudyError::Output)?;
-        let record =
-            RunRecord::of(&outcome, &case.dir).map_err(|e| StudyError::Output(e.to_string()))?;
+        write_outputs(&outcome, &case.dir)?;
+        let record = RunRecord::of(&outcome, &case.dir)?;
         if plots {
-            crate::plot::plot_record(&record).map_err(StudyError::Output)?;
+            crate::plot::plot_record(&record)?;
         }
         let comparison = match &first {
             Some(first) => {
-                let c = compare_records(first, &record).map_err(StudyError::Output)?;
-                write_record_comparison(&c, first, &record, &case.comparison_dir)
-                    .map_err(StudyError::Output)?;
+                let c = compare_records(first, &record)?;
+                write_record_comparison(&c, first, &record, &case.comparison_dir)?;
                 Some(c)
             }
             None => None,

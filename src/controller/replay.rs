@@ -2,6 +2,7 @@
 //! each control period: the same inputs on any plant, for comparing plants without feedback.
 
 use super::{ControlError, Controller};
+use crate::log::FileError;
 use crate::sensing::Sensed;
 use crate::trajectory::Desired;
 use nalgebra::DVector;
@@ -18,16 +19,20 @@ impl Replay {
         log: &crate::log::Log,
         reduced_names: &[String],
         file: &str,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, FileError> {
+        let missing = |reason: String| FileError {
+            path: file.to_string(),
+            reason,
+        };
         let t = log
             .column("t")
-            .ok_or_else(|| format!("{file}: the log has no column 't'"))?;
+            .ok_or_else(|| missing("the log has no column 't'".into()))?;
         let mut columns = Vec::new();
         for name in reduced_names {
             let c = log.column(&format!("tau_{name}")).ok_or_else(|| {
-                format!(
-                    "{file}: the log has no column 'tau_{name}'; replay a log of the same robot"
-                )
+                missing(format!(
+                    "the log has no column 'tau_{name}'; replay a log of the same robot"
+                ))
             })?;
             columns.push(c);
         }

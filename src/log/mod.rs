@@ -16,6 +16,27 @@ pub use sink::{RowSink, SchemaBuilder, SignalId, SignalRange};
 use nalgebra::DVector;
 use std::path::Path;
 
+/// A file that could not be read or written, or whose contents are not what they should be:
+/// the file and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{path}: {reason}")]
+pub struct FileError {
+    /// The file.
+    pub path: String,
+    /// Why (the system's message, or what is wrong in it).
+    pub reason: String,
+}
+
+impl FileError {
+    /// The error of `path` for `reason`.
+    pub fn new(path: &Path, reason: impl std::fmt::Display) -> Self {
+        Self {
+            path: path.display().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+}
+
 /// A run's log: named columns, one row per control step.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Log {
@@ -82,21 +103,22 @@ impl Log {
 
     /// Reads a CSV log written by [`Log::write_csv`] (or any CSV with a header of names and
     /// numeric rows, such as a torque history with `t` and `tau_<joint>` columns).
-    pub fn read_csv(path: &Path) -> Result<Self, String> {
-        let file = path.display().to_string();
+    pub fn read_csv(path: &Path) -> Result<Self, FileError> {
         let mut reader = csv::Reader::from_path(path)
-            .map_err(|e| format!("{file}: cannot read the log: {e}"))?;
+            .map_err(|e| FileError::new(path, format!("cannot read the log: {e}")))?;
         let columns: Vec<String> = reader
             .headers()
-            .map_err(|e| format!("{file}: bad CSV header: {e}"))?
+            .map_err(|e| FileError::new(path, format!("bad CSV header: {e}")))?
             .iter()
             .map(str::to_string)
             .collect();
         let mut rows = Vec::new();
         for (i, record) in reader.records().enumerate() {
-            let record = record.map_err(|e| format!("{file}: row {}: {e}", i + 2))?;
+            let at_row =
+                |e: &dyn std::fmt::Display| FileError::new(path, format!("row {}: {e}", i + 2));
+            let record = record.map_err(|e| at_row(&e))?;
             let row: Result<Vec<f64>, _> = record.iter().map(str::parse::<f64>).collect();
-            rows.push(row.map_err(|e| format!("{file}: row {}: {e}", i + 2))?);
+            rows.push(row.map_err(|e| at_row(&e))?);
         }
         Ok(Self { columns, rows })
     }
@@ -128,10 +150,10 @@ pub fn push_row(line: &mut Vec<u8>, values: &[f64]) {
 
 /// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it, so
 /// that a reader (or an interruption) never sees half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     let tmp = temporary_beside(path);
-    std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::write(&tmp, bytes).map_err(|e| FileError::new(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| FileError::new(path, e))
 }
 
 /// `dir/.name.tmp.ext` for `dir/name.ext` (keeping the extension, which some writers read).

@@ -1,5 +1,6 @@
 //! The signal schema: every log column with its unit and meaning.
 
+use super::FileError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -255,19 +256,14 @@ impl Schema {
     }
 
     /// Writes the schema as JSON (`signals.json`).
-    pub fn write_json(&self, path: &Path) -> Result<(), String> {
-        let json = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
+    pub fn write_json(&self, path: &Path) -> Result<(), FileError> {
+        let json = serde_json::to_string_pretty(self).map_err(|e| FileError::new(path, e))?;
         super::write_atomic(path, (json + "\n").as_bytes())
     }
 
     /// Reads a schema written by [`Schema::write_json`].
-    pub fn read_json(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            format!(
-                "{}: {e} (every run folder has one; rerun the scenario with this version of mobman)",
-                path.display()
-            )
-        })?;
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn read_json(path: &Path) -> Result<Self, FileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| FileError::new(path, e))?;
+        serde_json::from_str(&text).map_err(|e| FileError::new(path, e))
     }
 }

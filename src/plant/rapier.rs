@@ -16,12 +16,10 @@
 //!   τ is an equal and opposite pair of body torques ±τ a (a the joint axis in the world) on the
 //!   child and parent links, and a prismatic joint's force a pair of forces ±τ a at the child
 //!   frame origin. User forces are reset every step. The test suite shows q'' = M⁻¹τ to 1e-9.
-//! - **The platform's Rapier body frame sits at its centre of mass.** Rapier 0.36.1 integrates a
-//!   free multibody root's frame position with its centre-of-mass velocity; with the frame at
-//!   the axle (the URDF root link frame) and the centre of mass 0.35 m ahead, a turning platform
-//!   crept sideways by ω × 0.35 m/s while its wheels showed no slip (0.24 m after 0.76 rad of turn
-//!   in place). With the frame at the centre of mass the two velocities coincide; sensing converts
-//!   back to the URDF root frame. `tests/rapier_plant.rs` pins it.
+//! - **The platform's Rapier body frame sits at its centre of mass**, because Rapier 0.36.1
+//!   integrates a free multibody root's frame position with its centre-of-mass velocity (a frame
+//!   elsewhere creeps sideways in turns; docs/DESIGN.md has the measurement). Sensing converts
+//!   back to the URDF root frame; `tests/rapier_plant.rs` pins it.
 //! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (with
 //!   `joint_limits = true`, see [`RapierSettings::joint_limits`]);
 //!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
@@ -68,16 +66,14 @@ pub struct RapierSettings {
     pub friction_model: FrictionModel,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
-    /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default: with the
-    /// report robot's arm limits as constraints (never reached), Rapier's single-iteration
-    /// solver measured a sliding friction of 0.36 instead of μ = 0.2 in the traction test, so
-    /// the report's fidelity numbers are taken without them; the shipped platforms turn it on.
+    /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default, because limit
+    /// constraints disturb Rapier's single-iteration contact solve (docs/plants.md); the
+    /// shipped platforms turn it on.
     pub joint_limits: bool,
     /// How Rapier treats the multibody's Coriolis, centrifugal and gyroscopic forces:
-    /// `implicit` (Rapier's semi-implicit default) or `explicit` (the vendored patch 0003:
-    /// one mass matrix and one factorization per step instead of two; measured in
-    /// `vendor/README.md` at 0.67× the instructions of the default step, and tested to stay
-    /// within stated bounds of the default on every scenario).
+    /// `implicit` (Rapier's semi-implicit default) or `explicit` (the vendored patch 0003: one
+    /// mass matrix and one factorization per step instead of two; its cost and accuracy are in
+    /// docs/performance.md).
     pub coriolis: CoriolisTreatment,
 }
 

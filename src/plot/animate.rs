@@ -5,8 +5,10 @@
 //! multi-plant folder (`DIR/analytic`, `DIR/slip`, `DIR/rapier`) overlays the plants in
 //! distinct colours.
 
+use super::PlotError;
 use super::{register_font, COLORS};
 use crate::description::Shape;
+use crate::log::FileError;
 use crate::log::{Log, SignalKind, SlipDirection};
 use crate::model::{forward_kinematics, Data, Model};
 use crate::simulation::RunRecord;
@@ -34,9 +36,9 @@ struct Track {
 const SLIP_ARROW: f64 = 2.0;
 
 impl Track {
-    fn load(dir: &Path) -> Result<Self, String> {
-        let record = RunRecord::read(dir).map_err(|e| e.to_string())?;
-        let description = record.description().map_err(|e| e.to_string())?;
+    fn load(dir: &Path) -> Result<Self, PlotError> {
+        let record = RunRecord::read(dir)?;
+        let description = record.description()?;
         let d = &description;
         let model = Model::new(d);
         let (log, schema) = (&record.log, &record.schema);
@@ -51,8 +53,10 @@ impl Track {
             }
         }
         let column = |name: &str| {
-            log.column_index(name)
-                .ok_or_else(|| format!("{}: the log has no column '{name}'", dir.display()))
+            log.column_index(name).ok_or_else(|| PlotError::Unusable {
+                dir: dir.display().to_string(),
+                what: format!("the log has no column '{name}'"),
+            })
         };
         let coordinates = model
             .coordinate_names
@@ -156,35 +160,37 @@ fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 }
 
 /// The run folders of `dir`: itself if it holds a run, else its subfolders that do.
-fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>, String> {
+fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     if dir.join("log.csv").exists() {
         return Ok(vec![dir.to_path_buf()]);
     }
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .map_err(|e| FileError::new(dir, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("log.csv").exists() && p.join("summary.json").exists())
         .collect();
     dirs.sort();
     if dirs.is_empty() {
-        return Err(format!(
-            "{}: no run here (no log.csv, and no subfolder with one)",
-            dir.display()
-        ));
+        return Err(PlotError::Unusable {
+            dir: dir.display().to_string(),
+            what: "no run here (no log.csv, and no subfolder with one)".into(),
+        });
     }
     Ok(dirs)
 }
 
 /// Writes the animation of the run (or runs) in `dir` to `out` (a GIF) at `fps` frames per
 /// simulated second; returns the number of frames.
-pub fn animate(dir: &Path, out: &Path, fps: f64) -> Result<usize, String> {
+pub fn animate(dir: &Path, out: &Path, fps: f64) -> Result<usize, PlotError> {
     animate_runs(&run_dirs(dir)?, out, fps)
 }
 
 /// [`animate`] of the given run folders, overlaid in their order's colours.
-pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, String> {
+pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, PlotError> {
     if !(fps > 0.0 && fps.is_finite() && fps <= 100.0) {
-        return Err(format!("fps = {fps}: give 1 to 100 frames per second"));
+        return Err(PlotError::Setting(format!(
+            "fps = {fps}: give 1 to 100 frames per second"
+        )));
     }
     let tracks = dirs
         .iter()
@@ -215,26 +221,26 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Str
         }
     }
     if !lo.x.is_finite() {
-        return Err(format!(
-            "{}: the robot has no collision shapes to draw",
-            dir.display()
-        ));
+        return Err(PlotError::Unusable {
+            dir: dir.display().to_string(),
+            what: "the robot has no collision shapes to draw".into(),
+        });
     }
     let pad = 0.1 * (hi - lo).max() + 0.05;
     let (lo, hi) = (lo - Vector3::repeat(pad), hi + Vector3::repeat(pad));
     let (width, height) = (1000u32, 520u32);
     let tmp = crate::log::temporary_beside(out);
-    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let file = std::fs::File::create(&tmp).map_err(|e| FileError::new(&tmp, e))?;
     let mut encoder = gif::Encoder::new(
         std::io::BufWriter::new(file),
         width as u16,
         height as u16,
         &palette(),
     )
-    .map_err(|e| format!("{}: {e}", out.display()))?;
+    .map_err(|e| FileError::new(out, e))?;
     encoder
         .set_repeat(gif::Repeat::Infinite)
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+        .map_err(|e| FileError::new(out, e))?;
     let delay = (100.0 / fps).round().max(1.0) as u16;
     let mut buffer = vec![0u8; (width * height * 3) as usize];
     for frame in 0..frames {
@@ -247,16 +253,16 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Str
             (lo, hi),
             t,
         )
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+        .map_err(|e| FileError::new(out, e))?;
         let indexed: Vec<u8> = buffer.chunks_exact(3).map(palette_index).collect();
         let mut f = gif::Frame::from_indexed_pixels(width as u16, height as u16, &indexed, None);
         f.delay = delay;
         encoder
             .write_frame(&f)
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+            .map_err(|e| FileError::new(out, e))?;
     }
     drop(encoder);
-    std::fs::rename(&tmp, out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::rename(&tmp, out).map_err(|e| FileError::new(out, e))?;
     Ok(frames)
 }
 
@@ -297,6 +303,7 @@ fn draw_frame(
     (lo, hi): (Vector3<f64>, Vector3<f64>),
     t: f64,
 ) -> Result<(), String> {
+    // The drawing library's message; the caller names the file.
     let root = BitMapBackend::with_buffer(buffer, (width, height)).into_drawing_area();
     let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
     {

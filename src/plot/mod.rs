@@ -14,6 +14,36 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
+/// Why a figure or an animation could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// A file could not be read or written.
+    #[error(transparent)]
+    File(#[from] crate::log::FileError),
+    /// The drawing library failed.
+    #[error("{figure}: {reason}")]
+    Draw {
+        /// The figure or file being drawn.
+        figure: String,
+        /// The drawing library's message.
+        reason: String,
+    },
+    /// A run folder could not be read.
+    #[error(transparent)]
+    Record(#[from] crate::simulation::RecordError),
+    /// A run lacks what the figure needs.
+    #[error("{dir}: {what}")]
+    Unusable {
+        /// The run folder.
+        dir: String,
+        /// What it lacks (a column, a run, collision shapes).
+        what: String,
+    },
+    /// A setting is out of range.
+    #[error("{0}")]
+    Setting(String),
+}
+
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 pub(crate) fn register_font() {
@@ -164,11 +194,14 @@ fn bounds(series: &[Series], pixels: Option<(u32, u32)>) -> ((f64, f64), (f64, f
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     figure: &Figure,
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("{}: {e:?}", figure.name);
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw {
+        figure: figure.name.clone(),
+        reason: format!("{e:?}"),
+    };
     root.fill(&WHITE).map_err(err)?;
     let body = root
         .titled(&figure.title, ("sans-serif", 20))
@@ -237,7 +270,7 @@ where
 
 /// Draws a figure as `<dir>/<name>.png` and `<dir>/<name>.svg` (each drawn into a temporary
 /// file, then renamed); returns the PNG path.
-pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
+pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, PlotError> {
     use crate::log::temporary_beside;
     register_font();
     let png = dir.join(format!("{}.png", figure.name));
@@ -252,7 +285,7 @@ pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, String> {
         figure,
     )?;
     for (tmp, path) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
-        std::fs::rename(tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::rename(tmp, path).map_err(|e| crate::log::FileError::new(path, e))?;
     }
     Ok(png)
 }
@@ -528,13 +561,13 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
 }
 
 /// Redraws every figure of a run folder from its `log.csv`, `signals.json` and `summary.json`.
-pub fn plot_run(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let record = crate::simulation::RunRecord::read(dir).map_err(|e| e.to_string())?;
+pub fn plot_run(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let record = crate::simulation::RunRecord::read(dir)?;
     plot_record(&record)
 }
 
 /// Draws every figure of a run into its folder.
-pub fn plot_record(record: &crate::simulation::RunRecord) -> Result<Vec<PathBuf>, String> {
+pub fn plot_record(record: &crate::simulation::RunRecord) -> Result<Vec<PathBuf>, PlotError> {
     report_figures(&record.log, &record.schema, &record.title())
         .iter()
         .map(|f| save(f, &record.dir))

@@ -4,20 +4,15 @@
 
 use super::{RunOutcome, Summary};
 use crate::description::{Description, DescriptionError};
-use crate::log::{Log, Schema};
+use crate::log::{FileError, Log, Schema};
 use std::path::{Path, PathBuf};
 
 /// Why a run folder cannot be read.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
     /// A file of the folder is missing or unreadable.
-    #[error("{path}: {message} (every run folder has log.csv, signals.json and summary.json; rerun the scenario with this version of mobman)")]
-    File {
-        /// The file.
-        path: String,
-        /// What is wrong.
-        message: String,
-    },
+    #[error("{0} (every run folder has log.csv, signals.json and summary.json; rerun the scenario with this version of mobman)")]
+    File(#[from] FileError),
     /// `signals.json` does not describe `log.csv`.
     #[error("{dir}: signals.json does not describe the columns of log.csv; rerun the scenario")]
     Mismatch {
@@ -56,24 +51,18 @@ pub struct RunRecord {
 impl RunRecord {
     /// Reads a run folder: `log.csv`, `signals.json` and `summary.json`.
     pub fn read(dir: &Path) -> Result<Self, RecordError> {
-        let file_error = |path: &Path, message: String| RecordError::File {
-            path: path.display().to_string(),
-            message,
-        };
-        let log_path = dir.join("log.csv");
-        let log = Log::read_csv(&log_path).map_err(|m| file_error(&log_path, m))?;
-        let schema_path = dir.join("signals.json");
-        let schema = Schema::read_json(&schema_path).map_err(|m| file_error(&schema_path, m))?;
+        let log = Log::read_csv(&dir.join("log.csv"))?;
+        let schema = Schema::read_json(&dir.join("signals.json"))?;
         if schema.names() != log.columns {
             return Err(RecordError::Mismatch {
                 dir: dir.display().to_string(),
             });
         }
         let summary_path = dir.join("summary.json");
-        let text = std::fs::read_to_string(&summary_path)
-            .map_err(|e| file_error(&summary_path, e.to_string()))?;
+        let text =
+            std::fs::read_to_string(&summary_path).map_err(|e| FileError::new(&summary_path, e))?;
         let summary: Summary =
-            serde_json::from_str(&text).map_err(|e| file_error(&summary_path, e.to_string()))?;
+            serde_json::from_str(&text).map_err(|e| FileError::new(&summary_path, e))?;
         Ok(Self {
             dir: dir.to_path_buf(),
             log,
@@ -86,10 +75,7 @@ impl RunRecord {
     /// that was streamed to disk, which is read back.
     pub fn of(outcome: &RunOutcome, dir: &Path) -> Result<Self, RecordError> {
         let log = match &outcome.log_file {
-            Some(file) => Log::read_csv(file).map_err(|message| RecordError::File {
-                path: file.display().to_string(),
-                message,
-            })?,
+            Some(file) => Log::read_csv(file)?,
             None => outcome.log.clone(),
         };
         Ok(Self {

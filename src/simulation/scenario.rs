@@ -58,9 +58,9 @@ pub enum ScenarioError {
         /// Why.
         source: ControlError,
     },
-    /// A log to replay is unusable (the message names its file).
-    #[error("{0}")]
-    Log(String),
+    /// A log to replay is unusable, or the output folder cannot be made.
+    #[error(transparent)]
+    Log(#[from] crate::log::FileError),
     /// A plant cannot be built from the scenario's robot and settings.
     #[error("{file}: {source}")]
     Plant {
@@ -515,10 +515,7 @@ impl Scenario {
         dir: &Path,
     ) -> Result<RunOutcome, ScenarioError> {
         std::fs::create_dir_all(dir).map_err(|e| {
-            ScenarioError::Log(format!(
-                "{}: cannot create the output folder: {e}",
-                dir.display()
-            ))
+            crate::log::FileError::new(dir, format!("cannot create the output folder: {e}"))
         })?;
         let mut controller = self.controller()?;
         let mut plant = self.plant(kind)?;

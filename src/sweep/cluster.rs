@@ -1,31 +1,26 @@
 //! Running a sweep: on all cores, in shards (`--shard K/N`), their merge, and Slurm job scripts
 //! that run the shards as a job array.
 
-use super::table::{read_rows, write_rows, Row, TableError};
+use super::table::{read_rows, write_rows, Row};
 use super::{figure, Sweep, SweepError, Variation};
+use crate::log::FileError;
 use crate::plot::save;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-fn output(e: TableError) -> SweepError {
-    SweepError::Output(e.to_string())
-}
-
 /// The finished rows of an earlier, interrupted run of the same sweep in `path` (runs that a
 /// signal stopped are left out, to run again).
 fn finished_rows(path: &Path, variations: &[Variation]) -> Result<Vec<Row>, SweepError> {
-    let mut rows = read_rows(path).map_err(output)?;
+    let mut rows = read_rows(path)?;
     if let Some(row) = rows
         .iter()
         .find(|row| variations.get(row.variation.index) != Some(&row.variation))
     {
-        return Err(SweepError::Output(format!(
-            "{}: run {} is not the same grid point as in this sweep file; it was written by \
-             another sweep: give another --out, or drop --resume",
-            path.display(),
-            row.variation.index
-        )));
+        return Err(SweepError::OtherSweep {
+            file: path.display().to_string(),
+            run: row.variation.index,
+        });
     }
     rows.retain(|row| !row.interrupted());
     Ok(rows)
@@ -87,8 +82,7 @@ pub fn run_sweep_with(
     resume: bool,
     shard: Option<Shard>,
 ) -> Result<Vec<Row>, SweepError> {
-    std::fs::create_dir_all(out)
-        .map_err(|e| SweepError::Output(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| FileError::new(out, e))?;
     sweep.write_definition(out)?;
     let csv_path = out.join("sweep.csv");
     let grid = sweep.variations();
@@ -103,11 +97,11 @@ pub fn run_sweep_with(
         Vec::new()
     };
     // The live file starts with the rows kept, so an interruption now loses nothing either.
-    write_rows(&csv_path, &done).map_err(output)?;
+    write_rows(&csv_path, &done)?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&csv_path)
-        .map_err(|e| SweepError::Output(format!("{}: {e}", csv_path.display())))?;
+        .map_err(|e| FileError::new(&csv_path, e))?;
     let live = Mutex::new(csv::Writer::from_writer(file));
     let variations: Vec<Variation> = all
         .iter()
@@ -131,7 +125,9 @@ pub fn run_sweep_with(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| SweepError::Output(format!("cannot start the worker threads: {e}")))?;
+        .map_err(|e| SweepError::Threads {
+            reason: e.to_string(),
+        })?;
     let mut rows: Vec<Row> = pool.install(|| {
         variations
             .par_iter()
@@ -165,7 +161,7 @@ pub fn run_sweep_with(
     rows.retain(|r| !r.interrupted());
     rows.extend(done);
     rows.sort_by_key(|r| r.variation.index);
-    write_rows(&csv_path, &rows).map_err(output)?;
+    write_rows(&csv_path, &rows)?;
     if rows.len() < all.len() {
         return Err(SweepError::Interrupted {
             finished: rows.len(),
@@ -174,7 +170,7 @@ pub fn run_sweep_with(
         });
     }
     if shard.is_none() {
-        save(&figure(sweep, &rows), out).map_err(SweepError::Output)?;
+        save(&figure(sweep, &rows), out)?;
     }
     Ok(rows)
 }
@@ -186,12 +182,12 @@ impl Sweep {
         let mut config = self.config.clone();
         let scenario = Path::new(&self.base.1);
         config.scenario = std::fs::canonicalize(scenario).unwrap_or_else(|_| scenario.into());
-        let text = toml::to_string(&config).map_err(|e| SweepError::Output(e.to_string()))?;
-        crate::log::write_atomic(
-            &out.join("sweep.toml"),
+        let path = out.join("sweep.toml");
+        let text = toml::to_string(&config).map_err(|e| FileError::new(&path, e))?;
+        Ok(crate::log::write_atomic(
+            &path,
             format!("# written by mobman sweep: the sweep these rows belong to\n{text}").as_bytes(),
-        )
-        .map_err(SweepError::Output)
+        )?)
     }
 }
 
@@ -199,27 +195,28 @@ impl Sweep {
 /// the `sweep.csv` and figure that the whole sweep on one machine gives. Every grid point must
 /// be in exactly one shard.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
-    let first = dirs
-        .first()
-        .ok_or_else(|| SweepError::Output("merge: name the shard folders".into()))?;
+    let first = dirs.first().ok_or_else(|| SweepError::Shards {
+        reason: "name the shard folders".into(),
+    })?;
     let sweep = Sweep::load(&first.join("sweep.toml"))?;
     let grid = sweep.variations();
     let mut rows: Vec<Row> = Vec::with_capacity(grid.len());
     for dir in dirs {
         let other = Sweep::load(&dir.join("sweep.toml"))?;
         if other.config != sweep.config {
-            return Err(SweepError::Output(format!(
-                "{}: a shard of another sweep than {}'s",
-                dir.display(),
-                first.display()
-            )));
+            return Err(SweepError::Shards {
+                reason: format!(
+                    "{}: a shard of another sweep than {}'s",
+                    dir.display(),
+                    first.display()
+                ),
+            });
         }
         let path = dir.join("sweep.csv");
         if !path.exists() {
-            return Err(SweepError::Output(format!(
-                "{}: no sweep.csv",
-                dir.display()
-            )));
+            return Err(SweepError::Shards {
+                reason: format!("{}: no sweep.csv", dir.display()),
+            });
         }
         rows.extend(finished_rows(&path, &grid)?);
     }
@@ -228,10 +225,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
         .windows(2)
         .find(|w| w[0].variation.index == w[1].variation.index);
     if let Some(w) = duplicate {
-        return Err(SweepError::Output(format!(
-            "run {} is in two shards; merge the shards of one --shard K/N split",
-            w[0].variation.index
-        )));
+        return Err(SweepError::Shards {
+            reason: format!(
+                "run {} is in two shards; merge the shards of one --shard K/N split",
+                w[0].variation.index
+            ),
+        });
     }
     let missing: Vec<String> = grid
         .iter()
@@ -239,16 +238,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
         .map(|v| v.index.to_string())
         .collect();
     if !missing.is_empty() {
-        return Err(SweepError::Output(format!(
-            "runs {} are in no shard (an unfinished shard? rerun it with --resume)",
-            missing.join(", ")
-        )));
+        return Err(SweepError::Shards {
+            reason: format!(
+                "runs {} are in no shard (an unfinished shard? rerun it with --resume)",
+                missing.join(", ")
+            ),
+        });
     }
-    std::fs::create_dir_all(out)
-        .map_err(|e| SweepError::Output(format!("{}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| FileError::new(out, e))?;
     sweep.write_definition(out)?;
-    write_rows(&out.join("sweep.csv"), &rows).map_err(output)?;
-    save(&figure(&sweep, &rows), out).map_err(SweepError::Output)?;
+    write_rows(&out.join("sweep.csv"), &rows)?;
+    save(&figure(&sweep, &rows), out)?;
     Ok(rows)
 }
 
@@ -262,8 +262,7 @@ pub fn slurm_scripts(
     mobman: &Path,
 ) -> Result<PathBuf, SweepError> {
     let dir = out.join("slurm");
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| SweepError::Output(format!("{}: {e}", dir.display())))?;
+    std::fs::create_dir_all(&dir).map_err(|e| FileError::new(&dir, e))?;
     let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let (sweep_file, out, mobman) = (absolute(sweep_file), absolute(out), absolute(mobman));
     let array = format!(
@@ -305,7 +304,7 @@ pub fn slurm_scripts(
         ("submit.sh", submit),
     ] {
         let path = dir.join(name);
-        crate::log::write_atomic(&path, text.as_bytes()).map_err(SweepError::Output)?;
+        crate::log::write_atomic(&path, text.as_bytes())?;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;

@@ -175,8 +175,37 @@ pub enum SweepError {
     #[error(transparent)]
     Scenario(#[from] crate::simulation::ScenarioError),
     /// An output could not be written.
-    #[error("{0}")]
-    Output(String),
+    #[error(transparent)]
+    Output(#[from] crate::log::FileError),
+    /// `sweep.csv` could not be read or written.
+    #[error(transparent)]
+    Table(#[from] table::TableError),
+    /// The figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
+    /// `--resume` found rows of another sweep in the output folder.
+    #[error(
+        "{file}: run {run} is not the same grid point as in this sweep file; it was written by \
+         another sweep: give another --out, or drop --resume"
+    )]
+    OtherSweep {
+        /// The `sweep.csv`.
+        file: String,
+        /// The run that differs.
+        run: usize,
+    },
+    /// The shard folders given to `merge` are not the shards of one split.
+    #[error("merge: {reason}")]
+    Shards {
+        /// What is wrong with them.
+        reason: String,
+    },
+    /// The worker threads could not start.
+    #[error("cannot start the worker threads: {reason}")]
+    Threads {
+        /// The thread pool's message.
+        reason: String,
+    },
     /// A signal stopped the sweep; its finished rows are kept.
     #[error(
         "the sweep was interrupted: {finished} of {total} runs finished, kept in {file}; run the \
