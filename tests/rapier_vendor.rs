@@ -19,6 +19,16 @@ use std::path::{Path, PathBuf};
 const SAMPLE_PERIOD: f64 = 0.1;
 /// The contact frequency of the references (the default before 200 Hz), Hz.
 const REFERENCE_CONTACT_FREQUENCY: f64 = 60.0;
+/// The scenarios that set `[rapier] substeps = 4` when the references were computed (the
+/// coupled friction solve of patch 0011 made it unnecessary).
+const REFERENCE_FOUR_SUBSTEPS: [&str; 6] = [
+    "big_drive",
+    "big_interaction",
+    "big_reach",
+    "mini_drive",
+    "mini_interaction",
+    "mini_reach",
+];
 /// The references cover at most this much of each scenario, s.
 const HORIZON: f64 = 6.0;
 
@@ -51,8 +61,14 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
     s.config.rapier.coriolis = coriolis;
-    // The references were computed at the contact frequency that was the default then.
+    // The references were computed at the contact frequency that was the default then, with
+    // Rapier 0.36.1's diagonal friction step (patch 0011's coupled solve is a deliberate change
+    // of the solution, tested on its own), and with the substeps the scenarios set then.
     s.config.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
+    s.config.rapier.coupled_friction = false;
+    if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
+        s.config.rapier.substeps = 4;
+    }
     s.q0[0] += dx;
     let out = s
         .run(PlantKind::Rapier, false)

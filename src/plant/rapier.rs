@@ -62,8 +62,16 @@ pub struct RapierSettings {
     pub contact_frequency: f64,
     /// Damping ratio of the contact constraint against the ground.
     pub contact_damping_ratio: f64,
-    /// `coulomb` (one friction cone per contact point) or `simplified` (Rapier's default).
-    pub friction_model: FrictionModel,
+    /// Removed: Rapier's friction model reaches only rigid-body contacts, and a robot in the
+    /// Rapier plant is a multibody, so the setting changed nothing. A scenario that still gives
+    /// it is refused with that reason ([`RapierSettings::check`]); every contact is one Coulomb
+    /// friction cone per contact point.
+    #[serde(skip_serializing)]
+    pub friction_model: Option<String>,
+    /// Solve each wheel contact's two friction directions as one coupled 2×2 block (the
+    /// vendored patch 0011, default), or each with its own diagonal (Rapier 0.36.1, whose
+    /// wheels slip artificially in turns; kept to compare against the published crate).
+    pub coupled_friction: bool,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
     /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default, because limit
@@ -86,7 +94,8 @@ impl Default for RapierSettings {
             warmstart: 1.0,
             contact_frequency: 200.0,
             contact_damping_ratio: 10.0,
-            friction_model: FrictionModel::Coulomb,
+            friction_model: None,
+            coupled_friction: true,
             fixed_base: false,
             joint_limits: false,
             coriolis: CoriolisTreatment::Implicit,
@@ -107,27 +116,6 @@ pub enum CoriolisTreatment {
     Explicit,
 }
 
-/// Rapier's friction models (a scenario's `[rapier] friction_model`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FrictionModel {
-    /// One friction cone per contact point (mobman's default: point contacts turn freely).
-    #[default]
-    Coulomb,
-    /// Rapier's default, with an extra twist constraint per contact manifold that resists
-    /// turning on point contacts.
-    Simplified,
-}
-
-impl From<FrictionModel> for rapier3d_f64::dynamics::FrictionModel {
-    fn from(model: FrictionModel) -> Self {
-        match model {
-            FrictionModel::Coulomb => Self::Coulomb,
-            FrictionModel::Simplified => Self::Simplified,
-        }
-    }
-}
-
 impl RapierSettings {
     /// `Ok` if every setting is in range, else the first that is not.
     pub fn check(&self) -> Result<(), PlantError> {
@@ -141,6 +129,17 @@ impl RapierSettings {
         };
         if self.substeps == 0 {
             return bad("substeps", 0.0, "give at least 1");
+        }
+        if let Some(model) = &self.friction_model {
+            return Err(PlantError::Setting {
+                plant: "rapier".into(),
+                setting: "friction_model".into(),
+                value: format!("\"{model}\""),
+                fix: "this setting was removed: Rapier's friction model reaches only rigid-body \
+                      contacts, and a robot in the Rapier plant is a multibody, so it changed \
+                      nothing; delete the line"
+                    .into(),
+            });
         }
         if !(self.friction >= 0.0 && self.friction.is_finite()) {
             return bad("friction", self.friction, "give μ ≥ 0");
@@ -307,7 +306,9 @@ impl Rapier {
         p.dt = step;
         p.num_solver_iterations = settings.substeps;
         p.warmstart_coefficient = settings.warmstart;
-        p.friction_model = settings.friction_model.into();
+        // One friction cone per contact point; the multibody's contacts do not read this.
+        p.friction_model = rapier3d_f64::dynamics::FrictionModel::Coulomb;
+        p.multibody_friction_coupling = settings.coupled_friction;
         p.static_contact_softness.natural_frequency = settings.contact_frequency;
         p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
 

@@ -1,0 +1,210 @@
+//! The Rapier plant's contact solve converges on every shipped platform: a gentle twist drive
+//! with a turn ends at the heading of the no-slip model, with the slip of a soft contact's creep
+//! only, and the answer does not depend on the solver's substeps (issue 13; the mechanism and
+//! its fix are vendored patch 0011, `vendor/README.md`).
+
+use mobman::log::{SignalKind, SlipDirection};
+use mobman::plant::PlantKind;
+use mobman::simulation::{RunOutcome, Scenario};
+
+/// A robot to drive: its URDF (from the repository root), its initial joints, its slip
+/// plant's tyre (`cx`, `cy`; none: the report's) and its speeds.
+struct Platform {
+    name: &'static str,
+    urdf: &'static str,
+    joints: &'static str,
+    tyre: Option<f64>,
+    v: f64,
+    omega: f64,
+}
+
+const PLATFORMS: [Platform; 6] = [
+    Platform {
+        name: "report_ch3",
+        urdf: "urdf/report_ch3.urdf",
+        joints: "{}",
+        tyre: None,
+        v: 0.1,
+        omega: 0.3,
+    },
+    Platform {
+        name: "report_ch4",
+        urdf: "urdf/report_ch4.urdf",
+        joints: "{ arm_shoulder = 0.6155, arm_elbow = -1.2310 }",
+        tyre: None,
+        v: 0.1,
+        omega: 0.3,
+    },
+    Platform {
+        name: "mini_mm",
+        urdf: "urdf/mini_mm.urdf",
+        joints: "{ joint2 = 0.6, joint3 = 1.3, joint4 = 0.9 }",
+        tyre: Some(25.0),
+        v: 0.1,
+        omega: 0.4,
+    },
+    Platform {
+        name: "big_mm",
+        urdf: "urdf/big_mm_description/urdf/big_mm.urdf",
+        joints: "{}",
+        tyre: Some(2500.0),
+        v: 0.2,
+        omega: 0.2,
+    },
+    Platform {
+        name: "realistic_mm",
+        urdf: "tests/data/realistic_mm.urdf",
+        joints: "{}",
+        tyre: Some(15.0),
+        v: 0.1,
+        omega: 0.4,
+    },
+    Platform {
+        name: "tiny_platform",
+        urdf: "tests/data/tiny_platform.urdf",
+        joints: "{}",
+        tyre: Some(10.0),
+        v: 0.1,
+        omega: 0.5,
+    },
+];
+
+/// The scenario text of a drive of `p`: straight, a turn from 2 to 5 s, straight, 7 s in all,
+/// the twist changed gently (the wheels' rate loop at 2/s), on a floor of μ = 0.8.
+fn scenario(p: &Platform) -> String {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tyre = p
+        .tyre
+        .map_or(String::new(), |c| format!("[slip]\ncx = {c}\ncy = {c}\n"));
+    format!(
+        "name = \"turn_{name}\"\n[robot]\nurdf = \"{root}/{urdf}\"\n[controller]\nkind = \
+         \"twist\"\ntwist = [{{ t = 0.0, v = {v} }}, {{ t = 2.0, v = {v}, omega = {omega} }}, \
+         {{ t = 5.0, v = {v} }}]\nwheel_bandwidth = 2.0\n[initial]\nbase = [0.0, 0.0, 0.0]\n\
+         joints = {joints}\n[simulation]\nduration = 7.0\ncontrol_period = 0.001\nplant_step = \
+         0.001\n{tyre}",
+        name = p.name,
+        urdf = p.urdf,
+        v = p.v,
+        omega = p.omega,
+        joints = p.joints,
+    )
+}
+
+fn run(p: &Platform, plant: PlantKind, substeps: usize) -> Option<RunOutcome> {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join(format!("{}.toml", p.name));
+    std::fs::write(&path, scenario(p)).expect("write");
+    let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", p.name));
+    s.config.rapier.substeps = substeps;
+    match s.run(plant, false) {
+        Ok(o) => {
+            assert_eq!(o.summary.failure, None, "{} on {plant}", p.name);
+            Some(o)
+        }
+        // Only the slip plant may refuse a tyre that does not fit.
+        Err(e) if plant == PlantKind::Slip => {
+            eprintln!("{} on the slip plant: {e}", p.name);
+            None
+        }
+        Err(e) => panic!("{} on {plant}: {e}", p.name),
+    }
+}
+
+fn final_yaw(o: &RunOutcome) -> f64 {
+    let i = o.schema.index_of_name("base_yaw").expect("base_yaw");
+    o.log.rows.last().expect("rows")[i]
+}
+
+/// The RMS contact-slip speed over the wheels and the run (its first 0.2 s left out: the robot
+/// settles onto its soft contacts).
+fn slip_rms(o: &RunOutcome) -> f64 {
+    let (mut sum, mut n) = (0.0, 0);
+    let columns: Vec<usize> = o
+        .schema
+        .find(|k| matches!(k, SignalKind::WheelSlip { .. }))
+        .map(|(i, _)| i)
+        .collect();
+    let t = o.schema.index_of(&SignalKind::Time).expect("t");
+    for row in o.log.rows.iter().filter(|r| r[t] > 0.2) {
+        for &c in &columns {
+            sum += row[c] * row[c];
+        }
+        n += 1;
+    }
+    (sum / (n.max(1) as f64) / 2.0).sqrt()
+}
+
+/// The slip plant's largest friction demand |F| / (μ F_z) over the run.
+fn friction_demand(o: &RunOutcome, mu: f64) -> f64 {
+    let wheels: Vec<String> = o.schema.torque_joints(mobman::log::JointRole::Wheel);
+    let mut demand: f64 = 0.0;
+    for w in &wheels {
+        let force = |direction| {
+            o.schema.index_of(&SignalKind::TyreForce {
+                wheel: w.clone(),
+                direction,
+            })
+        };
+        let (Some(fx), Some(fy), Some(load)) = (
+            force(SlipDirection::Longitudinal),
+            force(SlipDirection::Lateral),
+            o.schema
+                .index_of(&SignalKind::WheelLoad { wheel: w.clone() }),
+        ) else {
+            continue;
+        };
+        for row in &o.log.rows[200..] {
+            let f = (row[fx] * row[fx] + row[fy] * row[fy]).sqrt();
+            demand = demand.max(f / (mu * row[load]));
+        }
+    }
+    demand
+}
+
+#[test]
+fn every_platform_turns_on_rapier_as_without_slip_at_any_substep_count() {
+    let mut table = String::new();
+    for p in &PLATFORMS {
+        let analytic = run(p, PlantKind::Analytic, 1).expect("analytic");
+        let one = run(p, PlantKind::Rapier, 1).expect("rapier");
+        let four = run(p, PlantKind::Rapier, 4).expect("rapier");
+        let (ya, y1, y4) = (final_yaw(&analytic), final_yaw(&one), final_yaw(&four));
+        let demand = run(p, PlantKind::Slip, 1).map(|o| friction_demand(&o, 0.8));
+        table += &format!(
+            "{:14} heading analytic {ya:.5}, rapier 1 / 4 substeps {y1:.5} / {y4:.5}; slip rms \
+             {:.2e} / {:.2e} m/s; slip plant's friction demand {demand:?}\n",
+            p.name,
+            slip_rms(&one),
+            slip_rms(&four)
+        );
+        assert!(
+            (ya - 0.0).abs() > 0.5,
+            "{}: the drive turns ({ya} rad)",
+            p.name
+        );
+        assert!(
+            (y1 - ya).abs() < 2e-3,
+            "{}: {y1} against the no-slip {ya} rad\n{table}",
+            p.name
+        );
+        // What is left between one and four substeps is Rapier's time step, not friction: four
+        // substeps (a quarter of the step each) come closer to the no-slip heading. Measured:
+        // at most 1.22 mrad apart (the 2 kg test robot; 0.85 on mini_mm, below 0.2 elsewhere).
+        assert!(
+            (y1 - y4).abs() < 1.5e-3,
+            "{}: 1 substep {y1}, 4 substeps {y4} rad\n{table}",
+            p.name
+        );
+        // The demand is well inside the cone, so a converged Coulomb contact does not slide.
+        if let Some(d) = demand {
+            assert!(d < 0.5, "{}: friction demand {d}\n{table}", p.name);
+        }
+        assert!(
+            slip_rms(&one) < 2e-4,
+            "{}: slip {}\n{table}",
+            p.name,
+            slip_rms(&one)
+        );
+    }
+    eprintln!("{table}");
+}
