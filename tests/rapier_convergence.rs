@@ -208,3 +208,54 @@ fn every_platform_turns_on_rapier_as_without_slip_at_any_substep_count() {
     }
     eprintln!("{table}");
 }
+
+#[test]
+fn joint_friction_is_the_same_law_on_rapier_as_in_the_model() {
+    // big_reach: three wrist joints with 0.05 N m of `<dynamics friction>`. With Rapier's exact
+    // Coulomb motor against the model's `f tanh(q'/ε)` the Rapier plant tracked to 16.8 mm rms
+    // against 3.3 mm on the analytic plant; with the model's law in both, 1.27 mm against
+    // 3.34 mm, and 1.28 mm for the analytic plant at a 0.1 ms step (its RK4 at 1 ms is too
+    // coarse for the stick phase of the lightest wrist, f / (ε I) ≈ 4000 per second).
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/big_reach.toml");
+    let s = Scenario::load(path).expect("loads");
+    let analytic = s.run(PlantKind::Analytic, false).expect("runs");
+    let rapier = s.run(PlantKind::Rapier, false).expect("runs");
+    let (a, r) = (analytic.summary.rms_error, rapier.summary.rms_error);
+    assert!(r < 1.5 * a, "Rapier {r} m against analytic {a} m");
+    assert!(r < 2e-3, "Rapier tracks big_reach to {r} m rms");
+}
+
+#[test]
+fn every_shipped_scenario_passes_the_convergence_check() {
+    // `mobman check --scenario S`: the Rapier run at its settings against four times its
+    // substeps, over each scenario's first 3 s.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .expect("scenarios")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut table = String::new();
+    for path in &files {
+        let s = Scenario::load(path).expect("loads");
+        let c = mobman::compare::rapier_convergence(&s, Some(3.0)).expect("runs");
+        table += &c.text();
+        assert!(c.failures.is_empty(), "{table}");
+        assert_eq!(c.substeps, [1, 4]);
+        assert!(c.platform < LIMIT_PLATFORM, "{table}");
+        assert!(c.heading < LIMIT_HEADING, "{table}");
+        assert!(
+            c.end_effector.is_none_or(|e| e < LIMIT_END_EFFECTOR),
+            "{table}"
+        );
+    }
+    eprintln!("{table}");
+}
+
+/// Bounds of the convergence check over the shipped scenarios' first 3 s. Measured at most:
+/// 1.1 mm, 1.95 mrad and 1.1 mm on the Chapter 3 runs (whose wheels stick and slip), 0.33 mm,
+/// 0.14 mrad and 0.32 mm on every other scenario.
+const LIMIT_PLATFORM: f64 = 2e-3;
+const LIMIT_HEADING: f64 = 3e-3;
+const LIMIT_END_EFFECTOR: f64 = 2e-3;

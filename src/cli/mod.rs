@@ -53,9 +53,19 @@ pub enum Command {
     },
     /// A plausibility report before trusting a simulation: inertias against geometry, loads
     /// at rest, tip-over margins, effort limits against gravity, suspicious <dynamics>.
+    /// With `--scenario S`: whether the Rapier plant's contact solve has converged on that
+    /// scenario, by its run at four times the substeps (how far the platform path, the heading
+    /// and the end effector move).
     Check {
         /// The URDF file.
-        urdf: PathBuf,
+        #[arg(required_unless_present = "scenario")]
+        urdf: Option<PathBuf>,
+        /// Check the Rapier plant's convergence on this scenario instead of a URDF.
+        #[arg(long, conflicts_with = "urdf")]
+        scenario: Option<PathBuf>,
+        /// With --scenario: compare only the first this many seconds.
+        #[arg(long)]
+        duration: Option<f64>,
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -431,7 +441,25 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
 pub fn run(cli: &Cli) -> Result<String, CliError> {
     crate::simulation::interrupt::install_handler().map_err(CliError::Signals)?;
     match &cli.command {
-        Command::Check { urdf, json, roles } => {
+        Command::Check {
+            urdf,
+            scenario,
+            duration,
+            json,
+            roles,
+        } => {
+            if let Some(path) = scenario {
+                let scenario = Scenario::load_with(path, &roles.overrides())?;
+                let report = crate::compare::rapier_convergence(&scenario, *duration)?;
+                return Ok(if *json {
+                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                } else {
+                    report.text()
+                });
+            }
+            let Some(urdf) = urdf else {
+                return Err(CliError::Argument("give a URDF or --scenario".into()));
+            };
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let report = crate::check::check(&description);
             Ok(if *json {

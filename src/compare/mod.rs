@@ -2,8 +2,10 @@
 //! plant): differences of the end-effector path, platform position and heading, wheel angles and
 //! torques, the tracking of each, and the slip the contact plant saw; overlay figures.
 
+mod convergence;
 mod study;
 
+pub use convergence::{rapier_convergence, Convergence};
 pub use study::{cases_table, run_cases, Case, CaseResult, StudyError};
 
 use crate::log::{JointRole, Log, Schema, SignalKind, SlipDirection};

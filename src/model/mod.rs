@@ -174,7 +174,8 @@ pub struct Model {
 }
 
 /// Joint rate (rad/s or m/s) over which Coulomb friction `f tanh(q'/ε)` rises to its full value:
-/// the regularization that keeps the analytic plants smooth (Rapier's friction is exact).
+/// the regularization that keeps the plants smooth, the same in every plant and in the
+/// controllers' nominal model.
 pub const FRICTION_VELOCITY: f64 = 1e-2;
 
 /// Standard gravity, m/s².

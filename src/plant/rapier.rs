@@ -22,9 +22,9 @@
 //!   back to the URDF root frame; `tests/rapier_plant.rs` pins it.
 //! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (with
 //!   `joint_limits = true`, see [`RapierSettings::joint_limits`]);
-//!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
-//!   force-based velocity motor towards zero whose force is capped at the friction (exact
-//!   Coulomb friction with stiction). **Mimic joints** are held to their master by Rapier's
+//!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` the
+//!   model's own law `f tanh(q'/ε)` (ε = [`FRICTION_VELOCITY`]) applied at each step's start
+//!   rate, so that every plant and the controllers' nominal model resist alike. **Mimic joints** are held to their master by Rapier's
 //!   multibody DoF coupling, the velocity-level equality `q = m q_master + o` solved with the
 //!   contacts (its constraint force acts on both joints).
 //! - Collision meshes of casters (and of a base whose mesh reaches the ground) are convex hulls
@@ -38,7 +38,8 @@ use super::{
 use crate::description::{Description, Shape};
 use crate::log::{named_values, RowSink, SchemaBuilder};
 use crate::model::{
-    forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY,
+    forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, FRICTION_VELOCITY,
+    PLATFORM_BODY,
 };
 use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -171,10 +172,6 @@ impl RapierSettings {
         Ok(())
     }
 }
-
-/// Joint rate at which the friction motor of a joint with `<dynamics friction>` reaches its
-/// cap (rad/s or m/s): far below any rate of interest, so the cap is Coulomb friction.
-pub const FRICTION_MOTOR_VELOCITY: f64 = 1e-4;
 
 /// Contact-point speed above which a wheel counts as sliding, m/s.
 pub const SLIDING_SPEED: f64 = 1e-3;
@@ -429,13 +426,6 @@ impl Rapier {
             let (lower, upper) = model.position_limits[i];
             if joint_limits && lower.is_finite() && upper.is_finite() {
                 builder = builder.limits(free_axis, [lower, upper]);
-            }
-            let friction = model.joint_friction[i];
-            if friction > 0.0 {
-                builder = builder
-                    .motor_model(free_axis, MotorModel::ForceBased)
-                    .motor_velocity(free_axis, 0.0, friction / FRICTION_MOTOR_VELOCITY)
-                    .motor_max_force(free_axis, friction);
             }
             let joint = builder
                 .local_frame1(to_pose(
@@ -732,6 +722,15 @@ impl Rapier {
         for k in 0..self.torques.len() {
             let coordinate = self.model.reduced_coordinates[k];
             self.apply_generalized_force(coordinate, self.torques[k]);
+        }
+        // `<dynamics friction>` as the analytic plants and the controllers' nominal model have
+        // it, `f tanh(q'/ε)` at the step's start rate (its damping is Rapier's own, implicit).
+        for c in FIRST_JOINT..self.model.nv() {
+            let friction = self.model.joint_friction[c];
+            if friction > 0.0 {
+                let v = self.state_v[c];
+                self.apply_generalized_force(c, -friction * (v / FRICTION_VELOCITY).tanh());
+            }
         }
     }
 

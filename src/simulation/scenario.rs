@@ -169,6 +169,7 @@ impl ScenarioFile {
 }
 
 /// A loaded, checked scenario with its models.
+#[derive(Clone)]
 pub struct Scenario {
     /// The scenario file path.
     pub file: String,

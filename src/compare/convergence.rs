@@ -1,0 +1,119 @@
+//! Is the Rapier plant's answer the solver's or the physics'? [`rapier_convergence`] runs a
+//! scenario on the Rapier plant at its settings and again at four times its substeps (each a
+//! quarter of the step), and reports how far the two runs move apart: the platform's path, its
+//! heading and the end effector. A converged contact solve gives the same answer at both.
+
+use crate::log::{Axis, SignalKind};
+use crate::plant::PlantKind;
+use crate::simulation::{summary::vectors, RunFailure, RunOutcome, Scenario, ScenarioError};
+use serde::Serialize;
+
+/// How far a scenario's Rapier run moves when its substeps are multiplied by four.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Convergence {
+    /// The scenario.
+    pub scenario: String,
+    /// The substeps of the scenario's run and of the finer one.
+    pub substeps: [usize; 2],
+    /// Simulated time compared, s.
+    pub duration: f64,
+    /// Largest distance between the two platforms' root frames, m.
+    pub platform: f64,
+    /// Largest difference of heading, rad.
+    pub heading: f64,
+    /// Largest distance between the two end effectors, m (none without an arm).
+    pub end_effector: Option<f64>,
+    /// Why a run stopped early, if one did (the comparison then covers what both ran).
+    pub failures: Vec<RunFailure>,
+}
+
+impl Convergence {
+    /// A short printed report.
+    pub fn text(&self) -> String {
+        let mm = |x: f64| format!("{:.3} mm", x * 1e3);
+        let mut out = format!(
+            "{}: the Rapier plant at {} and at {} substeps over {:.3} s\n",
+            self.scenario, self.substeps[0], self.substeps[1], self.duration
+        );
+        out += &format!("  platform path apart by at most {}\n", mm(self.platform));
+        out += &format!(
+            "  heading apart by at most {:.3} mrad\n",
+            self.heading * 1e3
+        );
+        if let Some(e) = self.end_effector {
+            out += &format!("  end effector apart by at most {}\n", mm(e));
+        }
+        for f in &self.failures {
+            out += &format!("  a run stopped early: {f}\n");
+        }
+        out
+    }
+}
+
+/// Runs `scenario` on the Rapier plant at its own substeps and at four times as many, for at
+/// most `duration` s (all of it: `None`), and measures how far the runs move apart.
+pub fn rapier_convergence(
+    scenario: &Scenario,
+    duration: Option<f64>,
+) -> Result<Convergence, ScenarioError> {
+    let base = scenario.config.rapier.substeps;
+    let run = |substeps: usize| -> Result<RunOutcome, ScenarioError> {
+        let mut variant = scenario.clone();
+        variant.config.rapier.substeps = substeps;
+        if let Some(d) = duration {
+            let s = &mut variant.config.simulation;
+            s.duration = s.duration.min(d.max(s.control_period));
+        }
+        variant.run(PlantKind::Rapier, false)
+    };
+    let (a, b) = (run(base)?, run(4 * base)?);
+    let n = a.log.rows.len().min(b.log.rows.len());
+    let column = |o: &RunOutcome, name: &str| o.schema.index_of_name(name);
+    let (mut platform, mut heading): (f64, f64) = (0.0, 0.0);
+    if let (Some(xa), Some(ya), Some(ta), Some(xb), Some(yb), Some(tb)) = (
+        column(&a, "base_x"),
+        column(&a, "base_y"),
+        column(&a, "base_yaw"),
+        column(&b, "base_x"),
+        column(&b, "base_y"),
+        column(&b, "base_yaw"),
+    ) {
+        for (ra, rb) in a.log.rows[..n].iter().zip(&b.log.rows[..n]) {
+            platform = platform.max((ra[xa] - rb[xb]).hypot(ra[ya] - rb[yb]));
+            heading = heading.max((ra[ta] - rb[tb]).abs());
+        }
+    }
+    let has_arm = scenario.plant_model.end_effector.is_some();
+    let end_effector = has_arm.then(|| {
+        let ee =
+            |o: &RunOutcome| vectors(&o.log, &o.schema, |axis| SignalKind::EndEffector { axis });
+        let (ea, eb) = (ee(&a), ee(&b));
+        ea.iter()
+            .zip(&eb)
+            .take(n)
+            .map(|(p, q)| {
+                Axis::ALL
+                    .iter()
+                    .map(|&k| (p[k.index()] - q[k.index()]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0, f64::max)
+    });
+    let t = a.schema.index_of(&SignalKind::Time);
+    let duration = t.map_or(0.0, |t| {
+        a.log.rows.get(n.wrapping_sub(1)).map_or(0.0, |r| r[t])
+    });
+    Ok(Convergence {
+        scenario: scenario.config.name.clone(),
+        substeps: [base, 4 * base],
+        duration,
+        platform,
+        heading,
+        end_effector,
+        failures: [a.summary.failure, b.summary.failure]
+            .into_iter()
+            .flatten()
+            .collect(),
+    })
+}
