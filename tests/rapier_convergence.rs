@@ -3,6 +3,8 @@
 //! only, and the answer does not depend on the solver's substeps (issue 13; the mechanism and
 //! its fix are vendored patch 0011, `vendor/README.md`).
 
+mod common;
+
 use mobman::log::{SignalKind, SlipDirection};
 use mobman::plant::PlantKind;
 use mobman::simulation::{RunOutcome, Scenario};
@@ -229,13 +231,7 @@ fn joint_friction_is_the_same_law_on_rapier_as_in_the_model() {
 fn every_shipped_scenario_passes_the_convergence_check() {
     // `mobman check --scenario S`: the Rapier run at its settings against four times its
     // substeps, over each scenario's first 3 s.
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .expect("scenarios")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
+    let files = common::shipped_scenarios();
     let mut table = String::new();
     for path in &files {
         let s = Scenario::load(path).expect("loads");

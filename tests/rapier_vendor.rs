@@ -10,6 +10,8 @@
 //! by `MOBMAN_BLESS=1 cargo test --test rapier_vendor` at commit 42c5490, the last before the
 //! vendored copy; `vendor/README.md` says how to redo it after a Rapier version change.
 
+mod common;
+
 use mobman::log::SignalKind;
 use mobman::plant::{CoriolisTreatment, PlantKind};
 use mobman::simulation::Scenario;
@@ -32,17 +34,6 @@ const REFERENCE_FOUR_SUBSTEPS: [&str; 6] = [
 /// The references cover at most this much of each scenario, s.
 const HORIZON: f64 = 6.0;
 
-fn scenario_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("scenarios folder")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    files
-}
-
 fn reference_file(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/rapier_reference")
@@ -63,9 +54,11 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     s.config.rapier.coriolis = coriolis;
     // The references were computed at the contact frequency that was the default then, with
     // Rapier 0.36.1's diagonal friction step (patch 0011's coupled solve is a deliberate change
-    // of the solution, tested on its own), and with the substeps the scenarios set then.
+    // of the solution, tested on its own), with the joint friction motor mobman used then, and
+    // with the substeps the scenarios set then.
     s.config.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
     s.config.rapier.coupled_friction = false;
+    s.config.rapier.joint_friction = mobman::plant::JointFriction::Motor;
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
         s.config.rapier.substeps = 4;
     }
@@ -170,7 +163,7 @@ const PERTURBATION: f64 = 1e-12;
 fn exact_patches_reproduce_the_published_crate() {
     let bless = std::env::var_os("MOBMAN_BLESS").is_some();
     let mut table = Vec::new();
-    for file in scenario_files() {
+    for file in common::shipped_scenarios() {
         let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Implicit);
         let path = reference_file(&name);
         if bless {
@@ -216,7 +209,7 @@ const CHAOTIC_FACTOR: f64 = 100.0;
 #[test]
 fn explicit_coriolis_stays_near_the_published_crate() {
     let mut table = Vec::new();
-    for file in scenario_files() {
+    for file in common::shipped_scenarios() {
         let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Explicit);
         let (dq, dv) = deviation(&read(&reference_file(&name)), &run);
         let (_, perturbed) = rapier_trajectory(&file, PERTURBATION, CoriolisTreatment::Explicit);

@@ -2,20 +2,12 @@
 //! rows it fills completely and consistently, and a run folder reads back ([`RunRecord::read`])
 //! as exactly the run that wrote it.
 
+mod common;
+
+use common::shipped_scenarios as shipped;
 use mobman::log::SignalKind;
 use mobman::plant::PlantKind;
 use mobman::simulation::{write_outputs, RunRecord, Scenario};
-
-fn shipped() -> Vec<std::path::PathBuf> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .expect("scenarios")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-}
 
 #[test]
 fn every_shipped_run_fills_its_schema_and_reads_back_as_it_was() {

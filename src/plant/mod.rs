@@ -17,7 +17,7 @@ mod slip;
 /// What a plant's sensors report (defined below the plants, so that controllers need not import them).
 pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
-pub use rapier::{CoriolisTreatment, Rapier, RapierSettings, SLIDING_SPEED};
+pub use rapier::{CoriolisTreatment, JointFriction, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 

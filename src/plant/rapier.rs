@@ -69,6 +69,11 @@ pub struct RapierSettings {
     /// friction cone per contact point.
     #[serde(skip_serializing)]
     pub friction_model: Option<String>,
+    /// How `<dynamics friction>` acts: `model` (default), the analytic plants' law
+    /// `f tanh(q'/ε)` applied at each step's start rate, so every plant resists alike; or
+    /// `motor`, exact Coulomb friction with stiction through a velocity motor capped at `f`
+    /// (mobman's treatment before, which the analytic plants cannot match).
+    pub joint_friction: JointFriction,
     /// Solve each wheel contact's two friction directions as one coupled 2×2 block (the
     /// vendored patch 0011, default), or each with its own diagonal (Rapier 0.36.1, whose
     /// wheels slip artificially in turns; kept to compare against the published crate).
@@ -96,6 +101,7 @@ impl Default for RapierSettings {
             contact_frequency: 200.0,
             contact_damping_ratio: 10.0,
             friction_model: None,
+            joint_friction: JointFriction::Model,
             coupled_friction: true,
             fixed_base: false,
             joint_limits: false,
@@ -103,6 +109,22 @@ impl Default for RapierSettings {
         }
     }
 }
+
+/// How the Rapier plant applies `<dynamics friction>` (a scenario's `[rapier] joint_friction`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointFriction {
+    /// The model's `f tanh(q'/ε)`, as the analytic plants and the controllers' nominal model.
+    #[default]
+    Model,
+    /// Exact Coulomb friction with stiction: a force-based velocity motor towards zero rate,
+    /// its force capped at the friction.
+    Motor,
+}
+
+/// Joint rate at which the friction motor of [`JointFriction::Motor`] reaches its cap (rad/s
+/// or m/s): far below any rate of interest, so the cap is Coulomb friction.
+pub const FRICTION_MOTOR_VELOCITY: f64 = 1e-4;
 
 /// How the Rapier multibody integrates its velocity-dependent forces (a scenario's
 /// `[rapier] coriolis`).
@@ -206,6 +228,8 @@ pub struct Rapier {
     step: f64,
     friction: f64,
     yaw: f64,
+    /// How `<dynamics friction>` acts.
+    joint_friction: JointFriction,
     /// Each wheel's contact after the last step, and the handles of its signals once declared.
     contacts: [ContactReading; 2],
     contact_signals: Vec<ContactSignals>,
@@ -311,8 +335,7 @@ impl Rapier {
 
         let mut data = Data::new(&model);
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
-        let (multibody, links) =
-            Self::insert_joints(&mut world, &model, &bodies, settings.joint_limits)?;
+        let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies, settings)?;
         Self::set_initial_state(
             &mut world,
             &model,
@@ -345,6 +368,7 @@ impl Rapier {
             step,
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
+            joint_friction: settings.joint_friction,
             contacts: [ContactReading::default(); 2],
             contact_signals: Vec::new(),
             state_q: DVector::zeros(model.nv()),
@@ -407,8 +431,9 @@ impl Rapier {
         world: &mut PhysicsWorld,
         model: &Model,
         bodies: &Bodies,
-        joint_limits: bool,
+        settings: &RapierSettings,
     ) -> Result<(MultibodyIndex, Vec<Option<usize>>), PlantError> {
+        let (joint_limits, joint_friction) = (settings.joint_limits, settings.joint_friction);
         let frames = &bodies.frames;
         for i in FIRST_JOINT..model.nv() {
             let b = &model.bodies[i];
@@ -426,6 +451,13 @@ impl Rapier {
             let (lower, upper) = model.position_limits[i];
             if joint_limits && lower.is_finite() && upper.is_finite() {
                 builder = builder.limits(free_axis, [lower, upper]);
+            }
+            let friction = model.joint_friction[i];
+            if friction > 0.0 && joint_friction == JointFriction::Motor {
+                builder = builder
+                    .motor_model(free_axis, MotorModel::ForceBased)
+                    .motor_velocity(free_axis, 0.0, friction / FRICTION_MOTOR_VELOCITY)
+                    .motor_max_force(free_axis, friction);
             }
             let joint = builder
                 .local_frame1(to_pose(
@@ -725,6 +757,9 @@ impl Rapier {
         }
         // `<dynamics friction>` as the analytic plants and the controllers' nominal model have
         // it, `f tanh(q'/ε)` at the step's start rate (its damping is Rapier's own, implicit).
+        if self.joint_friction != JointFriction::Model {
+            return;
+        }
         for c in FIRST_JOINT..self.model.nv() {
             let friction = self.model.joint_friction[c];
             if friction > 0.0 {
