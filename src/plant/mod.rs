@@ -18,7 +18,7 @@ mod slip;
 pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
 pub use rapier::{CoriolisTreatment, JointFriction, Rapier, RapierSettings, SLIDING_SPEED};
-pub use registry::{build_plant, PlantKind, PlantSettings, PlantSetup};
+pub use registry::{build_plant, PlantKind, PlantRunSettings, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState};
 
 use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind};

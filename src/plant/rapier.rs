@@ -47,8 +47,9 @@ use rapier3d_f64::prelude::*;
 use serde::Deserialize;
 use std::borrow::Cow;
 
-/// Contact and solver settings of the Rapier plant (a scenario's `[rapier]` table).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+/// Contact and solver settings of the Rapier plant (a scenario's `[rapier]` table; a run's
+/// summary records them).
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct RapierSettings {
     /// Wheel–ground friction coefficient μ.

@@ -78,6 +78,15 @@ pub struct PlantSettings {
 }
 
 impl PlantSettings {
+    /// The settings the plant `kind` runs with.
+    pub fn of(&self, kind: PlantKind) -> PlantRunSettings {
+        match kind {
+            PlantKind::Analytic => PlantRunSettings::Analytic,
+            PlantKind::Rapier => PlantRunSettings::Rapier(self.rapier.clone()),
+            PlantKind::Slip => PlantRunSettings::Slip(self.slip.clone()),
+        }
+    }
+
     /// The floor's friction coefficient μ in every contact plant (the Rapier plant's `friction`,
     /// the slip plant's `mu`).
     pub fn set_friction(&mut self, mu: f64) {
@@ -94,6 +103,19 @@ impl PlantSettings {
             PlantKind::Slip => format!("slip plant, μ = {}", self.slip.mu),
         }
     }
+}
+
+/// The plant a run drove and the settings it had, as the run's summary records them
+/// (`"plant_settings": {"plant": "rapier", "settings": {...}}`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "plant", content = "settings", rename_all = "snake_case")]
+pub enum PlantRunSettings {
+    /// The analytic plant (no settings).
+    Analytic,
+    /// The Rapier plant's contact and solver settings.
+    Rapier(RapierSettings),
+    /// The slip plant's tyre settings.
+    Slip(SlipSettings),
 }
 
 /// What every plant is built from: the robot, its model, the initial state and the step.

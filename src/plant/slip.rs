@@ -53,8 +53,8 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Deserialize;
 use std::borrow::Cow;
 
-/// Settings of the slip plant (a scenario's `[slip]` table).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+/// Settings of the slip plant (a scenario's `[slip]` table; a run's summary records them).
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct SlipSettings {
     /// Longitudinal slip stiffness C_x, N (per unit slip ratio).

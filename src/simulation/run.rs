@@ -97,6 +97,8 @@ pub struct RunConfig {
     pub progress: bool,
     /// The scenario file, recorded in the summary.
     pub scenario_file: Option<String>,
+    /// The plant's settings, recorded in the summary.
+    pub plant_settings: Option<crate::plant::PlantRunSettings>,
     /// Where the robot was loaded from, recorded in the summary (figures and animations load
     /// it again from there).
     pub robot: Option<crate::description::RobotSource>,
@@ -125,6 +127,7 @@ impl RunConfig {
             plant_label: String::new(),
             progress: false,
             scenario_file: None,
+            plant_settings: None,
             robot: None,
             stream: None,
             log_every: 1,
@@ -367,6 +370,7 @@ pub fn run(
     let info = RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
+        plant_settings: config.plant_settings.clone(),
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),
@@ -507,6 +511,7 @@ fn failed_before_start(
     let info = RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
+        plant_settings: config.plant_settings.clone(),
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),

@@ -466,6 +466,7 @@ impl Scenario {
             .map_or(1, |p| (p / sim.control_period).round().max(1.0) as usize);
         config.torque_limits = self.torque_limits();
         config.plant_label = self.config.plant_settings().label(kind);
+        config.plant_settings = Some(self.config.plant_settings().of(kind));
         config.progress = progress;
         config.scenario_file = Some(
             std::fs::canonicalize(&self.file)

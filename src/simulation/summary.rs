@@ -21,6 +21,9 @@ pub struct Summary {
     pub plant: String,
     /// The plant and what distinguishes it (`rapier plant, μ = 0.8`), for titles.
     pub plant_label: String,
+    /// The settings the plant ran with (its scenario table with every default filled in).
+    #[serde(default)]
+    pub plant_settings: Option<crate::plant::PlantRunSettings>,
     /// Simulated time reached, s.
     pub duration: f64,
     /// Control steps logged.
@@ -89,6 +92,8 @@ pub struct RunInfo {
     pub scenario_file: Option<String>,
     /// Where the robot was loaded from.
     pub robot: Option<crate::description::RobotSource>,
+    /// The plant's settings.
+    pub plant_settings: Option<crate::plant::PlantRunSettings>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -354,6 +359,7 @@ impl SummaryAccumulator {
             scenario: self.info.scenario.clone(),
             scenario_file: self.info.scenario_file.clone(),
             robot: self.info.robot.clone(),
+            plant_settings: self.info.plant_settings.clone(),
             plant: self.info.plant.clone(),
             plant_label: self.info.plant_label.clone(),
             duration: if n == 0 { 0.0 } else { self.last_t },
