@@ -289,11 +289,15 @@ fn a_failed_run_prints_its_summary_on_stdout_and_the_reason_on_stderr() {
     assert!(!ok);
     assert!(stdout.contains("end-effector error: rms"), "{stdout}");
     assert!(!stderr.contains("end-effector error"), "{stderr}");
-    assert!(
-        stderr.starts_with("error: the run stopped early:")
-            && stderr.contains("the scenario's torque_limit 50"),
-        "{stderr}"
-    );
+    assert!(stderr.starts_with("error: the run stopped early:"), "{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("summary.json")).expect("summary"),
+    )
+    .expect("json");
+    let failure = &summary["failure"];
+    assert_eq!(failure["kind"], "torque_limit", "{summary}");
+    assert_eq!(failure["limit"], 50.0);
+    assert_eq!(failure["origin"], "the scenario's torque_limit");
 }
 
 #[test]
@@ -342,8 +346,12 @@ fn a_diverging_run_is_reported_as_divergence_not_as_a_singularity() {
         "--out",
         &out.path().display().to_string(),
     ]);
-    assert!(!ok && err.contains("the run diverged at t = "), "{err}");
-    assert!(!err.contains("singular"), "{err}");
+    assert!(!ok, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.path().join("summary.json")).expect("summary"),
+    )
+    .expect("json");
+    assert_eq!(summary["failure"]["kind"], "diverged", "{summary}");
     assert!(
         out.path().join("log.csv").exists(),
         "the log so far is kept"

@@ -139,11 +139,10 @@ fn an_interrupted_sweep_keeps_its_rows_and_resumes_into_the_same_file() {
         Some(130),
         "an interrupted sweep exits with 130"
     );
-    let kept = std::fs::read_to_string(&csv).expect("csv");
-    let rows = kept.lines().count() - 1;
-    assert!((1..6).contains(&rows), "{rows} rows kept:\n{kept}");
+    let kept = mobman::sweep::read_rows(&csv).expect("sweep.csv");
+    assert!((1..6).contains(&kept.len()), "{} rows kept", kept.len());
     assert!(
-        !kept.contains("interrupted"),
+        kept.iter().all(|r| !r.interrupted()),
         "interrupted runs are not kept as finished"
     );
     let status = run(&part, true).status().expect("runs");

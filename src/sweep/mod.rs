@@ -31,7 +31,7 @@ mod table;
 
 pub use cluster::{merge, run_sweep, run_sweep_with, slurm_scripts, Shard};
 pub use figure::figure;
-pub use table::{Metrics, Row, RowFailure};
+pub use table::{read_rows, write_rows, Metrics, Row, RowFailure, TableError};
 
 use crate::controller::{ControllerConfig, PlatformLawKind};
 use crate::diagnostics::{closest, toml_message};
