@@ -289,7 +289,10 @@ fn a_failed_run_prints_its_summary_on_stdout_and_the_reason_on_stderr() {
     assert!(!ok);
     assert!(stdout.contains("end-effector error: rms"), "{stdout}");
     assert!(!stderr.contains("end-effector error"), "{stderr}");
-    assert!(stderr.starts_with("error: the run stopped early:"), "{stderr}");
+    assert!(
+        stderr.starts_with("error: the run stopped early:"),
+        "{stderr}"
+    );
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.path().join("summary.json")).expect("summary"),
     )
@@ -470,11 +473,23 @@ fn a_featherweight_link_under_a_large_torque_ends_with_divergence_not_nan() {
         "1",
     ]);
     assert!(!ok, "{out}");
-    assert!(
-        err.contains("diverged") && err.contains("arm_pitch_rate"),
-        "{err}"
-    );
     assert!(!err.contains("NaN") && !out.contains("NaN"), "{err}");
+    // The same integration through the library: a typed divergence that names the rate.
+    let description = mobman::description::Description::from_urdf_file(&path).expect("loads");
+    let model = mobman::model::Model::new(&description);
+    let torques = nalgebra::DVector::from_vec(vec![0.0, 0.0, 1000.0]);
+    let nu = nalgebra::DVector::zeros(model.nu());
+    let result =
+        mobman::simulation::open_loop::energy_balance(&model, &torques, &nu, 1.0, 1e-3, 0.25);
+    match result {
+        Err(mobman::plant::PlantError::Diverged {
+            quantity, value, ..
+        }) => assert!(
+            quantity == "arm_pitch_rate" && value.is_finite(),
+            "{quantity}"
+        ),
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]

@@ -81,12 +81,26 @@ pub enum PlantError {
         /// What it refused.
         reason: String,
     },
-    /// The state grew past the bounds derived from the robot (see
+    /// An open-loop integration's rates grew past the bounds derived from the robot (see
     /// `simulation::DivergenceBounds`).
-    #[error("{reason}")]
+    #[error(
+        "the integration diverged at t = {time:.4} s: {quantity} = {value:.3e}, beyond \
+         {bound:.3e} ({derivation}), at {configuration}; a torque this large on a body this \
+         light is not physical: check the URDF's masses and the torques, or take a smaller step"
+    )]
     Diverged {
-        /// Which quantity passed which bound, where.
-        reason: String,
+        /// Simulated time, s.
+        time: f64,
+        /// The rate that diverged (`arm_pitch_rate`).
+        quantity: String,
+        /// Its value.
+        value: f64,
+        /// The bound it passed.
+        bound: f64,
+        /// How the bounds were derived.
+        derivation: String,
+        /// The configuration, `name=value, …`.
+        configuration: String,
     },
     /// The time step is not positive.
     #[error("the time step must be positive and finite, not {step} s")]

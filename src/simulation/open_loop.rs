@@ -74,16 +74,12 @@ pub fn energy_balance(
             .filter(|w| w.2 > 1.0 || w.2.is_nan());
         if let Some((i, x, _)) = worst {
             return Err(PlantError::Diverged {
-                reason: format!(
-                "the integration diverged at t = {:.4} s: {}_rate = {x:.3e}, beyond {:.3e} ({}), \
-                 at {}; a torque this large on a body this light is not physical: check the \
-                 URDF's masses and the torques, or take a smaller step",
-                plant.time(),
-                model.coordinate_names[i],
-                bounds.rates[i],
-                bounds.derivation,
-                named_values(&model.coordinate_names, plant.q())
-            ),
+                time: plant.time(),
+                quantity: format!("{}_rate", model.coordinate_names[i]),
+                value: x,
+                bound: bounds.rates[i],
+                derivation: bounds.derivation.clone(),
+                configuration: named_values(&model.coordinate_names, plant.q()),
             });
         }
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
