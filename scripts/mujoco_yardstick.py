@@ -1,0 +1,202 @@
+#!/usr/bin/env python3
+"""A second contact engine as a yardstick for mobman's plants: MuJoCo replays a run's torques.
+
+    python3 scripts/mujoco_yardstick.py RUN_DIR [--out FILE.csv] [--mu 0.8]
+
+RUN_DIR is a mobman run folder (`log.csv`, `summary.json`): the robot is loaded from the URDF
+its summary records, with the roles `mobman inspect` finds (run through the `mobman` binary:
+`$MOBMAN`, else target/release/mobman, else target/debug/mobman, else `mobman` on the PATH), and
+set at the log's first state. MuJoCo then steps at the log's period with the log's `tau_<joint>`
+columns as generalized forces: open loop on the wheels, and on every other joint around a stiff
+servo to its logged path (an arm replayed open loop falls off its posture). It writes a CSV with
+mobman's column names (`t`, `base_x`, `base_y`, `base_yaw`, the joints).
+
+The model, as the yardstick the issue asks for: a free root; the driven wheels as spheres of the
+wheel radius at the wheel frames (point contacts, friction mu); every other geometry of the robot
+frictionless (condim 1); stiff contacts (solref 0.002, elliptic cones, Newton); no self
+collisions. `scripts/mujoco_yardstick.sh` makes the virtual environment (MuJoCo and NumPy from
+the registry) and runs it; it is not part of CI.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import mujoco
+import numpy as np
+
+
+def mobman_binary(root):
+    for candidate in (os.environ.get("MOBMAN"),
+                      os.path.join(root, "target/release/mobman"),
+                      os.path.join(root, "target/debug/mobman")):
+        if candidate and os.path.exists(candidate):
+            return candidate
+    return "mobman"
+
+
+def inspect(root, urdf, roles):
+    args = [mobman_binary(root), "inspect", urdf, "--json"]
+    flags = {"right_wheel": "--right-wheel", "left_wheel": "--left-wheel",
+             "wheel_radius": "--wheel-radius", "end_effector": "--end-effector"}
+    for key, flag in flags.items():
+        named = roles.get(key)
+        if named is not None:
+            args += [flag, str(named["value"])]
+    if roles.get("casters") is not None:
+        args += ["--casters", ",".join(roles["casters"]["value"])]
+    if roles.get("repair_inertia") is not None:
+        args += ["--repair-inertia"]
+    for folder in roles.get("package_paths", {}).get("folders", []):
+        args += ["--package-path", folder]
+    return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
+
+
+def resolved(urdf):
+    """The URDF's text with `package://NAME/` paths made absolute (MuJoCo does not resolve
+    them): NAME is looked for among the URDF's ancestor folders."""
+    import re
+    text = open(urdf).read()
+    folders = []
+    d = os.path.dirname(os.path.abspath(urdf))
+    while d != os.path.dirname(d):
+        folders.append(d)
+        d = os.path.dirname(d)
+
+    def package(match):
+        name = match.group(1)
+        for f in folders:
+            if os.path.basename(f) == name:
+                return f + "/"
+            if os.path.isdir(os.path.join(f, name)):
+                return os.path.join(f, name) + "/"
+        return match.group(0)
+
+    return re.sub(r"package://([^/]+)/", package, text)
+
+
+def build(urdf, facts, mu, dt):
+    spec = mujoco.MjSpec.from_string(resolved(urdf))
+    # A link whose inertia is degenerate (a finger of big_mm) is bounded as mobman's model
+    # bounds it, rather than refused.
+    spec.compiler.balanceinertia = True
+    spec.compiler.boundinertia = 1e-9
+    spec.compiler.boundmass = 1e-6
+    spec.option.timestep = dt
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.gravity = [0.0, 0.0, -9.81]
+    root = spec.worldbody.first_body()
+    root.add_freejoint()
+    wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
+    radius = facts["wheel_radius"]["value"]
+    wheel_bodies = [j.parent.name for j in spec.joints if j.name in wheels]
+    for body in spec.bodies:
+        if body.name == "world":
+            continue
+        for geom in body.geoms:
+            if body.name in wheel_bodies:
+                geom.contype, geom.conaffinity = 0, 0
+            else:
+                geom.contype, geom.conaffinity = 1, 2
+                geom.condim = 1
+                geom.friction = [0.0, 0.0, 0.0]
+                geom.solref = [0.002, 1.0]
+        if body.name in wheel_bodies:
+            ball = body.add_geom()
+            ball.type = mujoco.mjtGeom.mjGEOM_SPHERE
+            ball.size = [radius, 0.0, 0.0]
+            ball.contype, ball.conaffinity = 1, 2
+            ball.condim = 3
+            ball.friction = [mu, 0.0, 0.0]
+            ball.solref = [0.002, 1.0]
+            ball.mass = 0.0
+            ball.density = 0.0
+    floor = spec.worldbody.add_geom()
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.size = [0.0, 0.0, 1.0]
+    floor.contype, floor.conaffinity = 2, 1
+    floor.condim = 1
+    floor.friction = [0.0, 0.0, 0.0]
+    floor.solref = [0.002, 1.0]
+    return spec.compile()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("run")
+    parser.add_argument("--out")
+    parser.add_argument("--mu", type=float, default=0.8)
+    args = parser.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    summary = json.load(open(os.path.join(args.run, "summary.json")))
+    robot = summary.get("robot")
+    if robot is None:
+        sys.exit(f"{args.run}: the summary names no robot; rerun the scenario with this mobman")
+    with open(os.path.join(args.run, "log.csv")) as f:
+        rows = list(csv.DictReader(f))
+    dt = summary["control_period"]
+    facts = inspect(root, robot["urdf"], robot["roles"])
+    model = build(robot["urdf"], facts, args.mu, dt)
+    data = mujoco.MjData(model)
+    joints = facts["coordinates"][3:]
+    first = rows[0]
+    yaw0 = float(first["base_yaw"])
+    data.qpos[:3] = [float(first["base_x"]), float(first["base_y"]), facts["base_height"]]
+    data.qpos[3:7] = [math.cos(yaw0 / 2), 0.0, 0.0, math.sin(yaw0 / 2)]
+    qadr = {j: model.jnt_qposadr[model.joint(j).id] for j in joints}
+    dadr = {j: model.jnt_dofadr[model.joint(j).id] for j in joints}
+    for j in joints:
+        data.qpos[qadr[j]] = float(first[j])
+    mujoco.mj_forward(model, data)
+    torques = [c[len("tau_"):] for c in rows[0] if c.startswith("tau_")]
+    wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
+    # Every joint but the wheels follows its logged path: a stiff servo (20 Hz, critically
+    # damped, scaled by the joint's own inertia) around the logged torque as feed-forward. An arm
+    # replayed open loop falls off its unstable posture within a second; the wheels, whose
+    # motion is the comparison, get their logged torques alone.
+    servoed = [j for j in joints if j not in wheels]
+    omega = 2 * math.pi * 20.0
+    dense = np.zeros((model.nv, model.nv))
+    out_rows = []
+    started = time.perf_counter()
+    for row in rows:
+        w, z = data.qpos[3], data.qpos[6]
+        x_, y_ = data.qpos[4], data.qpos[5]
+        yaw = math.atan2(2 * (w * z + x_ * y_), 1 - 2 * (y_ * y_ + z * z))
+        out_rows.append([data.time, data.qpos[0], data.qpos[1], yaw]
+                        + [data.qpos[qadr[j]] for j in joints])
+        data.qfrc_applied[:] = 0.0
+        for j in torques:
+            data.qfrc_applied[dadr[j]] = float(row[f"tau_{j}"])
+        mujoco.mj_fullM(model, data, dense)
+        mobility = np.linalg.inv(dense)
+        for j in servoed:
+            i = dadr[j]
+            inertia = 1.0 / mobility[i, i]  # the joint's effective inertia
+            error = float(row[j]) - data.qpos[qadr[j]]
+            rate = float(row[f"{j}_rate"]) - data.qvel[i]
+            data.qfrc_applied[i] += inertia * (omega * omega * error + 2 * omega * rate)
+        mujoco.mj_step(model, data)
+    seconds = time.perf_counter() - started
+    # Unwrap the heading as mobman logs it (continuous, not modulo 2π).
+    for k in range(1, len(out_rows)):
+        d = out_rows[k][3] - out_rows[k - 1][3]
+        out_rows[k][3] -= 2 * math.pi * round(d / (2 * math.pi))
+    out = args.out or os.path.join(args.run, "mujoco.csv")
+    with open(out, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["t", "base_x", "base_y", "base_yaw"] + joints)
+        w.writerows(out_rows)
+    print(f"{args.run}: {len(rows)} MuJoCo steps in {seconds:.3f} s "
+          f"({1e6 * seconds / len(rows):.1f} µs a step); final heading {out_rows[-1][3]:.4f} rad, "
+          f"platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
