@@ -12,8 +12,8 @@ fn scenario(substeps: usize, coriolis: CoriolisTreatment) -> Scenario {
         Ok(s) => s,
         Err(e) => panic!("{e}"),
     };
-    s.config.rapier.substeps = substeps;
-    s.config.rapier.coriolis = coriolis;
+    s.config.plants.rapier.substeps = substeps;
+    s.config.plants.rapier.coriolis = coriolis;
     s
 }
 
@@ -25,7 +25,7 @@ fn plant(s: &Scenario) -> Rapier {
         nu0: &s.nu0,
         step: s.config.simulation.plant_step,
     };
-    match Rapier::new(&setup, &s.config.rapier) {
+    match Rapier::new(&setup, &s.config.plants.rapier) {
         Ok(p) => p,
         Err(e) => panic!("{e}"),
     }

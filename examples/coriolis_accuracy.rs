@@ -39,7 +39,7 @@ fn sampled(
 ) -> Result<(String, Samples), String> {
     let mut s = Scenario::load(file).map_err(|e| e.to_string())?;
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
-    s.config.rapier.coriolis = coriolis;
+    s.config.plants.rapier.coriolis = coriolis;
     let period = s.config.simulation.control_period;
     s.config.simulation.plant_step = period / substeps as f64;
     s.substeps = substeps;

@@ -45,10 +45,8 @@ fn args() -> Result<Args, String> {
 /// The Chapter 5 scenario with the floor's friction set to `friction` on both slip plants.
 fn load(path: &Path, friction: f64) -> Result<Scenario, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut config: ScenarioFile =
-        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    config.rapier.friction = friction;
-    config.slip.mu = friction;
+    let mut config = ScenarioFile::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    config.plants.set_friction(friction);
     let dir = path.parent().unwrap_or(Path::new("."));
     Scenario::from_config(config, &path.display().to_string(), dir).map_err(|e| e.to_string())
 }

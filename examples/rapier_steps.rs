@@ -16,10 +16,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = Scenario::load(&path)?;
     if explicit {
-        s.config.rapier.coriolis = CoriolisTreatment::Explicit;
+        s.config.plants.rapier.coriolis = CoriolisTreatment::Explicit;
     }
     if let Some(hz) = contact_frequency {
-        s.config.rapier.contact_frequency = hz;
+        s.config.plants.rapier.contact_frequency = hz;
     }
     let mut plant = s.plant(PlantKind::Rapier)?;
     let torques = [0.5, 0.4, 0.0, 35.0, 10.0];

@@ -71,3 +71,33 @@ pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Str
         .min()
         .map_or(String::new(), |(_, c)| format!(" (did you mean '{c}'?)"))
 }
+
+/// The message of an unknown top-level key of a TOML file, worded as the parser words its own
+/// unknown fields (with `toml_message`'s line, column and source line).
+pub fn unknown_key_message(text: &str, key: &str, known: &[&str]) -> String {
+    let line = text.lines().position(|l| {
+        let l = l.trim_start();
+        let bare = l.strip_prefix('[').map_or(l, |t| t.trim_start_matches('['));
+        bare.strip_prefix(key)
+            .is_some_and(|r| r.trim_start().starts_with(['=', ']', '.']))
+    });
+    let expected = known
+        .iter()
+        .map(|k| format!("`{k}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let message = format!("unknown field `{key}`, expected one of {expected}");
+    match line {
+        Some(i) => {
+            let source = text.lines().nth(i).unwrap_or("").trim();
+            let shown: String = source.chars().take(120).collect();
+            let column = text
+                .lines()
+                .nth(i)
+                .map_or(0, |l| l.len() - l.trim_start().len())
+                + 1;
+            format!("line {}, column {column}: {message} (at `{shown}`)", i + 1)
+        }
+        None => message,
+    }
+}

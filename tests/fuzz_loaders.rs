@@ -162,7 +162,7 @@ fn load_urdf(text: &str) {
 /// Loads a scenario text against the shipped URDFs; what loads builds its plant and controller.
 fn load_scenario(text: &str) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let Ok(config) = toml::from_str::<ScenarioFile>(text) else {
+    let Ok(config) = ScenarioFile::parse(text) else {
         return;
     };
     if let Ok(s) = Scenario::from_config(config, "fuzz.toml", &dir) {

@@ -185,7 +185,7 @@ fn rapier_closed_loop_allocates_nothing_per_step() {
     let per_step = allocations_per_step("ch4_sim3", PlantKind::Rapier, false);
     let path = format!("{}/scenarios/ch4_sim3.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = Scenario::load(&path).expect("shipped scenario loads");
-    s.config.rapier.coriolis = mobman::plant::CoriolisTreatment::Explicit;
+    s.config.plants.rapier.coriolis = mobman::plant::CoriolisTreatment::Explicit;
     let per_step_explicit = allocations_per_step_of(&s, PlantKind::Rapier, false);
     eprintln!("allocations per step: default {per_step}, explicit {per_step_explicit}");
     assert!(

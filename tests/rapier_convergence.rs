@@ -97,7 +97,7 @@ fn run(p: &Platform, plant: PlantKind, substeps: usize) -> Option<RunOutcome> {
     let path = dir.path().join(format!("{}.toml", p.name));
     std::fs::write(&path, scenario(p)).expect("write");
     let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", p.name));
-    s.config.rapier.substeps = substeps;
+    s.config.plants.rapier.substeps = substeps;
     match s.run(plant, false) {
         Ok(o) => {
             assert_eq!(o.summary.failure, None, "{} on {plant}", p.name);

@@ -51,16 +51,16 @@ struct Trajectory {
 fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (String, Trajectory) {
     let mut s = Scenario::load(file).unwrap_or_else(|e| panic!("{e}"));
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
-    s.config.rapier.coriolis = coriolis;
+    s.config.plants.rapier.coriolis = coriolis;
     // The references were computed at the contact frequency that was the default then, with
     // Rapier 0.36.1's diagonal friction step (patch 0011's coupled solve is a deliberate change
     // of the solution, tested on its own), with the joint friction motor mobman used then, and
     // with the substeps the scenarios set then.
-    s.config.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
-    s.config.rapier.coupled_friction = false;
-    s.config.rapier.joint_friction = mobman::plant::JointFriction::Motor;
+    s.config.plants.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
+    s.config.plants.rapier.coupled_friction = false;
+    s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Motor;
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
-        s.config.rapier.substeps = 4;
+        s.config.plants.rapier.substeps = 4;
     }
     s.q0[0] += dx;
     let out = s

@@ -46,8 +46,8 @@ fn holding_torques(model: &Model, q: &DVector<f64>) -> Vec<f64> {
 fn scenario_with_stiffness(c: f64, duration: f64) -> Scenario {
     let path = format!("{}/scenarios/ch5_sim1.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = Scenario::load(path).expect("loads");
-    s.config.slip.cx = c;
-    s.config.slip.cy = c;
+    s.config.plants.slip.cx = c;
+    s.config.plants.slip.cy = c;
     s.config.simulation.duration = duration;
     s
 }
@@ -115,7 +115,7 @@ proptest! {
 #[test]
 fn the_tyre_force_stays_in_the_friction_circle_on_a_slippery_run() {
     let mut s = scenario_with_stiffness(40_034.0, 6.0);
-    s.config.slip.mu = 0.05;
+    s.config.plants.slip.mu = 0.05;
     let o = s.run(PlantKind::Slip, false).expect("runs");
     assert_eq!(o.summary.failure, None);
     let mut saturated = 0;

@@ -56,10 +56,10 @@ pub fn rapier_convergence(
     scenario: &Scenario,
     duration: Option<f64>,
 ) -> Result<Convergence, ScenarioError> {
-    let base = scenario.config.rapier.substeps;
+    let base = scenario.config.plants.rapier.substeps;
     let run = |substeps: usize| -> Result<RunOutcome, ScenarioError> {
         let mut variant = scenario.clone();
-        variant.config.rapier.substeps = substeps;
+        variant.config.plants.rapier.substeps = substeps;
         if let Some(d) = duration {
             let s = &mut variant.config.simulation;
             s.duration = s.duration.min(d.max(s.control_period));

@@ -67,9 +67,10 @@ impl std::str::FromStr for PlantKind {
     }
 }
 
-/// Every plant's settings: each is a table of a scenario file (`[rapier]`, `[slip]`), all
-/// optional.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+/// Every plant's settings: each is a table of a scenario file named as the plant
+/// (`[rapier]`, `[slip]`), all optional.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(default)]
 pub struct PlantSettings {
     /// The Rapier plant's contact and solver settings.
     pub rapier: RapierSettings,
@@ -78,6 +79,14 @@ pub struct PlantSettings {
 }
 
 impl PlantSettings {
+    /// The names of the plants' tables in a scenario file (`rapier`, `slip`): this struct's
+    /// fields.
+    pub fn table_names() -> Vec<String> {
+        toml::Table::try_from(PlantSettings::default())
+            .map(|t| t.keys().cloned().collect())
+            .unwrap_or_default()
+    }
+
     /// The settings the plant `kind` runs with.
     pub fn of(&self, kind: PlantKind) -> PlantRunSettings {
         match kind {

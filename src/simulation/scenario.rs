@@ -124,7 +124,6 @@ pub struct SimulationConfig {
 
 /// A whole scenario file.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     /// Short name (used in logs and plots).
     pub name: String,
@@ -143,28 +142,49 @@ pub struct ScenarioFile {
     pub initial: InitialConfig,
     /// Timing and limits.
     pub simulation: SimulationConfig,
-    /// Contact and solver settings of the Rapier plant (defaults: `RapierSettings::default()`).
-    #[serde(default)]
-    pub rapier: crate::plant::RapierSettings,
-    /// Tyre settings of the slip plant (defaults: the report's, `SlipSettings::default()`).
-    #[serde(default)]
-    pub slip: crate::plant::SlipSettings,
+    /// Every plant's settings, each from its table (`[rapier]`, `[slip]`), all optional
+    /// (defaults: `RapierSettings::default()`, the report's `SlipSettings::default()`). Filled by
+    /// [`ScenarioFile::parse`], which reads them from the file directly (so that their errors
+    /// keep their lines).
+    #[serde(skip)]
+    pub plants: PlantSettings,
+    /// Every other top-level key: the plants' tables, read by `parse`, or a key that is no
+    /// scenario's, refused with its line (serde's `deny_unknown_fields` does not combine with
+    /// `flatten`).
+    #[serde(flatten)]
+    tables: BTreeMap<String, toml::Value>,
 }
 
 impl ScenarioFile {
-    /// Every plant's settings from the scenario's plant tables.
-    pub fn plant_settings(&self) -> PlantSettings {
-        PlantSettings {
-            rapier: self.rapier.clone(),
-            slip: self.slip.clone(),
+    /// The top-level keys of a scenario file besides the plants' tables.
+    const KEYS: [&'static str; 7] = [
+        "name",
+        "description",
+        "robot",
+        "controller",
+        "trajectory",
+        "initial",
+        "simulation",
+    ];
+
+    /// Parses a scenario file's text (the one way to read one: it fills the plants' settings);
+    /// an error is worded for the user, with its line.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let message = |e: toml::de::Error| crate::diagnostics::toml_message(text, &e);
+        let mut config: ScenarioFile = toml::from_str(text).map_err(message)?;
+        let plants = PlantSettings::table_names();
+        if let Some(key) = config.tables.keys().find(|k| !plants.contains(k)) {
+            let mut known: Vec<&str> = Self::KEYS.to_vec();
+            known.extend(plants.iter().map(String::as_str));
+            return Err(crate::diagnostics::unknown_key_message(text, key, &known));
         }
+        config.plants = toml::from_str(text).map_err(message)?;
+        Ok(config)
     }
 
-    /// Replaces the scenario's plant tables by `settings`.
-    pub fn set_plant_settings(&mut self, settings: PlantSettings) {
-        let PlantSettings { rapier, slip } = settings;
-        self.rapier = rapier;
-        self.slip = slip;
+    /// Every plant's settings from the scenario's plant tables.
+    pub fn plant_settings(&self) -> PlantSettings {
+        self.plants.clone()
     }
 }
 
@@ -224,9 +244,9 @@ impl Scenario {
             file: file.clone(),
             source,
         })?;
-        let config: ScenarioFile = toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+        let config = ScenarioFile::parse(&text).map_err(|message| ScenarioError::Parse {
             file: file.clone(),
-            message: crate::diagnostics::toml_message(&text, &e),
+            message,
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::from_config_with(config, &file, dir, roles)

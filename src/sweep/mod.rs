@@ -259,9 +259,9 @@ impl Sweep {
                 file: file.clone(),
                 message: format!("scenario = {}: cannot read it: {e}", scenario_file),
             })?;
-        let base: ScenarioFile = toml::from_str(&scenario_text).map_err(|e| SweepError::File {
+        let base = ScenarioFile::parse(&scenario_text).map_err(|message| SweepError::File {
             file: scenario_file.clone(),
-            message: toml_message(&scenario_text, &e),
+            message,
         })?;
         let scenario_dir = scenario_path
             .parent()
@@ -352,9 +352,7 @@ impl Sweep {
         let (base, file, dir) = &self.base;
         let mut c = base.clone();
         if let Some(mu) = v.mu {
-            let mut plants = c.plant_settings();
-            plants.set_friction(mu);
-            c.set_plant_settings(plants);
+            c.plants.set_friction(mu);
         }
         if v.speed != 1.0 {
             c.trajectory.scale_speed(v.speed);
