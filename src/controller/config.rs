@@ -2,11 +2,12 @@
 
 use super::{
     ArmLawKind, ChainGains, ControlError, Controller, Interaction, InteractionGains,
-    IoLinearization, IoLinearizationGains, PlatformLaw, TaskSpace, TaskSpaceGains, Twist,
-    TwistCommand, TwistGains, Weighting,
+    IoLinearization, IoLinearizationGains, PlatformLaw, StabilityGuard, TaskSpace, TaskSpaceGains,
+    Twist, TwistCommand, TwistGains, Weighting,
 };
 use crate::model::Model;
 use crate::report::chapter4::{ArmParameters, PARAMETER_COUNT};
+use crate::stability::Supports;
 use nalgebra::{Vector2, Vector3};
 use serde::Deserialize;
 
@@ -105,6 +106,10 @@ pub enum ControllerConfig {
         /// Damped least-squares λ near singularities (0: stop with an error).
         #[serde(default)]
         damping: f64,
+        /// Keep the predicted force-angle tip-over margin above this, N m: the task slows and
+        /// halts as it nears it (default: none; see `StabilityGuard`).
+        #[serde(default)]
+        stability_margin: Option<f64>,
     },
     /// Chapter 3's law for any arm: end-effector position (and orientation) through the whole
     /// robot, redundancy in the null space.
@@ -132,6 +137,10 @@ pub enum ControllerConfig {
         /// Damped least-squares λ near singularities (0: stop with an error).
         #[serde(default)]
         damping: f64,
+        /// Keep the predicted force-angle tip-over margin above this, N m: the task slows and
+        /// halts as it nears it (default: none; see `StabilityGuard`).
+        #[serde(default)]
+        stability_margin: Option<f64>,
     },
     /// The baseline for any robot: a commanded platform twist, every other joint holding.
     Twist {
@@ -213,6 +222,10 @@ pub enum ControllerConfig {
         /// Natural frequency of the PD holding joints outside the law (head, fingers), rad/s.
         #[serde(default = "default_hold_frequency")]
         hold_frequency: f64,
+        /// Keep the predicted force-angle tip-over margin above this, N m: the task slows and
+        /// halts as it nears it (default: none; see `StabilityGuard`).
+        #[serde(default)]
+        stability_margin: Option<f64>,
     },
 }
 
@@ -283,19 +296,57 @@ impl ControllerConfig {
         }
     }
 
-    /// Builds the controller on its nominal `model`.
-    pub fn build(&self, model: Model) -> Result<Box<dyn Controller>, ControlError> {
-        Ok(match self {
-            ControllerConfig::IoLinearization { k1, k2, damping } => {
-                Box::new(IoLinearization::new(
-                    model,
-                    IoLinearizationGains {
-                        k1: Vector3::from(*k1),
-                        k2: Vector3::from(*k2),
-                        damping: *damping,
-                    },
-                )?)
+    /// The `stability_margin` asked for, if any.
+    pub fn stability_margin(&self) -> Option<f64> {
+        match self {
+            ControllerConfig::IoLinearization {
+                stability_margin, ..
             }
+            | ControllerConfig::TaskSpace {
+                stability_margin, ..
+            }
+            | ControllerConfig::Interaction {
+                stability_margin, ..
+            } => *stability_margin,
+            ControllerConfig::Twist { .. } => None,
+        }
+    }
+
+    /// Builds the controller on its nominal `model`, whose robot stands on `supports` (a
+    /// `stability_margin` guards it with a [`StabilityGuard`] on them).
+    pub fn build(
+        &self,
+        model: Model,
+        supports: &Supports,
+    ) -> Result<Box<dyn Controller>, ControlError> {
+        let controller = self.build_unguarded(model.clone(), supports)?;
+        match self.stability_margin() {
+            Some(margin) => Ok(Box::new(StabilityGuard::new(
+                controller,
+                model,
+                supports.clone(),
+                margin,
+            )?)),
+            None => Ok(controller),
+        }
+    }
+
+    fn build_unguarded(
+        &self,
+        model: Model,
+        supports: &Supports,
+    ) -> Result<Box<dyn Controller>, ControlError> {
+        Ok(match self {
+            ControllerConfig::IoLinearization {
+                k1, k2, damping, ..
+            } => Box::new(IoLinearization::new(
+                model,
+                IoLinearizationGains {
+                    k1: Vector3::from(*k1),
+                    k2: Vector3::from(*k2),
+                    damping: *damping,
+                },
+            )?),
             ControllerConfig::TaskSpace {
                 k1,
                 k2,
@@ -305,19 +356,26 @@ impl ControllerConfig {
                 limit_margin,
                 manipulability,
                 damping,
-            } => Box::new(TaskSpace::new(
-                model,
-                TaskSpaceGains {
-                    k1: Vector3::from(*k1),
-                    k2: Vector3::from(*k2),
-                    orientation: orientation.map(|[p, d]| (p, d)),
-                    weighting: *weighting,
-                    posture_frequency: *posture_frequency,
-                    limit_margin: *limit_margin,
-                    manipulability: *manipulability,
-                    damping: *damping,
-                },
-            )?),
+                stability_margin,
+            } => Box::new(
+                TaskSpace::new(
+                    model,
+                    TaskSpaceGains {
+                        k1: Vector3::from(*k1),
+                        k2: Vector3::from(*k2),
+                        orientation: orientation.map(|[p, d]| (p, d)),
+                        weighting: *weighting,
+                        posture_frequency: *posture_frequency,
+                        limit_margin: *limit_margin,
+                        manipulability: *manipulability,
+                        damping: *damping,
+                    },
+                )
+                .and_then(|c| match stability_margin {
+                    Some(m) => c.with_stability_margin(supports.clone(), *m),
+                    None => Ok(c),
+                })?,
+            ),
             ControllerConfig::Twist {
                 twist,
                 wheel_bandwidth,
@@ -356,6 +414,7 @@ impl ControllerConfig {
                 weighting,
                 posture_frequency,
                 hold_frequency,
+                ..
             } => {
                 let chain = ChainGains {
                     gamma: *gamma_chain,

@@ -13,6 +13,8 @@
 //! - [`Twist`]: the baseline for any robot: the platform tracks a commanded twist (v, ω), every
 //!   other joint holds its posture.
 //! - [`Replay`]: a recorded torque history, open loop.
+//! - [`StabilityGuard`]: around any of the trajectory controllers, slows the task when the
+//!   predicted tip-over margin nears a floor (`stability_margin`).
 //!
 //! A scenario's `[controller]` table is a [`ControllerConfig`], built by
 //! [`ControllerConfig::build`] in `config.rs`: a new controller is one new file implementing
@@ -23,6 +25,7 @@ mod config;
 mod interaction;
 mod io_linearization;
 mod replay;
+mod stability_guard;
 mod task_space;
 mod twist;
 
@@ -31,6 +34,7 @@ pub use config::{ControllerConfig, PlatformLawKind};
 pub use interaction::{report_reach, ArmLawKind, Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
+pub use stability_guard::{StabilityGuard, TASK_RATE_FILTER};
 pub use task_space::{TaskSpace, TaskSpaceGains, Weighting};
 pub use twist::{Twist, TwistCommand, TwistGains};
 
@@ -120,6 +124,12 @@ pub trait Controller {
     /// headline metric follows it.
     fn tracks(&self) -> crate::log::Tracking {
         crate::log::Tracking::EndEffector
+    }
+    /// The rate `s` at which the task's clock runs from this step to the next and its rate of
+    /// change `s'` (1/s): `(1, 0)`, the trajectory on time, unless the controller slows its task
+    /// ([`StabilityGuard`]). The closed loop evaluates the trajectory at the task's time.
+    fn task_rate(&self) -> (f64, f64) {
+        (1.0, 0.0)
     }
 }
 

@@ -24,6 +24,7 @@
 //! projector vanishes: the law is the report's, to rounding (`tests/algorithms.rs` checks
 //! 1e-9 against [`super::IoLinearization`]).
 
+use super::stability_guard::MarginPredictor;
 use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind, SignalRange};
 use crate::model::{
@@ -31,6 +32,7 @@ use crate::model::{
 };
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::sensing::Sensed;
+use crate::stability::Supports;
 use crate::trajectory::Desired;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use serde::Deserialize;
@@ -102,6 +104,11 @@ pub struct TaskSpace {
     saturated_signal: Option<SignalId>,
     saturated: f64,
     scratch: TaskScratch,
+    /// The margin floor m and its predictor, with `stability_margin` (the null space raises the
+    /// margin at rest when it falls below 2m).
+    stability: Option<(f64, MarginPredictor)>,
+    /// `∇β` over the reduced columns (zero on the wheels).
+    margin_gradient: DVector<f64>,
 }
 
 /// The task-space law's intermediates, kept between control steps so that a step allocates
@@ -127,6 +134,8 @@ struct TaskScratch {
     /// ν' and its pieces.
     nu_dot: DVector<f64>,
     projected: DVector<f64>,
+    /// The margin task's direction `W⁻¹ ∇β`.
+    margin_direction: DVector<f64>,
 }
 
 impl TaskScratch {
@@ -146,6 +155,7 @@ impl TaskScratch {
             probe: DVector::zeros(model.nv()),
             nu_dot: DVector::zeros(n),
             projected: DVector::zeros(n),
+            margin_direction: DVector::zeros(n),
         }
     }
 }
@@ -197,8 +207,26 @@ impl TaskSpace {
             saturated_signal: None,
             saturated: 0.0,
             scratch: TaskScratch::new(&model, rows),
+            stability: None,
+            margin_gradient: DVector::zeros(model.nu()),
             model,
         })
+    }
+
+    /// Uses the redundancy to keep the force-angle margin at rest above `2 margin` on the
+    /// robot's `supports` where it can: below it, the null-space task gets the step
+    /// `Δq = (2m − β) W⁻¹∇β / (∇βᵀ W⁻¹ ∇β)` (the Gauss–Newton step that raises the margin to 2m
+    /// in the pseudo-inverse's metric; `∇β` over the joints other than the wheels, by central
+    /// differences) with the joint-limit push's stiffness `16 ω_n²`. The projection turns it into platform motion that keeps the end
+    /// effector on its path (drive rather than reach). The [`super::StabilityGuard`] a scenario
+    /// puts around the controller slows the task when this is not enough.
+    pub fn with_stability_margin(
+        mut self,
+        supports: Supports,
+        margin: f64,
+    ) -> Result<Self, ControlError> {
+        self.stability = Some((margin, MarginPredictor::new(self.model.clone(), supports)?));
+        Ok(self)
     }
 
     /// One control step on the lent scratch `w`, torques into `tau`.
@@ -217,6 +245,7 @@ impl TaskSpace {
             self.initial_rotation = pose.rotation;
         }
         self.null_space_task(q, nu, &mut w.null, &mut w.probe);
+        self.stability_task(q, w);
         let rows = w.rhs.len();
         let j = frame_jacobian(&self.model, &mut self.data, q, self.frame);
         // J rows are [linear; angular]: the task takes the first `rows`.
@@ -311,6 +340,64 @@ impl TaskSpace {
             }
         }
         Ok(())
+    }
+
+    /// Adds the margin task of [`TaskSpace::with_stability_margin`] to the null-space
+    /// acceleration `w.null`. Its direction is the margin's gradient in the pseudo-inverse's
+    /// metric, `W⁻¹ ∇β`: the projector `1 − J⁺ J_u` keeps what raises β only for a gradient in
+    /// that metric (`∇βᵀ (1 − J⁺ J_u) W⁻¹ ∇β ≥ 0`; with `W = M_r` an arm-only `∇β` could be
+    /// turned into a motion that lowers it). The step `Δq = (2m − β) W⁻¹∇β / (∇βᵀ W⁻¹ ∇β)`
+    /// raises the margin at rest to 2m to first order.
+    fn stability_task(&mut self, q: &DVector<f64>, w: &mut TaskScratch) {
+        let Some((margin, predictor)) = self.stability.as_mut() else {
+            return;
+        };
+        let floor = 2.0 * *margin;
+        let beta = predictor.at_rest(q);
+        if !(beta < floor && beta.is_finite()) {
+            return;
+        }
+        let h = 1e-6;
+        w.probe.copy_from(q);
+        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            if self.wheel_column[k] {
+                self.margin_gradient[k] = 0.0;
+                continue;
+            }
+            w.probe[c] = q[c] + h;
+            let plus = predictor.at_rest(&w.probe);
+            w.probe[c] = q[c] - h;
+            let minus = predictor.at_rest(&w.probe);
+            w.probe[c] = q[c];
+            let g = (plus - minus) / (2.0 * h);
+            self.margin_gradient[k] = if g.is_finite() { g } else { 0.0 };
+        }
+        w.margin_direction.copy_from(&self.margin_gradient);
+        if let Weighting::Inertia = self.gains.weighting {
+            w.mass.copy_from(&self.reduced.mass_matrix);
+            let mass = std::mem::take(&mut w.mass);
+            match nalgebra::Cholesky::new(mass) {
+                Some(chol) => {
+                    chol.solve_mut(&mut w.margin_direction);
+                    w.mass = chol.unpack();
+                }
+                // Not definite: the law stops with its own error further on.
+                None => {
+                    w.mass = DMatrix::zeros(self.model.nu(), self.model.nu());
+                    return;
+                }
+            }
+        }
+        let metric = self.margin_gradient.dot(&w.margin_direction);
+        if metric > 0.0 {
+            let wn = self.gains.posture_frequency;
+            let stiffness = 16.0 * wn * wn;
+            w.null.axpy(
+                stiffness * (floor - beta) / metric,
+                &w.margin_direction,
+                1.0,
+            );
+        }
     }
 
     /// The null-space acceleration `ν'_0` into `a`: posture hold, wheel damping, limit push,

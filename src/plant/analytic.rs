@@ -290,7 +290,7 @@ impl Plant for Analytic {
         let Some(supports) = self.supports.take() else {
             return false;
         };
-        super::planar_ground_reaction(
+        crate::stability::planar_ground_reaction(
             &self.model,
             &mut self.data,
             &supports,

@@ -941,7 +941,7 @@ impl Plant for Slip {
             .mul_to(&self.work.rates[0].w, &mut self.reaction_a);
         let mut flat = std::mem::take(&mut self.work.flat);
         let mut split = std::mem::take(&mut self.work.split);
-        super::planar_ground_reaction(
+        crate::stability::planar_ground_reaction(
             &self.model,
             &mut self.data,
             &self.supports,

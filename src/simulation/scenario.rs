@@ -464,7 +464,10 @@ impl Scenario {
     pub fn controller(&self) -> Result<Box<dyn Controller>, ScenarioError> {
         self.config
             .controller
-            .build(self.controller_model.clone())
+            .build(
+                self.controller_model.clone(),
+                &crate::stability::Supports::of(&self.description, &self.controller_model),
+            )
             .map_err(|source| ScenarioError::Controller {
                 file: self.file.clone(),
                 source,

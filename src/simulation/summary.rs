@@ -83,6 +83,10 @@ pub struct Summary {
     /// each kind and subject), each tagged like `failure`.
     #[serde(default, with = "super::failure::tagged_list")]
     pub model_violations: Vec<RunFailure>,
+    /// How far the task ran behind its schedule at the end, s, when the controller slowed it
+    /// (`stability_margin`); absent when it ran on time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_delay: Option<f64>,
     /// Why the run stopped early, if it did: a tagged object with its `kind`, its time `t`, the
     /// numbers it names and a `message`.
     #[serde(with = "super::failure::tagged")]
@@ -517,6 +521,7 @@ impl SummaryAccumulator {
                 s
             }),
             model_violations: Vec::new(),
+            task_delay: None,
             failure: None,
         }
     }
@@ -585,6 +590,12 @@ impl Summary {
                 s.min_margin_edge[1],
                 s.min_pressure_margin * 1e3,
                 s.max_tilt.to_degrees()
+            );
+        }
+        if let Some(delay) = self.task_delay {
+            out += &format!(
+                "  task slowed to keep the stability margin: {delay:.3} s behind its schedule at \
+                 the end (task_rate and task_delay in the log)\n"
             );
         }
         for v in &self.model_violations {

@@ -31,9 +31,11 @@
 
 pub mod loads;
 pub mod polygon;
+mod reaction;
 
 pub use loads::{split, split_lifting, split_with, Split, SplitScratch};
 pub use polygon::{convex_hull, convex_hull_into, distance_inside, nearest_point};
+pub use reaction::planar_ground_reaction;
 
 use crate::description::Description;
 use crate::model::Model;
