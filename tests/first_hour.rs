@@ -310,6 +310,13 @@ fn outputs_say_what_they_are_units_per_signal_plots_of_multi_plant_runs_and_miss
     assert_eq!(unit("base_x_rate"), "m/s");
     assert_eq!(unit("wheel_left_joint_rate"), "rad/s");
     assert_eq!(unit("tau_wheel_left_joint"), "N m");
+    // t = k · dt exactly (a running sum would gather rounding: 1.9999999999998905 at 2 s).
+    let h = drive.config.simulation.plant_step;
+    let t = outcome.log.column("t").expect("t");
+    assert_eq!(t.len(), 51);
+    for (k, t) in t.iter().enumerate() {
+        assert_eq!(t.to_bits(), (k as f64 * h).to_bits(), "row {k}: {t}");
+    }
     // `plot` redraws every plant of a multi-plant run folder.
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("multi");
@@ -351,4 +358,43 @@ fn outputs_say_what_they_are_units_per_signal_plots_of_multi_plant_runs_and_miss
     let stderr = String::from_utf8_lossy(&missing.stderr);
     assert!(stderr.contains("No such file"), "{stderr}");
     assert!(!stderr.contains("xacro file"), "{stderr}");
+}
+
+#[test]
+fn a_plant_that_refuses_the_scenario_fails_in_its_own_row_and_the_others_run() {
+    // mini_reach without its [slip] table: the report's tyre is too stiff for these wheels at a
+    // 1 ms step, so the slip plant refuses it; the analytic and Rapier plants still run.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let text = std::fs::read_to_string(format!("{root}/scenarios/mini_reach.toml")).unwrap();
+    let text = text
+        .replace("../urdf/mini_mm.urdf", &format!("{root}/urdf/mini_mm.urdf"))
+        .replace("cx = 25.0\ncy = 25.0\n", "")
+        .replace("duration = 10.0", "duration = 0.2");
+    let path = dir.path().join("no_tyre.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    let made = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--plant",
+            "analytic,slip,rapier",
+        ])
+        .args(["--out", out.to_str().unwrap(), "--no-plots"])
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&made.stdout);
+    let stderr = String::from_utf8_lossy(&made.stderr);
+    // The run as a whole did not complete (exit status 3), but two plants ran and compared.
+    assert_eq!(made.status.code(), Some(3), "{stdout}\n{stderr}");
+    assert!(out.join("analytic/summary.json").is_file());
+    assert!(out.join("rapier/summary.json").is_file());
+    assert!(!out.join("slip").exists());
+    let row = stdout
+        .lines()
+        .find(|l| l.starts_with("slip plant") && l.contains("refused"))
+        .unwrap_or_else(|| panic!("no refused row in\n{stdout}"));
+    assert!(row.contains("no_tyre.toml"), "{row}");
+    assert!(stderr.contains("refused"), "{stderr}");
 }

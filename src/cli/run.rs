@@ -36,6 +36,24 @@ pub(super) fn run_scenario(
         }
         return finish(&outcome.summary, text, out);
     }
+    // A plant that refuses this scenario (a tyre it cannot integrate, say) fails in its own row;
+    // the others run. Only when none can run is it the scenario's error.
+    let mut refused = Vec::new();
+    let mut first_refusal = None;
+    plants.retain(|&p| match scenario.plant(p) {
+        Ok(_) => true,
+        Err(e) => {
+            refused.push(format!(
+                "{}: refused: {e}",
+                scenario.config.plant_settings().label(p)
+            ));
+            first_refusal.get_or_insert(e);
+            false
+        }
+    });
+    if let (true, Some(e)) = (plants.is_empty(), first_refusal) {
+        return Err(e.into());
+    }
     let first = plants.first().copied().unwrap_or(PlantKind::Analytic);
     let cases: Vec<Case> = plants
         .iter()
@@ -67,11 +85,14 @@ pub(super) fn run_scenario(
     }
     text += "\n";
     text += &cases_table(&results);
+    for r in &refused {
+        text += &format!("{r}\n");
+    }
     let failures: Vec<&crate::simulation::RunFailure> = results
         .iter()
         .filter_map(|r| r.outcome.summary.failure.as_ref())
         .collect();
-    if failures.is_empty() {
+    if failures.is_empty() && refused.is_empty() {
         return Ok(text);
     }
     let reasons: Vec<String> = results
@@ -80,6 +101,7 @@ pub(super) fn run_scenario(
             let s = &r.outcome.summary;
             s.failure.as_ref().map(|f| format!("{}: {f}", s.plant))
         })
+        .chain(refused.iter().cloned())
         .collect();
     Err(CliError::RunFailed {
         summary: text,

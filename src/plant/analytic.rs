@@ -16,6 +16,8 @@ pub struct Analytic {
     data: Data,
     reduced: ReducedData,
     time: f64,
+    /// Steps taken since the start (the time is their number times the step).
+    steps: u64,
     step: f64,
     q: DVector<f64>,
     nu: DVector<f64>,
@@ -77,6 +79,7 @@ impl Analytic {
             data,
             reduced,
             time: 0.0,
+            steps: 0,
             step,
             q,
             nu,
@@ -198,7 +201,9 @@ impl Analytic {
             self.q.axpy(w * h / 6.0, &self.dq[k], 1.0);
             self.nu.axpy(w * h / 6.0, &self.dnu[k], 1.0);
         }
-        self.time += h;
+        // t = k h exactly, not a running sum that gathers rounding.
+        self.steps += 1;
+        self.time = self.steps as f64 * h;
         self.check_finite()
     }
 

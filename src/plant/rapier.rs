@@ -232,6 +232,8 @@ pub struct Rapier {
     wheels: [WheelContact; 2],
     torques: DVector<f64>,
     time: f64,
+    /// Steps taken since the start (the time is their number times the step).
+    steps: u64,
     step: f64,
     friction: f64,
     yaw: f64,
@@ -432,6 +434,7 @@ impl Rapier {
             wheels,
             torques: DVector::zeros(nu),
             time: 0.0,
+            steps: 0,
             step,
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
@@ -1132,7 +1135,9 @@ impl Plant for Rapier {
     fn step(&mut self) -> Result<(), PlantError> {
         self.apply_joint_torques();
         self.world.step();
-        self.time += self.step;
+        // t = k h exactly, not a running sum that gathers rounding.
+        self.steps += 1;
+        self.time = self.steps as f64 * self.step;
         let momentum = self.linear_momentum();
         self.momentum_rate = (momentum - self.momentum) / self.step;
         self.momentum = momentum;

@@ -240,6 +240,8 @@ pub struct Slip {
     /// Whether `P` is the identity (no mimic joints).
     mimic_free: bool,
     time: f64,
+    /// Steps taken since the start (the time is their number times the step).
+    steps: u64,
     step: f64,
     torques: DVector<f64>,
     state: State,
@@ -453,6 +455,7 @@ impl Slip {
             wheels,
             settings: settings.clone(),
             time: 0.0,
+            steps: 0,
             step,
             data,
             model,
@@ -769,7 +772,9 @@ impl Slip {
         let result = self.rk4_with(h, &mut work);
         self.work = work;
         result?;
-        self.time += h;
+        // t = k h exactly, not a running sum that gathers rounding.
+        self.steps += 1;
+        self.time = self.steps as f64 * h;
         let finite = self
             .state
             .q
