@@ -44,7 +44,7 @@ use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::sensing::Sensed;
 use crate::stability::{Assessor, GroundReaction, SplitScratch, Supports};
 use crate::trajectory::Desired;
-use nalgebra::{DVector, Vector2};
+use nalgebra::{DMatrix, DVector, Vector2};
 
 /// The task halts at `β = m + HALT_HEADROOM · b`: a quarter of the band kept for what the rate's
 /// margin at rest does not see (the slowed motion's own dynamics, a contact plant's compliance).
@@ -67,6 +67,7 @@ pub(crate) struct MarginPredictor {
     nu_dot: DVector<f64>,
     acceleration: DVector<f64>,
     zeros: DVector<f64>,
+    mass: DMatrix<f64>,
 }
 
 impl MarginPredictor {
@@ -94,6 +95,7 @@ impl MarginPredictor {
             nu_dot: DVector::zeros(model.nu()),
             acceleration: DVector::zeros(model.nv()),
             zeros: DVector::zeros(model.nv()),
+            mass: DMatrix::zeros(model.nu(), model.nu()),
             supports,
             model,
         })
@@ -121,10 +123,15 @@ impl MarginPredictor {
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         self.nu_dot.copy_from(tau);
         self.nu_dot -= &self.reduced.bias;
-        let Some(chol) = self.reduced.mass_matrix.clone().cholesky() else {
+        // M_r factored in a kept buffer: a guarded step allocates nothing.
+        self.mass.copy_from(&self.reduced.mass_matrix);
+        let mass = std::mem::replace(&mut self.mass, DMatrix::zeros(0, 0));
+        let Some(chol) = nalgebra::Cholesky::new(mass) else {
+            self.mass = self.reduced.mass_matrix.clone();
             return f64::NEG_INFINITY;
         };
         chol.solve_mut(&mut self.nu_dot);
+        self.mass = chol.unpack();
         self.acceleration.copy_from(&self.reduced.basis_rate);
         self.acceleration
             .gemv(1.0, &self.reduced.basis, &self.nu_dot, 1.0);
