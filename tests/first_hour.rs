@@ -398,3 +398,74 @@ fn a_plant_that_refuses_the_scenario_fails_in_its_own_row_and_the_others_run() {
     assert!(row.contains("no_tyre.toml"), "{row}");
     assert!(stderr.contains("refused"), "{stderr}");
 }
+
+#[test]
+fn a_csv_of_points_is_a_clamped_spline_that_the_small_platform_tracks() {
+    // Points of p(s) = 0.15 (3s² − 2s³), s = (t − 0.5)/4, along x and half of it along z, every
+    // 0.25 s: a cubic at rest at both ends, which the clamped spline reproduces exactly.
+    let p = |t: f64| {
+        let s = ((t - 0.5) / 4.0).clamp(0.0, 1.0);
+        0.15 * (3.0 * s * s - 2.0 * s * s * s)
+    };
+    let mut csv = String::from("t, x, y, z, note\n");
+    for k in 0..=16 {
+        let t = 0.5 + 0.25 * k as f64;
+        csv += &format!("{t}, {}, 0.0, {}, sample {k}\n", p(t), 0.5 * p(t));
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(dir.path().join("reach.csv"), &csv).expect("writes");
+    let controller = "kind = \"task_space\"\nk1 = [10.0, 10.0, 10.0]\nk2 = [25.0, 25.0, 25.0]";
+    let scenario = relative_reach(
+        &urdf("mini_mm.urdf"),
+        "{ joint2 = 0.6, joint3 = 1.3, joint4 = 0.9 }",
+        controller,
+    );
+    let scenario = scenario
+        .lines()
+        .map(|l| {
+            if l.starts_with("waypoints") {
+                "csv = \"reach.csv\""
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.path().join("csv_reach.toml");
+    std::fs::write(&path, &scenario).expect("writes");
+    let outcome = Scenario::load(&path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .run(PlantKind::Analytic, false)
+        .expect("runs");
+    let log = &outcome.log;
+    let (t, x, z) = (
+        log.column("t").unwrap(),
+        log.column("ee_des_x").unwrap(),
+        log.column("ee_des_z").unwrap(),
+    );
+    for k in (0..t.len()).step_by(50) {
+        assert!((x[k] - x[0] - p(t[k])).abs() < 1e-12, "t = {}", t[k]);
+        assert!((z[k] - z[0] - 0.5 * p(t[k])).abs() < 1e-12, "t = {}", t[k]);
+    }
+    let s = &outcome.summary;
+    assert_eq!(s.failure, None);
+    assert!(s.max_error < 0.002, "max error {} m", s.max_error);
+    // Bad files are named, with the line and what is wrong.
+    for (text, expected) in [
+        ("t, x, y\n0, 0, 0\n", "no column 'z'"),
+        ("t,x,y,z\n0,0,0,0\n1,0,abc,0\n", "line 3: y = 'abc'"),
+        ("t,x,y,z\n0,0,0,0\n0,0,0,0\n", "line 3: t = 0 is not after"),
+        ("t,x,y,z\n", "no points"),
+    ] {
+        std::fs::write(dir.path().join("reach.csv"), text).expect("writes");
+        let message = Scenario::load(&path).err().expect("refused").to_string();
+        assert!(message.contains(expected), "{message}");
+        assert!(message.contains("reach.csv"), "{message}");
+    }
+    std::fs::remove_file(dir.path().join("reach.csv")).unwrap();
+    let message = Scenario::load(&path).err().expect("refused").to_string();
+    assert!(
+        message.contains("reach.csv") && message.contains("cannot read"),
+        "{message}"
+    );
+}

@@ -418,6 +418,12 @@ impl Scenario {
                 times[k - 1]
             )));
         }
+        if let Some(csv) = &config.trajectory.csv {
+            let path = dir.join(csv);
+            let samples = crate::trajectory::SampledPath::from_csv(&path)
+                .map_err(|e| invalid(format!("[trajectory] csv: {e}")))?;
+            config.trajectory.samples = Some(samples);
+        }
         if config.trajectory.relative {
             let Some(frame) = plant_model.end_effector else {
                 return Err(invalid(

@@ -5,6 +5,10 @@
 //! trajectory is such a sum, e.g. Chapter 4 Sim. I is `x = 1.0528 + t/10`, `y = 0`,
 //! `z = 0.5125 + 0.1 sin(πt/6)`.
 
+mod sampled;
+
+pub use sampled::{SampledPath, SampledPathError};
+
 use nalgebra::Vector3;
 use serde::Deserialize;
 
@@ -135,6 +139,14 @@ pub struct Trajectory {
     /// every point); before the first point it holds the first, after the last the last.
     #[serde(default)]
     pub waypoints: Vec<Waypoint>,
+    /// A CSV file of sampled points (columns `t, x, y, z`; relative to the scenario file), added
+    /// to the terms as a clamped cubic spline ([`SampledPath`]); a scenario reads it into
+    /// [`Trajectory::samples`].
+    #[serde(default)]
+    pub csv: Option<std::path::PathBuf>,
+    /// The points of [`Trajectory::csv`], once read.
+    #[serde(skip)]
+    pub samples: Option<SampledPath>,
     /// Whether the trajectory is relative to the end effector's initial position (a scenario
     /// adds that position as [`Trajectory::origin`]).
     #[serde(default)]
@@ -186,6 +198,9 @@ impl Trajectory {
         }
         for w in &mut self.waypoints {
             w.t /= s;
+        }
+        if let Some(path) = &mut self.samples {
+            path.scale_speed(s);
         }
     }
 
@@ -247,6 +262,12 @@ impl Trajectory {
                 d.velocity[axis] += v;
                 d.acceleration[axis] += a;
             }
+        }
+        if let Some(path) = &self.samples {
+            let (p, v, a) = path.at(t);
+            d.position += p;
+            d.velocity += v;
+            d.acceleration += a;
         }
         d
     }
