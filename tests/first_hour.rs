@@ -231,7 +231,7 @@ fn the_summary_leads_with_what_the_controller_tracks() {
 }
 
 #[test]
-fn the_twist_controller_saturates_at_the_effort_limits_instead_of_stopping() {
+fn the_twist_controller_ramps_at_a_limit_derived_from_the_robot_and_saturates_instead_of_stopping() {
     // A hard start of the large platform: 1 m/s at once asks more of its wheels than their
     // effort limits; the controller saturates (logged) and the run goes on.
     let text = |limit: &str| {
@@ -256,7 +256,12 @@ plant_step = 0.001
     };
     let dir = tempfile::tempdir().expect("temp dir");
     let mut saturated_rows = Vec::new();
-    for limit in ["", "max_acceleration = [0.5, 1.0]"] {
+    let mut derived = None;
+    for limit in [
+        "max_acceleration = [inf, inf]",
+        "",
+        "max_acceleration = [0.5, 1.0]",
+    ] {
         let path = dir.path().join("hard_start.toml");
         std::fs::write(&path, text(limit)).expect("writes");
         let outcome = Scenario::load(&path)
@@ -279,13 +284,36 @@ plant_step = 0.001
                 "{name} beyond {limit}"
             );
         }
+        if limit.is_empty() {
+            // The derived limit: the commanded speed ramps at a_max to 1 m/s, and the platform
+            // follows it within the first second.
+            let a = outcome.log.column("twist_accel_limit_v").unwrap()[0];
+            let v_des = outcome.log.column("twist_v_des").unwrap();
+            let v = outcome.log.column("twist_v").unwrap();
+            let t = outcome.log.column("t").unwrap();
+            let k = t.iter().position(|&t| t >= 0.2).unwrap();
+            assert!(
+                (v_des[k] - (a * t[k]).min(1.0)).abs() < 2e-3 * a.max(1.0),
+                "{a}"
+            );
+            let settled = t.iter().position(|&t| t >= 0.95).unwrap();
+            assert!((v[settled] - 1.0).abs() < 0.02, "v = {}", v[settled]);
+            derived = Some(a);
+        }
     }
+    let a = derived.expect("the derived run");
+    eprintln!("derived a_max = {a} m/s², saturated rows {saturated_rows:?}");
+    assert!(a > 0.5 && a.is_finite(), "{a}");
     assert!(
         saturated_rows[0] > 0,
         "the hard start saturates: {saturated_rows:?}"
     );
+    assert_eq!(
+        saturated_rows[1], 0,
+        "the derived limit leaves the torques inside: {saturated_rows:?}"
+    );
     assert!(
-        saturated_rows[1] < saturated_rows[0],
+        saturated_rows[2] < saturated_rows[0],
         "the acceleration limit saturates less: {saturated_rows:?}"
     );
 }

@@ -8,8 +8,17 @@
 //! joint (critically damped at ω_n), and the torques `τ = M_r(q) ν''_c + b_r(q, ν)` of the
 //! nominal reduced model, which include gravity compensation. Torques are saturated at the
 //! URDF's effort limits, as the task-space controller's are (the loop's torque limit then never
-//! stops the run; `twist_saturated` logs how many joints were saturated each step), and an
-//! optional `max_acceleration` ramps the commanded twist towards the script's.
+//! stops the run; `twist_saturated` logs how many joints were saturated each step), and the
+//! commanded twist ramps towards the script's at an acceleration limit `(a_max, α_max)`:
+//! `max_acceleration` if given (`[inf, inf]`: the script's steps as they are), else derived from
+//! the robot at its initial configuration. With `u_v = K⁻¹ (1, 0)` and `u_ω = K⁻¹ (0, 1)` the
+//! wheel accelerations of a unit linear and angular acceleration, each joint i needs
+//! `|(M_r)_(i,wheels) u|` per unit, and has `τ_max,i − |b_r,i(q_0)|` left after holding gravity;
+//! the limit is half of the smallest ratio over the joints that can hold themselves:
+//!
+//! `a_max = ½ min_i (τ_max,i − |b_r,i|) / |(M_r u_v)_i|` (and α_max alike),
+//!
+//! the other half kept for the feedback. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`.
 
 use super::{configuration, ControlError, Controller};
 use crate::log::{RowSink, SchemaBuilder, Signal, SignalKind, SignalRange};
@@ -43,8 +52,8 @@ pub struct TwistGains {
     pub wheel_bandwidth: f64,
     /// Natural frequency ω_n of the posture hold, rad/s.
     pub posture_frequency: f64,
-    /// Largest rate of change of the commanded twist, `[m/s², rad/s²]` (none: the script's
-    /// steps as they are).
+    /// Largest rate of change of the commanded twist, `[m/s², rad/s²]` (`inf`: the script's
+    /// steps as they are; none: derived from the effort limits and the robot's inertia).
     pub max_acceleration: Option<[f64; 2]>,
 }
 
@@ -75,10 +84,13 @@ pub struct Twist {
     measured: Vector2<f64>,
     /// The time of the last command (for the acceleration limit) and the saturated joints.
     last_time: Option<f64>,
+    /// The acceleration limit `(a_max, α_max)`, given or derived at the first step.
+    limit: Option<Vector2<f64>>,
     saturated: usize,
     /// Commanded and measured (v, ω), once declared, and the saturation count.
     twist_signals: SignalRange,
     saturation_signal: Option<crate::log::SignalId>,
+    limit_signals: Option<[crate::log::SignalId; 2]>,
 }
 
 impl Twist {
@@ -117,11 +129,11 @@ impl Twist {
             });
         }
         if let Some(a) = gains.max_acceleration {
-            if !a.iter().all(|x| *x > 0.0 && x.is_finite()) {
+            if !a.iter().all(|x| *x > 0.0) {
                 return Err(ControlError::Unsuitable {
                     reason: format!(
                         "the twist controller's max_acceleration = {a:?}: give [m/s², rad/s²], \
-                         both > 0"
+                         both > 0 (inf for no limit), or leave it out to derive it from the robot"
                     ),
                 });
             }
@@ -130,7 +142,9 @@ impl Twist {
         Ok(Self {
             twist_signals: SignalRange::default(),
             saturation_signal: None,
+            limit_signals: None,
             last_time: None,
+            limit: gains.max_acceleration.map(Vector2::from),
             saturated: 0,
             data: Data::new(&model),
             reduced: ReducedData::new(&model),
@@ -142,6 +156,29 @@ impl Twist {
             measured: Vector2::zeros(),
             model,
         })
+    }
+
+    /// The acceleration limit `(a_max, α_max)` derived at `(q, ν)` (module documentation).
+    fn derived_limit(&mut self, q: &DVector<f64>, nu: &DVector<f64>) -> Vector2<f64> {
+        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        let m = &self.reduced.mass_matrix;
+        let mut limit = [f64::INFINITY; 2];
+        for (axis, unit) in [Vector2::x(), Vector2::y()].into_iter().enumerate() {
+            let wheels = self.wheels_from_twist * unit;
+            for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
+                let per_unit = (m[(i, 0)] * wheels.x + m[(i, 1)] * wheels.y).abs();
+                let left = self.model.effort_limits[c] - self.reduced.bias[i].abs();
+                if per_unit > 0.0 && left > 0.0 {
+                    limit[axis] = limit[axis].min(0.5 * left / per_unit);
+                }
+            }
+        }
+        Vector2::from(limit)
+    }
+
+    /// The acceleration limit `(a_max, α_max)` in use (given, or derived at the first step).
+    pub fn acceleration_limit(&self) -> Option<[f64; 2]> {
+        self.limit.map(|l| [l.x, l.y])
     }
 
     /// The commanded twist `(v, ω)` at time `t` (zero before the first segment).
@@ -165,18 +202,22 @@ impl Controller for Twist {
     ) -> Result<(), ControlError> {
         let (q, nu) = (&sensed.q, &sensed.nu);
         let target = self.command_at(sensed.time);
-        self.command = match (self.gains.max_acceleration, self.last_time) {
-            (Some(a), Some(last)) => {
+        if self.limit.is_none() {
+            self.limit = Some(self.derived_limit(q, nu));
+        }
+        let limit = self.limit.unwrap_or_else(|| Vector2::repeat(f64::INFINITY));
+        self.command = match self.last_time {
+            _ if limit.iter().all(|a| a.is_infinite()) => target,
+            Some(last) => {
                 let dt = sensed.time - last;
                 let step =
                     |c: f64, goal: f64, limit: f64| c + (goal - c).clamp(-limit * dt, limit * dt);
                 Vector2::new(
-                    step(self.command.x, target.x, a[0]),
-                    step(self.command.y, target.y, a[1]),
+                    step(self.command.x, target.x, limit.x),
+                    step(self.command.y, target.y, limit.y),
                 )
             }
-            (Some(_), None) => Vector2::zeros(),
-            (None, _) => target,
+            None => Vector2::zeros(),
         };
         self.last_time = Some(sensed.time);
         let posture = self.posture.get_or_insert_with(|| {
@@ -235,6 +276,10 @@ impl Controller for Twist {
             twist("twist_omega", "rad/s", false, true),
         ]);
         self.saturation_signal = Some(schema.declare("twist_saturated", "1", SignalKind::Internal));
+        self.limit_signals = Some([
+            schema.declare("twist_accel_limit_v", "m/s^2", SignalKind::Internal),
+            schema.declare("twist_accel_limit_omega", "rad/s^2", SignalKind::Internal),
+        ]);
     }
 
     fn tracks(&self) -> crate::log::Tracking {
@@ -253,6 +298,10 @@ impl Controller for Twist {
         );
         if let Some(id) = self.saturation_signal {
             row.write(id, self.saturated as f64);
+        }
+        if let (Some([v, w]), Some(limit)) = (self.limit_signals, self.limit) {
+            row.write(v, limit.x);
+            row.write(w, limit.y);
         }
     }
 }
