@@ -231,7 +231,8 @@ fn the_summary_leads_with_what_the_controller_tracks() {
 }
 
 #[test]
-fn the_twist_controller_ramps_at_a_limit_derived_from_the_robot_and_saturates_instead_of_stopping() {
+fn the_twist_controller_ramps_at_a_limit_derived_from_the_robot_and_saturates_instead_of_stopping()
+{
     // A hard start of the large platform: 1 m/s at once asks more of its wheels than their
     // effort limits; the controller saturates (logged) and the run goes on.
     let text = |limit: &str| {
@@ -495,5 +496,94 @@ fn a_csv_of_points_is_a_clamped_spline_that_the_small_platform_tracks() {
     assert!(
         message.contains("reach.csv") && message.contains("cannot read"),
         "{message}"
+    );
+}
+
+#[test]
+fn a_run_owns_its_folder_it_cleans_its_last_outputs_and_refuses_another_scenarios() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().expect("temp dir");
+    // Two short scenarios of different names, their URDFs by absolute path.
+    let short = |name: &str| {
+        let text = std::fs::read_to_string(format!("{root}/scenarios/{name}.toml")).unwrap();
+        let text = text
+            .replace("\"../urdf/", &format!("\"{root}/urdf/"))
+            .lines()
+            .map(|l| {
+                if l.starts_with("duration") {
+                    "duration = 0.05"
+                } else {
+                    l
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let path = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let (drive, reach) = (short("mini_drive"), short("mini_reach"));
+    let mobman = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_mobman"))
+            .current_dir(dir.path())
+            .args(args)
+            .output()
+            .expect("runs")
+    };
+    // The default folder is out/<scenario name>.
+    let made = mobman(&["run", drive.to_str().unwrap()]);
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let out = dir.path().join("out/mini_drive");
+    assert!(out.join("summary.json").is_file());
+    let figures = |out: &std::path::Path| {
+        std::fs::read_dir(out)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .path()
+                    .extension()
+                    .is_some_and(|x| x == "png")
+            })
+            .count()
+    };
+    assert!(figures(&out) > 0);
+    // A file of the user's own in the folder.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    // Rerun without figures: the last run's figures are gone, not left beside the new log.
+    let out_arg = out.to_str().unwrap();
+    let again = mobman(&[
+        "run",
+        drive.to_str().unwrap(),
+        "--out",
+        out_arg,
+        "--no-plots",
+    ]);
+    assert!(again.status.success());
+    assert_eq!(figures(&out), 0);
+    assert!(out.join("summary.json").is_file());
+    // Another scenario is refused there, naming the owner, unless forced.
+    let refused = mobman(&["run", reach.to_str().unwrap(), "--out", out_arg]);
+    assert_eq!(refused.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("mini_drive") && stderr.contains("--force"),
+        "{stderr}"
+    );
+    let forced = mobman(&["run", reach.to_str().unwrap(), "--out", out_arg, "--force"]);
+    assert!(
+        forced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forced.stderr)
+    );
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("\"mini_reach\""));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
     );
 }

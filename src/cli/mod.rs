@@ -9,6 +9,7 @@
 //! - `sweep.rs`: `mobman sweep` and its `merge` and `slurm` subcommands.
 
 mod dynamics;
+mod folder;
 mod inspect;
 pub mod pose;
 mod run;
@@ -133,9 +134,12 @@ pub enum Command {
         /// Which plants to drive, comma-separated.
         #[arg(long, value_enum, value_delimiter = ',', default_value = "analytic")]
         plant: Vec<PlantKind>,
-        /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output folder (default: `out/<scenario name>`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into a folder that another scenario's or sweep's outputs are in, replacing them.
+        #[arg(long)]
+        force: bool,
         /// Skip the figures.
         #[arg(long)]
         no_plots: bool,
@@ -246,9 +250,12 @@ pub struct SweepArgs {
     /// The sweep file (TOML).
     #[arg(required = true)]
     pub sweep: Option<PathBuf>,
-    /// Output folder.
-    #[arg(long, default_value = "out/sweep")]
-    pub out: PathBuf,
+    /// Output folder (default: `out/<sweep file name>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write into a folder that another sweep's or scenario's outputs are in, replacing them.
+    #[arg(long)]
+    pub force: bool,
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -584,36 +591,23 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             Ok(serde_json::to_string_pretty(&value).unwrap_or_default())
         }
         Command::Run {
-            scenario,
+            scenario: file,
             plant,
             out,
+            force,
             no_plots,
             animate,
             roles,
         } => {
-            let scenario = Scenario::load_with(scenario, &roles.overrides())?;
+            let scenario = Scenario::load_with(file, &roles.overrides())?;
+            let out = &out
+                .clone()
+                .unwrap_or_else(|| folder::default_folder(&scenario.config.name));
+            let owner = folder::Owner::new("run", &scenario.config.name, file);
+            let claim = folder::Claim::new(out, owner, *force, false)?;
             let result = run::run_scenario(&scenario, plant, out, !*no_plots);
-            let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
-            if *animate && wrote_outputs {
-                let gif = out.join("animation.gif");
-                let frames = crate::plot::animate(out, &gif, 25.0)?;
-                let line = format!("  wrote {frames} frames into {}\n", gif.display());
-                return match result {
-                    Ok(text) => Ok(text + &line),
-                    Err(CliError::RunFailed {
-                        summary,
-                        reason,
-                        interrupted,
-                        dir,
-                    }) => Err(CliError::RunFailed {
-                        summary: summary + &line,
-                        reason,
-                        interrupted,
-                        dir,
-                    }),
-                    Err(e) => Err(e),
-                };
-            }
+            let result = run::animated(result, out, *animate);
+            claim.record()?;
             result
         }
         Command::Compare { a, b, out } => {

@@ -128,3 +128,34 @@ pub(super) fn finish(
         None => Ok(text),
     }
 }
+
+/// `result` with `animation.gif` added into `out` when `animate` is asked and the run wrote its
+/// outputs (also when it stopped early).
+pub(super) fn animated(
+    result: Result<String, CliError>,
+    out: &std::path::Path,
+    animate: bool,
+) -> Result<String, CliError> {
+    let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
+    if !(animate && wrote_outputs) {
+        return result;
+    }
+    let gif = out.join("animation.gif");
+    let frames = crate::plot::animate(out, &gif, 25.0)?;
+    let line = format!("  wrote {frames} frames into {}\n", gif.display());
+    match result {
+        Ok(text) => Ok(text + &line),
+        Err(CliError::RunFailed {
+            summary,
+            reason,
+            interrupted,
+            dir,
+        }) => Err(CliError::RunFailed {
+            summary: summary + &line,
+            reason,
+            interrupted,
+            dir,
+        }),
+        Err(e) => Err(e),
+    }
+}

@@ -16,19 +16,31 @@ pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
             let file = args.sweep.as_ref().ok_or_else(|| {
                 CliError::Argument("give a sweep file, or `merge` and the shard folders".into())
             })?;
+            let name = file
+                .file_stem()
+                .map_or("sweep".into(), |s| s.to_string_lossy());
+            let out = args
+                .out
+                .clone()
+                .unwrap_or_else(|| super::folder::default_folder(&name));
             if args.slurm {
-                return slurm(file, &args.out, args.shards);
+                return slurm(file, &out, args.shards);
             }
             let loaded = crate::sweep::Sweep::load(file)?;
-            let rows = crate::sweep::run_sweep_with(
+            let owner = super::folder::Owner::new("sweep", &name, file);
+            // A resumed sweep keeps its rows; so do the shards of one sweep sharing a folder.
+            let keep = args.resume || args.shard.is_some();
+            let claim = super::folder::Claim::new(&out, owner, args.force, keep)?;
+            let result = crate::sweep::run_sweep_with(
                 &loaded,
-                &args.out,
+                &out,
                 args.threads,
                 true,
                 args.resume,
                 args.shard,
-            )?;
-            Ok(sweep_text(&rows, &args.out))
+            );
+            claim.record()?;
+            Ok(sweep_text(&result?, &out))
         }
     }
 }
