@@ -391,14 +391,14 @@ fn outputs_say_what_they_are_units_per_signal_plots_of_multi_plant_runs_and_miss
 
 #[test]
 fn a_plant_that_refuses_the_scenario_fails_in_its_own_row_and_the_others_run() {
-    // mini_reach without its [slip] table: the report's tyre is too stiff for these wheels at a
-    // 1 ms step, so the slip plant refuses it; the analytic and Rapier plants still run.
+    // mini_reach with a slip setting out of range: the slip plant refuses it; the analytic and
+    // Rapier plants still run.
     let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().expect("temp dir");
     let text = std::fs::read_to_string(format!("{root}/scenarios/mini_reach.toml")).unwrap();
     let text = text
         .replace("../urdf/mini_mm.urdf", &format!("{root}/urdf/mini_mm.urdf"))
-        .replace("cx = 25.0\ncy = 25.0\n", "")
+        .replace("cx = 25.0\n", "cx = 25.0\nrelaxation_length = -1.0\n")
         .replace("duration = 10.0", "duration = 0.2");
     let path = dir.path().join("no_tyre.toml");
     std::fs::write(&path, text).unwrap();

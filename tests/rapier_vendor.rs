@@ -61,6 +61,13 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     // The arm's links had no ground colliders then.
     s.config.plants.rapier.link_colliders = false;
     s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Motor;
+    // The twist controller then took the script's steps as they are (no acceleration limit).
+    if let mobman::controller::ControllerConfig::Twist {
+        max_acceleration, ..
+    } = &mut s.config.controller
+    {
+        max_acceleration.get_or_insert([f64::INFINITY; 2]);
+    }
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
         s.config.plants.rapier.substeps = 4;
     }

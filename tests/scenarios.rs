@@ -367,17 +367,19 @@ fn the_twist_controller_drives_any_robot_on_every_plant() {
     // holds its posture.
     let root = env!("CARGO_MANIFEST_DIR");
     let dir = tempfile::tempdir().expect("temp dir");
-    let realistic = std::fs::read_to_string(shipped("twist_drive"))
-        .expect("read")
+    let twist_drive = std::fs::read_to_string(shipped("twist_drive")).expect("read");
+    // Without the report's [slip] table: the tyre derived from this robot (10 F_z per wheel,
+    // substepped as its light wheels need).
+    let realistic = twist_drive
+        .split("\n[slip]")
+        .next()
+        .unwrap_or_default()
         .replace("../urdf/report_ch4.urdf", &format!("{root}/tests/data/realistic_mm.urdf"))
         .replace(
             "joints = { arm_yaw = 0.0, arm_shoulder = 0.6154797086703874, arm_elbow = -1.2309594173407747 }",
             "joints = { joint2 = 0.3, joint3 = -0.4 }",
         )
-        .replace("v = 0.2", "v = 0.1")
-        // A tyre for this robot: the report's (C = 40034 N, made for its 112 kg robot) is too
-        // stiff for these 21 g cm² wheels at a 1 ms step and the slip plant refuses it.
-        + "\n[slip]\ncx = 15.0\ncy = 15.0\n";
+        .replace("v = 0.2", "v = 0.1");
     let realistic_path = dir.path().join("realistic.toml");
     std::fs::write(&realistic_path, realistic).expect("write");
     // The tolerance off the ideal plant: the soft tyre creeps by a few per cent under the 2 kg

@@ -46,8 +46,8 @@ fn holding_torques(model: &Model, q: &DVector<f64>) -> Vec<f64> {
 fn scenario_with_stiffness(c: f64, duration: f64) -> Scenario {
     let path = format!("{}/scenarios/ch5_sim1.toml", env!("CARGO_MANIFEST_DIR"));
     let mut s = Scenario::load(path).expect("loads");
-    s.config.plants.slip.cx = c;
-    s.config.plants.slip.cy = c;
+    s.config.plants.slip.cx = Some(c);
+    s.config.plants.slip.cy = Some(c);
     s.config.simulation.duration = duration;
     s
 }
@@ -144,7 +144,7 @@ fn the_tyre_force_stays_in_the_friction_circle_on_a_slippery_run() {
 fn the_energy_change_is_the_work_of_the_torques_and_of_the_tyres() {
     let (d, model, q0) = robot();
     let nu0 = DVector::from_column_slice(&[2.0, 1.0, 0.3, 0.0, 0.0]);
-    let mut plant = slip(&d, &model, &q0, &nu0, &SlipSettings::default());
+    let mut plant = slip(&d, &model, &q0, &nu0, &SlipSettings::report());
     let mut torques = holding_torques(&model, &q0);
     torques[0] += 6.0;
     torques[1] -= 2.0;
@@ -175,7 +175,7 @@ fn a_locked_wheel_skids_at_mu_times_its_load() {
     let mu = 0.5;
     let settings = SlipSettings {
         mu,
-        ..SlipSettings::default()
+        ..SlipSettings::report()
     };
     let mut plant = slip(&d, &model, &q0, &nu0, &settings);
     let hold = holding_torques(&model, &q0);
@@ -211,7 +211,7 @@ fn a_wheel_spinning_on_ice_leaves_the_platform_at_rest() {
     let (d, model, q0) = robot();
     let settings = SlipSettings {
         mu: 0.0,
-        ..SlipSettings::default()
+        ..SlipSettings::report()
     };
     let mut plant = slip(&d, &model, &q0, &DVector::zeros(model.nu()), &settings);
     let mut t = holding_torques(&model, &q0);
@@ -270,7 +270,7 @@ fn normal_loads_sum_to_the_weight_and_move_with_the_arm_as_statics_says() {
             &model,
             &q,
             &DVector::zeros(model.nu()),
-            &SlipSettings::default(),
+            &SlipSettings::report(),
         );
         let loads = plant.loads();
         let expected = static_loads(&model, &d, &q);
@@ -298,7 +298,7 @@ fn a_robot_at_rest_stays_at_rest() {
         &model,
         &q0,
         &DVector::zeros(model.nu()),
-        &SlipSettings::default(),
+        &SlipSettings::report(),
     );
     plant
         .set_torques(&holding_torques(&model, &q0))
@@ -332,7 +332,7 @@ fn traction_is_lost_near_the_coulomb_limit_as_on_the_contact_plant() {
     for mu in [0.2, 0.3] {
         let settings = SlipSettings {
             mu,
-            ..SlipSettings::default()
+            ..SlipSettings::report()
         };
         let zero = DVector::zeros(model.nu());
         let mut plant = slip(&d, &model, &q0, &zero, &settings);
@@ -378,5 +378,72 @@ fn traction_is_lost_near_the_coulomb_limit_as_on_the_contact_plant() {
             error.abs() < 0.05,
             "μ = {mu}: {onset} against {predicted} N m"
         );
+    }
+}
+
+#[test]
+fn the_tyre_derived_from_the_robot_drives_every_robot_from_1_to_100_kg_at_a_1_ms_step() {
+    // No [slip] table: C = 10 F_z per wheel, substepped where light wheels need it. Each robot
+    // drives at 0.1 m/s and then turns; the slip plant stays within a few per cent of the
+    // commanded twist, never refuses, and says how many substeps it took.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (urdf, joints) in [
+        (format!("{root}/tests/data/tiny_platform.urdf"), "{}"),
+        (
+            format!("{root}/urdf/mini_mm.urdf"),
+            "{ joint2 = 0.6, joint3 = 1.3, joint4 = 0.9 }",
+        ),
+        (
+            format!("{root}/tests/data/realistic_mm.urdf"),
+            "{ joint2 = 0.3, joint3 = -0.4 }",
+        ),
+        (
+            format!("{root}/urdf/report_ch4.urdf"),
+            "{ arm_shoulder = 0.6154797086703874, arm_elbow = -1.2309594173407747 }",
+        ),
+        (
+            format!("{root}/urdf/big_mm_description/urdf/big_mm.urdf"),
+            "{ torso_lift_joint = 0.15, shoulder_lift_joint = 0.4, elbow_flex_joint = 1.2, \
+             wrist_flex_joint = 0.5 }",
+        ),
+    ] {
+        let text = format!(
+            "name = \"derived_tyre\"\n[robot]\nurdf = \"{urdf}\"\n[controller]\nkind = \"twist\"\n\
+             twist = [{{ t = 0.0, v = 0.1 }}, {{ t = 1.5, v = 0.1, omega = 0.3 }}]\n\
+             [initial]\nbase = [0.0, 0.0, 0.0]\njoints = {joints}\n[simulation]\nduration = 3.0\n\
+             control_period = 0.001\nplant_step = 0.001\n"
+        );
+        let path = dir.path().join("derived_tyre.toml");
+        std::fs::write(&path, text).expect("writes");
+        let scenario = Scenario::load(&path).unwrap_or_else(|e| panic!("{urdf}: {e}"));
+        let mass = scenario
+            .plant(PlantKind::Slip)
+            .expect("builds")
+            .model()
+            .total_mass();
+        let outcome = scenario.run(PlantKind::Slip, false).expect("runs");
+        assert_eq!(outcome.summary.failure, None, "{urdf}");
+        let col = |name: &str| outcome.log.column(name).expect(name);
+        let (t, v, w) = (col("t"), col("twist_v"), col("twist_omega"));
+        let at = |time: f64| t.iter().position(|&x| x >= time).expect("time");
+        let substeps = col("slip_substeps")[0];
+        eprintln!(
+            "{mass:.1} kg: v {:.4} m/s, ω {:.4} rad/s, {substeps} substeps",
+            v[at(1.4)],
+            w[at(2.9)]
+        );
+        assert!(
+            (v[at(1.4)] - 0.1).abs() < 5e-3,
+            "{urdf}: v = {}",
+            v[at(1.4)]
+        );
+        assert!(
+            (w[at(2.9)] - 0.3).abs() < 0.03,
+            "{urdf}: ω = {}",
+            w[at(2.9)]
+        );
+        let most = mobman::plant::MAX_TYRE_SUBSTEPS as f64;
+        assert!((1.0..=most).contains(&substeps), "{urdf}: {substeps}");
     }
 }

@@ -100,7 +100,7 @@ impl Claim {
             }
         }
         // The claim is stamped by the file system's own clock (a file's time can lag the
-        // system clock by a tick): the manifest, rewritten now, is the mark.
+        // system clock by a tick): the manifest's time is the mark.
         let file_error = |e: std::io::Error| {
             CliError::File(crate::log::FileError::new(
                 &manifest_path,
@@ -112,14 +112,23 @@ impl Claim {
             owner: owner.clone(),
             files: kept.clone(),
         };
-        std::fs::write(
-            &manifest_path,
-            serde_json::to_string_pretty(&manifest).unwrap_or_default(),
-        )
-        .map_err(file_error)?;
-        let started = std::fs::metadata(&manifest_path)
-            .and_then(|m| m.modified())
-            .map_err(file_error)?;
+        let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+        let stamp = || {
+            std::fs::write(&manifest_path, &text)?;
+            std::fs::metadata(&manifest_path).and_then(|m| m.modified())
+        };
+        // Rewritten until the file clock has ticked past the first stamp (a few milliseconds at
+        // most): a file written just before the claim is then older than the mark, and every
+        // file the run writes is at least as new.
+        let first = stamp().map_err(file_error)?;
+        let mut started = first;
+        for _ in 0..200 {
+            if started > first {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            started = stamp().map_err(file_error)?;
+        }
         Ok(Self {
             dir: dir.to_path_buf(),
             owner,

@@ -60,10 +60,16 @@ use std::borrow::Cow;
 #[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct SlipSettings {
-    /// Longitudinal slip stiffness C_x, N (per unit slip ratio).
-    pub cx: f64,
-    /// Cornering stiffness C_y, N/rad.
-    pub cy: f64,
+    /// Longitudinal slip stiffness C_x, N (per unit slip ratio); none: `load_stiffness` times
+    /// each wheel's static load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cx: Option<f64>,
+    /// Cornering stiffness C_y, N/rad; none: `load_stiffness` times each wheel's static load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cy: Option<f64>,
+    /// κ of the tyre derived from the robot: `C = κ F_z` per wheel, with `F_z` its static load
+    /// at the initial configuration (the unilateral split of the weight over the supports).
+    pub load_stiffness: f64,
     /// Tyre–ground friction coefficient μ.
     pub mu: f64,
     /// Relaxation length σ, m (`None`: the wheel radius).
@@ -72,13 +78,24 @@ pub struct SlipSettings {
     pub damping_ratio: f64,
 }
 
+/// κ of the default tyre, `C = κ F_z` per unit slip: the slip stiffness of a tyre scales with
+/// its load, and ten times the load is the low end of what pneumatic tyres measure (their
+/// normalised longitudinal and cornering stiffnesses are of the order of 10 to 20 per unit slip
+/// or per radian), taken for the small rubber wheels of mobile robots.
+pub const DEFAULT_LOAD_STIFFNESS: f64 = 10.0;
+
+/// The most RK4 substeps the slip plant takes per step to keep a stiff tyre stable; a tyre that
+/// needs more is refused with a tyre and a step that pass.
+pub const MAX_TYRE_SUBSTEPS: usize = 1000;
+
 impl Default for SlipSettings {
-    /// The report's Chapter 5 tyre: C_x = C_y = 40034, μ = 0.8; relaxation length the wheel
-    /// radius and a critically damped carcass (mobman's choices).
+    /// A tyre derived from the robot: `C_x = C_y = 10 F_z` per wheel, μ = 0.8, relaxation
+    /// length the wheel radius, a critically damped carcass.
     fn default() -> Self {
         Self {
-            cx: 40034.0,
-            cy: 40034.0,
+            cx: None,
+            cy: None,
+            load_stiffness: DEFAULT_LOAD_STIFFNESS,
             mu: 0.8,
             relaxation_length: None,
             damping_ratio: 1.0,
@@ -87,6 +104,17 @@ impl Default for SlipSettings {
 }
 
 impl SlipSettings {
+    /// The report's Chapter 5 tyre: C_x = C_y = 40034, μ = 0.8 (relaxation length the wheel
+    /// radius and a critically damped carcass: mobman's choices). The report's scenarios give it
+    /// in their `[slip]` tables.
+    pub fn report() -> Self {
+        Self {
+            cx: Some(40034.0),
+            cy: Some(40034.0),
+            ..Self::default()
+        }
+    }
+
     /// `Ok` if every setting is in range, else the first that is not.
     pub fn check(&self) -> Result<(), PlantError> {
         let bad = |setting, value: f64, fix| {
@@ -98,9 +126,18 @@ impl SlipSettings {
             })
         };
         for (setting, value) in [("cx", self.cx), ("cy", self.cy)] {
-            if !(value > 0.0 && value.is_finite()) {
-                return bad(setting, value, "give a positive slip stiffness in N");
+            if let Some(value) = value {
+                if !(value > 0.0 && value.is_finite()) {
+                    return bad(setting, value, "give a positive slip stiffness in N");
+                }
             }
+        }
+        if !(self.load_stiffness > 0.0 && self.load_stiffness.is_finite()) {
+            return bad(
+                "load_stiffness",
+                self.load_stiffness,
+                "give a positive κ (slip stiffness per newton of load)",
+            );
         }
         if !(self.mu >= 0.0 && self.mu.is_finite()) {
             return bad("mu", self.mu, "give μ ≥ 0");
@@ -136,6 +173,8 @@ struct TyreWheel {
     radius: f64,
     /// +1 when a positive wheel rate rolls the wheel forward.
     forward_sign: f64,
+    /// Slip stiffness C, N per unit slip (longitudinal, lateral).
+    slip_stiffness: [f64; 2],
     /// Carcass stiffness k = C/σ, N/m (longitudinal, lateral).
     stiffness: [f64; 2],
     /// Carcass damping c, N s/m.
@@ -239,6 +278,9 @@ pub struct Slip {
     basis: DMatrix<f64>,
     /// Whether `P` is the identity (no mimic joints).
     mimic_free: bool,
+    /// RK4 substeps per step (a stiff tyre needs more than one) and their signal.
+    substeps: usize,
+    substeps_signal: Option<crate::log::SignalId>,
     time: f64,
     /// Steps taken since the start (the time is their number times the step).
     steps: u64,
@@ -391,8 +433,9 @@ impl Slip {
         check_length("nu", nu0.len(), &model.reduced_names)?;
         settings.check()?;
         let mut data = Data::new(&model);
-        let wheels = Self::wheels(&model, &mut data, settings)?;
-        Self::check_tyre_stiffness(&model, &wheels, settings, step)?;
+        let static_loads = Self::static_loads(setup);
+        let wheels = Self::wheels(&model, &mut data, settings, &static_loads)?;
+        let substeps = Self::substeps_for(&model, &wheels, step)?;
         let casters = setup.description.caster_support_points();
         if casters.is_empty() {
             return Err(PlantError::Engine {
@@ -454,6 +497,8 @@ impl Slip {
             casters,
             wheels,
             settings: settings.clone(),
+            substeps,
+            substeps_signal: None,
             time: 0.0,
             steps: 0,
             step,
@@ -463,18 +508,52 @@ impl Slip {
         Ok(plant)
     }
 
+    /// Each support's load with the robot at rest at its initial configuration (wheels first),
+    /// N: the unilateral split of its weight.
+    fn static_loads(setup: &super::PlantSetup) -> Vec<f64> {
+        let model = setup.model;
+        let supports = Supports::of(setup.description, model);
+        let zeros = DVector::zeros(model.nv());
+        let mut reaction = GroundReaction::default();
+        crate::stability::planar_ground_reaction(
+            model,
+            &mut Data::new(model),
+            &supports,
+            (setup.q0, &zeros, &zeros),
+            (&mut Vec::new(), &mut Default::default()),
+            &mut reaction,
+        );
+        reaction.loads
+    }
+
     fn wheels(
         model: &Model,
         data: &mut Data,
         settings: &SlipSettings,
+        static_loads: &[f64],
     ) -> Result<Vec<TyreWheel>, PlantError> {
+        let weight = -model.gravity.z * model.total_mass();
+        let share = weight / static_loads.len().max(1) as f64;
         forward_kinematics(model, data, &model.neutral());
         let root = data.world[PLATFORM_BODY];
         let half_mass = 0.5 * model.total_mass();
         model
             .wheels
             .iter()
-            .map(|w| {
+            .enumerate()
+            .map(|(i, w)| {
+                // A wheel the robot does not stand on at rest (it leans on its casters) gets the
+                // mean share of the weight instead of no tyre.
+                let load = static_loads
+                    .get(i)
+                    .copied()
+                    .filter(|f| *f > 0.0)
+                    .unwrap_or(share);
+                let derived = settings.load_stiffness * load;
+                let slip_stiffness = [
+                    settings.cx.unwrap_or(derived),
+                    settings.cy.unwrap_or(derived),
+                ];
                 let frame = model
                     .frames
                     .iter()
@@ -487,7 +566,7 @@ impl Slip {
                     .inverse()
                     .transform_point(&root.transform_point(&w.center));
                 let sigma = settings.relaxation_length.unwrap_or(w.radius);
-                let stiffness = [settings.cx / sigma, settings.cy / sigma];
+                let stiffness = slip_stiffness.map(|c| c / sigma);
                 let damping =
                     stiffness.map(|k| 2.0 * settings.damping_ratio * (k * half_mass).sqrt());
                 Ok(TyreWheel {
@@ -496,6 +575,7 @@ impl Slip {
                     center_in_body,
                     radius: w.radius,
                     forward_sign: w.forward_sign,
+                    slip_stiffness,
                     stiffness,
                     damping,
                 })
@@ -503,18 +583,16 @@ impl Slip {
             .collect()
     }
 
-    /// Refuses a tyre too stiff for the step: the wheel's spin against its carcass spring is an
-    /// oscillator of `ω = √(k / m_w)` with a damping rate `c / m_w` (`m_w = I_w / r²`, the wheel's
-    /// inertia about its axle seen at the contact), and RK4 is stable only while both times the
-    /// step stay below about 2.5. Light wheels with the report's tyre (made for a 100 kg class
-    /// robot) fail this at 1 ms: the message gives a tyre and a step that pass.
-    fn check_tyre_stiffness(
-        model: &Model,
-        wheels: &[TyreWheel],
-        settings: &SlipSettings,
-        step: f64,
-    ) -> Result<(), PlantError> {
+    /// The RK4 substeps a step needs for its stiffest tyre: the wheel's spin against its
+    /// carcass spring is an oscillator of `ω = √(k / m_w)` with a damping rate `c / m_w`
+    /// (`m_w = I_w / r²`, the wheel's inertia about its axle seen at the contact), and RK4 is
+    /// stable only while both times the (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`.
+    /// Light wheels on a stiff tyre (the report's, made for a 100 kg class robot, on a 1 kg
+    /// robot) need tens; more than [`MAX_TYRE_SUBSTEPS`] is refused with a tyre and a step that
+    /// pass.
+    fn substeps_for(model: &Model, wheels: &[TyreWheel], step: f64) -> Result<usize, PlantError> {
         const LIMIT: f64 = 2.5;
+        let mut substeps = 1;
         for w in wheels {
             let body = &model.bodies[w.coordinate];
             let JointModel::Revolute(axis) = body.joint else {
@@ -528,21 +606,29 @@ impl Slip {
             let k = w.stiffness[0].max(w.stiffness[1]);
             let c = w.damping[0].max(w.damping[1]);
             let rate = (k / m_w).sqrt().max(c / m_w);
-            if rate * step > LIMIT {
+            let needed = (rate * step / LIMIT).ceil();
+            if needed > MAX_TYRE_SUBSTEPS as f64 {
                 let wheel = &model.coordinate_names[w.coordinate];
-                let scale = (LIMIT / (rate * step)).powi(2);
+                let scale = (LIMIT * MAX_TYRE_SUBSTEPS as f64 / (rate * step)).powi(2);
                 return Err(PlantError::Engine { reason: format!(
                     "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
                      spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
-                     of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 needs rate × step \
-                     ≤ {LIMIT}. Give the [slip] table cx and cy below {:.3e} N (or damping_ratio \
-                     lower, or a relaxation_length longer), or a plant_step below {:.3e} s",
-                    settings.cx.max(settings.cy) * scale,
-                    LIMIT / rate
+                     of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 would need \
+                     {needed} substeps (at most {MAX_TYRE_SUBSTEPS}). Give the [slip] table cx and \
+                     cy below {:.3e} N (or leave them out for a tyre derived from the robot), or a \
+                     plant_step below {:.3e} s",
+                    w.slip_stiffness[0].max(w.slip_stiffness[1]) * scale,
+                    LIMIT * MAX_TYRE_SUBSTEPS as f64 / rate
                 ) });
             }
+            substeps = substeps.max(needed.max(1.0) as usize);
         }
-        Ok(())
+        Ok(substeps)
+    }
+
+    /// The RK4 substeps each step takes (1 unless a stiff tyre needs more).
+    pub fn substeps(&self) -> usize {
+        self.substeps
     }
 
     /// `P`: identity on the base rows, each joint row the reduced column that drives it.
@@ -668,7 +754,7 @@ impl Slip {
             let v_x = v_slip[0] + w.radius * spin;
             let v_y = v_slip[1];
             let v_ref = v_x.abs().max(w.radius * spin.abs());
-            let sigma = self.settings.cx / w.stiffness[0];
+            let sigma = w.slip_stiffness[0] / w.stiffness[0];
             let u = state.deflection[k];
             let mut rate = [
                 -v_slip[0] - v_ref / sigma * u[0],
@@ -678,7 +764,7 @@ impl Slip {
                 w.stiffness[0] * u[0] + w.damping[0] * rate[0],
                 w.stiffness[1] * u[1] + w.damping[1] * rate[1],
             ];
-            let (force, lambda) = dugoff(linear, self.settings.cx, mu, loads[k]);
+            let (force, lambda) = dugoff(linear, w.slip_stiffness[0], mu, loads[k]);
             // Sliding bounds the deflection (a brush model's patch slides instead of stretching).
             let limit = DEFLECTION_LIMIT * mu * loads[k].max(0.0);
             let spring = (w.stiffness[0] * u[0]).hypot(w.stiffness[1] * u[1]);
@@ -769,7 +855,8 @@ impl Slip {
     fn rk4(&mut self) -> Result<(), PlantError> {
         let h = self.step;
         let mut work = std::mem::take(&mut self.work);
-        let result = self.rk4_with(h, &mut work);
+        let sub = h / self.substeps as f64;
+        let result = (0..self.substeps).try_for_each(|_| self.rk4_with(sub, &mut work));
         self.work = work;
         result?;
         // t = k h exactly, not a running sum that gathers rounding.
@@ -919,6 +1006,8 @@ impl Plant for Slip {
             .iter()
             .map(|w| TyreSignals::declare(schema, &w.name))
             .collect();
+        self.substeps_signal =
+            Some(schema.declare("slip_substeps", "1", crate::log::SignalKind::Internal));
     }
     fn supports(&self) -> Option<&Supports> {
         Some(&self.supports)
@@ -962,6 +1051,9 @@ impl Plant for Slip {
         self.current_tyres();
         for (handles, tyre) in self.tyre_signals.iter().zip(&self.work.tyres) {
             handles.write(row, tyre);
+        }
+        if let Some(id) = self.substeps_signal {
+            row.write(id, self.substeps as f64);
         }
     }
 }

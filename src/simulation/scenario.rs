@@ -148,7 +148,7 @@ pub struct ScenarioFile {
     /// Timing and limits.
     pub simulation: SimulationConfig,
     /// Every plant's settings, each from its table (`[rapier]`, `[slip]`), all optional
-    /// (defaults: `RapierSettings::default()`, the report's `SlipSettings::default()`). Filled by
+    /// (defaults: `RapierSettings::default()`, a tyre derived from the robot, `SlipSettings::default()`). Filled by
     /// [`ScenarioFile::parse`], which reads them from the file directly (so that their errors
     /// keep their lines).
     #[serde(skip)]
