@@ -2,6 +2,8 @@
 
 mod common;
 
+use common::data;
+
 use mobman::description::roles::Named;
 use mobman::description::{Description, DescriptionError, RoleOverrides};
 
@@ -187,19 +189,70 @@ fn unsupported_joint_types() {
 }
 
 #[test]
-fn xacro_files_are_refused_with_the_command_that_expands_them() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let path = dir.path().join("robot.urdf.xacro");
-    std::fs::write(
-        &path,
-        "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\"/>",
-    )
-    .expect("writes");
-    let m = Description::from_urdf_file(&path)
-        .expect_err("refused")
-        .to_string();
-    let expected = format!("xacro {} > robot.urdf", path.display());
-    assert!(m.contains(&expected), "{m}");
+fn xacro_files_are_expanded_with_their_arguments_or_refused_naming_the_install() {
+    let xacro = data("tippy_mm.urdf.xacro");
+    let installed = std::process::Command::new(mobman::description::xacro::program())
+        .arg("--help")
+        .output()
+        .is_ok();
+    if installed {
+        // Expanded: the same robot as tippy_mm.urdf, its tool where the argument puts it.
+        let plain = Description::from_urdf_file(data("tippy_mm.urdf")).expect("loads");
+        let expanded = Description::from_urdf_file(&xacro).expect("expands");
+        assert_eq!(expanded.joints.len(), plain.joints.len());
+        assert_eq!(expanded.roles.arm.len(), 1);
+        let tool = |d: &Description| {
+            d.joints
+                .iter()
+                .find(|j| j.name == "tool_joint")
+                .map(|j| j.origin.translation.x)
+                .expect("tool joint")
+        };
+        assert!((tool(&expanded) - 0.3).abs() < 1e-12);
+        let overrides = RoleOverrides {
+            xacro_args: vec!["tool_offset:=0.25".into()],
+            ..RoleOverrides::default()
+        };
+        let shorter = Description::from_urdf_file_with(&xacro, &overrides).expect("expands");
+        assert!((tool(&shorter) - 0.25).abs() < 1e-12);
+        // An argument that is not name:=value, and a file xacro cannot expand.
+        let bad = RoleOverrides {
+            xacro_args: vec!["tool_offset=0.25".into()],
+            ..RoleOverrides::default()
+        };
+        let m = Description::from_urdf_file_with(&xacro, &bad)
+            .expect_err("refused")
+            .to_string();
+        assert!(m.contains("not name:=value"), "{m}");
+        let dir = tempfile::tempdir().expect("temp dir");
+        let broken = dir.path().join("broken.urdf.xacro");
+        std::fs::write(
+            &broken,
+            "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\">${nope}</robot>",
+        )
+        .expect("writes");
+        let m = Description::from_urdf_file(&broken)
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            m.contains("broken.urdf.xacro: could not expand it with xacro"),
+            "{m}"
+        );
+    } else if std::env::var_os("MOBMAN_REQUIRE_XACRO").is_some() {
+        panic!("xacro is not installed, and MOBMAN_REQUIRE_XACRO asks for this test: pip install xacro");
+    } else {
+        eprintln!("xacro is not installed (pip install xacro): its expansion is not tested here");
+    }
+    // Without the tool, the message names the install (the variable only reaches the child).
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(["inspect", xacro.as_str()])
+        .env("MOBMAN_XACRO", "/nonexistent/xacro")
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("pip install xacro"), "{stderr}");
+    assert!(stderr.contains("tippy_mm.urdf.xacro"), "{stderr}");
     // A missing xacro file is a missing file.
     let m = Description::from_urdf_file("robot.urdf.xacro")
         .expect_err("refused")

@@ -68,11 +68,22 @@ fn every_command_of_the_readme_and_the_docs_runs_as_written() {
     for folder in ["scenarios", "sweeps", "urdf", "tests"] {
         std::os::unix::fs::symlink(root.join(folder), dir.path().join(folder)).expect("link");
     }
+    // A command on a .xacro robot needs the xacro tool: CI installs it (and asks for it with
+    // MOBMAN_REQUIRE_XACRO); elsewhere it is skipped without the tool, and said so.
+    let xacro = std::process::Command::new(mobman::description::xacro::program())
+        .arg("--help")
+        .output()
+        .is_ok()
+        || std::env::var_os("MOBMAN_REQUIRE_XACRO").is_some();
     let mut ran = Vec::new();
     for file in &files {
         let text = std::fs::read_to_string(file).expect("reads");
         for (command, status) in commands(&text) {
             if ran.contains(&command) {
+                continue;
+            }
+            if command.contains(".xacro") && !xacro {
+                eprintln!("skipped (xacro is not installed): {command}");
                 continue;
             }
             let args: Vec<&str> = command.split_whitespace().skip(1).collect();

@@ -324,6 +324,9 @@ pub struct RoleArgs {
     /// A folder to search first for `package://` meshes (repeatable).
     #[arg(long)]
     pub package_path: Vec<PathBuf>,
+    /// An argument `name:=value` of a `.xacro` robot's expansion (repeatable).
+    #[arg(long)]
+    pub xacro_arg: Vec<String>,
 }
 
 impl RoleArgs {
@@ -355,6 +358,7 @@ impl RoleArgs {
             package_paths: crate::description::mesh::PackagePaths {
                 folders: self.package_path.clone(),
             },
+            xacro_args: self.xacro_arg.clone(),
         }
     }
 }

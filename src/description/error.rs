@@ -14,14 +14,25 @@ pub enum DescriptionError {
         /// The operating system's error.
         source: std::io::Error,
     },
-    /// A `.xacro` file was given; mobman reads plain URDF.
+    /// A `.xacro` file was given and the `xacro` tool is not installed.
     #[error(
-        "{file}: this is a xacro file, and mobman reads plain URDF. Expand it first, e.g. \
-         `xacro {file} > robot.urdf` (ROS: `ros2 run xacro xacro {file} > robot.urdf`), then load robot.urdf"
+        "{file}: a xacro file, which mobman expands with the `xacro` tool, and `{program}` is not \
+         installed: `pip install xacro` (the registry's xacro package), or source a ROS \
+         installation, or expand it yourself (`xacro {file} > robot.urdf`) and load robot.urdf"
     )]
-    Xacro {
+    XacroMissing {
         /// The file.
         file: String,
+        /// The program looked for.
+        program: String,
+    },
+    /// `xacro` could not expand the file.
+    #[error("{file}: could not expand it with xacro: {message}")]
+    XacroFailed {
+        /// The file.
+        file: String,
+        /// What xacro said, or what is wrong with its arguments.
+        message: String,
     },
     /// The XML is malformed or is not a URDF.
     #[error(
@@ -180,7 +191,7 @@ pub enum DescriptionError {
     /// No pair of driven wheels was found.
     #[error(
         "{file}: no pair of driven wheels found: {detail}. A driven wheel is a continuous joint on \
-         the platform with a horizontal axis and a cylinder, sphere or STL mesh collision; name the \
+         the platform with a horizontal axis and a cylinder, sphere or mesh collision; name the \
          right_wheel and left_wheel roles (in {sidecar}, a scenario's [robot.roles], or on the \
          command line)"
     )]

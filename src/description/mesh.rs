@@ -1,5 +1,6 @@
 //! Mesh files of collision elements: `package://`, `file://` and relative paths resolved, STL
-//! (binary and ASCII) read into a point cloud in the collision frame.
+//! (binary and ASCII), COLLADA and OBJ read (by the `mesh-loader` crate) into a point cloud in
+//! the collision frame.
 //!
 //! Resolution of `package://NAME/rest`, in this order:
 //! 1. the folders given by the caller (`--package-path`, `package_path` in the sidecar), each
@@ -9,8 +10,8 @@
 //!    `my_robot_description/urdf/` finds `my_robot_description/package.xml`);
 //! 3. every folder of the `ROS_PACKAGE_PATH` environment variable, as in 1.
 //!
-//! Only STL is read: other formats (`.dae`, `.obj`) are recorded, noted, and left without
-//! geometry, so they cannot give a wheel radius or a Rapier collider.
+//! A file in another format is recorded, noted, and left without geometry, so it cannot give a
+//! wheel radius or a Rapier collider.
 
 use nalgebra::Vector3;
 use std::collections::HashSet;
@@ -138,59 +139,35 @@ pub fn resolve(
     }
 }
 
-/// The distinct vertices of an STL file (binary or ASCII), in the file's units.
-pub fn read_stl(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let binary_size = |n: usize| 84 + 50 * n;
-    let binary = bytes.len() >= 84 && {
-        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-        bytes.len() == binary_size(n)
-    };
-    let vertices = if binary {
-        let n = (bytes.len() - 84) / 50;
-        let mut v = Vec::with_capacity(3 * n);
-        for t in 0..n {
-            let base = 84 + 50 * t + 12;
-            for k in 0..3 {
-                let at = |i: usize| {
-                    let o = base + 12 * k + 4 * i;
-                    f64::from(f32::from_le_bytes([
-                        bytes[o],
-                        bytes[o + 1],
-                        bytes[o + 2],
-                        bytes[o + 3],
-                    ]))
-                };
-                v.push(Vector3::new(at(0), at(1), at(2)));
-            }
-        }
-        v
-    } else {
-        let text = std::str::from_utf8(&bytes).map_err(|_| {
-            format!(
-                "{} is neither a binary STL (its size does not match its triangle count) nor \
-                 an ASCII one",
-                path.display()
-            )
-        })?;
-        let mut v = Vec::new();
-        for (number, line) in text.lines().enumerate() {
-            let mut words = line.split_whitespace();
-            if words.next() != Some("vertex") {
-                continue;
-            }
-            let coords: Vec<f64> = words.filter_map(|w| w.parse().ok()).collect();
-            if coords.len() != 3 {
-                return Err(format!(
-                    "{} line {}: a vertex needs three numbers",
-                    path.display(),
-                    number + 1
-                ));
-            }
-            v.push(Vector3::new(coords[0], coords[1], coords[2]));
-        }
-        v
-    };
+/// The mesh formats read: STL (binary and ASCII), COLLADA and Wavefront OBJ, by extension.
+pub const MESH_FORMATS: [&str; 3] = ["stl", "dae", "obj"];
+
+/// The distinct vertices of a mesh file (STL, COLLADA `.dae` or OBJ, read by the `mesh-loader`
+/// crate), in metres where the format says its unit (COLLADA's `<unit meter>` and its nodes'
+/// transforms are applied; STL and OBJ carry no unit: the file's numbers, as URDF tools take
+/// them). COLLADA's `up_axis` is not applied (URDF meshes are conventionally Z-up).
+pub fn read_mesh(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+    let known = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| MESH_FORMATS.iter().any(|f| e.eq_ignore_ascii_case(f)));
+    if !known {
+        return Err(format!(
+            "{} is not a mesh format mobman reads (STL, COLLADA .dae, OBJ); convert it, or give \
+             the link a primitive collision",
+            path.display()
+        ));
+    }
+    let scene = mesh_loader::Loader::default()
+        .merge_meshes(true)
+        .load(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let vertices: Vec<Vector3<f64>> = scene
+        .meshes
+        .iter()
+        .flat_map(|m| m.vertices.iter())
+        .map(|v| Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
+        .collect();
     if vertices.is_empty() {
         return Err(format!("{} has no triangles", path.display()));
     }
@@ -250,7 +227,7 @@ mod tests {
     }
 
     #[test]
-    fn binary_and_ascii_stl_give_the_same_vertices() {
+    fn stl_binary_and_ascii_obj_and_collada_give_the_same_vertices() {
         let dir = tempfile::tempdir().unwrap();
         let binary = dir.path().join("t.stl");
         write_binary_stl(&binary, &tetrahedron()).unwrap();
@@ -265,20 +242,74 @@ mod tests {
         ascii.push_str("endsolid t\n");
         let ascii_path = dir.path().join("a.stl");
         std::fs::write(&ascii_path, ascii).unwrap();
-        let a = read_stl(&binary).unwrap();
-        let b = read_stl(&ascii_path).unwrap();
+        let obj = dir.path().join("t.obj");
+        std::fs::write(
+            &obj,
+            "o t\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+        )
+        .unwrap();
+        // COLLADA in millimetres: the unit is applied.
+        let dae = dir.path().join("t.dae");
+        std::fs::write(&dae, TETRAHEDRON_DAE_MM).unwrap();
+        let sorted = |mut v: Vec<Vector3<f64>>| {
+            v.sort_by(|a, b| a.iter().partial_cmp(b.iter()).unwrap());
+            v
+        };
+        let a = sorted(read_mesh(&binary).unwrap());
         assert_eq!(a.len(), 4, "12 corners, 4 distinct");
-        assert_eq!(a, b);
+        assert_eq!(sorted(read_mesh(&ascii_path).unwrap()), a);
+        assert_eq!(sorted(read_mesh(&obj).unwrap()), a);
+        let d = sorted(read_mesh(&dae).unwrap());
+        assert_eq!(d.len(), 4);
+        for (p, q) in d.iter().zip(&a) {
+            assert!((p - q).norm() < 1e-6, "{p} against {q}");
+        }
     }
 
+    /// A unit tetrahedron written in millimetres (`<unit meter="0.001">`, coordinates 1000).
+    const TETRAHEDRON_DAE_MM: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="millimeter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="t-mesh" name="t">
+      <mesh>
+        <source id="t-positions">
+          <float_array id="t-positions-array" count="12">0 0 0 1000 0 0 0 1000 0 0 0 1000</float_array>
+          <technique_common>
+            <accessor source="#t-positions-array" count="4" stride="3">
+              <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+            </accessor>
+          </technique_common>
+        </source>
+        <vertices id="t-vertices"><input semantic="POSITION" source="#t-positions"/></vertices>
+        <triangles count="4">
+          <input semantic="VERTEX" source="#t-vertices" offset="0"/>
+          <p>0 2 1 0 1 3 0 3 2 1 2 3</p>
+        </triangles>
+      </mesh>
+    </geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="Scene" name="Scene">
+      <node id="t" name="t"><instance_geometry url="#t-mesh"/></node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+"##;
+
     #[test]
-    fn truncated_and_empty_files_are_errors() {
+    fn truncated_empty_and_unknown_files_are_errors() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.stl");
         std::fs::write(&path, [0xffu8; 90]).unwrap();
-        assert!(read_stl(&path).unwrap_err().contains("neither a binary"));
+        let message = read_mesh(&path).unwrap_err();
+        assert!(message.contains("bad.stl"), "{message}");
         std::fs::write(&path, "solid x\nendsolid x\n").unwrap();
-        assert!(read_stl(&path).unwrap_err().contains("no triangles"));
+        assert!(read_mesh(&path).unwrap_err().contains("no triangles"));
+        let ply = dir.path().join("m.ply");
+        std::fs::write(&ply, "ply\n").unwrap();
+        assert!(read_mesh(&ply).unwrap_err().contains("not a mesh format"));
     }
 
     #[test]

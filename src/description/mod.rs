@@ -8,6 +8,7 @@ mod error;
 pub mod mesh;
 pub mod roles;
 mod urdf;
+pub mod xacro;
 
 pub use error::DescriptionError;
 pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
@@ -268,7 +269,7 @@ fn repair_requested(overrides: &RoleOverrides) -> bool {
     overrides.repair_inertia.as_ref().is_some_and(|n| n.value)
 }
 
-/// Reads the geometry of every mesh collision (STL only), resolving `package://` paths; a mesh
+/// Reads the geometry of every mesh collision (STL, COLLADA, OBJ), resolving `package://` paths; a mesh
 /// that cannot be read keeps the reason and gets a note.
 fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh::PackagePaths) {
     // Links whose meshes were not used, per reason (a missing package is one note, not one per link).
@@ -283,19 +284,8 @@ fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh:
             else {
                 continue;
             };
-            let loaded = mesh::resolve(filename, folder, packages).and_then(|path| {
-                let is_stl = path
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-                if !is_stl {
-                    return Err(format!(
-                        "{} is not an STL file (mobman reads only STL meshes); convert it, or \
-                         give the link a primitive collision",
-                        path.display()
-                    ));
-                }
-                mesh::read_stl(&path)
-            });
+            let loaded =
+                mesh::resolve(filename, folder, packages).and_then(|path| mesh::read_mesh(&path));
             *points = loaded.map(|p| Arc::new(p.iter().map(|v| v.component_mul(scale)).collect()));
             if let Err(why) = points {
                 let why = why.replace(filename.as_str(), "the file");
@@ -343,17 +333,19 @@ impl Description {
     ) -> Result<Self, DescriptionError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        // A missing file is that, whatever its name; an existing xacro file gets the advice.
-        if path.extension().is_some_and(|e| e == "xacro") && path.exists() {
-            return Err(DescriptionError::Xacro { file });
-        }
-        let text = std::fs::read_to_string(path).map_err(|source| DescriptionError::Io {
-            file: file.clone(),
-            source,
-        })?;
         let sidecar_path = roles::sidecar_path(path);
         let mut merged = roles::RoleOverrides::from_sidecar(&sidecar_path)?.unwrap_or_default();
         merged.merge_from(overrides);
+        // A missing file is that, whatever its name; an existing xacro file is expanded.
+        let is_xacro = path.extension().is_some_and(|e| e == "xacro");
+        let text = if is_xacro && path.exists() {
+            xacro::expand(path, &merged.xacro_args)?
+        } else {
+            std::fs::read_to_string(path).map_err(|source| DescriptionError::Io {
+                file: file.clone(),
+                source,
+            })?
+        };
         let mut tree = urdf::parse(&text, &file, repair_requested(&merged))?;
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
         load_meshes(&mut tree, folder, &merged.package_paths);

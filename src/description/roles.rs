@@ -157,6 +157,9 @@ pub struct RoleOverrides {
     pub repair_inertia: Option<Named<bool>>,
     /// Folders in which `package://` mesh paths are looked for first (`--package-path`).
     pub package_paths: super::mesh::PackagePaths,
+    /// Arguments `name:=value` of a `.xacro` file's expansion (`--xacro-arg`).
+    #[serde(default)]
+    pub xacro_args: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -187,6 +190,8 @@ pub struct RoleTable {
     pub repair_inertia: Option<bool>,
     /// Folders searched first for `package://` meshes (relative to the file's folder).
     pub package_path: Option<Vec<String>>,
+    /// Arguments `name:=value` of a `.xacro` robot's expansion.
+    pub xacro_args: Option<Vec<String>>,
 }
 
 impl RoleTable {
@@ -226,6 +231,7 @@ impl RoleTable {
                     .map(|f| Path::new(origin).parent().unwrap_or(Path::new(".")).join(f))
                     .collect(),
             },
+            xacro_args: self.xacro_args.clone().unwrap_or_default(),
         }
     }
 }
@@ -289,6 +295,8 @@ impl RoleOverrides {
         let mut folders = other.package_paths.folders.clone();
         folders.append(&mut self.package_paths.folders);
         self.package_paths.folders = folders;
+        // Later arguments win in xacro: the caller's after the sidecar's.
+        self.xacro_args.extend(other.xacro_args.iter().cloned());
     }
 }
 
@@ -487,7 +495,7 @@ fn wheel_candidate(
             (None, None) => {
                 return Err(format!(
                 "its link has no sphere collision, no cylinder collision along the joint axis and \
-                 no readable STL mesh from which to take the radius{}; name the wheel_radius role \
+                 no readable mesh from which to take the radius{}; name the wheel_radius role \
                  (in the sidecar file, in a scenario's [robot.roles] or on the command line)",
                 mesh_problems(d, joint)
             ))

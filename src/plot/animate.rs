@@ -1,6 +1,6 @@
 //! `mobman animate`: an animated GIF of a run, a top view and a side view of the robot drawn
 //! from its URDF collision shapes (boxes, cylinders, spheres and capsules as their projected
-//! outlines; STL meshes by their vertices, unreadable meshes as a cross at their origin), the desired path
+//! outlines; meshes by their vertices, unreadable meshes as a cross at their origin), the desired path
 //! dashed and the end effector's path so far, and each wheel's contact slip as an arrow. A
 //! multi-plant folder (`DIR/analytic`, `DIR/slip`, `DIR/rapier`) overlays the plants in
 //! distinct colours.
