@@ -389,6 +389,17 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
             .map_or(l.to_string(), |(_, p)| p.trim_end_matches(')').to_string())
     };
     let (na, nb) = (short(a.label), short(b.label));
+    // One colour per plant, as in every figure and GIF (the desired path grey).
+    let [ca, cb] = match crate::plot::plant_colours(&[&na, &nb])[..] {
+        [ca, cb] => [ca, cb],
+        _ => [0, 1],
+    };
+    let on_a = |x: &str, y: &str, label: &str, scale: f64| {
+        series(a.log, x, y, label, scale).map(|s| s.coloured(ca))
+    };
+    let on_b = |x: &str, y: &str, label: &str, scale: f64| {
+        series(b.log, x, y, label, scale).map(|s| s.coloured(cb))
+    };
     let scenario = a.label.split(" (").next().unwrap_or("run");
     let title = |what: &str| format!("{scenario}: {what}, {na} against {nb}");
     let deg = 180.0 / std::f64::consts::PI;
@@ -401,9 +412,10 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
             &title("end effector in the horizontal plane"),
             ("x [m]", "y [m]"),
             vec![
-                series(a.log, "ee_des_x", "ee_des_y", "desired", 1.0).map(Series::dashed),
-                series(a.log, "ee_x", "ee_y", &na, 1.0),
-                series(b.log, "ee_x", "ee_y", &nb, 1.0),
+                series(a.log, "ee_des_x", "ee_des_y", "desired", 1.0)
+                    .map(|s| s.dashed().coloured(8)),
+                on_a("ee_x", "ee_y", &na, 1.0),
+                on_b("ee_x", "ee_y", &nb, 1.0),
             ],
             true,
         ),
@@ -412,8 +424,8 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
             &title("platform (root frame) path"),
             ("x [m]", "y [m]"),
             vec![
-                series(a.log, "base_x", "base_y", &na, 1.0),
-                series(b.log, "base_x", "base_y", &nb, 1.0),
+                on_a("base_x", "base_y", &na, 1.0),
+                on_b("base_x", "base_y", &nb, 1.0),
             ],
             true,
         ),
@@ -422,8 +434,8 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
             &title("platform heading"),
             ("t [s]", "heading [deg]"),
             vec![
-                series(a.log, "t", "base_yaw", &na, deg),
-                series(b.log, "t", "base_yaw", &nb, deg),
+                on_a("t", "base_yaw", &na, deg),
+                on_b("t", "base_yaw", &nb, deg),
             ],
             false,
         ),
@@ -432,8 +444,8 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
             &title("end-effector z error"),
             ("t [s]", "error [mm]"),
             vec![
-                series(a.log, "t", "ee_err_z", &na, 1e3),
-                series(b.log, "t", "ee_err_z", &nb, 1e3),
+                on_a("t", "ee_err_z", &na, 1e3),
+                on_b("t", "ee_err_z", &nb, 1e3),
             ],
             false,
         ),

@@ -39,8 +39,9 @@ struct Track {
     event: Option<(f64, String)>,
 }
 
-/// Arrow length per m/s of slip, m.
-const SLIP_ARROW: f64 = 2.0;
+/// The longest slip arrow, as a fraction of the top view's larger extent: the arrows are scaled
+/// to the run's largest slip so that they can be seen, with their scale written in the view.
+const SLIP_ARROW_FRACTION: f64 = 0.15;
 
 impl Track {
     fn load(dir: &Path) -> Result<Self, PlotError> {
@@ -244,17 +245,30 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
         .fold(0.0, f64::max);
     let frames = (duration * fps).floor() as usize + 1;
     register_font();
-    // The views' extents: every body origin and shape point over the run, padded.
+    // The views' extents: every shape point at 200 instants of the run and at its last row,
+    // and the actual and desired end-effector paths at every row, padded: nothing leaves the
+    // frame.
     let mut data: Vec<Data> = tracks.iter().map(|t| Data::new(&t.model)).collect();
     let (mut lo, mut hi) = (
         Vector3::repeat(f64::INFINITY),
         Vector3::repeat(f64::NEG_INFINITY),
     );
     for (t, d) in tracks.iter().zip(&mut data) {
-        for row in (0..t.log.rows.len()).step_by((t.log.rows.len() / 40).max(1)) {
+        let n = t.log.rows.len();
+        let sampled = (0..n).step_by((n / 200).max(1)).chain(n.checked_sub(1));
+        for row in sampled {
             forward_kinematics(&t.model, d, &t.q(row));
             for (body, pose, shape) in &t.shapes {
                 for p in outline_points(shape, &d.world[*body].compose(pose)) {
+                    lo = lo.inf(&p);
+                    hi = hi.sup(&p);
+                }
+            }
+        }
+        for columns in [t.ee, t.desired].into_iter().flatten() {
+            for row in &t.log.rows {
+                let p = Vector3::new(row[columns[0]], row[columns[1]], row[columns[2]]);
+                if p.iter().all(|c| c.is_finite()) {
                     lo = lo.inf(&p);
                     hi = hi.sup(&p);
                 }
@@ -269,6 +283,22 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
     }
     let pad = 0.1 * (hi - lo).max() + 0.05;
     let (lo, hi) = (lo - Vector3::repeat(pad), hi + Vector3::repeat(pad));
+    // Slip arrows: the run's largest slip speed drawn as a set fraction of the view.
+    let largest_slip = tracks
+        .iter()
+        .flat_map(|t| {
+            t.slips.iter().flat_map(move |&(_, long, lat)| {
+                t.log.rows.iter().map(move |r| r[long].hypot(r[lat]))
+            })
+        })
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, f64::max);
+    let view = (hi.x - lo.x).max(hi.y - lo.y);
+    let slip_scale = if largest_slip > 0.0 {
+        SLIP_ARROW_FRACTION * view / largest_slip
+    } else {
+        0.0
+    };
     let (width, height) = (1000u32, 520u32);
     let tmp = crate::log::temporary_beside(out);
     let file = std::fs::File::create(&tmp).map_err(|e| FileError::new(&tmp, e))?;
@@ -293,6 +323,7 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
             &mut data,
             (lo, hi),
             t,
+            slip_scale,
         )
         .map_err(|e| FileError::new(out, e))?;
         let indexed: Vec<u8> = buffer.chunks_exact(3).map(palette_index).collect();
@@ -305,6 +336,17 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
     drop(encoder);
     std::fs::rename(&tmp, out).map_err(|e| FileError::new(out, e))?;
     Ok(frames)
+}
+
+/// A slip speed with a unit that keeps it readable (`0.12 mm/s`, `3.4 cm/s`, `0.21 m/s`).
+fn speed_text(v: f64) -> String {
+    if v >= 0.1 {
+        format!("{v:.2} m/s")
+    } else if v >= 1e-3 {
+        format!("{:.2} mm/s", v * 1e3)
+    } else {
+        format!("{:.3} mm/s", v * 1e3)
+    }
 }
 
 /// The GIF's fixed palette: a 6 × 6 × 6 colour cube and 40 greys.
@@ -343,7 +385,11 @@ fn draw_frame(
     data: &mut [Data],
     (lo, hi): (Vector3<f64>, Vector3<f64>),
     t: f64,
+    slip_scale: f64,
 ) -> Result<(), String> {
+    // One colour per plant, as in every figure.
+    let labels: Vec<&str> = tracks.iter().map(|t| t.label.as_str()).collect();
+    let track_colours = super::plant_colours(&labels);
     // The drawing library's message; the caller names the file.
     let root = BitMapBackend::with_buffer(buffer, (width, height)).into_drawing_area();
     let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
@@ -386,9 +432,31 @@ fn draw_frame(
             chart
                 .configure_mesh()
                 .light_line_style(WHITE)
+                .x_desc("x [m]")
+                .y_desc(if view == 0 { "y [m]" } else { "z [m]" })
+                .x_label_formatter(&super::tick)
+                .y_label_formatter(&super::tick)
                 .label_style(("sans-serif", 11))
                 .draw()
                 .map_err(err)?;
+            if view == 0 && slip_scale > 0.0 {
+                // The arrows' scale: a bar of a tenth of the view and the slip speed it stands for.
+                let bar = 0.1 * (hi[0] - lo[0]);
+                let (x, y) = (cx - hx + 0.05 * hx, cy - hy + 0.08 * hy);
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(x, y), (x + bar, y)],
+                        RED.stroke_width(3),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("slip {}", speed_text(bar / slip_scale)),
+                        (x + 1.1 * bar, y + 0.03 * hy),
+                        ("sans-serif", 12).into_font(),
+                    )))
+                    .map_err(err)?;
+            }
             if view == 1 {
                 chart
                     .draw_series(std::iter::once(PathElement::new(
@@ -398,7 +466,7 @@ fn draw_frame(
                     .map_err(err)?;
             }
             for (k, (track, d)) in tracks.iter().zip(data.iter_mut()).enumerate() {
-                let colour = COLORS[(k + 1) % COLORS.len()];
+                let colour = COLORS[track_colours[k] % COLORS.len()];
                 let row = track.row_at(t);
                 let q = track.q(row);
                 forward_kinematics(&track.model, d, &q);
@@ -554,7 +622,7 @@ fn draw_frame(
                         let axle = root_pose.rotation * track.model.axle_direction;
                         let r = &track.log.rows[row];
                         let v = forward * r[long] + axle * r[lat];
-                        let tip = c + v * SLIP_ARROW;
+                        let tip = c + v * slip_scale;
                         chart
                             .draw_series(std::iter::once(PathElement::new(
                                 vec![(c.x, c.y), (tip.x, tip.y)],

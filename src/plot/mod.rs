@@ -115,6 +115,8 @@ pub struct Figure {
     pub series: Vec<Series>,
     /// Same scale on both axes, in pixels (for paths in the plane: a circle is round).
     pub equal_axes: bool,
+    /// A logarithmic y axis (positive values only; the ticks are the values themselves).
+    pub log_y: bool,
 }
 
 impl Figure {
@@ -133,6 +135,7 @@ impl Figure {
             y_label: axes.1.to_string(),
             series: series.into_iter().flatten().collect(),
             equal_axes,
+            log_y: false,
         }
     }
 }
@@ -149,6 +152,30 @@ pub(crate) const COLORS: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
 ];
+
+/// The palette colour of a plant, by the first word of its label (`analytic plant, no slip`,
+/// `rapier plant, μ = 0.8`): the same in every figure, GIF and sweep. `None` for another name.
+pub fn plant_colour(label: &str) -> Option<usize> {
+    match label.split_whitespace().next()? {
+        "analytic" => Some(0),
+        "rapier" => Some(2),
+        "slip" => Some(3),
+        _ => None,
+    }
+}
+
+/// Palette colours for curves or tracks labelled `labels`: each plant's own when they are all
+/// different plants, else their positions (two runs of one plant still differ).
+pub fn plant_colours(labels: &[&str]) -> Vec<usize> {
+    let own: Vec<Option<usize>> = labels.iter().map(|l| plant_colour(l)).collect();
+    let distinct =
+        own.iter().all(Option::is_some) && (1..own.len()).all(|i| !own[..i].contains(&own[i]));
+    if distinct {
+        own.into_iter().flatten().collect()
+    } else {
+        (0..labels.len()).collect()
+    }
+}
 
 const WIDTH: u32 = 1040;
 const HEIGHT: u32 = 640;
@@ -191,9 +218,60 @@ fn bounds(series: &[Series], pixels: Option<(u32, u32)>) -> ((f64, f64), (f64, f
     (x, y)
 }
 
+/// A tick label: plotters' own, without the sign of a zero ("-0.0" is "0.0").
+fn tick(value: &f64) -> String {
+    use plotters::coord::ranged1d::ValueFormatter;
+    let text = <plotters::coord::types::RangedCoordf64 as ValueFormatter<f64>>::format(value);
+    let unsigned = text.trim_start_matches('-');
+    if unsigned.chars().all(|c| c == '0' || c == '.') {
+        unsigned.to_string()
+    } else {
+        text
+    }
+}
+
+/// For each curve, the earlier solid curve it coincides with (same points to 1e-9 of the
+/// figure's range), if any: it is drawn dashed and its legend says so, so that neither hides.
+fn coinciding(series: &[Series]) -> Vec<Option<usize>> {
+    let ((_, _), (y0, y1)) = bounds(series, None);
+    let tolerance = 1e-9 * (y1 - y0).abs().max(1e-12);
+    let same = |a: &Series, b: &Series| {
+        a.points.len() == b.points.len()
+            && a.points
+                .iter()
+                .zip(&b.points)
+                .all(|(p, q)| p.0 == q.0 && (p.1 - q.1).abs() <= tolerance)
+    };
+    (0..series.len())
+        .map(|i| {
+            let s = &series[i];
+            if s.stroke != Stroke::Solid || s.points.len() < 2 {
+                return None;
+            }
+            (0..i).find(|&j| series[j].stroke == Stroke::Solid && same(&series[j], s))
+        })
+        .collect()
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     figure: &Figure,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    draw_panel(&root, figure, 20)?;
+    root.present().map_err(|e| PlotError::Draw {
+        figure: figure.name.clone(),
+        reason: format!("{e:?}"),
+    })
+}
+
+/// Draws `figure` (its title in `title_size` points, the legend on the right) into `area`.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    figure: &Figure,
+    title_size: u32,
 ) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
@@ -202,46 +280,36 @@ where
         figure: figure.name.clone(),
         reason: format!("{e:?}"),
     };
-    root.fill(&WHITE).map_err(err)?;
-    let body = root
-        .titled(&figure.title, ("sans-serif", 20))
+    area.fill(&WHITE).map_err(err)?;
+    let body = area
+        .titled(&figure.title, ("sans-serif", title_size))
         .map_err(err)?;
-    let (plot_area, legend_area) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
+    let (body_width, _) = body.dim_in_pixel();
+    let (plot_area, legend_area) = body.split_horizontally(body_width.saturating_sub(LEGEND_WIDTH));
     let (w, h) = plot_area.dim_in_pixel();
     let pixels = (
         w.saturating_sub(2 * MARGIN + Y_LABEL_AREA).max(1),
         h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1),
     );
     let ((x0, x1), (y0, y1)) = bounds(&figure.series, figure.equal_axes.then_some(pixels));
-    let mut chart = ChartBuilder::on(&plot_area)
+    let same_as = coinciding(&figure.series);
+    let mut builder = ChartBuilder::on(&plot_area);
+    builder
         .margin(MARGIN)
         .x_label_area_size(X_LABEL_AREA)
-        .y_label_area_size(Y_LABEL_AREA)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(&figure.x_label)
-        .y_desc(&figure.y_label)
-        .label_style(("sans-serif", 14))
-        .draw()
-        .map_err(err)?;
-    let colour = |i: usize, s: &Series| COLORS[s.colour.unwrap_or(i) % COLORS.len()];
-    // Dashed (desired, true) curves first, so the actual ones lie on top.
-    for stroke in [Stroke::Dashed, Stroke::Solid] {
-        for (i, s) in figure.series.iter().enumerate() {
-            if s.stroke != stroke {
-                continue;
-            }
-            let style = colour(i, s).stroke_width(2);
-            let points = s.points.iter().copied();
-            match stroke {
-                Stroke::Solid => chart.draw_series(LineSeries::new(points, style)),
-                Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 8, 6, style)),
-            }
+        .y_label_area_size(Y_LABEL_AREA);
+    if figure.log_y {
+        // Positive values only, padded by a factor.
+        let (lo, hi) = positive_range(&figure.series);
+        let chart = builder
+            .build_cartesian_2d(x0..x1, (lo / 1.3..hi * 1.3).log_scale())
             .map_err(err)?;
-        }
+        curves(chart, figure, &same_as, err)?;
+    } else {
+        let chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+        curves(chart, figure, &same_as, err)?;
     }
+    let colour = |i: usize, s: &Series| COLORS[s.colour.unwrap_or(i) % COLORS.len()];
     // The legend, beside the data.
     let mut row = 0;
     for (i, s) in figure.series.iter().enumerate() {
@@ -251,21 +319,170 @@ where
         let y = (MARGIN + 10 + 22 * row) as i32;
         let style = colour(i, s).stroke_width(2);
         let sample = vec![(8, y), (40, y)];
-        match s.stroke {
-            Stroke::Solid => legend_area.draw(&PathElement::new(sample, style)),
-            Stroke::Dashed => legend_area.draw(&DashedPathElement::new(sample, 6, 4, style)),
+        let dashed = s.stroke == Stroke::Dashed || same_as[i].is_some();
+        if dashed {
+            legend_area.draw(&DashedPathElement::new(sample, 6, 4, style))
+        } else {
+            legend_area.draw(&PathElement::new(sample, style))
         }
         .map_err(err)?;
+        let label = match same_as[i] {
+            Some(j) => format!("{} (= {})", s.label, figure.series[j].label),
+            None => s.label.clone(),
+        };
         legend_area
             .draw(&Text::new(
-                s.label.clone(),
+                label,
                 (48, y - 8),
                 ("sans-serif", 14).into_font(),
             ))
             .map_err(err)?;
         row += 1;
     }
-    root.present().map_err(err)
+    Ok(())
+}
+
+/// Small multiples: `panels` in a grid of up to three columns under one `title`, as
+/// `<dir>/<name>.png` and `.svg` (each drawn into a temporary file, then renamed); returns the
+/// PNG path. One panel is drawn as [`save`] draws a figure.
+pub fn save_panels(
+    name: &str,
+    title: &str,
+    panels: &[Figure],
+    dir: &Path,
+) -> Result<PathBuf, PlotError> {
+    use crate::log::temporary_beside;
+    if let [one] = panels {
+        let mut figure = one.clone();
+        figure.name = name.to_string();
+        return save(&figure, dir);
+    }
+    register_font();
+    let columns = panels.len().clamp(1, 3);
+    let rows = panels.len().div_ceil(columns);
+    let size = (
+        WIDTH * columns as u32 * 4 / 5,
+        (HEIGHT * rows as u32 * 4 / 5) + 40,
+    );
+    let png = dir.join(format!("{name}.png"));
+    let svg = dir.join(format!("{name}.svg"));
+    let (png_tmp, svg_tmp) = (temporary_beside(&png), temporary_beside(&svg));
+    fn grid<DB: DrawingBackend>(
+        root: DrawingArea<DB, plotters::coord::Shift>,
+        title: &str,
+        panels: &[Figure],
+        (rows, columns): (usize, usize),
+    ) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw {
+            figure: title.to_string(),
+            reason: format!("{e:?}"),
+        };
+        root.fill(&WHITE).map_err(err)?;
+        let body = root.titled(title, ("sans-serif", 22)).map_err(err)?;
+        for (area, panel) in body.split_evenly((rows, columns)).iter().zip(panels) {
+            draw_panel(area, panel, 16)?;
+        }
+        root.present().map_err(err)
+    }
+    grid(
+        BitMapBackend::new(&png_tmp, size).into_drawing_area(),
+        title,
+        panels,
+        (rows, columns),
+    )?;
+    grid(
+        SVGBackend::new(&svg_tmp, size).into_drawing_area(),
+        title,
+        panels,
+        (rows, columns),
+    )?;
+    for (tmp, path) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
+        std::fs::rename(tmp, path).map_err(|e| crate::log::FileError::new(path, e))?;
+    }
+    Ok(png)
+}
+
+/// The smallest and largest positive y of the curves (1 and 10 if there is none).
+fn positive_range(series: &[Series]) -> (f64, f64) {
+    let (lo, hi) = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|y| *y > 0.0 && y.is_finite())
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), y| {
+            (lo.min(y), hi.max(y))
+        });
+    if lo.is_finite() {
+        (lo, hi.max(lo * 1.0001))
+    } else {
+        (1.0, 10.0)
+    }
+}
+
+/// The grid, the axes and the curves of `figure` on `chart` (linear or logarithmic y): dashed
+/// curves first so that solid ones lie on top, a curve that coincides with an earlier one
+/// dashed over it, a curve of one point as a dot.
+fn curves<DB, Y, E>(
+    mut chart: ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+    figure: &Figure,
+    same_as: &[Option<usize>],
+    err: impl Fn(DrawingAreaErrorKind<DB::ErrorType>) -> E,
+) -> Result<(), E>
+where
+    DB: DrawingBackend,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>
+        + plotters::coord::ranged1d::ValueFormatter<f64>,
+{
+    let log_ticks = |v: &f64| {
+        if figure.log_y {
+            format!("{v}")
+        } else {
+            tick(v)
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(&figure.x_label)
+        .y_desc(&figure.y_label)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&log_ticks)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(&err)?;
+    let colour = |i: usize, s: &Series| COLORS[s.colour.unwrap_or(i) % COLORS.len()];
+    for pass in 0..3 {
+        for (i, s) in figure.series.iter().enumerate() {
+            // Pass 0: dashed curves; 1: solid ones; 2: those that coincide with another.
+            let this_pass = match (s.stroke, same_as[i]) {
+                (Stroke::Dashed, _) => 0,
+                (Stroke::Solid, None) => 1,
+                (Stroke::Solid, Some(_)) => 2,
+            };
+            if this_pass != pass {
+                continue;
+            }
+            let style = colour(i, s).stroke_width(2);
+            let points = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| !figure.log_y || p.1 > 0.0);
+            if s.points.len() == 1 {
+                chart
+                    .draw_series(points.map(|p| Circle::new(p, 4, style.filled())))
+                    .map_err(&err)?;
+                continue;
+            }
+            match pass {
+                1 => chart.draw_series(LineSeries::new(points, style)),
+                _ => chart.draw_series(DashedLineSeries::new(points, 8, 6, style)),
+            }
+            .map_err(&err)?;
+        }
+    }
+    Ok(())
 }
 
 /// Draws a figure as `<dir>/<name>.png` and `<dir>/<name>.svg` (each drawn into a temporary
@@ -687,4 +904,55 @@ pub fn stability_figures(
         ));
     }
     figures
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{coinciding, plant_colours, save, tick, Figure, Series};
+
+    #[test]
+    fn ticks_never_show_a_negative_zero() {
+        assert!(!tick(&-0.0).starts_with('-'), "{}", tick(&-0.0));
+        assert!(!tick(&-1e-17).starts_with('-'), "{}", tick(&-1e-17));
+        assert!(tick(&-0.5).starts_with('-'));
+        assert_eq!(tick(&0.25), "0.25");
+    }
+
+    #[test]
+    fn each_plant_has_its_colour_and_two_runs_of_one_plant_differ() {
+        let labels = ["rapier plant, μ = 0.8", "analytic plant, no slip"];
+        assert_eq!(plant_colours(&labels), [2, 0]);
+        let slip = [
+            "slip plant, μ = 0.8",
+            "analytic plant, no slip",
+            "rapier plant, μ = 0.05",
+        ];
+        assert_eq!(plant_colours(&slip), [3, 0, 2]);
+        let twice = ["rapier plant, μ = 0.8", "rapier plant, μ = 0.05"];
+        assert_eq!(plant_colours(&twice), [0, 1]);
+    }
+
+    #[test]
+    fn coinciding_curves_are_found_and_a_log_figure_of_single_points_draws() {
+        let a = Series::solid("left", vec![(0.0, 1.0), (1.0, 2.0)]);
+        let b = Series::solid("right", vec![(0.0, 1.0), (1.0, 2.0)]);
+        let c = Series::solid("other", vec![(0.0, 1.0), (1.0, 2.5)]);
+        assert_eq!(coinciding(&[a.clone(), b, c]), [None, Some(0), None]);
+        // A logarithmic y axis over four decades, one curve a single point.
+        let dir = tempfile::tempdir().unwrap();
+        let mut figure = Figure::new(
+            "log",
+            "a log axis",
+            ("x", "y [mm]"),
+            vec![
+                Some(Series::solid("decades", vec![(0.0, 1e-2), (1.0, 1e2)])),
+                Some(Series::solid("one point", vec![(0.5, 3.0)])),
+                Some(a),
+            ],
+            false,
+        );
+        figure.log_y = true;
+        let png = save(&figure, dir.path()).expect("draws");
+        assert!(std::fs::metadata(png).unwrap().len() > 1000);
+    }
 }

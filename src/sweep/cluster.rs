@@ -2,9 +2,8 @@
 //! that run the shards as a job array.
 
 use super::table::{read_rows, write_rows, Row};
-use super::{figure, Sweep, SweepError, Variation};
+use super::{save_figure, Sweep, SweepError, Variation};
 use crate::log::FileError;
-use crate::plot::save;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -170,7 +169,7 @@ pub fn run_sweep_with(
         });
     }
     if shard.is_none() {
-        save(&figure(sweep, &rows), out)?;
+        save_figure(sweep, &rows, out)?;
     }
     Ok(rows)
 }
@@ -248,7 +247,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
     std::fs::create_dir_all(out).map_err(|e| FileError::new(out, e))?;
     sweep.write_definition(out)?;
     write_rows(&out.join("sweep.csv"), &rows)?;
-    save(&figure(&sweep, &rows), out)?;
+    save_figure(&sweep, &rows, out)?;
     Ok(rows)
 }
 

@@ -30,7 +30,7 @@ mod figure;
 mod table;
 
 pub use cluster::{merge, run_sweep, run_sweep_with, slurm_scripts, Shard};
-pub use figure::figure;
+pub use figure::{figure, save_figure};
 pub use table::{read_rows, write_rows, Metrics, Row, RowFailure, TableError};
 
 use crate::controller::{ControllerConfig, PlatformLawKind};
