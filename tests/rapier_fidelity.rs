@@ -18,11 +18,13 @@ fn compare(a: &RunOutcome, b: &RunOutcome) -> mobman::compare::Comparison {
             log: &la.1,
             schema: &la.2,
             label: la.0,
+            plant: Some(mobman::plant::PlantKind::Analytic),
         },
         Run {
             log: &lb.1,
             schema: &lb.2,
             label: lb.0,
+            plant: Some(mobman::plant::PlantKind::Rapier),
         },
     )
     .expect("same grid")

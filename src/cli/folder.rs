@@ -17,11 +17,31 @@ use std::time::SystemTime;
 /// The record of a folder's owner and the files its last run wrote.
 pub const MANIFEST: &str = ".mobman-outputs.json";
 
+/// The command that writes a folder.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Writer {
+    /// `mobman run`.
+    Run,
+    /// `mobman sweep`.
+    Sweep,
+}
+
+impl Writer {
+    /// The command's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Writer::Run => "run",
+            Writer::Sweep => "sweep",
+        }
+    }
+}
+
 /// The owner of a folder: what wrote it.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Owner {
-    /// `run` or `sweep`.
-    pub command: String,
+    /// The command.
+    pub command: Writer,
     /// The scenario's or sweep's name.
     pub name: String,
     /// Its file, as an absolute path where it can be resolved.
@@ -30,9 +50,9 @@ pub struct Owner {
 
 impl Owner {
     /// The owner `command` of `name` from `file`.
-    pub fn new(command: &str, name: &str, file: &Path) -> Self {
+    pub fn new(command: Writer, name: &str, file: &Path) -> Self {
         Self {
-            command: command.to_string(),
+            command,
             name: name.to_string(),
             file: std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf()),
         }
@@ -88,7 +108,7 @@ impl Claim {
                     "{} holds the outputs of `mobman {}` of '{}' ({}): give another --out, or \
                      --force to replace them",
                     dir.display(),
-                    manifest.owner.command,
+                    manifest.owner.command.name(),
                     manifest.owner.name,
                     manifest.owner.file.display()
                 )));

@@ -607,7 +607,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let out = &out
                 .clone()
                 .unwrap_or_else(|| folder::default_folder(&scenario.config.name));
-            let owner = folder::Owner::new("run", &scenario.config.name, file);
+            let owner = folder::Owner::new(folder::Writer::Run, &scenario.config.name, file);
             let claim = folder::Claim::new(out, owner, *force, false)?;
             let result = run::run_scenario(&scenario, plant, out, !*no_plots);
             let result = run::animated(result, out, *animate);

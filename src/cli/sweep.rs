@@ -27,7 +27,7 @@ pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
                 return slurm(file, &out, args.shards);
             }
             let loaded = crate::sweep::Sweep::load(file)?;
-            let owner = super::folder::Owner::new("sweep", &name, file);
+            let owner = super::folder::Owner::new(super::folder::Writer::Sweep, &name, file);
             // A resumed sweep keeps its rows; so do the shards of one sweep sharing a folder.
             let keep = args.resume || args.shard.is_some();
             let claim = super::folder::Claim::new(&out, owner, args.force, keep)?;

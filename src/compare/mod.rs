@@ -169,6 +169,8 @@ pub struct Run<'a> {
     pub schema: &'a Schema,
     /// How it is named in the table and the figures.
     pub label: &'a str,
+    /// The plant it ran on, if known (its colour in the figures).
+    pub plant: Option<crate::plant::PlantKind>,
 }
 
 impl Run<'_> {
@@ -326,11 +328,13 @@ pub fn compare_records(ra: &RunRecord, rb: &RunRecord) -> Result<Comparison, Com
             log: &ra.log,
             schema: &ra.schema,
             label: &label_a,
+            plant: ra.plant(),
         },
         Run {
             log: &rb.log,
             schema: &rb.schema,
             label: &label_b,
+            plant: rb.plant(),
         },
     )?;
     let (sa, sb) = (&ra.summary.scenario, &rb.summary.scenario);
@@ -368,11 +372,13 @@ pub fn write_record_comparison(
             log: &ra.log,
             schema: &ra.schema,
             label: &ra.title(),
+            plant: ra.plant(),
         },
         Run {
             log: &rb.log,
             schema: &rb.schema,
             label: &rb.title(),
+            plant: rb.plant(),
         },
     )?;
     for figure in figures {
@@ -390,7 +396,7 @@ pub fn overlay_figures(a: Run, b: Run) -> Result<Vec<Figure>, CompareError> {
     };
     let (na, nb) = (short(a.label), short(b.label));
     // One colour per plant, as in every figure and GIF (the desired path grey).
-    let [ca, cb] = match crate::plot::plant_colours(&[&na, &nb])[..] {
+    let [ca, cb] = match crate::plot::plant_colours(&[a.plant, b.plant])[..] {
         [ca, cb] => [ca, cb],
         _ => [0, 1],
     };

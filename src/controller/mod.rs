@@ -34,7 +34,7 @@ pub use config::{ControllerConfig, PlatformLawKind};
 pub use interaction::{report_reach, ArmLawKind, Interaction, InteractionGains, PlatformLaw};
 pub use io_linearization::{IoLinearization, IoLinearizationGains};
 pub use replay::Replay;
-pub use stability_guard::{StabilityGuard, TASK_RATE_FILTER};
+pub use stability_guard::{StabilityGuard, HALT_HEADROOM, TASK_RATE_FILTER};
 pub use task_space::{TaskSpace, TaskSpaceGains, Weighting};
 pub use twist::{Twist, TwistCommand, TwistGains};
 
@@ -125,12 +125,33 @@ pub trait Controller {
     fn tracks(&self) -> crate::log::Tracking {
         crate::log::Tracking::EndEffector
     }
-    /// The rate `s` at which the task's clock runs from this step to the next and its rate of
-    /// change `s'` (1/s): `(1, 0)`, the trajectory on time, unless the controller slows its task
-    /// ([`StabilityGuard`]). The closed loop evaluates the trajectory at the task's time.
-    fn task_rate(&self) -> (f64, f64) {
-        (1.0, 0.0)
+    /// The task's clock for the next control step: on time unless the controller slows its
+    /// task ([`StabilityGuard`]). The closed loop evaluates the trajectory at `t − delay`, its
+    /// rates scaled by `rate` and `rate_change` ([`TaskClock`]).
+    fn task_clock(&self) -> TaskClock {
+        TaskClock::ON_TIME
     }
+}
+
+/// Where a task is on its trajectory's time line: `delay` seconds behind the clock, its time
+/// running at `rate` `s = dτ/dt` (changing at `rate_change` `s'`, 1/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskClock {
+    /// How far the task is behind the clock, s.
+    pub delay: f64,
+    /// `s`, in [0, 1].
+    pub rate: f64,
+    /// `s'`, 1/s.
+    pub rate_change: f64,
+}
+
+impl TaskClock {
+    /// The trajectory on time.
+    pub const ON_TIME: TaskClock = TaskClock {
+        delay: 0.0,
+        rate: 1.0,
+        rate_change: 0.0,
+    };
 }
 
 pub(crate) use crate::log::named_values as configuration;

@@ -169,10 +169,10 @@ pub struct StabilityGuard {
     /// The predicted margins of the last step, N m.
     predicted: f64,
     at_rest: f64,
-    /// The task's delay behind the clock at this step, s (the closed loop's, integrated here
-    /// too for the log), and what this step's rate adds to it by the next.
+    /// The task's delay behind the clock for the next step, and the one of the step just
+    /// controlled (for its log row), s.
     delay: f64,
-    deficit: f64,
+    logged_delay: f64,
     signals: Option<[SignalId; 4]>,
 }
 
@@ -203,7 +203,7 @@ impl StabilityGuard {
             predicted: f64::NAN,
             at_rest: f64::NAN,
             delay: 0.0,
-            deficit: 0.0,
+            logged_delay: 0.0,
             signals: None,
         })
     }
@@ -218,9 +218,10 @@ impl Controller for StabilityGuard {
         torques: &mut DVector<f64>,
     ) -> Result<(), ControlError> {
         self.inner.control_into(sensed, desired, period, torques)?;
-        // The loop evaluated this step's reference at the delay of the rates before it.
-        self.delay += self.deficit;
-        self.deficit = (1.0 - self.rate) * period;
+        // This step's reference was at `delay`; over the period the task's time advances by
+        // s · period, so it falls (1 − s) · period further behind.
+        self.logged_delay = self.delay;
+        self.delay += (1.0 - self.rate) * period;
         self.predicted = self.predictor.commanded(sensed, torques);
         self.at_rest = self.predictor.at_rest(&sensed.q);
         // The rate follows the margin at rest: braking a forward reach moves the centre of
@@ -245,8 +246,12 @@ impl Controller for StabilityGuard {
         Ok(())
     }
 
-    fn task_rate(&self) -> (f64, f64) {
-        (self.rate, self.rate_change)
+    fn task_clock(&self) -> super::TaskClock {
+        super::TaskClock {
+            delay: self.delay,
+            rate: self.rate,
+            rate_change: self.rate_change,
+        }
     }
 
     fn declare_signals(&mut self, schema: &mut SchemaBuilder) {
@@ -263,7 +268,7 @@ impl Controller for StabilityGuard {
         self.inner.write_signals(row);
         if let Some([rate, delay, predicted, rest]) = self.signals {
             row.write(rate, self.rate);
-            row.write(delay, self.delay);
+            row.write(delay, self.logged_delay);
             row.write(predicted, self.predicted);
             row.write(rest, self.at_rest);
         }

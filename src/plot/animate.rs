@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 /// One run to draw: its log, the robot's model and shapes, and its label.
 struct Track {
     label: String,
+    /// The plant it ran on, if known (its colour).
+    plant: Option<crate::plant::PlantKind>,
     log: Log,
     model: Model,
     /// Each collision shape: the body frame it is fixed to and its pose in that body's frame.
@@ -129,6 +131,7 @@ impl Track {
             ),
             event,
             label: record.plant_label().to_string(),
+            plant: record.plant(),
             time: column("t")?,
             ee: axes(|axis| SignalKind::EndEffector { axis }),
             desired: axes(|axis| SignalKind::EndEffectorDesired { axis }),
@@ -388,8 +391,8 @@ fn draw_frame(
     slip_scale: f64,
 ) -> Result<(), String> {
     // One colour per plant, as in every figure.
-    let labels: Vec<&str> = tracks.iter().map(|t| t.label.as_str()).collect();
-    let track_colours = super::plant_colours(&labels);
+    let plants: Vec<_> = tracks.iter().map(|t| t.plant).collect();
+    let track_colours = super::plant_colours(&plants);
     // The drawing library's message; the caller names the file.
     let root = BitMapBackend::with_buffer(buffer, (width, height)).into_drawing_area();
     let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");

@@ -153,27 +153,25 @@ pub(crate) const COLORS: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
 ];
 
-/// The palette colour of a plant, by the first word of its label (`analytic plant, no slip`,
-/// `rapier plant, μ = 0.8`): the same in every figure, GIF and sweep. `None` for another name.
-pub fn plant_colour(label: &str) -> Option<usize> {
-    match label.split_whitespace().next()? {
-        "analytic" => Some(0),
-        "rapier" => Some(2),
-        "slip" => Some(3),
-        _ => None,
+/// The palette colour of a plant: the same in every figure, GIF and sweep.
+pub fn plant_colour(plant: crate::plant::PlantKind) -> usize {
+    use crate::plant::PlantKind;
+    match plant {
+        PlantKind::Analytic => 0,
+        PlantKind::Rapier => 2,
+        PlantKind::Slip => 3,
     }
 }
 
-/// Palette colours for curves or tracks labelled `labels`: each plant's own when they are all
-/// different plants, else their positions (two runs of one plant still differ).
-pub fn plant_colours(labels: &[&str]) -> Vec<usize> {
-    let own: Vec<Option<usize>> = labels.iter().map(|l| plant_colour(l)).collect();
-    let distinct =
-        own.iter().all(Option::is_some) && (1..own.len()).all(|i| !own[..i].contains(&own[i]));
+/// Palette colours for curves or tracks of `plants`: each plant's own when they are all known
+/// and different, else their positions (two runs of one plant still differ).
+pub fn plant_colours(plants: &[Option<crate::plant::PlantKind>]) -> Vec<usize> {
+    let distinct = plants.iter().all(Option::is_some)
+        && (1..plants.len()).all(|i| !plants[..i].contains(&plants[i]));
     if distinct {
-        own.into_iter().flatten().collect()
+        plants.iter().flatten().map(|&p| plant_colour(p)).collect()
     } else {
-        (0..labels.len()).collect()
+        (0..plants.len()).collect()
     }
 }
 
@@ -920,16 +918,14 @@ mod tests {
 
     #[test]
     fn each_plant_has_its_colour_and_two_runs_of_one_plant_differ() {
-        let labels = ["rapier plant, μ = 0.8", "analytic plant, no slip"];
-        assert_eq!(plant_colours(&labels), [2, 0]);
-        let slip = [
-            "slip plant, μ = 0.8",
-            "analytic plant, no slip",
-            "rapier plant, μ = 0.05",
-        ];
-        assert_eq!(plant_colours(&slip), [3, 0, 2]);
-        let twice = ["rapier plant, μ = 0.8", "rapier plant, μ = 0.05"];
-        assert_eq!(plant_colours(&twice), [0, 1]);
+        use crate::plant::PlantKind::{Analytic, Rapier, Slip};
+        assert_eq!(plant_colours(&[Some(Rapier), Some(Analytic)]), [2, 0]);
+        assert_eq!(
+            plant_colours(&[Some(Slip), Some(Analytic), Some(Rapier)]),
+            [3, 0, 2]
+        );
+        assert_eq!(plant_colours(&[Some(Rapier), Some(Rapier)]), [0, 1]);
+        assert_eq!(plant_colours(&[Some(Rapier), None]), [0, 1]);
     }
 
     #[test]

@@ -99,6 +99,11 @@ impl RunRecord {
             .map_err(|source| RecordError::Robot { dir, source })
     }
 
+    /// The plant the run was on, if it is one of mobman's.
+    pub fn plant(&self) -> Option<crate::plant::PlantKind> {
+        self.summary.plant.parse().ok()
+    }
+
     /// The plant and what distinguishes it (`rapier plant, μ = 0.8`), or the plant's name.
     pub fn plant_label(&self) -> &str {
         if self.summary.plant_label.is_empty() {

@@ -421,7 +421,6 @@ pub fn run(
     let bar = progress_bar(config, steps, plant.name());
     let mut failure = None;
     let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
-    let mut task_delay = 0.0;
     for k in 0..=steps {
         plant.sense_into(&mut sensed);
         let t = sensed.time;
@@ -434,15 +433,13 @@ pub fn run(
             failure = Some(diverged);
             break;
         }
-        // The task's clock: the trajectory on time, unless the controller slows its task
-        // (`task_delay` stays exactly 0 while it runs at full rate).
-        let (rate, rate_change) = controller.task_rate();
-        let desired = task_point(trajectory, t - task_delay, rate, rate_change);
+        // The task's clock: the trajectory on time, unless the controller slows its task (its
+        // delay stays exactly 0 while it runs at full rate).
+        let desired = task_point(trajectory, t, controller.task_clock());
         if let Err(e) = controller.control_into(&sensed, &desired, period, &mut tau) {
             failure = Some(RunFailure::from_control(t, e));
             break;
         }
-        task_delay += (1.0 - rate) * period;
         let ee = plant.end_effector_position().unwrap_or_default();
         row.start_row();
         row.write(signals.time, t);
@@ -524,7 +521,8 @@ pub fn run(
     };
     summary.failure = failure;
     summary.model_violations = monitor.violations;
-    summary.task_delay = (task_delay > 0.0).then_some(task_delay);
+    let delay = controller.task_clock().delay;
+    summary.task_delay = (delay > 0.0).then_some(delay);
     RunOutcome {
         log,
         log_file,
@@ -533,11 +531,16 @@ pub fn run(
     }
 }
 
-/// The reference at the task's time `tau` when its clock runs at the rate `s` with the rate of
-/// change `s'`: `y_d(τ)`, `s dy/dτ`, `s² d²y/dτ² + s' dy/dτ` (the chain rule); the trajectory's
-/// own point at full rate.
-fn task_point(trajectory: &Trajectory, tau: f64, s: f64, s_dot: f64) -> Desired {
-    let mut desired = trajectory.at(tau);
+/// The reference at the clock's time `t` for a task on `clock`: at the task's time
+/// `τ = t − delay`, `y_d(τ)`, `s dy/dτ`, `s² d²y/dτ² + s' dy/dτ` (the chain rule); the
+/// trajectory's own point when on time.
+fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::TaskClock) -> Desired {
+    let crate::controller::TaskClock {
+        delay,
+        rate: s,
+        rate_change: s_dot,
+    } = clock;
+    let mut desired = trajectory.at(t - delay);
     if s != 1.0 || s_dot != 0.0 {
         let (v, a) = (desired.velocity, desired.acceleration);
         desired.velocity = v * s;

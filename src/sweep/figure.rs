@@ -115,7 +115,7 @@ pub fn figure(sweep: &Sweep, rows: &[Row]) -> Vec<Figure> {
         });
         // With no other swept value, one colour per plant as in every figure and GIF.
         let colour = if key.is_empty() {
-            crate::plot::plant_colour(v.plant.name()).unwrap_or(position)
+            crate::plot::plant_colour(v.plant)
         } else {
             position
         };
