@@ -23,9 +23,9 @@
 //!   forward, so a rate driven by the dynamic margin brakes harder the more it brakes (a limit
 //!   cycle of the rate); the quarter band of headroom covers the slowed motion's dynamic share
 //!   and a contact plant's compliance;
-//! - `s'` is a filter state: a step of the rate would step the commanded acceleration, and with
-//!   a first-order filter `s'` answered at once to the margin that `s' dy/dτ` changes, a loop
-//!   that diverged in a few steps.
+//! - `s'` is a filter state: a step of the rate would step the commanded acceleration (and while
+//!   the rate followed the dynamic margin, a first-order filter's `s'` answered at once to the
+//!   margin that `s' dy/dτ` changes, a loop that diverged in a few steps).
 //!
 //! The closed loop
 //! evaluates the trajectory at the task's time `τ` (`τ' = s`) with the reference's rates scaled
@@ -169,10 +169,10 @@ pub struct StabilityGuard {
     /// The predicted margins of the last step, N m.
     predicted: f64,
     at_rest: f64,
-    /// The task's delay behind the clock for the next step, and the one of the step just
-    /// controlled (for its log row), s.
+    /// The task's delay behind the clock for the next step, s.
     delay: f64,
-    logged_delay: f64,
+    /// The clock the step just controlled used (its log row).
+    used: super::TaskClock,
     signals: Option<[SignalId; 4]>,
 }
 
@@ -188,8 +188,8 @@ impl StabilityGuard {
         if !(margin > 0.0 && margin.is_finite()) {
             return Err(ControlError::Unsuitable {
                 reason: format!(
-                    "stability_margin must be a force-angle margin > 0 N m, not {margin} (the \
-                     robot's at rest is in `mobman check`; a tenth to a half of it is a start)"
+                    "stability_margin must be a force-angle margin > 0 N m, not {margin} (`mobman \
+                     check` prints the robot's margin at rest; a fifth to a third of it is a start)"
                 ),
             });
         }
@@ -203,7 +203,7 @@ impl StabilityGuard {
             predicted: f64::NAN,
             at_rest: f64::NAN,
             delay: 0.0,
-            logged_delay: 0.0,
+            used: super::TaskClock::ON_TIME,
             signals: None,
         })
     }
@@ -220,7 +220,7 @@ impl Controller for StabilityGuard {
         self.inner.control_into(sensed, desired, period, torques)?;
         // This step's reference was at `delay`; over the period the task's time advances by
         // s · period, so it falls (1 − s) · period further behind.
-        self.logged_delay = self.delay;
+        self.used = self.task_clock();
         self.delay += (1.0 - self.rate) * period;
         self.predicted = self.predictor.commanded(sensed, torques);
         self.at_rest = self.predictor.at_rest(&sensed.q);
@@ -231,8 +231,7 @@ impl Controller for StabilityGuard {
         let target = (((beta - self.margin) / self.band - HALT_HEADROOM) / (1.0 - HALT_HEADROOM))
             .clamp(0.0, 1.0);
         // A critically damped second-order filter (semi-implicit Euler): s' is a state, so the
-        // reference's acceleration term s' dy/dτ does not feed the predicted margin straight back
-        // into the next rate (a first-order filter's s' did, and that loop went unstable).
+        // reference's acceleration term s' dy/dτ never steps.
         let w = 1.0 / TASK_RATE_FILTER;
         self.rate_change += period * (w * w * (target - self.rate) - 2.0 * w * self.rate_change);
         self.rate += period * self.rate_change;
@@ -267,8 +266,8 @@ impl Controller for StabilityGuard {
     fn write_signals(&self, row: &mut RowSink) {
         self.inner.write_signals(row);
         if let Some([rate, delay, predicted, rest]) = self.signals {
-            row.write(rate, self.rate);
-            row.write(delay, self.logged_delay);
+            row.write(rate, self.used.rate);
+            row.write(delay, self.used.delay);
             row.write(predicted, self.predicted);
             row.write(rest, self.at_rest);
         }
