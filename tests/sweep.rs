@@ -171,3 +171,37 @@ fn shards_merge_into_the_sweep_of_one_machine() {
     let merge = std::fs::read_to_string(slurm.join("merge.sh")).expect("merge");
     assert!(merge.contains("sweep merge") && merge.contains("shard_3"));
 }
+
+#[test]
+fn a_sweep_figure_is_one_panel_per_platform_law_on_a_log_axis_in_the_plants_colours() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = sweep_file(
+        dir.path(),
+        0.5,
+        "plant = [\"analytic\", \"slip\"]\nmu = [0.4, 0.8]\nplatform = [\"pd\", \"sliding_mode\"]\n",
+    );
+    let sweep = Sweep::load(&path).expect("loads");
+    let rows = run_sweep(&sweep, dir.path(), 2, false).expect("runs");
+    let panels = mobman::sweep::figure(&sweep, &rows);
+    let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(titles, ["platform pd", "platform sliding mode"]);
+    for panel in &panels {
+        assert!(panel.log_y, "{}", panel.title);
+        // One line per plant (μ is the x axis), each in its plant's colour.
+        let labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
+        assert_eq!(labels, ["analytic", "slip"], "{}", panel.title);
+        let colours: Vec<Option<usize>> = panel.series.iter().map(|s| s.colour).collect();
+        let expected = [
+            mobman::plot::plant_colour(mobman::plant::PlantKind::Analytic),
+            mobman::plot::plant_colour(mobman::plant::PlantKind::Slip),
+        ];
+        assert_eq!(colours, expected.map(Some), "{}", panel.title);
+        // The metric's own values (mm), not their logarithm.
+        assert!(panel
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .all(|p| p.1 > 0.0 && p.1 < 50.0));
+    }
+    assert!(dir.path().join("sweep.png").exists() && dir.path().join("sweep.svg").exists());
+}
