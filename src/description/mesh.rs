@@ -298,6 +298,30 @@ mod tests {
 </COLLADA>
 "##;
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Whatever the bytes, a mesh file of any of the three formats reads or is an error:
+        /// never a panic.
+        #[test]
+        fn garbage_mesh_files_are_errors_not_panics(
+            bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..400),
+            format in 0usize..3,
+            text_like in proptest::prelude::any::<bool>(),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join(format!("m.{}", MESH_FORMATS[format]));
+            // Half the cases are printable, to reach the text parsers' insides.
+            let bytes: Vec<u8> = if text_like {
+                let alphabet = b"v f 0123456789.-e\nfacet vertex outer loop <>/=\"";
+                bytes.iter().map(|b| alphabet[*b as usize % alphabet.len()]).collect()
+            } else {
+                bytes
+            };
+            std::fs::write(&path, &bytes).unwrap();
+            let _ = read_mesh(&path);
+        }
+    }
+
     #[test]
     fn truncated_empty_and_unknown_files_are_errors() {
         let dir = tempfile::tempdir().unwrap();
