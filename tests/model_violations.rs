@@ -372,3 +372,45 @@ fn a_declared_support_stands_in_for_a_caster_on_every_plant() {
         "{message}"
     );
 }
+
+#[test]
+fn a_support_declared_by_flag_stands_in_for_the_caster_in_check() {
+    let urdf = data("tippy_mm.urdf");
+    let mobman = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_mobman"))
+            .args(args)
+            .output()
+            .expect("runs")
+    };
+    let margin = |out: &std::process::Output| {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .find(|l| l.contains("zero configuration:"))
+            .map(str::to_string)
+            .unwrap_or_else(|| panic!("{}", String::from_utf8_lossy(&out.stdout)))
+    };
+    // The caster's own ball (0.17 m behind the axle, 0.02 m radius) declared on base_link with
+    // the caster role emptied: the same polygon, so the same margin.
+    let with_caster = mobman(&["check", &urdf]);
+    let declared = mobman(&[
+        "check",
+        &urdf,
+        "--casters",
+        "",
+        "--support",
+        "base_link:-0.17,0,-0.03:0.02",
+    ]);
+    assert!(declared.status.success());
+    assert_eq!(margin(&declared), margin(&with_caster));
+    let inspected = mobman(&[
+        "inspect",
+        &urdf,
+        "--support",
+        "base_link:-0.17,0,-0.03:0.02",
+    ]);
+    assert!(String::from_utf8_lossy(&inspected.stdout).contains("declared supports"));
+    // A malformed flag is a usage error that shows the form.
+    let bad = mobman(&["check", &urdf, "--support", "base_link:oops"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("LINK:X,Y,Z:RADIUS"));
+}

@@ -327,6 +327,42 @@ pub struct RoleArgs {
     /// An argument `name:=value` of a `.xacro` robot's expansion (repeatable).
     #[arg(long)]
     pub xacro_arg: Vec<String>,
+    /// A support declared for a caster that exists only in a mesh or not at all:
+    /// `LINK:X,Y,Z:RADIUS` (a frictionless ball of RADIUS m centred at X, Y, Z m in the link's
+    /// frame; repeatable).
+    #[arg(long, value_parser = parse_support)]
+    pub support: Vec<crate::description::roles::DeclaredSupport>,
+}
+
+/// `LINK:X,Y,Z:RADIUS` as a declared support.
+fn parse_support(text: &str) -> Result<crate::description::roles::DeclaredSupport, String> {
+    let usage = || {
+        format!(
+            "'{text}': give LINK:X,Y,Z:RADIUS (m, in the link's frame), e.g. \
+             base_link:-0.2,0,-0.03:0.02"
+        )
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [link, xyz, radius] = parts[..] else {
+        return Err(usage());
+    };
+    let numbers: Vec<f64> = xyz
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| usage())?;
+    let [x, y, z] = numbers[..] else {
+        return Err(usage());
+    };
+    let radius: f64 = radius.trim().parse().map_err(|_| usage())?;
+    if link.trim().is_empty() || ![x, y, z, radius].iter().all(|v| v.is_finite()) {
+        return Err(usage());
+    }
+    Ok(crate::description::roles::DeclaredSupport {
+        link: link.trim().to_string(),
+        xyz: [x, y, z],
+        radius,
+    })
 }
 
 impl RoleArgs {
@@ -349,8 +385,10 @@ impl RoleArgs {
                 value: value.into_iter().filter(|s| !s.is_empty()).collect(),
                 origin: "--casters".into(),
             }),
-            // Declared supports come from a sidecar or a scenario's [robot.roles].
-            supports: None,
+            supports: (!self.support.is_empty()).then(|| Named {
+                value: self.support.clone(),
+                origin: "--support".into(),
+            }),
             repair_inertia: self.repair_inertia.then(|| Named {
                 value: true,
                 origin: "--repair-inertia".into(),
