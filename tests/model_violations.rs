@@ -414,3 +414,74 @@ fn a_support_declared_by_flag_stands_in_for_the_caster_in_check() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("LINK:X,Y,Z:RADIUS"));
 }
+
+#[test]
+fn self_collision_is_an_option_of_the_rapier_plant_and_off_by_default() {
+    // The two-link robot with a 0.2 m ball on its tool, the elbow folded back so that the ball
+    // hangs just clear of both 0.05 m wheels and falls onto them. Platform held: with
+    // self-collision the wheels stop the ball, without it the ball passes into them.
+    let text = std::fs::read_to_string(data("tippy_arm2_mm.urdf"))
+        .expect("reads")
+        .replace(
+            "<link name=\"tool\"/>",
+            "<link name=\"tool\"><collision><geometry><sphere radius=\"0.2\"/></geometry></collision></link>",
+        );
+    // The ball reaches below the floor at the zero configuration: name the roles, or it would
+    // be taken for a caster.
+    use mobman::description::roles::Named;
+    let origin = || "the test".to_string();
+    let roles = mobman::description::RoleOverrides {
+        casters: Some(Named {
+            value: vec!["caster".to_string()],
+            origin: origin(),
+        }),
+        end_effector: Some(Named {
+            value: "tool".to_string(),
+            origin: origin(),
+        }),
+        ..Default::default()
+    };
+    let d = Description::from_urdf_str(&text, "tippy_arm2 with a ball", &roles).expect("loads");
+    let model = Model::new(&d);
+    let mut q0 = model.neutral();
+    q0[model.arm[0]] = 0.1;
+    q0[model.arm[1]] = 2.6;
+    let wheel = nalgebra::Vector3::new(0.0, -0.13, 0.05);
+    // The closest the ball's centre comes to a wheel's over 0.5 s, m.
+    let closest = |self_collision: bool| {
+        let settings = mobman::plant::RapierSettings {
+            fixed_base: true,
+            self_collision,
+            ..Default::default()
+        };
+        let mut plant = common::rapier(
+            &d,
+            &model,
+            &q0,
+            &DVector::zeros(model.nu()),
+            1e-3,
+            &settings,
+        );
+        plant.set_torques(&vec![0.0; model.nu()]).expect("torques");
+        let mut closest = f64::INFINITY;
+        for _ in 0..500 {
+            plant.step().expect("steps");
+            let ball = plant.end_effector_position().expect("tool");
+            closest = closest.min((ball - wheel).norm());
+        }
+        closest
+    };
+    let (off, on) = (closest(false), closest(true));
+    eprintln!("closest approach: {off:.4} m without self-collision, {on:.4} m with");
+    // Measured 0.232 and 0.241 m: without, the ball sinks 18 mm into the wheel's place; with,
+    // the soft contact lets in 9 mm and stops it.
+    assert!(
+        off < 0.235,
+        "without self-collision the ball passes into the wheel: {off}"
+    );
+    assert!(
+        on > 0.238 && on - off > 5e-3,
+        "with it the wheel stops the ball: {on}"
+    );
+    assert!(!mobman::plant::RapierSettings::default().self_collision);
+}

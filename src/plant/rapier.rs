@@ -86,6 +86,10 @@ pub struct RapierSettings {
     /// so that the floor stops an arm driven into it; off: the arm passes through the floor
     /// (mobman before, kept to compare against the published crate's references).
     pub link_colliders: bool,
+    /// Let the robot's links collide with each other too (off by default: they meet only the
+    /// ground). Links joined by a joint never collide; the platform's own shapes are not
+    /// colliders, its wheels and casters are.
+    pub self_collision: bool,
     /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default, because limit
     /// constraints disturb Rapier's single-iteration contact solve (docs/plants.md); the
     /// shipped platforms turn it on.
@@ -111,6 +115,7 @@ impl Default for RapierSettings {
             coupled_friction: true,
             fixed_base: false,
             link_colliders: true,
+            self_collision: false,
             joint_limits: false,
             coriolis: CoriolisTreatment::Implicit,
         }
@@ -401,15 +406,7 @@ impl Rapier {
         let mut data = Data::new(&model);
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
         let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies, settings)?;
-        Self::set_initial_state(
-            &mut world,
-            &model,
-            multibody,
-            &links,
-            q0,
-            nu0,
-            settings.coriolis,
-        )?;
+        Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0, settings)?;
         let ground = world.insert_collider(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
                 .friction(settings.friction),
@@ -570,7 +567,8 @@ impl Rapier {
         Ok((multibody, links))
     }
 
-    /// The URDF's damping (zero when it gives none, not Rapier's default), no self contacts; the joints displaced to `q0` and the initial root and
+    /// The URDF's damping (zero when it gives none, not Rapier's default), self contacts as the
+    /// settings say (between links not joined by a joint); the joints displaced to `q0` and the initial root and
     /// joint velocities from `ν0` (the free root's linear DoFs are its centre of mass's velocity).
     fn set_initial_state(
         world: &mut PhysicsWorld,
@@ -579,7 +577,7 @@ impl Rapier {
         links: &[Option<usize>],
         q0: &DVector<f64>,
         nu0: &DVector<f64>,
-        coriolis: CoriolisTreatment,
+        settings: &RapierSettings,
     ) -> Result<(), PlantError> {
         let PhysicsWorld {
             multibody_joints,
@@ -591,8 +589,8 @@ impl Rapier {
             .ok_or_else(|| PlantError::Engine {
                 reason: "the robot's multibody is missing".into(),
             })?;
-        mb.set_self_contacts_enabled(false);
-        mb.set_explicit_velocity_terms(coriolis == CoriolisTreatment::Explicit);
+        mb.set_self_contacts_enabled(settings.self_collision);
+        mb.set_explicit_velocity_terms(settings.coriolis == CoriolisTreatment::Explicit);
         let mut displacement = vec![0.0; mb.ndofs()];
         let mut velocity = vec![0.0; mb.ndofs()];
         let mut v0 = DVector::zeros(model.nv());
