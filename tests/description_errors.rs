@@ -191,10 +191,7 @@ fn unsupported_joint_types() {
 #[test]
 fn xacro_files_are_expanded_with_their_arguments_or_refused_naming_the_install() {
     let xacro = data("tippy_mm.urdf.xacro");
-    let installed = std::process::Command::new(mobman::description::xacro::program())
-        .arg("--help")
-        .output()
-        .is_ok();
+    let installed = mobman::description::xacro::installed();
     if installed {
         // Expanded: the same robot as tippy_mm.urdf, its tool where the argument puts it.
         let plain = Description::from_urdf_file(data("tippy_mm.urdf")).expect("loads");

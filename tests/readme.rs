@@ -70,10 +70,7 @@ fn every_command_of_the_readme_and_the_docs_runs_as_written() {
     }
     // A command on a .xacro robot needs the xacro tool: CI installs it (and asks for it with
     // MOBMAN_REQUIRE_XACRO); elsewhere it is skipped without the tool, and said so.
-    let xacro = std::process::Command::new(mobman::description::xacro::program())
-        .arg("--help")
-        .output()
-        .is_ok()
+    let xacro = mobman::description::xacro::installed()
         || std::env::var_os("MOBMAN_REQUIRE_XACRO").is_some();
     let mut ran = Vec::new();
     for file in &files {

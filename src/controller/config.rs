@@ -153,8 +153,8 @@ pub enum ControllerConfig {
         /// Posture hold natural frequency, rad/s (default 5).
         #[serde(default = "default_posture_frequency")]
         posture_frequency: f64,
-        /// Largest rate of change of the commanded twist, `[m/s², rad/s²]` (default: none, the
-        /// script's steps as given).
+        /// Largest rate of change of the commanded twist, `[m/s², rad/s²]` (`inf`: the script's
+        /// steps as given; default: derived from the effort limits and the robot's inertia).
         #[serde(default)]
         max_acceleration: Option<[f64; 2]>,
     },

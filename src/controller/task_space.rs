@@ -107,8 +107,6 @@ pub struct TaskSpace {
     /// The margin floor m and its predictor, with `stability_margin` (the null space raises the
     /// margin at rest when it falls below 2m).
     stability: Option<(f64, MarginPredictor)>,
-    /// `∇β` over the reduced columns (zero on the wheels).
-    margin_gradient: DVector<f64>,
 }
 
 /// The task-space law's intermediates, kept between control steps so that a step allocates
@@ -134,7 +132,9 @@ struct TaskScratch {
     /// ν' and its pieces.
     nu_dot: DVector<f64>,
     projected: DVector<f64>,
-    /// The margin task's direction `W⁻¹ ∇β`.
+    /// The margin task's gradient `∇β` over the reduced columns (zero on the wheels) and its
+    /// direction `W⁻¹ ∇β`.
+    margin_gradient: DVector<f64>,
     margin_direction: DVector<f64>,
 }
 
@@ -155,6 +155,7 @@ impl TaskScratch {
             probe: DVector::zeros(model.nv()),
             nu_dot: DVector::zeros(n),
             projected: DVector::zeros(n),
+            margin_gradient: DVector::zeros(n),
             margin_direction: DVector::zeros(n),
         }
     }
@@ -208,7 +209,6 @@ impl TaskSpace {
             saturated: 0.0,
             scratch: TaskScratch::new(&model, rows),
             stability: None,
-            margin_gradient: DVector::zeros(model.nu()),
             model,
         })
     }
@@ -217,8 +217,8 @@ impl TaskSpace {
     /// robot's `supports` where it can: below it, the null-space task gets the step
     /// `Δq = (2m − β) W⁻¹∇β / (∇βᵀ W⁻¹ ∇β)` (the Gauss–Newton step that raises the margin to 2m
     /// in the pseudo-inverse's metric; `∇β` over the joints other than the wheels, by central
-    /// differences) with the joint-limit push's stiffness `16 ω_n²`. The projection turns it into platform motion that keeps the end
-    /// effector on its path (drive rather than reach). The [`super::StabilityGuard`] a scenario
+    /// differences) with the joint-limit push's stiffness `16 ω_n²`. The projection turns it
+    /// into platform motion that keeps the end effector on its path (drive rather than reach). The [`super::StabilityGuard`] a scenario
     /// puts around the controller slows the task when this is not enough.
     pub fn with_stability_margin(
         mut self,
@@ -349,7 +349,12 @@ impl TaskSpace {
     /// turned into a motion that lowers it). The step `Δq = (2m − β) W⁻¹∇β / (∇βᵀ W⁻¹ ∇β)`
     /// raises the margin at rest to 2m to first order.
     fn stability_task(&mut self, q: &DVector<f64>, w: &mut TaskScratch) {
-        let Some((margin, predictor)) = self.stability.as_mut() else {
+        // Without spare coordinates the projector is zero: nothing to do.
+        let Some((margin, predictor)) = self
+            .stability
+            .as_mut()
+            .filter(|_| self.model.nu() > w.rhs.len())
+        else {
             return;
         };
         let floor = 2.0 * *margin;
@@ -361,7 +366,7 @@ impl TaskSpace {
         w.probe.copy_from(q);
         for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
             if self.wheel_column[k] {
-                self.margin_gradient[k] = 0.0;
+                w.margin_gradient[k] = 0.0;
                 continue;
             }
             w.probe[c] = q[c] + h;
@@ -370,9 +375,9 @@ impl TaskSpace {
             let minus = predictor.at_rest(&w.probe);
             w.probe[c] = q[c];
             let g = (plus - minus) / (2.0 * h);
-            self.margin_gradient[k] = if g.is_finite() { g } else { 0.0 };
+            w.margin_gradient[k] = if g.is_finite() { g } else { 0.0 };
         }
-        w.margin_direction.copy_from(&self.margin_gradient);
+        w.margin_direction.copy_from(&w.margin_gradient);
         if let Weighting::Inertia = self.gains.weighting {
             w.mass.copy_from(&self.reduced.mass_matrix);
             let mass = std::mem::take(&mut w.mass);
@@ -388,7 +393,7 @@ impl TaskSpace {
                 }
             }
         }
-        let metric = self.margin_gradient.dot(&w.margin_direction);
+        let metric = w.margin_gradient.dot(&w.margin_direction);
         if metric > 0.0 {
             let wn = self.gains.posture_frequency;
             let stiffness = 16.0 * wn * wn;

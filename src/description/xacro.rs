@@ -10,6 +10,14 @@ pub fn program() -> String {
     std::env::var("MOBMAN_XACRO").unwrap_or_else(|_| "xacro".to_string())
 }
 
+/// Whether the program of [`program`] can be run here.
+pub fn installed() -> bool {
+    std::process::Command::new(program())
+        .arg("--help")
+        .output()
+        .is_ok()
+}
+
 /// The URDF that `xacro` makes of the file at `path` with the arguments `args`
 /// (`name:=value` each).
 pub fn expand(path: &Path, args: &[String]) -> Result<String, DescriptionError> {

@@ -349,58 +349,49 @@ pub fn save_panels(
     panels: &[Figure],
     dir: &Path,
 ) -> Result<PathBuf, PlotError> {
-    use crate::log::temporary_beside;
     if let [one] = panels {
-        let mut figure = one.clone();
-        figure.name = name.to_string();
-        return save(&figure, dir);
+        return save_drawing(one, name, (WIDTH, HEIGHT), dir);
     }
-    register_font();
     let columns = panels.len().clamp(1, 3);
     let rows = panels.len().div_ceil(columns);
     let size = (
         WIDTH * columns as u32 * 4 / 5,
         (HEIGHT * rows as u32 * 4 / 5) + 40,
     );
-    let png = dir.join(format!("{name}.png"));
-    let svg = dir.join(format!("{name}.svg"));
-    let (png_tmp, svg_tmp) = (temporary_beside(&png), temporary_beside(&svg));
-    fn grid<DB: DrawingBackend>(
+    let grid = Panels {
+        title,
+        panels,
+        grid: (rows, columns),
+    };
+    save_drawing(&grid, name, size, dir)
+}
+
+/// Figures in a grid of `grid` (rows, columns) under one title.
+struct Panels<'a> {
+    title: &'a str,
+    panels: &'a [Figure],
+    grid: (usize, usize),
+}
+
+impl Drawing for Panels<'_> {
+    fn draw_into<DB: DrawingBackend>(
+        &self,
         root: DrawingArea<DB, plotters::coord::Shift>,
-        title: &str,
-        panels: &[Figure],
-        (rows, columns): (usize, usize),
     ) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static,
     {
         let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::Draw {
-            figure: title.to_string(),
+            figure: self.title.to_string(),
             reason: format!("{e:?}"),
         };
         root.fill(&WHITE).map_err(err)?;
-        let body = root.titled(title, ("sans-serif", 22)).map_err(err)?;
-        for (area, panel) in body.split_evenly((rows, columns)).iter().zip(panels) {
+        let body = root.titled(self.title, ("sans-serif", 22)).map_err(err)?;
+        for (area, panel) in body.split_evenly(self.grid).iter().zip(self.panels) {
             draw_panel(area, panel, 16)?;
         }
         root.present().map_err(err)
     }
-    grid(
-        BitMapBackend::new(&png_tmp, size).into_drawing_area(),
-        title,
-        panels,
-        (rows, columns),
-    )?;
-    grid(
-        SVGBackend::new(&svg_tmp, size).into_drawing_area(),
-        title,
-        panels,
-        (rows, columns),
-    )?;
-    for (tmp, path) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
-        std::fs::rename(tmp, path).map_err(|e| crate::log::FileError::new(path, e))?;
-    }
-    Ok(png)
 }
 
 /// The smallest and largest positive y of the curves (1 and 10 if there is none).
@@ -486,19 +477,46 @@ where
 /// Draws a figure as `<dir>/<name>.png` and `<dir>/<name>.svg` (each drawn into a temporary
 /// file, then renamed); returns the PNG path.
 pub fn save(figure: &Figure, dir: &Path) -> Result<PathBuf, PlotError> {
+    save_drawing(figure, &figure.name, (WIDTH, HEIGHT), dir)
+}
+
+/// Something drawn into any backend (a figure, small multiples of figures).
+trait Drawing {
+    fn draw_into<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static;
+}
+
+impl Drawing for Figure {
+    fn draw_into<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw(root, self)
+    }
+}
+
+/// Draws `drawing` of `size` pixels as `<dir>/<name>.png` and `<dir>/<name>.svg`, each into a
+/// temporary file then renamed; returns the PNG path.
+fn save_drawing(
+    drawing: &impl Drawing,
+    name: &str,
+    size: (u32, u32),
+    dir: &Path,
+) -> Result<PathBuf, PlotError> {
     use crate::log::temporary_beside;
     register_font();
-    let png = dir.join(format!("{}.png", figure.name));
-    let svg = dir.join(format!("{}.svg", figure.name));
+    let png = dir.join(format!("{name}.png"));
+    let svg = dir.join(format!("{name}.svg"));
     let (png_tmp, svg_tmp) = (temporary_beside(&png), temporary_beside(&svg));
-    draw(
-        BitMapBackend::new(&png_tmp, (WIDTH, HEIGHT)).into_drawing_area(),
-        figure,
-    )?;
-    draw(
-        SVGBackend::new(&svg_tmp, (WIDTH, HEIGHT)).into_drawing_area(),
-        figure,
-    )?;
+    drawing.draw_into(BitMapBackend::new(&png_tmp, size).into_drawing_area())?;
+    drawing.draw_into(SVGBackend::new(&svg_tmp, size).into_drawing_area())?;
     for (tmp, path) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
         std::fs::rename(tmp, path).map_err(|e| crate::log::FileError::new(path, e))?;
     }
