@@ -485,3 +485,67 @@ fn self_collision_is_an_option_of_the_rapier_plant_and_off_by_default() {
     );
     assert!(!mobman::plant::RapierSettings::default().self_collision);
 }
+
+/// The 2 kg test robot standing still for 0.5 s on `plant` (`urdf_text` written beside the
+/// scenario): its platform's pitch at the end, rad.
+fn standing_pitch(urdf_text: &str, plant: PlantKind) -> f64 {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf_path = dir.path().join("realistic_mm.urdf");
+    std::fs::write(&urdf_path, urdf_text).expect("writes");
+    let path = dir.path().join("stand.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "name = \"stand\"\n[robot]\nurdf = \"{}\"\n[controller]\nkind = \"twist\"\n\
+             [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 0.5\ncontrol_period = 0.001\nplant_step = 0.001\n",
+            urdf_path.display()
+        ),
+    )
+    .expect("writes");
+    let o = Scenario::load(&path)
+        .expect("loads")
+        .run(plant, false)
+        .expect("runs");
+    let pitch = o.log.column("base_pitch").expect("base_pitch is logged");
+    *pitch.last().expect("rows")
+}
+
+#[test]
+fn check_says_when_a_caster_misses_the_ground_and_the_contact_plant_tilts_by_about_that() {
+    // The TurtleBot-style test robot's box caster ends 0.49 mm above the wheels' ground plane.
+    let text = std::fs::read_to_string(data("realistic_mm.urdf")).expect("reads");
+    let description = Description::from_urdf_file(data("realistic_mm.urdf")).expect("loads");
+    let report = check(&description);
+    let [gap] = report.caster_gaps.as_slice() else {
+        panic!("one caster gap: {:?}", report.caster_gaps)
+    };
+    assert_eq!(gap.caster, "caster_back_link");
+    assert!((gap.gap - 4.9e-4).abs() < 1e-5, "{}", gap.gap);
+    let predicted = gap.pitch.expect("a caster behind the axle");
+    assert!(
+        report.warnings.iter().any(|w| w.contains("caster 'caster_back_link'")
+            && w.contains("0.49 mm above")),
+        "{:?}",
+        report.warnings
+    );
+    // Rapier tips the platform back onto the caster: by about the predicted angle (a bit
+    // less, the box resting on its rear edge), nose up (negative pitch).
+    let tilted = standing_pitch(&text, PlantKind::Rapier);
+    assert!(
+        tilted < -0.7 * predicted && tilted > -1.05 * predicted,
+        "Rapier pitch {tilted} rad against the predicted {predicted}"
+    );
+    // A caster 1 mm taller ends on the plane: no gap, and Rapier keeps the platform level.
+    let touching = text.replace(
+        "<box size=\"0.030 0.009 0.020\"/>",
+        "<box size=\"0.030 0.0099 0.020\"/>",
+    );
+    assert_ne!(touching, text, "the caster's box is in the URDF");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let level = dir.path().join("level.urdf");
+    std::fs::write(&level, &touching).expect("writes");
+    let report = check(&Description::from_urdf_file(&level).expect("loads"));
+    assert!(report.caster_gaps.is_empty(), "{:?}", report.caster_gaps);
+    let level_pitch = standing_pitch(&touching, PlantKind::Rapier);
+    assert!(level_pitch.abs() < 0.1 * predicted, "{level_pitch} rad");
+}

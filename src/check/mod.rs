@@ -19,6 +19,11 @@
 //!   polygon: said in words.
 //! - **Effort limits against gravity**: the torque gravity alone asks of each joint in those
 //!   postures against its `<limit effort>`.
+//! - **Casters that miss the ground**: each caster's lowest collision point at the zero
+//!   configuration against the ground plane the wheels define. More than [`CASTER_GAP`] above
+//!   (or below) it, the contact plant pitches the platform by about gap / (distance from the
+//!   axle) until the caster touches (or lifts the wheels' share of the load), while the
+//!   analytic and slip plants hold the platform level on the plane.
 //! - **`<dynamics>` and limits**: a damping time constant `M_ii / d` below 1 ms (stiff at the
 //!   usual step), Coulomb friction at or above the effort limit (the joint cannot move), joints
 //!   without an effort limit.
@@ -38,6 +43,8 @@ pub const INERTIA_LOW: f64 = 0.01;
 pub const WHEEL_SHARE_LOW: f64 = 0.1;
 /// Largest relative difference of the two wheel loads at rest.
 pub const WHEEL_IMBALANCE: f64 = 0.2;
+/// Largest distance of a caster's lowest point from the wheels' ground plane at rest, m.
+pub const CASTER_GAP: f64 = 1e-4;
 
 /// One posture's tip-over margin (none of its numbers without a support polygon).
 #[derive(Clone, Debug, Serialize)]
@@ -71,8 +78,90 @@ pub struct CheckReport {
     pub no_polygon: Option<String>,
     /// Tip-over margins.
     pub tip_over: Vec<TipOver>,
+    /// Casters whose lowest point is more than [`CASTER_GAP`] off the wheels' ground plane.
+    pub caster_gaps: Vec<CasterGap>,
     /// Everything suspicious, one sentence each with its numbers.
     pub warnings: Vec<String>,
+}
+
+/// A caster that misses the wheels' ground plane at the zero configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct CasterGap {
+    /// The caster link.
+    pub caster: String,
+    /// Height of its lowest point above the plane, m (negative: below it).
+    pub gap: f64,
+    /// The pitch a contact plant settles at, `|gap| / |x_caster − x_axle|`, rad (none for a
+    /// caster on the axle line).
+    pub pitch: Option<f64>,
+}
+
+/// Casters whose lowest point is off the wheels' ground plane at the zero configuration.
+///
+/// The pitch a contact plant settles at is about `|gap| / |x_caster − x_axle|` (small angles,
+/// the platform turning about the axle until the caster touches; `x_caster` is the lowest
+/// shape's centre). Measured on `tests/data/realistic_mm.urdf`, whose box caster ends 0.49 mm
+/// above the plane, centred 0.081 m behind the axle: predicted 6.1 mrad, Rapier settles at 5.1
+/// mrad (the box rests on its rear edge, 0.096 m behind). That tilt made a computed-torque twist
+/// controller, whose nominal model has the platform level, drive 5 % fast on Rapier.
+pub fn caster_gaps(d: &Description) -> Vec<CasterGap> {
+    let poses = d.zero_poses();
+    let axle_x = 0.5 * (d.roles.right_wheel.center.x + d.roles.left_wheel.center.x);
+    let mut gaps = Vec::new();
+    for &link in &d.roles.casters {
+        if link == d.root {
+            // The platform's own collision (casters inside a base mesh).
+            continue;
+        }
+        let lowest = d.links[link]
+            .collisions
+            .iter()
+            .filter_map(|c| {
+                let pose = poses[link].compose(&c.origin);
+                crate::description::roles::lowest_point(&c.shape, &pose)
+                    .map(|z| (z, pose.translation.x))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((z, x)) = lowest else {
+            continue;
+        };
+        let gap = z - d.roles.ground_height;
+        if gap.abs() <= CASTER_GAP {
+            continue;
+        }
+        let lever = (x - axle_x).abs();
+        gaps.push(CasterGap {
+            caster: d.links[link].name.clone(),
+            gap,
+            pitch: (lever > 1e-3).then(|| gap.abs() / lever),
+        });
+    }
+    gaps
+}
+
+fn caster_gap_warnings(gaps: &[CasterGap], warnings: &mut Vec<String>) {
+    for g in gaps {
+        let pitch = g
+            .pitch
+            .map_or(String::new(), |p| format!(" by about {:.1} mrad", 1e3 * p));
+        let (side, effect) = if g.gap > 0.0 {
+            ("above", "the contact (Rapier) plant pitches the platform")
+        } else {
+            (
+                "below",
+                "the contact (Rapier) plant lifts the platform on it and pitches it",
+            )
+        };
+        warnings.push(format!(
+            "caster '{}': its lowest point is {:.2} mm {side} the ground plane of the wheels at \
+             the zero configuration; {effect}{pitch} until it rests on the floor, while the \
+             analytic and slip plants hold the platform level, so the plants disagree by that \
+             tilt (a model-based controller's arm and wheels feel it). Move the caster's \
+             collision so that it ends on the plane",
+            g.caster,
+            1e3 * g.gap.abs()
+        ));
+    }
 }
 
 fn inertia_warnings(d: &Description, warnings: &mut Vec<String>) {
@@ -124,6 +213,8 @@ pub fn check(d: &Description) -> CheckReport {
     let mut data = Data::new(&model);
     let mut warnings = Vec::new();
     inertia_warnings(d, &mut warnings);
+    let caster_gaps = caster_gaps(d);
+    caster_gap_warnings(&caster_gaps, &mut warnings);
 
     // Supports: the wheel contacts and the casters' support points, in the root frame.
     let supports = Supports::of(d, &model);
@@ -284,6 +375,7 @@ pub fn check(d: &Description) -> CheckReport {
         loads,
         no_polygon,
         tip_over,
+        caster_gaps,
         warnings,
     }
 }

@@ -423,8 +423,9 @@ fn mesh_problems(d: &Description, joint: usize) -> String {
     out
 }
 
-/// Lowest point (z in the root frame) of a collision shape, `None` for meshes.
-fn lowest_point(shape: &Shape, pose: &Placement) -> Option<f64> {
+/// Lowest point (z in the root frame) of a collision shape at `pose`, `None` for a mesh
+/// that could not be read.
+pub(crate) fn lowest_point(shape: &Shape, pose: &Placement) -> Option<f64> {
     let r = &pose.rotation;
     let z = pose.translation.z;
     let rz = r.row(2).into_owned();
