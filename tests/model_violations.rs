@@ -523,8 +523,10 @@ fn check_says_when_a_caster_misses_the_ground_and_the_contact_plant_tilts_by_abo
     assert!((gap.gap - 4.9e-4).abs() < 1e-5, "{}", gap.gap);
     let predicted = gap.pitch.expect("a caster behind the axle");
     assert!(
-        report.warnings.iter().any(|w| w.contains("caster 'caster_back_link'")
-            && w.contains("0.49 mm above")),
+        report
+            .warnings
+            .iter()
+            .any(|w| w.contains("caster 'caster_back_link'") && w.contains("0.49 mm above")),
         "{:?}",
         report.warnings
     );

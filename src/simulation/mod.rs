@@ -26,6 +26,9 @@ pub use failure::{FailureKind, LiftEvidence, RunFailure, TipEvidence};
 pub use monitor::{MonitorConfig, OnModelViolation};
 pub use outputs::write_outputs;
 pub use record::{RecordError, RunRecord};
-pub use run::{run, DivergenceBounds, RunConfig, RunOutcome, TorqueLimits};
+pub use run::{
+    diverged_state, run, task_point, torque_failure, DivergenceBounds, RunConfig, RunOutcome,
+    TorqueLimits,
+};
 pub use scenario::{Scenario, ScenarioError, ScenarioFile};
 pub use summary::{StabilitySummary, Summary, WheelSlipSummary};

@@ -318,8 +318,9 @@ impl ProgressLines {
     }
 }
 
-/// Why a sensed state has diverged at time `t`, if it has.
-fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> Option<RunFailure> {
+/// Why a sensed state has diverged at time `t`, if it has (a rate beyond the run's
+/// divergence bounds, or not finite). Every control step of [`run`] checks it first.
+pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> Option<RunFailure> {
     let b = &config.divergence;
     sensed.v.iter().enumerate().find_map(|(i, &x)| {
         let bound = b.rates.get(i).copied().unwrap_or(b.speed);
@@ -534,7 +535,7 @@ pub fn run(
 /// The reference at the clock's time `t` for a task on `clock`: at the task's time
 /// `τ = t − delay`, `y_d(τ)`, `s dy/dτ`, `s² d²y/dτ² + s' dy/dτ` (the chain rule); the
 /// trajectory's own point when on time.
-fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::TaskClock) -> Desired {
+pub fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::TaskClock) -> Desired {
     let crate::controller::TaskClock {
         delay,
         rate: s,
@@ -669,8 +670,9 @@ impl LogStream {
     }
 }
 
-/// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit.
-fn torque_failure(
+/// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
+/// (`tau` in the order of `reduced`, the state `q` for the message).
+pub fn torque_failure(
     config: &RunConfig,
     reduced: &[String],
     coordinates: &[String],

@@ -1,0 +1,645 @@
+"""mobman from Python: co-simulation of wheeled mobile manipulators.
+
+A robot arm on a differential-drive platform, loaded from URDF, simulated on three plants:
+
+- ``"analytic"``: the Lagrange–d'Alembert reduced dynamics (ideal rolling, no slip);
+- ``"slip"``: the full model with the platform free in the plane and Dugoff tyre forces;
+- ``"rapier"``: a Rapier multibody on a ground plane with wheel–ground friction contacts.
+
+Every number comes from the same Rust code as the ``mobman`` command line (``inspect``,
+``check``, ``pose``, ``dynamics``, ``run``, ``compare``, ``sweep``), so the two cannot disagree::
+
+    import mobman
+    robot = mobman.Robot("urdf/report_ch4.urdf")
+    d = robot.dynamics(q=robot.neutral())          # d.M, d.h, d.g, d.S, d.M_reduced, ...
+    scenario = mobman.Scenario.load("scenarios/ch4_sim1.toml", plant_step=0.0005)
+    run = mobman.run(scenario, plant="rapier")      # run.log["base_x"], run.summary, run.failure
+    run.save("out/ch4_sim1_from_python")            # what `mobman run` writes
+
+    sim = mobman.Simulation(scenario, plant="slip") # a controller written in Python
+    while sim.t < 1.0:
+        s = sim.sense()
+        sim.step(-2.0 * s.nu)
+
+Errors raise :class:`Error` subclasses with the command line's messages.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import (
+    ArgumentError,
+    Error,
+    PlantError,
+    RobotError,
+    RunStopped,
+    ScenarioError,
+)
+
+__all__ = [
+    "ArgumentError",
+    "CONTROLLERS",
+    "Controller",
+    "Dynamics",
+    "Error",
+    "Failure",
+    "PLANTS",
+    "PlantError",
+    "Robot",
+    "RobotError",
+    "Run",
+    "RunStopped",
+    "Scenario",
+    "ScenarioError",
+    "Sensed",
+    "Simulation",
+    "Table",
+    "compare",
+    "run",
+    "sweep",
+]
+
+__version__: str = _native.__version__
+
+#: The plants, in the order a multi-plant run of the command line compares them.
+PLANTS = ("analytic", "slip", "rapier")
+
+#: The controllers a scenario's ``[controller] kind`` can name.
+CONTROLLERS = tuple(_native.controller_kinds())
+
+PathLike = Union[str, "os.PathLike[str]"]
+ArrayLike = Union[Sequence[float], np.ndarray]
+
+
+class Table(dict):
+    """Named columns (a ``dict`` of NumPy arrays) with :meth:`to_pandas`."""
+
+    def to_pandas(self) -> Any:
+        """The columns as a ``pandas.DataFrame`` (needs pandas: ``pip install pandas``)."""
+        try:
+            import pandas
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas needs pandas: pip install pandas") from e
+        return pandas.DataFrame(dict(self))
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Why a run or a simulation stopped early, typed as ``summary.json`` records it.
+
+    ``kind`` is the failure's tag: the model left (``"tipped_over"``, ``"wheel_lift_off"``,
+    ``"joint_limit"``, ``"ground_contact"``), the run ended (``"diverged"``, ``"torque_limit"``,
+    ``"singular"``, ``"control"``, ``"plant"``, ``"interrupted"``, ``"io"``); new kinds may
+    join. ``t`` is its time when it has one, ``message`` the sentence the command line prints,
+    ``details`` every other field (the edge, the joint, the configuration, ...).
+    """
+
+    kind: str
+    message: str
+    t: Optional[float] = None
+    details: Dict[str, Any] = field(default_factory=dict)
+
+    @staticmethod
+    def _from(value: Optional[Mapping[str, Any]], message: str) -> Optional["Failure"]:
+        if value is None:
+            return None
+        details = dict(value)
+        kind = str(details.pop("kind", "unknown"))
+        t = details.pop("t", None)
+        return Failure(kind=kind, message=message, t=t, details=details)
+
+    def __str__(self) -> str:
+        return self.message
+
+
+def _failure_of(error: BaseException) -> Optional[Failure]:
+    text = getattr(error, "failure_json", None)
+    return Failure._from(json.loads(text), str(error)) if text else None
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """The dynamics at one state, as ``mobman dynamics`` computes them.
+
+    ``mass_matrix`` M(q), ``bias`` h(q, v) (Coriolis, centrifugal and gravity terms),
+    ``gravity`` g(q), ``constraint_basis`` S(q) (v = S ν with rolling), and the reduced model
+    ``reduced_mass_matrix`` Sᵀ M S and ``reduced_bias`` Sᵀ(M S' ν + h); all NumPy arrays in the
+    robot's ``coordinates`` (full) and ``reduced_coordinates`` order.
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    nu: np.ndarray
+    mass_matrix: np.ndarray
+    bias: np.ndarray
+    gravity: np.ndarray
+    constraint_basis: np.ndarray
+    reduced_mass_matrix: np.ndarray
+    reduced_bias: np.ndarray
+
+    @property
+    def M(self) -> np.ndarray:
+        """M(q), the joint-space mass matrix."""
+        return self.mass_matrix
+
+    @property
+    def h(self) -> np.ndarray:
+        """h(q, v), the bias forces."""
+        return self.bias
+
+    @property
+    def g(self) -> np.ndarray:
+        """g(q), the gravity forces."""
+        return self.gravity
+
+    @property
+    def S(self) -> np.ndarray:
+        """S(q), the basis of the rolling constraint's null space."""
+        return self.constraint_basis
+
+    @property
+    def M_reduced(self) -> np.ndarray:
+        """Sᵀ M S, the reduced mass matrix."""
+        return self.reduced_mass_matrix
+
+    @property
+    def h_reduced(self) -> np.ndarray:
+        """Sᵀ(M S' ν + h), the reduced bias."""
+        return self.reduced_bias
+
+
+def _robot_of(native: Any) -> "Robot":
+    robot = Robot.__new__(Robot)
+    robot._native = native
+    return robot
+
+
+class Robot:
+    """A mobile manipulator loaded from a URDF (or a ``.urdf.xacro``, with ``xacro`` installed).
+
+    ``roles`` names what detection would decide, with the keys of a sidecar file's ``[roles]``
+    table (``right_wheel``, ``left_wheel``, ``wheel_radius``, ``end_effector``, ``casters``,
+    ``supports``); ``repair_inertia`` makes non-physical inertias physical instead of refusing
+    them; ``package_path`` gives folders searched first for ``package://`` meshes;
+    ``xacro_args`` are ``name:=value`` arguments of a xacro expansion; ``gravity`` is in m/s².
+    Raises :class:`RobotError` with the loader's message.
+    """
+
+    _native: Any
+
+    def __init__(
+        self,
+        urdf: PathLike,
+        roles: Optional[Mapping[str, Any]] = None,
+        repair_inertia: bool = False,
+        package_path: Union[None, PathLike, Sequence[PathLike]] = None,
+        xacro_args: Optional[Sequence[str]] = None,
+        gravity: float = 9.81,
+    ) -> None:
+        table: Dict[str, Any] = dict(roles or {})
+        if repair_inertia:
+            table["repair_inertia"] = True
+        if package_path is not None:
+            paths = [package_path] if isinstance(package_path, (str, os.PathLike)) else package_path
+            table["package_path"] = [str(Path(p).resolve()) for p in paths]
+        if xacro_args:
+            table["xacro_args"] = list(xacro_args)
+        roles_json = json.dumps(table) if table else None
+        self._native = _native.Robot(os.fspath(urdf), roles_json, float(gravity))
+
+    @property
+    def name(self) -> str:
+        """The URDF's robot name."""
+        return self._native.name
+
+    @property
+    def file(self) -> str:
+        """The file it was loaded from."""
+        return self._native.file
+
+    @property
+    def coordinates(self) -> List[str]:
+        """The generalized coordinates' names: ``base_x, base_y, base_yaw``, then the joints."""
+        return self._native.coordinates
+
+    @property
+    def reduced_coordinates(self) -> List[str]:
+        """The reduced rates' names: right wheel, left wheel, the arm, the other joints."""
+        return self._native.reduced_coordinates
+
+    @property
+    def gravity(self) -> float:
+        """The gravitational acceleration, m/s²."""
+        return self._native.gravity
+
+    def base_from_wheels(self) -> np.ndarray:
+        """``K`` (3 × 2): the platform's velocity ``(v_x, v_y, ω)`` in its own frame per unit
+        wheel rates ``(φ'_right, φ'_left)``, the rolling constraints solved for its wheels."""
+        return self._native.base_from_wheels()
+
+    def neutral(self) -> np.ndarray:
+        """The zero configuration (every coordinate at 0, a mimic joint at its offset)."""
+        return self._native.neutral()
+
+    def inspect(self) -> Dict[str, Any]:
+        """What loading decided: wheels, radius, casters, arm, end effector, notes
+        (``mobman inspect --json``)."""
+        return json.loads(self._native.inspect_json())
+
+    def check(self) -> Dict[str, Any]:
+        """The plausibility report: loads at rest, tip-over margins, warnings
+        (``mobman check --json``)."""
+        return json.loads(self._native.check_json())
+
+    def pose(self, q: Optional[ArrayLike] = None) -> Dict[str, Any]:
+        """Every link frame, the end effector's pose, ``J`` and ``J S`` at ``q`` (default: the
+        zero configuration), as ``mobman pose --json``; the matrices as NumPy arrays."""
+        report = json.loads(self._native.pose_json(None if q is None else np.asarray(q, float)))
+        for key in ("jacobian", "reduced_jacobian", "end_effector_rotation"):
+            if report.get(key) is not None:
+                report[key] = np.array(report[key], dtype=float)
+        report["q"] = np.array(report["q"], dtype=float)
+        return report
+
+    def dynamics(
+        self,
+        q: Optional[ArrayLike] = None,
+        v: Optional[ArrayLike] = None,
+        nu: Optional[ArrayLike] = None,
+    ) -> Dynamics:
+        """M, h, g, S and the reduced model at ``q`` with full rates ``v`` or reduced rates
+        ``nu`` (default: the zero configuration at rest), the numbers of ``mobman dynamics``.
+        ``v`` must satisfy the rolling constraint (:class:`ArgumentError` otherwise)."""
+        arrays = self._native.dynamics(
+            None if q is None else np.asarray(q, float),
+            None if v is None else np.asarray(v, float),
+            None if nu is None else np.asarray(nu, float),
+        )
+        return Dynamics(**arrays)
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, {len(self.coordinates)} coordinates, file={self.file!r})"
+
+
+def _override_items(overrides: Optional[Mapping[str, Any]], keywords: Mapping[str, Any]) -> Dict[str, Any]:
+    merged: Dict[str, Any] = {}
+    for key, value in (overrides or {}).items():
+        merged[str(key)] = value
+    for key, value in keywords.items():
+        merged[key.replace("__", ".")] = value
+    # JSON has no inf or nan, TOML has: carry them tagged, as the loader would read them.
+    return {key: _tag_non_finite(value) for key, value in merged.items()}
+
+
+def _tag_non_finite(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return {"$float": repr(value)}
+    if isinstance(value, (list, tuple)):
+        return [_tag_non_finite(v) for v in value]
+    if isinstance(value, Mapping):
+        return {k: _tag_non_finite(v) for k, v in value.items()}
+    if isinstance(value, np.generic):
+        return _tag_non_finite(value.item())
+    if isinstance(value, np.ndarray):
+        return _tag_non_finite(value.tolist())
+    return value
+
+
+class Scenario:
+    """A scenario file (TOML), loaded and checked as ``mobman run`` loads it."""
+
+    _native: Any
+
+    @classmethod
+    def load(
+        cls,
+        path: PathLike,
+        overrides: Optional[Mapping[str, Any]] = None,
+        **keywords: Any,
+    ) -> "Scenario":
+        """Loads ``path`` with overrides by the scenario's own key names.
+
+        A bare key (``plant_step=5e-4``, ``mu=0.3``, ``duration=2``) sets the one key of that
+        name in the file (``[simulation]`` keys also when the file leaves them out); name the
+        table when a key is ambiguous or new: ``rapier__substeps=4``, or
+        ``overrides={"rapier.substeps": 4, "controller.k1": [25, 25, 25]}``. Raises
+        :class:`ScenarioError` with the loader's message (a misspelt key names the closest).
+        """
+        merged = _override_items(overrides, keywords)
+        text = json.dumps(merged, allow_nan=False) if merged else None
+        scenario = cls.__new__(cls)
+        scenario._native = _native.Scenario.load(os.fspath(path), text)
+        return scenario
+
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+        return self._native.name
+
+    @property
+    def file(self) -> str:
+        """The scenario file."""
+        return self._native.file
+
+    @property
+    def text(self) -> str:
+        """The scenario as loaded (overrides applied), as TOML."""
+        return self._native.text
+
+    @property
+    def duration(self) -> float:
+        """Simulated time, s."""
+        return self._native.duration
+
+    @property
+    def control_period(self) -> float:
+        """The controller's period, s."""
+        return self._native.control_period
+
+    @property
+    def plant_step(self) -> float:
+        """The plant's integration step, s."""
+        return self._native.plant_step
+
+    @property
+    def controller_kind(self) -> str:
+        """The ``[controller] kind`` (one of :data:`CONTROLLERS`)."""
+        return self._native.controller_kind
+
+    @property
+    def robot(self) -> Robot:
+        """The robot the plants simulate (the scenario's URDF, roles and gravity)."""
+        return _robot_of(self._native.robot())
+
+    def initial(self) -> "tuple[np.ndarray, np.ndarray]":
+        """The initial coordinates q₀ and reduced rates ν₀."""
+        return self._native.initial()
+
+    def __repr__(self) -> str:
+        return f"Scenario({self.name!r}, file={self.file!r})"
+
+
+def _scenario(scenario: Union[Scenario, PathLike]) -> Scenario:
+    return scenario if isinstance(scenario, Scenario) else Scenario.load(scenario)
+
+
+def _plant(plant: str) -> str:
+    if plant not in PLANTS:
+        raise ArgumentError(
+            f"plant {plant!r} is not one of mobman's plants: give one of {', '.join(PLANTS)}"
+        )
+    return plant
+
+
+class Run:
+    """A finished run: its log, signals, summary and failure, as ``mobman run`` writes them."""
+
+    def __init__(self, native: Any) -> None:
+        self._native = native
+        self._log: Optional[Table] = None
+
+    @property
+    def plant(self) -> str:
+        """The plant it ran on."""
+        return self._native.plant
+
+    @property
+    def columns(self) -> List[str]:
+        """The log's column names, in order."""
+        return self._native.columns
+
+    @property
+    def log(self) -> Table:
+        """The log: one NumPy column per signal (``t``, coordinates, rates, torques, the end
+        effector, the controller's and the plant's signals), one row per control step."""
+        if self._log is None:
+            data = self._native.log_array()
+            self._log = Table((name, np.ascontiguousarray(data[:, i])) for i, name in enumerate(self.columns))
+        return self._log
+
+    def to_pandas(self) -> Any:
+        """The log as a ``pandas.DataFrame`` (needs pandas)."""
+        return self.log.to_pandas()
+
+    @property
+    def signals(self) -> List[Dict[str, Any]]:
+        """What each column is: name, unit and kind (``signals.json``)."""
+        return json.loads(self._native.signals_json())["signals"]
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """The metrics (``summary.json``)."""
+        return json.loads(self._native.summary_json())
+
+    @property
+    def failure(self) -> Optional[Failure]:
+        """Why the run stopped early (``None``: it ran to its end)."""
+        summary = json.loads(self._native.summary_json())
+        return Failure._from(summary.get("failure"), self._native.failure_text() or "")
+
+    def summary_text(self) -> str:
+        """The short summary the command line prints."""
+        return self._native.summary_text()
+
+    def save(self, directory: PathLike, plots: bool = True) -> Path:
+        """Writes ``log.csv``, ``signals.json``, ``summary.json`` and (with ``plots``) the
+        figures into ``directory``, as ``mobman run`` does; ``mobman plot``, ``compare`` and
+        ``animate`` read it back."""
+        path = Path(directory)
+        self._native.save(os.fspath(path), plots)
+        return path
+
+    def __repr__(self) -> str:
+        failure = self.failure
+        state = f"failed: {failure.kind}" if failure else "complete"
+        return f"Run({self._native.scenario.name!r} on {self.plant}, {len(self.log['t'])} rows, {state})"
+
+
+def run(scenario: Union[Scenario, PathLike], plant: str = "rapier") -> Run:
+    """Runs ``scenario`` (a :class:`Scenario` or a path) with its own controller on ``plant``.
+
+    The run never raises for a failure of the run itself (a tip-over, a divergence): the log up
+    to it is kept and :attr:`Run.failure` says why. It raises :class:`ScenarioError` or
+    :class:`PlantError` when the run cannot start.
+    """
+    s = _scenario(scenario)
+    return Run(_native.run(s._native, _plant(plant)))
+
+
+@dataclass
+class Sensed:
+    """One sensed state of a :class:`Simulation`.
+
+    ``q`` the coordinates, ``v`` the full rates, ``nu`` the reduced rates (wheels, arm, other
+    joints), ``signals`` the plant's own signals (wheel loads, contact slip, ...),
+    ``end_effector`` its world position (``None`` without an arm).
+    """
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    nu: np.ndarray
+    signals: Dict[str, float]
+    end_effector: Optional[np.ndarray]
+
+
+class Simulation:
+    """A plant stepped from Python, for controllers written in Python.
+
+    ``sense()`` reads the state, ``step(tau)`` holds the reduced torques ``tau`` (one per
+    ``reduced_coordinates``) for one control period (the scenario's ``control_period``, that
+    many plant steps), with the checks of ``mobman run``'s loop: a state that diverges, a torque
+    past its limit or the plant leaving its model (tip-over, a wheel lifting, a joint past its
+    limit, a link in the floor) raises :class:`RunStopped`, whose ``failure`` says which.
+    """
+
+    def __init__(self, scenario: Union[Scenario, PathLike], plant: str = "rapier") -> None:
+        self.scenario = _scenario(scenario)
+        self._native = _native.Simulation(self.scenario._native, _plant(plant))
+        self._signal_names = self._native.signal_names
+
+    @property
+    def plant(self) -> str:
+        """The plant."""
+        return self._native.plant
+
+    @property
+    def t(self) -> float:
+        """Simulated time, s."""
+        return self._native.t
+
+    @property
+    def control_period(self) -> float:
+        """The time one :meth:`step` advances, s."""
+        return self._native.control_period
+
+    @property
+    def coordinates(self) -> List[str]:
+        """Names of ``q`` (and ``v``)."""
+        return self._native.coordinates
+
+    @property
+    def reduced_coordinates(self) -> List[str]:
+        """Names of ``nu`` and of the torques ``step`` takes."""
+        return self._native.reduced_coordinates
+
+    def sense(self) -> Sensed:
+        """The state now."""
+        t, q, v, nu, values, ee = self._native.sense()
+        return Sensed(t, q, v, nu, dict(zip(self._signal_names, values.tolist())), ee)
+
+    def step(self, tau: ArrayLike) -> None:
+        """Holds ``tau`` (N m or N, reduced order) for one control period."""
+        try:
+            self._native.step(tau)
+        except RunStopped as e:
+            e.failure = _failure_of(e)  # type: ignore[attr-defined]
+            raise
+
+    def step_many(self, tau: ArrayLike, n: int) -> None:
+        """``n`` control periods with ``tau`` held, looped in Rust (the baseline of the
+        per-step overhead benchmark: the same work as ``n`` calls of :meth:`step`)."""
+        try:
+            self._native.step_many(tau, int(n))
+        except RunStopped as e:
+            e.failure = _failure_of(e)  # type: ignore[attr-defined]
+            raise
+
+    def stability(self) -> Dict[str, float]:
+        """The model monitor's assessment at the start of the last step, with its torques: the
+        force-angle margin ``stability_margin`` (N m) and its angle and edge, the centre of
+        pressure, the platform's roll and pitch and each support's load (NaN before the first
+        step, and where the plant reports no ground reaction)."""
+        names, values = self._native.stability()
+        return dict(zip(names, values.tolist()))
+
+    @property
+    def failure(self) -> Optional[Failure]:
+        """Why the simulation stopped (``None`` while it runs)."""
+        text = self._native.failure_json()
+        return None if text is None else Failure._from(json.loads(text), "")
+
+    @property
+    def violations(self) -> List[Dict[str, Any]]:
+        """Model violations recorded with ``on_model_violation = "warn"``."""
+        return json.loads(self._native.violations_json())
+
+    def __repr__(self) -> str:
+        return f"Simulation({self.scenario.name!r} on {self.plant}, t = {self.t:.4f} s)"
+
+
+class Controller:
+    """The scenario's own controller (any of :data:`CONTROLLERS`, by its ``[controller] kind``)
+    driven from Python: ``controller.torques(sim)`` is what ``mobman run`` would apply at the
+    simulation's state (the task's clock kept as the command line keeps it). Pick another
+    controller or gains with :meth:`Scenario.load`'s overrides."""
+
+    def __init__(self, scenario: Union[Scenario, PathLike]) -> None:
+        self.scenario = _scenario(scenario)
+        self._native = _native.Controller(self.scenario._native)
+
+    @property
+    def kind(self) -> str:
+        """The controller's kind."""
+        return self.scenario.controller_kind
+
+    def torques(self, simulation: Simulation) -> np.ndarray:
+        """The reduced torques for ``simulation``'s current state."""
+        try:
+            return self._native.torques(simulation._native)
+        except RunStopped as e:
+            e.failure = _failure_of(e)  # type: ignore[attr-defined]
+            raise
+
+
+def compare(run_a: Run, run_b: Run) -> Dict[str, Any]:
+    """Run B against run A on the same time grid, as ``mobman compare``: end-effector, platform,
+    heading, wheel-angle and torque differences (rms and max), both tracking errors and the
+    contact slip."""
+    return json.loads(_native.compare_json(run_a._native, run_b._native))
+
+
+_TEXT_COLUMNS = ("plant", "platform", "failure_kind", "failure")
+
+
+def _table_of_csv(path: Path) -> Table:
+    with path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    columns: Dict[str, List[str]] = {}
+    for row in rows:
+        for k, v in row.items():
+            columns.setdefault(k, []).append(v)
+    table = Table()
+    for name, values in columns.items():
+        if name in _TEXT_COLUMNS:
+            table[name] = np.array([v or None for v in values], dtype=object)
+            continue
+        try:
+            table[name] = np.array([float(v) if v != "" else math.nan for v in values])
+        except ValueError:
+            table[name] = np.array(values, dtype=object)
+    return table
+
+
+def sweep(path: PathLike, threads: int = 0, out: Optional[PathLike] = None) -> Table:
+    """Runs a sweep file (every grid point, on ``threads`` threads, 0: all cores) and returns
+    its table, one row per run (``sweep.csv``'s columns: the variation, the metrics, the
+    failure). ``out`` keeps ``sweep.csv`` and the sweep's figure; without it they go to a
+    temporary folder."""
+    if out is not None:
+        csv_path = _native.sweep(os.fspath(path), os.fspath(out), int(threads))
+        return _table_of_csv(Path(csv_path))
+    with tempfile.TemporaryDirectory(prefix="mobman-sweep-") as folder:
+        csv_path = _native.sweep(os.fspath(path), folder, int(threads))
+        return _table_of_csv(Path(csv_path))

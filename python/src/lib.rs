@@ -1,0 +1,937 @@
+//! The native part of mobman's Python package: thin PyO3 wrappers of the library's own types.
+//! Every number comes from the library's code path that the command line uses (`inspect`,
+//! `check`, `pose`, `dynamics`, `run`, `compare`, `sweep`), so Python and the command line
+//! cannot disagree; reports cross as JSON text (parsed by `mobman/__init__.py`), arrays as
+//! NumPy arrays. The Python-facing API, with its documentation, is `mobman/__init__.py`.
+
+use mobman::controller::Controller;
+use mobman::description::roles::RoleTable;
+use mobman::description::Description;
+use mobman::log::{RowSink, Schema, SchemaBuilder};
+use mobman::model::{bias, crba, gravity, Data, Model};
+use mobman::nonholonomic::{
+    checked_reduced_rates, constraint_basis, reduced_dynamics, ReducedData,
+};
+use mobman::plant::{Plant, PlantKind};
+use mobman::sensing::Sensed;
+use mobman::simulation::monitor::Monitor;
+use mobman::simulation::{
+    diverged_state, task_point, torque_failure, RunConfig, RunFailure, RunOutcome, Scenario,
+    ScenarioFile,
+};
+use nalgebra::{DMatrix, DVector};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::{Path, PathBuf};
+
+pyo3::create_exception!(mobman, Error, PyException, "Every error mobman raises.");
+pyo3::create_exception!(
+    mobman,
+    RobotError,
+    Error,
+    "A URDF (or its sidecar, meshes, xacro) that cannot be loaded as a mobile manipulator."
+);
+pyo3::create_exception!(
+    mobman,
+    ScenarioError,
+    Error,
+    "A scenario file (or an override) that does not load: a typo, a value out of range."
+);
+pyo3::create_exception!(
+    mobman,
+    PlantError,
+    Error,
+    "A plant that refuses its setup or fails to step (its model's limits, a divergence)."
+);
+pyo3::create_exception!(
+    mobman,
+    ArgumentError,
+    Error,
+    "An argument of the wrong size, or not finite (a configuration, rates, torques)."
+);
+pyo3::create_exception!(
+    mobman,
+    RunStopped,
+    Error,
+    "A simulation that stopped: the torques passed a limit, the state diverged, or the model \
+     monitor found the plant outside its model (its `failure` says which, typed)."
+);
+
+fn robot_error(e: impl std::fmt::Display) -> PyErr {
+    RobotError::new_err(e.to_string())
+}
+
+fn scenario_error(e: impl std::fmt::Display) -> PyErr {
+    ScenarioError::new_err(e.to_string())
+}
+
+fn plant_error(e: impl std::fmt::Display) -> PyErr {
+    PlantError::new_err(e.to_string())
+}
+
+fn argument_error(e: impl std::fmt::Display) -> PyErr {
+    ArgumentError::new_err(e.to_string())
+}
+
+fn file_error(e: impl std::fmt::Display) -> PyErr {
+    Error::new_err(e.to_string())
+}
+
+fn json(value: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(file_error)
+}
+
+/// A stopped run as a Python exception carrying its failure (JSON, `summary.json`'s form).
+fn stopped(py: Python<'_>, failure: &RunFailure) -> PyErr {
+    let err = RunStopped::new_err(failure.to_string());
+    if let Ok(text) = serde_json::to_string(failure) {
+        let _ = err.value(py).setattr("failure_json", text);
+    }
+    err
+}
+
+fn plant_kind(name: &str) -> PyResult<PlantKind> {
+    PlantKind::ALL
+        .into_iter()
+        .find(|k| k.name() == name)
+        .ok_or_else(|| {
+            argument_error(format!(
+                "plant '{name}' is not one of mobman's plants: give \"analytic\", \"slip\" or \
+                 \"rapier\""
+            ))
+        })
+}
+
+fn vector<'py>(py: Python<'py>, v: &DVector<f64>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+fn matrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    // nalgebra is column-major; NumPy's default is row-major.
+    let t = m.transpose();
+    PyArray1::from_slice(py, t.as_slice()).reshape([m.nrows(), m.ncols()])
+}
+
+/// A vector of `names.len()` finite values named `what`, from a NumPy array or a sequence.
+fn sized(what: &str, value: &Bound<'_, PyAny>, names: &[String]) -> PyResult<DVector<f64>> {
+    let values: Vec<f64> = match value.extract::<PyReadonlyArray1<'_, f64>>() {
+        Ok(a) => a
+            .as_slice()
+            .map_or_else(|_| a.to_vec(), |s| Ok(s.to_vec()))?,
+        Err(_) => value.extract::<Vec<f64>>().map_err(|_| {
+            argument_error(format!(
+                "{what}: give {} numbers (a sequence or a 1-D float array)",
+                names.len()
+            ))
+        })?,
+    };
+    if values.len() != names.len() {
+        return Err(argument_error(format!(
+            "{what} has {} values, the model needs {}: {}",
+            values.len(),
+            names.len(),
+            names.join(", ")
+        )));
+    }
+    if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(argument_error(format!(
+            "{what}: {} = {x} is not finite",
+            names[i]
+        )));
+    }
+    Ok(DVector::from_vec(values))
+}
+
+/// Roles from a JSON object with the keys of a sidecar's `[roles]` table.
+fn role_table(roles_json: Option<&str>) -> PyResult<RoleTable> {
+    match roles_json {
+        None => Ok(RoleTable::default()),
+        Some(text) => serde_json::from_str(text).map_err(|e| {
+            robot_error(format!(
+                "roles: {e} (the keys are a sidecar's [roles]: right_wheel, left_wheel, \
+                 wheel_radius, end_effector, casters, supports, repair_inertia, package_path, \
+                 xacro_args)"
+            ))
+        }),
+    }
+}
+
+/// A robot loaded from a URDF, with its model.
+#[pyclass(module = "mobman._native", name = "Robot")]
+struct NativeRobot {
+    description: Description,
+    model: Model,
+}
+
+#[pymethods]
+impl NativeRobot {
+    #[new]
+    #[pyo3(signature = (urdf, roles_json=None, gravity=mobman::model::STANDARD_GRAVITY))]
+    fn new(urdf: PathBuf, roles_json: Option<&str>, gravity: f64) -> PyResult<Self> {
+        if !(gravity.is_finite() && gravity >= 0.0) {
+            return Err(argument_error(format!(
+                "gravity = {gravity}: give a non-negative acceleration in m/s²"
+            )));
+        }
+        let table = role_table(roles_json)?;
+        let overrides = table.overrides("Python roles");
+        let description =
+            Description::from_urdf_file_with(&urdf, &overrides).map_err(robot_error)?;
+        let model = Model::with_gravity(&description, gravity);
+        Ok(Self { description, model })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.description.robot_name.clone()
+    }
+
+    #[getter]
+    fn file(&self) -> String {
+        self.description.source.clone()
+    }
+
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        self.model.coordinate_names.clone()
+    }
+
+    #[getter]
+    fn reduced_coordinates(&self) -> Vec<String> {
+        self.model.reduced_names.clone()
+    }
+
+    #[getter]
+    fn gravity(&self) -> f64 {
+        -self.model.gravity.z
+    }
+
+    /// `K`: the platform's velocity `(v_x, v_y, ω)` in its own frame per unit wheel rates
+    /// `(φ'_right, φ'_left)`, the rolling constraints solved for this robot's wheels.
+    fn base_from_wheels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let k = &self.model.base_from_wheels;
+        let m = DMatrix::from_iterator(3, 2, k.iter().copied());
+        matrix(py, &m)
+    }
+
+    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector(py, &self.model.neutral())
+    }
+
+    fn inspect_json(&self) -> PyResult<String> {
+        json(&mobman::cli::InspectReport::of(&self.description))
+    }
+
+    fn check_json(&self) -> PyResult<String> {
+        json(&mobman::check::check(&self.description))
+    }
+
+    #[pyo3(signature = (q=None))]
+    fn pose_json(&self, q: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
+        let q = match q {
+            Some(q) => sized("q", q, &self.model.coordinate_names)?,
+            None => self.model.neutral(),
+        };
+        json(&mobman::cli::pose::PoseReport::of(&self.model, &q))
+    }
+
+    /// `M(q)`, `h(q, v)`, `g(q)`, `S(q)` and the reduced model, as `mobman dynamics` computes
+    /// them (`v` the full rates, or `nu` the reduced ones; none: at rest).
+    #[pyo3(signature = (q=None, v=None, nu=None))]
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: Option<&Bound<'py, PyAny>>,
+        v: Option<&Bound<'py, PyAny>>,
+        nu: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = &self.model;
+        let q = match q {
+            Some(q) => sized("q", q, &model.coordinate_names)?,
+            None => model.neutral(),
+        };
+        let s = constraint_basis(model, &q);
+        let (v, nu) = match (v, nu) {
+            (Some(_), Some(_)) => {
+                return Err(argument_error("give v or nu, not both"));
+            }
+            (Some(v), None) => {
+                let v = sized("v", v, &model.coordinate_names)?;
+                let nu = checked_reduced_rates(model, &q, &v).map_err(argument_error)?;
+                (v, nu)
+            }
+            (None, Some(nu)) => {
+                let nu = sized("nu", nu, &model.reduced_names)?;
+                (&s * &nu, nu)
+            }
+            (None, None) => (DVector::zeros(model.nv()), DVector::zeros(model.nu())),
+        };
+        let mut data = Data::new(model);
+        let mut reduced = ReducedData::new(model);
+        let m = crba(model, &mut data, &q).clone();
+        let h = bias(model, &mut data, &q, &v).clone();
+        let g = gravity(model, &mut data, &q).clone();
+        reduced_dynamics(model, &mut data, &mut reduced, &q, &nu);
+        let out = PyDict::new(py);
+        out.set_item("q", vector(py, &q))?;
+        out.set_item("v", vector(py, &v))?;
+        out.set_item("nu", vector(py, &nu))?;
+        out.set_item("mass_matrix", matrix(py, &m)?)?;
+        out.set_item("bias", vector(py, &h))?;
+        out.set_item("gravity", vector(py, &g))?;
+        out.set_item("constraint_basis", matrix(py, &s)?)?;
+        out.set_item("reduced_mass_matrix", matrix(py, &reduced.mass_matrix)?)?;
+        out.set_item("reduced_bias", vector(py, &reduced.bias))?;
+        Ok(out)
+    }
+}
+
+/// Applies `overrides` (a JSON object of key → value; a key is `table.key`, or a bare key found
+/// once in the file) to a scenario file's text.
+fn overridden(text: &str, file: &str, overrides: &str) -> PyResult<String> {
+    let mut table: toml::Table =
+        toml::from_str(text).map_err(|e| scenario_error(format!("{file}: {}", e.message())))?;
+    let overrides: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(overrides).map_err(scenario_error)?;
+    for (key, value) in overrides {
+        let value = toml_value(&value).ok_or_else(|| {
+            scenario_error(format!(
+                "{file}: override {key} = {value}: give a number, a string, a boolean or a list \
+                 or table of them"
+            ))
+        })?;
+        let path: Vec<String> = if key.contains('.') {
+            key.split('.').map(str::to_string).collect()
+        } else {
+            let mut found = Vec::new();
+            find_key(&table, &key, &mut Vec::new(), &mut found);
+            match found.len() {
+                1 => found.remove(0),
+                0 if SIMULATION_KEYS.contains(&key.as_str()) => {
+                    vec!["simulation".to_string(), key.clone()]
+                }
+                0 => {
+                    let mut names = Vec::new();
+                    all_keys(&table, &mut names);
+                    names.extend(SIMULATION_KEYS.iter().map(|k| k.to_string()));
+                    let hint = mobman::diagnostics::closest(&key, names.iter().map(String::as_str));
+                    return Err(scenario_error(format!(
+                        "{file}: override '{key}': no key of that name in the file{hint}; to \
+                         set a key the file leaves out, name its table, as in \
+                         overrides={{\"rapier.substeps\": 4}} or rapier__substeps=4"
+                    )));
+                }
+                _ => {
+                    let places: Vec<String> = found.iter().map(|p| p.join(".")).collect();
+                    return Err(scenario_error(format!(
+                        "{file}: override '{key}' is ambiguous: the file has {}; name one, as in \
+                         overrides={{\"{}\": …}}",
+                        places.join(" and "),
+                        places[0]
+                    )));
+                }
+            }
+        };
+        set_path(&mut table, &path, value).map_err(|e| scenario_error(format!("{file}: {e}")))?;
+    }
+    toml::to_string(&table).map_err(scenario_error)
+}
+
+/// The `[simulation]` keys an override may name bare even when the file leaves them out.
+const SIMULATION_KEYS: [&str; 6] = [
+    "duration",
+    "control_period",
+    "plant_step",
+    "log_period",
+    "torque_limit",
+    "on_model_violation",
+];
+
+fn find_key(table: &toml::Table, key: &str, at: &mut Vec<String>, found: &mut Vec<Vec<String>>) {
+    for (k, v) in table {
+        at.push(k.clone());
+        if k == key {
+            found.push(at.clone());
+        }
+        if let toml::Value::Table(t) = v {
+            find_key(t, key, at, found);
+        }
+        at.pop();
+    }
+}
+
+fn all_keys(table: &toml::Table, out: &mut Vec<String>) {
+    for (k, v) in table {
+        out.push(k.clone());
+        if let toml::Value::Table(t) = v {
+            all_keys(t, out);
+        }
+    }
+}
+
+fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
+    let (last, tables) = path.split_last().ok_or("an empty override key")?;
+    let mut current = table;
+    for name in tables {
+        let entry = current
+            .entry(name.clone())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        current = match entry {
+            toml::Value::Table(t) => t,
+            _ => {
+                return Err(format!(
+                    "override {}: '{name}' is not a table",
+                    path.join(".")
+                ))
+            }
+        };
+    }
+    current.insert(last.clone(), value);
+    Ok(())
+}
+
+fn toml_value(v: &serde_json::Value) -> Option<toml::Value> {
+    Some(match v {
+        serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
+        serde_json::Value::Number(n) => match n.as_i64() {
+            Some(i) => toml::Value::Integer(i),
+            None => toml::Value::Float(n.as_f64()?),
+        },
+        serde_json::Value::String(s) => toml::Value::String(s.clone()),
+        serde_json::Value::Array(a) => {
+            toml::Value::Array(a.iter().map(toml_value).collect::<Option<_>>()?)
+        }
+        // Python's inf and nan, tagged (JSON has neither).
+        serde_json::Value::Object(o) if o.len() == 1 && o.contains_key("$float") => {
+            let text = o.get("$float")?.as_str()?;
+            toml::Value::Float(match text {
+                "inf" => f64::INFINITY,
+                "-inf" => f64::NEG_INFINITY,
+                _ => f64::NAN,
+            })
+        }
+        serde_json::Value::Object(o) => toml::Value::Table(
+            o.iter()
+                .map(|(k, v)| Some((k.clone(), toml_value(v)?)))
+                .collect::<Option<_>>()?,
+        ),
+        serde_json::Value::Null => return None,
+    })
+}
+
+/// A loaded, checked scenario.
+#[pyclass(module = "mobman._native", name = "Scenario")]
+struct NativeScenario {
+    scenario: Scenario,
+    text: String,
+}
+
+#[pymethods]
+impl NativeScenario {
+    /// Loads `path` with `overrides_json` applied (a JSON object; see `overridden`).
+    #[staticmethod]
+    #[pyo3(signature = (path, overrides_json=None))]
+    fn load(path: PathBuf, overrides_json: Option<&str>) -> PyResult<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| scenario_error(format!("{file}: cannot read the file: {e}")))?;
+        let text = match overrides_json {
+            Some(o) if o != "{}" => overridden(&text, &file, o)?,
+            _ => text,
+        };
+        let overrides = overrides_json.is_some_and(|o| o != "{}");
+        let config = ScenarioFile::parse(&text).map_err(|message| {
+            let message = if overrides {
+                format!("{message} (in the file with the overrides applied)")
+            } else {
+                message
+            };
+            scenario_error(mobman::simulation::ScenarioError::Parse {
+                file: file.clone(),
+                message,
+            })
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let scenario = Scenario::from_config(config, &file, dir).map_err(scenario_error)?;
+        Ok(Self { scenario, text })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.scenario.config.name.clone()
+    }
+
+    #[getter]
+    fn file(&self) -> String {
+        self.scenario.file.clone()
+    }
+
+    /// The scenario's text, overrides applied.
+    #[getter]
+    fn text(&self) -> String {
+        self.text.clone()
+    }
+
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.scenario.config.simulation.duration
+    }
+
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.scenario.config.simulation.control_period
+    }
+
+    #[getter]
+    fn plant_step(&self) -> f64 {
+        self.scenario.config.simulation.plant_step
+    }
+
+    #[getter]
+    fn controller_kind(&self) -> String {
+        let text = format!("{:?}", self.scenario.config.controller);
+        let name: String = text.chars().take_while(|c| c.is_alphanumeric()).collect();
+        snake(&name)
+    }
+
+    /// The robot the plants simulate (the scenario's URDF and roles, its gravity).
+    fn robot(&self) -> NativeRobot {
+        NativeRobot {
+            description: self.scenario.description.clone(),
+            model: self.scenario.plant_model.clone(),
+        }
+    }
+
+    fn initial<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        (
+            vector(py, &self.scenario.q0),
+            vector(py, &self.scenario.nu0),
+        )
+    }
+}
+
+fn snake(camel: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in camel.chars().enumerate() {
+        if c.is_uppercase() && i > 0 {
+            out.push('_');
+        }
+        out.extend(c.to_lowercase());
+    }
+    out
+}
+
+/// A finished run: its log, schema and summary.
+#[pyclass(module = "mobman._native", name = "Run")]
+struct NativeRun {
+    outcome: RunOutcome,
+    plant: PlantKind,
+    scenario: Scenario,
+}
+
+#[pymethods]
+impl NativeRun {
+    #[getter]
+    fn plant(&self) -> String {
+        self.plant.name().to_string()
+    }
+
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.outcome.log.columns.clone()
+    }
+
+    /// The log as one (rows × columns) array.
+    fn log_array<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let log = &self.outcome.log;
+        let flat: Vec<f64> = log.rows.iter().flatten().copied().collect();
+        PyArray1::from_vec(py, flat).reshape([log.rows.len(), log.columns.len()])
+    }
+
+    fn signals_json(&self) -> PyResult<String> {
+        json(&self.outcome.schema)
+    }
+
+    fn summary_json(&self) -> PyResult<String> {
+        json(&self.outcome.summary)
+    }
+
+    /// Why the run stopped early, in words (none: it ran to its end).
+    fn failure_text(&self) -> Option<String> {
+        self.outcome.summary.failure.as_ref().map(|f| f.to_string())
+    }
+
+    fn summary_text(&self) -> String {
+        self.outcome.summary.text()
+    }
+
+    /// Writes what `mobman run` writes into `dir` (`log.csv`, `signals.json`, `summary.json`
+    /// and, with `plots`, the figures); returns the figure files.
+    #[pyo3(signature = (dir, plots=true))]
+    fn save(&self, py: Python<'_>, dir: PathBuf, plots: bool) -> PyResult<Vec<String>> {
+        py.detach(|| {
+            mobman::simulation::write_outputs(&self.outcome, &dir).map_err(file_error)?;
+            if !plots {
+                return Ok(Vec::new());
+            }
+            let record =
+                mobman::simulation::RunRecord::of(&self.outcome, &dir).map_err(file_error)?;
+            let files = mobman::plot::plot_record(&record).map_err(file_error)?;
+            Ok(files.iter().map(|f| f.display().to_string()).collect())
+        })
+    }
+
+    #[getter]
+    fn scenario(&self) -> NativeScenario {
+        NativeScenario {
+            scenario: self.scenario.clone(),
+            text: String::new(),
+        }
+    }
+}
+
+/// Runs `scenario` on `plant` (the GIL released meanwhile).
+#[pyfunction]
+fn run(py: Python<'_>, scenario: &NativeScenario, plant: &str) -> PyResult<NativeRun> {
+    let kind = plant_kind(plant)?;
+    let s = scenario.scenario.clone();
+    let outcome = py
+        .detach(|| s.run(kind, false).map_err(|e| e.to_string()))
+        .map_err(scenario_error)?;
+    Ok(NativeRun {
+        outcome,
+        plant: kind,
+        scenario: scenario.scenario.clone(),
+    })
+}
+
+/// `mobman compare` of two runs (B against A), as JSON.
+#[pyfunction]
+fn compare_json(a: &NativeRun, b: &NativeRun) -> PyResult<String> {
+    let label_a = format!("{} ({})", a.scenario.config.name, a.plant);
+    let label_b = format!("{} ({})", b.scenario.config.name, b.plant);
+    let comparison = mobman::compare::compare_runs(
+        mobman::compare::Run {
+            log: &a.outcome.log,
+            schema: &a.outcome.schema,
+            label: &label_a,
+            plant: Some(a.plant),
+        },
+        mobman::compare::Run {
+            log: &b.outcome.log,
+            schema: &b.outcome.schema,
+            label: &label_b,
+            plant: Some(b.plant),
+        },
+    )
+    .map_err(file_error)?;
+    json(&comparison)
+}
+
+/// Runs a sweep file into `out` on `threads` threads (0: all cores); returns `sweep.csv`'s
+/// path.
+#[pyfunction]
+fn sweep(py: Python<'_>, path: PathBuf, out: PathBuf, threads: usize) -> PyResult<String> {
+    let loaded = mobman::sweep::Sweep::load(&path).map_err(scenario_error)?;
+    py.detach(|| {
+        mobman::sweep::run_sweep(&loaded, &out, threads, false).map_err(|e| e.to_string())
+    })
+    .map_err(file_error)?;
+    Ok(out.join("sweep.csv").display().to_string())
+}
+
+/// A plant stepped from Python: sense, set torques, step one control period; the same checks
+/// as `mobman run`'s loop (divergence, torque limits, the model monitor).
+#[pyclass(module = "mobman._native", name = "Simulation", unsendable)]
+struct NativeSimulation {
+    plant: Box<dyn Plant>,
+    kind: PlantKind,
+    config: RunConfig,
+    monitor: Monitor,
+    sensed: Sensed,
+    tau: DVector<f64>,
+    signals: Schema,
+    row: RowSink,
+    stability_signals: Schema,
+    stability_row: RowSink,
+    coordinate_names: Vec<String>,
+    reduced_names: Vec<String>,
+    failure: Option<RunFailure>,
+}
+
+impl NativeSimulation {
+    fn refresh(&mut self) {
+        self.plant.sense_into(&mut self.sensed);
+    }
+
+    /// One control period with `tau` held (already checked), as `mobman run` steps.
+    fn advance(&mut self) -> Result<(), RunFailure> {
+        if let Some(f) = &self.failure {
+            return Err(f.clone());
+        }
+        self.refresh();
+        let t = self.sensed.time;
+        if let Some(diverged) = diverged_state(&self.config, &self.coordinate_names, &self.sensed) {
+            return Err(diverged);
+        }
+        if let Some(stop) = torque_failure(
+            &self.config,
+            &self.reduced_names,
+            &self.coordinate_names,
+            &self.sensed.q,
+            &self.tau,
+            t,
+        ) {
+            return Err(stop);
+        }
+        self.plant
+            .set_torques(self.tau.as_slice())
+            .map_err(|error| RunFailure::Plant { t, error })?;
+        self.monitor.observe(self.plant.as_mut());
+        if let Some(violation) = self.monitor.check(&self.sensed) {
+            return Err(violation);
+        }
+        for _ in 0..self.config.substeps {
+            self.plant
+                .step()
+                .map_err(|error| RunFailure::Plant { t, error })?;
+        }
+        Ok(())
+    }
+
+    fn stop(&mut self, py: Python<'_>, failure: RunFailure) -> PyErr {
+        let err = stopped(py, &failure);
+        self.failure = Some(failure);
+        err
+    }
+}
+
+#[pymethods]
+impl NativeSimulation {
+    #[new]
+    fn new(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
+        let kind = plant_kind(plant)?;
+        let s = &scenario.scenario;
+        let mut plant = s.plant(kind).map_err(plant_error)?;
+        let config = s.run_config(kind, false);
+        let mut monitor = Monitor::new(plant.as_ref(), config.monitor.clone());
+        let mut builder = SchemaBuilder::new();
+        plant.declare_signals(&mut builder);
+        let signals = builder.finish();
+        let row = RowSink::for_schema(&signals);
+        // The monitor assesses only once its signals are declared (as `run` declares them).
+        let mut builder = SchemaBuilder::new();
+        monitor.declare(&mut builder, plant.as_ref());
+        let stability_signals = builder.finish();
+        let stability_row = RowSink::for_schema(&stability_signals);
+        let sensed = Sensed::zeros(plant.model());
+        let tau = DVector::zeros(plant.model().nu());
+        let coordinate_names = plant.coordinate_names().to_vec();
+        let reduced_names = plant.reduced_names().to_vec();
+        let mut sim = Self {
+            plant,
+            kind,
+            config,
+            monitor,
+            sensed,
+            tau,
+            signals,
+            row,
+            stability_signals,
+            stability_row,
+            coordinate_names,
+            reduced_names,
+            failure: None,
+        };
+        sim.refresh();
+        Ok(sim)
+    }
+
+    #[getter]
+    fn plant(&self) -> String {
+        self.kind.name().to_string()
+    }
+
+    #[getter]
+    fn t(&self) -> f64 {
+        self.plant.time()
+    }
+
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.plant.step_size() * self.config.substeps as f64
+    }
+
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        self.coordinate_names.clone()
+    }
+
+    #[getter]
+    fn reduced_coordinates(&self) -> Vec<String> {
+        self.reduced_names.clone()
+    }
+
+    #[getter]
+    fn signal_names(&self) -> Vec<String> {
+        self.signals.names()
+    }
+
+    /// The model monitor's assessment at the start of the last step, with its torques:
+    /// `(names, values)` (the force-angle margin, its edge, the centre of pressure, the
+    /// platform's roll and pitch, each support's load; NaN before the first step).
+    fn stability<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
+        self.stability_row.start_row();
+        self.monitor.write(&mut self.stability_row);
+        (
+            self.stability_signals.names(),
+            PyArray1::from_slice(py, self.stability_row.values()),
+        )
+    }
+
+    /// The failure that stopped the simulation (JSON), if one did.
+    fn failure_json(&self) -> PyResult<Option<String>> {
+        self.failure.as_ref().map(json).transpose()
+    }
+
+    /// Model violations recorded in `on_model_violation = "warn"` mode (JSON list).
+    fn violations_json(&self) -> PyResult<String> {
+        json(&self.monitor.violations)
+    }
+
+    /// `(t, q, v, nu, signals, end_effector)` now: coordinates, full rates, reduced rates, the
+    /// plant's own signals (loads, slip, … in `signal_names` order) and the end effector.
+    #[allow(clippy::type_complexity)]
+    fn sense<'py>(
+        &mut self,
+        py: Python<'py>,
+    ) -> (
+        f64,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Option<Bound<'py, PyArray1<f64>>>,
+    ) {
+        self.refresh();
+        let ee = self.plant.end_effector_position();
+        self.row.start_row();
+        self.plant.write_signals(&mut self.row);
+        (
+            self.sensed.time,
+            vector(py, &self.sensed.q),
+            vector(py, &self.sensed.v),
+            vector(py, &self.sensed.nu),
+            PyArray1::from_slice(py, self.row.values()),
+            ee.map(|p| PyArray1::from_slice(py, p.as_slice())),
+        )
+    }
+
+    /// Holds the reduced torques `tau` for one control period.
+    fn step(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>) -> PyResult<()> {
+        // The hot path: a contiguous float array is read in place.
+        let ok = match tau.extract::<PyReadonlyArray1<'_, f64>>() {
+            Ok(a) => match a.as_slice() {
+                Ok(s) if s.len() == self.tau.len() && s.iter().all(|x| x.is_finite()) => {
+                    self.tau.as_mut_slice().copy_from_slice(s);
+                    true
+                }
+                _ => false,
+            },
+            Err(_) => false,
+        };
+        if !ok {
+            self.tau = sized("tau", tau, &self.reduced_names)?;
+        }
+        self.advance().map_err(|f| self.stop(py, f))
+    }
+
+    /// `n` control periods with `tau` held, all in Rust: the baseline of the overhead
+    /// benchmark (the same work as `n` calls of `step`).
+    fn step_many(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>, n: usize) -> PyResult<()> {
+        self.tau = sized("tau", tau, &self.reduced_names)?;
+        for _ in 0..n {
+            if let Err(f) = self.advance() {
+                return Err(self.stop(py, f));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The scenario's controller (any shipped one, by its `kind`), fed from a simulation.
+#[pyclass(module = "mobman._native", name = "Controller", unsendable)]
+struct NativeController {
+    controller: Box<dyn Controller>,
+    trajectory: mobman::trajectory::Trajectory,
+    period: f64,
+    sensed: Option<Sensed>,
+    tau: DVector<f64>,
+}
+
+#[pymethods]
+impl NativeController {
+    #[new]
+    fn new(scenario: &NativeScenario) -> PyResult<Self> {
+        let s = &scenario.scenario;
+        let controller = s.controller().map_err(scenario_error)?;
+        let nu = s.controller_model.nu();
+        Ok(Self {
+            controller,
+            trajectory: s.config.trajectory.clone(),
+            period: s.config.simulation.control_period,
+            sensed: None,
+            tau: DVector::zeros(nu),
+        })
+    }
+
+    /// The reduced torques for the simulation's current state (the task's clock as the
+    /// command line's loop keeps it).
+    fn torques<'py>(
+        &mut self,
+        py: Python<'py>,
+        simulation: &mut NativeSimulation,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        simulation.refresh();
+        let sensed = self.sensed.get_or_insert_with(|| simulation.sensed.clone());
+        sensed.clone_from(&simulation.sensed);
+        let desired = task_point(&self.trajectory, sensed.time, self.controller.task_clock());
+        self.controller
+            .control_into(sensed, &desired, self.period, &mut self.tau)
+            .map_err(|e| stopped(py, &RunFailure::from_control(sensed.time, e)))?;
+        Ok(vector(py, &self.tau))
+    }
+}
+
+/// The names of the controllers a scenario's `[controller] kind` can give.
+#[pyfunction]
+fn controller_kinds() -> Vec<&'static str> {
+    vec!["io_linearization", "task_space", "twist", "interaction"]
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("Error", py.get_type::<Error>())?;
+    m.add("RobotError", py.get_type::<RobotError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
+    m.add("PlantError", py.get_type::<PlantError>())?;
+    m.add("ArgumentError", py.get_type::<ArgumentError>())?;
+    m.add("RunStopped", py.get_type::<RunStopped>())?;
+    m.add_class::<NativeRobot>()?;
+    m.add_class::<NativeScenario>()?;
+    m.add_class::<NativeRun>()?;
+    m.add_class::<NativeSimulation>()?;
+    m.add_class::<NativeController>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_json, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(controller_kinds, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
