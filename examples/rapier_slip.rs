@@ -107,6 +107,17 @@ fn run() -> Result<bool, String> {
         "\n{frames} frames of the slippery runs in {}",
         gif.display()
     );
+    // The same runs in 3D, one page that opens offline in a browser.
+    let page = args.out.join("slippery.html");
+    let started = std::time::Instant::now();
+    let view = mobman::plot::view::view_runs(&slippery_dirs, &page).map_err(|e| e.to_string())?;
+    println!(
+        "{} frames of the slippery runs in 3D in {} ({:.1} MB, written in {:.2} s)",
+        view.frames,
+        page.display(),
+        view.bytes as f64 / 1e6,
+        started.elapsed().as_secs_f64()
+    );
 
     // The two slip plants over a range of floors, without figures.
     let sweep = args.out.join("mu_sweep");

@@ -146,6 +146,9 @@ pub enum Command {
         /// Also write animation.gif (all plants overlaid for several).
         #[arg(long)]
         animate: bool,
+        /// Also write view.html, the run in 3D (all plants for several).
+        #[arg(long)]
+        view: bool,
         /// Roles named on the command line (they win over the scenario's [robot.roles]).
         #[command(flatten)]
         roles: RoleArgs,
@@ -198,6 +201,15 @@ pub enum Command {
         /// Frames per simulated second.
         #[arg(long, default_value_t = 25.0)]
         fps: f64,
+    },
+    /// Write the run in 3D (or the plants of a multi-plant run, in one scene): one
+    /// self-contained HTML file that opens offline in any browser.
+    View {
+        /// The run folder (or a folder of plant runs, as `run --plant a,b` writes).
+        dir: PathBuf,
+        /// The page (default: view.html in the folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Redraw the figures of a run folder from its log.csv and summary.json.
     Plot {
@@ -399,6 +411,24 @@ impl RoleArgs {
             xacro_args: self.xacro_arg.clone(),
         }
     }
+}
+
+/// The line that says what `view` wrote.
+pub(super) fn view_line(
+    stats: &crate::plot::view::ViewStats,
+    out: &std::path::Path,
+    secs: f64,
+) -> String {
+    format!(
+        "wrote {} ({} run{}, {} frames at {:.0} per second, {:.1} MB, in {:.2} s); open it in a browser",
+        out.display(),
+        stats.runs,
+        if stats.runs == 1 { "" } else { "s" },
+        stats.frames,
+        stats.fps,
+        stats.bytes as f64 / 1e6,
+        secs
+    )
 }
 
 /// An error of the command line, already worded for the user.
@@ -639,6 +669,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             force,
             no_plots,
             animate,
+            view,
             roles,
         } => {
             let scenario = Scenario::load_with(file, &roles.overrides())?;
@@ -649,6 +680,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let claim = folder::Claim::new(out, owner, *force, false)?;
             let result = run::run_scenario(&scenario, plant, out, !*no_plots);
             let result = run::animated(result, out, *animate);
+            let result = run::viewed(result, out, *view);
             claim.record()?;
             result
         }
@@ -702,6 +734,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let out = out.clone().unwrap_or_else(|| dir.join("animation.gif"));
             let frames = crate::plot::animate(dir, &out, *fps)?;
             Ok(format!("wrote {frames} frames into {}", out.display()))
+        }
+        Command::View { dir, out } => {
+            let out = out.clone().unwrap_or_else(|| dir.join("view.html"));
+            let started = std::time::Instant::now();
+            let stats = crate::plot::view::view(dir, &out)?;
+            Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
         }
         Command::Plot { dir } => {
             // A run folder, or a multi-plant run's folder of them.

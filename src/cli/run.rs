@@ -159,3 +159,38 @@ pub(super) fn animated(
         Err(e) => Err(e),
     }
 }
+
+/// `result` with `view.html` added into `out` when `view` is asked and the run wrote its outputs
+/// (also when it stopped early: the page shows where).
+pub(super) fn viewed(
+    result: Result<String, CliError>,
+    out: &std::path::Path,
+    view: bool,
+) -> Result<String, CliError> {
+    let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
+    if !(view && wrote_outputs) {
+        return result;
+    }
+    let page = out.join("view.html");
+    let started = std::time::Instant::now();
+    let stats = crate::plot::view::view(out, &page)?;
+    let line = format!(
+        "  {}\n",
+        super::view_line(&stats, &page, started.elapsed().as_secs_f64())
+    );
+    match result {
+        Ok(text) => Ok(text + &line),
+        Err(CliError::RunFailed {
+            summary,
+            reason,
+            interrupted,
+            dir,
+        }) => Err(CliError::RunFailed {
+            summary: summary + &line,
+            reason,
+            interrupted,
+            dir,
+        }),
+        Err(e) => Err(e),
+    }
+}

@@ -14,7 +14,7 @@
 //! wheel radius or a Rapier collider.
 
 use nalgebra::Vector3;
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// How deep below a search folder a `package.xml` is looked for.
@@ -142,11 +142,26 @@ pub fn resolve(
 /// The mesh formats read: STL (binary and ASCII), COLLADA and Wavefront OBJ, by extension.
 pub const MESH_FORMATS: [&str; 3] = ["stl", "dae", "obj"];
 
+/// A triangle mesh: distinct vertices and triangles indexing them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriangleMesh {
+    /// Distinct vertices, in the file's units (see [`read_mesh`]).
+    pub vertices: Vec<Vector3<f64>>,
+    /// Triangles, counter-clockwise as the file has them, as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
 /// The distinct vertices of a mesh file (STL, COLLADA `.dae` or OBJ, read by the `mesh-loader`
 /// crate), in metres where the format says its unit (COLLADA's `<unit meter>` and its nodes'
 /// transforms are applied; STL and OBJ carry no unit: the file's numbers, as URDF tools take
 /// them). COLLADA's `up_axis` is not applied (URDF meshes are conventionally Z-up).
 pub fn read_mesh(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+    read_triangles(path).map(|m| m.vertices)
+}
+
+/// [`read_mesh`] with the triangles: vertices welded where their coordinates are equal bit for
+/// bit (STL repeats each vertex in every triangle that has it), triangles as indices.
+pub fn read_triangles(path: &Path) -> Result<TriangleMesh, String> {
     let known = path
         .extension()
         .and_then(|e| e.to_str())
@@ -162,32 +177,42 @@ pub fn read_mesh(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
         .merge_meshes(true)
         .load(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let vertices: Vec<Vector3<f64>> = scene
-        .meshes
-        .iter()
-        .flat_map(|m| m.vertices.iter())
-        .map(|v| Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2])))
-        .collect();
-    if vertices.is_empty() {
-        return Err(format!("{} has no triangles", path.display()));
-    }
-    if let Some(bad) = vertices.iter().find(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(format!(
-            "{} has a vertex that is not finite ({}, {}, {})",
-            path.display(),
-            bad.x,
-            bad.y,
-            bad.z
-        ));
-    }
-    let mut seen = HashSet::new();
-    let mut distinct = Vec::new();
-    for p in vertices {
-        if seen.insert([p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]) {
-            distinct.push(p);
+    let mut index: HashMap<[u64; 3], u32> = HashMap::new();
+    let mut mesh = TriangleMesh::default();
+    for m in &scene.meshes {
+        let mut local = Vec::with_capacity(m.vertices.len());
+        for v in &m.vertices {
+            let p = Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]));
+            if !p.iter().all(|c| c.is_finite()) {
+                return Err(format!(
+                    "{} has a vertex that is not finite ({}, {}, {})",
+                    path.display(),
+                    p.x,
+                    p.y,
+                    p.z
+                ));
+            }
+            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+            let next = mesh.vertices.len() as u32;
+            let k = *index.entry(key).or_insert_with(|| {
+                mesh.vertices.push(p);
+                next
+            });
+            local.push(k);
+        }
+        for f in &m.faces {
+            let corner = |i: u32| local.get(i as usize).copied();
+            if let (Some(a), Some(b), Some(c)) = (corner(f[0]), corner(f[1]), corner(f[2])) {
+                if a != b && b != c && a != c {
+                    mesh.triangles.push([a, b, c]);
+                }
+            }
         }
     }
-    Ok(distinct)
+    if mesh.vertices.is_empty() {
+        return Err(format!("{} has no triangles", path.display()));
+    }
+    Ok(mesh)
 }
 
 /// Writes a binary STL of `triangles` (for tests and the mesh generator).

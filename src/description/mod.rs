@@ -70,6 +70,8 @@ pub enum Shape {
         /// Its distinct vertices in the collision frame, scaled (read from STL files), or why
         /// there are none (unresolved path, unsupported format, not loaded from a string).
         points: Result<Arc<Vec<Vector3<f64>>>, String>,
+        /// Its triangles, as indices into `points` (empty when the mesh was not read).
+        triangles: Arc<Vec<[u32; 3]>>,
     },
 }
 
@@ -131,6 +133,17 @@ impl Shape {
     }
 }
 
+/// A visual element: a shape at a pose in the link frame, with its material's colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Visual {
+    /// Pose of the shape frame in the link frame.
+    pub origin: Placement,
+    /// The shape (a mesh's triangles are read as a collision mesh's are).
+    pub shape: Shape,
+    /// The material's colour, RGBA in 0–1, if the URDF gives one (inline or by name).
+    pub rgba: Option<[f64; 4]>,
+}
+
 /// A collision element: a shape at a pose in the link frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Collision {
@@ -149,6 +162,8 @@ pub struct Link {
     pub inertia: RigidInertia,
     /// Collision elements.
     pub collisions: Vec<Collision>,
+    /// Visual elements (what the 3D view draws; the plants use the collisions only).
+    pub visuals: Vec<Visual>,
 }
 
 /// The type of a joint, with its axis (unit, in the joint frame) where it has one.
@@ -274,28 +289,53 @@ fn repair_requested(overrides: &RoleOverrides) -> bool {
 fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh::PackagePaths) {
     // Links whose meshes were not used, per reason (a missing package is one note, not one per link).
     let mut unused: Vec<(String, Vec<String>)> = Vec::new();
+    // Links whose visual meshes were not read (drawn from their collisions instead).
+    let mut undrawn: Vec<(String, Vec<String>)> = Vec::new();
     for link in &mut tree.links {
-        for c in &mut link.collisions {
+        let name = link.name.clone();
+        let shapes = link
+            .collisions
+            .iter_mut()
+            .map(|c| (&mut c.shape, false))
+            .chain(link.visuals.iter_mut().map(|v| (&mut v.shape, true)));
+        for (shape, visual) in shapes {
             let Shape::Mesh {
                 filename,
                 scale,
                 points,
-            } = &mut c.shape
+                triangles,
+            } = shape
             else {
                 continue;
             };
-            let loaded =
-                mesh::resolve(filename, folder, packages).and_then(|path| mesh::read_mesh(&path));
-            *points = loaded.map(|p| Arc::new(p.iter().map(|v| v.component_mul(scale)).collect()));
-            if let Err(why) = points {
-                let why = why.replace(filename.as_str(), "the file");
-                let entry = format!("{} ({filename})", link.name);
-                match unused.iter_mut().find(|(w, _)| *w == why) {
-                    Some((_, links)) => links.push(entry),
-                    None => unused.push((why, vec![entry])),
+            let loaded = mesh::resolve(filename, folder, packages)
+                .and_then(|path| mesh::read_triangles(&path));
+            match loaded {
+                Ok(m) => {
+                    *points = Ok(Arc::new(
+                        m.vertices.iter().map(|v| v.component_mul(scale)).collect(),
+                    ));
+                    *triangles = Arc::new(m.triangles);
+                }
+                Err(original) => {
+                    let why = original.replace(filename.as_str(), "the file");
+                    let entry = format!("{name} ({filename})");
+                    let list = if visual { &mut undrawn } else { &mut unused };
+                    match list.iter_mut().find(|(w, _)| *w == why) {
+                        Some((_, links)) => links.push(entry),
+                        None => list.push((why, vec![entry])),
+                    }
+                    *points = Err(original);
                 }
             }
         }
+    }
+    for (why, links) in undrawn {
+        tree.notes.push(format!(
+            "visual meshes not drawn (the 3D view draws those links' collisions) of links {}: \
+             {why}",
+            links.join(", ")
+        ));
     }
     for (why, links) in unused {
         tree.notes.push(format!(

@@ -1,6 +1,8 @@
 //! URDF text → checked kinematic tree (urdf-rs does the XML; this module checks what it found).
 
-use super::{Collision, Description, DescriptionError, Joint, JointKind, Link, Mimic, Shape};
+use super::{
+    Collision, Description, DescriptionError, Joint, JointKind, Link, Mimic, Shape, Visual,
+};
 use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Matrix3, SymmetricEigen, Unit, Vector3};
 use std::collections::HashMap;
@@ -57,6 +59,7 @@ fn shape(geometry: &urdf_rs::Geometry) -> Shape {
             filename: filename.clone(),
             scale: scale.map_or(Vector3::new(1.0, 1.0, 1.0), |s| Vector3::from(s.0)),
             points: Err("not loaded".to_string()),
+            triangles: Default::default(),
         },
     }
 }
@@ -185,10 +188,34 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
                 shape: shape(&c.geometry),
             });
         }
+        let mut visuals = Vec::new();
+        for v in &l.visual {
+            let origin = placement(file, || format!("link '{}' <visual>", l.name), &v.origin)?;
+            let named = |m: &urdf_rs::Material| {
+                m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                    robot
+                        .materials
+                        .iter()
+                        .find(|r| r.name == m.name)
+                        .and_then(|r| r.color.as_ref().map(|c| c.rgba.0))
+                })
+            };
+            let rgba = v
+                .material
+                .as_ref()
+                .and_then(named)
+                .filter(|c| c.iter().all(|x| x.is_finite()));
+            visuals.push(Visual {
+                origin,
+                shape: shape(&v.geometry),
+                rgba: rgba.map(|c| c.map(|x| x.clamp(0.0, 1.0))),
+            });
+        }
         links.push(Link {
             name: l.name.clone(),
             inertia,
             collisions,
+            visuals,
         });
     }
 

@@ -194,6 +194,9 @@ pub enum SignalKind {
         /// Roll (true) or pitch.
         roll: bool,
     },
+    /// The height of the platform's root frame above the ground, m (the contact plant, whose
+    /// platform is free in space; the planar plants keep it at the URDF's base height).
+    BaseHeight,
     /// A support's normal load from the ground, N.
     SupportLoad {
         /// The support (a wheel joint, a caster link, `<link>.<k>`).

@@ -37,7 +37,7 @@ use super::{
     PlantSetup, Sensed, Supports,
 };
 use crate::description::{Description, Shape};
-use crate::log::{named_values, RowSink, SchemaBuilder};
+use crate::log::{named_values, RowSink, SchemaBuilder, SignalKind};
 use crate::model::{
     forward_kinematics, kinematics, Data, JointModel, Model, FIRST_JOINT, FRICTION_VELOCITY,
     PLATFORM_BODY,
@@ -247,6 +247,8 @@ pub struct Rapier {
     /// Each wheel's contact after the last step, and the handles of its signals once declared.
     contacts: [ContactReading; 2],
     contact_signals: Vec<ContactSignals>,
+    /// The logged height of the platform's root frame (`base_z`).
+    height_signal: Option<crate::log::SignalId>,
     /// The state after the last step (for the finite check and the wheel signals), and the
     /// coordinates at its start: the configuration at which Rapier built that step's contacts.
     state_q: DVector<f64>,
@@ -438,6 +440,7 @@ impl Rapier {
             joint_friction: settings.joint_friction,
             contacts: [ContactReading::default(); 2],
             contact_signals: Vec::new(),
+            height_signal: None,
             state_q: DVector::zeros(model.nv()),
             state_v: DVector::zeros(model.nv()),
             step_start_q: DVector::zeros(model.nv()),
@@ -1254,10 +1257,15 @@ impl Plant for Rapier {
             .iter()
             .map(|w| ContactSignals::declare(schema, &w.name))
             .collect();
+        self.height_signal = Some(schema.declare("base_z", "m", SignalKind::BaseHeight));
     }
     fn write_signals(&mut self, row: &mut RowSink) {
         for (handles, contact) in self.contact_signals.iter().zip(&self.contacts) {
             handles.write(row, contact);
+        }
+        if let Some(id) = self.height_signal {
+            let z = self.root_pose().map_or(f64::NAN, |p| p.translation.z);
+            row.write(id, z);
         }
     }
 }

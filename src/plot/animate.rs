@@ -10,7 +10,7 @@ use super::{register_font, COLORS};
 use crate::description::Shape;
 use crate::log::FileError;
 use crate::log::{Log, SignalKind, SlipDirection};
-use crate::model::{forward_kinematics, Data, Model};
+use crate::model::{Data, Model};
 use crate::simulation::RunRecord;
 use crate::spatial::Placement;
 use nalgebra::{DVector, Vector3};
@@ -26,7 +26,8 @@ struct Track {
     model: Model,
     /// Each collision shape: the body frame it is fixed to and its pose in that body's frame.
     shapes: Vec<(usize, Placement, Shape)>,
-    coordinates: Vec<usize>,
+    /// The robot's pose at each row (the platform's full pose where the plant logs it).
+    poses: super::poses::RunPoses,
     time: usize,
     ee: Option<[usize; 3]>,
     desired: Option<[usize; 3]>,
@@ -36,7 +37,6 @@ struct Track {
     /// polygon), and the columns of the centre of pressure and of the platform's roll and pitch.
     polygon: Vec<nalgebra::Vector2<f64>>,
     pressure: Option<[usize; 2]>,
-    tilt: Option<[usize; 2]>,
     /// The first model violation: its time and kind.
     event: Option<(f64, String)>,
 }
@@ -68,11 +68,12 @@ impl Track {
                 what: format!("the log has no column '{name}'"),
             })
         };
-        let coordinates = model
-            .coordinate_names
-            .iter()
-            .map(|n| column(n))
-            .collect::<Result<Vec<_>, _>>()?;
+        let poses = super::poses::RunPoses::new(&model, log, schema).map_err(|what| {
+            PlotError::Unusable {
+                dir: dir.display().to_string(),
+                what,
+            }
+        })?;
         let axes = |kind: fn(crate::log::Axis) -> SignalKind| {
             let idx: Vec<usize> = crate::log::Axis::ALL
                 .iter()
@@ -125,10 +126,6 @@ impl Track {
                     axis: crate::log::Axis::Y,
                 },
             ),
-            tilt: pair(
-                SignalKind::BaseTilt { roll: true },
-                SignalKind::BaseTilt { roll: false },
-            ),
             event,
             label: record.plant_label().to_string(),
             plant: record.plant(),
@@ -136,7 +133,7 @@ impl Track {
             ee: axes(|axis| SignalKind::EndEffector { axis }),
             desired: axes(|axis| SignalKind::EndEffectorDesired { axis }),
             slips,
-            coordinates,
+            poses,
             shapes,
             model,
             log: record.log.clone(),
@@ -144,10 +141,7 @@ impl Track {
     }
 
     fn q(&self, row: usize) -> DVector<f64> {
-        DVector::from_iterator(
-            self.coordinates.len(),
-            self.coordinates.iter().map(|&c| self.log.rows[row][c]),
-        )
+        self.poses.q(&self.log, row)
     }
 
     /// The row at or before time `t`.
@@ -260,7 +254,7 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
         let n = t.log.rows.len();
         let sampled = (0..n).step_by((n / 200).max(1)).chain(n.checked_sub(1));
         for row in sampled {
-            forward_kinematics(&t.model, d, &t.q(row));
+            t.poses.at(&t.model, d, &t.log, row);
             for (body, pose, shape) in &t.shapes {
                 for p in outline_points(shape, &d.world[*body].compose(pose)) {
                     lo = lo.inf(&p);
@@ -471,22 +465,9 @@ fn draw_frame(
             for (k, (track, d)) in tracks.iter().zip(data.iter_mut()).enumerate() {
                 let colour = COLORS[track_colours[k] % COLORS.len()];
                 let row = track.row_at(t);
+                // The platform's full pose where the plant logs it (`poses`).
                 let q = track.q(row);
-                forward_kinematics(&track.model, d, &q);
-                // The platform's roll and pitch (Rapier), about its root frame's origin.
-                if let Some([roll, pitch]) = track.tilt {
-                    let (roll, pitch) = (track.log.rows[row][roll], track.log.rows[row][pitch]);
-                    if roll.is_finite() && pitch.is_finite() && (roll != 0.0 || pitch != 0.0) {
-                        let root = d.world[crate::model::PLATFORM_BODY];
-                        let tilt = nalgebra::Rotation3::from_euler_angles(roll, pitch, 0.0);
-                        let turn = root.rotation * tilt.matrix() * root.rotation.transpose();
-                        let o = root.translation;
-                        let about_root = Placement::new(turn, o - turn * o);
-                        for pose in d.world.iter_mut() {
-                            *pose = about_root.compose(pose);
-                        }
-                    }
-                }
+                track.poses.at(&track.model, d, &track.log, row);
                 if view == 0 {
                     area.draw(&Text::new(
                         track.label.clone(),
@@ -496,20 +477,10 @@ fn draw_frame(
                     .map_err(err)?;
                 }
                 // The arm as a stick figure: joint origins to the end effector.
-                let mut stick: Vec<(f64, f64)> = track
-                    .model
-                    .arm
+                let stick: Vec<(f64, f64)> = super::poses::stick_points(&track.model, &d.world)
                     .iter()
-                    .map(|&c| {
-                        let p = d.world[c].translation;
-                        (p[ax], p[ay])
-                    })
+                    .map(|p| (p[ax], p[ay]))
                     .collect();
-                if let Some(f) = track.model.end_effector {
-                    let frame = &track.model.frames[f];
-                    let p = d.world[frame.body].compose(&frame.placement).translation;
-                    stick.push((p[ax], p[ay]));
-                }
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         stick.clone(),
@@ -658,6 +629,7 @@ mod tests {
             filename: "square.stl".into(),
             scale: Vector3::repeat(1.0),
             points: Ok(Arc::new(square)),
+            triangles: Default::default(),
         };
         let pose = Placement::from_translation(Vector3::new(2.0, 0.0, 0.0));
         let points = outline_points(&mesh, &pose);
@@ -668,6 +640,7 @@ mod tests {
             filename: "missing.dae".into(),
             scale: Vector3::repeat(1.0),
             points: Err("not read".into()),
+            triangles: Default::default(),
         };
         assert_eq!(outline_points(&unread, &pose).len(), 4, "a cross");
     }

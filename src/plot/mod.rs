@@ -6,6 +6,8 @@
 //! values and true parameter values are dashed, under the solid actual curves.
 
 mod animate;
+pub mod poses;
+pub mod view;
 
 pub use animate::{animate, animate_runs, run_dirs};
 

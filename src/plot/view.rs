@@ -1,0 +1,528 @@
+//! `mobman view`: a run in 3D, one self-contained HTML file that opens offline in any browser.
+//!
+//! The page embeds three.js (the npm package `three`, MIT, vendored in `assets/three/` with its
+//! version and checksums; `scripts/vendor_three.sh` refreshes it), the robot's visual geometry
+//! (primitives, and meshes as triangles; the collision geometry as a toggle) and, per plant, the
+//! pose of every body at every frame from [`super::poses`], the function the GIF draws with too:
+//! the platform's full pose (roll, pitch and height where the plant logs them). It also draws the
+//! floor's grid, the support polygon, the desired (dashed) and actual end-effector paths, the
+//! contact slip as arrows, and each plant in its fixed colour (several plants ghosted over each
+//! other, or side by side), with a timeline, play/pause, speed, a time readout, camera orbit and
+//! follow.
+//!
+//! **Size**: frames are resampled to at most [`MAX_FPS`] per simulated second (the row at or
+//! before each frame's time), poses stored as `f32` (position and unit quaternion, 28 bytes a
+//! body a frame) in base64, a mesh shared by several plants stored once, and a mesh above
+//! [`MESH_VERTEX_BUDGET`] vertices decimated by vertex clustering (Rossignac and Borrel, 1993:
+//! the vertices of each cell of a grid merged into their mean, collapsed triangles dropped).
+
+use super::poses::RunPoses;
+use super::{run_dirs, PlotError, COLORS};
+use crate::description::{Description, Shape};
+use crate::log::{Axis, FileError, SignalKind, SlipDirection};
+use crate::model::{Data, Model};
+use crate::simulation::RunRecord;
+use crate::spatial::Placement;
+use base64::Engine;
+use nalgebra::{UnitQuaternion, Vector3};
+use serde_json::{json, Value};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Most frames per simulated second.
+pub const MAX_FPS: f64 = 60.0;
+/// Most vertices of one mesh in the page; a mesh with more is decimated.
+pub const MESH_VERTEX_BUDGET: usize = 20_000;
+/// The longest slip arrow as a fraction of the scene's horizontal extent.
+const SLIP_ARROW_FRACTION: f64 = 0.15;
+
+const THREE_MODULE: &str = include_str!("../../assets/three/three.module.js");
+const THREE_CORE: &str = include_str!("../../assets/three/three.core.js");
+const THREE_VERSION: &str = include_str!("../../assets/three/VERSION");
+const PAGE: &str = include_str!("view.html");
+const SCRIPT: &str = include_str!("view.js");
+
+/// What writing a page produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewStats {
+    /// Frames in the page.
+    pub frames: usize,
+    /// Frames per simulated second.
+    pub fps: f64,
+    /// Runs (plants) drawn.
+    pub runs: usize,
+    /// Size of the file, bytes.
+    pub bytes: usize,
+}
+
+/// Writes the page of the run (or the runs of a multi-plant folder) in `dir` to `out`.
+pub fn view(dir: &Path, out: &Path) -> Result<ViewStats, PlotError> {
+    view_runs(&run_dirs(dir)?, out)
+}
+
+/// [`view`] of the given run folders, in their order.
+pub fn view_runs(dirs: &[PathBuf], out: &Path) -> Result<ViewStats, PlotError> {
+    let scene = scene(dirs)?;
+    let frames = scene["frames"].as_u64().unwrap_or(0) as usize;
+    let fps = scene["fps"].as_f64().unwrap_or(MAX_FPS);
+    let runs = scene["tracks"].as_array().map_or(0, Vec::len);
+    let data = serde_json::to_string(&scene).map_err(|e| FileError::new(out, e))?;
+    let html = page(&data, scene["title"].as_str().unwrap_or("mobman"));
+    let tmp = crate::log::temporary_beside(out);
+    std::fs::write(&tmp, &html).map_err(|e| FileError::new(&tmp, e))?;
+    std::fs::rename(&tmp, out).map_err(|e| FileError::new(out, e))?;
+    Ok(ViewStats {
+        frames,
+        fps,
+        runs,
+        bytes: html.len(),
+    })
+}
+
+/// The page: the template with three.js, the scene data and the viewer's script inlined.
+fn page(data: &str, title: &str) -> String {
+    // Inside a <script> element only `</script` would end it early; JSON and the sources escape it.
+    let safe = |s: &str| s.replace("</script", "<\\/script");
+    let escaped_title = title
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
+    PAGE.replace("{{TITLE}}", &escaped_title)
+        .replace("{{THREE_VERSION}}", three_version())
+        .replace("{{THREE_CORE}}", &safe(THREE_CORE))
+        .replace("{{THREE_MODULE}}", &safe(THREE_MODULE))
+        .replace("{{SCENE}}", &safe(data))
+        .replace("{{SCRIPT}}", &safe(SCRIPT))
+}
+
+/// The embedded three.js's version (`assets/three/VERSION`).
+pub fn three_version() -> &'static str {
+    THREE_VERSION
+        .lines()
+        .find_map(|l| l.strip_prefix("version: "))
+        .unwrap_or("unknown")
+}
+
+fn base64_f32(values: impl IntoIterator<Item = f64>) -> String {
+    let bytes: Vec<u8> = values
+        .into_iter()
+        .flat_map(|v| (v as f32).to_le_bytes())
+        .collect();
+    base64::engine::general_purpose::STANDARD.encode(bytes)
+}
+
+fn base64_u32(values: impl IntoIterator<Item = u32>) -> String {
+    let bytes: Vec<u8> = values.into_iter().flat_map(u32::to_le_bytes).collect();
+    base64::engine::general_purpose::STANDARD.encode(bytes)
+}
+
+fn pose_values(p: &Placement) -> [f64; 7] {
+    let q = UnitQuaternion::from_matrix(&p.rotation);
+    let t = p.translation;
+    [t.x, t.y, t.z, q.i, q.j, q.k, q.w]
+}
+
+fn hex(c: plotters::style::RGBColor) -> String {
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
+/// One wheel's contact point (x, y, z per frame) and slip velocity in the world (x, y per frame).
+type WheelSlipFrames = (Vec<f64>, Vec<[f64; 2]>);
+
+/// Meshes by file and scale, stored once for every plant that draws them.
+#[derive(Default)]
+struct Meshes {
+    index: HashMap<(String, [u64; 3]), usize>,
+    list: Vec<Value>,
+    vertices: usize,
+}
+
+impl Meshes {
+    fn add(
+        &mut self,
+        filename: &str,
+        scale: &Vector3<f64>,
+        points: &[Vector3<f64>],
+        triangles: &[[u32; 3]],
+    ) -> usize {
+        let key = (
+            filename.to_string(),
+            [scale.x.to_bits(), scale.y.to_bits(), scale.z.to_bits()],
+        );
+        if let Some(&k) = self.index.get(&key) {
+            return k;
+        }
+        let (points, triangles) = decimate(points, triangles, MESH_VERTEX_BUDGET);
+        self.vertices += points.len();
+        self.list.push(json!({
+            "vertices": base64_f32(points.iter().flat_map(|p| [p.x, p.y, p.z])),
+            "triangles": base64_u32(triangles.iter().flatten().copied()),
+        }));
+        self.index.insert(key, self.list.len() - 1);
+        self.list.len() - 1
+    }
+}
+
+/// A mesh with at most `budget` vertices: itself, or its vertex clustering on the coarsest
+/// grid (cells over its bounding box) that meets the budget.
+pub fn decimate(
+    points: &[Vector3<f64>],
+    triangles: &[[u32; 3]],
+    budget: usize,
+) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
+    if points.len() <= budget || points.is_empty() {
+        return (points.to_vec(), triangles.to_vec());
+    }
+    let (mut lo, mut hi) = (points[0], points[0]);
+    for p in points {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let extent = (hi - lo).map(|e| e.max(1e-12));
+    let mut cells = (budget as f64).cbrt().floor().max(2.0);
+    loop {
+        let size = extent / cells;
+        let mut cell_of: HashMap<[i64; 3], u32> = HashMap::new();
+        let mut sums: Vec<(Vector3<f64>, f64)> = Vec::new();
+        let remap: Vec<u32> = points
+            .iter()
+            .map(|p| {
+                let c = (p - lo).component_div(&size).map(|x| x.floor() as i64);
+                let next = sums.len() as u32;
+                let k = *cell_of.entry([c.x, c.y, c.z]).or_insert_with(|| {
+                    sums.push((Vector3::zeros(), 0.0));
+                    next
+                });
+                sums[k as usize].0 += p;
+                sums[k as usize].1 += 1.0;
+                k
+            })
+            .collect();
+        if sums.len() <= budget {
+            let merged = sums.iter().map(|(s, n)| s / *n).collect();
+            let mut seen = std::collections::HashSet::new();
+            let kept = triangles
+                .iter()
+                .filter_map(|t| {
+                    let r = t.map(|i| remap.get(i as usize).copied().unwrap_or(0));
+                    let distinct = r[0] != r[1] && r[1] != r[2] && r[0] != r[2];
+                    let mut key = r;
+                    key.sort_unstable();
+                    (distinct && seen.insert(key)).then_some(r)
+                })
+                .collect();
+            return (merged, kept);
+        }
+        cells *= 0.8;
+    }
+}
+
+/// One shape of a body for the page.
+fn shape_value(
+    shape: &Shape,
+    body: usize,
+    origin: &Placement,
+    meshes: &mut Meshes,
+) -> Option<Value> {
+    let geometry = match shape {
+        Shape::Box { size } => json!({"kind": "box", "size": [size.x, size.y, size.z]}),
+        Shape::Cylinder { radius, length } => {
+            json!({"kind": "cylinder", "radius": radius, "length": length})
+        }
+        Shape::Sphere { radius } => json!({"kind": "sphere", "radius": radius}),
+        Shape::Capsule { radius, length } => {
+            json!({"kind": "capsule", "radius": radius, "length": length})
+        }
+        Shape::Mesh {
+            filename,
+            scale,
+            points: Ok(points),
+            triangles,
+        } if !triangles.is_empty() => {
+            json!({"kind": "mesh", "mesh": meshes.add(filename, scale, points, triangles)})
+        }
+        Shape::Mesh { .. } => return None,
+    };
+    Some(json!({"body": body, "origin": pose_values(origin), "geometry": geometry}))
+}
+
+/// The drawable shapes of `d`: visuals (a link without readable visuals drawn by its
+/// collisions), and the collisions.
+fn shapes(d: &Description, model: &Model, meshes: &mut Meshes) -> (Vec<Value>, Vec<Value>) {
+    let (mut visuals, mut collisions) = (Vec::new(), Vec::new());
+    for link in &d.links {
+        let Some(frame) = model.frame_index(&link.name) else {
+            continue;
+        };
+        let f = &model.frames[frame];
+        let collision: Vec<Value> = link
+            .collisions
+            .iter()
+            .filter_map(|c| shape_value(&c.shape, f.body, &f.placement.compose(&c.origin), meshes))
+            .collect();
+        let mut visual: Vec<Value> = Vec::new();
+        for v in &link.visuals {
+            if let Some(mut value) =
+                shape_value(&v.shape, f.body, &f.placement.compose(&v.origin), meshes)
+            {
+                value["rgba"] = json!(v.rgba);
+                visual.push(value);
+            }
+        }
+        if visual.is_empty() {
+            visual = collision.clone();
+        }
+        visuals.extend(visual);
+        collisions.extend(collision);
+    }
+    (visuals, collisions)
+}
+
+/// The scene of `dirs`: the data the page's script draws.
+fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
+    let records = dirs
+        .iter()
+        .map(|d| RunRecord::read(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    let unusable = |dir: &Path, what: String| PlotError::Unusable {
+        dir: dir.display().to_string(),
+        what,
+    };
+    let time_of = |r: &RunRecord| -> Option<usize> { r.schema.index_of(&SignalKind::Time) };
+    let duration = records
+        .iter()
+        .filter_map(|r| Some(r.log.rows.last()?[time_of(r)?]))
+        .fold(0.0, f64::max);
+    // At most MAX_FPS, and no more frames than the finest log has rows.
+    let rows_per_second = records
+        .iter()
+        .map(|r| r.log.rows.len().saturating_sub(1) as f64 / duration.max(1e-9))
+        .fold(0.0, f64::max);
+    let fps = MAX_FPS.min(rows_per_second.max(1.0));
+    let frames = (duration * fps + 1e-9).floor() as usize + 1;
+    let plants: Vec<_> = records.iter().map(RunRecord::plant).collect();
+    let colours = super::plant_colours(&plants);
+    let mut meshes = Meshes::default();
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(f64::NEG_INFINITY),
+    );
+    let mut tracks = Vec::new();
+    let mut largest_slip = 0.0_f64;
+    let mut slips_raw: Vec<Vec<WheelSlipFrames>> = Vec::new();
+    for (k, (record, dir)) in records.iter().zip(dirs).enumerate() {
+        let description = record.description()?;
+        let model = Model::new(&description);
+        let poses = RunPoses::new(&model, &record.log, &record.schema)
+            .map_err(|what| unusable(dir, what))?;
+        let time = time_of(record).ok_or_else(|| unusable(dir, "the log has no time".into()))?;
+        let log = &record.log;
+        let row_at = |t: f64| {
+            log.rows
+                .partition_point(|r| r[time] <= t + 1e-9)
+                .saturating_sub(1)
+        };
+        let (visuals, collisions) = shapes(&description, &model, &mut meshes);
+        if visuals.is_empty() {
+            return Err(unusable(dir, "the robot has no geometry to draw".into()));
+        }
+        let mut data = Data::new(&model);
+        let mut pose_data = Vec::with_capacity(frames * model.nv() * 7);
+        let axes = |kind: fn(Axis) -> SignalKind| {
+            let idx: Vec<usize> = Axis::ALL
+                .iter()
+                .filter_map(|&a| record.schema.index_of(&kind(a)))
+                .collect();
+            <[usize; 3]>::try_from(idx).ok()
+        };
+        let ee = axes(|axis| SignalKind::EndEffector { axis });
+        let desired = axes(|axis| SignalKind::EndEffectorDesired { axis });
+        let tracks_ee = record.summary.tracking == crate::log::Tracking::EndEffector;
+        let (mut ee_path, mut desired_path) = (Vec::new(), Vec::new());
+        let mut stick = Vec::new();
+        let wheels: Vec<(usize, usize, usize)> = model
+            .wheels
+            .iter()
+            .filter_map(|w| {
+                let find = |direction| {
+                    record.schema.index_of(&SignalKind::WheelSlip {
+                        wheel: w.name.clone(),
+                        direction,
+                    })
+                };
+                Some((
+                    w.coordinate,
+                    find(SlipDirection::Longitudinal)?,
+                    find(SlipDirection::Lateral)?,
+                ))
+            })
+            .collect();
+        let mut slips: Vec<WheelSlipFrames> = vec![(Vec::new(), Vec::new()); wheels.len()];
+        let yaw_column = poses_yaw_column(&model, log)
+            .ok_or_else(|| unusable(dir, "the log has no heading".into()))?;
+        for frame in 0..frames {
+            let row = row_at(frame as f64 / fps);
+            let world = poses.at(&model, &mut data, log, row);
+            for p in world {
+                let v = pose_values(p);
+                lo = lo.inf(&p.translation);
+                hi = hi.sup(&p.translation);
+                pose_data.extend(v);
+            }
+            stick.extend(
+                super::poses::stick_points(&model, world)
+                    .iter()
+                    .flat_map(|p| [p.x, p.y, p.z]),
+            );
+            let point = |c: [usize; 3]| {
+                [
+                    log.rows[row][c[0]],
+                    log.rows[row][c[1]],
+                    log.rows[row][c[2]],
+                ]
+            };
+            if let Some(c) = ee {
+                ee_path.extend(point(c));
+            }
+            if let (Some(c), true) = (desired, tracks_ee) {
+                desired_path.extend(point(c));
+            }
+            let yaw = log.rows[row][yaw_column];
+            for (w, &(coordinate, long, lat)) in slips.iter_mut().zip(&wheels) {
+                let centre = world[coordinate].translation;
+                w.0.extend([centre.x, centre.y, 0.0]);
+                let (s, c) = yaw.sin_cos();
+                let (l, a) = (log.rows[row][long], log.rows[row][lat]);
+                let (l, a) = (
+                    if l.is_finite() { l } else { 0.0 },
+                    if a.is_finite() { a } else { 0.0 },
+                );
+                largest_slip = largest_slip.max(l.hypot(a));
+                w.1.push([c * l - s * a, s * l + c * a]);
+            }
+        }
+        let supports = crate::stability::Supports::of(&description, &model);
+        let polygon: Vec<[f64; 2]> = crate::stability::convex_hull(&supports.points)
+            .into_iter()
+            .map(|i| [supports.points[i].x, supports.points[i].y])
+            .collect();
+        let summary = &record.summary;
+        let event = summary
+            .model_violations
+            .iter()
+            .chain(summary.failure.iter())
+            .min_by(|a, b| a.time().total_cmp(&b.time()))
+            .map(|f| json!({"t": f.time(), "kind": f.kind().name().replace('_', " ")}));
+        let end = log.rows.last().map_or(0.0, |r| r[time]);
+        slips_raw.push(slips);
+        tracks.push(json!({
+            "label": record.plant_label(),
+            "plant": plants[k].map(|p| p.name()),
+            "colour": hex(COLORS[colours[k] % COLORS.len()]),
+            "bodies": model.nv(),
+            "root": super::poses::ROOT_BODY,
+            "poses": base64_f32(pose_data),
+            "stick_points": model.arm.len() + usize::from(model.end_effector.is_some()),
+            "stick": base64_f32(stick),
+            "visuals": visuals,
+            "collisions": collisions,
+            "ee": (!ee_path.is_empty()).then(|| base64_f32(ee_path)),
+            "desired": (!desired_path.is_empty()).then(|| base64_f32(desired_path)),
+            "polygon": polygon,
+            "event": event,
+            "end": end,
+        }));
+    }
+    if !lo.x.is_finite() {
+        return Err(PlotError::Unusable {
+            dir: dirs
+                .first()
+                .map_or(String::new(), |d| d.display().to_string()),
+            what: "no pose to draw".into(),
+        });
+    }
+    let extent = (hi.x - lo.x).max(hi.y - lo.y).max(0.5);
+    let scale = if largest_slip > 0.0 {
+        SLIP_ARROW_FRACTION * extent / largest_slip
+    } else {
+        0.0
+    };
+    for (track, slips) in tracks.iter_mut().zip(slips_raw) {
+        let arrows: Vec<Value> = slips
+            .into_iter()
+            .map(|(points, vectors)| {
+                json!({
+                    "points": base64_f32(points),
+                    "vectors": base64_f32(vectors.into_iter().flat_map(|[x, y]| [x * scale, y * scale, 0.0])),
+                })
+            })
+            .collect();
+        track["slip"] = json!(arrows);
+    }
+    let title = records
+        .first()
+        .map_or("mobman".to_string(), |r| r.summary.scenario.clone());
+    Ok(json!({
+        "title": title,
+        "frames": frames,
+        "fps": fps,
+        "duration": duration,
+        "extent": {"lo": [lo.x, lo.y, lo.z], "hi": [hi.x, hi.y, hi.z]},
+        "slip_scale": scale,
+        "meshes": meshes.list,
+        "tracks": tracks,
+        "three": three_version(),
+    }))
+}
+
+/// The log column of the platform's heading.
+fn poses_yaw_column(model: &Model, log: &crate::log::Log) -> Option<usize> {
+    log.column_index(&model.coordinate_names[super::poses::ROOT_BODY])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_meets_the_budget_and_keeps_the_shape() {
+        // A finely tessellated unit sphere: 40 000 vertices.
+        let (n, m) = (200usize, 200usize);
+        let mut points = Vec::new();
+        for i in 0..n {
+            for j in 0..m {
+                let (theta, phi) = (
+                    std::f64::consts::PI * (i as f64 + 0.5) / n as f64,
+                    2.0 * std::f64::consts::PI * j as f64 / m as f64,
+                );
+                points.push(Vector3::new(
+                    theta.sin() * phi.cos(),
+                    theta.sin() * phi.sin(),
+                    theta.cos(),
+                ));
+            }
+        }
+        let mut triangles = Vec::new();
+        for i in 0..n - 1 {
+            for j in 0..m {
+                let a = (i * m + j) as u32;
+                let b = (i * m + (j + 1) % m) as u32;
+                let (c, d) = (a + m as u32, b + m as u32);
+                triangles.push([a, b, d]);
+                triangles.push([a, d, c]);
+            }
+        }
+        let (p, t) = decimate(&points, &triangles, 2000);
+        assert!(p.len() <= 2000 && p.len() > 500, "{} vertices", p.len());
+        assert!(!t.is_empty());
+        assert!(t.iter().flatten().all(|&i| (i as usize) < p.len()));
+        // Every merged vertex stays near the sphere (cells are at most a tenth of its size).
+        for q in &p {
+            assert!((q.norm() - 1.0).abs() < 0.1, "{}", q.norm());
+        }
+        // Below the budget nothing changes.
+        let (same, kept) = decimate(&points[..100], &[], 2000);
+        assert_eq!(same.len(), 100);
+        assert!(kept.is_empty());
+    }
+}

@@ -1,0 +1,217 @@
+//! `mobman view`: the page of a three-plant run is self-contained, and a real browser (headless
+//! Chromium) draws it: each plant's robot in its colour where it should be, moved between the
+//! first and the last frame, with no error on the page.
+//!
+//! The browser part needs Chromium (Debian's `chromium`; `MOBMAN_CHROMIUM` names another
+//! binary). Without it the test says it skipped, unless `MOBMAN_REQUIRE_CHROMIUM=1` (CI, which
+//! installs it) makes that a failure.
+
+use mobman::plant::PlantKind;
+use mobman::simulation::Scenario;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The plants' colours in every figure (`plot::plant_colour`): analytic, rapier, slip.
+const COLOURS: [(PlantKind, [u8; 3]); 3] = [
+    (PlantKind::Analytic, [31, 119, 180]),
+    (PlantKind::Rapier, [44, 160, 44]),
+    (PlantKind::Slip, [255, 127, 14]),
+];
+
+/// The large platform's drive on the three plants, cut to `duration`, in `dir/<plant>`.
+fn three_plant_run(dir: &Path, duration: f64) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/big_drive.toml");
+    let mut s = Scenario::load(path).expect("loads");
+    s.config.simulation.duration = duration;
+    for (plant, _) in COLOURS {
+        let outcome = s.run(plant, false).expect("runs");
+        assert_eq!(outcome.summary.failure, None);
+        mobman::simulation::write_outputs(&outcome, &dir.join(plant.name())).expect("writes");
+    }
+}
+
+fn chromium() -> Option<PathBuf> {
+    if let Ok(named) = std::env::var("MOBMAN_CHROMIUM") {
+        return Some(PathBuf::from(named));
+    }
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .find_map(|name| {
+            let ok = Command::new(name)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success());
+            ok.then(|| PathBuf::from(name))
+        })
+}
+
+/// Chromium headless on the page with `query`, with a fresh profile in `profile`; `action` is
+/// `--screenshot=FILE` or `--dump-dom`. Returns standard output.
+fn browse(chromium: &Path, profile: &Path, page: &Path, query: &str, action: &str) -> String {
+    let url = format!("file://{}?{query}", page.display());
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-unsafe-swiftshader",
+            "--use-angle=swiftshader",
+            "--window-size=1200,800",
+            "--virtual-time-budget=20000",
+            "--hide-scrollbars",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(action)
+        .arg(&url)
+        .output()
+        .expect("chromium starts");
+    assert!(
+        out.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Per plant: how many pixels have its colour, and their centroid.
+fn plant_pixels(png: &Path) -> Vec<(usize, [f64; 2])> {
+    let image = image::open(png).expect("a PNG").to_rgb8();
+    COLOURS
+        .iter()
+        .map(|(_, c)| {
+            let (mut n, mut sx, mut sy) = (0usize, 0.0, 0.0);
+            for (x, y, p) in image.enumerate_pixels() {
+                let d: i32 = (0..3)
+                    .map(|i| (i32::from(p[i]) - i32::from(c[i])).abs())
+                    .sum();
+                if d <= 9 {
+                    n += 1;
+                    sx += f64::from(x);
+                    sy += f64::from(y);
+                }
+            }
+            (n, [sx / n.max(1) as f64, sy / n.max(1) as f64])
+        })
+        .collect()
+}
+
+#[test]
+fn a_three_plant_run_is_one_offline_page_that_a_browser_draws() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    three_plant_run(dir.path(), 1.0);
+    let page = dir.path().join("view.html");
+    let out = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .arg("view")
+        .arg(dir.path())
+        .arg("--out")
+        .arg(&page)
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("3 runs, 61 frames at 60 per second"),
+        "{text}"
+    );
+    let html = std::fs::read_to_string(&page).expect("page");
+    // Self-contained: nothing is fetched.
+    for fetch in ["<script src", "<link ", "@import", "url(http"] {
+        assert!(!html.contains(fetch), "the page fetches: {fetch}");
+    }
+    assert!(
+        html.contains("three.js 0.187.0"),
+        "the embedded three.js is named"
+    );
+    assert!(html.len() < 4_000_000, "{} bytes", html.len());
+
+    let Some(chromium) = chromium() else {
+        assert!(
+            std::env::var("MOBMAN_REQUIRE_CHROMIUM").is_err(),
+            "MOBMAN_REQUIRE_CHROMIUM is set but no chromium was found"
+        );
+        eprintln!("skipped the browser part: no chromium (apt-get install chromium)");
+        return;
+    };
+    let profile = tempfile::tempdir().expect("profile");
+    let query = "side=1&flat=1&play=0";
+    let dom = browse(
+        &chromium,
+        profile.path(),
+        &page,
+        &format!("{query}&frame=last"),
+        "--dump-dom",
+    );
+    // The page's status element: "ready: …" once drawn, "error: …" on any error or rejection.
+    let status = dom
+        .split("id=\"status\"")
+        .nth(1)
+        .and_then(|rest| rest.split("</div>").next())
+        .unwrap_or("");
+    assert!(
+        status.contains("data-ready=\"1\"") && status.contains("ready: 61 frames"),
+        "the page did not get ready: {status}"
+    );
+    assert!(
+        !status.contains("error"),
+        "the page logged an error: {status}"
+    );
+    let mut shots = Vec::new();
+    for frame in ["first", "last"] {
+        let png = dir.path().join(format!("{frame}.png"));
+        browse(
+            &chromium,
+            profile.path(),
+            &page,
+            &format!("{query}&frame={frame}"),
+            &format!("--screenshot={}", png.display()),
+        );
+        shots.push(plant_pixels(&png));
+    }
+    let (first, last) = (&shots[0], &shots[1]);
+    for (k, (plant, _)) in COLOURS.iter().enumerate() {
+        // Drawn: the robot covers thousands of pixels of its colour in both frames.
+        assert!(
+            first[k].0 > 2000 && last[k].0 > 2000,
+            "{plant}: {first:?} {last:?}"
+        );
+        // It moved (0.4 m forward in the second): its pixels' centroid by tens of pixels.
+        let moved = (first[k].1[0] - last[k].1[0]).hypot(first[k].1[1] - last[k].1[1]);
+        assert!(moved > 20.0, "{plant} moved {moved} px");
+    }
+    // Side by side, three distinct robots: their centroids far apart.
+    for a in 0..3 {
+        for b in 0..a {
+            let apart = (last[a].1[0] - last[b].1[0]).hypot(last[a].1[1] - last[b].1[1]);
+            assert!(apart > 100.0, "plants {a} and {b} overlap: {last:?}");
+        }
+    }
+}
+
+#[test]
+fn the_page_follows_the_library_poses_the_gif_draws_with() {
+    // The page's poses are `plot::poses::RunPoses` (tested against forward kinematics in its
+    // module); a run whose plant logs its tilt and height carries them into the page's data.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/ch4_sim1.toml");
+    let mut s = Scenario::load(path).expect("loads");
+    s.config.simulation.duration = 0.2;
+    let o = s.run(PlantKind::Rapier, false).expect("runs");
+    mobman::simulation::write_outputs(&o, dir.path()).expect("writes");
+    let page = dir.path().join("view.html");
+    let stats = mobman::plot::view::view(dir.path(), &page).expect("writes");
+    assert_eq!((stats.runs, stats.frames), (1, 13));
+    assert!(o.log.column("base_z").is_some() && o.log.column("base_pitch").is_some());
+    // A folder without a run is an error that says so.
+    let empty = tempfile::tempdir().expect("temp dir");
+    let e = mobman::plot::view::view(empty.path(), &empty.path().join("v.html")).unwrap_err();
+    assert!(e.to_string().contains("no run here"), "{e}");
+}
