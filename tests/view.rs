@@ -6,6 +6,8 @@
 //! binary). Without it the test says it skipped, unless `MOBMAN_REQUIRE_CHROMIUM=1` (CI, which
 //! installs it) makes that a failure.
 
+mod common;
+
 use mobman::plant::PlantKind;
 use mobman::simulation::Scenario;
 use std::path::{Path, PathBuf};
@@ -214,4 +216,24 @@ fn the_page_follows_the_library_poses_the_gif_draws_with() {
     let empty = tempfile::tempdir().expect("temp dir");
     let e = mobman::plot::view::view(empty.path(), &empty.path().join("v.html")).unwrap_err();
     assert!(e.to_string().contains("no run here"), "{e}");
+}
+
+#[test]
+fn every_shipped_scenario_on_every_plant_has_its_page() {
+    // Each scenario's first 0.3 s on the three plants, in one page per scenario.
+    for path in common::shipped_scenarios() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let mut s = Scenario::load(&path).expect("loads");
+        s.config.simulation.duration = 0.3;
+        for plant in PlantKind::ALL {
+            let o = s.run(plant, false).expect("runs");
+            mobman::simulation::write_outputs(&o, &dir.path().join(plant.name())).expect("writes");
+        }
+        let page = dir.path().join("view.html");
+        let stats = mobman::plot::view::view(dir.path(), &page)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!((stats.runs, stats.frames), (3, 19), "{}", path.display());
+        let html = std::fs::read_to_string(&page).expect("page");
+        assert!(html.contains("\"tracks\""), "{}", path.display());
+    }
 }
