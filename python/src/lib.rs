@@ -4,14 +4,12 @@
 //! cannot disagree; reports cross as JSON text (parsed by `mobman/__init__.py`), arrays as
 //! NumPy arrays. The Python-facing API, with its documentation, is `mobman/__init__.py`.
 
+use mobman::cli::dynamics::{evaluate, Rates};
 use mobman::controller::Controller;
 use mobman::description::roles::RoleTable;
 use mobman::description::Description;
 use mobman::log::{RowSink, Schema, SchemaBuilder};
-use mobman::model::{bias, crba, gravity, Data, Model};
-use mobman::nonholonomic::{
-    checked_reduced_rates, constraint_basis, reduced_dynamics, ReducedData,
-};
+use mobman::model::Model;
 use mobman::plant::{Plant, PlantKind};
 use mobman::sensing::Sensed;
 use mobman::simulation::monitor::Monitor;
@@ -252,38 +250,23 @@ impl NativeRobot {
             Some(q) => sized("q", q, &model.coordinate_names)?,
             None => model.neutral(),
         };
-        let s = constraint_basis(model, &q);
-        let (v, nu) = match (v, nu) {
-            (Some(_), Some(_)) => {
-                return Err(argument_error("give v or nu, not both"));
-            }
-            (Some(v), None) => {
-                let v = sized("v", v, &model.coordinate_names)?;
-                let nu = checked_reduced_rates(model, &q, &v).map_err(argument_error)?;
-                (v, nu)
-            }
-            (None, Some(nu)) => {
-                let nu = sized("nu", nu, &model.reduced_names)?;
-                (&s * &nu, nu)
-            }
-            (None, None) => (DVector::zeros(model.nv()), DVector::zeros(model.nu())),
+        let rates = match (v, nu) {
+            (Some(_), Some(_)) => return Err(argument_error("give v or nu, not both")),
+            (Some(v), None) => Rates::Full(sized("v", v, &model.coordinate_names)?),
+            (None, Some(nu)) => Rates::Reduced(sized("nu", nu, &model.reduced_names)?),
+            (None, None) => Rates::Rest,
         };
-        let mut data = Data::new(model);
-        let mut reduced = ReducedData::new(model);
-        let m = crba(model, &mut data, &q).clone();
-        let h = bias(model, &mut data, &q, &v).clone();
-        let g = gravity(model, &mut data, &q).clone();
-        reduced_dynamics(model, &mut data, &mut reduced, &q, &nu);
+        let d = evaluate(model, q, rates).map_err(argument_error)?;
         let out = PyDict::new(py);
-        out.set_item("q", vector(py, &q))?;
-        out.set_item("v", vector(py, &v))?;
-        out.set_item("nu", vector(py, &nu))?;
-        out.set_item("mass_matrix", matrix(py, &m)?)?;
-        out.set_item("bias", vector(py, &h))?;
-        out.set_item("gravity", vector(py, &g))?;
-        out.set_item("constraint_basis", matrix(py, &s)?)?;
-        out.set_item("reduced_mass_matrix", matrix(py, &reduced.mass_matrix)?)?;
-        out.set_item("reduced_bias", vector(py, &reduced.bias))?;
+        out.set_item("q", vector(py, &d.q))?;
+        out.set_item("v", vector(py, &d.v))?;
+        out.set_item("nu", vector(py, &d.nu))?;
+        out.set_item("mass_matrix", matrix(py, &d.mass_matrix)?)?;
+        out.set_item("bias", vector(py, &d.bias))?;
+        out.set_item("gravity", vector(py, &d.gravity))?;
+        out.set_item("constraint_basis", matrix(py, &d.constraint_basis)?)?;
+        out.set_item("reduced_mass_matrix", matrix(py, &d.reduced_mass_matrix)?)?;
+        out.set_item("reduced_bias", vector(py, &d.reduced_bias))?;
         Ok(out)
     }
 }

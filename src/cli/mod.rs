@@ -8,7 +8,7 @@
 //! - `run.rs`: `mobman run` (one plant or several, compared) and the end of every run command;
 //! - `sweep.rs`: `mobman sweep` and its `merge` and `slurm` subcommands.
 
-mod dynamics;
+pub mod dynamics;
 mod folder;
 mod inspect;
 pub mod pose;

@@ -129,6 +129,30 @@ pub(super) fn finish(
     }
 }
 
+/// Whether a run's `result` means it wrote its outputs (also when it stopped early).
+fn wrote_outputs(result: &Result<String, CliError>) -> bool {
+    matches!(result, Ok(_) | Err(CliError::RunFailed { .. }))
+}
+
+/// `result` with `line` added to its printed summary (a run that stopped early keeps its error).
+fn with_line(result: Result<String, CliError>, line: &str) -> Result<String, CliError> {
+    match result {
+        Ok(text) => Ok(text + line),
+        Err(CliError::RunFailed {
+            summary,
+            reason,
+            interrupted,
+            dir,
+        }) => Err(CliError::RunFailed {
+            summary: summary + line,
+            reason,
+            interrupted,
+            dir,
+        }),
+        Err(e) => Err(e),
+    }
+}
+
 /// `result` with `animation.gif` added into `out` when `animate` is asked and the run wrote its
 /// outputs (also when it stopped early).
 pub(super) fn animated(
@@ -136,28 +160,15 @@ pub(super) fn animated(
     out: &std::path::Path,
     animate: bool,
 ) -> Result<String, CliError> {
-    let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
-    if !(animate && wrote_outputs) {
+    if !(animate && wrote_outputs(&result)) {
         return result;
     }
     let gif = out.join("animation.gif");
     let frames = crate::plot::animate(out, &gif, 25.0)?;
-    let line = format!("  wrote {frames} frames into {}\n", gif.display());
-    match result {
-        Ok(text) => Ok(text + &line),
-        Err(CliError::RunFailed {
-            summary,
-            reason,
-            interrupted,
-            dir,
-        }) => Err(CliError::RunFailed {
-            summary: summary + &line,
-            reason,
-            interrupted,
-            dir,
-        }),
-        Err(e) => Err(e),
-    }
+    with_line(
+        result,
+        &format!("  wrote {frames} frames into {}\n", gif.display()),
+    )
 }
 
 /// `result` with `view.html` added into `out` when `view` is asked and the run wrote its outputs
@@ -167,30 +178,12 @@ pub(super) fn viewed(
     out: &std::path::Path,
     view: bool,
 ) -> Result<String, CliError> {
-    let wrote_outputs = matches!(result, Ok(_) | Err(CliError::RunFailed { .. }));
-    if !(view && wrote_outputs) {
+    if !(view && wrote_outputs(&result)) {
         return result;
     }
     let page = out.join("view.html");
     let started = std::time::Instant::now();
     let stats = crate::plot::view::view(out, &page)?;
-    let line = format!(
-        "  {}\n",
-        super::view_line(&stats, &page, started.elapsed().as_secs_f64())
-    );
-    match result {
-        Ok(text) => Ok(text + &line),
-        Err(CliError::RunFailed {
-            summary,
-            reason,
-            interrupted,
-            dir,
-        }) => Err(CliError::RunFailed {
-            summary: summary + &line,
-            reason,
-            interrupted,
-            dir,
-        }),
-        Err(e) => Err(e),
-    }
+    let line = super::view_line(&stats, &page, started.elapsed().as_secs_f64());
+    with_line(result, &format!("  {line}\n"))
 }

@@ -9,7 +9,7 @@ use super::PlotError;
 use super::{register_font, COLORS};
 use crate::description::Shape;
 use crate::log::FileError;
-use crate::log::{Log, SignalKind, SlipDirection};
+use crate::log::{Log, SignalKind};
 use crate::model::{Data, Model};
 use crate::simulation::RunRecord;
 use crate::spatial::Placement;
@@ -81,23 +81,7 @@ impl Track {
                 .collect();
             <[usize; 3]>::try_from(idx).ok()
         };
-        let slips = model
-            .wheels
-            .iter()
-            .filter_map(|w| {
-                let find = |direction| {
-                    schema.index_of(&SignalKind::WheelSlip {
-                        wheel: w.name.clone(),
-                        direction,
-                    })
-                };
-                Some((
-                    w.coordinate,
-                    find(SlipDirection::Longitudinal)?,
-                    find(SlipDirection::Lateral)?,
-                ))
-            })
-            .collect();
+        let slips = super::poses::wheel_slip_columns(&model, schema);
         let supports = crate::stability::Supports::of(d, &model);
         let polygon = crate::stability::convex_hull(&supports.points)
             .into_iter()

@@ -9,7 +9,7 @@
 //! `F = Trans(x, y, z) · Rz(ψ) · Ry(θ) · Rx(φ)`, and every body moves with it:
 //! `X_W,b = F · X_W,root⁻¹ · X_W,b(q)`, the arm and wheels keeping their joint angles.
 
-use crate::log::{Log, Schema, SignalKind};
+use crate::log::{Log, Schema, SignalKind, SlipDirection};
 use crate::model::{forward_kinematics, Data, Model};
 use crate::spatial::Placement;
 use nalgebra::{DVector, Matrix3, Rotation3, Vector3};
@@ -68,6 +68,28 @@ pub fn stick_points(model: &Model, world: &[Placement]) -> Vec<Vector3<f64>> {
         points.push(world[frame.body].compose(&frame.placement).translation);
     }
     points
+}
+
+/// Per wheel with slip signals in `schema`: its coordinate (its body carries the wheel) and its
+/// longitudinal and lateral slip columns.
+pub fn wheel_slip_columns(model: &Model, schema: &Schema) -> Vec<(usize, usize, usize)> {
+    model
+        .wheels
+        .iter()
+        .filter_map(|w| {
+            let find = |direction| {
+                schema.index_of(&SignalKind::WheelSlip {
+                    wheel: w.name.clone(),
+                    direction,
+                })
+            };
+            Some((
+                w.coordinate,
+                find(SlipDirection::Longitudinal)?,
+                find(SlipDirection::Lateral)?,
+            ))
+        })
+        .collect()
 }
 
 /// The poses of a logged run: which columns hold the coordinates and the platform's tilt.

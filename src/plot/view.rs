@@ -19,7 +19,7 @@
 use super::poses::RunPoses;
 use super::{run_dirs, PlotError, COLORS};
 use crate::description::{Description, Shape};
-use crate::log::{Axis, FileError, SignalKind, SlipDirection};
+use crate::log::{Axis, FileError, SignalKind};
 use crate::model::{Data, Model};
 use crate::simulation::RunRecord;
 use crate::spatial::Placement;
@@ -340,23 +340,7 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         let tracks_ee = record.summary.tracking == crate::log::Tracking::EndEffector;
         let (mut ee_path, mut desired_path) = (Vec::new(), Vec::new());
         let mut stick = Vec::new();
-        let wheels: Vec<(usize, usize, usize)> = model
-            .wheels
-            .iter()
-            .filter_map(|w| {
-                let find = |direction| {
-                    record.schema.index_of(&SignalKind::WheelSlip {
-                        wheel: w.name.clone(),
-                        direction,
-                    })
-                };
-                Some((
-                    w.coordinate,
-                    find(SlipDirection::Longitudinal)?,
-                    find(SlipDirection::Lateral)?,
-                ))
-            })
-            .collect();
+        let wheels = super::poses::wheel_slip_columns(&model, &record.schema);
         let mut slips: Vec<WheelSlipFrames> = vec![(Vec::new(), Vec::new()); wheels.len()];
         let yaw_column = poses_yaw_column(&model, log)
             .ok_or_else(|| unusable(dir, "the log has no heading".into()))?;
