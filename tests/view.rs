@@ -237,3 +237,65 @@ fn every_shipped_scenario_on_every_plant_has_its_page() {
         assert!(html.contains("\"tracks\""), "{}", path.display());
     }
 }
+
+#[test]
+fn a_robot_that_tips_over_on_rapier_is_drawn_on_its_side() {
+    // The tipping reach on Rapier, told to go on after the tip-over: the platform ends tilted,
+    // and the page's root pose at its last frame carries that tilt (roll, pitch and height).
+    use base64::Engine;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tippy_reach.toml");
+    let mut s = Scenario::load(path).expect("loads");
+    s.config.simulation.on_model_violation = mobman::simulation::OnModelViolation::Warn;
+    let o = s.run(PlantKind::Rapier, false).expect("runs");
+    assert!(!o.summary.model_violations.is_empty(), "it tips");
+    mobman::simulation::write_outputs(&o, dir.path()).expect("writes");
+    let page = dir.path().join("view.html");
+    mobman::plot::view::view(dir.path(), &page).expect("writes");
+    let html = std::fs::read_to_string(&page).expect("page");
+    let start = html
+        .find("<script id=\"scene\" type=\"application/json\">")
+        .expect("scene")
+        + "<script id=\"scene\" type=\"application/json\">".len();
+    let end = start + html[start..].find("</script>").expect("end");
+    let scene: serde_json::Value = serde_json::from_str(&html[start..end]).expect("json");
+    let track = &scene["tracks"][0];
+    let bodies = track["bodies"].as_u64().expect("bodies") as usize;
+    let root = track["root"].as_u64().expect("root") as usize;
+    let bytes = base64::engine::general_purpose::STANDARD
+        .decode(track["poses"].as_str().expect("poses"))
+        .expect("base64");
+    let poses: Vec<f32> = bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    let frames = scene["frames"].as_u64().expect("frames") as usize;
+    assert_eq!(poses.len(), frames * bodies * 7);
+    let at = |frame: usize| {
+        let o = (frame * bodies + root) * 7;
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            f64::from(poses[o + 6]),
+            f64::from(poses[o + 3]),
+            f64::from(poses[o + 4]),
+            f64::from(poses[o + 5]),
+        ));
+        // The angle between the platform's z axis and the vertical.
+        let up = q * nalgebra::Vector3::z();
+        (up.z.clamp(-1.0, 1.0).acos(), f64::from(poses[o + 2]))
+    };
+    let (tilt_start, _) = at(0);
+    let (tilt_end, _) = at(frames - 1);
+    assert!(tilt_start < 0.05, "level at the start: {tilt_start} rad");
+    assert!(tilt_end > 0.3, "tipped at the end: {tilt_end} rad");
+    // The same tilt as the log's last row (roll and pitch of the root frame, ZYX).
+    let last = o.log.rows.len() - 1;
+    let (roll, pitch) = (
+        o.log.column("base_roll").expect("roll")[last],
+        o.log.column("base_pitch").expect("pitch")[last],
+    );
+    let logged = (roll.cos() * pitch.cos()).clamp(-1.0, 1.0).acos();
+    assert!(
+        (logged - tilt_end).abs() < 1e-3,
+        "{logged} against {tilt_end}"
+    );
+}
