@@ -16,10 +16,12 @@ Every number comes from the same Rust code as the ``mobman`` command line (``ins
     run = mobman.run(scenario, plant="rapier")      # run.log["base_x"], run.summary, run.failure
     run.save("out/ch4_sim1_from_python")            # what `mobman run` writes
 
-    sim = mobman.Simulation(scenario, plant="slip") # a controller written in Python
+    sim = mobman.Simulation(scenario, plant="slip") # a controller written in Python:
+    model = scenario.robot                          # hold the posture, damp every rate
     while sim.t < 1.0:
         s = sim.sense()
-        sim.step(-2.0 * s.nu)
+        d = model.dynamics(q=s.q, nu=s.nu)
+        sim.step(d.h_reduced - 2.0 * d.M_reduced @ s.nu)
 
 Errors raise :class:`Error` subclasses with the command line's messages.
 """
