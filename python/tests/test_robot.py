@@ -138,3 +138,15 @@ def test_roles_and_repair_reach_the_loader(root):
     robot = mobman.Robot(big, roles={"casters": []})
     assert robot.inspect()["casters"]["links"] == []
     assert mobman.Robot(big, repair_inertia=True).name == robot.name
+
+
+def test_package_path_finds_the_meshes_of_a_urdf_moved_out_of_its_package(root, tmp_path):
+    # big_mm's wheels are meshes under package://big_mm_description: alone, the URDF cannot
+    # find them; package_path names the folder that holds the package.
+    lone = tmp_path / "big_mm.urdf"
+    lone.write_text((root / "urdf/big_mm_description/urdf/big_mm.urdf").read_text())
+    with pytest.raises(mobman.RobotError, match="package_path"):
+        mobman.Robot(lone, repair_inertia=True)
+    robot = mobman.Robot(lone, package_path=root / "urdf", repair_inertia=True)
+    assert robot.inspect()["wheel_radius"]["source"] != ""
+    assert robot.inspect()["wheel_radius"]["value"] == pytest.approx(0.1)
