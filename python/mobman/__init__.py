@@ -473,10 +473,18 @@ def run(scenario: Union[Scenario, PathLike], plant: str = "rapier") -> Run:
 
     The run never raises for a failure of the run itself (a tip-over, a divergence): the log up
     to it is kept and :attr:`Run.failure` says why. It raises :class:`ScenarioError` or
-    :class:`PlantError` when the run cannot start.
+    :class:`PlantError` when the run cannot start. Ctrl-C stops it at its next step and raises
+    ``KeyboardInterrupt``, whose ``run`` is the run so far (its failure ``"interrupted"``).
     """
     s = _scenario(scenario)
-    return Run(_native.run(s._native, _plant(plant)))
+    try:
+        return Run(_native.run(s._native, _plant(plant)))
+    except KeyboardInterrupt as e:
+        # Ctrl-C stopped the run at its next step: its log so far rides on the exception.
+        native = getattr(e, "run", None)
+        if native is not None:
+            e.run = Run(native)  # type: ignore[attr-defined]
+        raise
 
 
 @dataclass
@@ -638,7 +646,8 @@ def sweep(path: PathLike, threads: int = 0, out: Optional[PathLike] = None) -> T
     """Runs a sweep file (every grid point, on ``threads`` threads, 0: all cores) and returns
     its table, one row per run (``sweep.csv``'s columns: the variation, the metrics, the
     failure). ``out`` keeps ``sweep.csv`` and the sweep's figure; without it they go to a
-    temporary folder."""
+    temporary folder. Ctrl-C stops it after the runs under way and raises ``KeyboardInterrupt``;
+    with ``out`` its finished rows stay there."""
     if out is not None:
         csv_path = _native.sweep(os.fspath(path), os.fspath(out), int(threads))
         return _table_of_csv(Path(csv_path))

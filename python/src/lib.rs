@@ -578,19 +578,74 @@ impl NativeRun {
     }
 }
 
-/// Runs `scenario` on `plant` (the GIL released meanwhile).
+/// Runs `work` on its own thread with the GIL released, watching for Python's signals: on
+/// Ctrl-C (any signal handler that raises) it asks the run to stop at its next step, as the
+/// command line's handler does, waits for it and returns the exception with what `work`
+/// returned (its log up to the stop).
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce() -> T + Send + 'static,
+) -> (T, Option<PyErr>) {
+    use mobman::simulation::interrupt;
+    use std::sync::mpsc;
+    interrupt::clear();
+    let (sender, receiver) = mpsc::channel();
+    let handle = std::thread::spawn(move || {
+        // The receiver outlives the loop below; a send cannot fail while it waits.
+        let _ = sender.send(work());
+    });
+    let mut raised = None;
+    let mut receiver = receiver;
+    let value = loop {
+        // Back as soon as the work is done; every 10 ms otherwise, to look at the signals.
+        let (received, back) = py.detach(move || {
+            let received = receiver.recv_timeout(std::time::Duration::from_millis(10));
+            (received, receiver)
+        });
+        receiver = back;
+        match received {
+            Ok(value) => break value,
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if raised.is_none() {
+                    if let Err(e) = py.check_signals() {
+                        interrupt::request_stop();
+                        raised = Some(e);
+                    }
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                // The work panicked: pass its panic on.
+                let panic = handle.join().err();
+                std::panic::resume_unwind(panic.unwrap_or_else(|| Box::new("the run stopped")));
+            }
+        }
+    };
+    let _ = handle.join();
+    interrupt::clear();
+    (value, raised)
+}
+
+/// Runs `scenario` on `plant` (the GIL released meanwhile; Ctrl-C stops it at its next step and
+/// raises `KeyboardInterrupt` with the run so far as its `run`).
 #[pyfunction]
 fn run(py: Python<'_>, scenario: &NativeScenario, plant: &str) -> PyResult<NativeRun> {
     let kind = plant_kind(plant)?;
     let s = scenario.scenario.clone();
-    let outcome = py
-        .detach(|| s.run(kind, false).map_err(|e| e.to_string()))
-        .map_err(scenario_error)?;
-    Ok(NativeRun {
+    let (outcome, raised) =
+        interruptible(py, move || s.run(kind, false).map_err(|e| e.to_string()));
+    let outcome = outcome.map_err(scenario_error)?;
+    let run = NativeRun {
         outcome,
         plant: kind,
         scenario: scenario.scenario.clone(),
-    })
+    };
+    match raised {
+        None => Ok(run),
+        Some(e) => {
+            let _ = e.value(py).setattr("run", Py::new(py, run)?);
+            Err(e)
+        }
+    }
 }
 
 /// `mobman compare` of two runs (B against A), as JSON.
@@ -617,14 +672,19 @@ fn compare_json(a: &NativeRun, b: &NativeRun) -> PyResult<String> {
 }
 
 /// Runs a sweep file into `out` on `threads` threads (0: all cores); returns `sweep.csv`'s
-/// path.
+/// path. Ctrl-C stops it after the runs under way, keeping its finished rows in `out`, and
+/// raises `KeyboardInterrupt`.
 #[pyfunction]
 fn sweep(py: Python<'_>, path: PathBuf, out: PathBuf, threads: usize) -> PyResult<String> {
     let loaded = mobman::sweep::Sweep::load(&path).map_err(scenario_error)?;
-    py.detach(|| {
-        mobman::sweep::run_sweep(&loaded, &out, threads, false).map_err(|e| e.to_string())
-    })
-    .map_err(file_error)?;
+    let folder = out.clone();
+    let (result, raised) = interruptible(py, move || {
+        mobman::sweep::run_sweep(&loaded, &folder, threads, false).map_err(|e| e.to_string())
+    });
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    result.map_err(file_error)?;
     Ok(out.join("sweep.csv").display().to_string())
 }
 

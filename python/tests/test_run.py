@@ -173,3 +173,37 @@ def test_a_sweep_from_python_is_the_command_lines_table(root, tmp_path, cli):
             else:
                 expected = float(value) if value else np.nan
                 assert np.array_equal(table[key][i], expected, equal_nan=True), key
+
+
+def test_ctrl_c_stops_a_long_run_at_its_next_step_and_keeps_its_log(root, tmp_path):
+    # A 1000 s run (about ten seconds of work), interrupted after half a second.
+    script = tmp_path / "interrupt.py"
+    script.write_text(
+        f"""
+import os, signal, threading, time
+import mobman
+s = mobman.Scenario.load({str(root / "scenarios/ch4_sim1.toml")!r}, duration=1000.0)
+threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+start = time.perf_counter()
+try:
+    mobman.run(s, plant="analytic")
+    print("not interrupted")
+except KeyboardInterrupt as e:
+    run = e.run
+    print("interrupted", run.failure.kind, len(run.log["t"]), round(time.perf_counter() - start, 2))
+# The next run is not stopped by the old request.
+again = mobman.run(mobman.Scenario.load({str(root / "scenarios/ch4_sim1.toml")!r}, duration=0.1), plant="analytic")
+print("again", again.failure)
+"""
+    )
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    first, second = p.stdout.strip().splitlines()
+    words = first.split()
+    assert words[:2] == ["interrupted", "interrupted"], first
+    assert int(words[2]) > 100, first  # the log so far
+    assert float(words[3]) < 5.0, first  # it stopped soon, not at the end
+    assert second == "again None", second

@@ -22,3 +22,17 @@ pub fn install_handler() -> Result<(), String> {
 pub fn interrupted() -> bool {
     STOP.load(Ordering::SeqCst)
 }
+
+/// Asks every running loop and sweep to stop at its next step, as a signal does (for a host
+/// that watches for signals itself: the Python package on Ctrl-C).
+pub fn request_stop() {
+    STOP.store(true, Ordering::SeqCst);
+}
+
+/// Forgets a stop request, so that the next run goes on (a host that keeps running after an
+/// interruption; the command line ends instead). The flag is the process's: a request stops every
+/// run under way (tested from Python, `python/tests/test_run.py`, in a process of its own; a unit
+/// test here would stop the runs of the tests beside it).
+pub fn clear() {
+    STOP.store(false, Ordering::SeqCst);
+}
