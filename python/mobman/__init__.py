@@ -487,21 +487,37 @@ def run(scenario: Union[Scenario, PathLike], plant: str = "rapier") -> Run:
         raise
 
 
-@dataclass
 class Sensed:
     """One sensed state of a :class:`Simulation`.
 
     ``q`` the coordinates, ``v`` the full rates, ``nu`` the reduced rates (wheels, arm, other
-    joints), ``signals`` the plant's own signals (wheel loads, contact slip, ...),
+    joints), ``signal_values`` the plant's own signals as an array (wheel loads, contact slip,
+    ..., in :attr:`Simulation.signal_names` order) and ``signals`` the same by name,
     ``end_effector`` its world position (``None`` without an arm).
     """
 
-    t: float
-    q: np.ndarray
-    v: np.ndarray
-    nu: np.ndarray
-    signals: Dict[str, float]
-    end_effector: Optional[np.ndarray]
+    __slots__ = ("t", "q", "v", "nu", "signal_values", "end_effector", "_names")
+
+    def __init__(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        nu: np.ndarray,
+        signal_values: np.ndarray,
+        end_effector: Optional[np.ndarray],
+        names: Sequence[str],
+    ) -> None:
+        self.t, self.q, self.v, self.nu = t, q, v, nu
+        self.signal_values, self.end_effector, self._names = signal_values, end_effector, names
+
+    @property
+    def signals(self) -> Dict[str, float]:
+        """The plant's signals by name (``load_<wheel>``, ``slip_long_<wheel>``, ...)."""
+        return dict(zip(self._names, self.signal_values.tolist()))
+
+    def __repr__(self) -> str:
+        return f"Sensed(t={self.t}, q={self.q}, nu={self.nu})"
 
 
 class Simulation:
@@ -544,10 +560,15 @@ class Simulation:
         """Names of ``nu`` and of the torques ``step`` takes."""
         return self._native.reduced_coordinates
 
+    @property
+    def signal_names(self) -> List[str]:
+        """Names of :attr:`Sensed.signal_values`: the plant's own signals."""
+        return list(self._signal_names)
+
     def sense(self) -> Sensed:
         """The state now."""
         t, q, v, nu, values, ee = self._native.sense()
-        return Sensed(t, q, v, nu, dict(zip(self._signal_names, values.tolist())), ee)
+        return Sensed(t, q, v, nu, values, ee, self._signal_names)
 
     def step(self, tau: ArrayLike) -> None:
         """Holds ``tau`` (N m or N, reduced order) for one control period."""

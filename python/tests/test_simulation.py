@@ -105,6 +105,8 @@ def test_the_contact_plants_sense_their_wheels(root):
         assert len(loads) == 2 and all(f > 0 for f in loads), s.signals
         assert any(k.startswith("slip_long_") for k in s.signals)
         assert s.end_effector is not None and s.end_effector.shape == (3,)
+        assert s.signal_values.shape == (len(sim.signal_names),)
+        assert list(s.signals) == sim.signal_names
 
 
 def test_a_simulation_that_tips_over_stops_with_a_typed_failure(root):
