@@ -220,6 +220,7 @@ async function main() {
 
   const tmp = new THREE.Vector3();
   const quat = new THREE.Quaternion();
+  const up = new THREE.Vector3(0, 1, 0); // three's cylinders are along y
   let frame = 0;
   function pose(tr, f) {
     const n = tr.t.bodies;
@@ -231,7 +232,7 @@ async function main() {
       tr.bodies[b].quaternion.set(p[o + 3], p[o + 4], p[o + 5], p[o + 6]);
     }
     if (tr.ee) tr.ee.geometry.setDrawRange(0, f + 1);
-    const m = tr.t.stick_points, sp = tr.stick, up = new THREE.Vector3(0, 1, 0);
+    const m = tr.t.stick_points, sp = tr.stick;
     for (let i = 0; i < m; i++) {
       const o = (f * m + i) * 3;
       tr.joints[i].position.set(sp[o], sp[o + 1], sp[o + 2]);

@@ -134,7 +134,6 @@ type WheelSlipFrames = (Vec<f64>, Vec<[f64; 2]>);
 struct Meshes {
     index: HashMap<(String, [u64; 3]), usize>,
     list: Vec<Value>,
-    vertices: usize,
 }
 
 impl Meshes {
@@ -153,7 +152,6 @@ impl Meshes {
             return k;
         }
         let (points, triangles) = decimate(points, triangles, MESH_VERTEX_BUDGET);
-        self.vertices += points.len();
         self.list.push(json!({
             "vertices": base64_f32(points.iter().flat_map(|p| [p.x, p.y, p.z])),
             "triangles": base64_u32(triangles.iter().flatten().copied()),
