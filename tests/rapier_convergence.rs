@@ -1,7 +1,7 @@
 //! The Rapier plant's contact solve converges on every shipped platform: a gentle twist drive
 //! with a turn ends at the heading of the no-slip model, with the slip of a soft contact's creep
-//! only, and the answer does not depend on the solver's substeps (issue 13; the mechanism and
-//! its fix are vendored patch 0011, `vendor/README.md`).
+//! only, and the answer does not depend on the solver's substeps (issue 13; the mechanisms and
+//! their fixes are the vendored patches 0011 and 0012, `vendor/README.md`).
 
 mod common;
 
@@ -170,11 +170,17 @@ fn every_platform_turns_on_rapier_as_without_slip_at_any_substep_count() {
         let analytic = run(p, PlantKind::Analytic, 1).expect("analytic");
         let one = run(p, PlantKind::Rapier, 1).expect("rapier");
         let four = run(p, PlantKind::Rapier, 4).expect("rapier");
-        let (ya, y1, y4) = (final_yaw(&analytic), final_yaw(&one), final_yaw(&four));
+        let sixteen = run(p, PlantKind::Rapier, 16).expect("rapier");
+        let (ya, y1, y4, y16) = (
+            final_yaw(&analytic),
+            final_yaw(&one),
+            final_yaw(&four),
+            final_yaw(&sixteen),
+        );
         let demand = run(p, PlantKind::Slip, 1).map(|o| friction_demand(&o, 0.8));
         table += &format!(
-            "{:14} heading analytic {ya:.5}, rapier 1 / 4 substeps {y1:.5} / {y4:.5}; slip rms \
-             {:.2e} / {:.2e} m/s; slip plant's friction demand {demand:?}\n",
+            "{:14} heading analytic {ya:.5}, rapier 1 / 4 / 16 substeps {y1:.5} / {y4:.5} / \
+             {y16:.5}; slip rms {:.2e} / {:.2e} m/s; slip plant's friction demand {demand:?}\n",
             p.name,
             slip_rms(&one),
             slip_rms(&four)
@@ -184,17 +190,23 @@ fn every_platform_turns_on_rapier_as_without_slip_at_any_substep_count() {
             "{}: the drive turns ({ya} rad)",
             p.name
         );
+        // Measured: within 0.27 mrad of the no-slip heading, except the 2 kg test robot at
+        // 1.2 mrad, whose caster misses the ground plane of its wheels by 0.49 mm, so that
+        // Rapier tips it back 5 mrad where the analytic plants keep it level (`mobman check`
+        // says so; tests/model_violations.rs).
         assert!(
             (y1 - ya).abs() < 2e-3,
             "{}: {y1} against the no-slip {ya} rad\n{table}",
             p.name
         );
-        // What is left between one and four substeps is Rapier's time step, not friction: four
-        // substeps (a quarter of the step each) come closer to the no-slip heading. Measured:
-        // at most 1.22 mrad apart (the 2 kg test robot; 0.85 on mini_mm, below 0.2 elsewhere).
+        // The substeps no longer change the answer (patch 0012: the multibody's dynamics stay
+        // the step's start through its substeps, as its contacts' jacobians do). The issue asks
+        // for one and four within 1 mrad; measured at most 0.11 mrad, and four and sixteen
+        // within 0.24 mrad (before 0012 one and four were up to 0.99 mrad apart and one and
+        // sixteen 1.36, the heading drifting with the substep count).
         assert!(
-            (y1 - y4).abs() < 1.5e-3,
-            "{}: 1 substep {y1}, 4 substeps {y4} rad\n{table}",
+            (y1 - y4).abs() < 5e-4 && (y4 - y16).abs() < 5e-4,
+            "{}: 1 / 4 / 16 substeps {y1} / {y4} / {y16} rad\n{table}",
             p.name
         );
         // The demand is well inside the cone, so a converged Coulomb contact does not slide.
@@ -255,3 +267,40 @@ fn every_shipped_scenario_passes_the_convergence_check() {
 const LIMIT_PLATFORM: f64 = 2e-3;
 const LIMIT_HEADING: f64 = 3e-3;
 const LIMIT_END_EFFECTOR: f64 = 2e-3;
+
+#[test]
+fn real_sliding_is_the_tyre_models_difference_only() {
+    // `ch5_low_friction` (μ = 0.05): the wheels slide for a second. Rapier's rigid Coulomb contact
+    // and the slip plant's Dugoff tyre put the platform up to 1.53 mm apart, at the moment the
+    // wheels grip again (t = 1.98 s), and not because either is unconverged: four Rapier
+    // substeps give 1.67 mm, both plants at a 0.2 ms step 1.68 mm. It is the tyre's transient:
+    // the slip plant builds its force over a relaxation length σ (the wheel radius, 75 mm, by
+    // default) where Coulomb's contact has it at once, and the gap closes with σ. Measured:
+    // 1.53 / 0.81 / 0.38 mm at σ = 75 / 20 / 5 mm.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/ch5_low_friction.toml"
+    );
+    let mut s = Scenario::load(path).expect("loads");
+    s.config.simulation.duration = 3.0;
+    let rapier = s.run(PlantKind::Rapier, false).expect("runs");
+    let gap = |sigma: Option<f64>| {
+        let mut s = s.clone();
+        s.config.plants.slip.relaxation_length = sigma;
+        let slip = s.run(PlantKind::Slip, false).expect("runs");
+        let (a, b) = (
+            slip.log.column("base_x").expect("x"),
+            rapier.log.column("base_x").expect("x"),
+        );
+        a.iter()
+            .zip(&b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let (default, short, shorter) = (gap(None), gap(Some(0.02)), gap(Some(0.005)));
+    assert!(default < 1.6e-3, "σ = r: {default} m");
+    assert!(
+        shorter < 0.5e-3 && shorter < short && short < default,
+        "gaps {default} / {short} / {shorter} m at σ = r / 20 mm / 5 mm"
+    );
+}

@@ -53,11 +53,13 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
     s.config.plants.rapier.coriolis = coriolis;
     // The references were computed at the contact frequency that was the default then, with
-    // Rapier 0.36.1's diagonal friction step (patch 0011's coupled solve is a deliberate change
-    // of the solution, tested on its own), with the joint friction motor mobman used then, and
-    // with the substeps the scenarios set then.
+    // Rapier 0.36.1's diagonal friction step and its per-substep refresh of the multibody's
+    // dynamics (patches 0011 and 0012 change the solution deliberately, each tested on its own),
+    // with the joint friction motor mobman used then, and with the substeps the scenarios set
+    // then.
     s.config.plants.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
     s.config.plants.rapier.coupled_friction = false;
+    s.config.plants.rapier.per_substep_dynamics = true;
     // The arm's links had no ground colliders then.
     s.config.plants.rapier.link_colliders = false;
     s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Motor;

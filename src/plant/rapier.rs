@@ -80,6 +80,13 @@ pub struct RapierSettings {
     /// vendored patch 0011, default), or each with its own diagonal (Rapier 0.36.1, whose
     /// wheels slip artificially in turns; kept to compare against the published crate).
     pub coupled_friction: bool,
+    /// Refresh the multibody's mass matrix and free accelerations at every substep (Rapier
+    /// 0.36.1's default) instead of keeping the step's start ones through its substeps (the
+    /// vendored patch 0012's switch; mobman's default). The contacts keep the step's start jacobians through the substeps, so
+    /// the refresh makes gravity and the contact forces that carry it act through different
+    /// mass matrices once the robot has moved within the step: a heading that drifts with the
+    /// substep count (docs/plants.md). Kept to compare against the published crate.
+    pub per_substep_dynamics: bool,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
     /// Give every link the arm moves its URDF collision shapes against the ground (default),
@@ -113,6 +120,7 @@ impl Default for RapierSettings {
             friction_model: None,
             joint_friction: JointFriction::Model,
             coupled_friction: true,
+            per_substep_dynamics: false,
             fixed_base: false,
             link_colliders: true,
             self_collision: false,
@@ -402,6 +410,7 @@ impl Rapier {
         // One friction cone per contact point; the multibody's contacts do not read this.
         p.friction_model = rapier3d_f64::dynamics::FrictionModel::Coulomb;
         p.multibody_friction_coupling = settings.coupled_friction;
+        p.multibody_dynamics_per_substep = settings.per_substep_dynamics;
         p.static_contact_softness.natural_frequency = settings.contact_frequency;
         p.static_contact_softness.damping_ratio = settings.contact_damping_ratio;
 
