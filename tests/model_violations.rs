@@ -178,20 +178,44 @@ fn warn_mode_records_the_tip_over_and_goes_on() {
 }
 
 #[test]
-fn a_joint_driven_past_its_limit_stops_every_plant_at_the_same_crossing() {
+fn a_joint_driven_past_its_limit_stops_the_analytic_plants_and_rapier_holds_it() {
     // The arm's lower limit raised to 1.2 rad: the descending end effector drives it through.
+    // The analytic and slip plants have no limits: they stop at the crossing. Rapier holds the
+    // joint at its stop (its default, `joint_limits = true`); with `joint_limits = false` it
+    // passes too and stops at the same crossing.
+    let raised = |u: String| {
+        u.replace(
+            r#"<limit lower="-1.6" upper="1.6" effort="20""#,
+            r#"<limit lower="1.2" upper="1.6" effort="20""#,
+        )
+    };
     let mut stops = Vec::new();
-    for plant in PlantKind::ALL {
-        let outcome = tippy_variant(
-            plant,
-            |u| {
-                u.replace(
-                    r#"<limit lower="-1.6" upper="1.6" effort="20""#,
-                    r#"<limit lower="1.2" upper="1.6" effort="20""#,
-                )
-            },
-            |t| t,
-        );
+    for (plant, limits) in [
+        (PlantKind::Analytic, None),
+        (PlantKind::Slip, None),
+        (PlantKind::Rapier, Some(false)),
+        (PlantKind::Rapier, Some(true)),
+    ] {
+        let outcome = tippy_variant(plant, raised, |t| match limits {
+            Some(on) => format!("{t}\n[rapier]\njoint_limits = {on}\n"),
+            None => t,
+        });
+        let pitch = outcome.log.column("arm_pitch").expect("arm_pitch");
+        let lowest = pitch.iter().copied().fold(f64::INFINITY, f64::min);
+        if limits == Some(true) {
+            assert!(
+                !matches!(outcome.summary.failure, Some(RunFailure::JointLimit { .. })),
+                "{:?}",
+                outcome.summary.failure
+            );
+            assert!(
+                lowest > 1.2 - mobman::simulation::monitor::JOINT_LIMIT_TOLERANCE,
+                "Rapier let the joint down to {lowest} rad"
+            );
+            // It does reach its stop (or the test would prove nothing).
+            assert!(lowest < 1.2 + 1e-3, "lowest {lowest} rad");
+            continue;
+        }
         let failure = outcome.summary.failure.clone().expect("it stops");
         let RunFailure::JointLimit {
             t,
@@ -449,9 +473,11 @@ fn self_collision_is_an_option_of_the_rapier_plant_and_off_by_default() {
     let wheel = nalgebra::Vector3::new(0.0, -0.13, 0.05);
     // The closest the ball's centre comes to a wheel's over 0.5 s, m.
     let closest = |self_collision: bool| {
+        // The arm falls freely: its joint limits (on by default) would stop the ball first.
         let settings = mobman::plant::RapierSettings {
             fixed_base: true,
             self_collision,
+            joint_limits: false,
             ..Default::default()
         };
         let mut plant = common::rapier(

@@ -108,9 +108,18 @@ fn traction_is_lost_at_the_coulomb_limit() {
     let r = model.wheels[0].radius;
     let dt = 1e-3;
     // Low μ: at μ ≳ 0.4 this robot rears up (the caster lifts) before its wheels slip.
-    for mu in [0.2, 0.3] {
+    //
+    // The arm swings back under its constant hold torques as the platform accelerates, and
+    // reaches its shoulder stop (1.5708 rad) near the μ = 0.3 onset. The no-slip model in
+    // lockstep has no limits, so the onsets are compared with Rapier's limits off too (the arm
+    // passes its stop in both alike). With the limits on (the default), the sliding friction is
+    // still μN 0.1 s into the slide at μ = 0.2, before the stop; after it the stop's impulse
+    // reaches the wheel through the multibody's coupling, which the estimate
+    // F = (τ − I_w φ'') / r leaves out (it read 0.43 there: not the contact solve's doing).
+    for (mu, limits, settle) in [(0.2, false, 300), (0.3, false, 300), (0.2, true, 100)] {
         let settings = RapierSettings {
             friction: mu,
+            joint_limits: limits,
             ..RapierSettings::default()
         };
         let mut plant = common::rapier(&d, &model, &q0, &DVector::zeros(model.nu()), dt, &settings);
@@ -156,8 +165,15 @@ fn traction_is_lost_at_the_coulomb_limit() {
             let slip = (s[long_r].powi(2) + s[lat_r].powi(2)).sqrt();
             match measured {
                 None if slip > SLIDING_SPEED => measured = Some((extra, k)),
-                Some((_, k0)) if k == k0 + 300 => {
+                Some((_, k0)) if k == k0 + settle => {
                     sliding_ratio = Some(friction_rapier / s[load_r]);
+                    if limits {
+                        let shoulder = plant.sense().q[model.arm[1]];
+                        assert!(
+                            shoulder < 1.5,
+                            "μ = {mu}: the shoulder is at {shoulder} rad"
+                        );
+                    }
                     break;
                 }
                 _ => {}

@@ -20,8 +20,8 @@
 //!   integrates a free multibody root's frame position with its centre-of-mass velocity (a frame
 //!   elsewhere creeps sideways in turns; docs/DESIGN.md has the measurement). Sensing converts
 //!   back to the URDF root frame; `tests/rapier_plant.rs` pins it.
-//! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (with
-//!   `joint_limits = true`, see [`RapierSettings::joint_limits`]);
+//! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (unless
+//!   `joint_limits = false`, see [`RapierSettings::joint_limits`]);
 //!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` the
 //!   model's own law `f tanh(q'/ε)` (ε = [`FRICTION_VELOCITY`]) applied at each step's start
 //!   rate, so that every plant and the controllers' nominal model resist alike. **Mimic joints** are held to their master by Rapier's
@@ -97,9 +97,9 @@ pub struct RapierSettings {
     /// ground). Links joined by a joint never collide; the platform's own shapes are not
     /// colliders, its wheels and casters are.
     pub self_collision: bool,
-    /// Make the URDF's `<limit lower upper>` Rapier joint limits. Off by default, because limit
-    /// constraints disturb Rapier's single-iteration contact solve (docs/plants.md); the
-    /// shipped platforms turn it on.
+    /// Make the URDF's `<limit lower upper>` Rapier joint limits (default): an arm stops at its
+    /// stops, as the robot's would. Off: the joints pass their limits, as in the analytic plants
+    /// (which stop the run there, `RunFailure::JointLimit`).
     pub joint_limits: bool,
     /// How Rapier treats the multibody's Coriolis, centrifugal and gyroscopic forces:
     /// `implicit` (Rapier's semi-implicit default) or `explicit` (the vendored patch 0003: one
@@ -124,7 +124,7 @@ impl Default for RapierSettings {
             fixed_base: false,
             link_colliders: true,
             self_collision: false,
-            joint_limits: false,
+            joint_limits: true,
             coriolis: CoriolisTreatment::Implicit,
         }
     }

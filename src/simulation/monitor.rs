@@ -17,9 +17,9 @@
 //!   analytic plant the rolling constraint cannot hold there; in the slip plant the tyre force
 //!   vanishes with it; in Rapier the wheel lost contact for at least [`LIFT_OFF_TIME`].
 //! - **Joint limits** ([`RunFailure::JointLimit`]): a joint past its URDF position limit by
-//!   more than [`JOINT_LIMIT_TOLERANCE`]. The analytic and slip plants do not enforce limits,
-//!   and Rapier enforces them only with `[rapier] joint_limits = true`; without it all three
-//!   plants stop at the same crossing.
+//!   more than [`JOINT_LIMIT_TOLERANCE`]. The analytic and slip plants do not enforce limits
+//!   and stop at the crossing; Rapier holds the joint at its limit and goes on (with
+//!   `[rapier] joint_limits = false` it passes the limit and stops at the same crossing).
 //! - **Ground contact** ([`RunFailure::GroundContact`]): a collision shape of a link the arm
 //!   moves is deeper than [`GROUND_CONTACT_DEPTH`] below the ground plane (its surface sampled as
 //!   `mobman check` does), in the analytic and slip plants, which have no contact there. In
