@@ -60,11 +60,9 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     s.config.plants.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
     s.config.plants.rapier.coupled_friction = false;
     s.config.plants.rapier.per_substep_dynamics = true;
-    // The arm's links had no ground colliders then, and its joints limits only where the
-    // scenario asked for them.
+    // The arm's links had no ground colliders then. (Joint limits, on by default since, change
+    // no report scenario's run: their arms stay inside; the new platforms' scenarios set them.)
     s.config.plants.rapier.link_colliders = false;
-    let text = std::fs::read_to_string(file).unwrap_or_default();
-    s.config.plants.rapier.joint_limits = text.contains("joint_limits = true");
     s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Motor;
     // The twist controller then took the script's steps as they are (no acceleration limit).
     if let mobman::controller::ControllerConfig::Twist {

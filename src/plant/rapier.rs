@@ -82,10 +82,11 @@ pub struct RapierSettings {
     pub coupled_friction: bool,
     /// Refresh the multibody's mass matrix and free accelerations at every substep (Rapier
     /// 0.36.1's default) instead of keeping the step's start ones through its substeps (the
-    /// vendored patch 0012's switch; mobman's default). The contacts keep the step's start jacobians through the substeps, so
-    /// the refresh makes gravity and the contact forces that carry it act through different
-    /// mass matrices once the robot has moved within the step: a heading that drifts with the
-    /// substep count (docs/plants.md). Kept to compare against the published crate.
+    /// vendored patch 0012's switch; mobman's default). The contacts keep the step's start
+    /// jacobians through the substeps, so the refresh makes gravity and the contact forces that
+    /// carry it act through different mass matrices once the robot has moved within the step: a
+    /// heading that drifts with the substep count (docs/plants.md). Kept to compare against the
+    /// published crate.
     pub per_substep_dynamics: bool,
     /// Hold the platform fixed in the world (for checking joint motors and arm dynamics).
     pub fixed_base: bool,
