@@ -276,7 +276,8 @@ fn real_sliding_is_the_tyre_models_difference_only() {
     // substeps give 1.67 mm, both plants at a 0.2 ms step 1.68 mm. It is the tyre's transient:
     // the slip plant builds its force over a relaxation length σ (the wheel radius, 75 mm, by
     // default) where Coulomb's contact has it at once, and the gap closes with σ. Measured:
-    // 1.53 / 0.81 / 0.38 mm at σ = 75 / 20 / 5 mm.
+    // 1.53 / 0.81 / 0.38 mm at σ = 75 / 20 / 5 mm. At the default σ, over the first 2 s (the
+    // slide and the grip), the gap is 0.64 mm rms and 1.47 mm at 2 s; by 3 s it is 0.18 mm.
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/ch5_low_friction.toml"
@@ -299,6 +300,22 @@ fn real_sliding_is_the_tyre_models_difference_only() {
     };
     let (default, short, shorter) = (gap(None), gap(Some(0.02)), gap(Some(0.005)));
     assert!(default < 1.6e-3, "σ = r: {default} m");
+    let slip = s.run(PlantKind::Slip, false).expect("runs");
+    let (t, a, b) = (
+        rapier.log.column("t").expect("t"),
+        slip.log.column("base_x").expect("x"),
+        rapier.log.column("base_x").expect("x"),
+    );
+    let first: Vec<f64> = (0..t.len())
+        .filter(|&i| t[i] <= 2.0 + 1e-9)
+        .map(|i| a[i] - b[i])
+        .collect();
+    let rms = (first.iter().map(|d| d * d).sum::<f64>() / first.len() as f64).sqrt();
+    let at_two = first.last().map_or(f64::INFINITY, |d| d.abs());
+    assert!(
+        rms < 1e-3 && at_two < 1.5e-3,
+        "over 2 s: {rms} m rms, {at_two} m at 2 s"
+    );
     assert!(
         shorter < 0.5e-3 && shorter < short && short < default,
         "gaps {default} / {short} / {shorter} m at σ = r / 20 mm / 5 mm"
