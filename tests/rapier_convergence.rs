@@ -285,31 +285,27 @@ fn real_sliding_is_the_tyre_models_difference_only() {
     let mut s = Scenario::load(path).expect("loads");
     s.config.simulation.duration = 3.0;
     let rapier = s.run(PlantKind::Rapier, false).expect("runs");
-    let gap = |sigma: Option<f64>| {
+    let (t, x_rapier) = (
+        rapier.log.column("t").expect("t"),
+        rapier.log.column("base_x").expect("x"),
+    );
+    // The slip plant's platform x less Rapier's, every control step.
+    let gap = |sigma: Option<f64>| -> Vec<f64> {
         let mut s = s.clone();
         s.config.plants.slip.relaxation_length = sigma;
         let slip = s.run(PlantKind::Slip, false).expect("runs");
-        let (a, b) = (
-            slip.log.column("base_x").expect("x"),
-            rapier.log.column("base_x").expect("x"),
-        );
-        a.iter()
-            .zip(&b)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max)
+        let x = slip.log.column("base_x").expect("x");
+        x.iter().zip(&x_rapier).map(|(p, q)| p - q).collect()
     };
-    let (default, short, shorter) = (gap(None), gap(Some(0.02)), gap(Some(0.005)));
-    assert!(default < 1.6e-3, "σ = r: {default} m");
-    let slip = s.run(PlantKind::Slip, false).expect("runs");
-    let (t, a, b) = (
-        rapier.log.column("t").expect("t"),
-        slip.log.column("base_x").expect("x"),
-        rapier.log.column("base_x").expect("x"),
+    let largest = |d: &[f64]| d.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    let gaps = gap(None);
+    let (default, short, shorter) = (
+        largest(&gaps),
+        largest(&gap(Some(0.02))),
+        largest(&gap(Some(0.005))),
     );
-    let first: Vec<f64> = (0..t.len())
-        .filter(|&i| t[i] <= 2.0 + 1e-9)
-        .map(|i| a[i] - b[i])
-        .collect();
+    assert!(default < 1.6e-3, "σ = r: {default} m");
+    let first = &gaps[..t.iter().filter(|&&t| t <= 2.0 + 1e-9).count()];
     let rms = (first.iter().map(|d| d * d).sum::<f64>() / first.len() as f64).sqrt();
     let at_two = first.last().map_or(f64::INFINITY, |d| d.abs());
     assert!(
