@@ -54,6 +54,7 @@ pub mod nonholonomic;
 pub mod plant;
 pub mod plot;
 pub mod report;
+pub mod safety;
 pub mod sensing;
 pub mod simulation;
 pub mod spatial;

@@ -50,7 +50,7 @@ fn an_interrupted_run_keeps_its_log_summary_and_figures() {
     let path = scenario(dir.path(), "ch4_sim1", "duration = 12.0", 3600.0);
     let out = dir.path().join("out");
     let child = mobman()
-        .args(["run", &path, "--plant", "rapier", "--out"])
+        .args(["run", &path, "--plant", "rapier", "--allow-large", "--out"])
         .arg(&out)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -152,4 +152,112 @@ fn an_interrupted_sweep_keeps_its_rows_and_resumes_into_the_same_file() {
         std::fs::read(whole.join("sweep.csv")).expect("whole"),
         "the resumed sweep is the uninterrupted one"
     );
+}
+
+/// A 60 s run of the small platform on the analytic plant (60 001 rows: reading it back and
+/// drawing it takes a while), made once for the tests below.
+fn long_run() -> &'static (tempfile::TempDir, std::path::PathBuf, std::path::PathBuf) {
+    static RUN: std::sync::OnceLock<(tempfile::TempDir, std::path::PathBuf, std::path::PathBuf)> =
+        std::sync::OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = scenario(dir.path(), "mini_drive", "duration = 8.0", 60.0);
+        // Replayed open loop, the arm drifts past a joint limit: recorded, not stopped at.
+        let text = std::fs::read_to_string(&path)
+            .expect("read")
+            .replace("[simulation]", "[simulation]\non_model_violation = \"warn\"");
+        std::fs::write(&path, text).expect("write");
+        let out = dir.path().join("long");
+        let status = mobman()
+            .args(["run", &path, "--no-plots", "--out"])
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .expect("runs");
+        assert!(status.success());
+        (dir, out, std::path::PathBuf::from(path))
+    })
+}
+
+/// Starts `args`, waits for its first line on stderr (it has started its work), sends SIGTERM
+/// and returns how long it took to end after the signal, and its exit status.
+fn terminated_after_start(args: &[&std::ffi::OsStr]) -> (Duration, Option<i32>, String) {
+    use std::io::BufRead;
+    let mut child = mobman()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let stderr = child.stderr.take().expect("stderr");
+    let mut lines = std::io::BufReader::new(stderr).lines();
+    let first = lines.next().and_then(Result::ok).unwrap_or_default();
+    signal(child.id(), "TERM");
+    let sent = Instant::now();
+    let status = child.wait().expect("ends");
+    let took = sent.elapsed();
+    let rest: Vec<String> = lines.map_while(Result::ok).collect();
+    (took, status.code(), format!("{first}\n{}", rest.join("\n")))
+}
+
+/// The temporary files (`.name.tmp.ext`) left in `dir`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .expect("read")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') && n.contains(".tmp"))
+        .collect()
+}
+
+#[test]
+fn animate_view_and_plot_stop_within_a_second_of_sigterm_and_leave_no_temporary_file() {
+    let (_dir, run, _) = long_run();
+    for command in ["animate", "view", "plot"] {
+        let (took, code, said) = terminated_after_start(&[command.as_ref(), run.as_os_str()]);
+        assert!(
+            took < Duration::from_secs(1),
+            "{command} took {took:?} to stop: {said}"
+        );
+        assert_eq!(code, Some(130), "{command}: {said}");
+        assert!(
+            said.contains("interrupted"),
+            "{command} says why it stopped: {said}"
+        );
+        assert_eq!(temporaries(run), Vec::<String>::new(), "{command}");
+        assert!(
+            !run.join("animation.gif").exists() && !run.join("view.html").exists(),
+            "{command} left a half-made output"
+        );
+    }
+}
+
+#[test]
+fn a_replay_stops_within_a_second_of_sigterm() {
+    let (dir, run, scenario) = long_run();
+    let out = dir.path().join("replay");
+    let mut child = mobman()
+        .arg("replay")
+        .arg(run.join("log.csv"))
+        .arg("--scenario")
+        .arg(scenario)
+        .args(["--plant", "rapier", "--duration", "60", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(Duration::from_millis(1500));
+    signal(child.id(), "TERM");
+    let sent = Instant::now();
+    let status = child.wait().expect("ends");
+    assert!(
+        sent.elapsed() < Duration::from_secs(1),
+        "{:?}",
+        sent.elapsed()
+    );
+    assert_eq!(status.code(), Some(130));
+    let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary");
+    assert!(summary.contains("interrupted"), "{summary}");
 }

@@ -164,10 +164,15 @@ fn shards_merge_into_the_sweep_of_one_machine() {
     .expect("writes");
     let array = std::fs::read_to_string(slurm.join("array.sh")).expect("array");
     assert!(
-        array.contains("#SBATCH --array=0-3") && array.contains("--shard ${SLURM_ARRAY_TASK_ID}/4")
+        array.contains("#SBATCH --array=0-3")
+            && array.contains("--shard \"${SLURM_ARRAY_TASK_ID}\"/4"),
+        "{array}"
     );
     let submit = std::fs::read_to_string(slurm.join("submit.sh")).expect("submit");
-    assert!(submit.contains("--dependency=afterok:${array}"));
+    assert!(
+        submit.contains("--dependency=afterok:\"${array}\""),
+        "{submit}"
+    );
     let merge = std::fs::read_to_string(slurm.join("merge.sh")).expect("merge");
     assert!(merge.contains("sweep merge") && merge.contains("shard_3"));
 }

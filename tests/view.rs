@@ -299,3 +299,60 @@ fn a_robot_that_tips_over_on_rapier_is_drawn_on_its_side() {
         "{logged} against {tilt_end}"
     );
 }
+
+#[test]
+fn a_hostile_scenario_name_cannot_end_or_comment_out_the_pages_script() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/big_drive.toml");
+    let mut s = Scenario::load(path).expect("loads");
+    s.config.simulation.duration = 0.5;
+    let hostile = "x<!--<script>y</script>z\u{2028}";
+    s.config.name = hostile.to_string();
+    let outcome = s.run(PlantKind::Analytic, false).expect("runs");
+    mobman::simulation::write_outputs(&outcome, dir.path()).expect("writes");
+    let page = dir.path().join("view.html");
+    mobman::plot::view::view(dir.path(), &page).expect("a page");
+    let html = std::fs::read_to_string(&page).expect("page");
+    let data = html
+        .split("<script id=\"scene\" type=\"application/json\">")
+        .nth(1)
+        .and_then(|rest| rest.split("</script>").next())
+        .expect("the scene element");
+    // No `<` at all in the data: nothing in it opens a comment or ends the element.
+    assert!(!data.contains('<'), "{}", &data[..data.len().min(300)]);
+    let scene: serde_json::Value = serde_json::from_str(data).expect("the data is JSON");
+    assert_eq!(
+        scene["title"].as_str().map(|t| t.contains(hostile)),
+        Some(true)
+    );
+    let Some(chromium) = chromium() else {
+        assert!(
+            std::env::var("MOBMAN_REQUIRE_CHROMIUM").is_err(),
+            "MOBMAN_REQUIRE_CHROMIUM is set but no chromium was found"
+        );
+        eprintln!("skipped the browser part: no chromium (apt-get install chromium)");
+        return;
+    };
+    let profile = tempfile::tempdir().expect("profile");
+    let dom = browse(
+        &chromium,
+        profile.path(),
+        &page,
+        "side=1&flat=1&play=0&frame=last",
+        "--dump-dom",
+    );
+    let status = dom
+        .split("id=\"status\"")
+        .nth(1)
+        .and_then(|rest| rest.split("</div>").next())
+        .unwrap_or("");
+    assert!(
+        status.contains("data-ready=\"1\"") && !status.contains("error"),
+        "the page did not get ready: {status}"
+    );
+    // The name is shown as text, never parsed as markup.
+    assert!(
+        !dom.contains("<script>y</script>"),
+        "the name became markup"
+    );
+}

@@ -267,7 +267,7 @@ class Robot:
     def pose(self, q: Optional[ArrayLike] = None) -> Dict[str, Any]:
         """Every link frame, the end effector's pose, ``J`` and ``J S`` at ``q`` (default: the
         zero configuration), as ``mobman pose --json``; the matrices as NumPy arrays."""
-        report = json.loads(self._native.pose_json(None if q is None else np.asarray(q, float)))
+        report = json.loads(self._native.pose_json(None if q is None else _real("q", q)))
         for key in ("jacobian", "reduced_jacobian", "end_effector_rotation"):
             if report.get(key) is not None:
                 report[key] = np.array(report[key], dtype=float)
@@ -284,14 +284,26 @@ class Robot:
         ``nu`` (default: the zero configuration at rest), the numbers of ``mobman dynamics``.
         ``v`` must satisfy the rolling constraint (:class:`ArgumentError` otherwise)."""
         arrays = self._native.dynamics(
-            None if q is None else np.asarray(q, float),
-            None if v is None else np.asarray(v, float),
-            None if nu is None else np.asarray(nu, float),
+            None if q is None else _real("q", q),
+            None if v is None else _real("v", v),
+            None if nu is None else _real("nu", nu),
         )
         return Dynamics(**arrays)
 
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, {len(self.coordinates)} coordinates, file={self.file!r})"
+
+
+def _real(name: str, values: ArrayLike) -> np.ndarray:
+    """``values`` as a 1-D float array; a complex one is refused (casting would drop its
+    imaginary parts silently), and anything else that is not numbers says so."""
+    array = np.asarray(values)
+    if np.iscomplexobj(array):
+        raise ArgumentError(f"{name}: give real numbers; a complex array would lose its imaginary parts")
+    try:
+        return np.ascontiguousarray(array, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ArgumentError(f"{name}: give a sequence or a 1-D array of numbers ({e})") from None
 
 
 def _override_items(overrides: Optional[Mapping[str, Any]], keywords: Mapping[str, Any]) -> Dict[str, Any]:
@@ -468,8 +480,13 @@ class Run:
         return f"Run({self._native.scenario.name!r} on {self.plant}, {len(self.log['t'])} rows, {state})"
 
 
-def run(scenario: Union[Scenario, PathLike], plant: str = "rapier") -> Run:
+def run(
+    scenario: Union[Scenario, PathLike], plant: str = "rapier", allow_large: bool = False
+) -> Run:
     """Runs ``scenario`` (a :class:`Scenario` or a path) with its own controller on ``plant``.
+
+    A run whose log would pass the stated budget (2 GB estimated, docs/cli.md "Limits") stops
+    before its first step with the failure ``"over_budget"``; ``allow_large=True`` runs it.
 
     The run never raises for a failure of the run itself (a tip-over, a divergence): the log up
     to it is kept and :attr:`Run.failure` says why. It raises :class:`ScenarioError` or
@@ -478,7 +495,7 @@ def run(scenario: Union[Scenario, PathLike], plant: str = "rapier") -> Run:
     """
     s = _scenario(scenario)
     try:
-        return Run(_native.run(s._native, _plant(plant)))
+        return Run(_native.run(s._native, _plant(plant), bool(allow_large)))
     except KeyboardInterrupt as e:
         # Ctrl-C stopped the run at its next step: its log so far rides on the exception.
         native = getattr(e, "run", None)

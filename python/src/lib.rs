@@ -114,10 +114,24 @@ fn matrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyArray
 
 /// A vector of `names.len()` finite values named `what`, from a NumPy array or a sequence.
 fn sized(what: &str, value: &Bound<'_, PyAny>, names: &[String]) -> PyResult<DVector<f64>> {
+    // A complex array would be cut to its real parts by float(): refused, not truncated.
+    let complex = value
+        .getattr("dtype")
+        .and_then(|d| d.getattr("kind"))
+        .and_then(|k| k.extract::<String>())
+        .is_ok_and(|k| k == "c")
+        || value.is_instance_of::<pyo3::types::PyComplex>();
+    if complex {
+        return Err(argument_error(format!(
+            "{what}: give {} real numbers; a complex array would lose its imaginary parts",
+            names.len()
+        )));
+    }
     let values: Vec<f64> = match value.extract::<PyReadonlyArray1<'_, f64>>() {
+        // A strided view (a[::2], a column of a 2-D array) is read element by element.
         Ok(a) => a
             .as_slice()
-            .map_or_else(|_| a.to_vec(), |s| Ok(s.to_vec()))?,
+            .map_or_else(|_| a.as_array().iter().copied().collect(), <[f64]>::to_vec),
         Err(_) => value.extract::<Vec<f64>>().map_err(|_| {
             argument_error(format!(
                 "{what}: give {} numbers (a sequence or a 1-D float array)",
@@ -173,12 +187,14 @@ impl NativeRobot {
                 "gravity = {gravity}: give a non-negative acceleration in m/s²"
             )));
         }
-        let table = role_table(roles_json)?;
-        let overrides = table.overrides("Python roles");
-        let description =
-            Description::from_urdf_file_with(&urdf, &overrides).map_err(robot_error)?;
-        let model = Model::with_gravity(&description, gravity);
-        Ok(Self { description, model })
+        guarded(|| {
+            let table = role_table(roles_json)?;
+            let overrides = table.overrides("Python roles");
+            let description =
+                Description::from_urdf_file_with(&urdf, &overrides).map_err(robot_error)?;
+            let model = Model::with_gravity(&description, gravity);
+            Ok(Self { description, model })
+        })
     }
 
     #[getter]
@@ -279,6 +295,7 @@ fn overridden(text: &str, file: &str, overrides: &str) -> PyResult<String> {
     let overrides: serde_json::Map<String, serde_json::Value> =
         serde_json::from_str(overrides).map_err(scenario_error)?;
     for (key, value) in overrides {
+        check_override_size(&key, &value).map_err(|e| scenario_error(format!("{file}: {e}")))?;
         let value = toml_value(&value).ok_or_else(|| {
             scenario_error(format!(
                 "{file}: override {key} = {value}: give a number, a string, a boolean or a list \
@@ -320,6 +337,40 @@ fn overridden(text: &str, file: &str, overrides: &str) -> PyResult<String> {
         set_path(&mut table, &path, value).map_err(|e| scenario_error(format!("{file}: {e}")))?;
     }
     toml::to_string(&table).map_err(scenario_error)
+}
+
+/// The longest override key, characters.
+const MAX_OVERRIDE_KEY: usize = 256;
+/// The deepest an override may reach: tables in its key plus the nesting of its value.
+const MAX_OVERRIDE_DEPTH: usize = 32;
+
+/// Refuses an override whose key is longer than [`MAX_OVERRIDE_KEY`] or that reaches deeper
+/// than [`MAX_OVERRIDE_DEPTH`] (a key of 30 000 dots would nest 30 000 tables and overflow the
+/// stack of the TOML writer).
+fn check_override_size(key: &str, value: &serde_json::Value) -> Result<(), String> {
+    fn depth(v: &serde_json::Value) -> usize {
+        match v {
+            serde_json::Value::Array(a) => 1 + a.iter().map(depth).max().unwrap_or(0),
+            serde_json::Value::Object(o) => 1 + o.values().map(depth).max().unwrap_or(0),
+            _ => 0,
+        }
+    }
+    let shown: String = key.chars().take(40).collect();
+    if key.chars().count() > MAX_OVERRIDE_KEY {
+        return Err(format!(
+            "override '{shown}…' has a key of {} characters, over the limit of \
+             {MAX_OVERRIDE_KEY}: name a key of the scenario",
+            key.chars().count()
+        ));
+    }
+    let reach = key.split('.').count() + depth(value);
+    if reach > MAX_OVERRIDE_DEPTH {
+        return Err(format!(
+            "override '{shown}' reaches {reach} levels deep, over the limit of \
+             {MAX_OVERRIDE_DEPTH}: a scenario's tables are a few levels deep"
+        ));
+    }
+    Ok(())
 }
 
 /// The `[simulation]` keys an override may name bare even when the file leaves them out.
@@ -411,14 +462,10 @@ struct NativeScenario {
     text: String,
 }
 
-#[pymethods]
 impl NativeScenario {
-    /// Loads `path` with `overrides_json` applied (a JSON object; see `overridden`).
-    #[staticmethod]
-    #[pyo3(signature = (path, overrides_json=None))]
-    fn load(path: PathBuf, overrides_json: Option<&str>) -> PyResult<Self> {
+    fn load_checked(path: &Path, overrides_json: Option<&str>) -> PyResult<Self> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
+        let text = mobman::safety::files::read_input(path, "a scenario")
             .map_err(|e| scenario_error(format!("{file}: cannot read the file: {e}")))?;
         let text = match overrides_json {
             Some(o) if o != "{}" => overridden(&text, &file, o)?,
@@ -439,6 +486,16 @@ impl NativeScenario {
         let dir = path.parent().unwrap_or(Path::new("."));
         let scenario = Scenario::from_config(config, &file, dir).map_err(scenario_error)?;
         Ok(Self { scenario, text })
+    }
+}
+
+#[pymethods]
+impl NativeScenario {
+    /// Loads `path` with `overrides_json` applied (a JSON object; see `overridden`).
+    #[staticmethod]
+    #[pyo3(signature = (path, overrides_json=None))]
+    fn load(path: PathBuf, overrides_json: Option<&str>) -> PyResult<Self> {
+        guarded(|| Self::load_checked(&path, overrides_json))
     }
 
     #[getter]
@@ -585,14 +642,16 @@ impl NativeRun {
 fn interruptible<T: Send + 'static>(
     py: Python<'_>,
     work: impl FnOnce() -> T + Send + 'static,
-) -> (T, Option<PyErr>) {
+) -> (PyResult<T>, Option<PyErr>) {
     use mobman::simulation::interrupt;
     use std::sync::mpsc;
     interrupt::clear();
     let (sender, receiver) = mpsc::channel();
     let handle = std::thread::spawn(move || {
-        // The receiver outlives the loop below; a send cannot fail while it waits.
-        let _ = sender.send(work());
+        // A panic of the work (a bug) is caught here and raised as mobman.Error, never as a
+        // PanicException. The receiver outlives the loop below; a send cannot fail while it
+        // waits.
+        let _ = sender.send(mobman::safety::guard::catch(work));
     });
     let mut raised = None;
     let mut receiver = receiver;
@@ -604,7 +663,7 @@ fn interruptible<T: Send + 'static>(
         });
         receiver = back;
         match received {
-            Ok(value) => break value,
+            Ok(value) => break value.map_err(|panic| internal(&panic)),
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if raised.is_none() {
                     if let Err(e) = py.check_signals() {
@@ -614,9 +673,7 @@ fn interruptible<T: Send + 'static>(
                 }
             }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
-                // The work panicked: pass its panic on.
-                let panic = handle.join().err();
-                std::panic::resume_unwind(panic.unwrap_or_else(|| Box::new("the run stopped")));
+                break Err(internal("the worker thread ended without a result"));
             }
         }
     };
@@ -625,15 +682,36 @@ fn interruptible<T: Send + 'static>(
     (value, raised)
 }
 
+/// A panic inside mobman (a bug, never the input's fault) as a `mobman.Error`.
+fn internal(message: &str) -> PyErr {
+    Error::new_err(format!(
+        "internal error in mobman (a bug; please report it with the input that caused it): \
+         {message}"
+    ))
+}
+
+/// Runs `f` with a panic turned into a `mobman.Error` (the boundary of the calls that read
+/// files: URDFs, meshes, scenarios).
+fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    mobman::safety::guard::catch(f).unwrap_or_else(|panic| Err(internal(&panic)))
+}
+
 /// Runs `scenario` on `plant` (the GIL released meanwhile; Ctrl-C stops it at its next step and
 /// raises `KeyboardInterrupt` with the run so far as its `run`).
 #[pyfunction]
-fn run(py: Python<'_>, scenario: &NativeScenario, plant: &str) -> PyResult<NativeRun> {
+#[pyo3(signature = (scenario, plant, allow_large = false))]
+fn run(
+    py: Python<'_>,
+    scenario: &NativeScenario,
+    plant: &str,
+    allow_large: bool,
+) -> PyResult<NativeRun> {
     let kind = plant_kind(plant)?;
-    let s = scenario.scenario.clone();
+    let mut s = scenario.scenario.clone();
+    s.allow_large = allow_large;
     let (outcome, raised) =
         interruptible(py, move || s.run(kind, false).map_err(|e| e.to_string()));
-    let outcome = outcome.map_err(scenario_error)?;
+    let outcome = outcome?.map_err(scenario_error)?;
     let run = NativeRun {
         outcome,
         plant: kind,
@@ -684,7 +762,7 @@ fn sweep(py: Python<'_>, path: PathBuf, out: PathBuf, threads: usize) -> PyResul
     if let Some(e) = raised {
         return Err(e);
     }
-    result.map_err(file_error)?;
+    result?.map_err(file_error)?;
     Ok(out.join("sweep.csv").display().to_string())
 }
 
@@ -747,17 +825,7 @@ impl NativeSimulation {
         Ok(())
     }
 
-    fn stop(&mut self, py: Python<'_>, failure: RunFailure) -> PyErr {
-        let err = stopped(py, &failure);
-        self.failure = Some(failure);
-        err
-    }
-}
-
-#[pymethods]
-impl NativeSimulation {
-    #[new]
-    fn new(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
+    fn create(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
         let kind = plant_kind(plant)?;
         let s = &scenario.scenario;
         let mut plant = s.plant(kind).map_err(plant_error)?;
@@ -793,6 +861,20 @@ impl NativeSimulation {
         };
         sim.refresh();
         Ok(sim)
+    }
+
+    fn stop(&mut self, py: Python<'_>, failure: RunFailure) -> PyErr {
+        let err = stopped(py, &failure);
+        self.failure = Some(failure);
+        err
+    }
+}
+
+#[pymethods]
+impl NativeSimulation {
+    #[new]
+    fn new(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
+        guarded(|| Self::create(scenario, plant))
     }
 
     #[getter]
@@ -891,12 +973,20 @@ impl NativeSimulation {
         if !ok {
             self.tau = sized("tau", tau, &self.reduced_names)?;
         }
-        self.advance().map_err(|f| self.stop(py, f))
+        match mobman::safety::guard::catch(|| self.advance()) {
+            Ok(done) => done.map_err(|f| self.stop(py, f)),
+            Err(panic) => Err(internal(&panic)),
+        }
     }
 
     /// `n` control periods with `tau` held, all in Rust: the baseline of the overhead
     /// benchmark (the same work as `n` calls of `step`).
-    fn step_many(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>, n: usize) -> PyResult<()> {
+    fn step_many(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>, n: i64) -> PyResult<()> {
+        let n = usize::try_from(n).map_err(|_| {
+            argument_error(format!(
+                "step_many(tau, n = {n}): give a number of control periods n >= 0"
+            ))
+        })?;
         self.tau = sized("tau", tau, &self.reduced_names)?;
         for _ in 0..n {
             if let Err(f) = self.advance() {

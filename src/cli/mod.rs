@@ -149,6 +149,10 @@ pub enum Command {
         /// Also write view.html, the run in 3D (all plants for several).
         #[arg(long)]
         view: bool,
+        /// Run even where the log's estimated size passes the stated limit of 2 GB or the free
+        /// disk (docs/cli.md, "Limits").
+        #[arg(long)]
+        allow_large: bool,
         /// Roles named on the command line (they win over the scenario's [robot.roles]).
         #[command(flatten)]
         roles: RoleArgs,
@@ -283,6 +287,9 @@ pub struct SweepArgs {
     /// Number of shards of --slurm.
     #[arg(long, default_value_t = 4)]
     pub shards: usize,
+    /// Run a grid beyond the stated limit of 10⁶ points (docs/cli.md, "Limits").
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 /// The subcommands of `mobman sweep`.
@@ -308,6 +315,9 @@ pub enum SweepAction {
         /// Number of shards.
         #[arg(long, default_value_t = 4)]
         shards: usize,
+        /// Allow a grid beyond the stated limit of 10⁶ points (docs/cli.md, "Limits").
+        #[arg(long)]
+        allow_large: bool,
     },
 }
 
@@ -488,6 +498,10 @@ pub enum CliError {
 impl CliError {
     /// The process exit status for this error.
     pub fn exit_code(&self) -> u8 {
+        // Whatever failed after a signal asked the process to stop failed because of it.
+        if crate::simulation::interrupt::interrupted() {
+            return EXIT_INTERRUPTED;
+        }
         match self {
             CliError::RunFailed {
                 interrupted: true, ..
@@ -670,9 +684,11 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             no_plots,
             animate,
             view,
+            allow_large,
             roles,
         } => {
-            let scenario = Scenario::load_with(file, &roles.overrides())?;
+            let mut scenario = Scenario::load_with(file, &roles.overrides())?;
+            scenario.allow_large = *allow_large;
             let out = &out
                 .clone()
                 .unwrap_or_else(|| folder::default_folder(&scenario.config.name));
@@ -732,11 +748,13 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Sweep(args) => sweep::sweep_command(args),
         Command::Animate { dir, out, fps } => {
             let out = out.clone().unwrap_or_else(|| dir.join("animation.gif"));
+            eprintln!("animate: drawing {} into {}", dir.display(), out.display());
             let frames = crate::plot::animate(dir, &out, *fps)?;
             Ok(format!("wrote {frames} frames into {}", out.display()))
         }
         Command::View { dir, out } => {
             let out = out.clone().unwrap_or_else(|| dir.join("view.html"));
+            eprintln!("view: drawing {} into {}", dir.display(), out.display());
             let started = std::time::Instant::now();
             let stats = crate::plot::view::view(dir, &out)?;
             Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
@@ -745,6 +763,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             // A run folder, or a multi-plant run's folder of them.
             let mut text = String::new();
             for run in crate::plot::run_dirs(dir)? {
+                eprintln!("plot: drawing the figures of {}", run.display());
                 let files = crate::plot::plot_run(&run)?;
                 text += &format!(
                     "wrote {} figures (PNG and SVG) into {}\n",

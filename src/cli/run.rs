@@ -21,7 +21,11 @@ pub(super) fn run_scenario(
         crate::simulation::write_outputs(&outcome, out)?;
         let mut text = outcome.summary.text();
         if plots {
-            let record = crate::simulation::RunRecord::of(&outcome, out)?;
+            let record = crate::simulation::RunRecord::of_decimated(
+                &outcome,
+                out,
+                crate::safety::budget::MAX_FIGURE_POINTS,
+            )?;
             let files = crate::plot::plot_record(&record)?;
             text += &format!(
                 "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",
@@ -69,6 +73,10 @@ pub(super) fn run_scenario(
             },
         })
         .collect();
+    // A plant's folder is written and cleaned below --out: never through a link planted there.
+    for case in &cases {
+        crate::log::refuse_link(&case.dir).map_err(|e| crate::log::FileError::new(&case.dir, e))?;
+    }
     let results = run_cases(&cases, plots, true)?;
     let mut text = String::new();
     for r in &results {
@@ -160,7 +168,8 @@ pub(super) fn animated(
     out: &std::path::Path,
     animate: bool,
 ) -> Result<String, CliError> {
-    if !(animate && wrote_outputs(&result)) {
+    // A run a signal stopped starts no more work (its figures are already drawn).
+    if !(animate && wrote_outputs(&result)) || crate::simulation::interrupt::interrupted() {
         return result;
     }
     let gif = out.join("animation.gif");
@@ -178,7 +187,7 @@ pub(super) fn viewed(
     out: &std::path::Path,
     view: bool,
 ) -> Result<String, CliError> {
-    if !(view && wrote_outputs(&result)) {
+    if !(view && wrote_outputs(&result)) || crate::simulation::interrupt::interrupted() {
         return result;
     }
     let page = out.join("view.html");

@@ -56,6 +56,9 @@ pub fn step(
     Ok(out)
 }
 
+/// Rows `mobman step` prints (or a step on a plant logs) at most.
+const STEP_ROWS_LIMIT: f64 = 1e6;
+
 /// The checked inputs of `mobman step`: positive times with a step no longer than the run, and
 /// the torques and initial rates (zero when not given), one per reduced coordinate.
 fn step_inputs(
@@ -72,6 +75,21 @@ fn step_inputs(
                 "--{flag} {value}: give a positive time in seconds"
             )));
         }
+    }
+    if crate::safety::budget::control_steps(duration, dt).is_none() {
+        return Err(CliError::Argument(format!(
+            "--duration {duration} at --dt {dt} is {:.3e} steps, over the limit of {:.0e} \
+             (docs/cli.md, Limits): shorten the duration or lengthen the step",
+            duration / dt,
+            crate::safety::budget::MAX_CONTROL_STEPS as f64
+        )));
+    }
+    if duration / every > STEP_ROWS_LIMIT {
+        return Err(CliError::Argument(format!(
+            "--duration {duration} at --every {every} prints {:.3e} rows, over the limit of \
+             {STEP_ROWS_LIMIT:.0e} (docs/cli.md, Limits): give a longer --every",
+            duration / every
+        )));
     }
     if dt > duration {
         return Err(CliError::Argument(format!(
@@ -140,7 +158,11 @@ pub(super) fn step_on_plant(
     );
     if let Some(dir) = out {
         crate::simulation::write_outputs(&outcome, dir)?;
-        let record = crate::simulation::RunRecord::of(&outcome, dir)?;
+        let record = crate::simulation::RunRecord::of_decimated(
+            &outcome,
+            dir,
+            crate::safety::budget::MAX_FIGURE_POINTS,
+        )?;
         let files = crate::plot::plot_record(&record)?;
         text += &format!(
             "  wrote log.csv, signals.json, summary.json and {} figures into {}\n",

@@ -11,7 +11,12 @@ pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
             let rows = crate::sweep::merge(dirs, out)?;
             Ok(sweep_text(&rows, out))
         }
-        Some(SweepAction::Slurm { sweep, out, shards }) => slurm(sweep, out, *shards),
+        Some(SweepAction::Slurm {
+            sweep,
+            out,
+            shards,
+            allow_large,
+        }) => slurm(sweep, out, *shards, *allow_large),
         None => {
             let file = args.sweep.as_ref().ok_or_else(|| {
                 CliError::Argument("give a sweep file, or `merge` and the shard folders".into())
@@ -24,9 +29,9 @@ pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
                 .clone()
                 .unwrap_or_else(|| super::folder::default_folder(&name));
             if args.slurm {
-                return slurm(file, &out, args.shards);
+                return slurm(file, &out, args.shards, args.allow_large);
             }
-            let loaded = crate::sweep::Sweep::load(file)?;
+            let loaded = crate::sweep::Sweep::load_with(file, args.allow_large)?;
             let owner = super::folder::Owner::new(super::folder::Writer::Sweep, &name, file);
             // A resumed sweep keeps its rows; so do the shards of one sweep sharing a folder.
             let keep = args.resume || args.shard.is_some();
@@ -46,12 +51,20 @@ pub(super) fn sweep_command(args: &SweepArgs) -> Result<String, CliError> {
 }
 
 /// `mobman sweep slurm`: the job scripts of a sweep in `shards` shards.
-fn slurm(file: &Path, out: &Path, shards: usize) -> Result<String, CliError> {
-    crate::sweep::Sweep::load(file)?;
+fn slurm(file: &Path, out: &Path, shards: usize, allow_large: bool) -> Result<String, CliError> {
+    let sweep = crate::sweep::Sweep::load_with(file, allow_large)?;
     if shards == 0 {
         return Err(CliError::Argument(
             "--shards 0: give at least one shard".into(),
         ));
+    }
+    // A shard with no grid point would be a task that runs nothing; counted, never made.
+    let points = sweep.points().unwrap_or(u64::MAX);
+    if shards as u64 > points {
+        return Err(CliError::Argument(format!(
+            "--shards {shards}: the sweep has {points} grid points; give at most that many shards \
+             (one point a shard)"
+        )));
     }
     let mobman =
         std::env::current_exe().map_err(|e| crate::log::FileError::new(Path::new("mobman"), e))?;

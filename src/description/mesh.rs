@@ -118,26 +118,180 @@ pub fn resolve(
                     }
                 )
             })?;
+        // A package's file stays inside its package: `package://pkg/../../etc/x` is refused.
+        let inside = std::path::Path::new(relative).components().all(|c| {
+            matches!(
+                c,
+                std::path::Component::Normal(_) | std::path::Component::CurDir
+            )
+        });
+        if !inside {
+            return Err(format!(
+                "package://{name}/{relative} leaves its package (a '..', or an absolute path): \
+                 name a file inside the package, or give the mesh by file:// or a relative path"
+            ));
+        }
         let path = package.join(relative);
-        return if path.is_file() {
-            Ok(path)
-        } else {
-            Err(format!(
-                "package '{name}' is {} but it has no file {relative}",
+        return match regular_file(&path) {
+            Ok(()) => Ok(path),
+            Err(why) => Err(format!(
+                "package '{name}' is {} but {relative} there {why}",
                 package.display()
-            ))
+            )),
         };
     }
     let path = match filename.strip_prefix("file://") {
         Some(absolute) => PathBuf::from(absolute),
         None => urdf_folder.join(filename),
     };
-    if path.is_file() {
-        Ok(path)
-    } else {
-        Err(format!("the file {} does not exist", path.display()))
+    regular_file(&path)
+        .map(|()| path.clone())
+        .map_err(|why| format!("{} {why}", path.display()))
+}
+
+/// Whether `path` is a regular file (a link to one is followed), or what it is instead.
+fn regular_file(path: &Path) -> Result<(), &'static str> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(_) => Err("is not a regular file (a folder, a device or a pipe)"),
+        Err(_) => Err("does not exist"),
     }
 }
+
+/// Checks a COLLADA file's counts, strides, offsets and indices against its own size before
+/// the mesh reader sees it: the reader allocates what a `count` says (a `<triangles
+/// count="4000000000">` in a file of 1 kB would abort the process on a 48 GB allocation) and
+/// indexes what a `<p>` says. Each number it checks needs at least one byte of the file per
+/// unit, so a number beyond the file's length can only be a lie.
+pub fn check_collada(text: &str) -> Result<(), String> {
+    let length = text.len() as u64;
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(text, options)
+        .map_err(|e| format!("is not well-formed XML: {e}"))?;
+    let number = |node: roxmltree::Node<'_, '_>, name: &str| -> Result<Option<u64>, String> {
+        match node.attribute(name) {
+            None => Ok(None),
+            Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
+                format!(
+                    "<{} {name}=\"{v}\"> is not a non-negative whole number",
+                    node.tag_name().name()
+                )
+            }),
+        }
+    };
+    let beyond = |node: roxmltree::Node<'_, '_>, what: &str, value: u64, limit: u64| {
+        format!(
+            "<{}> has {what} = {value}, more than this {length}-byte file can hold (at most \
+             {limit}): the file is damaged or crafted",
+            node.tag_name().name()
+        )
+    };
+    // The largest count of any array or accessor: what an index may reach.
+    let mut largest_count = 0u64;
+    for node in doc.descendants().filter(roxmltree::Node::is_element) {
+        if let Some(count) = number(node, "count")? {
+            if count > length {
+                return Err(beyond(node, "count", count, length));
+            }
+            largest_count = largest_count.max(count);
+            if let Some(stride) = number(node, "stride")? {
+                if stride > MAX_COLLADA_STRIDE || count.saturating_mul(stride.max(1)) > length {
+                    return Err(beyond(
+                        node,
+                        "count × stride",
+                        count.saturating_mul(stride),
+                        length,
+                    ));
+                }
+            }
+        }
+        if let Some(offset) = number(node, "offset")? {
+            if offset > MAX_COLLADA_OFFSET {
+                return Err(beyond(node, "offset", offset, MAX_COLLADA_OFFSET));
+            }
+        }
+        if let Some(set) = number(node, "set")? {
+            if set > MAX_COLLADA_OFFSET {
+                return Err(beyond(node, "set", set, MAX_COLLADA_OFFSET));
+            }
+        }
+    }
+    // A primitive's indices: `count` primitives of `inputs` (its largest offset + 1) indices
+    // each; every index and vertex count within the file.
+    for node in doc.descendants().filter(roxmltree::Node::is_element) {
+        let name = node.tag_name().name();
+        if !matches!(
+            name,
+            "triangles"
+                | "polylist"
+                | "polygons"
+                | "lines"
+                | "linestrips"
+                | "trifans"
+                | "tristrips"
+        ) {
+            continue;
+        }
+        let count = number(node, "count")?.unwrap_or(0);
+        let inputs = node
+            .children()
+            .filter(|c| c.has_tag_name("input"))
+            .map(|c| number(c, "offset").map(|o| o.unwrap_or(0)))
+            .try_fold(0u64, |m, o| o.map(|o| m.max(o)))?
+            + 1;
+        let per = match name {
+            "triangles" => 3,
+            "lines" => 2,
+            _ => 1,
+        };
+        let indices = count.saturating_mul(per).saturating_mul(inputs);
+        if indices > length {
+            return Err(beyond(node, "count × corners × inputs", indices, length));
+        }
+        let mut vertices = 0u64;
+        for child in node.children().filter(roxmltree::Node::is_element) {
+            let values = child.text().unwrap_or("").split_ascii_whitespace();
+            match child.tag_name().name() {
+                "vcount" => {
+                    for v in values {
+                        let v: u64 = v.parse().map_err(|_| {
+                            format!("<vcount> holds '{v}', not a non-negative whole number")
+                        })?;
+                        vertices = vertices.saturating_add(v);
+                        if vertices.saturating_mul(inputs) > length {
+                            return Err(beyond(child, "vertices × inputs", vertices, length));
+                        }
+                    }
+                }
+                "p" => {
+                    for v in values {
+                        // Negative indices are the reader's to refuse; huge ones are ours.
+                        if let Ok(v) = v.parse::<u64>() {
+                            if v >= largest_count.max(1) {
+                                return Err(format!(
+                                    "<p> holds the index {v}, beyond every array of the file \
+                                     (the largest has {largest_count} values): the file is \
+                                     damaged or crafted"
+                                ));
+                            }
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The largest accessor stride a COLLADA file may give (a vertex of position, normal, two
+/// texture coordinates and colours is about 16 values).
+const MAX_COLLADA_STRIDE: u64 = 1024;
+/// The largest input offset or set a COLLADA file may give.
+const MAX_COLLADA_OFFSET: u64 = 64;
 
 /// The mesh formats read: STL (binary and ASCII), COLLADA and Wavefront OBJ, by extension.
 pub const MESH_FORMATS: [&str; 3] = ["stl", "dae", "obj"];
@@ -173,10 +327,36 @@ pub fn read_triangles(path: &Path) -> Result<TriangleMesh, String> {
             path.display()
         ));
     }
-    let scene = mesh_loader::Loader::default()
-        .merge_meshes(true)
-        .load(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let at = |e: &dyn std::fmt::Display| format!("cannot read {}: {e}", path.display());
+    use crate::safety::files::{read_bytes, MAX_MESH_BYTES};
+    let bytes = read_bytes(path, MAX_MESH_BYTES, "a mesh").map_err(|e| at(&e))?;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("dae"))
+    {
+        let text = std::str::from_utf8(&bytes).map_err(|e| {
+            at(&format!(
+                "it is not UTF-8 text (at byte {})",
+                e.valid_up_to()
+            ))
+        })?;
+        check_collada(text).map_err(|e| at(&e))?;
+    }
+    // The files a mesh names (an OBJ's material library) are read within the same bounds; a
+    // panic of the reader on a damaged file is caught and said.
+    let scene = crate::safety::guard::catch(|| {
+        mesh_loader::Loader::default()
+            .merge_meshes(true)
+            .load_from_slice_with_reader(&bytes, path, |p| {
+                read_bytes(p, MAX_MESH_BYTES, "a mesh's material file")
+            })
+    })
+    .map_err(|panic| {
+        at(&format!(
+            "the mesh reader failed on it ({panic}): the file is damaged"
+        ))
+    })?
+    .map_err(|e| at(&e))?;
     let mut index: HashMap<[u64; 3], u32> = HashMap::new();
     let mut mesh = TriangleMesh::default();
     for m in &scene.meshes {
@@ -291,6 +471,73 @@ mod tests {
         }
     }
 
+    /// The tetrahedron with one of its numbers replaced (`field`: which; `value`: by what).
+    fn tetrahedron_with(field: usize, value: u64) -> String {
+        let value = value.to_string();
+        let replaced = [
+            (
+                "<float_array id=\"t-positions-array\" count=\"12\">",
+                format!("<float_array id=\"t-positions-array\" count=\"{value}\">"),
+            ),
+            (
+                "accessor source=\"#t-positions-array\" count=\"4\"",
+                format!("accessor source=\"#t-positions-array\" count=\"{value}\""),
+            ),
+            ("stride=\"3\"", format!("stride=\"{value}\"")),
+            (
+                "<triangles count=\"4\">",
+                format!("<triangles count=\"{value}\">"),
+            ),
+            ("offset=\"0\"", format!("offset=\"{value}\"")),
+            ("<p>0 2 1 ", format!("<p>{value} 2 1 ")),
+        ];
+        let (from, to) = &replaced[field % replaced.len()];
+        TETRAHEDRON_DAE_MM.replacen(from, to, 1)
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// Any count, stride, offset or index, up to 2⁶⁴: an error or a mesh, never a panic or
+        /// an abort, in bounded memory (the file is a few hundred bytes).
+        #[test]
+        fn hostile_collada_numbers_are_errors_not_aborts(
+            field in 0usize..6,
+            value in proptest::prop_oneof![0u64..64, 1u64 << 31..1u64 << 33, proptest::prelude::any::<u64>()],
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("t.dae");
+            std::fs::write(&path, tetrahedron_with(field, value)).unwrap();
+            match read_mesh(&path) {
+                Ok(points) => proptest::prop_assert!(points.len() <= 4),
+                Err(e) => proptest::prop_assert!(e.contains("t.dae"), "{}", e),
+            }
+        }
+    }
+
+    #[test]
+    fn the_papers_collada_probes_are_refused_with_the_number() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.dae");
+        for (field, value, what) in [
+            (3, 4_000_000_000, "count"),
+            (0, 4_000_000_000, "count"),
+            (1, 3_000_000_000, "count"),
+            (2, 4_000_000_000, "stride"),
+            (4, 3_000_000_000, "offset"),
+            (5, 4_000_000_000, "index 4000000000"),
+        ] {
+            std::fs::write(&path, tetrahedron_with(field, value)).unwrap();
+            let e = read_mesh(&path).unwrap_err();
+            assert!(e.contains(what) && e.contains("damaged or crafted"), "{e}");
+        }
+        std::fs::write(&path, tetrahedron_with(3, 4)).unwrap();
+        assert_eq!(
+            read_mesh(&path).unwrap().len(),
+            4,
+            "the untouched file still reads"
+        );
+    }
+
     /// A unit tetrahedron written in millimetres (`<unit meter="0.001">`, coordinates 1000).
     const TETRAHEDRON_DAE_MM: &str = r##"<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
@@ -393,7 +640,7 @@ mod tests {
         )
         .unwrap_err();
         assert!(
-            no_file.contains("has no file meshes/wheel.stl"),
+            no_file.contains("meshes/wheel.stl there does not exist"),
             "{no_file}"
         );
     }

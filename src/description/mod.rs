@@ -30,6 +30,24 @@ impl RobotSource {
     }
 }
 
+/// How a robot was loaded, enough to load it again without its files' folder and without
+/// running anything: the URDF text as parsed (a `.xacro` already expanded), the roles as merged
+/// from the sidecar file and the caller, and the file each mesh name resolved to. A run folder
+/// keeps it (`robot.urdf` and `robot.json`), and every reader of the folder loads the robot
+/// from it ([`Description::from_provenance`]), never expanding a `.xacro` again.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Provenance {
+    /// The file it was read from.
+    pub source: String,
+    /// The URDF text parsed (not serialized: `robot.urdf` holds it).
+    #[serde(skip)]
+    pub urdf: std::sync::Arc<str>,
+    /// The roles, merged.
+    pub roles: RoleOverrides,
+    /// Each mesh file name as written in the URDF, and the file it resolved to.
+    pub meshes: std::collections::BTreeMap<String, std::path::PathBuf>,
+}
+
 use crate::spatial::{Placement, RigidInertia};
 use nalgebra::{Unit, Vector3};
 use std::sync::Arc;
@@ -277,6 +295,8 @@ pub struct Description {
     /// What loading decided or repaired and what it could not use, one sentence each (meshes
     /// not read, inertias repaired, roles detection chose); `mobman inspect` prints them.
     pub notes: Vec<String>,
+    /// How it was loaded, to load it again as it was (a run folder keeps it).
+    pub provenance: Provenance,
 }
 
 /// Whether the caller or the sidecar asked for inertia repair.
@@ -286,7 +306,11 @@ fn repair_requested(overrides: &RoleOverrides) -> bool {
 
 /// Reads the geometry of every mesh collision (STL, COLLADA, OBJ), resolving `package://` paths; a mesh
 /// that cannot be read keeps the reason and gets a note.
-fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh::PackagePaths) {
+fn load_meshes(
+    tree: &mut urdf::Tree,
+    resolve: &dyn Fn(&str) -> Result<std::path::PathBuf, String>,
+) -> std::collections::BTreeMap<String, std::path::PathBuf> {
+    let mut resolved = std::collections::BTreeMap::new();
     // Links whose meshes were not used, per reason (a missing package is one note, not one per link).
     let mut unused: Vec<(String, Vec<String>)> = Vec::new();
     // Links whose visual meshes were not read (drawn from their collisions instead).
@@ -308,8 +332,10 @@ fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh:
             else {
                 continue;
             };
-            let loaded = mesh::resolve(filename, folder, packages)
-                .and_then(|path| mesh::read_triangles(&path));
+            let loaded = resolve(filename).and_then(|path| {
+                resolved.insert(filename.clone(), path.clone());
+                mesh::read_triangles(&path)
+            });
             match loaded {
                 Ok(m) => {
                     *points = Ok(Arc::new(
@@ -343,6 +369,7 @@ fn load_meshes(tree: &mut urdf::Tree, folder: &std::path::Path, packages: &mesh:
             links.join(", ")
         ));
     }
+    resolved
 }
 
 impl Description {
@@ -381,15 +408,51 @@ impl Description {
         let text = if is_xacro && path.exists() {
             xacro::expand(path, &merged.xacro_args)?
         } else {
-            std::fs::read_to_string(path).map_err(|source| DescriptionError::Io {
-                file: file.clone(),
-                source,
+            crate::safety::files::read_input(path, "a URDF").map_err(|source| {
+                DescriptionError::Io {
+                    file: file.clone(),
+                    source,
+                }
             })?
         };
         let mut tree = urdf::parse(&text, &file, repair_requested(&merged))?;
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
-        load_meshes(&mut tree, folder, &merged.package_paths);
-        Self::finish(tree, file, &merged, &sidecar_path.display().to_string())
+        let packages = merged.package_paths.clone();
+        let meshes = load_meshes(&mut tree, &|name| mesh::resolve(name, folder, &packages));
+        let absolute = |p: std::path::PathBuf| std::fs::canonicalize(&p).unwrap_or(p);
+        let provenance = Provenance {
+            source: std::fs::canonicalize(path)
+                .map_or_else(|_| file.clone(), |p| p.display().to_string()),
+            urdf: text.into(),
+            roles: merged.clone(),
+            meshes: meshes.into_iter().map(|(k, v)| (k, absolute(v))).collect(),
+        };
+        let mut description =
+            Self::finish(tree, file, &merged, &sidecar_path.display().to_string())?;
+        description.provenance = provenance;
+        Ok(description)
+    }
+
+    /// The robot as `provenance` recorded it (a run folder's `robot.urdf` and `robot.json`):
+    /// its text parsed with its merged roles, each mesh read from the file it resolved to when
+    /// the run loaded it. Nothing is expanded or searched: a mesh the record does not name is
+    /// left without geometry, with a note. `source` names it in messages.
+    pub fn from_provenance(
+        provenance: &Provenance,
+        source: &str,
+    ) -> Result<Self, DescriptionError> {
+        let roles = &provenance.roles;
+        let mut tree = urdf::parse(&provenance.urdf, source, repair_requested(roles))?;
+        load_meshes(&mut tree, &|name| {
+            provenance
+                .meshes
+                .get(name)
+                .cloned()
+                .ok_or_else(|| format!("the run's record names no file for the mesh {name}"))
+        });
+        let mut description = Self::finish(tree, source.to_string(), roles, "robot.json")?;
+        description.provenance = provenance.clone();
+        Ok(description)
     }
 
     /// Parses a URDF given as a string (`source` names it in messages).
@@ -399,12 +462,19 @@ impl Description {
         overrides: &RoleOverrides,
     ) -> Result<Self, DescriptionError> {
         let tree = urdf::parse(text, source, repair_requested(overrides))?;
-        Self::finish(
+        let mut description = Self::finish(
             tree,
             source.to_string(),
             overrides,
             "a <robot>.mobman.toml file next to the URDF",
-        )
+        )?;
+        description.provenance = Provenance {
+            source: source.to_string(),
+            urdf: text.into(),
+            roles: overrides.clone(),
+            meshes: Default::default(),
+        };
+        Ok(description)
     }
 
     fn finish(
@@ -421,6 +491,7 @@ impl Description {
             root: tree.root,
             roles: Roles::default(),
             notes: tree.notes,
+            provenance: Provenance::default(),
         };
         let (roles, role_notes) = roles::assign(&description, overrides, sidecar)?;
         description.roles = roles;

@@ -257,7 +257,7 @@ impl RoleOverrides {
     /// ```
     pub fn from_sidecar(path: &Path) -> Result<Option<Self>, DescriptionError> {
         let file = path.display().to_string();
-        let text = match std::fs::read_to_string(path) {
+        let text = match crate::safety::files::read_input(path, "a roles sidecar") {
             Ok(text) => text,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(source) => return Err(DescriptionError::Io { file, source }),

@@ -76,6 +76,7 @@ impl Log {
     /// their shortest round-trip form ([`push_number`]), so that reading them back gives the
     /// same `f64` bits and the same run gives the same file.
     pub fn write_csv(&self, path: &Path) -> Result<(), std::io::Error> {
+        refuse_link(path)?;
         let tmp = temporary_beside(path);
         self.write_csv_to(&tmp)?;
         std::fs::rename(&tmp, path)
@@ -83,7 +84,7 @@ impl Log {
 
     fn write_csv_to(&self, path: &Path) -> Result<(), std::io::Error> {
         use std::io::Write;
-        let mut writer = csv::Writer::from_path(path).map_err(std::io::Error::other)?;
+        let mut writer = csv::Writer::from_writer(create_temporary(path)?);
         writer
             .write_record(&self.columns)
             .map_err(std::io::Error::other)?;
@@ -101,25 +102,130 @@ impl Log {
         out.flush()
     }
 
+    /// The log with at most `max_rows` rows, evenly spaced, the first and the last among them:
+    /// the rows [`Log::read_csv_decimated`] keeps of the same file.
+    pub fn decimated(&self, max_rows: usize) -> Self {
+        let stride = crate::safety::budget::decimation_stride(self.rows.len(), max_rows);
+        if stride <= 1 {
+            return self.clone();
+        }
+        let last = self.rows.len().saturating_sub(1);
+        let rows = self
+            .rows
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i % stride == 0 || *i == last)
+            .map(|(_, r)| r.clone())
+            .collect();
+        Self {
+            columns: self.columns.clone(),
+            rows,
+        }
+    }
+
     /// Reads a CSV log written by [`Log::write_csv`] (or any CSV with a header of names and
-    /// numeric rows, such as a torque history with `t` and `tau_<joint>` columns).
+    /// numeric rows, such as a torque history with `t` and `tau_<joint>` columns). Refused: a
+    /// column name given twice, and a time column `t` that is not finite or runs backwards.
     pub fn read_csv(path: &Path) -> Result<Self, FileError> {
-        let mut reader = csv::Reader::from_path(path)
-            .map_err(|e| FileError::new(path, format!("cannot read the log: {e}")))?;
+        Self::read_csv_decimated(path, usize::MAX)
+    }
+
+    /// [`Log::read_csv`] keeping at most `max_rows` rows, evenly spaced, the first and the last
+    /// among them (what a figure or a page draws of a long run): read as a stream in two passes,
+    /// so memory holds only the rows kept. Every row is still checked.
+    pub fn read_csv_decimated(path: &Path, max_rows: usize) -> Result<Self, FileError> {
+        Self::read_csv_with(path, max_rows, false)
+    }
+
+    /// [`Log::read_csv_decimated`]; with `stop_on_signal`, a signal (Ctrl-C, SIGTERM) stops
+    /// the read within 4096 rows with an error (what a command that only reads does).
+    pub fn read_csv_with(
+        path: &Path,
+        max_rows: usize,
+        stop_on_signal: bool,
+    ) -> Result<Self, FileError> {
+        let open = || {
+            csv::Reader::from_path(path)
+                .map_err(|e| FileError::new(path, format!("cannot read the log: {e}")))
+        };
+        let mut reader = open()?;
         let columns: Vec<String> = reader
             .headers()
             .map_err(|e| FileError::new(path, format!("bad CSV header: {e}")))?
             .iter()
             .map(str::to_string)
             .collect();
+        if let Some(twice) = columns
+            .iter()
+            .enumerate()
+            .find_map(|(i, c)| columns[..i].contains(c).then_some(c))
+        {
+            return Err(FileError::new(
+                path,
+                format!("the column '{twice}' is in the header twice: name each column once"),
+            ));
+        }
+        let stride = if max_rows == usize::MAX {
+            1
+        } else {
+            let mut record = csv::ByteRecord::new();
+            let mut n = 0usize;
+            while reader
+                .read_byte_record(&mut record)
+                .map_err(|e| FileError::new(path, format!("row {}: {e}", n + 2)))?
+            {
+                n += 1;
+                if stop_on_signal {
+                    stop_reading_if_interrupted(path, n)?;
+                }
+            }
+            reader = open()?;
+            reader
+                .headers()
+                .map_err(|e| FileError::new(path, format!("bad CSV header: {e}")))?;
+            crate::safety::budget::decimation_stride(n, max_rows)
+        };
+        let time = columns.iter().position(|c| c == "t");
         let mut rows = Vec::new();
-        for (i, record) in reader.records().enumerate() {
+        let mut previous = f64::NEG_INFINITY;
+        let mut record = csv::StringRecord::new();
+        let mut i = 0usize;
+        let mut last: Option<Vec<f64>> = None;
+        loop {
             let at_row =
                 |e: &dyn std::fmt::Display| FileError::new(path, format!("row {}: {e}", i + 2));
-            let record = record.map_err(|e| at_row(&e))?;
-            let row: Result<Vec<f64>, _> = record.iter().map(str::parse::<f64>).collect();
-            rows.push(row.map_err(|e| at_row(&e))?);
+            if !reader.read_record(&mut record).map_err(|e| at_row(&e))? {
+                break;
+            }
+            if stop_on_signal {
+                stop_reading_if_interrupted(path, i)?;
+            }
+            let row: Vec<f64> = record
+                .iter()
+                .map(str::parse::<f64>)
+                .collect::<Result<_, _>>()
+                .map_err(|e| at_row(&e))?;
+            if let Some(t) = time.map(|k| row[k]) {
+                if !t.is_finite() {
+                    return Err(at_row(&format!("the time t = {t} is not a finite number")));
+                }
+                if t < previous {
+                    return Err(at_row(&format!(
+                        "the time t = {t} s is before the row above's ({previous} s): a log's \
+                         time runs forward"
+                    )));
+                }
+                previous = t;
+            }
+            if i % stride == 0 {
+                rows.push(row);
+                last = None;
+            } else {
+                last = Some(row);
+            }
+            i += 1;
         }
+        rows.extend(last);
         Ok(Self { columns, rows })
     }
 }
@@ -148,12 +254,108 @@ pub fn push_row(line: &mut Vec<u8>, values: &[f64]) {
     line.push(b'\n');
 }
 
+/// An error if a signal asked the process to stop, looked at every 4096 rows of a long read.
+fn stop_reading_if_interrupted(path: &Path, row: usize) -> Result<(), FileError> {
+    if row % 4096 == 0 && crate::simulation::interrupt::interrupted() {
+        return Err(FileError::new(
+            path,
+            "reading it was interrupted by a signal (Ctrl-C or SIGTERM)",
+        ));
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to `path` atomically: into a temporary file beside it, then renamed over it, so
 /// that a reader (or an interruption) never sees half a file.
+/// Neither the file nor its temporary is written through a symbolic link.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    use std::io::Write;
+    refuse_link(path).map_err(|e| FileError::new(path, e))?;
     let tmp = temporary_beside(path);
-    std::fs::write(&tmp, bytes).map_err(|e| FileError::new(&tmp, e))?;
+    let mut file = create_temporary(&tmp).map_err(|e| FileError::new(&tmp, e))?;
+    file.write_all(bytes)
+        .and_then(|()| file.flush())
+        .map_err(|e| FileError::new(&tmp, e))?;
+    drop(file);
     std::fs::rename(&tmp, path).map_err(|e| FileError::new(path, e))
+}
+
+/// An error if `path` is a symbolic link: mobman writes no file through a link (a link planted
+/// in an output folder could point anywhere).
+pub fn refuse_link(path: &Path) -> std::io::Result<()> {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(std::io::Error::other(
+            "it is a symbolic link, and mobman writes no file through a link: remove the link \
+             or give another output folder",
+        ));
+    }
+    Ok(())
+}
+
+/// Opens `path` for writing (created, or emptied), never through a symbolic link: on Unix the
+/// open itself refuses a link (`O_NOFOLLOW`), so no link made in between is followed either.
+pub fn create_file(path: &Path) -> std::io::Result<std::fs::File> {
+    refuse_link(path)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true).create(true).truncate(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    options.open(path)
+}
+
+/// Creates the temporary file `tmp` (a name of mobman's, beside its output): a stale one of an
+/// interrupted run is removed first (a link by that name is removed as a link, its target
+/// untouched), and the new one is created exclusively, so that it is a new regular file.
+pub fn create_temporary(tmp: &Path) -> std::io::Result<std::fs::File> {
+    if std::fs::symlink_metadata(tmp).is_ok_and(|m| !m.is_dir()) {
+        std::fs::remove_file(tmp)?;
+    }
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(tmp)
+}
+
+/// A temporary file of mobman's that is removed when dropped unless [`TemporaryFile::keep`]
+/// renamed it to its output: an error or an interruption leaves no `.name.tmp.ext` behind.
+#[derive(Debug)]
+pub struct TemporaryFile {
+    path: std::path::PathBuf,
+    kept: bool,
+}
+
+impl TemporaryFile {
+    /// The temporary of `out` ([`temporary_beside`]), created new ([`create_temporary`]), and
+    /// its open file.
+    pub fn beside(out: &Path) -> Result<(Self, std::fs::File), FileError> {
+        let path = temporary_beside(out);
+        let file = create_temporary(&path).map_err(|e| FileError::new(&path, e))?;
+        Ok((Self { path, kept: false }, file))
+    }
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Renames it over `out` (never through a link at `out`).
+    pub fn keep(mut self, out: &Path) -> Result<(), FileError> {
+        refuse_link(out).map_err(|e| FileError::new(out, e))?;
+        std::fs::rename(&self.path, out).map_err(|e| FileError::new(out, e))?;
+        self.kept = true;
+        Ok(())
+    }
+}
+
+impl Drop for TemporaryFile {
+    fn drop(&mut self) {
+        if !self.kept {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
 }
 
 /// `dir/.name.tmp.ext` for `dir/name.ext` (keeping the extension, which some writers read).

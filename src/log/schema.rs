@@ -308,7 +308,8 @@ impl Schema {
 
     /// Reads a schema written by [`Schema::write_json`].
     pub fn read_json(path: &Path) -> Result<Self, FileError> {
-        let text = std::fs::read_to_string(path).map_err(|e| FileError::new(path, e))?;
+        let text = crate::safety::files::read_input(path, "a signal schema")
+            .map_err(|e| FileError::new(path, e))?;
         serde_json::from_str(&text).map_err(|e| FileError::new(path, e))
     }
 }

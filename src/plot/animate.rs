@@ -44,10 +44,15 @@ struct Track {
 /// The longest slip arrow, as a fraction of the top view's larger extent: the arrows are scaled
 /// to the run's largest slip so that they can be seen, with their scale written in the view.
 const SLIP_ARROW_FRACTION: f64 = 0.15;
+/// Rows of a log read for an animation, at most (a longer log is read decimated, evenly spaced:
+/// a frame shows the row at or before its time, and 50 000 rows are 16 per frame at the most
+/// frames an animation has).
+const ANIMATION_ROWS: usize = 50_000;
+use crate::safety::budget::MAX_FRAMES;
 
 impl Track {
     fn load(dir: &Path) -> Result<Self, PlotError> {
-        let record = RunRecord::read(dir)?;
+        let record = RunRecord::read_decimated(dir, ANIMATION_ROWS)?;
         let description = record.description()?;
         let d = &description;
         let model = Model::new(d);
@@ -224,7 +229,19 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
         .iter()
         .filter_map(|t| t.log.rows.last().map(|r| r[t.time]))
         .fold(0.0, f64::max);
-    let frames = (duration * fps).floor() as usize + 1;
+    // At `fps` a simulated second, and at most MAX_FRAMES in all: a longer run is sampled at
+    // even times over its length (it plays faster than real time).
+    let wanted = (duration * fps).floor() + 1.0;
+    let frames = if wanted > MAX_FRAMES as f64 {
+        MAX_FRAMES
+    } else {
+        wanted as usize
+    };
+    let frame_time = if wanted > MAX_FRAMES as f64 {
+        duration / (MAX_FRAMES - 1) as f64
+    } else {
+        1.0 / fps
+    };
     register_font();
     // The views' extents: every shape point at 200 instants of the run and at its last row,
     // and the actual and desired end-effector paths at every row, padded: nothing leaves the
@@ -281,8 +298,8 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
         0.0
     };
     let (width, height) = (1000u32, 520u32);
-    let tmp = crate::log::temporary_beside(out);
-    let file = std::fs::File::create(&tmp).map_err(|e| FileError::new(&tmp, e))?;
+    // Removed on any error or interruption below.
+    let (tmp, file) = crate::log::TemporaryFile::beside(out)?;
     let mut encoder = gif::Encoder::new(
         std::io::BufWriter::new(file),
         width as u16,
@@ -296,7 +313,8 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
     let delay = (100.0 / fps).round().max(1.0) as u16;
     let mut buffer = vec![0u8; (width * height * 3) as usize];
     for frame in 0..frames {
-        let t = frame as f64 / fps;
+        super::stop_if_interrupted(|| format!("the animation {}", out.display()))?;
+        let t = frame as f64 * frame_time;
         draw_frame(
             &mut buffer,
             (width, height),
@@ -315,7 +333,7 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
             .map_err(|e| FileError::new(out, e))?;
     }
     drop(encoder);
-    std::fs::rename(&tmp, out).map_err(|e| FileError::new(out, e))?;
+    tmp.keep(out)?;
     Ok(frames)
 }
 

@@ -44,6 +44,23 @@ pub enum PlotError {
     /// A setting is out of range.
     #[error("{0}")]
     Setting(String),
+    /// A signal (Ctrl-C, SIGTERM) stopped the drawing; its temporary files were removed and
+    /// the figures already finished kept.
+    #[error(
+        "{what} was interrupted by a signal (Ctrl-C or SIGTERM); nothing half-written was kept"
+    )]
+    Interrupted {
+        /// What was being drawn (`the animation out/ch4/animation.gif`).
+        what: String,
+    },
+}
+
+/// [`PlotError::Interrupted`] if a signal asked the process to stop.
+pub(crate) fn stop_if_interrupted(what: impl FnOnce() -> String) -> Result<(), PlotError> {
+    if crate::simulation::interrupt::interrupted() {
+        return Err(PlotError::Interrupted { what: what() });
+    }
+    Ok(())
 }
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -796,14 +813,30 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
 }
 
 /// Redraws every figure of a run folder from its `log.csv`, `signals.json` and `summary.json`.
+///
+/// A long log is read decimated to [`crate::safety::budget::MAX_FIGURE_POINTS`] rows (evenly
+/// spaced, the first and last kept), so memory is bounded whatever the run's length.
 pub fn plot_run(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    let record = crate::simulation::RunRecord::read(dir)?;
-    plot_record(&record)
+    let record = crate::simulation::RunRecord::read_decimated(
+        dir,
+        crate::safety::budget::MAX_FIGURE_POINTS,
+    )?;
+    draw_record(&record, true)
 }
 
 /// Draws every figure of a run into its folder: [`report_figures`] and, for a plant that
 /// reported its ground reaction, [`stability_figures`].
+///
+/// Drawn whatever the signals (the figures of a run a signal stopped are part of what it keeps);
+/// [`plot_run`], the `plot` command, stops between figures on a signal instead.
 pub fn plot_record(record: &crate::simulation::RunRecord) -> Result<Vec<PathBuf>, PlotError> {
+    draw_record(record, false)
+}
+
+fn draw_record(
+    record: &crate::simulation::RunRecord,
+    stop_on_signal: bool,
+) -> Result<Vec<PathBuf>, PlotError> {
     let title = record.title();
     let mut figures = report_figures(&record.log, &record.schema, &title);
     let supports = record.description().ok().map(|d| {
@@ -824,7 +857,15 @@ pub fn plot_record(record: &crate::simulation::RunRecord) -> Result<Vec<PathBuf>
         first_violation,
         &title,
     ));
-    figures.iter().map(|f| save(f, &record.dir)).collect()
+    figures
+        .iter()
+        .map(|f| {
+            if stop_on_signal {
+                stop_if_interrupted(|| format!("drawing the figures of {}", record.dir.display()))?;
+            }
+            save(f, &record.dir)
+        })
+        .collect()
 }
 
 /// The tip-over figures of a run whose plant reported its ground reaction: the force-angle

@@ -112,6 +112,13 @@ impl RunPoses {
                     .ok_or_else(|| format!("the log has no column '{n}'"))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        if log.rows.is_empty() {
+            return Err(
+                "the log has no rows (only its header): the run stopped before its first step, \
+                 so there is nothing to draw"
+                    .into(),
+            );
+        }
         Ok(Self {
             coordinates,
             roll: schema.index_of(&SignalKind::BaseTilt { roll: true }),

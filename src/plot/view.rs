@@ -15,6 +15,15 @@
 //! body a frame) in base64, a mesh shared by several plants stored once, and a mesh above
 //! [`MESH_VERTEX_BUDGET`] vertices decimated by vertex clustering (Rossignac and Borrel, 1993:
 //! the vertices of each cell of a grid merged into their mean, collapsed triangles dropped).
+//! In total, whatever the run's length or the meshes' size: at most
+//! [`crate::safety::budget::MAX_FRAMES`] frames over all the runs a page draws (a longer run is
+//! sampled at even times over its length), and at most
+//! [`crate::safety::budget::MAX_PAGE_TRIANGLES`] triangles over all its meshes (each mesh at
+//! most [`MESH_TRIANGLE_BUDGET`], and no more than what the meshes before it left). A long log is
+//! read decimated to [`VIEW_ROWS`] rows.
+//!
+//! **Safety**: the scene's JSON escapes every `<` (as `\u003c`), so no name in it can end or
+//! comment out the script element that carries it.
 
 use super::poses::RunPoses;
 use super::{run_dirs, PlotError, COLORS};
@@ -33,6 +42,10 @@ use std::path::{Path, PathBuf};
 pub const MAX_FPS: f64 = 60.0;
 /// Most vertices of one mesh in the page; a mesh with more is decimated.
 pub const MESH_VERTEX_BUDGET: usize = 20_000;
+/// Most triangles of one mesh in the page; a mesh with more is decimated.
+pub const MESH_TRIANGLE_BUDGET: usize = 40_000;
+/// Rows of a log read for a page, at most (a longer log is read decimated, evenly spaced).
+pub const VIEW_ROWS: usize = 50_000;
 /// The longest slip arrow as a fraction of the scene's horizontal extent.
 const SLIP_ARROW_FRACTION: f64 = 0.15;
 
@@ -68,9 +81,7 @@ pub fn view_runs(dirs: &[PathBuf], out: &Path) -> Result<ViewStats, PlotError> {
     let runs = scene["tracks"].as_array().map_or(0, Vec::len);
     let data = serde_json::to_string(&scene).map_err(|e| FileError::new(out, e))?;
     let html = page(&data, scene["title"].as_str().unwrap_or("mobman"));
-    let tmp = crate::log::temporary_beside(out);
-    std::fs::write(&tmp, &html).map_err(|e| FileError::new(&tmp, e))?;
-    std::fs::rename(&tmp, out).map_err(|e| FileError::new(out, e))?;
+    crate::log::write_atomic(out, html.as_bytes())?;
     Ok(ViewStats {
         frames,
         fps,
@@ -83,6 +94,9 @@ pub fn view_runs(dirs: &[PathBuf], out: &Path) -> Result<ViewStats, PlotError> {
 fn page(data: &str, title: &str) -> String {
     // Inside a <script> element only `</script` would end it early; JSON and the sources escape it.
     let safe = |s: &str| s.replace("</script", "<\\/script");
+    // In the data every `<` is inside a JSON string, where `\u003c` is the same character: no
+    // name can then open a comment (`<!--`) or end the element (`</script`).
+    let data = data.replace('<', "\\u003c");
     let escaped_title = title
         .replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -91,7 +105,7 @@ fn page(data: &str, title: &str) -> String {
         .replace("{{THREE_VERSION}}", three_version())
         .replace("{{THREE_CORE}}", &safe(THREE_CORE))
         .replace("{{THREE_MODULE}}", &safe(THREE_MODULE))
-        .replace("{{SCENE}}", &safe(data))
+        .replace("{{SCENE}}", &data)
         .replace("{{SCRIPT}}", &safe(SCRIPT))
 }
 
@@ -134,6 +148,8 @@ type WheelSlipFrames = (Vec<f64>, Vec<[f64; 2]>);
 struct Meshes {
     index: HashMap<(String, [u64; 3]), usize>,
     list: Vec<Value>,
+    /// Triangles stored so far, over every mesh.
+    triangles: usize,
 }
 
 impl Meshes {
@@ -151,7 +167,14 @@ impl Meshes {
         if let Some(&k) = self.index.get(&key) {
             return k;
         }
-        let (points, triangles) = decimate(points, triangles, MESH_VERTEX_BUDGET);
+        let left = crate::safety::budget::MAX_PAGE_TRIANGLES.saturating_sub(self.triangles);
+        let (points, triangles) = decimate_to(
+            points,
+            triangles,
+            MESH_VERTEX_BUDGET,
+            MESH_TRIANGLE_BUDGET.min(left),
+        );
+        self.triangles += triangles.len();
         self.list.push(json!({
             "vertices": base64_f32(points.iter().flat_map(|p| [p.x, p.y, p.z])),
             "triangles": base64_u32(triangles.iter().flatten().copied()),
@@ -168,7 +191,19 @@ pub fn decimate(
     triangles: &[[u32; 3]],
     budget: usize,
 ) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
-    if points.len() <= budget || points.is_empty() {
+    decimate_to(points, triangles, budget, usize::MAX)
+}
+
+/// [`decimate`] to at most `vertex_budget` vertices and `triangle_budget` triangles (the grid
+/// coarsened until both hold; at the coarsest, one cell, no triangle is left).
+pub fn decimate_to(
+    points: &[Vector3<f64>],
+    triangles: &[[u32; 3]],
+    vertex_budget: usize,
+    triangle_budget: usize,
+) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
+    let budget = vertex_budget;
+    if (points.len() <= budget && triangles.len() <= triangle_budget) || points.is_empty() {
         return (points.to_vec(), triangles.to_vec());
     }
     let (mut lo, mut hi) = (points[0], points[0]);
@@ -197,7 +232,7 @@ pub fn decimate(
             })
             .collect();
         if sums.len() <= budget {
-            let merged = sums.iter().map(|(s, n)| s / *n).collect();
+            let merged: Vec<Vector3<f64>> = sums.iter().map(|(s, n)| s / *n).collect();
             let mut seen = std::collections::HashSet::new();
             let kept = triangles
                 .iter()
@@ -208,8 +243,10 @@ pub fn decimate(
                     key.sort_unstable();
                     (distinct && seen.insert(key)).then_some(r)
                 })
-                .collect();
-            return (merged, kept);
+                .collect::<Vec<_>>();
+            if kept.len() <= triangle_budget || merged.len() <= 1 {
+                return (merged, kept);
+            }
         }
         cells *= 0.8;
     }
@@ -280,7 +317,7 @@ fn shapes(d: &Description, model: &Model, meshes: &mut Meshes) -> (Vec<Value>, V
 fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
     let records = dirs
         .iter()
-        .map(|d| RunRecord::read(d))
+        .map(|d| RunRecord::read_decimated(d, VIEW_ROWS))
         .collect::<Result<Vec<_>, _>>()?;
     let unusable = |dir: &Path, what: String| PlotError::Unusable {
         dir: dir.display().to_string(),
@@ -296,7 +333,11 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         .iter()
         .map(|r| r.log.rows.len().saturating_sub(1) as f64 / duration.max(1e-9))
         .fold(0.0, f64::max);
-    let fps = MAX_FPS.min(rows_per_second.max(1.0));
+    // And at most MAX_FRAMES over every run drawn, in all.
+    let most_frames = (crate::safety::budget::MAX_FRAMES / records.len().max(1)).max(2);
+    let fps = MAX_FPS
+        .min(rows_per_second.max(1.0))
+        .min((most_frames - 1) as f64 / duration.max(1e-9));
     let frames = (duration * fps + 1e-9).floor() as usize + 1;
     let plants: Vec<_> = records.iter().map(RunRecord::plant).collect();
     let colours = super::plant_colours(&plants);
@@ -343,6 +384,7 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         let yaw_column = poses_yaw_column(&model, log)
             .ok_or_else(|| unusable(dir, "the log has no heading".into()))?;
         for frame in 0..frames {
+            super::stop_if_interrupted(|| format!("the page of {}", dir.display()))?;
             let row = row_at(frame as f64 / fps);
             let world = poses.at(&model, &mut data, log, row);
             for p in world {
@@ -506,5 +548,44 @@ mod tests {
         let (same, kept) = decimate(&points[..100], &[], 2000);
         assert_eq!(same.len(), 100);
         assert!(kept.is_empty());
+    }
+
+    #[test]
+    fn a_mesh_of_many_faces_is_decimated_to_the_triangle_budget() {
+        // A 300 × 300 grid: 90 601 vertices, 180 000 triangles.
+        let n = 300u32;
+        let points: Vec<Vector3<f64>> = (0..=n)
+            .flat_map(|i| (0..=n).map(move |j| Vector3::new(f64::from(i), f64::from(j), 0.0)))
+            .collect();
+        let at = |i: u32, j: u32| i * (n + 1) + j;
+        let triangles: Vec<[u32; 3]> = (0..n)
+            .flat_map(|i| {
+                (0..n).flat_map(move |j| {
+                    [
+                        [at(i, j), at(i + 1, j), at(i + 1, j + 1)],
+                        [at(i, j), at(i + 1, j + 1), at(i, j + 1)],
+                    ]
+                })
+            })
+            .collect();
+        let (p, t) = decimate_to(&points, &triangles, usize::MAX, 10_000);
+        assert!(
+            t.len() <= 10_000 && t.len() > 1_000,
+            "{} triangles",
+            t.len()
+        );
+        assert!(p.len() < points.len());
+        assert!(t.iter().flatten().all(|&i| (i as usize) < p.len()));
+        // The page's total: meshes after the first get what the ones before left.
+        let mut meshes = Meshes::default();
+        let scale = Vector3::repeat(1.0);
+        for k in 0..20 {
+            meshes.add(&format!("m{k}.obj"), &scale, &points, &triangles);
+        }
+        assert!(
+            meshes.triangles <= crate::safety::budget::MAX_PAGE_TRIANGLES,
+            "{}",
+            meshes.triangles
+        );
     }
 }

@@ -163,6 +163,21 @@ pub enum RunFailure {
         /// How far its lowest collision point is below the ground, m.
         depth: f64,
     },
+    /// The run would pass a stated limit (docs/cli.md, "Limits"): refused before its first
+    /// step, nothing allocated for it.
+    #[error("{what} is {amount}, over the limit of {limit}: {remedy}")]
+    OverBudget {
+        /// Simulated time, s (0: the run never started).
+        t: f64,
+        /// What was counted (`the log, estimated`).
+        what: String,
+        /// How much, with its unit.
+        amount: String,
+        /// The limit, with its unit.
+        limit: String,
+        /// What to do: the flag that lifts it, or how to stay within it.
+        remedy: String,
+    },
     /// The log could not be written.
     #[error("{path}: {error}")]
     Io {
@@ -247,11 +262,13 @@ pub enum FailureKind {
     GroundContact,
     /// The run could not start: its scenario or plant could not be built.
     Setup,
+    /// [`RunFailure::OverBudget`].
+    OverBudget,
 }
 
 impl FailureKind {
     /// Every kind.
-    pub const ALL: [FailureKind; 12] = [
+    pub const ALL: [FailureKind; 13] = [
         FailureKind::Diverged,
         FailureKind::TorqueLimit,
         FailureKind::Singular,
@@ -264,6 +281,7 @@ impl FailureKind {
         FailureKind::JointLimit,
         FailureKind::GroundContact,
         FailureKind::Setup,
+        FailureKind::OverBudget,
     ];
 
     /// Its name in `summary.json` and `sweep.csv` (`torque_limit`).
@@ -281,6 +299,7 @@ impl FailureKind {
             FailureKind::JointLimit => "joint_limit",
             FailureKind::GroundContact => "ground_contact",
             FailureKind::Setup => "setup",
+            FailureKind::OverBudget => "over_budget",
         }
     }
 
@@ -311,6 +330,7 @@ impl RunFailure {
             RunFailure::WheelLiftOff { .. } => FailureKind::WheelLiftOff,
             RunFailure::JointLimit { .. } => FailureKind::JointLimit,
             RunFailure::GroundContact { .. } => FailureKind::GroundContact,
+            RunFailure::OverBudget { .. } => FailureKind::OverBudget,
         }
     }
 
@@ -339,7 +359,19 @@ impl RunFailure {
             | RunFailure::TippedOver { t, .. }
             | RunFailure::WheelLiftOff { t, .. }
             | RunFailure::JointLimit { t, .. }
-            | RunFailure::GroundContact { t, .. } => *t,
+            | RunFailure::GroundContact { t, .. }
+            | RunFailure::OverBudget { t, .. } => *t,
+        }
+    }
+
+    /// A limit passed before the run started (at t = 0).
+    pub fn over_budget(limit: crate::safety::budget::OverBudget) -> Self {
+        RunFailure::OverBudget {
+            t: 0.0,
+            what: limit.what,
+            amount: limit.amount,
+            limit: limit.limit,
+            remedy: limit.remedy,
         }
     }
 
@@ -515,6 +547,12 @@ mod tests {
                 link: "forearm".into(),
                 depth: 0.004,
             },
+            RunFailure::over_budget(crate::safety::budget::OverBudget {
+                what: "the log, estimated".into(),
+                amount: "3.1 GB".into(),
+                limit: "2.0 GB".into(),
+                remedy: "give --allow-large".into(),
+            }),
         ]
     }
 

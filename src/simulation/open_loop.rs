@@ -57,6 +57,14 @@ pub fn energy_balance(
     let mut before = DVector::zeros(model.nu());
     let bounds = DivergenceBounds::for_model(model);
     for k in 1..=steps {
+        if super::interrupt::interrupted() {
+            return Err(PlantError::Engine {
+                reason: format!(
+                    "interrupted by a signal (Ctrl-C or SIGTERM) at t = {:.4} s",
+                    plant.time()
+                ),
+            });
+        }
         for (i, &c) in model.reduced_coordinates.iter().enumerate() {
             before[i] = plant.q()[c];
         }

@@ -25,6 +25,20 @@ pub enum RecordError {
         /// The folder.
         dir: String,
     },
+    /// The folder keeps no robot of its own and its summary names a `.xacro`: expanding it
+    /// would run the Python in that file, which a folder read back never does.
+    #[error(
+        "{dir}: the run keeps no robot.urdf and its summary names the xacro file {urdf}; \
+         mobman does not expand a .xacro named by a folder it reads back (xacro evaluates the \
+         Python in the file). Rerun the scenario with this version of mobman, which keeps the \
+         expanded robot in the folder"
+    )]
+    UntrustedXacro {
+        /// The folder.
+        dir: String,
+        /// The `.xacro` file named.
+        urdf: String,
+    },
     /// The robot the summary names does not load any more.
     #[error("{dir}: the run's robot: {source}")]
     Robot {
@@ -46,12 +60,41 @@ pub struct RunRecord {
     pub schema: Schema,
     /// The summary (`summary.json`).
     pub summary: Summary,
+    /// The robot as the run loaded it (`robot.urdf` and `robot.json`), where the folder has it.
+    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
+}
+
+/// The robot a run folder keeps (`robot.urdf` and `robot.json`), if it has both.
+fn read_provenance(
+    dir: &Path,
+) -> Result<Option<std::sync::Arc<crate::description::Provenance>>, RecordError> {
+    use super::outputs::{ROBOT_JSON, ROBOT_URDF};
+    let (urdf_path, json_path) = (dir.join(ROBOT_URDF), dir.join(ROBOT_JSON));
+    if !(urdf_path.is_file() && json_path.is_file()) {
+        return Ok(None);
+    }
+    let text = crate::safety::files::read_input(&json_path, "a run's robot.json")
+        .map_err(|e| FileError::new(&json_path, e))?;
+    let mut provenance: crate::description::Provenance =
+        serde_json::from_str(&text).map_err(|e| FileError::new(&json_path, e))?;
+    provenance.urdf = crate::safety::files::read_input(&urdf_path, "a run's robot.urdf")
+        .map_err(|e| FileError::new(&urdf_path, e))?
+        .into();
+    Ok(Some(std::sync::Arc::new(provenance)))
 }
 
 impl RunRecord {
-    /// Reads a run folder: `log.csv`, `signals.json` and `summary.json`.
+    /// Reads a run folder: `log.csv`, `signals.json`, `summary.json` and, where it has them,
+    /// `robot.urdf` and `robot.json`.
     pub fn read(dir: &Path) -> Result<Self, RecordError> {
-        let log = Log::read_csv(&dir.join("log.csv"))?;
+        Self::read_decimated(dir, usize::MAX)
+    }
+
+    /// [`RunRecord::read`] keeping at most `max_rows` rows of the log, evenly spaced with the
+    /// first and the last (what a figure or a page draws of a long run), read as a stream.
+    pub fn read_decimated(dir: &Path, max_rows: usize) -> Result<Self, RecordError> {
+        // A command that reads a folder back stops on a signal while it reads.
+        let log = Log::read_csv_with(&dir.join("log.csv"), max_rows, true)?;
         let schema = Schema::read_json(&dir.join("signals.json"))?;
         if schema.names() != log.columns {
             return Err(RecordError::Mismatch {
@@ -59,8 +102,8 @@ impl RunRecord {
             });
         }
         let summary_path = dir.join("summary.json");
-        let text =
-            std::fs::read_to_string(&summary_path).map_err(|e| FileError::new(&summary_path, e))?;
+        let text = crate::safety::files::read_input(&summary_path, "a run's summary.json")
+            .map_err(|e| FileError::new(&summary_path, e))?;
         let summary: Summary =
             serde_json::from_str(&text).map_err(|e| FileError::new(&summary_path, e))?;
         Ok(Self {
@@ -68,6 +111,7 @@ impl RunRecord {
             log,
             schema,
             summary,
+            provenance: read_provenance(dir)?,
         })
     }
 
@@ -83,17 +127,55 @@ impl RunRecord {
             log,
             schema: outcome.schema.clone(),
             summary: outcome.summary.clone(),
+            provenance: outcome.provenance.clone(),
         })
     }
 
-    /// The robot as the run loaded it (its URDF with the roles named for it).
+    /// [`RunRecord::of`] keeping at most `max_rows` rows of the log (what its figures draw): a
+    /// streamed log is read back decimated, so memory is bounded however long the run.
+    pub fn of_decimated(
+        outcome: &RunOutcome,
+        dir: &Path,
+        max_rows: usize,
+    ) -> Result<Self, RecordError> {
+        let log = match &outcome.log_file {
+            Some(file) => Log::read_csv_decimated(file, max_rows)?,
+            None => outcome.log.decimated(max_rows),
+        };
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            log,
+            schema: outcome.schema.clone(),
+            summary: outcome.summary.clone(),
+            provenance: outcome.provenance.clone(),
+        })
+    }
+
+    /// The robot as the run loaded it: from the folder's `robot.urdf` and `robot.json` where it
+    /// has them (nothing is expanded or searched again); else, for a folder of an earlier version,
+    /// from the URDF its summary names, unless that is a `.xacro`, which is refused.
     pub fn description(&self) -> Result<Description, RecordError> {
         let dir = self.dir.display().to_string();
+        if let Some(provenance) = self.provenance.as_deref().filter(|p| !p.urdf.is_empty()) {
+            let source = self
+                .dir
+                .join(super::outputs::ROBOT_URDF)
+                .display()
+                .to_string();
+            return Description::from_provenance(provenance, &source)
+                .map_err(|source| RecordError::Robot { dir, source });
+        }
         let robot = self
             .summary
             .robot
             .as_ref()
             .ok_or_else(|| RecordError::NoRobot { dir: dir.clone() })?;
+        if robot.urdf.to_string_lossy().ends_with(".xacro") {
+            return Err(RecordError::UntrustedXacro {
+                dir,
+                urdf: robot.urdf.display().to_string(),
+            });
+        }
         robot
             .load()
             .map_err(|source| RecordError::Robot { dir, source })

@@ -102,6 +102,12 @@ pub struct RunConfig {
     /// Where the robot was loaded from, recorded in the summary (figures and animations load
     /// it again from there).
     pub robot: Option<crate::description::RobotSource>,
+    /// The robot as loaded (its URDF text, merged roles and resolved meshes), kept in the run
+    /// folder (`robot.urdf`, `robot.json`) so that readers never load it from its files again.
+    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
+    /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
+    /// "Limits"; `--allow-large`).
+    pub allow_large: bool,
     /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
     /// stays flat however long the run; the summary is then computed by reading it back).
     pub stream: Option<std::path::PathBuf>,
@@ -131,6 +137,8 @@ impl RunConfig {
             scenario_file: None,
             plant_settings: None,
             robot: None,
+            provenance: None,
+            allow_large: false,
             stream: None,
             log_every: 1,
             summary_only: false,
@@ -181,6 +189,8 @@ pub struct RunOutcome {
     pub schema: Schema,
     /// The metrics.
     pub summary: Summary,
+    /// The robot as the run loaded it (written beside the log as `robot.urdf`, `robot.json`).
+    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
 }
 
 /// The handles of the loop's own signals: time, coordinates, rates, torques, end effector
@@ -372,13 +382,27 @@ pub fn run(
     config: &RunConfig,
 ) -> RunOutcome {
     let period = plant.step_size() * config.substeps as f64;
-    let steps = (config.duration / period + 1e-9).floor() as usize;
     let coordinate_names = plant.coordinate_names().to_vec();
     let reduced = plant.reduced_names().to_vec();
     let mut monitor = super::monitor::Monitor::new(plant, config.monitor.clone());
     let (signals, schema) =
         LoopSignals::declare(plant, controller, &mut monitor, &config.coordinate_roles);
     let mut log = Log::for_schema(&schema);
+    // Bounded before anything is allocated or counted: O(1) whatever the duration.
+    let Some(steps) = crate::safety::budget::control_steps(config.duration, period) else {
+        let limit = crate::safety::budget::OverBudget {
+            what: format!(
+                "a run of {} s at a control period of {period} s",
+                config.duration
+            ),
+            amount: format!("{:.3e} control steps", config.duration / period),
+            limit: format!("{:.0e}", crate::safety::budget::MAX_CONTROL_STEPS as f64),
+            remedy: "shorten the duration or lengthen the control period (docs/cli.md, Limits)"
+                .into(),
+        };
+        return failed_before_start(log, schema, config, plant, RunFailure::over_budget(limit));
+    };
+    let steps = steps as usize;
     let info = RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
@@ -396,9 +420,14 @@ pub fn run(
         config.log_every.max(1)
     };
     let logged = |k: usize| k % every == 0 || k == steps;
-    let expected_rows = (0..=steps).filter(|&k| logged(k)).count();
+    let expected_rows = crate::safety::budget::logged_rows(steps as u64, every as u64) as usize;
     // The summary, accumulated as rows are made: bit-identical to summarising the written log
     // (its numbers round-trip exactly), so a complete run never reads its log back.
+    if !config.summary_only {
+        if let Err(limit) = log_within_budget(config, expected_rows as u64, log.columns.len()) {
+            return failed_before_start(log, schema, config, plant, RunFailure::over_budget(limit));
+        }
+    }
     let mut online = super::summary::SummaryAccumulator::new(&schema, &info, expected_rows);
     let mut rows_made = 0;
     let mut stream = match config.stream.as_ref().filter(|_| !config.summary_only) {
@@ -529,6 +558,7 @@ pub fn run(
         log_file,
         schema,
         summary,
+        provenance: config.provenance.clone(),
     }
 }
 
@@ -551,6 +581,46 @@ pub fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::Tas
 }
 
 /// The outcome of a run that could not open its log.
+/// Whether a log of `rows` rows of `columns` numbers fits the stated budget
+/// ([`crate::safety::budget::LOG_BUDGET_BYTES`], unless the run allows a large log) and, when
+/// it is streamed to a file, the free space there. Estimated from the most bytes a number takes,
+/// so a log that passes never outgrows the estimate.
+fn log_within_budget(
+    config: &RunConfig,
+    rows: u64,
+    columns: usize,
+) -> Result<(), crate::safety::budget::OverBudget> {
+    use crate::safety::budget::{available_space, human_bytes, log_bytes, LOG_BUDGET_BYTES};
+    let bytes = log_bytes(rows, columns);
+    let what = format!(
+        "the log of '{}' ({rows} rows of {columns} numbers)",
+        config.name
+    );
+    if bytes > LOG_BUDGET_BYTES && !config.allow_large {
+        return Err(crate::safety::budget::OverBudget {
+            what,
+            amount: format!("{} at most", human_bytes(bytes)),
+            limit: human_bytes(LOG_BUDGET_BYTES),
+            remedy: "give --allow-large (allow_large=True in Python) to run it anyway, or set \
+                     [simulation] log_period to log fewer rows, or shorten the duration"
+                .into(),
+        });
+    }
+    if let Some(free) = config.stream.as_deref().and_then(available_space) {
+        if bytes > free && !config.allow_large {
+            return Err(crate::safety::budget::OverBudget {
+                what,
+                amount: format!("{} at most", human_bytes(bytes)),
+                limit: format!("the {} free where it is written", human_bytes(free)),
+                remedy: "free some space, write elsewhere (--out), or set [simulation] \
+                         log_period to log fewer rows; --allow-large runs it anyway"
+                    .into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn failed_before_start(
     log: Log,
     schema: Schema,
@@ -576,6 +646,7 @@ fn failed_before_start(
         log_file: None,
         schema,
         summary,
+        provenance: config.provenance.clone(),
     }
 }
 
@@ -596,7 +667,7 @@ impl LogStream {
             path: path.display().to_string(),
             error: e.to_string(),
         };
-        let file = std::fs::File::create(path).map_err(|e| at(&e))?;
+        let file = crate::log::create_file(path).map_err(|e| at(&e))?;
         let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
         // The header through the CSV writer, which quotes names that need it.
         let mut header = csv::Writer::from_writer(Vec::new());

@@ -214,6 +214,9 @@ pub struct Scenario {
     pub nu0: DVector<f64>,
     /// Plant steps per control period.
     pub substeps: usize,
+    /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
+    /// "Limits"): `--allow-large` on the command line, `allow_large=True` in Python.
+    pub allow_large: bool,
 }
 
 fn closest(name: &str, names: &[String]) -> String {
@@ -245,9 +248,11 @@ impl Scenario {
     pub fn load_with(path: impl AsRef<Path>, roles: &RoleOverrides) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            file: file.clone(),
-            source,
+        let text = crate::safety::files::read_input(path, "a scenario").map_err(|source| {
+            ScenarioError::Io {
+                file: file.clone(),
+                source,
+            }
         })?;
         let config = ScenarioFile::parse(&text).map_err(|message| ScenarioError::Parse {
             file: file.clone(),
@@ -302,6 +307,17 @@ impl Scenario {
                 "[simulation] control_period = {} s is longer than duration = {} s: the run would \
                  have no control step; give a duration of at least one control period",
                 s.control_period, s.duration
+            )));
+        }
+        if crate::safety::budget::control_steps(s.duration, s.control_period).is_none() {
+            return Err(invalid(format!(
+                "[simulation] duration = {} s at control_period = {} s is {:.3e} control steps, \
+                 over the limit of {:.0e} a run may take (docs/cli.md, Limits): shorten the \
+                 duration or lengthen the control period",
+                s.duration,
+                s.control_period,
+                s.duration / s.control_period,
+                crate::safety::budget::MAX_CONTROL_STEPS as f64
             )));
         }
         if let Some(log_period) = s.log_period {
@@ -446,6 +462,7 @@ impl Scenario {
             q0,
             nu0,
             substeps,
+            allow_large: false,
         })
     }
 
@@ -534,6 +551,8 @@ impl Scenario {
             urdf: absolute(&self.robot.urdf),
             roles: self.robot.roles.clone(),
         });
+        config.provenance = Some(std::sync::Arc::new(self.description.provenance.clone()));
+        config.allow_large = self.allow_large;
         config.monitor = super::monitor::MonitorConfig {
             on_violation: sim.on_model_violation,
             links: super::monitor::LinkGeometry::of(&self.description, &self.plant_model),

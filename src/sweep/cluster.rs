@@ -197,11 +197,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
     let first = dirs.first().ok_or_else(|| SweepError::Shards {
         reason: "name the shard folders".into(),
     })?;
-    let sweep = Sweep::load(&first.join("sweep.toml"))?;
+    // The sweep was allowed when its shards ran.
+    let sweep = Sweep::load_with(&first.join("sweep.toml"), true)?;
     let grid = sweep.variations();
     let mut rows: Vec<Row> = Vec::with_capacity(grid.len());
     for dir in dirs {
-        let other = Sweep::load(&dir.join("sweep.toml"))?;
+        let other = Sweep::load_with(&dir.join("sweep.toml"), true)?;
         if other.config != sweep.config {
             return Err(SweepError::Shards {
                 reason: format!(
@@ -254,48 +255,71 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, SweepError> {
 /// A Slurm job array of `shards` tasks, one shard each, and a merge job that depends on it:
 /// writes `array.sh`, `merge.sh` and `submit.sh` into `out/slurm` and returns the folder.
 /// `mobman` is the path of the binary the jobs run.
+///
+/// Every path is written as one POSIX shell word ([`crate::safety::shell::quote`]), so a folder
+/// named `o $(touch x)` is a folder, never a command; a path with a newline or a NUL is refused.
+/// The scripts change no directory and run nothing but `mobman` and `sbatch`.
 pub fn slurm_scripts(
     sweep_file: &Path,
     out: &Path,
     shards: usize,
     mobman: &Path,
 ) -> Result<PathBuf, SweepError> {
+    use crate::safety::shell::quote_path;
+    let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let quoted = |p: &Path, what: &str| {
+        quote_path(p, what).map_err(|e| SweepError::Shards {
+            reason: e.to_string(),
+        })
+    };
+    // Checked before anything is written.
+    for (path, what) in [
+        (sweep_file, "the sweep file"),
+        (out, "--out"),
+        (mobman, "the mobman binary"),
+    ] {
+        quoted(path, what)?;
+    }
     let dir = out.join("slurm");
     std::fs::create_dir_all(&dir).map_err(|e| FileError::new(&dir, e))?;
-    let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let (sweep_file, out, mobman) = (absolute(sweep_file), absolute(out), absolute(mobman));
+    let dir = out.join("slurm");
+    let word = |p: &Path, what: &str| quoted(p, what);
+    let out_word = |rest: &str| word(&out.join(rest), "--out");
     let array = format!(
         "#!/bin/bash\n\
          #SBATCH --job-name=mobman-sweep\n\
          #SBATCH --array=0-{last}\n\
-         #SBATCH --output={out}/slurm/shard_%a.log\n\
          # One shard of the sweep per task; `--resume` lets a requeued task keep its rows.\n\
-         exec {mobman} sweep {sweep} --shard ${{SLURM_ARRAY_TASK_ID}}/{shards} \\\n  \
-         --out {out}/shard_${{SLURM_ARRAY_TASK_ID}} --threads ${{SLURM_CPUS_PER_TASK:-0}} --resume\n",
+         exec {mobman} sweep {sweep} --shard \"${{SLURM_ARRAY_TASK_ID}}\"/{shards} \\\n  \
+         --out {out}/shard_\"${{SLURM_ARRAY_TASK_ID}}\" --threads \"${{SLURM_CPUS_PER_TASK:-0}}\" --resume\n",
         last = shards.saturating_sub(1),
-        out = out.display(),
-        mobman = mobman.display(),
-        sweep = sweep_file.display(),
+        mobman = word(&mobman, "the mobman binary")?,
+        sweep = word(&sweep_file, "the sweep file")?,
+        out = word(&out, "--out")?,
     );
     let shard_dirs: Vec<String> = (0..shards)
-        .map(|k| format!("{}/shard_{k}", out.display()))
-        .collect();
+        .map(|k| out_word(&format!("shard_{k}")))
+        .collect::<Result<_, _>>()?;
     let merge = format!(
         "#!/bin/bash\n\
          #SBATCH --job-name=mobman-merge\n\
-         #SBATCH --output={out}/slurm/merge.log\n\
          exec {mobman} sweep merge {dirs} --out {out}\n",
-        out = out.display(),
-        mobman = mobman.display(),
+        mobman = word(&mobman, "the mobman binary")?,
         dirs = shard_dirs.join(" "),
+        out = word(&out, "--out")?,
     );
     let submit = format!(
         "#!/bin/bash\n\
          # Submits the shards as a job array and the merge as a job that waits for all of them.\n\
+         # The logs are named here, where the shell quotes them (an #SBATCH line is not shell).\n\
          set -euo pipefail\n\
-         array=$(sbatch --parsable {dir}/array.sh)\n\
-         sbatch --parsable --dependency=afterok:${{array}} {dir}/merge.sh\n",
-        dir = dir.display(),
+         array=$(sbatch --parsable --output={array_log} {array})\n\
+         sbatch --parsable --output={merge_log} --dependency=afterok:\"${{array}}\" {merge}\n",
+        array_log = out_word("slurm/shard_%a.log")?,
+        merge_log = out_word("slurm/merge.log")?,
+        array = word(&dir.join("array.sh"), "--out")?,
+        merge = word(&dir.join("merge.sh"), "--out")?,
     );
     for (name, text) in [
         ("array.sh", array),

@@ -206,6 +206,14 @@ pub enum SweepError {
         /// The thread pool's message.
         reason: String,
     },
+    /// The sweep or its split is beyond a stated limit ([`crate::safety::budget`]).
+    #[error("{file}: {source}")]
+    TooLarge {
+        /// The sweep file.
+        file: String,
+        /// The limit passed.
+        source: crate::safety::budget::OverBudget,
+    },
     /// A signal stopped the sweep; its finished rows are kept.
     #[error(
         "the sweep was interrupted: {finished} of {total} runs finished, kept in {file}; run the \
@@ -240,13 +248,20 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// Reads a sweep file and its scenario (checked once as it stands).
+    /// Reads a sweep file and its scenario (checked once as it stands), refusing a grid of more
+    /// than [`crate::safety::budget::MAX_SWEEP_POINTS`] points.
     pub fn load(path: &Path) -> Result<Self, SweepError> {
+        Self::load_with(path, false)
+    }
+
+    /// [`Sweep::load`]; with `allow_large`, a grid of any size that can be counted.
+    pub fn load_with(path: &Path, allow_large: bool) -> Result<Self, SweepError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::File {
-            file: file.clone(),
-            message: format!("cannot read the sweep: {e}"),
-        })?;
+        let text =
+            crate::safety::files::read_input(path, "a sweep").map_err(|e| SweepError::File {
+                file: file.clone(),
+                message: format!("cannot read the sweep: {e}"),
+            })?;
         let config: SweepFile = toml::from_str(&text).map_err(|e| SweepError::File {
             file: file.clone(),
             message: toml_message(&text, &e),
@@ -254,8 +269,8 @@ impl Sweep {
         let dir = path.parent().unwrap_or(Path::new("."));
         let scenario_path = dir.join(&config.scenario);
         let scenario_file = scenario_path.display().to_string();
-        let scenario_text =
-            std::fs::read_to_string(&scenario_path).map_err(|e| SweepError::File {
+        let scenario_text = crate::safety::files::read_input(&scenario_path, "a scenario")
+            .map_err(|e| SweepError::File {
                 file: file.clone(),
                 message: format!("scenario = {}: cannot read it: {e}", scenario_file),
             })?;
@@ -274,7 +289,49 @@ impl Sweep {
             base: (base, scenario_file, scenario_dir),
         };
         sweep.check()?;
+        sweep.check_size(allow_large)?;
         Ok(sweep)
+    }
+
+    /// The number of grid points, counted without making them (`None` past `u64`).
+    pub fn points(&self) -> Option<u64> {
+        let g = &self.config.grid;
+        crate::safety::budget::grid_points(&[
+            g.plant.len(),
+            g.mu.len(),
+            g.speed.len(),
+            g.payload.len(),
+            g.platform.len(),
+            g.gain_scale.len(),
+        ])
+    }
+
+    /// Refuses a grid beyond [`crate::safety::budget::MAX_SWEEP_POINTS`] (unless `allow_large`)
+    /// or beyond what memory can count.
+    fn check_size(&self, allow_large: bool) -> Result<(), SweepError> {
+        use crate::safety::budget::{OverBudget, MAX_SWEEP_POINTS};
+        let limit = if allow_large {
+            usize::MAX as u64
+        } else {
+            MAX_SWEEP_POINTS
+        };
+        match self.points() {
+            Some(n) if n <= limit => Ok(()),
+            n => Err(SweepError::TooLarge {
+                file: self.file.clone(),
+                source: OverBudget {
+                    what: "the grid".into(),
+                    amount: n.map_or("more than 2^64 points".into(), |n| format!("{n} points")),
+                    limit: format!("{MAX_SWEEP_POINTS} points"),
+                    remedy: if allow_large || n.is_none() {
+                        "split it into several sweep files".into()
+                    } else {
+                        "give --allow-large to run it anyway (each point is a run), or split it"
+                            .into()
+                    },
+                },
+            }),
+        }
     }
 
     fn check(&self) -> Result<(), SweepError> {

@@ -60,6 +60,8 @@ impl SampledPath {
             file: file.clone(),
             what,
         };
+        crate::safety::files::check(path, crate::safety::files::MAX_TEXT_BYTES, "a trajectory")
+            .map_err(|e| fail(format!("cannot read it: {e}")))?;
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_path(path)
@@ -69,6 +71,11 @@ impl SampledPath {
             .map_err(|e| fail(format!("cannot read its header row: {e}")))?
             .clone();
         let column = |name: &str| {
+            if headers.iter().filter(|h| *h == name).count() > 1 {
+                return Err(fail(format!(
+                    "the column '{name}' is in its header row twice: name each column once"
+                )));
+            }
             headers.iter().position(|h| h == name).ok_or_else(|| {
                 fail(format!(
                     "no column '{name}' in its header row ({}): a trajectory CSV has columns t, \
