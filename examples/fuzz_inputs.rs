@@ -34,7 +34,9 @@ impl Rng {
     fn hostile(&mut self) -> u64 {
         match self.below(4) {
             0 => self.below(16),
-            1 => (1u64 << self.below(64)).wrapping_add(self.below(3)).wrapping_sub(1),
+            1 => (1u64 << self.below(64))
+                .wrapping_add(self.below(3))
+                .wrapping_sub(1),
             2 => self.below(5_000_000_000),
             _ => self.next(),
         }
@@ -59,7 +61,7 @@ const TETRAHEDRON: &str = r##"<?xml version="1.0"?>
 </COLLADA>"##;
 
 fn collada(rng: &mut Rng) -> String {
-    let mut pick = |sane: u64, rng: &mut Rng| {
+    let pick = |sane: u64, rng: &mut Rng| {
         if rng.below(3) == 0 {
             rng.hostile().to_string()
         } else {
@@ -146,15 +148,22 @@ fn scenario_text(rng: &mut Rng, base: &str) -> String {
     let lines: Vec<&str> = base.lines().collect();
     let k = rng.below(lines.len() as u64) as usize;
     let values = [
-        "1e300", "-1", "0", "nan", "inf", "1e-300", "\"x\"", "[]", "[1e300, -1e300]", "{}",
-        "18446744073709551615", "\"../../../../etc/passwd\"",
+        "1e300",
+        "-1",
+        "0",
+        "nan",
+        "inf",
+        "1e-300",
+        "\"x\"",
+        "[]",
+        "[1e300, -1e300]",
+        "{}",
+        "18446744073709551615",
+        "\"../../../../etc/passwd\"",
     ];
     let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
     if let Some((key, _)) = lines[k].split_once('=') {
-        out[k] = format!(
-            "{key}= {}",
-            values[rng.below(values.len() as u64) as usize]
-        );
+        out[k] = format!("{key}= {}", values[rng.below(values.len() as u64) as usize]);
     }
     out.join("\n")
 }
@@ -188,7 +197,14 @@ fn main() {
     let started = std::time::Instant::now();
     for k in 0..inputs {
         let surface = [
-            "COLLADA", "COLLADA", "OBJ", "STL", "mesh bytes", "CSV trajectory", "log", "scenario",
+            "COLLADA",
+            "COLLADA",
+            "OBJ",
+            "STL",
+            "mesh bytes",
+            "CSV trajectory",
+            "log",
+            "scenario",
             "shell word",
         ][(k % 9) as usize];
         let file = |name: &str, bytes: &[u8]| -> std::path::PathBuf {
@@ -230,8 +246,12 @@ fn main() {
                     mobman::simulation::ScenarioFile::parse(&text)
                         .ok()
                         .and_then(|c| {
-                            mobman::simulation::Scenario::from_config(c, "fuzz.toml", Path::new(root))
-                                .ok()
+                            mobman::simulation::Scenario::from_config(
+                                c,
+                                "fuzz.toml",
+                                Path::new(root),
+                            )
+                            .ok()
                         })
                         .is_some()
                 })
@@ -240,19 +260,21 @@ fn main() {
                 let word = shell_word(&mut rng);
                 // Every 50th word goes through a real shell: it must come back unchanged.
                 let check = k % 50 == 8;
-                catch(|| match mobman::safety::shell::quote(&word, "a fuzz word") {
-                    Ok(quoted) if check => std::process::Command::new("sh")
-                        .arg("-c")
-                        .arg(format!("printf %s {quoted}"))
-                        .output()
-                        .map(|o| {
-                            assert_eq!(String::from_utf8_lossy(&o.stdout), word, "{quoted}");
-                            true
-                        })
-                        .unwrap_or(true),
-                    Ok(_) => true,
-                    Err(_) => false,
-                })
+                catch(
+                    || match mobman::safety::shell::quote_as(&word, "a fuzz word") {
+                        Ok(quoted) if check => std::process::Command::new("sh")
+                            .arg("-c")
+                            .arg(format!("printf %s {quoted}"))
+                            .output()
+                            .map(|o| {
+                                assert_eq!(String::from_utf8_lossy(&o.stdout), word, "{quoted}");
+                                true
+                            })
+                            .unwrap_or(true),
+                        Ok(_) => true,
+                        Err(_) => false,
+                    },
+                )
             }
         };
         let row = table.entry(surface).or_insert([0; 4]);
@@ -268,14 +290,21 @@ fn main() {
             }
         }
         if (k + 1) % 10_000 == 0 {
-            eprintln!("{} of {inputs} inputs, {:.0} s", k + 1, started.elapsed().as_secs_f64());
+            eprintln!(
+                "{} of {inputs} inputs, {:.0} s",
+                k + 1,
+                started.elapsed().as_secs_f64()
+            );
         }
     }
     println!(
         "{inputs} hostile inputs (seed {seed}) in {:.1} s\n",
         started.elapsed().as_secs_f64()
     );
-    println!("{:<16} {:>8} {:>8} {:>8} {:>8}", "surface", "inputs", "values", "errors", "panics");
+    println!(
+        "{:<16} {:>8} {:>8} {:>8} {:>8}",
+        "surface", "inputs", "values", "errors", "panics"
+    );
     for (surface, [n, ok, err, panic]) in &table {
         println!("{surface:<16} {n:>8} {ok:>8} {err:>8} {panic:>8}");
     }

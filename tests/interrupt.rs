@@ -163,9 +163,10 @@ fn long_run() -> &'static (tempfile::TempDir, std::path::PathBuf, std::path::Pat
         let dir = tempfile::tempdir().expect("temp dir");
         let path = scenario(dir.path(), "mini_drive", "duration = 8.0", 60.0);
         // Replayed open loop, the arm drifts past a joint limit: recorded, not stopped at.
-        let text = std::fs::read_to_string(&path)
-            .expect("read")
-            .replace("[simulation]", "[simulation]\non_model_violation = \"warn\"");
+        let text = std::fs::read_to_string(&path).expect("read").replace(
+            "[simulation]",
+            "[simulation]\non_model_violation = \"warn\"",
+        );
         std::fs::write(&path, text).expect("write");
         let out = dir.path().join("long");
         let status = mobman()
