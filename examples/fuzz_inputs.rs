@@ -49,12 +49,12 @@ impl Rng {
 const TETRAHEDRON: &str = r##"<?xml version="1.0"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
 <library_geometries><geometry id="g"><mesh>
-<source id="p"><float_array id="pa" count="COUNT">0 0 0 1 0 0 0 1 0 0 0 1</float_array>
-<technique_common><accessor source="#pa" count="ACCESSOR" stride="STRIDE">
+<source id="p"><float_array id="pa" count="@COUNT@">0 0 0 1 0 0 0 1 0 0 0 1</float_array>
+<technique_common><accessor source="#pa" count="@ACCESSOR@" stride="@STRIDE@">
 <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
 </accessor></technique_common></source>
 <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
-<KIND count="TRIANGLES"><input semantic="VERTEX" source="#v" offset="OFFSET"/>VCOUNT<p>P</p></KIND>
+<@KIND@ count="@TRIANGLES@"><input semantic="VERTEX" source="#v" offset="@OFFSET@"/>@VCOUNT@<p>@P@</p></@KIND@>
 </mesh></geometry></library_geometries>
 <library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node>
 </visual_scene></library_visual_scenes><scene><instance_visual_scene url="#s"/></scene>
@@ -68,10 +68,14 @@ fn collada(rng: &mut Rng) -> String {
             sane.to_string()
         }
     };
-    let kind = ["triangles", "polylist", "polygons", "lines"][rng.below(4) as usize];
-    let indices: Vec<String> = (0..rng.below(14))
+    let kind = ["triangles", "triangles", "polylist", "lines"][rng.below(4) as usize];
+    // A sane file has `primitives` triangles (two lines each for `lines`) of indices 0..3;
+    // one in three numbers below is then made hostile.
+    let primitives = 1 + rng.below(4);
+    let corners = if kind == "lines" { 2 } else { 3 };
+    let indices: Vec<String> = (0..primitives * corners)
         .map(|_| {
-            if rng.below(5) == 0 {
+            if rng.below(8) == 0 {
                 rng.hostile().to_string()
             } else {
                 rng.below(4).to_string()
@@ -79,19 +83,20 @@ fn collada(rng: &mut Rng) -> String {
         })
         .collect();
     let vcount = if kind == "polylist" {
-        format!("<vcount>{} {}</vcount>", pick(3, rng), pick(3, rng))
+        let counts: Vec<String> = (0..primitives).map(|_| pick(3, rng)).collect();
+        format!("<vcount>{}</vcount>", counts.join(" "))
     } else {
         String::new()
     };
     TETRAHEDRON
-        .replace("COUNT", &pick(12, rng))
-        .replace("ACCESSOR", &pick(4, rng))
-        .replace("STRIDE", &pick(3, rng))
-        .replace("TRIANGLES", &pick(4, rng))
-        .replace("OFFSET", &pick(0, rng))
-        .replace("VCOUNT", &vcount)
-        .replace("KIND", kind)
-        .replace("P", &indices.join(" "))
+        .replace("@COUNT@", &pick(12, rng))
+        .replace("@ACCESSOR@", &pick(4, rng))
+        .replace("@STRIDE@", &pick(3, rng))
+        .replace("@TRIANGLES@", &pick(primitives, rng))
+        .replace("@OFFSET@", &pick(0, rng))
+        .replace("@VCOUNT@", &vcount)
+        .replace("@KIND@", kind)
+        .replace("@P@", &indices.join(" "))
 }
 
 fn obj(rng: &mut Rng) -> String {
@@ -128,14 +133,32 @@ fn stl(rng: &mut Rng) -> Vec<u8> {
 
 fn csv_text(rng: &mut Rng) -> String {
     let names = ["t", "x", "y", "z", "base_x", "t", "x"];
-    let columns: Vec<&str> = (0..1 + rng.below(6))
-        .map(|_| names[rng.below(names.len() as u64) as usize])
-        .collect();
+    // Half the files have the columns a trajectory and a log need, then extras.
+    let mut columns: Vec<&str> = if rng.below(2) == 0 {
+        vec!["t", "x", "y", "z"]
+    } else {
+        Vec::new()
+    };
+    for _ in 0..rng.below(4) {
+        columns.push(names[rng.below(names.len() as u64) as usize]);
+    }
+    if columns.is_empty() {
+        columns.push("t");
+    }
     let mut text = columns.join(",") + "\n";
-    let values = ["0", "1", "-1", "NaN", "inf", "1e308", "abc", "", "0.5", "2"];
-    for _ in 0..rng.below(12) {
-        let row: Vec<&str> = (0..columns.len() + usize::from(rng.below(8) == 0))
-            .map(|_| values[rng.below(values.len() as u64) as usize])
+    let values = ["NaN", "inf", "1e308", "abc", "", "-1"];
+    for k in 0..rng.below(12) {
+        let row: Vec<String> = (0..columns.len() + usize::from(rng.below(16) == 0))
+            .map(|c| {
+                // Mostly a sane, increasing time and small numbers; now and then not.
+                if rng.below(10) == 0 {
+                    values[rng.below(values.len() as u64) as usize].to_string()
+                } else if c == 0 {
+                    k.to_string()
+                } else {
+                    (rng.below(100) as f64 / 10.0).to_string()
+                }
+            })
             .collect();
         text += &row.join(",");
         text += "\n";
@@ -194,6 +217,7 @@ fn main() {
     // Per surface: inputs, values, errors, panics.
     let mut table: BTreeMap<&str, [u64; 4]> = BTreeMap::new();
     let mut panics: Vec<String> = Vec::new();
+    let mut first_errors: BTreeMap<&str, String> = BTreeMap::new();
     let started = std::time::Instant::now();
     for k in 0..inputs {
         let surface = [
@@ -212,48 +236,49 @@ fn main() {
             let _ = std::fs::write(&path, bytes);
             path
         };
-        let outcome: Result<bool, String> = match surface {
+        let outcome: Result<Result<(), String>, String> = match surface {
             "COLLADA" => {
                 let path = file("m.dae", collada(&mut rng).as_bytes());
-                catch(|| mobman::description::mesh::read_triangles(&path).is_ok())
+                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "OBJ" => {
                 let path = file("m.obj", obj(&mut rng).as_bytes());
-                catch(|| mobman::description::mesh::read_triangles(&path).is_ok())
+                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "STL" => {
                 let path = file("m.stl", &stl(&mut rng));
-                catch(|| mobman::description::mesh::read_triangles(&path).is_ok())
+                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "mesh bytes" => {
                 let ext = ["dae", "obj", "stl"][rng.below(3) as usize];
                 let n = rng.below(300) as usize;
                 let path = file(&format!("r.{ext}"), &rng.bytes(n));
-                catch(|| mobman::description::mesh::read_triangles(&path).is_ok())
+                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "CSV trajectory" => {
                 let path = file("path.csv", csv_text(&mut rng).as_bytes());
-                catch(|| mobman::trajectory::SampledPath::from_csv(&path).is_ok())
+                catch(|| {
+                    mobman::trajectory::SampledPath::from_csv(&path)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                })
             }
             "log" => {
                 let path = file("log.csv", csv_text(&mut rng).as_bytes());
                 let max = [usize::MAX, 1, 2, 3, 5][rng.below(5) as usize];
-                catch(|| mobman::log::Log::read_csv_decimated(&path, max).is_ok())
+                catch(|| {
+                    mobman::log::Log::read_csv_decimated(&path, max)
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
+                })
             }
             "scenario" => {
                 let text = scenario_text(&mut rng, &base);
                 catch(|| {
-                    mobman::simulation::ScenarioFile::parse(&text)
-                        .ok()
-                        .and_then(|c| {
-                            mobman::simulation::Scenario::from_config(
-                                c,
-                                "fuzz.toml",
-                                Path::new(root),
-                            )
-                            .ok()
-                        })
-                        .is_some()
+                    let config = mobman::simulation::ScenarioFile::parse(&text)?;
+                    mobman::simulation::Scenario::from_config(config, "fuzz.toml", Path::new(root))
+                        .map(|_| ())
+                        .map_err(|e| e.to_string())
                 })
             }
             _ => {
@@ -268,11 +293,10 @@ fn main() {
                             .output()
                             .map(|o| {
                                 assert_eq!(String::from_utf8_lossy(&o.stdout), word, "{quoted}");
-                                true
                             })
-                            .unwrap_or(true),
-                        Ok(_) => true,
-                        Err(_) => false,
+                            .map_err(|e| e.to_string()),
+                        Ok(_) => Ok(()),
+                        Err(e) => Err(e.to_string()),
                     },
                 )
             }
@@ -280,8 +304,11 @@ fn main() {
         let row = table.entry(surface).or_insert([0; 4]);
         row[0] += 1;
         match outcome {
-            Ok(true) => row[1] += 1,
-            Ok(false) => row[2] += 1,
+            Ok(Ok(())) => row[1] += 1,
+            Ok(Err(error)) => {
+                row[2] += 1;
+                first_errors.entry(surface).or_insert(error);
+            }
             Err(panic) => {
                 row[3] += 1;
                 if panics.len() < 20 {
@@ -307,6 +334,11 @@ fn main() {
     );
     for (surface, [n, ok, err, panic]) in &table {
         println!("{surface:<16} {n:>8} {ok:>8} {err:>8} {panic:>8}");
+    }
+    println!("\nthe first error of each surface:");
+    for (surface, error) in &first_errors {
+        let short: String = error.chars().take(160).collect();
+        println!("  {surface}: {short}");
     }
     if !panics.is_empty() {
         println!("\npanics:");

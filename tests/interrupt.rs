@@ -58,7 +58,15 @@ fn an_interrupted_run_keeps_its_log_summary_and_figures() {
         .expect("starts");
     std::thread::sleep(Duration::from_millis(1500));
     signal(child.id(), "INT");
+    let sent = Instant::now();
     let result = child.wait_with_output().expect("ends");
+    // Stopped at its next step; what remains is writing the summary and the figures of the
+    // 1.5 s it ran.
+    assert!(
+        sent.elapsed() < Duration::from_secs(3),
+        "took {:?} to stop",
+        sent.elapsed()
+    );
     assert!(
         !result.status.success(),
         "an interrupted run exits non-zero"
@@ -133,7 +141,13 @@ fn an_interrupted_sweep_keeps_its_rows_and_resumes_into_the_same_file() {
         std::thread::sleep(Duration::from_millis(20));
     }
     signal(child.id(), "TERM");
+    let sent = Instant::now();
     let result = child.wait_with_output().expect("ends");
+    assert!(
+        sent.elapsed() < Duration::from_secs(1),
+        "took {:?} to stop",
+        sent.elapsed()
+    );
     assert_eq!(
         result.status.code(),
         Some(130),
@@ -250,6 +264,33 @@ fn a_replay_stops_within_a_second_of_sigterm() {
         .spawn()
         .expect("starts");
     std::thread::sleep(Duration::from_millis(1500));
+    signal(child.id(), "TERM");
+    let sent = Instant::now();
+    let status = child.wait().expect("ends");
+    assert!(
+        sent.elapsed() < Duration::from_secs(1),
+        "{:?}",
+        sent.elapsed()
+    );
+    assert_eq!(status.code(), Some(130));
+    let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary");
+    assert!(summary.contains("interrupted"), "{summary}");
+}
+
+#[test]
+fn a_run_without_figures_stops_within_a_second_of_sigterm() {
+    let (dir, _, scenario) = long_run();
+    let out = dir.path().join("stopped_run");
+    let mut child = mobman()
+        .arg("run")
+        .arg(scenario)
+        .args(["--plant", "rapier", "--no-plots", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(Duration::from_millis(1000));
     signal(child.id(), "TERM");
     let sent = Instant::now();
     let status = child.wait().expect("ends");

@@ -128,3 +128,34 @@ def test_a_run_over_the_log_budget_stops_before_its_first_step_unless_allowed(ro
     assert "allow_large" in run.failure.message
     with pytest.raises(mobman.ScenarioError, match="control steps"):
         mobman.Scenario.load(root / "scenarios/mini_drive.toml", duration=1e300)
+
+
+def test_random_overrides_load_or_raise_a_scenario_error(root: Path):
+    """200 overrides drawn as a careless or hostile caller would (dotted, deep, long, odd
+    values): each loads or raises ScenarioError, nothing else."""
+    import random
+
+    rng = random.Random(31)
+    names = ["duration", "mu", "simulation", "rapier", "substeps", "controller", "k1", "", "a", "é"]
+
+    def value(depth: int):
+        kind = rng.randrange(6 if depth < 40 else 4)
+        if kind == 0:
+            return rng.choice([0, 1, -1, 10**30, 2**64])
+        if kind == 1:
+            return rng.choice([0.5, 1e-300, 1e300, -0.0])
+        if kind == 2:
+            return rng.choice(["x", "", "../../etc/passwd", "a" * 1000])
+        if kind == 3:
+            return rng.choice([True, False])
+        if kind == 4:
+            return [value(depth + 1) for _ in range(rng.randrange(3))]
+        return {rng.choice(names): value(depth + 1)}
+
+    for _ in range(200):
+        parts = [rng.choice(names) for _ in range(rng.choice([1, 2, 3, 40, 300]))]
+        key = ".".join(parts) if rng.random() < 0.8 else rng.choice(names) * rng.randrange(1, 400)
+        try:
+            mobman.Scenario.load(root / "scenarios/mini_drive.toml", overrides={key: value(0)})
+        except mobman.ScenarioError:
+            pass

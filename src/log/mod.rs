@@ -433,4 +433,55 @@ mod number_tests {
             check(magnitude * ((next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5));
         }
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// A log read back from any CSV of careless names and cells: refused, or a log whose
+        /// names are distinct, whose rows have one value per column and whose time runs
+        /// forward; decimated, its rows are a subset of the whole read with the first and last.
+        #[test]
+        fn any_log_read_back_is_checked_and_decimates_to_a_subset(
+            header in proptest::collection::vec(0usize..5, 1..6),
+            cells in proptest::collection::vec(proptest::collection::vec(0usize..7, 1..6), 0..30),
+            max_rows in 1usize..8,
+        ) {
+            let names = ["t", "x", "y", "t", "tau_a"];
+            let values = ["0", "1", "2", "-1", "NaN", "inf", "abc"];
+            let mut text = header.iter().map(|&i| names[i]).collect::<Vec<_>>().join(",");
+            text.push('\n');
+            for (k, row) in cells.iter().enumerate() {
+                // Mostly increasing times, so that some logs are accepted.
+                let mut cells: Vec<String> = row.iter().map(|&i| values[i].to_string()).collect();
+                if k % 3 != 0 {
+                    cells[0] = k.to_string();
+                }
+                text += &cells.join(",");
+                text.push('\n');
+            }
+            let dir = tempfile::tempdir().unwrap();
+            let file = dir.path().join("log.csv");
+            std::fs::write(&file, &text).unwrap();
+            let whole = Log::read_csv(&file);
+            let decimated = Log::read_csv_decimated(&file, max_rows);
+            proptest::prop_assert_eq!(whole.is_ok(), decimated.is_ok());
+            if let (Ok(whole), Ok(decimated)) = (whole, decimated) {
+                let names: std::collections::BTreeSet<&String> = whole.columns.iter().collect();
+                proptest::prop_assert_eq!(names.len(), whole.columns.len());
+                proptest::prop_assert!(whole.rows.iter().all(|r| r.len() == whole.columns.len()));
+                if let Some(t) = whole.columns.iter().position(|c| c == "t") {
+                    proptest::prop_assert!(whole.rows.windows(2).all(|w| w[0][t] <= w[1][t]));
+                }
+                // Compared bit for bit (a NaN cell equals itself).
+                let bits = |log: &Log| -> Vec<Vec<u64>> {
+                    log.rows.iter().map(|r| r.iter().map(|v| v.to_bits()).collect()).collect()
+                };
+                let (all, kept) = (bits(&whole), bits(&decimated));
+                proptest::prop_assert!(kept.len() <= max_rows.max(2) + 1);
+                proptest::prop_assert!(kept.iter().all(|r| all.contains(r)));
+                proptest::prop_assert_eq!(kept.first(), all.first());
+                proptest::prop_assert_eq!(kept.last(), all.last());
+                proptest::prop_assert_eq!(&kept, &bits(&whole.decimated(max_rows)));
+            }
+        }
+    }
 }

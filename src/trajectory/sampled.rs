@@ -244,4 +244,35 @@ mod tests {
         assert_eq!(path.at(2.0).0.x, 1.0);
         assert_eq!(path.at(2.0).1, Vector3::zeros());
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// Any header and cells, of the names and values a careless file has: a path whose
+        /// times increase and whose points are finite, or an error naming the file; never a
+        /// panic.
+        #[test]
+        fn any_csv_trajectory_is_a_checked_path_or_an_error(
+            header in proptest::collection::vec(0usize..6, 0..7),
+            cells in proptest::collection::vec(proptest::collection::vec(0usize..9, 0..8), 0..10),
+        ) {
+            let names = ["t", "x", "y", "z", "w", " x "];
+            let values = ["0", "1", "-2.5", "NaN", "inf", "", "abc", "1e308", "3"];
+            let mut text = header.iter().map(|&i| names[i]).collect::<Vec<_>>().join(",");
+            text.push('\n');
+            for row in &cells {
+                text += &row.iter().map(|&i| values[i]).collect::<Vec<_>>().join(",");
+                text.push('\n');
+            }
+            let dir = tempfile::tempdir().unwrap();
+            let file = dir.path().join("p.csv");
+            std::fs::write(&file, &text).unwrap();
+            match SampledPath::from_csv(&file) {
+                Ok(path) => {
+                    proptest::prop_assert!(path.times.windows(2).all(|w| w[0] < w[1]));
+                    proptest::prop_assert!(path.points.iter().all(|p| p.iter().all(|c| c.is_finite())));
+                }
+                Err(e) => proptest::prop_assert!(e.to_string().contains("p.csv"), "{}", e),
+            }
+        }
+    }
 }
