@@ -248,22 +248,15 @@ fn animate_view_and_plot_stop_within_a_second_of_sigterm_and_leave_no_temporary_
     }
 }
 
-#[test]
-fn a_replay_stops_within_a_second_of_sigterm() {
-    let (dir, run, scenario) = long_run();
-    let out = dir.path().join("replay");
-    let mut child = mobman()
-        .arg("replay")
-        .arg(run.join("log.csv"))
-        .arg("--scenario")
-        .arg(scenario)
-        .args(["--plant", "rapier", "--duration", "60", "--out"])
-        .arg(&out)
+/// Runs `command` (which writes a run into `out`), sends SIGTERM after `wait` and checks that it
+/// stops within a second with status 130 and a summary that says `interrupted`.
+fn stops_within_a_second_of_sigterm(command: &mut Command, wait: Duration, out: &Path) {
+    let mut child = command
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("starts");
-    std::thread::sleep(Duration::from_millis(1500));
+    std::thread::sleep(wait);
     signal(child.id(), "TERM");
     let sent = Instant::now();
     let status = child.wait().expect("ends");
@@ -278,28 +271,33 @@ fn a_replay_stops_within_a_second_of_sigterm() {
 }
 
 #[test]
+fn a_replay_stops_within_a_second_of_sigterm() {
+    let (dir, run, scenario) = long_run();
+    let out = dir.path().join("replay");
+    stops_within_a_second_of_sigterm(
+        mobman()
+            .arg("replay")
+            .arg(run.join("log.csv"))
+            .arg("--scenario")
+            .arg(scenario)
+            .args(["--plant", "rapier", "--duration", "60", "--out"])
+            .arg(&out),
+        Duration::from_millis(1500),
+        &out,
+    );
+}
+
+#[test]
 fn a_run_without_figures_stops_within_a_second_of_sigterm() {
     let (dir, _, scenario) = long_run();
     let out = dir.path().join("stopped_run");
-    let mut child = mobman()
-        .arg("run")
-        .arg(scenario)
-        .args(["--plant", "rapier", "--no-plots", "--out"])
-        .arg(&out)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("starts");
-    std::thread::sleep(Duration::from_millis(1000));
-    signal(child.id(), "TERM");
-    let sent = Instant::now();
-    let status = child.wait().expect("ends");
-    assert!(
-        sent.elapsed() < Duration::from_secs(1),
-        "{:?}",
-        sent.elapsed()
+    stops_within_a_second_of_sigterm(
+        mobman()
+            .arg("run")
+            .arg(scenario)
+            .args(["--plant", "rapier", "--no-plots", "--out"])
+            .arg(&out),
+        Duration::from_millis(1000),
+        &out,
     );
-    assert_eq!(status.code(), Some(130));
-    let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary");
-    assert!(summary.contains("interrupted"), "{summary}");
 }

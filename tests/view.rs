@@ -80,6 +80,15 @@ fn browse(chromium: &Path, profile: &Path, page: &Path, query: &str, action: &st
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The page's status element in a dumped DOM: "ready: …" once drawn, "error: …" on any error
+/// or rejection.
+fn page_status(dom: &str) -> &str {
+    dom.split("id=\"status\"")
+        .nth(1)
+        .and_then(|rest| rest.split("</div>").next())
+        .unwrap_or("")
+}
+
 /// Per plant: how many pixels have its colour, and their centroid.
 fn plant_pixels(png: &Path) -> Vec<(usize, [f64; 2])> {
     let image = image::open(png).expect("a PNG").to_rgb8();
@@ -152,12 +161,7 @@ fn a_three_plant_run_is_one_offline_page_that_a_browser_draws() {
         &format!("{query}&frame=last"),
         "--dump-dom",
     );
-    // The page's status element: "ready: …" once drawn, "error: …" on any error or rejection.
-    let status = dom
-        .split("id=\"status\"")
-        .nth(1)
-        .and_then(|rest| rest.split("</div>").next())
-        .unwrap_or("");
+    let status = page_status(&dom);
     assert!(
         status.contains("data-ready=\"1\"") && status.contains("ready: 61 frames"),
         "the page did not get ready: {status}"
@@ -341,11 +345,7 @@ fn a_hostile_scenario_name_cannot_end_or_comment_out_the_pages_script() {
         "side=1&flat=1&play=0&frame=last",
         "--dump-dom",
     );
-    let status = dom
-        .split("id=\"status\"")
-        .nth(1)
-        .and_then(|rest| rest.split("</div>").next())
-        .unwrap_or("");
+    let status = page_status(&dom);
     assert!(
         status.contains("data-ready=\"1\"") && !status.contains("error"),
         "the page did not get ready: {status}"

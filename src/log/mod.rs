@@ -461,8 +461,8 @@ mod number_tests {
             let dir = tempfile::tempdir().unwrap();
             let file = dir.path().join("log.csv");
             std::fs::write(&file, &text).unwrap();
-            let whole = Log::read_csv(&file);
-            let decimated = Log::read_csv_decimated(&file, max_rows);
+            let whole = super::Log::read_csv(&file);
+            let decimated = super::Log::read_csv_decimated(&file, max_rows);
             proptest::prop_assert_eq!(whole.is_ok(), decimated.is_ok());
             if let (Ok(whole), Ok(decimated)) = (whole, decimated) {
                 let names: std::collections::BTreeSet<&String> = whole.columns.iter().collect();
@@ -472,7 +472,7 @@ mod number_tests {
                     proptest::prop_assert!(whole.rows.windows(2).all(|w| w[0][t] <= w[1][t]));
                 }
                 // Compared bit for bit (a NaN cell equals itself).
-                let bits = |log: &Log| -> Vec<Vec<u64>> {
+                let bits = |log: &super::Log| -> Vec<Vec<u64>> {
                     log.rows.iter().map(|r| r.iter().map(|v| v.to_bits()).collect()).collect()
                 };
                 let (all, kept) = (bits(&whole), bits(&decimated));

@@ -118,17 +118,7 @@ impl RunRecord {
     /// The record of a run just made, whose outputs are in `dir`: from memory, except a log
     /// that was streamed to disk, which is read back.
     pub fn of(outcome: &RunOutcome, dir: &Path) -> Result<Self, RecordError> {
-        let log = match &outcome.log_file {
-            Some(file) => Log::read_csv(file)?,
-            None => outcome.log.clone(),
-        };
-        Ok(Self {
-            dir: dir.to_path_buf(),
-            log,
-            schema: outcome.schema.clone(),
-            summary: outcome.summary.clone(),
-            provenance: outcome.provenance.clone(),
-        })
+        Self::of_decimated(outcome, dir, usize::MAX)
     }
 
     /// [`RunRecord::of`] keeping at most `max_rows` rows of the log (what its figures draw): a
