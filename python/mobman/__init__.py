@@ -467,9 +467,9 @@ class Run:
         return self._native.summary_text()
 
     def save(self, directory: PathLike, plots: bool = True) -> Path:
-        """Writes ``log.csv``, ``signals.json``, ``summary.json`` and (with ``plots``) the
-        figures into ``directory``, as ``mobman run`` does; ``mobman plot``, ``compare`` and
-        ``animate`` read it back."""
+        """Writes ``log.csv``, ``signals.json``, ``summary.json``, the robot as loaded
+        (``robot.urdf``, ``robot.json``) and (with ``plots``) the figures into ``directory``, as
+        ``mobman run`` does; ``mobman plot``, ``compare`` and ``animate`` read it back."""
         path = Path(directory)
         self._native.save(os.fspath(path), plots)
         return path

@@ -15,9 +15,18 @@ import pytest
 
 import mobman
 
-URDF = """<robot name="m"><link name="base_link"><inertial><mass value="1"/>
-<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>
-<collision><geometry><mesh filename="{mesh}"/></geometry></collision></link></robot>"""
+EXTRA_LINK = """<link name="extra"><collision><geometry><mesh filename="{mesh}"/></geometry>
+</collision></link><joint name="extra_joint" type="fixed"><parent link="base_link"/>
+<child link="extra"/></joint></robot>"""
+
+
+def robot_with_mesh(root: Path, folder: Path, mesh: str) -> Path:
+    """The Chapter 4 robot with one more link whose collision is the mesh file `mesh`."""
+    text = (root / "urdf/report_ch4.urdf").read_text().replace("</robot>", EXTRA_LINK.format(mesh=mesh))
+    path = folder / "m.urdf"
+    path.write_text(text)
+    return path
+
 
 COLLADA = """<?xml version="1.0"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
@@ -70,16 +79,16 @@ def test_a_deep_override_key_is_a_scenario_error_not_a_stack_overflow(root: Path
         dict(index="4000000000"),
     ],
 )
-def test_a_collada_mesh_with_hostile_numbers_never_crashes_the_interpreter(tmp_path: Path, fields):
+def test_a_collada_mesh_with_hostile_numbers_never_crashes_the_interpreter(root: Path, tmp_path: Path, fields):
     values = dict(count="9", accessor="3", stride="3", triangles="1", offset="0", index="2")
     values.update(fields)
     (tmp_path / "m.dae").write_text(COLLADA.format(**values))
-    (tmp_path / "m.urdf").write_text(URDF.format(mesh="m.dae"))
+    urdf = robot_with_mesh(root, tmp_path, "m.dae")
     done = child(
         f"""
         import mobman
         try:
-            robot = mobman.Robot({str(tmp_path / "m.urdf")!r})
+            robot = mobman.Robot({str(urdf)!r})
             print("loaded:", robot.inspect()["notes"])
         except mobman.Error as e:
             print("refused:", e)
@@ -91,11 +100,10 @@ def test_a_collada_mesh_with_hostile_numbers_never_crashes_the_interpreter(tmp_p
     assert "m.dae" in done.stdout and "damaged or crafted" in done.stdout, done.stdout
 
 
-def test_a_sane_collada_mesh_still_loads(tmp_path: Path):
+def test_a_sane_collada_mesh_still_loads(root: Path, tmp_path: Path):
     values = dict(count="9", accessor="3", stride="3", triangles="1", offset="0", index="2")
     (tmp_path / "m.dae").write_text(COLLADA.format(**values))
-    (tmp_path / "m.urdf").write_text(URDF.format(mesh="m.dae"))
-    robot = mobman.Robot(tmp_path / "m.urdf")
+    robot = mobman.Robot(robot_with_mesh(root, tmp_path, "m.dae"))
     assert not any("m.dae" in note for note in robot.inspect()["notes"])
 
 

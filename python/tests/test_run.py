@@ -127,7 +127,13 @@ def test_a_run_saved_from_python_reads_back_in_the_command_line(root, tmp_path, 
     path = short_copy(root, tmp_path, "mini_reach", 0.5)
     run = mobman.run(mobman.Scenario.load(path), plant="slip")
     folder = run.save(tmp_path / "saved", plots=False)
-    assert sorted(p.name for p in folder.iterdir()) == ["log.csv", "signals.json", "summary.json"]
+    assert sorted(p.name for p in folder.iterdir()) == [
+        "log.csv",
+        "robot.json",
+        "robot.urdf",
+        "signals.json",
+        "summary.json",
+    ]
     code, out, err = cli("plot", str(folder))
     assert code == 0, err
     assert list(folder.glob("*.png")), out
