@@ -256,7 +256,7 @@ pub fn push_row(line: &mut Vec<u8>, values: &[f64]) {
 
 /// An error if a signal asked the process to stop, looked at every 4096 rows of a long read.
 fn stop_reading_if_interrupted(path: &Path, row: usize) -> Result<(), FileError> {
-    if row % 4096 == 0 && crate::simulation::interrupt::interrupted() {
+    if row % 4096 == 0 && crate::safety::interrupt::interrupted() {
         return Err(FileError::new(
             path,
             "reading it was interrupted by a signal (Ctrl-C or SIGTERM)",

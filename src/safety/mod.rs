@@ -5,10 +5,13 @@
 //! - [`budget`]: the stated limits of a run, a sweep, a page and a figure, known before any
 //!   work starts (docs/cli.md lists them and the flag that lifts each);
 //! - [`files`]: input files measured before they are read, and only regular files read;
+//! - [`interrupt`]: the flag a signal (Ctrl-C, SIGTERM, SIGHUP) sets, which every long loop
+//!   and reader looks at;
 //! - [`guard`]: a panic inside a dependency (a mesh reader) caught at the boundary and turned
 //!   into a typed error, without printing a panic message.
 
 pub mod budget;
 pub mod files;
 pub mod guard;
+pub mod interrupt;
 pub mod shell;
