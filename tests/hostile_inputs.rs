@@ -423,6 +423,33 @@ fn work_beyond_a_stated_limit_is_refused_at_once_with_its_number_and_flag() {
         "{}",
         text(&out)
     );
+    // Allowed, a grid is still held in memory: beyond 10⁸ points it is never run.
+    let grid: Vec<String> = (0..10_001)
+        .map(|k| format!("{}", 0.1 + k as f64 * 1e-5))
+        .collect();
+    std::fs::write(
+        &sweep,
+        format!(
+            "scenario = \"mini_drive.toml\"\nmetric = \"rms_error\"\n[grid]\nmu = [{0}]\n\
+             payload = [{0}]\n",
+            grid.join(", ")
+        ),
+    )
+    .expect("write");
+    let mut command = mobman();
+    command
+        .arg("sweep")
+        .arg(&sweep)
+        .arg("--allow-large")
+        .arg("--out")
+        .arg(root.path().join("sw"));
+    let out = bounded(command, Duration::from_secs(30));
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("100020001") && text(&out).contains("split"),
+        "{}",
+        text(&out)
+    );
     // `mobman step` with a billion steps.
     let mut command = mobman();
     command.args([

@@ -6,7 +6,7 @@
 //! | control steps of a run | [`MAX_CONTROL_STEPS`] (10⁹) | never: a longer run is a mistake |
 //! | a run's log, estimated before the run | [`LOG_BUDGET_BYTES`] (2 GB) | `--allow-large` (`allow_large=True` in Python) |
 //! | a run's log on disk | the free space of its folder | never |
-//! | grid points of a sweep | [`MAX_SWEEP_POINTS`] (10⁶) | `--allow-large` |
+//! | grid points of a sweep | [`MAX_SWEEP_POINTS`] (10⁶) | `--allow-large`, up to [`MAX_SWEEP_POINTS_ALLOWED`] (10⁸) |
 //! | shards of a sweep | its grid points | never: a shard would be empty |
 //! | frames of a 3D page or a GIF | [`MAX_FRAMES`] in total | never: frames are decimated to fit |
 //! | triangles of a 3D page | [`MAX_PAGE_TRIANGLES`] in total | never: meshes are decimated to fit |
@@ -23,6 +23,9 @@ pub const LOG_BUDGET_BYTES: u64 = 2_000_000_000;
 pub const BYTES_PER_VALUE: u64 = 25;
 /// Grid points of one sweep, beyond which it is refused unless allowed.
 pub const MAX_SWEEP_POINTS: u64 = 1_000_000;
+/// Grid points of one sweep even when allowed: the grid is held in memory (a 10⁹-point grid
+/// took 7.4 GB and aborted), so more is never run.
+pub const MAX_SWEEP_POINTS_ALLOWED: u64 = 100_000_000;
 /// Frames of one 3D page or animated GIF, in total over every run it draws.
 pub const MAX_FRAMES: usize = 3_000;
 /// Triangles of one 3D page, in total over every mesh it embeds.

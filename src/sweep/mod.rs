@@ -309,9 +309,9 @@ impl Sweep {
     /// Refuses a grid beyond [`crate::safety::budget::MAX_SWEEP_POINTS`] (unless `allow_large`)
     /// or beyond what memory can count.
     fn check_size(&self, allow_large: bool) -> Result<(), SweepError> {
-        use crate::safety::budget::{OverBudget, MAX_SWEEP_POINTS};
+        use crate::safety::budget::{OverBudget, MAX_SWEEP_POINTS, MAX_SWEEP_POINTS_ALLOWED};
         let limit = if allow_large {
-            usize::MAX as u64
+            MAX_SWEEP_POINTS_ALLOWED
         } else {
             MAX_SWEEP_POINTS
         };
@@ -322,7 +322,7 @@ impl Sweep {
                 source: OverBudget {
                     what: "the grid".into(),
                     amount: n.map_or("more than 2^64 points".into(), |n| format!("{n} points")),
-                    limit: format!("{MAX_SWEEP_POINTS} points"),
+                    limit: format!("{limit} points"),
                     remedy: if allow_large || n.is_none() {
                         "split it into several sweep files".into()
                     } else {
