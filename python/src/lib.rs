@@ -12,10 +12,8 @@ use mobman::log::{RowSink, Schema, SchemaBuilder};
 use mobman::model::Model;
 use mobman::plant::{Plant, PlantKind};
 use mobman::sensing::Sensed;
-use mobman::simulation::monitor::Monitor;
 use mobman::simulation::{
-    diverged_state, task_point, torque_failure, RunConfig, RunFailure, RunOutcome, Scenario,
-    ScenarioFile,
+    task_point, ControlStep, RunConfig, RunFailure, RunOutcome, Scenario, ScenarioFile,
 };
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
@@ -773,7 +771,8 @@ struct NativeSimulation {
     plant: Box<dyn Plant>,
     kind: PlantKind,
     config: RunConfig,
-    monitor: Monitor,
+    /// The stages of a control step, the loop's own (`simulation::step`), with its monitor.
+    step: ControlStep,
     sensed: Sensed,
     tau: DVector<f64>,
     signals: Schema,
@@ -791,38 +790,25 @@ impl NativeSimulation {
     }
 
     /// One control period with `tau` held (already checked), as `mobman run` steps.
+    /// One control period with `self.tau`, through the stages `mobman run`'s loop runs
+    /// (`simulation::step`): sense and the divergence check, the torque check and actuation with
+    /// the monitor's observation, the verdict, the plant steps.
     fn advance(&mut self) -> Result<(), RunFailure> {
         if let Some(f) = &self.failure {
             return Err(f.clone());
         }
-        self.refresh();
-        let t = self.sensed.time;
-        if let Some(diverged) = diverged_state(&self.config, &self.coordinate_names, &self.sensed) {
-            return Err(diverged);
-        }
-        if let Some(stop) = torque_failure(
+        let t = self
+            .step
+            .sense(self.plant.as_ref(), &self.config, &mut self.sensed)?;
+        let actuation = self.step.actuate(
+            self.plant.as_mut(),
             &self.config,
-            &self.reduced_names,
-            &self.coordinate_names,
-            &self.sensed.q,
+            &self.sensed,
             &self.tau,
-            t,
-        ) {
-            return Err(stop);
-        }
-        self.plant
-            .set_torques(self.tau.as_slice())
-            .map_err(|error| RunFailure::Plant { t, error })?;
-        self.monitor.observe(self.plant.as_mut());
-        if let Some(violation) = self.monitor.check(&self.sensed) {
-            return Err(violation);
-        }
-        for _ in 0..self.config.substeps {
-            self.plant
-                .step()
-                .map_err(|error| RunFailure::Plant { t, error })?;
-        }
-        Ok(())
+            true,
+        );
+        self.step.verdict(actuation, &self.sensed)?;
+        self.step.integrate(self.plant.as_mut(), t)
     }
 
     fn create(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
@@ -830,14 +816,14 @@ impl NativeSimulation {
         let s = &scenario.scenario;
         let mut plant = s.plant(kind).map_err(plant_error)?;
         let config = s.run_config(kind, false);
-        let mut monitor = Monitor::new(plant.as_ref(), config.monitor.clone());
+        let mut step = ControlStep::new(plant.as_ref(), &config);
         let mut builder = SchemaBuilder::new();
         plant.declare_signals(&mut builder);
         let signals = builder.finish();
         let row = RowSink::for_schema(&signals);
         // The monitor assesses only once its signals are declared (as `run` declares them).
         let mut builder = SchemaBuilder::new();
-        monitor.declare(&mut builder, plant.as_ref());
+        step.monitor.declare(&mut builder, plant.as_ref());
         let stability_signals = builder.finish();
         let stability_row = RowSink::for_schema(&stability_signals);
         let sensed = Sensed::zeros(plant.model());
@@ -848,7 +834,7 @@ impl NativeSimulation {
             plant,
             kind,
             config,
-            monitor,
+            step,
             sensed,
             tau,
             signals,
@@ -912,7 +898,7 @@ impl NativeSimulation {
     /// platform's roll and pitch, each support's load; NaN before the first step).
     fn stability<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
         self.stability_row.start_row();
-        self.monitor.write(&mut self.stability_row);
+        self.step.monitor.write(&mut self.stability_row);
         (
             self.stability_signals.names(),
             PyArray1::from_slice(py, self.stability_row.values()),
@@ -926,7 +912,7 @@ impl NativeSimulation {
 
     /// Model violations recorded in `on_model_violation = "warn"` mode (JSON list).
     fn violations_json(&self) -> PyResult<String> {
-        json(&self.monitor.violations)
+        json(&self.step.monitor.violations)
     }
 
     /// `(t, q, v, nu, signals, end_effector)` now: coordinates, full rates, reduced rates, the

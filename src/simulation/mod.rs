@@ -2,7 +2,8 @@
 //! with the run's summary metrics and its output files.
 //!
 //! - [`scenario`]: scenario files (TOML) and what they build: plants, controllers, runs, replays.
-//! - [`run()`]: the loop and its [`RunConfig`].
+//! - [`run()`]: the loop and its [`RunConfig`]; [`step`]: the stages of one control step, which
+//!   the loop and Python's `Simulation` both run.
 //! - [`summary`]: `summary.json` from a log and its schema.
 //! - [`outputs`]: the files of a run folder; [`record`]: a run folder read back as types.
 //! - [`failure`]: why a run stopped early, typed ([`RunFailure`]).
@@ -19,6 +20,7 @@ pub mod outputs;
 pub mod record;
 pub mod run;
 pub mod scenario;
+pub mod step;
 pub mod summary;
 
 pub use crate::log::Log;
@@ -31,4 +33,5 @@ pub use run::{
     TorqueLimits,
 };
 pub use scenario::{Scenario, ScenarioError, ScenarioFile};
+pub use step::{Actuation, ControlStep};
 pub use summary::{StabilitySummary, Summary, WheelSlipSummary};

@@ -382,11 +382,13 @@ pub fn run(
     config: &RunConfig,
 ) -> RunOutcome {
     let period = plant.step_size() * config.substeps as f64;
-    let coordinate_names = plant.coordinate_names().to_vec();
-    let reduced = plant.reduced_names().to_vec();
-    let mut monitor = super::monitor::Monitor::new(plant, config.monitor.clone());
-    let (signals, schema) =
-        LoopSignals::declare(plant, controller, &mut monitor, &config.coordinate_roles);
+    let mut step = super::step::ControlStep::new(plant, config);
+    let (signals, schema) = LoopSignals::declare(
+        plant,
+        controller,
+        &mut step.monitor,
+        &config.coordinate_roles,
+    );
     let mut log = Log::for_schema(&schema);
     // Bounded before anything is allocated or counted: O(1) whatever the duration.
     let Some(steps) = crate::safety::budget::control_steps(config.duration, period) else {
@@ -452,17 +454,20 @@ pub fn run(
     let mut failure = None;
     let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
     for k in 0..=steps {
-        plant.sense_into(&mut sensed);
-        let t = sensed.time;
+        // The stages of super::step, with the controller between sensing and actuation and
+        // the log row between actuation and the verdict (the row of a failing step is kept).
+        let t = match step.sense(plant, config, &mut sensed) {
+            Ok(t) => t,
+            Err(diverged) => {
+                failure = Some(diverged);
+                break;
+            }
+        };
         if super::interrupt::interrupted() {
             failure = Some(RunFailure::Interrupted { t });
             break;
         }
         reporter.report(t);
-        if let Some(diverged) = diverged_state(config, &coordinate_names, &sensed) {
-            failure = Some(diverged);
-            break;
-        }
         // The task's clock: the trajectory on time, unless the controller slows its task (its
         // delay stays exactly 0 while it runs at full rate).
         let desired = task_point(trajectory, t, controller.task_clock());
@@ -481,18 +486,11 @@ pub fn run(
         row.write_range(signals.error, (ee - desired.position).iter().copied());
         controller.write_signals(&mut row);
         plant.write_signals(&mut row);
-        let torque_stop = torque_failure(config, &reduced, &coordinate_names, &sensed.q, &tau, t);
         // The torques of the next step are set before the monitor reads the ground reaction
-        // (the planar plants compute it from the accelerations these torques give).
-        let applied = if torque_stop.is_none() && k < steps {
-            plant.set_torques(tau.as_slice())
-        } else {
-            Ok(())
-        };
-        if applied.is_ok() {
-            monitor.observe(plant);
-        }
-        monitor.write(&mut row);
+        // (the planar plants compute it from the accelerations these torques give); the last
+        // step's are logged, not applied.
+        let actuation = step.actuate(plant, config, &sensed, &tau, k < steps);
+        step.monitor.write(&mut row);
         if logged(k) {
             let row = row.values();
             online.push(row);
@@ -508,23 +506,15 @@ pub fn run(
                 None => log.rows.push(row.to_vec()),
             }
         }
-        if let Some(reason) = torque_stop {
-            failure = Some(reason);
-            break;
-        }
-        if let Err(error) = applied {
-            failure = Some(RunFailure::Plant { t, error });
-            break;
-        }
-        if let Some(violation) = monitor.check(&sensed) {
-            failure = Some(violation);
+        if let Err(stop) = step.verdict(actuation, &sensed) {
+            failure = Some(stop);
             break;
         }
         if k == steps {
             break;
         }
-        if let Some(error) = (0..config.substeps).find_map(|_| plant.step().err()) {
-            failure = Some(RunFailure::Plant { t, error });
+        if let Err(error) = step.integrate(plant, t) {
+            failure = Some(error);
             break;
         }
         if let Some(bar) = &bar {
@@ -550,7 +540,7 @@ pub fn run(
         },
     };
     summary.failure = failure;
-    summary.model_violations = monitor.violations;
+    summary.model_violations = step.monitor.violations;
     let delay = controller.task_clock().delay;
     summary.task_delay = (delay > 0.0).then_some(delay);
     RunOutcome {
