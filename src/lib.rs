@@ -22,6 +22,8 @@
 //! - [`plot`]: the report's figures from a log.
 //! - [`compare`]: cross-validation of runs and multi-run studies.
 //! - [`sweep`]: grids of scenario variations run in parallel.
+//! - [`reports`]: what `inspect`, `pose` and `dynamics` report of a robot (the command line
+//!   prints them, Python returns them).
 //! - [`cli`]: the command line.
 //!
 //! # Example
@@ -54,6 +56,7 @@ pub mod nonholonomic;
 pub mod plant;
 pub mod plot;
 pub mod report;
+pub mod reports;
 pub mod safety;
 pub mod sensing;
 pub mod simulation;

@@ -4,11 +4,11 @@
 mod common;
 
 use common::urdf;
-use mobman::cli::pose::PoseReport;
 use mobman::description::Description;
 use mobman::model::Model;
 use mobman::nonholonomic::constraint_basis;
 use mobman::plant::PlantKind;
+use mobman::reports::PoseReport;
 use mobman::simulation::Scenario;
 use mobman::trajectory::{Trajectory, Waypoint};
 use nalgebra::DVector;

@@ -525,3 +525,45 @@ fn a_log_that_cannot_be_written_stops_the_run_and_names_the_file() {
         "{failure:?}"
     );
 }
+
+/// The names between backticks after "expected one of" in a serde error.
+fn expected_names(message: &str) -> Vec<String> {
+    message
+        .split("expected one of ")
+        .nth(1)
+        .unwrap_or("")
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_lists_of_keys_and_kinds_are_the_types_own() {
+    // `[simulation]`'s keys, as the struct's fields (serde names them all for an unknown one).
+    let text = "duration = 1.0\ncontrol_period = 0.001\nplant_step = 0.001\nnot_a_key = 1\n";
+    let message = toml::from_str::<mobman::simulation::scenario::SimulationConfig>(text)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert_eq!(
+        expected_names(&message),
+        mobman::simulation::scenario::SimulationConfig::KEYS,
+        "{message}"
+    );
+    // The controllers' kinds, as the enum's variants.
+    let message = toml::from_str::<mobman::controller::ControllerConfig>("kind = \"nope\"\n")
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert_eq!(
+        expected_names(&message),
+        mobman::controller::ControllerConfig::KINDS,
+        "{message}"
+    );
+    // Every plant's name reads back as that plant.
+    for kind in mobman::plant::PlantKind::ALL {
+        assert_eq!(kind.name().parse::<mobman::plant::PlantKind>(), Ok(kind));
+    }
+}

@@ -75,7 +75,7 @@ __all__ = [
 __version__: str = _native.__version__
 
 #: The plants, in the order a multi-plant run of the command line compares them.
-PLANTS = ("analytic", "slip", "rapier")
+PLANTS = tuple(_native.plant_names())
 
 #: The controllers a scenario's ``[controller] kind`` can name.
 CONTROLLERS = tuple(_native.controller_kinds())

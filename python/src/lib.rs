@@ -4,13 +4,13 @@
 //! cannot disagree; reports cross as JSON text (parsed by `mobman/__init__.py`), arrays as
 //! NumPy arrays. The Python-facing API, with its documentation, is `mobman/__init__.py`.
 
-use mobman::cli::dynamics::{evaluate, Rates};
 use mobman::controller::Controller;
 use mobman::description::roles::RoleTable;
 use mobman::description::Description;
 use mobman::log::{RowSink, Schema, SchemaBuilder};
 use mobman::model::Model;
 use mobman::plant::{Plant, PlantKind};
+use mobman::reports::{evaluate, Rates};
 use mobman::sensing::Sensed;
 use mobman::simulation::{
     task_point, ControlStep, RunConfig, RunFailure, RunOutcome, Scenario, ScenarioFile,
@@ -93,9 +93,13 @@ fn plant_kind(name: &str) -> PyResult<PlantKind> {
         .into_iter()
         .find(|k| k.name() == name)
         .ok_or_else(|| {
+            let names: Vec<String> = PlantKind::ALL
+                .iter()
+                .map(|k| format!("\"{}\"", k.name()))
+                .collect();
             argument_error(format!(
-                "plant '{name}' is not one of mobman's plants: give \"analytic\", \"slip\" or \
-                 \"rapier\""
+                "plant '{name}' is not one of mobman's plants: give {}",
+                names.join(", ")
             ))
         })
 }
@@ -233,7 +237,7 @@ impl NativeRobot {
     }
 
     fn inspect_json(&self) -> PyResult<String> {
-        json(&mobman::cli::InspectReport::of(&self.description))
+        json(&mobman::reports::InspectReport::of(&self.description))
     }
 
     fn check_json(&self) -> PyResult<String> {
@@ -246,7 +250,7 @@ impl NativeRobot {
             Some(q) => sized("q", q, &self.model.coordinate_names)?,
             None => self.model.neutral(),
         };
-        json(&mobman::cli::pose::PoseReport::of(&self.model, &q))
+        json(&mobman::reports::PoseReport::of(&self.model, &q))
     }
 
     /// `M(q)`, `h(q, v)`, `g(q)`, `S(q)` and the reduced model, as `mobman dynamics` computes
@@ -372,14 +376,7 @@ fn check_override_size(key: &str, value: &serde_json::Value) -> Result<(), Strin
 }
 
 /// The `[simulation]` keys an override may name bare even when the file leaves them out.
-const SIMULATION_KEYS: [&str; 6] = [
-    "duration",
-    "control_period",
-    "plant_step",
-    "log_period",
-    "torque_limit",
-    "on_model_violation",
-];
+const SIMULATION_KEYS: [&str; 6] = mobman::simulation::scenario::SimulationConfig::KEYS;
 
 fn find_key(table: &toml::Table, key: &str, at: &mut Vec<String>, found: &mut Vec<Vec<String>>) {
     for (k, v) in table {
@@ -528,10 +525,8 @@ impl NativeScenario {
     }
 
     #[getter]
-    fn controller_kind(&self) -> String {
-        let text = format!("{:?}", self.scenario.config.controller);
-        let name: String = text.chars().take_while(|c| c.is_alphanumeric()).collect();
-        snake(&name)
+    fn controller_kind(&self) -> &'static str {
+        self.scenario.config.controller.kind()
     }
 
     /// The robot the plants simulate (the scenario's URDF and roles, its gravity).
@@ -551,17 +546,6 @@ impl NativeScenario {
             vector(py, &self.scenario.nu0),
         )
     }
-}
-
-fn snake(camel: &str) -> String {
-    let mut out = String::new();
-    for (i, c) in camel.chars().enumerate() {
-        if c.is_uppercase() && i > 0 {
-            out.push('_');
-        }
-        out.extend(c.to_lowercase());
-    }
-    out
 }
 
 /// A finished run: its log, schema and summary.
@@ -1027,10 +1011,16 @@ impl NativeController {
     }
 }
 
-/// The names of the controllers a scenario's `[controller] kind` can give.
+/// The names of the controllers a scenario's `[controller] kind` can give (the library's).
 #[pyfunction]
 fn controller_kinds() -> Vec<&'static str> {
-    vec!["io_linearization", "task_space", "twist", "interaction"]
+    mobman::controller::ControllerConfig::KINDS.to_vec()
+}
+
+/// The plants' names, in the order a multi-plant run compares them (the library's).
+#[pyfunction]
+fn plant_names() -> Vec<&'static str> {
+    PlantKind::ALL.iter().map(|k| k.name()).collect()
 }
 
 #[pymodule]
@@ -1051,6 +1041,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare_json, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(controller_kinds, m)?)?;
+    m.add_function(wrap_pyfunction!(plant_names, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

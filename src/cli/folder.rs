@@ -210,7 +210,7 @@ impl Claim {
             owner: owner.clone(),
             files: kept.clone(),
         };
-        let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+        let text = super::pretty_json(&manifest)?;
         let stamp = || {
             crate::log::write_atomic(&manifest_path, text.as_bytes())
                 .map_err(|e| std::io::Error::other(e.to_string()))?;
@@ -257,7 +257,7 @@ impl Claim {
             files,
         };
         let path = self.dir.join(MANIFEST);
-        let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+        let text = super::pretty_json(&manifest)?;
         crate::log::write_atomic(&path, text.as_bytes()).map_err(CliError::File)
     }
 }

@@ -2,22 +2,20 @@
 //! library calls and formats the results. This file holds the flags, the errors and the
 //! dispatch; each command's body is in a file of its own.
 //!
-//! - `inspect.rs`: the typed report of `mobman inspect`;
-//! - `dynamics.rs`: `mobman dynamics`;
+//! - `dynamics.rs`: `mobman dynamics` and `pose.rs`: `mobman pose` (the reports themselves are
+//!   the library's, [`crate::reports`], which Python calls too);
 //! - `step.rs`: `mobman step` (open loop, the energy balance or any plant);
 //! - `run.rs`: `mobman run` (one plant or several, compared) and the end of every run command;
 //! - `sweep.rs`: `mobman sweep` and its `merge` and `slurm` subcommands.
 
-pub mod dynamics;
+mod dynamics;
 mod folder;
-mod inspect;
-pub mod pose;
+mod pose;
 mod run;
 mod step;
 mod sweep;
 
 pub use dynamics::dynamics;
-pub use inspect::InspectReport;
 pub use step::step;
 
 use crate::compare::StudyError;
@@ -487,6 +485,9 @@ pub enum CliError {
     /// A sweep could not run, or was interrupted.
     #[error(transparent)]
     Sweep(#[from] crate::sweep::SweepError),
+    /// A report could not be written as JSON.
+    #[error("cannot write the report as JSON: {0}")]
+    Json(#[from] serde_json::Error),
     /// The rolling constraint does not allow a given velocity.
     #[error("--v: {0}")]
     Constraint(#[from] crate::nonholonomic::ConstraintViolation),
@@ -557,6 +558,23 @@ fn check_gravity(g: f64) -> Result<(), CliError> {
         )))
     }
 }
+/// `value` as indented JSON, the form every `--json` report prints.
+pub(crate) fn pretty_json(value: &impl serde::Serialize) -> Result<String, CliError> {
+    Ok(serde_json::to_string_pretty(value)?)
+}
+
+/// `--plant`'s values: the registry's plants by name, with what each models (clap stays in
+/// the command line; the library's `PlantKind` knows nothing of it).
+impl clap::ValueEnum for PlantKind {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[PlantKind::Analytic, PlantKind::Rapier, PlantKind::Slip]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()).help(self.description()))
+    }
+}
+
 /// Runs a parsed command line, returning what to print on standard output. Ctrl-C, SIGTERM
 /// and SIGHUP stop a run or a sweep cleanly: what it has written is kept.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
@@ -573,7 +591,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 let scenario = Scenario::load_with(path, &roles.overrides())?;
                 let report = crate::compare::rapier_convergence(&scenario, *duration)?;
                 return Ok(if *json {
-                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                    pretty_json(&report)?
                 } else {
                     report.text()
                 });
@@ -620,16 +638,16 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 );
             }
             Ok(if *json {
-                serde_json::to_string_pretty(&report).unwrap_or_default()
+                pretty_json(&report)?
             } else {
                 report.text()
             })
         }
         Command::Inspect { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
-            let report = InspectReport::of(&description);
+            let report = crate::reports::InspectReport::of(&description);
             Ok(if *json {
-                serde_json::to_string_pretty(&report).unwrap_or_default()
+                pretty_json(&report)?
             } else {
                 report.text()
             })
@@ -644,20 +662,20 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let report = match (scenario, urdf) {
                 (Some(path), _) => {
                     let scenario = Scenario::load_with(path, &roles.overrides())?;
-                    pose::PoseReport::of(&scenario.plant_model, &scenario.q0)
+                    crate::reports::PoseReport::of(&scenario.plant_model, &scenario.q0)
                 }
                 (None, Some(urdf)) => {
                     let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
                     let model = Model::new(&description);
                     let q = pose::configuration(&model, q.as_deref())?;
-                    pose::PoseReport::of(&model, &q)
+                    crate::reports::PoseReport::of(&model, &q)
                 }
                 (None, None) => {
                     return Err(CliError::Argument("give a URDF or --scenario".into()));
                 }
             };
             Ok(if *json {
-                serde_json::to_string_pretty(&report).unwrap_or_default()
+                pretty_json(&report)?
             } else {
                 report.text()
             })
@@ -674,7 +692,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
             let value = dynamics(&model, q.as_deref(), v.as_deref(), nu.as_deref())?;
-            Ok(serde_json::to_string_pretty(&value).unwrap_or_default())
+            pretty_json(&value)
         }
         Command::Run {
             scenario: file,

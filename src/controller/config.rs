@@ -286,6 +286,10 @@ impl ControllerConfig {
         }
     }
 
+    /// Every controller's name as a scenario spells it, in the order of the variants (a test
+    /// holds it to them).
+    pub const KINDS: [&'static str; 4] = ["io_linearization", "task_space", "twist", "interaction"];
+
     /// The controller's name as a scenario spells it (`kind = "..."`).
     pub fn kind(&self) -> &'static str {
         match self {

@@ -11,19 +11,7 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// Which plant to drive (`--plant` on the command line).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    Hash,
-    PartialOrd,
-    Ord,
-    Serialize,
-    Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PlantKind {
     /// The Lagrange–d'Alembert reduced dynamics: ideal rolling without slipping.
@@ -37,6 +25,22 @@ pub enum PlantKind {
 impl PlantKind {
     /// Every plant, in the order a multi-plant run compares them.
     pub const ALL: [PlantKind; 3] = [PlantKind::Analytic, PlantKind::Slip, PlantKind::Rapier];
+
+    /// What the plant models, in one line (the command line's help for `--plant`).
+    pub fn description(self) -> &'static str {
+        match self {
+            PlantKind::Analytic => {
+                "The Lagrange–d'Alembert reduced dynamics: ideal rolling without slipping"
+            }
+            PlantKind::Rapier => {
+                "The Rapier multibody on a ground plane with wheel–ground friction contacts"
+            }
+            PlantKind::Slip => {
+                "The full model with the platform free in the plane and Dugoff tyre forces \
+                 (Chapter 5)"
+            }
+        }
+    }
 
     /// The plant's name in logs, folders and on the command line.
     pub fn name(self) -> &'static str {

@@ -381,7 +381,7 @@ pub fn run(
     trajectory: &Trajectory,
     config: &RunConfig,
 ) -> RunOutcome {
-    let period = plant.step_size() * config.substeps as f64;
+    let period = control_period(config, plant);
     let mut step = super::step::ControlStep::new(plant, config);
     let (signals, schema) = LoopSignals::declare(
         plant,
@@ -405,17 +405,7 @@ pub fn run(
         return failed_before_start(log, schema, config, plant, RunFailure::over_budget(limit));
     };
     let steps = steps as usize;
-    let info = RunInfo {
-        scenario: config.name.clone(),
-        scenario_file: config.scenario_file.clone(),
-        plant_settings: config.plant_settings.clone(),
-        robot: config.robot.clone(),
-        plant: plant.name().to_string(),
-        plant_label: config.plant_label.clone(),
-        control_period: period,
-        plant_step: plant.step_size(),
-        tracking: controller.tracks(),
-    };
+    let info = run_info(config, plant, controller.tracks());
     let every = if config.summary_only {
         1
     } else {
@@ -611,6 +601,27 @@ fn log_within_budget(
     Ok(())
 }
 
+/// What a run's summary records of its setting: the scenario, the plant and its timing (the
+/// control period is the plant step times the plant steps per period, computed here only).
+fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Tracking) -> RunInfo {
+    RunInfo {
+        scenario: config.name.clone(),
+        scenario_file: config.scenario_file.clone(),
+        plant_settings: config.plant_settings.clone(),
+        robot: config.robot.clone(),
+        plant: plant.name().to_string(),
+        plant_label: config.plant_label.clone(),
+        control_period: control_period(config, plant),
+        plant_step: plant.step_size(),
+        tracking,
+    }
+}
+
+/// The control period of `config` on `plant`: its plant step times the plant steps per period.
+fn control_period(config: &RunConfig, plant: &dyn Plant) -> f64 {
+    plant.step_size() * config.substeps as f64
+}
+
 fn failed_before_start(
     log: Log,
     schema: Schema,
@@ -618,17 +629,7 @@ fn failed_before_start(
     plant: &dyn Plant,
     reason: RunFailure,
 ) -> RunOutcome {
-    let info = RunInfo {
-        scenario: config.name.clone(),
-        scenario_file: config.scenario_file.clone(),
-        plant_settings: config.plant_settings.clone(),
-        robot: config.robot.clone(),
-        plant: plant.name().to_string(),
-        plant_label: config.plant_label.clone(),
-        control_period: plant.step_size() * config.substeps as f64,
-        plant_step: plant.step_size(),
-        tracking: crate::log::Tracking::default(),
-    };
+    let info = run_info(config, plant, crate::log::Tracking::default());
     let mut summary = Summary::from_log(&log, &schema, &info);
     summary.failure = Some(reason);
     RunOutcome {

@@ -127,6 +127,19 @@ pub struct SimulationConfig {
     pub on_model_violation: super::monitor::OnModelViolation,
 }
 
+impl SimulationConfig {
+    /// The keys of `[simulation]`, as a scenario spells them (what an override may name bare;
+    /// a test holds it to the struct's fields).
+    pub const KEYS: [&'static str; 6] = [
+        "duration",
+        "control_period",
+        "plant_step",
+        "torque_limit",
+        "log_period",
+        "on_model_violation",
+    ];
+}
+
 /// A whole scenario file.
 #[derive(Clone, Debug, Deserialize)]
 pub struct ScenarioFile {

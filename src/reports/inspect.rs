@@ -1,5 +1,5 @@
-//! `mobman inspect`: what loading found in a URDF and every choice it made, as a typed report
-//! printed as text or JSON.
+//! The inspect report (`mobman inspect`, Python's `Robot.inspect`): what loading found in a
+//! URDF and every choice it made, as a typed report printed as text or JSON.
 
 use crate::description::{Description, RoleSource};
 use crate::model::{center_of_mass, Data, Model};
