@@ -67,6 +67,7 @@ __all__ = [
     "Sensed",
     "Simulation",
     "Table",
+    "check",
     "compare",
     "run",
     "sweep",
@@ -478,6 +479,15 @@ class Run:
         failure = self.failure
         state = f"failed: {failure.kind}" if failure else "complete"
         return f"Run({self._native.scenario.name!r} on {self.plant}, {len(self.log['t'])} rows, {state})"
+
+
+def check(urdf: PathLike, roles: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+    """``mobman check URDF --json``: the plausibility report of a URDF as the command line makes
+    it. A URDF that loading refuses for a non-physical inertia or mass is checked as
+    ``repair_inertia`` would load it, and the first warning says so (where
+    :meth:`Robot.check` needs a robot that loads). Raises :class:`RobotError` otherwise."""
+    roles_json = json.dumps(dict(roles)) if roles else None
+    return json.loads(_native.check_file_json(os.fspath(urdf), roles_json))
 
 
 def run(

@@ -1011,6 +1011,18 @@ impl NativeController {
     }
 }
 
+/// `mobman check URDF --json`: the plausibility report of a URDF, a non-physical inertia or
+/// mass checked as repaired (the library's `check::check_file`, the command line's policy).
+#[pyfunction]
+#[pyo3(signature = (urdf, roles_json=None))]
+fn check_file_json(urdf: PathBuf, roles_json: Option<&str>) -> PyResult<String> {
+    guarded(|| {
+        let overrides = role_table(roles_json)?.overrides("Python roles");
+        let report = mobman::check::check_file(&urdf, &overrides).map_err(robot_error)?;
+        json(&report)
+    })
+}
+
 /// The names of the controllers a scenario's `[controller] kind` can give (the library's).
 #[pyfunction]
 fn controller_kinds() -> Vec<&'static str> {
@@ -1042,6 +1054,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(controller_kinds, m)?)?;
     m.add_function(wrap_pyfunction!(plant_names, m)?)?;
+    m.add_function(wrap_pyfunction!(check_file_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

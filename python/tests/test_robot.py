@@ -150,3 +150,16 @@ def test_package_path_finds_the_meshes_of_a_urdf_moved_out_of_its_package(root, 
     robot = mobman.Robot(lone, package_path=root / "urdf", repair_inertia=True)
     assert robot.inspect()["wheel_radius"]["source"] != ""
     assert robot.inspect()["wheel_radius"]["value"] == pytest.approx(0.1)
+
+
+def test_check_of_a_urdf_that_loading_refuses_is_the_command_lines(root, cli_json):
+    """`mobman.check` runs the command line's check policy: a non-physical inertia is checked
+    as repaired, the first warning says so, and the report equals `mobman check --json`'s."""
+    urdf = root / "tests/malformed/not_positive_definite.urdf"
+    with pytest.raises(mobman.RobotError):
+        mobman.Robot(urdf)
+    report = mobman.check(urdf)
+    assert report == cli_json("check", str(urdf), "--json")
+    assert report["warnings"][0].startswith("loading refuses this URDF"), report["warnings"][0]
+    with pytest.raises(mobman.RobotError):
+        mobman.check(root / "tests/malformed/negative_mass.urdf")

@@ -207,6 +207,49 @@ fn inertia_warnings(d: &Description, warnings: &mut Vec<String>) {
     }
 }
 
+/// Checks the URDF at `path` with the roles `overrides` (`mobman check`): a non-physical
+/// inertia or mass is a finding here, not a refusal: the robot is checked as `repair_inertia`
+/// would load it, and the first warning says what loading refuses and what the repair changed.
+/// Any other load error is returned.
+pub fn check_file(
+    path: &std::path::Path,
+    overrides: &crate::description::RoleOverrides,
+) -> Result<CheckReport, crate::description::DescriptionError> {
+    use crate::description::DescriptionError as E;
+    let (description, refused) = match Description::from_urdf_file_with(path, overrides) {
+        Ok(d) => (d, None),
+        Err(e @ (E::NonPhysicalInertia { .. } | E::NonPositiveMass { .. })) => {
+            let mut repaired = overrides.clone();
+            repaired.repair_inertia = Some(crate::description::roles::Named {
+                value: true,
+                origin: "mobman check".into(),
+            });
+            (
+                Description::from_urdf_file_with(path, &repaired)?,
+                Some(e.to_string()),
+            )
+        }
+        Err(e) => return Err(e),
+    };
+    let mut report = check(&description);
+    if let Some(refusal) = refused {
+        let repairs: Vec<&str> = description
+            .notes
+            .iter()
+            .filter(|n| n.contains("inertia") || n.contains("mass"))
+            .map(String::as_str)
+            .collect();
+        report.warnings.insert(
+            0,
+            format!(
+                "loading refuses this URDF: {refusal}. Checked as --repair-inertia loads it: {}",
+                repairs.join("; ")
+            ),
+        );
+    }
+    Ok(report)
+}
+
 /// Checks a description (and its model with standard gravity).
 pub fn check(d: &Description) -> CheckReport {
     let model = Model::new(d);

@@ -599,44 +599,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let Some(urdf) = urdf else {
                 return Err(CliError::Argument("give a URDF or --scenario".into()));
             };
-            let overrides = roles.overrides();
-            // A non-physical inertia is a finding here, not a refusal: the robot is checked as
-            // --repair-inertia would load it, and the report says what that repair changed.
-            let (description, refused) = match Description::from_urdf_file_with(urdf, &overrides) {
-                Ok(d) => (d, None),
-                Err(
-                    e @ (crate::description::DescriptionError::NonPhysicalInertia { .. }
-                    | crate::description::DescriptionError::NonPositiveMass { .. }),
-                ) => {
-                    let mut repaired = overrides.clone();
-                    repaired.repair_inertia = Some(crate::description::roles::Named {
-                        value: true,
-                        origin: "mobman check".into(),
-                    });
-                    (
-                        Description::from_urdf_file_with(urdf, &repaired)?,
-                        Some(e.to_string()),
-                    )
-                }
-                Err(e) => return Err(e.into()),
-            };
-            let mut report = crate::check::check(&description);
-            if let Some(refusal) = refused {
-                let repairs: Vec<&str> = description
-                    .notes
-                    .iter()
-                    .filter(|n| n.contains("inertia") || n.contains("mass"))
-                    .map(String::as_str)
-                    .collect();
-                report.warnings.insert(
-                    0,
-                    format!(
-                        "loading refuses this URDF: {refusal}. Checked as --repair-inertia loads \
-                         it: {}",
-                        repairs.join("; ")
-                    ),
-                );
-            }
+            let report = crate::check::check_file(urdf, &roles.overrides())?;
             Ok(if *json {
                 pretty_json(&report)?
             } else {
