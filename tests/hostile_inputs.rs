@@ -396,59 +396,43 @@ fn work_beyond_a_stated_limit_is_refused_at_once_with_its_number_and_flag() {
     );
     let summary = std::fs::read_to_string(root.path().join("long/summary.json")).expect("summary");
     assert!(summary.contains("over_budget"), "{summary}");
-    // A sweep grid over 10⁶ points: refused with its count and the flag.
-    let grid: Vec<String> = (0..1001)
-        .map(|k| format!("{}", 0.1 + k as f64 * 1e-4))
-        .collect();
+    // A square grid of `n` × `n` points, swept with `flags`: refused at load, with what it says.
     let sweep = root.path().join("sweep.toml");
-    std::fs::write(
-        &sweep,
-        format!(
-            "scenario = \"mini_drive.toml\"\nmetric = \"rms_error\"\n[grid]\nmu = [{0}]\n\
-             payload = [{0}]\n",
-            grid.join(", ")
-        ),
-    )
-    .expect("write");
-    let mut command = mobman();
-    command
-        .arg("sweep")
-        .arg(&sweep)
-        .arg("--out")
-        .arg(root.path().join("sw"));
-    let out = bounded(command, Duration::from_secs(30));
-    assert!(!out.status.success());
-    assert!(
-        text(&out).contains("1002001") && text(&out).contains("--allow-large"),
-        "{}",
+    let square_grid = |n: usize, flags: &[&str]| {
+        let values: Vec<String> = (0..n)
+            .map(|k| format!("{}", 0.1 + k as f64 * 1e-5))
+            .collect();
+        std::fs::write(
+            &sweep,
+            format!(
+                "scenario = \"mini_drive.toml\"\nmetric = \"rms_error\"\n[grid]\nmu = [{0}]\n\
+                 payload = [{0}]\n",
+                values.join(", ")
+            ),
+        )
+        .expect("write");
+        let mut command = mobman();
+        command
+            .arg("sweep")
+            .arg(&sweep)
+            .args(flags)
+            .arg("--out")
+            .arg(root.path().join("sw"));
+        let out = bounded(command, Duration::from_secs(30));
+        assert!(!out.status.success(), "{n}² points ran");
         text(&out)
+    };
+    // Over 10⁶ points: refused with its count and the flag.
+    let said = square_grid(1001, &[]);
+    assert!(
+        said.contains("1002001") && said.contains("--allow-large"),
+        "{said}"
     );
     // Allowed, a grid is still held in memory: beyond 10⁸ points it is never run.
-    let grid: Vec<String> = (0..10_001)
-        .map(|k| format!("{}", 0.1 + k as f64 * 1e-5))
-        .collect();
-    std::fs::write(
-        &sweep,
-        format!(
-            "scenario = \"mini_drive.toml\"\nmetric = \"rms_error\"\n[grid]\nmu = [{0}]\n\
-             payload = [{0}]\n",
-            grid.join(", ")
-        ),
-    )
-    .expect("write");
-    let mut command = mobman();
-    command
-        .arg("sweep")
-        .arg(&sweep)
-        .arg("--allow-large")
-        .arg("--out")
-        .arg(root.path().join("sw"));
-    let out = bounded(command, Duration::from_secs(30));
-    assert!(!out.status.success());
+    let said = square_grid(10_001, &["--allow-large"]);
     assert!(
-        text(&out).contains("100020001") && text(&out).contains("split"),
-        "{}",
-        text(&out)
+        said.contains("100020001") && said.contains("split"),
+        "{said}"
     );
     // `mobman step` with a billion steps.
     let mut command = mobman();

@@ -47,6 +47,20 @@ fn chromium() -> Option<PathBuf> {
         })
 }
 
+/// [`chromium`], or `None` after saying that the browser part is skipped (a failure when
+/// `MOBMAN_REQUIRE_CHROMIUM` is set: CI installs it).
+fn chromium_or_skip() -> Option<PathBuf> {
+    let found = chromium();
+    if found.is_none() {
+        assert!(
+            std::env::var("MOBMAN_REQUIRE_CHROMIUM").is_err(),
+            "MOBMAN_REQUIRE_CHROMIUM is set but no chromium was found"
+        );
+        eprintln!("skipped the browser part: no chromium (apt-get install chromium)");
+    }
+    found
+}
+
 /// Chromium headless on the page with `query`, with a fresh profile in `profile`; `action` is
 /// `--screenshot=FILE` or `--dump-dom`. Returns standard output.
 fn browse(chromium: &Path, profile: &Path, page: &Path, query: &str, action: &str) -> String {
@@ -144,12 +158,7 @@ fn a_three_plant_run_is_one_offline_page_that_a_browser_draws() {
     );
     assert!(html.len() < 4_000_000, "{} bytes", html.len());
 
-    let Some(chromium) = chromium() else {
-        assert!(
-            std::env::var("MOBMAN_REQUIRE_CHROMIUM").is_err(),
-            "MOBMAN_REQUIRE_CHROMIUM is set but no chromium was found"
-        );
-        eprintln!("skipped the browser part: no chromium (apt-get install chromium)");
+    let Some(chromium) = chromium_or_skip() else {
         return;
     };
     let profile = tempfile::tempdir().expect("profile");
@@ -329,12 +338,7 @@ fn a_hostile_scenario_name_cannot_end_or_comment_out_the_pages_script() {
         scene["title"].as_str().map(|t| t.contains(hostile)),
         Some(true)
     );
-    let Some(chromium) = chromium() else {
-        assert!(
-            std::env::var("MOBMAN_REQUIRE_CHROMIUM").is_err(),
-            "MOBMAN_REQUIRE_CHROMIUM is set but no chromium was found"
-        );
-        eprintln!("skipped the browser part: no chromium (apt-get install chromium)");
+    let Some(chromium) = chromium_or_skip() else {
         return;
     };
     let profile = tempfile::tempdir().expect("profile");
