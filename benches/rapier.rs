@@ -12,7 +12,7 @@ fn scenario(substeps: usize, coriolis: CoriolisTreatment) -> Scenario {
         Ok(s) => s,
         Err(e) => panic!("{e}"),
     };
-    s.config.plants.rapier.substeps = substeps;
+    s.config.plants.rapier.solver_substeps = substeps;
     s.config.plants.rapier.coriolis = coriolis;
     s
 }
@@ -45,7 +45,6 @@ fn rapier(c: &mut Criterion) {
         let torques = vec![0.5, 0.4, 0.0, 35.0, 10.0];
         let mut config = s.run_config(PlantKind::Rapier, false);
         config.duration = 0.999;
-        config.substeps = 1;
         c.bench_function(&format!("rapier/bare step x1000 ({variant})"), |b| {
             b.iter_batched(
                 || plant(&s),

@@ -41,8 +41,8 @@ fn sampled(
     s.config.simulation.duration = s.config.simulation.duration.min(HORIZON);
     s.config.plants.rapier.coriolis = coriolis;
     let period = s.config.simulation.control_period;
-    s.config.simulation.plant_step = period / substeps as f64;
-    s.substeps = substeps;
+    s.set_plant_step(period / substeps as f64)
+        .map_err(|e| e.to_string())?;
     let out = s
         .run(PlantKind::Rapier, false)
         .map_err(|e| format!("{}: {e}", file.display()))?;

@@ -275,7 +275,8 @@ fn main() {
             "scenario" => {
                 let text = scenario_text(&mut rng, &base);
                 catch(|| {
-                    let config = mobman::simulation::ScenarioFile::parse(&text)?;
+                    let config =
+                        mobman::simulation::ScenarioFile::parse(&text).map_err(|e| e.message)?;
                     mobman::simulation::Scenario::from_config(config, "fuzz.toml", Path::new(root))
                         .map(|_| ())
                         .map_err(|e| e.to_string())

@@ -3,7 +3,7 @@ use mobman::controller::{Interaction, InteractionGains};
 use mobman::description::Description;
 use mobman::model::Model;
 use mobman::plant::{PlantSetup, Rapier, RapierSettings};
-use mobman::simulation::{run, RunConfig};
+use mobman::simulation::{run, RunConfig, Timing};
 use mobman::trajectory::{Term, Trajectory};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let description = Description::from_urdf_file("urdf/report_ch4.urdf")?;
@@ -11,7 +11,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut q0 = model.neutral();
     (q0[model.arm[1]], q0[model.arm[2]]) = (0.6155, -1.2310); // the report's optimal posture
     let nu0 = nalgebra::DVector::zeros(model.nu());
-    let setup = PlantSetup::new(&description, &model, &q0, &nu0, 1e-3);
+    let timing = Timing::every_step(1e-3)?; // the controller at every 1 ms plant step
+    let setup = PlantSetup::new(&description, &model, &q0, &nu0, timing.plant_step());
     let mut plant = Rapier::new(&setup, &RapierSettings::default())?;
     let mut controller = Interaction::new(model.clone(), InteractionGains::default())?;
     let trajectory = Trajectory::new(
@@ -22,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Term::sine(0.1, std::f64::consts::PI / 6.0),
         ],
     );
-    let config = RunConfig::new("library", &model, 2.0);
+    let config = RunConfig::new("library", &model, timing, 2.0);
     let outcome = run(&mut plant, &mut controller, &trajectory, &config);
     print!("{}", outcome.summary.text());
     Ok(outcome.summary.failure.map_or(Ok(()), Err)?)

@@ -624,3 +624,65 @@ fn inspect_notes_what_loading_decided() {
     assert!(ok, "{err}");
     assert!(text.contains("inertia repaired"), "{text}");
 }
+
+#[test]
+fn set_overrides_scenario_keys_and_an_old_key_is_read_with_a_note() {
+    // `--set` goes through the library's overrides, as Python's do: a bare [simulation] key
+    // the file leaves out, a dotted key, and a value read as TOML.
+    let (dir, path) = scenario_variant("mini_drive", |t| t);
+    let out = dir.path().join("out");
+    let out = out.display().to_string();
+    let args = [
+        "run",
+        &path,
+        "--no-plots",
+        "--out",
+        &out,
+        "--plant",
+        "rapier",
+        "--set",
+        "duration=0.2",
+        "--set",
+        "rapier.solver_substeps=2",
+    ];
+    let (ok, _, err) = mobman(&args);
+    assert!(ok, "{err}");
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).expect("summary"),
+    )
+    .expect("JSON");
+    let settings = &summary["plant_settings"]["settings"];
+    assert_eq!(settings["solver_substeps"], 2, "{summary}");
+    assert!((summary["duration"].as_f64().expect("duration") - 0.2).abs() < 2e-3);
+    // A misspelt key is refused with the closest one named; nothing runs.
+    let (ok, _, err) = mobman(&["run", &path, "--no-plots", "--set", "plant_stepp=1e-3"]);
+    assert!(!ok && err.contains("did you mean 'plant_step'"), "{err}");
+    let (ok, _, err) = mobman(&["run", &path, "--set", "rapier"]);
+    assert!(!ok && err.contains("give KEY=VALUE"), "{err}");
+    // `[rapier] substeps`, the key's old name, still runs, with a note saying what to write.
+    let (old_dir, old) = scenario_variant("mini_drive", |t| {
+        t.replace("[rapier]\n", "[rapier]\nsubsteps = 2\n")
+    });
+    let old_out = old_dir.path().join("out").display().to_string();
+    let args = [
+        "run",
+        &old,
+        "--no-plots",
+        "--plant",
+        "rapier",
+        "--out",
+        &old_out,
+    ];
+    let (ok, _, err) = mobman(&[&args[..], &["--set", "duration=0.1"]].concat());
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("note:")
+            && err.contains("[rapier] substeps is deprecated: write solver_substeps"),
+        "{err}"
+    );
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(old_dir.path().join("out/summary.json")).expect("summary"),
+    )
+    .expect("JSON");
+    assert_eq!(summary["plant_settings"]["settings"]["solver_substeps"], 2);
+}

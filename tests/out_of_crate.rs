@@ -7,7 +7,7 @@ use mobman::log::{RowSink, SchemaBuilder, SignalId, SignalKind};
 use mobman::model::Model;
 use mobman::nonholonomic::constraint_basis;
 use mobman::plant::{Plant, PlantError, Sensed};
-use mobman::simulation::{run, RunConfig, RunFailure};
+use mobman::simulation::{run, RunConfig, RunFailure, Timing};
 use mobman::trajectory::{Desired, Trajectory};
 use nalgebra::{DVector, Vector3};
 
@@ -115,6 +115,11 @@ impl Controller for RateHold {
     }
 }
 
+/// The controller at every step of `plant`.
+fn timing(plant: &UnitInertia) -> Timing {
+    Timing::every_step(plant.step).expect("a positive step")
+}
+
 fn parts(fail_after: f64) -> (UnitInertia, RateHold, Model) {
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/report_ch4.urdf");
     let model = Model::new(&Description::from_urdf_file(urdf).expect("loads"));
@@ -140,7 +145,7 @@ fn parts(fail_after: f64) -> (UnitInertia, RateHold, Model) {
 #[test]
 fn a_plant_and_a_controller_of_ones_own_run_through_the_librarys_loop() {
     let (mut plant, mut controller, model) = parts(f64::INFINITY);
-    let mut config = RunConfig::new("own", &model, 1.0);
+    let mut config = RunConfig::new("own", &model, timing(&plant), 1.0);
     config.torque_limits = None;
     let outcome = run(&mut plant, &mut controller, &Trajectory::default(), &config);
     assert_eq!(outcome.summary.failure, None);
@@ -166,7 +171,7 @@ fn a_plant_and_a_controller_of_ones_own_run_through_the_librarys_loop() {
 #[test]
 fn an_own_controllers_error_is_a_typed_failure_with_its_time() {
     let (mut plant, mut controller, model) = parts(0.2505);
-    let config = RunConfig::new("own", &model, 1.0);
+    let config = RunConfig::new("own", &model, timing(&plant), 1.0);
     let outcome = run(&mut plant, &mut controller, &Trajectory::default(), &config);
     match outcome.summary.failure {
         Some(RunFailure::Control {
@@ -176,4 +181,22 @@ fn an_own_controllers_error_is_a_typed_failure_with_its_time() {
         other => panic!("{other:?}"),
     }
     assert_eq!(outcome.log.rows.len(), 251);
+}
+
+#[test]
+fn a_plant_that_steps_by_another_step_than_the_timing_is_refused_before_the_first_step() {
+    let (mut plant, mut controller, model) = parts(f64::INFINITY);
+    let timing = Timing::new(2e-3, 5).expect("a timing");
+    let config = RunConfig::new("own", &model, timing, 1.0);
+    let outcome = run(&mut plant, &mut controller, &Trajectory::default(), &config);
+    match outcome.summary.failure {
+        Some(RunFailure::TimingMismatch {
+            plant_step,
+            timing_step,
+            ..
+        }) => assert_eq!((plant_step, timing_step), (1e-3, 2e-3)),
+        other => panic!("{other:?}"),
+    }
+    assert!(outcome.log.rows.is_empty());
+    assert_eq!(plant.time, 0.0, "the plant never stepped");
 }

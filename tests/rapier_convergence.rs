@@ -97,7 +97,7 @@ fn run(p: &Platform, plant: PlantKind, substeps: usize) -> Option<RunOutcome> {
     let path = dir.path().join(format!("{}.toml", p.name));
     std::fs::write(&path, scenario(p)).expect("write");
     let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", p.name));
-    s.config.plants.rapier.substeps = substeps;
+    s.config.plants.rapier.solver_substeps = substeps;
     match s.run(plant, false) {
         Ok(o) => {
             assert_eq!(o.summary.failure, None, "{} on {plant}", p.name);
@@ -250,7 +250,7 @@ fn every_shipped_scenario_passes_the_convergence_check() {
         let c = mobman::compare::rapier_convergence(&s, Some(3.0)).expect("runs");
         table += &c.text();
         assert!(c.failures.is_empty(), "{table}");
-        assert_eq!(c.substeps, [1, 4]);
+        assert_eq!(c.solver_substeps, [1, 4]);
         assert!(c.platform < LIMIT_PLATFORM, "{table}");
         assert!(c.heading < LIMIT_HEADING, "{table}");
         assert!(

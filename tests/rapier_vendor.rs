@@ -72,7 +72,7 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
         max_acceleration.get_or_insert([f64::INFINITY; 2]);
     }
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
-        s.config.plants.rapier.substeps = 4;
+        s.config.plants.rapier.solver_substeps = 4;
     }
     s.q0[0] += dx;
     let out = s

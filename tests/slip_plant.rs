@@ -443,7 +443,7 @@ fn the_tyre_derived_from_the_robot_drives_every_robot_from_1_to_100_kg_at_a_1_ms
             "{urdf}: ω = {}",
             w[at(2.9)]
         );
-        let most = mobman::plant::MAX_TYRE_SUBSTEPS as f64;
+        let most = mobman::plant::MAX_RK4_SUBSTEPS as f64;
         assert!((1.0..=most).contains(&substeps), "{urdf}: {substeps}");
     }
 }

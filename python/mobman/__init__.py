@@ -33,6 +33,7 @@ import json
 import math
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
@@ -313,21 +314,19 @@ def _override_items(overrides: Optional[Mapping[str, Any]], keywords: Mapping[st
         merged[str(key)] = value
     for key, value in keywords.items():
         merged[key.replace("__", ".")] = value
-    # JSON has no inf or nan, TOML has: carry them tagged, as the loader would read them.
-    return {key: _tag_non_finite(value) for key, value in merged.items()}
+    return {key: _plain(value) for key, value in merged.items()}
 
 
-def _tag_non_finite(value: Any) -> Any:
-    if isinstance(value, float) and not math.isfinite(value):
-        return {"$float": repr(value)}
-    if isinstance(value, (list, tuple)):
-        return [_tag_non_finite(v) for v in value]
-    if isinstance(value, Mapping):
-        return {k: _tag_non_finite(v) for k, v in value.items()}
+def _plain(value: Any) -> Any:
+    """NumPy scalars and arrays as Python numbers and lists (what the loader reads)."""
     if isinstance(value, np.generic):
-        return _tag_non_finite(value.item())
+        return value.item()
     if isinstance(value, np.ndarray):
-        return _tag_non_finite(value.tolist())
+        return value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
     return value
 
 
@@ -347,14 +346,16 @@ class Scenario:
 
         A bare key (``plant_step=5e-4``, ``mu=0.3``, ``duration=2``) sets the one key of that
         name in the file (``[simulation]`` keys also when the file leaves them out); name the
-        table when a key is ambiguous or new: ``rapier__substeps=4``, or
-        ``overrides={"rapier.substeps": 4, "controller.k1": [25, 25, 25]}``. Raises
+        table when a key is ambiguous or new: ``rapier__solver_substeps=4``, or
+        ``overrides={"rapier.solver_substeps": 4, "controller.k1": [25, 25, 25]}``. The keys are
+        set by the library's override function, the one ``mobman run --set`` uses. Raises
         :class:`ScenarioError` with the loader's message (a misspelt key names the closest).
         """
         merged = _override_items(overrides, keywords)
-        text = json.dumps(merged, allow_nan=False) if merged else None
         scenario = cls.__new__(cls)
-        scenario._native = _native.Scenario.load(os.fspath(path), text)
+        scenario._native = _native.Scenario.load(os.fspath(path), merged or None)
+        for note in scenario._native.deprecations:
+            warnings.warn(f"{scenario._native.file}: {note}", DeprecationWarning, stacklevel=2)
         return scenario
 
     @property

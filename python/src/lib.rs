@@ -12,9 +12,7 @@ use mobman::model::Model;
 use mobman::plant::{Plant, PlantKind};
 use mobman::reports::{evaluate, Rates};
 use mobman::sensing::Sensed;
-use mobman::simulation::{
-    task_point, ControlStep, RunConfig, RunFailure, RunOutcome, Scenario, ScenarioFile,
-};
+use mobman::simulation::{task_point, ControlStep, RunConfig, RunFailure, RunOutcome, Scenario};
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyException;
@@ -289,166 +287,57 @@ impl NativeRobot {
     }
 }
 
-/// Applies `overrides` (a JSON object of key → value; a key is `table.key`, or a bare key found
-/// once in the file) to a scenario file's text.
-fn overridden(text: &str, file: &str, overrides: &str) -> PyResult<String> {
-    let mut table: toml::Table =
-        toml::from_str(text).map_err(|e| scenario_error(format!("{file}: {}", e.message())))?;
-    let overrides: serde_json::Map<String, serde_json::Value> =
-        serde_json::from_str(overrides).map_err(scenario_error)?;
-    for (key, value) in overrides {
-        check_override_size(&key, &value).map_err(|e| scenario_error(format!("{file}: {e}")))?;
-        let value = toml_value(&value).ok_or_else(|| {
-            scenario_error(format!(
-                "{file}: override {key} = {value}: give a number, a string, a boolean or a list \
-                 or table of them"
-            ))
-        })?;
-        let path: Vec<String> = if key.contains('.') {
-            key.split('.').map(str::to_string).collect()
-        } else {
-            let mut found = Vec::new();
-            find_key(&table, &key, &mut Vec::new(), &mut found);
-            match found.len() {
-                1 => found.remove(0),
-                0 if SIMULATION_KEYS.contains(&key.as_str()) => {
-                    vec!["simulation".to_string(), key.clone()]
-                }
-                0 => {
-                    let mut names = Vec::new();
-                    all_keys(&table, &mut names);
-                    names.extend(SIMULATION_KEYS.iter().map(|k| k.to_string()));
-                    let hint = mobman::diagnostics::closest(&key, names.iter().map(String::as_str));
-                    return Err(scenario_error(format!(
-                        "{file}: override '{key}': no key of that name in the file{hint}; to \
-                         set a key the file leaves out, name its table, as in \
-                         overrides={{\"rapier.substeps\": 4}} or rapier__substeps=4"
-                    )));
-                }
-                _ => {
-                    let places: Vec<String> = found.iter().map(|p| p.join(".")).collect();
-                    return Err(scenario_error(format!(
-                        "{file}: override '{key}' is ambiguous: the file has {}; name one, as in \
-                         overrides={{\"{}\": …}}",
-                        places.join(" and "),
-                        places[0]
-                    )));
-                }
-            }
-        };
-        set_path(&mut table, &path, value).map_err(|e| scenario_error(format!("{file}: {e}")))?;
+/// A Python override value as TOML: a bool, an int, a float (inf and nan too), a string, or a
+/// list or dict of them; nested at most [`MAX_OVERRIDE_DEPTH`] deep (checked here, before the
+/// recursion could exhaust the stack).
+fn toml_of(key: &str, value: &Bound<'_, PyAny>, depth: usize) -> PyResult<toml::Value> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if depth > MAX_OVERRIDE_DEPTH {
+        return Err(scenario_error(format!(
+            "override '{}' nests deeper than {MAX_OVERRIDE_DEPTH} levels: a scenario's tables \
+             are a few levels deep",
+            key.chars().take(40).collect::<String>()
+        )));
     }
-    toml::to_string(&table).map_err(scenario_error)
+    if value.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(value.extract()?));
+    }
+    if value.is_instance_of::<PyInt>() {
+        return Ok(match value.extract::<i64>() {
+            Ok(i) => toml::Value::Integer(i),
+            Err(_) => toml::Value::Float(value.extract()?),
+        });
+    }
+    if value.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(value.extract()?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(value.extract()?));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        let items = value.try_iter()?;
+        let values = items
+            .map(|item| toml_of(key, &item?, depth + 1))
+            .collect::<PyResult<_>>()?;
+        return Ok(toml::Value::Array(values));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in dict.iter() {
+            table.insert(k.str()?.to_string(), toml_of(key, &v, depth + 1)?);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    Err(scenario_error(format!(
+        "override {key} = {}: give a number, a string, a boolean or a list or table of them",
+        value
+            .repr()
+            .map_or_else(|_| "?".to_string(), |r| r.to_string())
+    )))
 }
 
-/// The longest override key, characters.
-const MAX_OVERRIDE_KEY: usize = 256;
-/// The deepest an override may reach: tables in its key plus the nesting of its value.
-const MAX_OVERRIDE_DEPTH: usize = 32;
-
-/// Refuses an override whose key is longer than [`MAX_OVERRIDE_KEY`] or that reaches deeper
-/// than [`MAX_OVERRIDE_DEPTH`] (a key of 30 000 dots would nest 30 000 tables and overflow the
-/// stack of the TOML writer).
-fn check_override_size(key: &str, value: &serde_json::Value) -> Result<(), String> {
-    fn depth(v: &serde_json::Value) -> usize {
-        match v {
-            serde_json::Value::Array(a) => 1 + a.iter().map(depth).max().unwrap_or(0),
-            serde_json::Value::Object(o) => 1 + o.values().map(depth).max().unwrap_or(0),
-            _ => 0,
-        }
-    }
-    let shown: String = key.chars().take(40).collect();
-    if key.chars().count() > MAX_OVERRIDE_KEY {
-        return Err(format!(
-            "override '{shown}…' has a key of {} characters, over the limit of \
-             {MAX_OVERRIDE_KEY}: name a key of the scenario",
-            key.chars().count()
-        ));
-    }
-    let reach = key.split('.').count() + depth(value);
-    if reach > MAX_OVERRIDE_DEPTH {
-        return Err(format!(
-            "override '{shown}' reaches {reach} levels deep, over the limit of \
-             {MAX_OVERRIDE_DEPTH}: a scenario's tables are a few levels deep"
-        ));
-    }
-    Ok(())
-}
-
-/// The `[simulation]` keys an override may name bare even when the file leaves them out.
-const SIMULATION_KEYS: [&str; 6] = mobman::simulation::scenario::SimulationConfig::KEYS;
-
-fn find_key(table: &toml::Table, key: &str, at: &mut Vec<String>, found: &mut Vec<Vec<String>>) {
-    for (k, v) in table {
-        at.push(k.clone());
-        if k == key {
-            found.push(at.clone());
-        }
-        if let toml::Value::Table(t) = v {
-            find_key(t, key, at, found);
-        }
-        at.pop();
-    }
-}
-
-fn all_keys(table: &toml::Table, out: &mut Vec<String>) {
-    for (k, v) in table {
-        out.push(k.clone());
-        if let toml::Value::Table(t) = v {
-            all_keys(t, out);
-        }
-    }
-}
-
-fn set_path(table: &mut toml::Table, path: &[String], value: toml::Value) -> Result<(), String> {
-    let (last, tables) = path.split_last().ok_or("an empty override key")?;
-    let mut current = table;
-    for name in tables {
-        let entry = current
-            .entry(name.clone())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        current = match entry {
-            toml::Value::Table(t) => t,
-            _ => {
-                return Err(format!(
-                    "override {}: '{name}' is not a table",
-                    path.join(".")
-                ))
-            }
-        };
-    }
-    current.insert(last.clone(), value);
-    Ok(())
-}
-
-fn toml_value(v: &serde_json::Value) -> Option<toml::Value> {
-    Some(match v {
-        serde_json::Value::Bool(b) => toml::Value::Boolean(*b),
-        serde_json::Value::Number(n) => match n.as_i64() {
-            Some(i) => toml::Value::Integer(i),
-            None => toml::Value::Float(n.as_f64()?),
-        },
-        serde_json::Value::String(s) => toml::Value::String(s.clone()),
-        serde_json::Value::Array(a) => {
-            toml::Value::Array(a.iter().map(toml_value).collect::<Option<_>>()?)
-        }
-        // Python's inf and nan, tagged (JSON has neither).
-        serde_json::Value::Object(o) if o.len() == 1 && o.contains_key("$float") => {
-            let text = o.get("$float")?.as_str()?;
-            toml::Value::Float(match text {
-                "inf" => f64::INFINITY,
-                "-inf" => f64::NEG_INFINITY,
-                _ => f64::NAN,
-            })
-        }
-        serde_json::Value::Object(o) => toml::Value::Table(
-            o.iter()
-                .map(|(k, v)| Some((k.clone(), toml_value(v)?)))
-                .collect::<Option<_>>()?,
-        ),
-        serde_json::Value::Null => return None,
-    })
-}
+/// The deepest an override may nest (the library's bound).
+const MAX_OVERRIDE_DEPTH: usize = mobman::simulation::overrides::MAX_OVERRIDE_DEPTH;
 
 /// A loaded, checked scenario.
 #[pyclass(module = "mobman._native", name = "Scenario")]
@@ -458,39 +347,35 @@ struct NativeScenario {
 }
 
 impl NativeScenario {
-    fn load_checked(path: &Path, overrides_json: Option<&str>) -> PyResult<Self> {
-        let file = path.display().to_string();
-        let text = mobman::safety::files::read_input(path, "a scenario")
-            .map_err(|e| scenario_error(format!("{file}: cannot read the file: {e}")))?;
-        let text = match overrides_json {
-            Some(o) if o != "{}" => overridden(&text, &file, o)?,
-            _ => text,
-        };
-        let overrides = overrides_json.is_some_and(|o| o != "{}");
-        let config = ScenarioFile::parse(&text).map_err(|message| {
-            let message = if overrides {
-                format!("{message} (in the file with the overrides applied)")
-            } else {
-                message
-            };
-            scenario_error(mobman::simulation::ScenarioError::Parse {
-                file: file.clone(),
-                message,
-            })
-        })?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let scenario = Scenario::from_config(config, &file, dir).map_err(scenario_error)?;
+    /// Loads `path` with `overrides` (key → value) set by the library's own override function,
+    /// the one `mobman run --set` uses.
+    fn load_checked(path: &Path, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut list = Vec::new();
+        for (key, value) in overrides.into_iter().flat_map(|d| d.iter()) {
+            let key = key.str()?.to_string();
+            let value = toml_of(&key, &value, 1)?;
+            list.push(mobman::simulation::Override { key, value });
+        }
+        let (scenario, text) =
+            Scenario::load_overridden(path, &Default::default(), &list).map_err(scenario_error)?;
         Ok(Self { scenario, text })
     }
 }
 
 #[pymethods]
 impl NativeScenario {
-    /// Loads `path` with `overrides_json` applied (a JSON object; see `overridden`).
+    /// Loads `path` with `overrides` (a dict of key → value; see `load_checked`).
     #[staticmethod]
-    #[pyo3(signature = (path, overrides_json=None))]
-    fn load(path: PathBuf, overrides_json: Option<&str>) -> PyResult<Self> {
-        guarded(|| Self::load_checked(&path, overrides_json))
+    #[pyo3(signature = (path, overrides=None))]
+    fn load(path: PathBuf, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        guarded(|| Self::load_checked(&path, overrides))
+    }
+
+    /// The deprecated keys the file gives, each a sentence saying what to write instead.
+    #[getter]
+    fn deprecations(&self) -> Vec<String> {
+        let notes = &self.scenario.config.deprecations;
+        notes.iter().map(ToString::to_string).collect()
     }
 
     #[getter]
@@ -516,12 +401,12 @@ impl NativeScenario {
 
     #[getter]
     fn control_period(&self) -> f64 {
-        self.scenario.config.simulation.control_period
+        self.scenario.timing.control_period()
     }
 
     #[getter]
     fn plant_step(&self) -> f64 {
-        self.scenario.config.simulation.plant_step
+        self.scenario.timing.plant_step()
     }
 
     #[getter]
@@ -859,7 +744,7 @@ impl NativeSimulation {
 
     #[getter]
     fn control_period(&self) -> f64 {
-        self.plant.step_size() * self.config.substeps as f64
+        self.config.timing.control_period()
     }
 
     #[getter]

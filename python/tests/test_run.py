@@ -57,9 +57,16 @@ def test_every_shipped_scenario_loads_and_names_its_controller(root):
 
 def test_overrides_use_the_scenarios_own_key_names(root):
     path = root / "scenarios/ch4_sim1.toml"
-    s = mobman.Scenario.load(path, plant_step=0.0005, duration=2.0, rapier__substeps=2)
+    s = mobman.Scenario.load(path, plant_step=0.0005, duration=2.0, rapier__solver_substeps=2)
     assert (s.plant_step, s.duration) == (0.0005, 2.0)
-    assert "substeps = 2" in s.text
+    assert "solver_substeps = 2" in s.text
+    # The key's old name is still read, with a DeprecationWarning naming the new one.
+    with pytest.warns(DeprecationWarning, match=r"\[rapier\] substeps is deprecated: write solver_substeps"):
+        old = mobman.Scenario.load(path, rapier__substeps=2)
+    assert "substeps = 2" in old.text
+    # Values Python holds as NumPy types reach the file as TOML numbers and lists.
+    s = mobman.Scenario.load(path, overrides={"duration": np.float64(1.5), "controller.kd": np.array([30.0, 31.0])})
+    assert s.duration == 1.5 and "kd = [30.0, 31.0]" in s.text
     s = mobman.Scenario.load(path, overrides={"controller.kd": [30.0, 30.0]}, hold=0.5)
     assert "kd = [30.0, 30.0]" in s.text and "hold = 0.5" in s.text
     # A bare key that is not in the file, with the closest one named.

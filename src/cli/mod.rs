@@ -72,6 +72,10 @@ pub enum Command {
         /// Roles named on the command line.
         #[command(flatten)]
         roles: RoleArgs,
+        /// With --scenario: set a scenario key, as `KEY=VALUE` (`rapier.solver_substeps=4`, `mu=0.3`,
+        /// `controller.k1=[25,25,25]`; repeatable): the library's overrides, as Python's.
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+        set: Vec<crate::simulation::Override>,
     },
     /// Print every link frame, the end effector's position and orientation, and its Jacobians
     /// J and J S at one configuration (a URDF's zero configuration or --q; a scenario's initial
@@ -154,6 +158,10 @@ pub enum Command {
         /// Roles named on the command line (they win over the scenario's [robot.roles]).
         #[command(flatten)]
         roles: RoleArgs,
+        /// Set a scenario key, as `KEY=VALUE` (`rapier.solver_substeps=4`, `mu=0.3`,
+        /// `controller.k1=[25,25,25]`; repeatable): the library's overrides, as Python's.
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+        set: Vec<crate::simulation::Override>,
     },
     /// Compare two runs of one scenario (e.g. out/analytic and out/rapier): prints the
     /// differences and writes comparison.json and overlay figures.
@@ -187,6 +195,10 @@ pub enum Command {
         /// Roles named on the command line.
         #[command(flatten)]
         roles: RoleArgs,
+        /// Set a scenario key, as `KEY=VALUE` (`rapier.solver_substeps=4`, `mu=0.3`,
+        /// `controller.k1=[25,25,25]`; repeatable): the library's overrides, as Python's.
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+        set: Vec<crate::simulation::Override>,
     },
     /// Run a grid of variations of a scenario in parallel: one row per run in sweep.csv and a
     /// figure of the chosen metric. `mobman sweep merge DIR... --out DIR` joins shards;
@@ -586,34 +598,19 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             duration,
             json,
             roles,
-        } => {
-            if let Some(path) = scenario {
-                let scenario = Scenario::load_with(path, &roles.overrides())?;
-                let report = crate::compare::rapier_convergence(&scenario, *duration)?;
-                return Ok(if *json {
-                    pretty_json(&report)?
-                } else {
-                    report.text()
-                });
-            }
-            let Some(urdf) = urdf else {
-                return Err(CliError::Argument("give a URDF or --scenario".into()));
-            };
-            let report = crate::check::check_file(urdf, &roles.overrides())?;
-            Ok(if *json {
-                pretty_json(&report)?
-            } else {
-                report.text()
-            })
-        }
+            set,
+        } => check_command(
+            urdf.as_deref(),
+            scenario.as_deref(),
+            *duration,
+            *json,
+            roles,
+            set,
+        ),
         Command::Inspect { urdf, json, roles } => {
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let report = crate::reports::InspectReport::of(&description);
-            Ok(if *json {
-                pretty_json(&report)?
-            } else {
-                report.text()
-            })
+            printed(&report, *json, report.text())
         }
         Command::Pose {
             urdf,
@@ -621,28 +618,13 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             scenario,
             json,
             roles,
-        } => {
-            let report = match (scenario, urdf) {
-                (Some(path), _) => {
-                    let scenario = Scenario::load_with(path, &roles.overrides())?;
-                    crate::reports::PoseReport::of(&scenario.plant_model, &scenario.q0)
-                }
-                (None, Some(urdf)) => {
-                    let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
-                    let model = Model::new(&description);
-                    let q = pose::configuration(&model, q.as_deref())?;
-                    crate::reports::PoseReport::of(&model, &q)
-                }
-                (None, None) => {
-                    return Err(CliError::Argument("give a URDF or --scenario".into()));
-                }
-            };
-            Ok(if *json {
-                pretty_json(&report)?
-            } else {
-                report.text()
-            })
-        }
+        } => pose_command(
+            urdf.as_deref(),
+            q.as_deref(),
+            scenario.as_deref(),
+            *json,
+            roles,
+        ),
         Command::Dynamics {
             urdf,
             q,
@@ -667,8 +649,9 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             view,
             allow_large,
             roles,
+            set,
         } => {
-            let mut scenario = Scenario::load_with(file, &roles.overrides())?;
+            let mut scenario = load_scenario(file, roles, set)?;
             scenario.allow_large = *allow_large;
             let out = &out
                 .clone()
@@ -681,21 +664,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             claim.record()?;
             result
         }
-        Command::Compare { a, b, out } => {
-            let c = crate::compare::compare_dirs(a, b)?;
-            if let Some(w) = &c.warning {
-                eprintln!("warning: {w}");
-            }
-            let out = out
-                .clone()
-                .unwrap_or_else(|| b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
-            crate::compare::write_comparison(&c, a, b, &out)?;
-            Ok(format!(
-                "{}  wrote comparison.json and overlay figures into {}",
-                c.text(),
-                out.display()
-            ))
-        }
+        Command::Compare { a, b, out } => compare_command(a, b, out.as_deref()),
         Command::Replay {
             log,
             scenario,
@@ -703,28 +672,10 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             duration,
             out,
             roles,
+            set,
         } => {
-            if !(*duration > 0.0 && duration.is_finite()) {
-                return Err(CliError::Argument(format!(
-                    "--duration {duration}: give a positive time in seconds"
-                )));
-            }
-            let scenario = Scenario::load_with(scenario, &roles.overrides())?;
-            let recorded = crate::log::Log::read_csv(log)?;
-            let outcome =
-                scenario.replay(&recorded, &log.display().to_string(), *plant, *duration)?;
-            let out = out.clone().unwrap_or_else(|| {
-                log.parent()
-                    .unwrap_or(std::path::Path::new("."))
-                    .join(format!("replay_{plant}"))
-            });
-            crate::simulation::write_outputs(&outcome, &out)?;
-            let mut text = outcome.summary.text();
-            text += &format!(
-                "  wrote the replay's log.csv, signals.json and summary.json into {}\n",
-                out.display()
-            );
-            run::finish(&outcome.summary, text, &out)
+            let scenario = load_scenario(scenario, roles, set)?;
+            replay_command(log, &scenario, *plant, *duration, out.as_deref())
         }
         Command::Sweep(args) => sweep::sweep_command(args),
         Command::Animate { dir, out, fps } => {
@@ -740,20 +691,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let stats = crate::plot::view::view(dir, &out)?;
             Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
         }
-        Command::Plot { dir } => {
-            // A run folder, or a multi-plant run's folder of them.
-            let mut text = String::new();
-            for run in crate::plot::run_dirs(dir)? {
-                eprintln!("plot: drawing the figures of {}", run.display());
-                let files = crate::plot::plot_run(&run)?;
-                text += &format!(
-                    "wrote {} figures (PNG and SVG) into {}\n",
-                    files.len(),
-                    run.display()
-                );
-            }
-            Ok(text.trim_end().to_string())
-        }
+        Command::Plot { dir } => plot_command(dir),
         Command::Step {
             urdf,
             torques,
@@ -769,25 +707,163 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             check_gravity(*gravity)?;
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
-            if let Some(kind) = plant {
-                return step::step_on_plant(
+            let (torques, nu) = (torques.as_deref(), nu.as_deref());
+            match plant {
+                Some(kind) => step::step_on_plant(
                     &description,
                     &model,
                     *kind,
-                    torques.as_deref(),
-                    nu.as_deref(),
+                    torques,
+                    nu,
                     (*duration, *dt),
                     out.as_deref(),
-                );
+                ),
+                None => step(&model, torques, nu, *duration, *dt, *every),
             }
-            step(
-                &model,
-                torques.as_deref(),
-                nu.as_deref(),
-                *duration,
-                *dt,
-                *every,
-            )
         }
     }
+}
+
+/// A scenario as the command line loads it: its roles and `--set` keys applied, its
+/// deprecated keys noted on standard error.
+fn load_scenario(
+    path: &std::path::Path,
+    roles: &RoleArgs,
+    set: &[crate::simulation::Override],
+) -> Result<Scenario, CliError> {
+    let (scenario, _) = Scenario::load_overridden(path, &roles.overrides(), set)?;
+    for note in &scenario.config.deprecations {
+        eprintln!("note: {}: {note}", path.display());
+    }
+    Ok(scenario)
+}
+
+/// A report as JSON (`--json`) or as its text.
+fn printed(report: &impl serde::Serialize, json: bool, text: String) -> Result<String, CliError> {
+    if json {
+        pretty_json(report)
+    } else {
+        Ok(text)
+    }
+}
+
+/// `mobman check`: a URDF's report (with repair and retry), or a scenario's Rapier convergence.
+fn check_command(
+    urdf: Option<&std::path::Path>,
+    scenario: Option<&std::path::Path>,
+    duration: Option<f64>,
+    json: bool,
+    roles: &RoleArgs,
+    set: &[crate::simulation::Override],
+) -> Result<String, CliError> {
+    if let Some(path) = scenario {
+        let scenario = load_scenario(path, roles, set)?;
+        let report = crate::compare::rapier_convergence(&scenario, duration)?;
+        return printed(&report, json, report.text());
+    }
+    let Some(urdf) = urdf else {
+        return Err(CliError::Argument("give a URDF or --scenario".into()));
+    };
+    let report = crate::check::check_file(urdf, &roles.overrides())?;
+    printed(&report, json, report.text())
+}
+
+/// `mobman pose`: a scenario's initial configuration, or a URDF's at `--q`.
+fn pose_command(
+    urdf: Option<&std::path::Path>,
+    q: Option<&[f64]>,
+    scenario: Option<&std::path::Path>,
+    json: bool,
+    roles: &RoleArgs,
+) -> Result<String, CliError> {
+    let report = match (scenario, urdf) {
+        (Some(path), _) => {
+            let scenario = load_scenario(path, roles, &[])?;
+            crate::reports::PoseReport::of(&scenario.plant_model, &scenario.q0)
+        }
+        (None, Some(urdf)) => {
+            let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
+            let model = Model::new(&description);
+            let q = pose::configuration(&model, q)?;
+            crate::reports::PoseReport::of(&model, &q)
+        }
+        (None, None) => {
+            return Err(CliError::Argument("give a URDF or --scenario".into()));
+        }
+    };
+    printed(&report, json, report.text())
+}
+
+/// `mobman compare A B`.
+fn compare_command(
+    a: &std::path::Path,
+    b: &std::path::Path,
+    out: Option<&std::path::Path>,
+) -> Result<String, CliError> {
+    let c = crate::compare::compare_dirs(a, b)?;
+    if let Some(w) = &c.warning {
+        eprintln!("warning: {w}");
+    }
+    let out = out.map_or_else(
+        || b.parent().map_or_else(|| PathBuf::from("."), PathBuf::from),
+        PathBuf::from,
+    );
+    crate::compare::write_comparison(&c, a, b, &out)?;
+    Ok(format!(
+        "{}  wrote comparison.json and overlay figures into {}",
+        c.text(),
+        out.display()
+    ))
+}
+
+/// `mobman replay LOG --scenario S`: the log's torques open loop on a plant.
+fn replay_command(
+    log: &std::path::Path,
+    scenario: &Scenario,
+    plant: PlantKind,
+    duration: f64,
+    out: Option<&std::path::Path>,
+) -> Result<String, CliError> {
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(CliError::Argument(format!(
+            "--duration {duration}: give a positive time in seconds"
+        )));
+    }
+    let recorded = crate::log::Log::read_csv(log)?;
+    let outcome = scenario.replay(&recorded, &log.display().to_string(), plant, duration)?;
+    let out = out.map_or_else(
+        || {
+            log.parent()
+                .unwrap_or(std::path::Path::new("."))
+                .join(format!("replay_{plant}"))
+        },
+        PathBuf::from,
+    );
+    crate::simulation::write_outputs(&outcome, &out)?;
+    let mut text = outcome.summary.text();
+    text += &format!(
+        "  wrote the replay's log.csv, signals.json and summary.json into {}\n",
+        out.display()
+    );
+    run::finish(&outcome.summary, text, &out)
+}
+
+/// `mobman plot DIR`: a run folder, or a multi-plant run's folder of them.
+fn plot_command(dir: &std::path::Path) -> Result<String, CliError> {
+    let mut text = String::new();
+    for run in crate::plot::run_dirs(dir)? {
+        eprintln!("plot: drawing the figures of {}", run.display());
+        let files = crate::plot::plot_run(&run)?;
+        text += &format!(
+            "wrote {} figures (PNG and SVG) into {}\n",
+            files.len(),
+            run.display()
+        );
+    }
+    Ok(text.trim_end().to_string())
+}
+
+/// `KEY=VALUE` as a scenario override.
+fn parse_override(text: &str) -> Result<crate::simulation::Override, String> {
+    crate::simulation::Override::parse(text).map_err(|e| e.to_string())
 }

@@ -131,7 +131,9 @@ pub(super) fn step_on_plant(
     }
     let mut controller =
         crate::controller::Replay::from_log(&history, &model.reduced_names, "--torques")?;
-    let mut config = crate::simulation::RunConfig::new("step", model, duration);
+    let timing = crate::simulation::Timing::every_step(dt)
+        .map_err(|e| CliError::Argument(format!("--dt: {e}")))?;
+    let mut config = crate::simulation::RunConfig::new("step", model, timing, duration);
     config.plant_label = crate::plant::PlantSettings::default().label(kind);
     config.progress = true;
     // Open loop nothing holds the arm: its joints pass their limits as it falls. The run

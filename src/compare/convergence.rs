@@ -1,6 +1,6 @@
 //! Is the Rapier plant's answer the solver's or the physics'? [`rapier_convergence`] runs a
-//! scenario on the Rapier plant at its settings and again at four times its substeps (each a
-//! quarter of the step), and reports how far the two runs move apart: the platform's path, its
+//! scenario on the Rapier plant at its settings and again at four times its solver substeps
+//! (each a quarter of the plant step), and reports how far the two runs move apart: the platform's path, its
 //! heading and the end effector. A converged contact solve gives the same answer at both.
 
 use crate::log::{Axis, SignalKind};
@@ -8,13 +8,13 @@ use crate::plant::PlantKind;
 use crate::simulation::{summary::vectors, RunFailure, RunOutcome, Scenario, ScenarioError};
 use serde::Serialize;
 
-/// How far a scenario's Rapier run moves when its substeps are multiplied by four.
+/// How far a scenario's Rapier run moves when its solver substeps are multiplied by four.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Convergence {
     /// The scenario.
     pub scenario: String,
-    /// The substeps of the scenario's run and of the finer one.
-    pub substeps: [usize; 2],
+    /// Rapier's solver substeps in the scenario's run and in the finer one.
+    pub solver_substeps: [usize; 2],
     /// Simulated time compared, s.
     pub duration: f64,
     /// Largest distance between the two platforms' root frames, m.
@@ -32,8 +32,8 @@ impl Convergence {
     pub fn text(&self) -> String {
         let mm = |x: f64| format!("{:.3} mm", x * 1e3);
         let mut out = format!(
-            "{}: the Rapier plant at {} and at {} substeps over {:.3} s\n",
-            self.scenario, self.substeps[0], self.substeps[1], self.duration
+            "{}: the Rapier plant at {} and at {} solver substeps over {:.3} s\n",
+            self.scenario, self.solver_substeps[0], self.solver_substeps[1], self.duration
         );
         out += &format!("  platform path apart by at most {}\n", mm(self.platform));
         out += &format!(
@@ -50,16 +50,16 @@ impl Convergence {
     }
 }
 
-/// Runs `scenario` on the Rapier plant at its own substeps and at four times as many, for at
+/// Runs `scenario` on the Rapier plant at its own solver substeps and at four times as many, for at
 /// most `duration` s (all of it: `None`), and measures how far the runs move apart.
 pub fn rapier_convergence(
     scenario: &Scenario,
     duration: Option<f64>,
 ) -> Result<Convergence, ScenarioError> {
-    let base = scenario.config.plants.rapier.substeps;
-    let run = |substeps: usize| -> Result<RunOutcome, ScenarioError> {
+    let base = scenario.config.plants.rapier.solver_substeps;
+    let run = |solver_substeps: usize| -> Result<RunOutcome, ScenarioError> {
         let mut variant = scenario.clone();
-        variant.config.plants.rapier.substeps = substeps;
+        variant.config.plants.rapier.solver_substeps = solver_substeps;
         if let Some(d) = duration {
             let s = &mut variant.config.simulation;
             s.duration = s.duration.min(d.max(s.control_period));
@@ -106,7 +106,7 @@ pub fn rapier_convergence(
     });
     Ok(Convergence {
         scenario: scenario.config.name.clone(),
-        substeps: [base, 4 * base],
+        solver_substeps: [base, 4 * base],
         duration,
         platform,
         heading,

@@ -19,7 +19,7 @@ pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
 pub use rapier::{CoriolisTreatment, JointFriction, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantRunSettings, PlantSettings, PlantSetup};
-pub use slip::{dugoff, Slip, SlipSettings, TyreState, DEFAULT_LOAD_STIFFNESS, MAX_TYRE_SUBSTEPS};
+pub use slip::{dugoff, Slip, SlipSettings, TyreState, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
 
 use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind};
 use crate::model::Model;

@@ -57,8 +57,11 @@ pub struct RapierSettings {
     pub friction: f64,
     /// Caster–ground friction coefficient (combined with `Min`).
     pub caster_friction: f64,
-    /// Solver substeps (Rapier's `num_solver_iterations`).
-    pub substeps: usize,
+    /// Rapier's solver substeps per plant step (its `num_solver_iterations`: the TGS solver
+    /// splits each plant step into this many substeps). `[rapier] substeps`, the key's old
+    /// name, is still read, with a deprecation note.
+    #[serde(alias = "substeps")]
+    pub solver_substeps: usize,
     /// Warm-start coefficient (0 to 1).
     pub warmstart: f64,
     /// Natural frequency of the contact constraint against the ground, Hz (stiffness).
@@ -114,7 +117,7 @@ impl Default for RapierSettings {
         Self {
             friction: 0.8,
             caster_friction: 0.0,
-            substeps: 1,
+            solver_substeps: 1,
             warmstart: 1.0,
             contact_frequency: 200.0,
             contact_damping_ratio: 10.0,
@@ -171,8 +174,8 @@ impl RapierSettings {
                 fix: Cow::Borrowed(fix),
             })
         };
-        if self.substeps == 0 {
-            return bad("substeps", 0.0, "give at least 1");
+        if self.solver_substeps == 0 {
+            return bad("solver_substeps", 0.0, "give at least 1");
         }
         if let Some(model) = &self.friction_model {
             return Err(PlantError::Setting {
@@ -406,7 +409,7 @@ impl Rapier {
         world.gravity = vec3(&model.gravity);
         let p = &mut world.integration_parameters;
         p.dt = step;
-        p.num_solver_iterations = settings.substeps;
+        p.num_solver_iterations = settings.solver_substeps;
         p.warmstart_coefficient = settings.warmstart;
         // One friction cone per contact point; the multibody's contacts do not read this.
         p.friction_model = rapier3d_f64::dynamics::FrictionModel::Coulomb;

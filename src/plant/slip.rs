@@ -86,7 +86,7 @@ pub const DEFAULT_LOAD_STIFFNESS: f64 = 10.0;
 
 /// The most RK4 substeps the slip plant takes per step to keep a stiff tyre stable; a tyre that
 /// needs more is refused with a tyre and a step that pass.
-pub const MAX_TYRE_SUBSTEPS: usize = 1000;
+pub const MAX_RK4_SUBSTEPS: usize = 1000;
 
 impl Default for SlipSettings {
     /// A tyre derived from the robot: `C_x = C_y = 10 F_z` per wheel, μ = 0.8, relaxation
@@ -278,9 +278,10 @@ pub struct Slip {
     basis: DMatrix<f64>,
     /// Whether `P` is the identity (no mimic joints).
     mimic_free: bool,
-    /// RK4 substeps per step (a stiff tyre needs more than one) and their signal.
-    substeps: usize,
-    substeps_signal: Option<crate::log::SignalId>,
+    /// RK4 substeps per plant step (a stiff tyre needs more than one) and their signal
+    /// (`slip_substeps`).
+    rk4_substeps: usize,
+    rk4_substeps_signal: Option<crate::log::SignalId>,
     time: f64,
     /// Steps taken since the start (the time is their number times the step).
     steps: u64,
@@ -435,7 +436,7 @@ impl Slip {
         let mut data = Data::new(&model);
         let static_loads = Self::static_loads(setup);
         let wheels = Self::wheels(&model, &mut data, settings, &static_loads)?;
-        let substeps = Self::substeps_for(&model, &wheels, step)?;
+        let rk4_substeps = Self::rk4_substeps_for(&model, &wheels, step)?;
         let casters = setup.description.caster_support_points();
         if casters.is_empty() {
             return Err(PlantError::Engine {
@@ -497,8 +498,8 @@ impl Slip {
             casters,
             wheels,
             settings: settings.clone(),
-            substeps,
-            substeps_signal: None,
+            rk4_substeps,
+            rk4_substeps_signal: None,
             time: 0.0,
             steps: 0,
             step,
@@ -588,9 +589,13 @@ impl Slip {
     /// (`m_w = I_w / r²`, the wheel's inertia about its axle seen at the contact), and RK4 is
     /// stable only while both times the (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`.
     /// Light wheels on a stiff tyre (the report's, made for a 100 kg class robot, on a 1 kg
-    /// robot) need tens; more than [`MAX_TYRE_SUBSTEPS`] is refused with a tyre and a step that
+    /// robot) need tens; more than [`MAX_RK4_SUBSTEPS`] is refused with a tyre and a step that
     /// pass.
-    fn substeps_for(model: &Model, wheels: &[TyreWheel], step: f64) -> Result<usize, PlantError> {
+    fn rk4_substeps_for(
+        model: &Model,
+        wheels: &[TyreWheel],
+        step: f64,
+    ) -> Result<usize, PlantError> {
         const LIMIT: f64 = 2.5;
         let mut substeps = 1;
         for w in wheels {
@@ -607,18 +612,18 @@ impl Slip {
             let c = w.damping[0].max(w.damping[1]);
             let rate = (k / m_w).sqrt().max(c / m_w);
             let needed = (rate * step / LIMIT).ceil();
-            if needed > MAX_TYRE_SUBSTEPS as f64 {
+            if needed > MAX_RK4_SUBSTEPS as f64 {
                 let wheel = &model.coordinate_names[w.coordinate];
-                let scale = (LIMIT * MAX_TYRE_SUBSTEPS as f64 / (rate * step)).powi(2);
+                let scale = (LIMIT * MAX_RK4_SUBSTEPS as f64 / (rate * step)).powi(2);
                 return Err(PlantError::Engine { reason: format!(
                     "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
                      spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
                      of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 would need \
-                     {needed} substeps (at most {MAX_TYRE_SUBSTEPS}). Give the [slip] table cx and \
+                     {needed} RK4 substeps (at most {MAX_RK4_SUBSTEPS}). Give the [slip] table cx and \
                      cy below {:.3e} N (or leave them out for a tyre derived from the robot), or a \
                      plant_step below {:.3e} s",
                     w.slip_stiffness[0].max(w.slip_stiffness[1]) * scale,
-                    LIMIT * MAX_TYRE_SUBSTEPS as f64 / rate
+                    LIMIT * MAX_RK4_SUBSTEPS as f64 / rate
                 ) });
             }
             substeps = substeps.max(needed.max(1.0) as usize);
@@ -626,9 +631,9 @@ impl Slip {
         Ok(substeps)
     }
 
-    /// The RK4 substeps each step takes (1 unless a stiff tyre needs more).
-    pub fn substeps(&self) -> usize {
-        self.substeps
+    /// The RK4 substeps each plant step takes (1 unless a stiff tyre needs more).
+    pub fn rk4_substeps(&self) -> usize {
+        self.rk4_substeps
     }
 
     /// `P`: identity on the base rows, each joint row the reduced column that drives it.
@@ -855,8 +860,8 @@ impl Slip {
     fn rk4(&mut self) -> Result<(), PlantError> {
         let h = self.step;
         let mut work = std::mem::take(&mut self.work);
-        let sub = h / self.substeps as f64;
-        let result = (0..self.substeps).try_for_each(|_| self.rk4_with(sub, &mut work));
+        let sub = h / self.rk4_substeps as f64;
+        let result = (0..self.rk4_substeps).try_for_each(|_| self.rk4_with(sub, &mut work));
         self.work = work;
         result?;
         // t = k h exactly, not a running sum that gathers rounding.
@@ -1006,7 +1011,7 @@ impl Plant for Slip {
             .iter()
             .map(|w| TyreSignals::declare(schema, &w.name))
             .collect();
-        self.substeps_signal =
+        self.rk4_substeps_signal =
             Some(schema.declare("slip_substeps", "1", crate::log::SignalKind::Internal));
     }
     fn supports(&self) -> Option<&Supports> {
@@ -1052,8 +1057,8 @@ impl Plant for Slip {
         for (handles, tyre) in self.tyre_signals.iter().zip(&self.work.tyres) {
             handles.write(row, tyre);
         }
-        if let Some(id) = self.substeps_signal {
-            row.write(id, self.substeps as f64);
+        if let Some(id) = self.rk4_substeps_signal {
+            row.write(id, self.rk4_substeps as f64);
         }
     }
 }

@@ -178,6 +178,20 @@ pub enum RunFailure {
         /// What to do: the flag that lifts it, or how to stay within it.
         remedy: String,
     },
+    /// The plant steps by another step than the run's timing says (a plant built by hand at
+    /// one step and a [`super::RunConfig`] given another): refused before the first step.
+    #[error(
+        "the plant steps by {plant_step} s but the run's timing says {timing_step} s: build the \
+         plant at the timing's plant step (Timing::plant_step), or the timing from the plant's"
+    )]
+    TimingMismatch {
+        /// Simulated time, s (0: the run never started).
+        t: f64,
+        /// The plant's step, s.
+        plant_step: f64,
+        /// The timing's plant step, s.
+        timing_step: f64,
+    },
     /// The log could not be written.
     #[error("{path}: {error}")]
     Io {
@@ -260,7 +274,8 @@ pub enum FailureKind {
     JointLimit,
     /// [`RunFailure::GroundContact`].
     GroundContact,
-    /// The run could not start: its scenario or plant could not be built.
+    /// The run could not start: its scenario or plant could not be built, or the plant does
+    /// not step at the run's timing ([`RunFailure::TimingMismatch`]).
     Setup,
     /// [`RunFailure::OverBudget`].
     OverBudget,
@@ -331,6 +346,7 @@ impl RunFailure {
             RunFailure::JointLimit { .. } => FailureKind::JointLimit,
             RunFailure::GroundContact { .. } => FailureKind::GroundContact,
             RunFailure::OverBudget { .. } => FailureKind::OverBudget,
+            RunFailure::TimingMismatch { .. } => FailureKind::Setup,
         }
     }
 
@@ -360,7 +376,8 @@ impl RunFailure {
             | RunFailure::WheelLiftOff { t, .. }
             | RunFailure::JointLimit { t, .. }
             | RunFailure::GroundContact { t, .. }
-            | RunFailure::OverBudget { t, .. } => *t,
+            | RunFailure::OverBudget { t, .. }
+            | RunFailure::TimingMismatch { t, .. } => *t,
         }
     }
 

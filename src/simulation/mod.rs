@@ -4,8 +4,11 @@
 //! - [`scenario`]: scenario files (TOML) and what they build: plants, controllers, runs, replays.
 //! - [`run()`]: the loop and its [`RunConfig`]; [`step`]: the stages of one control step, which
 //!   the loop and Python's `Simulation` both run.
+//! - [`timing`]: the plant step, the plant steps per control period and the control period,
+//!   derived once ([`Timing`]).
 //! - [`summary`]: `summary.json` from a log and its schema.
 //! - [`outputs`]: the files of a run folder; [`record`]: a run folder read back as types.
+//! - [`overrides`]: scenario keys set from outside the file (`--set`, Python's overrides).
 //! - [`failure`]: why a run stopped early, typed ([`RunFailure`]).
 //! - [`monitor`]: whether the plant's model still holds (tip-over, wheel lift-off, joint
 //!   limits, ground contact) and the stability signals.
@@ -17,21 +20,25 @@ pub mod interrupt;
 pub mod monitor;
 pub mod open_loop;
 pub mod outputs;
+pub mod overrides;
 pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod step;
 pub mod summary;
+pub mod timing;
 
 pub use crate::log::Log;
 pub use failure::{FailureKind, LiftEvidence, RunFailure, TipEvidence};
 pub use monitor::{MonitorConfig, OnModelViolation};
 pub use outputs::write_outputs;
+pub use overrides::{Override, OverrideError};
 pub use record::{RecordError, RunRecord};
 pub use run::{
     diverged_state, run, task_point, torque_failure, DivergenceBounds, RunConfig, RunOutcome,
     TorqueLimits,
 };
-pub use scenario::{Scenario, ScenarioError, ScenarioFile};
+pub use scenario::{Deprecation, ParseError, Scenario, ScenarioError, ScenarioFile};
 pub use step::{Actuation, ControlStep};
 pub use summary::{StabilitySummary, Summary, WheelSlipSummary};
+pub use timing::{Timing, TimingError};

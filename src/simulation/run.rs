@@ -83,8 +83,9 @@ pub struct RunConfig {
     pub name: String,
     /// Simulated time, s: the run covers the whole control periods that fit in it.
     pub duration: f64,
-    /// Plant steps per control period.
-    pub substeps: usize,
+    /// The plant step and the plant steps per control period (the plant must step by this
+    /// plant step; a run on a plant of another step stops before it starts).
+    pub timing: super::timing::Timing,
     /// Torque limits (a run that needs more stops with an error), if any.
     pub torque_limits: Option<TorqueLimits>,
     /// Divergence bounds.
@@ -122,13 +123,13 @@ pub struct RunConfig {
 }
 
 impl RunConfig {
-    /// A run of `duration` seconds of the robot `model` at one plant step per control period,
-    /// with its URDF effort limits and divergence bounds, without progress display.
-    pub fn new(name: &str, model: &Model, duration: f64) -> Self {
+    /// A run of `duration` seconds of the robot `model` at `timing`, with its URDF effort
+    /// limits and divergence bounds, without progress display.
+    pub fn new(name: &str, model: &Model, timing: super::timing::Timing, duration: f64) -> Self {
         Self {
             name: name.to_string(),
             duration,
-            substeps: 1,
+            timing,
             torque_limits: effort_limits(model),
             divergence: DivergenceBounds::for_model(model),
             coordinate_roles: coordinate_roles(model),
@@ -357,7 +358,7 @@ pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> 
 /// use mobman::description::Description;
 /// use mobman::model::Model;
 /// use mobman::plant::Analytic;
-/// use mobman::simulation::{run, RunConfig};
+/// use mobman::simulation::{run, RunConfig, Timing};
 /// use mobman::trajectory::{Term, Trajectory};
 /// use nalgebra::DVector;
 ///
@@ -370,7 +371,8 @@ pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> 
 /// // Hold the end effector at a point ahead: the error decays as e'' + 10 e' + 25 e = 0.
 /// let c = |v| vec![Term::constant(v)];
 /// let trajectory = Trajectory::new(c(0.45), c(0.0), c(0.35));
-/// let outcome = run(&mut plant, &mut controller, &trajectory, &RunConfig::new("hold", &model, 4.0));
+/// let config = RunConfig::new("hold", &model, Timing::every_step(1e-3)?, 4.0);
+/// let outcome = run(&mut plant, &mut controller, &trajectory, &config);
 /// assert_eq!(outcome.summary.failure, None);
 /// assert!(outcome.summary.final_error < 1e-4);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -381,7 +383,7 @@ pub fn run(
     trajectory: &Trajectory,
     config: &RunConfig,
 ) -> RunOutcome {
-    let period = control_period(config, plant);
+    let period = config.timing.control_period();
     let mut step = super::step::ControlStep::new(plant, config);
     let (signals, schema) = LoopSignals::declare(
         plant,
@@ -390,6 +392,14 @@ pub fn run(
         &config.coordinate_roles,
     );
     let mut log = Log::for_schema(&schema);
+    if !config.timing.matches_plant_step(plant.step_size()) {
+        let mismatch = RunFailure::TimingMismatch {
+            t: 0.0,
+            plant_step: plant.step_size(),
+            timing_step: config.timing.plant_step(),
+        };
+        return failed_before_start(log, schema, config, plant, mismatch);
+    }
     // Bounded before anything is allocated or counted: O(1) whatever the duration.
     let Some(steps) = crate::safety::budget::control_steps(config.duration, period) else {
         let limit = crate::safety::budget::OverBudget {
@@ -601,8 +611,7 @@ fn log_within_budget(
     Ok(())
 }
 
-/// What a run's summary records of its setting: the scenario, the plant and its timing (the
-/// control period is the plant step times the plant steps per period, computed here only).
+/// What a run's summary records of its setting: the scenario, the plant and its timing.
 fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Tracking) -> RunInfo {
     RunInfo {
         scenario: config.name.clone(),
@@ -611,15 +620,10 @@ fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Trackin
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),
-        control_period: control_period(config, plant),
-        plant_step: plant.step_size(),
+        control_period: config.timing.control_period(),
+        plant_step: config.timing.plant_step(),
         tracking,
     }
-}
-
-/// The control period of `config` on `plant`: its plant step times the plant steps per period.
-fn control_period(config: &RunConfig, plant: &dyn Plant) -> f64 {
-    plant.step_size() * config.substeps as f64
 }
 
 fn failed_before_start(

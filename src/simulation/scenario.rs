@@ -2,6 +2,7 @@
 //! Unknown or misspelt keys are rejected with the key, the file and the line.
 
 use super::run::{effort_limits, run, RunConfig, RunOutcome, TorqueLimits};
+use super::timing::Timing;
 use crate::controller::{ControlError, Controller, ControllerConfig, Replay};
 use crate::description::roles::RoleTable;
 use crate::description::{Description, DescriptionError, RobotSource, RoleOverrides};
@@ -33,6 +34,14 @@ pub enum ScenarioError {
         file: String,
         /// Line, column and what is wrong.
         message: String,
+    },
+    /// A key set from outside the file (`--set`, Python's overrides) cannot be set.
+    #[error("{file}: {source}")]
+    Override {
+        /// The scenario file.
+        file: String,
+        /// Why.
+        source: super::overrides::OverrideError,
     },
     /// A value is out of range.
     #[error("{file}: {message}")]
@@ -171,6 +180,48 @@ pub struct ScenarioFile {
     /// `flatten`).
     #[serde(flatten)]
     tables: BTreeMap<String, toml::Value>,
+    /// The deprecated keys the file gives (still read as their new names): what the command
+    /// line prints as notes and Python raises as `DeprecationWarning`s.
+    #[serde(skip)]
+    pub deprecations: Vec<Deprecation>,
+}
+
+/// Why a scenario's text is not a scenario: the TOML is malformed, or a key is unknown or has
+/// the wrong type. Worded for the user, with its line and what to write.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{message}")]
+pub struct ParseError {
+    /// Line, column, what is wrong and what to do.
+    pub message: String,
+}
+
+/// A scenario key that was renamed: the file's old key is still read as the new one, and a
+/// note says so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Error)]
+#[error(
+    "[{table}] {key} is deprecated: write {replacement} (the same setting: {meaning}); the old \
+     key is still read"
+)]
+pub struct Deprecation {
+    /// Its table (`rapier`).
+    pub table: &'static str,
+    /// The old key (`substeps`).
+    pub key: &'static str,
+    /// The key to write instead (`solver_substeps`).
+    pub replacement: &'static str,
+    /// What the setting is.
+    pub meaning: &'static str,
+}
+
+impl Deprecation {
+    /// Every renamed key (docs/DESIGN.md, "Three kinds of step").
+    pub const ALL: [Deprecation; 1] = [Deprecation {
+        table: "rapier",
+        key: "substeps",
+        replacement: "solver_substeps",
+        meaning: "Rapier's solver substeps per plant step, not the plant steps per control \
+                  period, which are [simulation] control_period / plant_step",
+    }];
 }
 
 impl ScenarioFile {
@@ -185,18 +236,30 @@ impl ScenarioFile {
         "simulation",
     ];
 
-    /// Parses a scenario file's text (the one way to read one: it fills the plants' settings);
-    /// an error is worded for the user, with its line.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let message = |e: toml::de::Error| crate::diagnostics::toml_message(text, &e);
+    /// Parses a scenario file's text (the one way to read one: it fills the plants' settings
+    /// and notes the deprecated keys it still reads); an error is worded for the user, with
+    /// its line.
+    pub fn parse(text: &str) -> Result<Self, ParseError> {
+        let message = |e: toml::de::Error| ParseError {
+            message: crate::diagnostics::toml_message(text, &e),
+        };
         let mut config: ScenarioFile = toml::from_str(text).map_err(message)?;
         let plants = PlantSettings::table_names();
         if let Some(key) = config.tables.keys().find(|k| !plants.contains(k)) {
             let mut known: Vec<&str> = Self::KEYS.to_vec();
             known.extend(plants.iter().map(String::as_str));
-            return Err(crate::diagnostics::unknown_key_message(text, key, &known));
+            return Err(ParseError {
+                message: crate::diagnostics::unknown_key_message(text, key, &known),
+            });
         }
         config.plants = toml::from_str(text).map_err(message)?;
+        config.deprecations = Deprecation::ALL
+            .into_iter()
+            .filter(|d| {
+                let table = config.tables.get(d.table).and_then(toml::Value::as_table);
+                table.is_some_and(|t| t.contains_key(d.key))
+            })
+            .collect();
         Ok(config)
     }
 
@@ -225,8 +288,9 @@ pub struct Scenario {
     pub q0: DVector<f64>,
     /// Initial reduced rates.
     pub nu0: DVector<f64>,
-    /// Plant steps per control period.
-    pub substeps: usize,
+    /// The plant step and the plant steps per control period, from `[simulation]`
+    /// (derived once here; change them with [`Scenario::set_plant_step`]).
+    pub timing: Timing,
     /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
     /// "Limits"): `--allow-large` on the command line, `allow_large=True` in Python.
     pub allow_large: bool,
@@ -259,20 +323,43 @@ impl Scenario {
     /// As [`Scenario::load`], with roles named by the caller (they win over the scenario's
     /// `[robot.roles]`, which wins over the URDF's sidecar file).
     pub fn load_with(path: impl AsRef<Path>, roles: &RoleOverrides) -> Result<Self, ScenarioError> {
+        Ok(Self::load_overridden(path, roles, &[])?.0)
+    }
+
+    /// As [`Scenario::load_with`], with keys set from outside the file (`mobman run --set`,
+    /// Python's overrides: [`super::overrides`]). Returns the text as loaded, overrides
+    /// applied, too.
+    pub fn load_overridden(
+        path: impl AsRef<Path>,
+        roles: &RoleOverrides,
+        overrides: &[super::overrides::Override],
+    ) -> Result<(Self, String), ScenarioError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = crate::safety::files::read_input(path, "a scenario").map_err(|source| {
+        let mut text = crate::safety::files::read_input(path, "a scenario").map_err(|source| {
             ScenarioError::Io {
                 file: file.clone(),
                 source,
             }
         })?;
-        let config = ScenarioFile::parse(&text).map_err(|message| ScenarioError::Parse {
+        if !overrides.is_empty() {
+            text = super::overrides::apply(&text, overrides).map_err(|source| {
+                ScenarioError::Override {
+                    file: file.clone(),
+                    source,
+                }
+            })?;
+        }
+        let config = ScenarioFile::parse(&text).map_err(|e| ScenarioError::Parse {
             file: file.clone(),
-            message,
+            message: if overrides.is_empty() {
+                e.message
+            } else {
+                format!("{} (in the file with the overrides applied)", e.message)
+            },
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        Self::from_config_with(config, &file, dir, roles)
+        Ok((Self::from_config_with(config, &file, dir, roles)?, text))
     }
 
     /// Checks a parsed scenario; `dir` resolves relative URDF paths.
@@ -307,14 +394,8 @@ impl Scenario {
                 )));
             }
         }
-        let ratio = s.control_period / s.plant_step;
-        let substeps = ratio.round() as usize;
-        if substeps == 0 || (ratio - substeps as f64).abs() > 1e-6 {
-            return Err(invalid(format!(
-                "[simulation] control_period = {} s is not a whole multiple of plant_step = {} s",
-                s.control_period, s.plant_step
-            )));
-        }
+        let timing = Timing::from_periods(s.control_period, s.plant_step)
+            .map_err(|e| invalid(format!("[simulation] {e}")))?;
         if s.control_period > s.duration * (1.0 + 1e-9) {
             return Err(invalid(format!(
                 "[simulation] control_period = {} s is longer than duration = {} s: the run would \
@@ -474,7 +555,7 @@ impl Scenario {
             controller_model,
             q0,
             nu0,
-            substeps,
+            timing,
             allow_large: false,
         })
     }
@@ -510,6 +591,20 @@ impl Scenario {
             })
     }
 
+    /// Steps the plant by `plant_step` seconds at the same control period (a finer plant step
+    /// under the same controller, as `examples/coriolis_accuracy.rs` does): the scenario's
+    /// `[simulation] plant_step` and its [`Timing`] change together.
+    pub fn set_plant_step(&mut self, plant_step: f64) -> Result<(), ScenarioError> {
+        let timing = Timing::from_periods(self.config.simulation.control_period, plant_step)
+            .map_err(|e| ScenarioError::Invalid {
+                file: self.file.clone(),
+                message: format!("[simulation] {e}"),
+            })?;
+        self.config.simulation.plant_step = plant_step;
+        self.timing = timing;
+        Ok(())
+    }
+
     /// The plant of this kind at the scenario's initial state, with its settings.
     pub fn plant(&self, kind: PlantKind) -> Result<Box<dyn Plant>, ScenarioError> {
         let setup = PlantSetup {
@@ -517,7 +612,7 @@ impl Scenario {
             model: &self.plant_model,
             q0: &self.q0,
             nu0: &self.nu0,
-            step: self.config.simulation.plant_step,
+            step: self.timing.plant_step(),
         };
         build_plant(kind, &setup, &self.config.plant_settings()).map_err(|source| {
             ScenarioError::Plant {
@@ -544,9 +639,9 @@ impl Scenario {
         let mut config = RunConfig::new(
             &self.config.name,
             &self.plant_model,
+            self.timing,
             self.config.simulation.duration,
         );
-        config.substeps = self.substeps;
         let sim = &self.config.simulation;
         config.log_every = sim
             .log_period

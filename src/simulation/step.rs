@@ -48,7 +48,7 @@ impl ControlStep {
         Self {
             coordinate_names: plant.coordinate_names().to_vec(),
             reduced_names: plant.reduced_names().to_vec(),
-            plant_steps: config.substeps,
+            plant_steps: config.timing.steps_per_period(),
             monitor: Monitor::new(plant, config.monitor.clone()),
         }
     }

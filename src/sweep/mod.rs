@@ -274,9 +274,9 @@ impl Sweep {
                 file: file.clone(),
                 message: format!("scenario = {}: cannot read it: {e}", scenario_file),
             })?;
-        let base = ScenarioFile::parse(&scenario_text).map_err(|message| SweepError::File {
+        let base = ScenarioFile::parse(&scenario_text).map_err(|e| SweepError::File {
             file: scenario_file.clone(),
-            message,
+            message: e.message,
         })?;
         let scenario_dir = scenario_path
             .parent()
