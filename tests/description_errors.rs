@@ -4,7 +4,7 @@ mod common;
 
 use common::data;
 
-use mobman::description::roles::Named;
+use mobman::description::roles::{Named, RoleOrigin};
 use mobman::description::{Description, DescriptionError, RoleOverrides};
 
 const WHEEL_PAIR: &str = r#"
@@ -266,11 +266,11 @@ fn named_roles_are_checked_and_suggest_a_close_name() {
     let overrides = RoleOverrides {
         right_wheel: Some(Named {
             value: "rigth".into(),
-            origin: "--right-wheel".into(),
+            origin: RoleOrigin::Flag("--right-wheel".into()),
         }),
         left_wheel: Some(Named {
             value: "left".into(),
-            origin: "--left-wheel".into(),
+            origin: RoleOrigin::Flag("--left-wheel".into()),
         }),
         ..Default::default()
     };
@@ -285,11 +285,11 @@ fn named_roles_are_checked_and_suggest_a_close_name() {
     let swapped = RoleOverrides {
         right_wheel: Some(Named {
             value: "left".into(),
-            origin: "--right-wheel".into(),
+            origin: RoleOrigin::Flag("--right-wheel".into()),
         }),
         left_wheel: Some(Named {
             value: "right".into(),
-            origin: "--left-wheel".into(),
+            origin: RoleOrigin::Flag("--left-wheel".into()),
         }),
         ..Default::default()
     };

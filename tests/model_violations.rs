@@ -453,7 +453,7 @@ fn self_collision_is_an_option_of_the_rapier_plant_and_off_by_default() {
     // The ball reaches below the floor at the zero configuration: name the roles, or it would
     // be taken for a caster.
     use mobman::description::roles::Named;
-    let origin = || "the test".to_string();
+    let origin = || mobman::description::roles::RoleOrigin::Caller("the test".into());
     let roles = mobman::description::RoleOverrides {
         casters: Some(Named {
             value: vec!["caster".to_string()],

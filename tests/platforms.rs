@@ -6,7 +6,7 @@
 mod common;
 
 use common::urdf;
-use mobman::description::{Description, DescriptionError, RoleOverrides, RoleSource};
+use mobman::description::{Description, DescriptionError, NoteKind, RoleOverrides, RoleSource};
 use mobman::model::Model;
 use mobman::plant::{Plant, PlantKind, PlantSetup, Rapier, RapierSettings};
 use mobman::simulation::Scenario;
@@ -58,7 +58,8 @@ fn the_large_package_loads_as_it_comes() {
         ["head_pan_joint", "head_tilt_joint", "finger_left_joint"]
     );
     // Every choice is noted, the repairs with their numbers.
-    let notes = d.notes.join("\n");
+    let notes: Vec<String> = d.notes.iter().map(ToString::to_string).collect();
+    let notes = notes.join("\n");
     assert!(
         notes.contains("from its mesh package://big_mm_description/meshes/wheel.stl"),
         "{notes}"
@@ -103,12 +104,15 @@ fn degenerate_inertias_are_refused_with_the_way_on_and_repaired_on_request() {
     let repair = RoleOverrides {
         repair_inertia: Some(mobman::description::roles::Named {
             value: true,
-            origin: "--repair-inertia".into(),
+            origin: mobman::description::roles::RoleOrigin::Flag("--repair-inertia".into()),
         }),
         ..RoleOverrides::default()
     };
     let d = Description::from_urdf_file_with(&file, &repair).expect("repaired");
-    assert!(d.notes.iter().any(|n| n.contains("inertia repaired")));
+    assert!(d
+        .notes
+        .iter()
+        .any(|n| n.kind == NoteKind::InertiaRepair && n.text.contains("inertia repaired")));
 }
 
 #[test]

@@ -5,7 +5,7 @@
 //! NumPy arrays. The Python-facing API, with its documentation, is `mobman/__init__.py`.
 
 use mobman::controller::Controller;
-use mobman::description::roles::RoleTable;
+use mobman::description::roles::{RoleOrigin, RoleTable};
 use mobman::description::Description;
 use mobman::log::{RowSink, Schema, SchemaBuilder};
 use mobman::model::Model;
@@ -189,7 +189,7 @@ impl NativeRobot {
         }
         guarded(|| {
             let table = role_table(roles_json)?;
-            let overrides = table.overrides("Python roles");
+            let overrides = table.overrides(&RoleOrigin::Caller("Python roles".into()));
             let description =
                 Description::from_urdf_file_with(&urdf, &overrides).map_err(robot_error)?;
             let model = Model::with_gravity(&description, gravity);
@@ -902,7 +902,8 @@ impl NativeController {
 #[pyo3(signature = (urdf, roles_json=None))]
 fn check_file_json(urdf: PathBuf, roles_json: Option<&str>) -> PyResult<String> {
     guarded(|| {
-        let overrides = role_table(roles_json)?.overrides("Python roles");
+        let overrides =
+            role_table(roles_json)?.overrides(&RoleOrigin::Caller("Python roles".into()));
         let report = mobman::check::check_file(&urdf, &overrides).map_err(robot_error)?;
         json(&report)
     })

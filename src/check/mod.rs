@@ -222,7 +222,7 @@ pub fn check_file(
             let mut repaired = overrides.clone();
             repaired.repair_inertia = Some(crate::description::roles::Named {
                 value: true,
-                origin: "mobman check".into(),
+                origin: crate::description::roles::RoleOrigin::Caller("mobman check".into()),
             });
             (
                 Description::from_urdf_file_with(path, &repaired)?,
@@ -236,8 +236,8 @@ pub fn check_file(
         let repairs: Vec<&str> = description
             .notes
             .iter()
-            .filter(|n| n.contains("inertia") || n.contains("mass"))
-            .map(String::as_str)
+            .filter(|n| n.is_mass_repair())
+            .map(|n| n.text.as_str())
             .collect();
         report.warnings.insert(
             0,
@@ -505,7 +505,7 @@ mod tests {
         let overrides = crate::description::RoleOverrides {
             casters: Some(crate::description::roles::Named {
                 value: Vec::new(),
-                origin: "test".into(),
+                origin: crate::description::roles::RoleOrigin::Caller("test".into()),
             }),
             ..Default::default()
         };

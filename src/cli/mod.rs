@@ -19,7 +19,7 @@ pub use dynamics::dynamics;
 pub use step::step;
 
 use crate::compare::StudyError;
-use crate::description::roles::Named;
+use crate::description::roles::{Named, RoleOrigin};
 use crate::description::{Description, RoleOverrides};
 use crate::model::Model;
 use crate::plant::PlantKind;
@@ -402,7 +402,7 @@ impl RoleArgs {
         let named = |flag: &str, value: &Option<String>| {
             value.clone().map(|value| Named {
                 value,
-                origin: format!("--{flag}"),
+                origin: RoleOrigin::Flag(format!("--{flag}")),
             })
         };
         RoleOverrides {
@@ -410,20 +410,20 @@ impl RoleArgs {
             left_wheel: named("left-wheel", &self.left_wheel),
             wheel_radius: self.wheel_radius.map(|value| Named {
                 value,
-                origin: "--wheel-radius".into(),
+                origin: RoleOrigin::Flag("--wheel-radius".into()),
             }),
             end_effector: named("end-effector", &self.end_effector),
             casters: self.casters.clone().map(|value| Named {
                 value: value.into_iter().filter(|s| !s.is_empty()).collect(),
-                origin: "--casters".into(),
+                origin: RoleOrigin::Flag("--casters".into()),
             }),
             supports: (!self.support.is_empty()).then(|| Named {
                 value: self.support.clone(),
-                origin: "--support".into(),
+                origin: RoleOrigin::Flag("--support".into()),
             }),
             repair_inertia: self.repair_inertia.then(|| Named {
                 value: true,
-                origin: "--repair-inertia".into(),
+                origin: RoleOrigin::Flag("--repair-inertia".into()),
             }),
             package_paths: crate::description::mesh::PackagePaths {
                 folders: self.package_path.clone(),
@@ -500,6 +500,9 @@ pub enum CliError {
     /// A report could not be written as JSON.
     #[error("cannot write the report as JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// A study of several runs (a multi-plant run and its comparisons) could not finish.
+    #[error(transparent)]
+    Study(#[from] StudyError),
     /// The rolling constraint does not allow a given velocity.
     #[error("--v: {0}")]
     Constraint(#[from] crate::nonholonomic::ConstraintViolation),
@@ -534,18 +537,6 @@ pub const EXIT_ERROR: u8 = 1;
 pub const EXIT_RUN_FAILED: u8 = 3;
 /// Exit status of a run or sweep stopped by a signal (128 + SIGINT), its outputs kept.
 pub const EXIT_INTERRUPTED: u8 = 130;
-
-impl From<StudyError> for CliError {
-    fn from(e: StudyError) -> Self {
-        match e {
-            StudyError::Scenario(e) => CliError::Scenario(e),
-            StudyError::File(e) => CliError::File(e),
-            StudyError::Record(e) => CliError::Record(e),
-            StudyError::Plot(e) => CliError::Plot(e),
-            StudyError::Compare(e) => CliError::Compare(e),
-        }
-    }
-}
 
 /// The flags that name the roles a description error asks for.
 fn role_flags(e: &crate::description::DescriptionError) -> &'static str {

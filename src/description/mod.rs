@@ -277,6 +277,50 @@ pub struct Joint {
     pub mimic: Option<Mimic>,
 }
 
+/// What a [`Note`] is about: what `mobman check` and Python read without parsing its text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoteKind {
+    /// A non-physical inertia made physical by the smallest change (`--repair-inertia`).
+    InertiaRepair,
+    /// A link that moves without mass given a small bead of mass.
+    MassGiven,
+    /// A mesh that was not drawn or not used, and why.
+    Mesh,
+    /// A role loading chose or was given (wheels, casters, arm, end effector).
+    Role,
+}
+
+/// One thing loading decided, repaired or could not use: its kind and its sentence.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Note {
+    /// What it is about.
+    pub kind: NoteKind,
+    /// The sentence `mobman inspect` prints.
+    pub text: String,
+}
+
+impl Note {
+    /// A note of `kind` saying `text`.
+    pub fn new(kind: NoteKind, text: impl Into<String>) -> Self {
+        Self {
+            kind,
+            text: text.into(),
+        }
+    }
+
+    /// Whether loading changed the robot's mass properties (an inertia repaired, a mass given).
+    pub fn is_mass_repair(&self) -> bool {
+        matches!(self.kind, NoteKind::InertiaRepair | NoteKind::MassGiven)
+    }
+}
+
+impl std::fmt::Display for Note {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
 /// A parsed and checked URDF, with the roles of a differential-drive mobile manipulator.
 #[derive(Clone, Debug)]
 pub struct Description {
@@ -294,7 +338,7 @@ pub struct Description {
     pub roles: Roles,
     /// What loading decided or repaired and what it could not use, one sentence each (meshes
     /// not read, inertias repaired, roles detection chose); `mobman inspect` prints them.
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
     /// How it was loaded, to load it again as it was (a run folder keeps it).
     pub provenance: Provenance,
 }
@@ -357,17 +401,20 @@ fn load_meshes(
         }
     }
     for (why, links) in undrawn {
-        tree.notes.push(format!(
-            "visual meshes not drawn (the 3D view draws those links' collisions) of links {}: \
+        tree.notes.push(Note::new(
+            NoteKind::Mesh,
+            format!(
+                "visual meshes not drawn (the 3D view draws those links' collisions) of links {}: \
              {why}",
-            links.join(", ")
+                links.join(", ")
+            ),
         ));
     }
     for (why, links) in unused {
-        tree.notes.push(format!(
+        tree.notes.push(Note::new(NoteKind::Mesh, format!(
             "collision meshes not used (no Rapier collider, no radius, no outline) of links {}: {why}",
             links.join(", ")
-        ));
+        )));
     }
     resolved
 }
@@ -495,6 +542,7 @@ impl Description {
         };
         let (roles, role_notes) = roles::assign(&description, overrides, sidecar)?;
         description.roles = roles;
+        let role_notes = role_notes.into_iter().map(|t| Note::new(NoteKind::Role, t));
         description.notes.extend(role_notes);
         let repaired = urdf::check_inertias(&mut description, repair_requested(overrides))?;
         description.notes.extend(repaired);

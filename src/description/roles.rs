@@ -42,8 +42,8 @@ pub enum RoleSource {
     /// Found by the detection rules.
     #[default]
     Detected,
-    /// Named by the user; the string says where (a flag or a sidecar file).
-    Named(String),
+    /// Named by the user, where it says (a flag, a table in a file, a caller).
+    Named(RoleOrigin),
 }
 
 impl std::fmt::Display for RoleSource {
@@ -133,7 +133,59 @@ pub struct Named<T> {
     /// The value.
     pub value: T,
     /// Where it was given (`--right-wheel`, `robot.mobman.toml`).
-    pub origin: String,
+    pub origin: RoleOrigin,
+}
+
+/// Where a named role was given: what error messages and `inspect` say of it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RoleOrigin {
+    /// A command-line flag (`--end-effector`).
+    Flag(String),
+    /// A table of roles in a file: a scenario's `[robot.roles]`, a sidecar file's `[roles]`.
+    Table {
+        /// The file.
+        file: String,
+        /// The table (`robot.roles`, `roles`).
+        table: String,
+    },
+    /// A caller of the library (`Python roles`, `mobman check`).
+    Caller(String),
+}
+
+impl RoleOrigin {
+    /// Where the role `role` was given: `--end-effector`, `scenario.toml: [robot.roles]
+    /// end_effector`, `robot.mobman.toml: [roles] end_effector`, `Python roles: end_effector`.
+    pub fn of_role(&self, role: &str) -> String {
+        match self {
+            RoleOrigin::Flag(flag) => flag.clone(),
+            RoleOrigin::Table { file, table } => format!("{file}: [{table}] {role}"),
+            RoleOrigin::Caller(who) => format!("{who}: {role}"),
+        }
+    }
+}
+
+impl RoleOrigin {
+    /// The folder paths in its table are relative to: the table's file's, else the current one.
+    fn folder(&self) -> std::path::PathBuf {
+        match self {
+            RoleOrigin::Table { file, .. } => Path::new(file)
+                .parent()
+                .unwrap_or(Path::new("."))
+                .to_path_buf(),
+            RoleOrigin::Flag(_) | RoleOrigin::Caller(_) => std::path::PathBuf::from("."),
+        }
+    }
+}
+
+impl std::fmt::Display for RoleOrigin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RoleOrigin::Flag(flag) => f.write_str(flag),
+            RoleOrigin::Table { file, table } => write!(f, "{file}: [{table}]"),
+            RoleOrigin::Caller(who) => f.write_str(who),
+        }
+    }
 }
 
 /// Roles named by the user, overriding detection (recorded in a run's `summary.json`, so that
@@ -196,11 +248,11 @@ pub struct RoleTable {
 
 impl RoleTable {
     /// The roles this table names, each with `origin` (where the table is) as its source.
-    pub fn overrides(&self, origin: &str) -> RoleOverrides {
+    pub fn overrides(&self, origin: &RoleOrigin) -> RoleOverrides {
         let named = |value: &Option<String>| {
             value.clone().map(|value| Named {
                 value,
-                origin: origin.to_string(),
+                origin: origin.clone(),
             })
         };
         RoleOverrides {
@@ -208,27 +260,27 @@ impl RoleTable {
             left_wheel: named(&self.left_wheel),
             wheel_radius: self.wheel_radius.map(|value| Named {
                 value,
-                origin: origin.to_string(),
+                origin: origin.clone(),
             }),
             end_effector: named(&self.end_effector),
             casters: self.casters.clone().map(|value| Named {
                 value,
-                origin: origin.to_string(),
+                origin: origin.clone(),
             }),
             supports: self.supports.clone().map(|value| Named {
                 value,
-                origin: origin.to_string(),
+                origin: origin.clone(),
             }),
             repair_inertia: self.repair_inertia.map(|value| Named {
                 value,
-                origin: origin.to_string(),
+                origin: origin.clone(),
             }),
             package_paths: super::mesh::PackagePaths {
                 folders: self
                     .package_path
                     .iter()
                     .flatten()
-                    .map(|f| Path::new(origin).parent().unwrap_or(Path::new(".")).join(f))
+                    .map(|f| origin.folder().join(f))
                     .collect(),
             },
             xacro_args: self.xacro_args.clone().unwrap_or_default(),
@@ -266,7 +318,10 @@ impl RoleOverrides {
             file: file.clone(),
             message: toml_message(&text, &e),
         })?;
-        Ok(Some(parsed.roles.overrides(&file)))
+        Ok(Some(parsed.roles.overrides(&RoleOrigin::Table {
+            file,
+            table: "roles".into(),
+        })))
     }
 
     /// Takes every role that `other` names (`other` wins).
@@ -300,18 +355,6 @@ impl RoleOverrides {
     }
 }
 
-/// `--end-effector` (a flag, as the command line names its origin), `scenario.toml: [robot.roles]
-/// end_effector` (a table origin) or `robot.mobman.toml: [roles] end_effector` (a sidecar file).
-fn role_origin(origin: &str, role: &str) -> String {
-    if origin.starts_with("--") {
-        origin.to_string()
-    } else if origin.ends_with(']') {
-        format!("{origin} {role}")
-    } else {
-        format!("{origin}: [roles] {role}")
-    }
-}
-
 fn lookup_joint(
     d: &Description,
     role: &str,
@@ -320,7 +363,7 @@ fn lookup_joint(
     d.joint_index(&named.value)
         .ok_or_else(|| DescriptionError::UnknownName {
             file: d.source.clone(),
-            origin: role_origin(&named.origin, role),
+            origin: named.origin.of_role(role),
             element: "joint",
             hint: closest(&named.value, d.joints.iter().map(|j| j.name.as_str())),
             name: named.value.clone(),
@@ -331,12 +374,12 @@ fn lookup_link(
     d: &Description,
     role: &str,
     name: &str,
-    origin: &str,
+    origin: &RoleOrigin,
 ) -> Result<usize, DescriptionError> {
     d.link_index(name)
         .ok_or_else(|| DescriptionError::UnknownName {
             file: d.source.clone(),
-            origin: role_origin(origin, role),
+            origin: origin.of_role(role),
             element: "link",
             hint: closest(name, d.links.iter().map(|l| l.name.as_str())),
             name: name.to_string(),
@@ -680,7 +723,7 @@ fn declared_supports(
     let Some(named) = &overrides.supports else {
         return Ok(Vec::new());
     };
-    let origin = role_origin(&named.origin, "supports");
+    let origin = named.origin.of_role("supports");
     let mut supports = Vec::new();
     for (k, s) in named.value.iter().enumerate() {
         let link = lookup_link(d, "supports", &s.link, &named.origin)?;
@@ -736,7 +779,7 @@ fn wheels(
     if let Some(r) = &overrides.wheel_radius {
         if !(r.value > 0.0 && r.value.is_finite()) {
             return Err(DescriptionError::Sidecar {
-                file: r.origin.clone(),
+                file: r.origin.to_string(),
                 message: format!(
                     "wheel_radius must be a positive length in metres, not {}",
                     r.value
@@ -770,7 +813,7 @@ fn wheels(
             }
             (Some(n), None) | (None, Some(n)) => {
                 return Err(DescriptionError::Sidecar {
-                    file: n.origin.clone(),
+                    file: n.origin.to_string(),
                     message: "name both right_wheel and left_wheel, or neither".to_string(),
                 })
             }

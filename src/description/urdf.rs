@@ -13,7 +13,7 @@ pub(super) struct Tree {
     pub links: Vec<Link>,
     pub joints: Vec<Joint>,
     pub root: usize,
-    pub notes: Vec<String>,
+    pub notes: Vec<super::Note>,
 }
 
 fn finite(
@@ -172,7 +172,10 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
         let tensor = match check_tensor(file, &l.name, inertial.mass.value, &tensor, false) {
             Err(_) if repair => {
                 let (fixed, note) = repair_tensor(inertial.mass.value, &tensor, false);
-                notes.push(format!("link '{}' <inertia>: {note}", l.name));
+                notes.push(super::Note::new(
+                    super::NoteKind::InertiaRepair,
+                    format!("link '{}' <inertia>: {note}", l.name),
+                ));
                 fixed
             }
             other => other.map(|()| tensor)?,
@@ -494,7 +497,7 @@ pub(super) fn repair_tensor(
 pub(super) fn check_inertias(
     description: &mut Description,
     repair: bool,
-) -> Result<Vec<String>, DescriptionError> {
+) -> Result<Vec<super::Note>, DescriptionError> {
     let mut notes = Vec::new();
     let total_mass = description.total_mass();
     let poses = description.zero_poses();
@@ -533,9 +536,12 @@ pub(super) fn check_inertias(
                 RigidInertia::from_com(mass, Vector3::zeros(), Matrix3::identity() * mass * 1e-4);
             description.links[owner].inertia = description.links[owner].inertia.add(&bead);
             inertia = inertia.add(&bead);
-            notes.push(format!(
-                "link '{name}' moves (joint '{joint}') without mass: given {mass:.3e} kg (10⁻⁴ of \
-                 the robot's) as a 1 cm bead at its frame origin"
+            notes.push(super::Note::new(
+                super::NoteKind::MassGiven,
+                format!(
+                    "link '{name}' moves (joint '{joint}') without mass: given {mass:.3e} kg (10⁻⁴ \
+                     of the robot's) as a 1 cm bead at its frame origin"
+                ),
             ));
         }
         let about_com = inertia.inertia_about_com();
@@ -550,8 +556,9 @@ pub(super) fn check_inertias(
                 rotational: fixed - about_com,
             };
             description.links[owner].inertia = description.links[owner].inertia.add(&delta);
-            notes.push(format!(
-                "link '{name}' (with the links fixed to it): {note}"
+            notes.push(super::Note::new(
+                super::NoteKind::InertiaRepair,
+                format!("link '{name}' (with the links fixed to it): {note}"),
             ));
         }
     }

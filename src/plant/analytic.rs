@@ -1,6 +1,6 @@
 //! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
 
-use super::{check_length, GroundReaction, Plant, PlantError, PlantKind, Sensed, Supports};
+use super::{GroundReaction, Plant, PlantError, PlantKind, Sensed, Supports};
 use crate::log::named_values as named;
 use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model};
 use crate::nonholonomic::{
@@ -67,11 +67,7 @@ impl Analytic {
         nu: DVector<f64>,
         step: f64,
     ) -> Result<Self, PlantError> {
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep { step });
-        }
-        check_length("q", q.len(), &model.coordinate_names)?;
-        check_length("nu", nu.len(), &model.reduced_names)?;
+        super::check_start(&model, &q, &nu, step)?;
         let (n, m) = (model.nv(), model.nu());
         let data = Data::new(&model);
         let reduced = ReducedData::new(&model);

@@ -112,6 +112,21 @@ pub enum PlantError {
 }
 
 /// `Ok` if a vector has the length the model needs, else a [`PlantError::Length`] naming the entries.
+/// The checks every plant's constructor makes of its start: a positive, finite step, and `q`
+/// and `nu` as long as the model's coordinates and reduced rates.
+pub(crate) fn check_start(
+    model: &Model,
+    q: &DVector<f64>,
+    nu: &DVector<f64>,
+    step: f64,
+) -> Result<(), PlantError> {
+    if !(step > 0.0 && step.is_finite()) {
+        return Err(PlantError::TimeStep { step });
+    }
+    check_length("q", q.len(), &model.coordinate_names)?;
+    check_length("nu", nu.len(), &model.reduced_names)
+}
+
 pub(crate) fn check_length(
     what: &'static str,
     got: usize,

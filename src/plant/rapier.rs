@@ -399,11 +399,7 @@ impl Rapier {
     /// ```
     pub fn new(setup: &PlantSetup, settings: &RapierSettings) -> Result<Self, PlantError> {
         let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep { step });
-        }
-        check_length("q", q0.len(), &model.coordinate_names)?;
-        check_length("nu", nu0.len(), &model.reduced_names)?;
+        super::check_start(&model, q0, nu0, step)?;
         settings.check()?;
         let mut world = PhysicsWorld::new();
         world.gravity = vec3(&model.gravity);

@@ -41,8 +41,7 @@
 //! Casters are frictionless.
 
 use super::{
-    check_length, ContactReading, ContactSignals, GroundReaction, Plant, PlantError, PlantKind,
-    Sensed, Supports,
+    ContactReading, ContactSignals, GroundReaction, Plant, PlantError, PlantKind, Sensed, Supports,
 };
 use crate::log::{named_values, RowSink, SchemaBuilder, SignalId, SignalKind, SlipDirection};
 use crate::model::{
@@ -427,11 +426,7 @@ impl Slip {
     /// reduced rates `nu0` (velocities `S(q0) ν0`, rolling: no slip at t = 0).
     pub fn new(setup: &super::PlantSetup, settings: &SlipSettings) -> Result<Self, PlantError> {
         let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(PlantError::TimeStep { step });
-        }
-        check_length("q", q0.len(), &model.coordinate_names)?;
-        check_length("nu", nu0.len(), &model.reduced_names)?;
+        super::check_start(&model, q0, nu0, step)?;
         settings.check()?;
         let mut data = Data::new(&model);
         let static_loads = Self::static_loads(setup);

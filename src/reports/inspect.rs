@@ -184,7 +184,7 @@ impl InspectReport {
             total_mass: model.total_mass(),
             center_of_mass: [com.x, com.y, com.z],
             end_effector_position,
-            notes: d.notes.clone(),
+            notes: d.notes.iter().map(|n| n.text.clone()).collect(),
         }
     }
 

@@ -4,7 +4,7 @@
 use super::run::{effort_limits, run, RunConfig, RunOutcome, TorqueLimits};
 use super::timing::Timing;
 use crate::controller::{ControlError, Controller, ControllerConfig, Replay};
-use crate::description::roles::RoleTable;
+use crate::description::roles::{RoleOrigin, RoleTable};
 use crate::description::{Description, DescriptionError, RobotSource, RoleOverrides};
 use crate::log::Log;
 use crate::model::{Model, FIRST_JOINT};
@@ -445,10 +445,10 @@ impl Scenario {
                 config.robot.gravity
             )));
         }
-        let mut named = config
-            .robot
-            .roles
-            .overrides(&format!("{file}: [robot.roles]"));
+        let mut named = config.robot.roles.overrides(&RoleOrigin::Table {
+            file: file.to_string(),
+            table: "robot.roles".into(),
+        });
         named.merge_from(roles);
         let load = |p: &PathBuf| {
             Description::from_urdf_file_with(dir.join(p), &named).map_err(|source| {

@@ -52,30 +52,53 @@ impl Metrics {
         }
     }
 
+    /// Every metric: its column name, how to read it, and its unit and scale on a figure
+    /// (lengths in mm, times in s, speeds in m/s). In column order (a test holds it to the
+    /// struct's serialized columns).
+    const FIELDS: [MetricField; 8] = [
+        ("rms_error", |m| m.rms_error, "mm", 1e3),
+        ("max_error", |m| m.max_error, "mm", 1e3),
+        ("final_error", |m| m.final_error, "mm", 1e3),
+        (
+            "convergence_time_10mm",
+            |m| m.convergence_time_10mm,
+            "s",
+            1.0,
+        ),
+        (
+            "platform_tracking_rms",
+            |m| m.platform_tracking_rms,
+            "mm",
+            1e3,
+        ),
+        ("slip_rms", |m| m.slip_rms, "m/s", 1.0),
+        ("slip_max", |m| m.slip_max, "m/s", 1.0),
+        ("duration", |m| m.duration, "s", 1.0),
+    ];
+
     /// The metric names, in column order.
     pub fn names() -> Vec<String> {
-        columns(&Metrics::default()).map_or_else(|_| Vec::new(), |(names, _)| names)
+        Self::FIELDS.iter().map(|f| f.0.to_string()).collect()
     }
 
     /// The metric of this name, if it is one and defined.
     pub fn get(&self, name: &str) -> Option<f64> {
-        let (names, values) = columns(self).ok()?;
-        let i = names.iter().position(|n| n == name)?;
-        values[i].parse().ok()
+        let field = Self::FIELDS.iter().find(|f| f.0 == name)?;
+        (field.1)(self)
     }
 
     /// The unit of a metric on a figure and the factor that takes it there: lengths in mm,
-    /// times in s, speeds in m/s.
+    /// times in s, speeds in m/s (s for a name that is no metric's).
     pub fn unit(name: &str) -> (&'static str, f64) {
-        if name.ends_with("_error") || name.ends_with("_rms") && !name.starts_with("slip") {
-            ("mm", 1e3)
-        } else if name.starts_with("slip") {
-            ("m/s", 1.0)
-        } else {
-            ("s", 1.0)
-        }
+        Self::FIELDS
+            .iter()
+            .find(|f| f.0 == name)
+            .map_or(("s", 1.0), |f| (f.2, f.3))
     }
 }
+
+/// A metric's column name, its reader, and its unit and scale on a figure.
+type MetricField = (&'static str, fn(&Metrics) -> Option<f64>, &'static str, f64);
 
 /// Why a sweep run stopped early: its kind and its message. What a row keeps of a
 /// [`RunFailure`], plus [`FailureKind::Setup`] for a grid point that could not start.
@@ -359,6 +382,24 @@ mod tests {
         assert_eq!(row.metrics.get("max_error"), None);
         assert_eq!(row.metrics.get("no_such_metric"), None);
         assert!(Metrics::names().contains(&"slip_max".to_string()));
+        // The table of fields is the struct's columns, in order, each read back as written.
+        let m = Metrics {
+            rms_error: Some(1.0),
+            max_error: Some(2.0),
+            final_error: Some(3.0),
+            convergence_time_10mm: Some(4.0),
+            platform_tracking_rms: Some(5.0),
+            slip_rms: Some(6.0),
+            slip_max: Some(7.0),
+            duration: Some(8.0),
+        };
+        let (names, values) = columns(&m).expect("columns");
+        assert_eq!(names, Metrics::names());
+        for (name, value) in names.iter().zip(&values) {
+            assert_eq!(m.get(name), value.parse().ok(), "{name}");
+        }
+        assert_eq!(Metrics::unit("platform_tracking_rms"), ("mm", 1e3));
+        assert_eq!(Metrics::unit("slip_rms"), ("m/s", 1.0));
         assert_eq!(header.last().map(String::as_str), Some("failure"));
     }
 }
