@@ -1,0 +1,233 @@
+//! Building the slip plant: its tyres from the robot and the settings, the normal loads at
+//! rest, and the RK4 substeps a stiff tyre needs.
+
+use super::super::{check_start, GroundReaction, PlantError, PlantSetup, Supports};
+use super::{Rate, Slip, SlipSettings, SlipWork, State, TyreWheel, MAX_RK4_SUBSTEPS};
+use crate::model::{forward_kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY};
+use crate::nonholonomic::velocity_from_reduced_into;
+use nalgebra::{DMatrix, DVector};
+
+impl Slip {
+    /// Builds the slip plant of `description`'s robot (whose model is `model`) at `q0` with
+    /// reduced rates `nu0` (velocities `S(q0) ν0`, rolling: no slip at t = 0).
+    pub fn new(setup: &PlantSetup, settings: &SlipSettings) -> Result<Self, PlantError> {
+        let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
+        check_start(&model, q0, nu0, step)?;
+        settings.check()?;
+        let mut data = Data::new(&model);
+        let static_loads = Self::static_loads(setup);
+        let wheels = Self::wheels(&model, &mut data, settings, &static_loads)?;
+        let rk4_substeps = Self::rk4_substeps_for(&model, &wheels, step)?;
+        let casters = setup.description.caster_support_points();
+        if casters.is_empty() {
+            return Err(PlantError::Engine {
+                reason: format!(
+                "the slip plant needs a support off the axle line to share the normal loads, and \
+                 {} has no caster; name one (the casters role) or declare one (supports = [{{ \
+                 link, xyz, radius }}] in the sidecar or the scenario's [robot.roles])",
+                model.name
+            ),
+            });
+        }
+        let basis = Self::free_basis(&model);
+        let mimic_free = basis.is_identity(0.0);
+        let mut v0 = DVector::zeros(model.nv());
+        velocity_from_reduced_into(&model, q0, nu0, &mut v0);
+        let mut w0 = DVector::zeros(FIRST_JOINT + model.nu());
+        for i in 0..FIRST_JOINT {
+            w0[i] = v0[i];
+        }
+        for (k, value) in nu0.iter().enumerate() {
+            w0[FIRST_JOINT + k] = *value;
+        }
+        let n_wheels = wheels.len();
+        let state = State {
+            q: q0.clone(),
+            w: w0,
+            deflection: vec![[0.0; 2]; n_wheels],
+            work: [0.0; 2],
+        };
+        let (nv, nw, supports) = (model.nv(), state.w.len(), n_wheels + casters.len());
+        let work = SlipWork {
+            stage: state.clone(),
+            rates: std::array::from_fn(|_| Rate::zeros_like(&state)),
+            tyres: Vec::with_capacity(n_wheels),
+            v: DVector::zeros(nv),
+            generalized: DVector::zeros(nv),
+            rhs: DVector::zeros(nv),
+            m_free: DMatrix::zeros(nw, nw),
+            pt_m: DMatrix::zeros(nw, nv),
+            points: Vec::with_capacity(supports),
+            shares: DMatrix::zeros(3, supports),
+            loads: Vec::with_capacity(supports),
+            flat: Vec::with_capacity(supports),
+            split: Default::default(),
+        };
+        let plant = Self {
+            tyre_signals: Vec::new(),
+            last_acceleration: DVector::zeros(model.nv()),
+            torques: DVector::zeros(model.nu()),
+            state,
+            basis_transpose: basis.transpose(),
+            work,
+            first_stage_ready: false,
+            supports: Supports::of(setup.description, &model),
+            reaction_v: DVector::zeros(model.nv()),
+            reaction_a: DVector::zeros(model.nv()),
+            basis,
+            mimic_free,
+            casters,
+            wheels,
+            settings: settings.clone(),
+            rk4_substeps,
+            rk4_substeps_signal: None,
+            time: 0.0,
+            steps: 0,
+            step,
+            data,
+            model,
+        };
+        Ok(plant)
+    }
+
+    /// Each support's load with the robot at rest at its initial configuration (wheels first),
+    /// N: the unilateral split of its weight.
+    fn static_loads(setup: &PlantSetup) -> Vec<f64> {
+        let model = setup.model;
+        let supports = Supports::of(setup.description, model);
+        let zeros = DVector::zeros(model.nv());
+        let mut reaction = GroundReaction::default();
+        crate::stability::planar_ground_reaction(
+            model,
+            &mut Data::new(model),
+            &supports,
+            (setup.q0, &zeros, &zeros),
+            (&mut Vec::new(), &mut Default::default()),
+            &mut reaction,
+        );
+        reaction.loads
+    }
+
+    fn wheels(
+        model: &Model,
+        data: &mut Data,
+        settings: &SlipSettings,
+        static_loads: &[f64],
+    ) -> Result<Vec<TyreWheel>, PlantError> {
+        let weight = -model.gravity.z * model.total_mass();
+        let share = weight / static_loads.len().max(1) as f64;
+        forward_kinematics(model, data, &model.neutral());
+        let root = data.world[PLATFORM_BODY];
+        let half_mass = 0.5 * model.total_mass();
+        model
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| {
+                // A wheel the robot does not stand on at rest (it leans on its casters) gets the
+                // mean share of the weight instead of no tyre.
+                let load = static_loads
+                    .get(i)
+                    .copied()
+                    .filter(|f| *f > 0.0)
+                    .unwrap_or(share);
+                let derived = settings.load_stiffness * load;
+                let slip_stiffness = [
+                    settings.cx.unwrap_or(derived),
+                    settings.cy.unwrap_or(derived),
+                ];
+                let frame = model
+                    .frames
+                    .iter()
+                    .position(|f| f.body == w.coordinate)
+                    .ok_or_else(|| PlantError::Engine {
+                        reason: format!("wheel {} has no link frame", w.name),
+                    })?;
+                let body = data.world[w.coordinate];
+                let center_in_body = body
+                    .inverse()
+                    .transform_point(&root.transform_point(&w.center));
+                let sigma = settings.relaxation_length.unwrap_or(w.radius);
+                let stiffness = slip_stiffness.map(|c| c / sigma);
+                let damping =
+                    stiffness.map(|k| 2.0 * settings.damping_ratio * (k * half_mass).sqrt());
+                Ok(TyreWheel {
+                    coordinate: w.coordinate,
+                    frame,
+                    center_in_body,
+                    radius: w.radius,
+                    forward_sign: w.forward_sign,
+                    slip_stiffness,
+                    stiffness,
+                    damping,
+                })
+            })
+            .collect()
+    }
+
+    /// The RK4 substeps a step needs for its stiffest tyre: the wheel's spin against its
+    /// carcass spring is an oscillator of `ω = √(k / m_w)` with a damping rate `c / m_w`
+    /// (`m_w = I_w / r²`, the wheel's inertia about its axle seen at the contact), and RK4 is
+    /// stable only while both times the (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`.
+    /// Light wheels on a stiff tyre (the report's, made for a 100 kg class robot, on a 1 kg
+    /// robot) need tens; more than [`MAX_RK4_SUBSTEPS`] is refused with a tyre and a step that
+    /// pass.
+    fn rk4_substeps_for(
+        model: &Model,
+        wheels: &[TyreWheel],
+        step: f64,
+    ) -> Result<usize, PlantError> {
+        const LIMIT: f64 = 2.5;
+        let mut substeps = 1;
+        for w in wheels {
+            let body = &model.bodies[w.coordinate];
+            let JointModel::Revolute(axis) = body.joint else {
+                continue;
+            };
+            let inertia = axis.dot(&(body.inertia.rotational * axis.into_inner()));
+            let m_w = inertia / (w.radius * w.radius);
+            if m_w.is_nan() || m_w <= 0.0 {
+                continue;
+            }
+            let k = w.stiffness[0].max(w.stiffness[1]);
+            let c = w.damping[0].max(w.damping[1]);
+            let rate = (k / m_w).sqrt().max(c / m_w);
+            let needed = (rate * step / LIMIT).ceil();
+            if needed > MAX_RK4_SUBSTEPS as f64 {
+                let wheel = &model.coordinate_names[w.coordinate];
+                let scale = (LIMIT * MAX_RK4_SUBSTEPS as f64 / (rate * step)).powi(2);
+                return Err(PlantError::Engine { reason: format!(
+                    "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
+                     spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
+                     of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 would need \
+                     {needed} RK4 substeps (at most {MAX_RK4_SUBSTEPS}). Give the [slip] table cx and \
+                     cy below {:.3e} N (or leave them out for a tyre derived from the robot), or a \
+                     plant_step below {:.3e} s",
+                    w.slip_stiffness[0].max(w.slip_stiffness[1]) * scale,
+                    LIMIT * MAX_RK4_SUBSTEPS as f64 / rate
+                ) });
+            }
+            substeps = substeps.max(needed.max(1.0) as usize);
+        }
+        Ok(substeps)
+    }
+
+    /// The RK4 substeps each plant step takes (1 unless a stiff tyre needs more).
+    pub fn rk4_substeps(&self) -> usize {
+        self.rk4_substeps
+    }
+
+    /// `P`: identity on the base rows, each joint row the reduced column that drives it.
+    fn free_basis(model: &Model) -> DMatrix<f64> {
+        let mut p = DMatrix::zeros(model.nv(), FIRST_JOINT + model.nu());
+        for i in 0..FIRST_JOINT {
+            p[(i, i)] = 1.0;
+        }
+        for (i, m) in model.reduced_map.iter().enumerate() {
+            if let Some(column) = m.column {
+                p[(FIRST_JOINT + i, FIRST_JOINT + column)] = m.factor;
+            }
+        }
+        p
+    }
+}
