@@ -32,7 +32,7 @@ use crate::description::Description;
 use crate::model::{center_of_mass, crba, gravity, Data, JointModel, Model, FIRST_JOINT};
 use crate::nonholonomic::constraint_basis;
 use crate::stability::{assess, split, GroundReaction, Split, Supports};
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{DVector, Vector2, Vector3};
 use serde::Serialize;
 
 /// Largest plausible ratio of a link's inertia trace to its solid bounding box's.
@@ -258,13 +258,36 @@ pub fn check(d: &Description) -> CheckReport {
     inertia_warnings(d, &mut warnings);
     let caster_gaps = caster_gaps(d);
     caster_gap_warnings(&caster_gaps, &mut warnings);
-
-    // Supports: the wheel contacts and the casters' support points, in the root frame.
     let supports = Supports::of(d, &model);
+    let (loads, no_polygon) = rest_loads(&model, &mut data, &supports, &mut warnings);
+    let postures = postures(&model, &mut data);
+    let tip_over = posture_checks(&model, &mut data, &supports, &postures, &mut warnings);
+    joint_warnings(&model, &mut data, &mut warnings);
+    CheckReport {
+        robot: d.robot_name.clone(),
+        file: d.source.clone(),
+        mass: model.total_mass(),
+        loads,
+        no_polygon,
+        tip_over,
+        caster_gaps,
+        warnings,
+    }
+}
+
+/// The supports' loads at rest (the wheel contacts and the casters' support points, in the
+/// root frame) and, without a support polygon, why; warnings for a centre of mass outside
+/// them, a wheel with little load, unequal wheel loads.
+fn rest_loads(
+    model: &Model,
+    data: &mut Data,
+    supports: &Supports,
+    warnings: &mut Vec<String>,
+) -> (Vec<(String, f64)>, Option<String>) {
     let points = &supports.points;
     let weight = model.total_mass() * crate::model::STANDARD_GRAVITY;
     let q0 = model.neutral();
-    let com = center_of_mass(&model, &mut data, &q0);
+    let com = center_of_mass(model, data, &q0);
     let mut shares = Vec::new();
     let outcome = split(
         points,
@@ -288,39 +311,43 @@ pub fn check(d: &Description) -> CheckReport {
     });
     if let Some(text) = &no_polygon {
         warnings.push(text.clone());
-    } else {
-        if outcome == Split::Infeasible {
+        return (loads, no_polygon);
+    }
+    if outcome == Split::Infeasible {
+        warnings.push(format!(
+            "at rest the centre of mass ({:.3}, {:.3}) m is outside the supports: no support \
+             can push it back, the robot tips",
+            com.x, com.y
+        ));
+    }
+    let (right, left) = (shares[0], shares[1]);
+    for (name, load) in [(&supports.names[0], right), (&supports.names[1], left)] {
+        if load < WHEEL_SHARE_LOW * weight {
             warnings.push(format!(
-                "at rest the centre of mass ({:.3}, {:.3}) m is outside the supports: no support \
-                 can push it back, the robot tips",
-                com.x, com.y
-            ));
-        }
-        let (right, left) = (shares[0], shares[1]);
-        for (name, load) in [(&supports.names[0], right), (&supports.names[1], left)] {
-            if load < WHEEL_SHARE_LOW * weight {
-                warnings.push(format!(
-                    "driven wheel {name} carries {load:.2} N at rest, {:.1} % of the weight \
-                     (below {:.0} %): little traction, it will slip",
-                    100.0 * load / weight,
-                    100.0 * WHEEL_SHARE_LOW
-                ));
-            }
-        }
-        let imbalance = (right - left).abs() / (0.5 * (right + left)).max(f64::MIN_POSITIVE);
-        if imbalance > WHEEL_IMBALANCE {
-            warnings.push(format!(
-                "the wheel loads at rest differ by {:.0} % ({right:.2} N and {left:.2} N): \
-                 the platform pulls to one side under equal torques",
-                100.0 * imbalance
+                "driven wheel {name} carries {load:.2} N at rest, {:.1} % of the weight \
+                 (below {:.0} %): little traction, it will slip",
+                100.0 * load / weight,
+                100.0 * WHEEL_SHARE_LOW
             ));
         }
     }
+    let imbalance = (right - left).abs() / (0.5 * (right + left)).max(f64::MIN_POSITIVE);
+    if imbalance > WHEEL_IMBALANCE {
+        warnings.push(format!(
+            "the wheel loads at rest differ by {:.0} % ({right:.2} N and {left:.2} N): \
+             the platform pulls to one side under equal torques",
+            100.0 * imbalance
+        ));
+    }
+    (loads, no_polygon)
+}
 
-    // Postures: the arm at zero, and its first joint that turns about the vertical (a
-    // shoulder pan, after a torso) at four headings.
+/// The postures checked: the arm at zero, and its first joint that turns about the vertical
+/// (a shoulder pan, after a torso) at four headings.
+fn postures(model: &Model, data: &mut Data) -> Vec<(String, DVector<f64>)> {
+    let q0 = model.neutral();
     let mut postures = vec![("zero configuration".to_string(), q0.clone())];
-    let kinematics = crate::model::kinematics(&model, &mut data, &q0);
+    let kinematics = crate::model::kinematics(model, data, &q0);
     let pan = model
         .arm
         .iter()
@@ -344,9 +371,21 @@ pub fn check(d: &Description) -> CheckReport {
             ));
         }
     }
+    postures
+}
+
+/// Each posture's stability at rest, with warnings for a posture that tips and for gravity
+/// asking more than a joint's effort limit.
+fn posture_checks(
+    model: &Model,
+    data: &mut Data,
+    supports: &Supports,
+    postures: &[(String, DVector<f64>)],
+    warnings: &mut Vec<String>,
+) -> Vec<TipOver> {
     let mut tip_over = Vec::new();
-    for (name, q) in &postures {
-        let stability = resting_stability(&model, &mut data, &supports, q);
+    for (name, q) in postures {
+        let stability = resting_stability(model, data, supports, q);
         let margin = stability.map(|(margin, _)| margin);
         if let Some(margin) = margin.filter(|m| *m < 0.0) {
             warnings.push(format!(
@@ -362,8 +401,8 @@ pub fn check(d: &Description) -> CheckReport {
             angle: stability.map(|(_, s)| s.angle),
             edge: stability.map(|(_, s)| s.edge.map(|k| supports.names[k].clone())),
         });
-        let g = gravity(&model, &mut data, q).clone();
-        let s = constraint_basis(&model, q);
+        let g = gravity(model, data, q).clone();
+        let s = constraint_basis(model, q);
         let reduced = s.transpose() * g;
         for (k, &c) in model.reduced_coordinates.iter().enumerate() {
             let limit = model.effort_limits[c];
@@ -377,9 +416,14 @@ pub fn check(d: &Description) -> CheckReport {
             }
         }
     }
+    tip_over
+}
 
-    // <dynamics> and limits.
-    let m = crba(&model, &mut data, &q0).clone();
+/// `<dynamics>` and `<limit>`: damping too stiff for a 1 ms step, friction at or above the
+/// effort limit, driven joints without an effort limit.
+fn joint_warnings(model: &Model, data: &mut Data, warnings: &mut Vec<String>) {
+    let q0 = model.neutral();
+    let m = crba(model, data, &q0).clone();
     let mut unlimited = Vec::new();
     for i in FIRST_JOINT..model.nv() {
         let name = &model.coordinate_names[i];
@@ -410,16 +454,6 @@ pub fn check(d: &Description) -> CheckReport {
             "no <limit effort> (unlimited torque in every plant): {}",
             unlimited.join(", ")
         ));
-    }
-    CheckReport {
-        robot: d.robot_name.clone(),
-        file: d.source.clone(),
-        mass: model.total_mass(),
-        loads,
-        no_polygon,
-        tip_over,
-        caster_gaps,
-        warnings,
     }
 }
 

@@ -22,6 +22,7 @@ pub mod open_loop;
 pub mod outputs;
 pub mod overrides;
 pub mod record;
+mod recorder;
 pub mod run;
 pub mod scenario;
 pub mod step;

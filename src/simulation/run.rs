@@ -1,11 +1,12 @@
 //! The simulation loop: the only code that knows both a plant and a controller.
 //!
 //! Each control period: sense → divergence check → desired point → controller → torque checks
-//! → apply → `substeps` plant steps. One log row is written per control step, at the time the
-//! torques are computed. The log is deterministic: the same scenario gives bit-identical rows
+//! → apply → the plant steps of one control period ([`super::Timing`]). One log row is written
+//! per control step, at the time the torques are computed. The log is deterministic: the same scenario gives bit-identical rows
 //! on one machine.
 
 use super::failure::RunFailure;
+use super::recorder::Recorder;
 use super::summary::{RunInfo, Summary};
 use crate::controller::Controller;
 use crate::log::{
@@ -283,6 +284,59 @@ impl LoopSignals {
         };
         (handles, schema.finish())
     }
+
+    /// The loop's own signals of a control step into `row`, then the controller's and the
+    /// plant's.
+    fn write(
+        &self,
+        row: &mut RowSink,
+        plant: &mut dyn Plant,
+        controller: &dyn Controller,
+        sensed: &Sensed,
+        tau: &DVector<f64>,
+        desired: &Desired,
+    ) {
+        let ee = plant.end_effector_position().unwrap_or_default();
+        row.write(self.time, sensed.time);
+        row.write_range(self.coordinates, sensed.q.iter().copied());
+        row.write_range(self.rates, sensed.v.iter().copied());
+        row.write_range(self.torques, tau.iter().copied());
+        row.write_range(self.end_effector, ee.iter().copied());
+        row.write_range(self.desired, desired.position.iter().copied());
+        row.write_range(self.error, (ee - desired.position).iter().copied());
+        controller.write_signals(row);
+        plant.write_signals(row);
+    }
+}
+
+/// A run's progress: a bar on a terminal, else a line every few seconds (a batch job's log).
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    lines: ProgressLines,
+}
+
+impl Progress {
+    fn new(config: &RunConfig, steps: usize, plant: &str) -> Self {
+        let bar = progress_bar(config, steps, plant);
+        let lines = ProgressLines::new(config, plant, bar.is_none());
+        Self { bar, lines }
+    }
+
+    /// At control step `k`, time `t`.
+    fn report(&mut self, k: usize, t: f64) {
+        self.lines.report(t);
+        if let Some(bar) = &self.bar {
+            if k % 100 == 0 {
+                bar.set_position(k as u64);
+            }
+        }
+    }
+
+    fn finish(self) {
+        if let Some(bar) = self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 fn progress_bar(config: &RunConfig, steps: usize, plant: &str) -> Option<indicatif::ProgressBar> {
@@ -391,68 +445,17 @@ pub fn run(
         &mut step.monitor,
         &config.coordinate_roles,
     );
-    let mut log = Log::for_schema(&schema);
-    if !config.timing.matches_plant_step(plant.step_size()) {
-        let mismatch = RunFailure::TimingMismatch {
-            t: 0.0,
-            plant_step: plant.step_size(),
-            timing_step: config.timing.plant_step(),
-        };
-        return failed_before_start(log, schema, config, plant, mismatch);
-    }
-    // Bounded before anything is allocated or counted: O(1) whatever the duration.
-    let Some(steps) = crate::safety::budget::control_steps(config.duration, period) else {
-        let limit = crate::safety::budget::OverBudget {
-            what: format!(
-                "a run of {} s at a control period of {period} s",
-                config.duration
-            ),
-            amount: format!("{:.3e} control steps", config.duration / period),
-            limit: format!("{:.0e}", crate::safety::budget::MAX_CONTROL_STEPS as f64),
-            remedy: "shorten the duration or lengthen the control period (docs/cli.md, Limits)"
-                .into(),
-        };
-        return failed_before_start(log, schema, config, plant, RunFailure::over_budget(limit));
-    };
-    let steps = steps as usize;
     let info = run_info(config, plant, controller.tracks());
-    let every = if config.summary_only {
-        1
-    } else {
-        config.log_every.max(1)
+    let mut recorder = match Recorder::open(config, plant, schema, info) {
+        Ok(recorder) => recorder,
+        Err(failed) => return *failed,
     };
-    let logged = |k: usize| k % every == 0 || k == steps;
-    let expected_rows = crate::safety::budget::logged_rows(steps as u64, every as u64) as usize;
-    // The summary, accumulated as rows are made: bit-identical to summarising the written log
-    // (its numbers round-trip exactly), so a complete run never reads its log back.
-    if !config.summary_only {
-        if let Err(limit) = log_within_budget(config, expected_rows as u64, log.columns.len()) {
-            return failed_before_start(log, schema, config, plant, RunFailure::over_budget(limit));
-        }
-    }
-    let mut online = super::summary::SummaryAccumulator::new(&schema, &info, expected_rows);
-    let mut rows_made = 0;
-    let mut stream = match config.stream.as_ref().filter(|_| !config.summary_only) {
-        Some(path) => match LogStream::create(path, &log.columns) {
-            Ok(s) => Some(s),
-            Err(e) => {
-                return failed_before_start(log, schema, config, plant, e);
-            }
-        },
-        None => {
-            if !config.summary_only {
-                log.rows.reserve(expected_rows);
-            }
-            None
-        }
-    };
-    let mut row = RowSink::for_schema(&schema);
+    let steps = recorder.steps;
     // The sensed state and the torques live in buffers reused every control step.
     let mut sensed = Sensed::zeros(plant.model());
     let mut tau = DVector::zeros(plant.model().nu());
-    let bar = progress_bar(config, steps, plant.name());
+    let mut progress = Progress::new(config, steps, plant.name());
     let mut failure = None;
-    let mut reporter = ProgressLines::new(config, plant.name(), bar.is_none());
     for k in 0..=steps {
         // The stages of super::step, with the controller between sensing and actuation and
         // the log row between actuation and the verdict (the row of a failing step is kept).
@@ -467,7 +470,7 @@ pub fn run(
             failure = Some(RunFailure::Interrupted { t });
             break;
         }
-        reporter.report(t);
+        progress.report(k, t);
         // The task's clock: the trajectory on time, unless the controller slows its task (its
         // delay stays exactly 0 while it runs at full rate).
         let desired = task_point(trajectory, t, controller.task_clock());
@@ -475,36 +478,16 @@ pub fn run(
             failure = Some(RunFailure::from_control(t, e));
             break;
         }
-        let ee = plant.end_effector_position().unwrap_or_default();
-        row.start_row();
-        row.write(signals.time, t);
-        row.write_range(signals.coordinates, sensed.q.iter().copied());
-        row.write_range(signals.rates, sensed.v.iter().copied());
-        row.write_range(signals.torques, tau.iter().copied());
-        row.write_range(signals.end_effector, ee.iter().copied());
-        row.write_range(signals.desired, desired.position.iter().copied());
-        row.write_range(signals.error, (ee - desired.position).iter().copied());
-        controller.write_signals(&mut row);
-        plant.write_signals(&mut row);
+        let row = recorder.start_row();
+        signals.write(row, plant, controller, &sensed, &tau, &desired);
         // The torques of the next step are set before the monitor reads the ground reaction
         // (the planar plants compute it from the accelerations these torques give); the last
         // step's are logged, not applied.
         let actuation = step.actuate(plant, config, &sensed, &tau, k < steps);
-        step.monitor.write(&mut row);
-        if logged(k) {
-            let row = row.values();
-            online.push(row);
-            rows_made += 1;
-            match &mut stream {
-                Some(s) => {
-                    if let Err(e) = s.write(row) {
-                        failure = Some(s.failure(t, &e));
-                        break;
-                    }
-                }
-                None if config.summary_only => {}
-                None => log.rows.push(row.to_vec()),
-            }
+        step.monitor.write(row);
+        if let Err(e) = recorder.keep_row(k, t) {
+            failure = Some(e);
+            break;
         }
         if let Err(stop) = step.verdict(actuation, &sensed) {
             failure = Some(stop);
@@ -517,39 +500,10 @@ pub fn run(
             failure = Some(error);
             break;
         }
-        if let Some(bar) = &bar {
-            if k % 100 == 0 {
-                bar.set_position(k as u64);
-            }
-        }
     }
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    let complete = rows_made == expected_rows;
-    let (mut summary, log_file) = match stream {
-        // A summary-only run that stopped early keeps the quarters of the planned run.
-        None if config.summary_only || complete => (online.finish(), None),
-        None => (Summary::from_log(&log, &schema, &info), None),
-        Some(s) => match s.finish(&schema, &info, complete.then_some(online), sensed.time) {
-            Ok((summary, path)) => (summary, Some(path)),
-            Err(e) => {
-                failure.get_or_insert(e);
-                (Summary::from_log(&log, &schema, &info), None)
-            }
-        },
-    };
-    summary.failure = failure;
-    summary.model_violations = step.monitor.violations;
+    progress.finish();
     let delay = controller.task_clock().delay;
-    summary.task_delay = (delay > 0.0).then_some(delay);
-    RunOutcome {
-        log,
-        log_file,
-        schema,
-        summary,
-        provenance: config.provenance.clone(),
-    }
+    recorder.finish(failure, step.monitor.violations, delay, sensed.time)
 }
 
 /// The reference at the clock's time `t` for a task on `clock`: at the task's time
@@ -570,49 +524,8 @@ pub fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::Tas
     desired
 }
 
-/// The outcome of a run that could not open its log.
-/// Whether a log of `rows` rows of `columns` numbers fits the stated budget
-/// ([`crate::safety::budget::LOG_BUDGET_BYTES`], unless the run allows a large log) and, when
-/// it is streamed to a file, the free space there. Estimated from the most bytes a number takes,
-/// so a log that passes never outgrows the estimate.
-fn log_within_budget(
-    config: &RunConfig,
-    rows: u64,
-    columns: usize,
-) -> Result<(), crate::safety::budget::OverBudget> {
-    use crate::safety::budget::{available_space, human_bytes, log_bytes, LOG_BUDGET_BYTES};
-    let bytes = log_bytes(rows, columns);
-    let what = format!(
-        "the log of '{}' ({rows} rows of {columns} numbers)",
-        config.name
-    );
-    if bytes > LOG_BUDGET_BYTES && !config.allow_large {
-        return Err(crate::safety::budget::OverBudget {
-            what,
-            amount: format!("{} at most", human_bytes(bytes)),
-            limit: human_bytes(LOG_BUDGET_BYTES),
-            remedy: "give --allow-large (allow_large=True in Python) to run it anyway, or set \
-                     [simulation] log_period to log fewer rows, or shorten the duration"
-                .into(),
-        });
-    }
-    if let Some(free) = config.stream.as_deref().and_then(available_space) {
-        if bytes > free && !config.allow_large {
-            return Err(crate::safety::budget::OverBudget {
-                what,
-                amount: format!("{} at most", human_bytes(bytes)),
-                limit: format!("the {} free where it is written", human_bytes(free)),
-                remedy: "free some space, write elsewhere (--out), or set [simulation] \
-                         log_period to log fewer rows; --allow-large runs it anyway"
-                    .into(),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// What a run's summary records of its setting: the scenario, the plant and its timing.
-fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Tracking) -> RunInfo {
+pub(super) fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Tracking) -> RunInfo {
     RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
@@ -626,115 +539,6 @@ fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Trackin
     }
 }
 
-fn failed_before_start(
-    log: Log,
-    schema: Schema,
-    config: &RunConfig,
-    plant: &dyn Plant,
-    reason: RunFailure,
-) -> RunOutcome {
-    let info = run_info(config, plant, crate::log::Tracking::default());
-    let mut summary = Summary::from_log(&log, &schema, &info);
-    summary.failure = Some(reason);
-    RunOutcome {
-        log,
-        log_file: None,
-        schema,
-        summary,
-        provenance: config.provenance.clone(),
-    }
-}
-
-/// A log written to CSV as it is made, in the same shortest round-trip form as
-/// [`Log::write_csv`] (so the file is the same either way). Numbers need no CSV quoting, so rows
-/// are formatted straight into a reused buffer ([`crate::log::push_row`]): no allocation per value.
-struct LogStream {
-    path: std::path::PathBuf,
-    writer: std::io::BufWriter<std::fs::File>,
-    line: Vec<u8>,
-    rows: usize,
-}
-
-impl LogStream {
-    fn create(path: &std::path::Path, columns: &[String]) -> Result<Self, RunFailure> {
-        let at = |e: &dyn std::fmt::Display| RunFailure::Io {
-            t: 0.0,
-            path: path.display().to_string(),
-            error: e.to_string(),
-        };
-        let file = crate::log::create_file(path).map_err(|e| at(&e))?;
-        let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
-        // The header through the CSV writer, which quotes names that need it.
-        let mut header = csv::Writer::from_writer(Vec::new());
-        header.write_record(columns).map_err(|e| at(&e))?;
-        let header = header.into_inner().map_err(|e| at(&e))?;
-        std::io::Write::write_all(&mut writer, &header).map_err(|e| at(&e))?;
-        Ok(Self {
-            path: path.to_path_buf(),
-            writer,
-            line: Vec::with_capacity(1024),
-            rows: 0,
-        })
-    }
-
-    fn write(&mut self, row: &[f64]) -> Result<(), std::io::Error> {
-        use std::io::Write;
-        self.rows += 1;
-        crate::log::push_row(&mut self.line, row);
-        self.writer.write_all(&self.line)
-    }
-
-    /// The failure of writing this log at time `t`.
-    fn failure(&self, t: f64, error: &dyn std::fmt::Display) -> RunFailure {
-        RunFailure::Io {
-            t,
-            path: self.path.display().to_string(),
-            error: error.to_string(),
-        }
-    }
-
-    /// Flushes the file and summarises it: with the online summary of a complete run as it
-    /// is, else (a run that stopped early, whose quarters differ from the planned run's) by
-    /// reading it back row by row (its rows are plain comma-separated numbers, as written above).
-    fn finish(
-        mut self,
-        schema: &Schema,
-        info: &RunInfo,
-        online: Option<super::summary::SummaryAccumulator>,
-        t: f64,
-    ) -> Result<(Summary, std::path::PathBuf), RunFailure> {
-        use std::io::{BufRead, Write};
-        let path = self.path.display().to_string();
-        let at = |e: &dyn std::fmt::Display| RunFailure::Io {
-            t,
-            path: path.clone(),
-            error: e.to_string(),
-        };
-        self.writer.flush().map_err(|e| at(&e))?;
-        drop(self.writer);
-        if let Some(online) = online {
-            return Ok((online.finish(), self.path));
-        }
-        let mut acc = super::summary::SummaryAccumulator::new(schema, info, self.rows);
-        let file = std::fs::File::open(&self.path).map_err(|e| at(&e))?;
-        let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
-        let mut line = String::new();
-        reader.read_line(&mut line).map_err(|e| at(&e))?; // the header
-        let mut row = Vec::with_capacity(schema.signals.len());
-        loop {
-            line.clear();
-            if reader.read_line(&mut line).map_err(|e| at(&e))? == 0 {
-                break;
-            }
-            row.clear();
-            for field in line.trim_end().split(',') {
-                row.push(field.parse::<f64>().map_err(|e| at(&e))?);
-            }
-            acc.push(&row);
-        }
-        Ok((acc.finish(), self.path))
-    }
-}
 
 /// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
 /// (`tau` in the order of `reduced`, the state `q` for the message).

@@ -382,58 +382,7 @@ impl Scenario {
             file: file.to_string(),
             message,
         };
-        let s = &config.simulation;
-        for (key, value) in [
-            ("duration", s.duration),
-            ("control_period", s.control_period),
-            ("plant_step", s.plant_step),
-        ] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(invalid(format!(
-                    "[simulation] {key} = {value}: give a positive time in seconds"
-                )));
-            }
-        }
-        let timing = Timing::from_periods(s.control_period, s.plant_step)
-            .map_err(|e| invalid(format!("[simulation] {e}")))?;
-        if s.control_period > s.duration * (1.0 + 1e-9) {
-            return Err(invalid(format!(
-                "[simulation] control_period = {} s is longer than duration = {} s: the run would \
-                 have no control step; give a duration of at least one control period",
-                s.control_period, s.duration
-            )));
-        }
-        if crate::safety::budget::control_steps(s.duration, s.control_period).is_none() {
-            return Err(invalid(format!(
-                "[simulation] duration = {} s at control_period = {} s is {:.3e} control steps, \
-                 over the limit of {:.0e} a run may take (docs/cli.md, Limits): shorten the \
-                 duration or lengthen the control period",
-                s.duration,
-                s.control_period,
-                s.duration / s.control_period,
-                crate::safety::budget::MAX_CONTROL_STEPS as f64
-            )));
-        }
-        if let Some(log_period) = s.log_period {
-            let ratio = log_period / s.control_period;
-            if !(log_period > 0.0 && log_period.is_finite())
-                || (ratio - ratio.round()).abs() > 1e-6
-                || ratio.round() < 1.0
-            {
-                return Err(invalid(format!(
-                    "[simulation] log_period = {log_period} s is not a whole multiple of \
-                     control_period = {} s",
-                    s.control_period
-                )));
-            }
-        }
-        if let Some(limit) = s.torque_limit {
-            if limit.is_nan() || limit <= 0.0 {
-                return Err(invalid(format!(
-                    "[simulation] torque_limit = {limit}: give a positive torque in N m"
-                )));
-            }
-        }
+        let timing = check_simulation(&config.simulation).map_err(invalid)?;
         if let Some(what) = config.trajectory.first_not_finite() {
             return Err(invalid(format!(
                 "[trajectory] {what}: give a finite number"
@@ -445,107 +394,10 @@ impl Scenario {
                 config.robot.gravity
             )));
         }
-        let mut named = config.robot.roles.overrides(&RoleOrigin::Table {
-            file: file.to_string(),
-            table: "robot.roles".into(),
-        });
-        named.merge_from(roles);
-        let load = |p: &PathBuf| {
-            Description::from_urdf_file_with(dir.join(p), &named).map_err(|source| {
-                ScenarioError::Robot {
-                    file: file.to_string(),
-                    source,
-                }
-            })
-        };
-        let description = load(&config.robot.urdf)?;
-        let robot = RobotSource {
-            urdf: dir.join(&config.robot.urdf),
-            roles: named.clone(),
-        };
-        let plant_model = Model::with_gravity(&description, config.robot.gravity);
-        let controller_model = match &config.robot.controller_urdf {
-            Some(p) => Model::with_gravity(&load(p)?, config.robot.gravity),
-            None => plant_model.clone(),
-        };
-        if controller_model.coordinate_names != plant_model.coordinate_names
-            || controller_model.reduced_names != plant_model.reduced_names
-        {
-            return Err(invalid(format!(
-                "[robot] controller_urdf must describe the same joints as urdf (the controller's \
-                 model may differ in masses and lengths only): coordinates {} against {}",
-                controller_model.coordinate_names.join(", "),
-                plant_model.coordinate_names.join(", ")
-            )));
-        }
-        let mut q0 = plant_model.neutral();
-        let base = config.initial.base;
-        if base.iter().any(|b| !b.is_finite()) {
-            return Err(invalid(
-                "[initial] base has a value that is not finite".to_string(),
-            ));
-        }
-        q0[0] = base[0];
-        q0[1] = base[1];
-        q0[2] = base[2];
-        for (name, &value) in &config.initial.joints {
-            let Some(c) = plant_model
-                .coordinate_index(name)
-                .filter(|&c| c >= FIRST_JOINT)
-            else {
-                return Err(invalid(format!(
-                    "[initial] joints names '{name}', which is not a movable joint of the robot{}",
-                    closest(name, &plant_model.coordinate_names[FIRST_JOINT..])
-                )));
-            };
-            if !value.is_finite() {
-                return Err(invalid(format!(
-                    "[initial] joints.{name} = {value} is not finite"
-                )));
-            }
-            q0[c] = value;
-        }
-        plant_model.apply_mimic(&mut q0);
-        let mut nu0 = DVector::zeros(plant_model.nu());
-        for (name, &value) in &config.initial.rates {
-            let Some(k) = plant_model.reduced_names.iter().position(|n| n == name) else {
-                return Err(invalid(format!(
-                    "[initial] rates names '{name}', which is not a reduced coordinate ({}){}",
-                    plant_model.reduced_names.join(", "),
-                    closest(name, &plant_model.reduced_names)
-                )));
-            };
-            nu0[k] = value;
-        }
-        let times: Vec<f64> = config.trajectory.waypoints.iter().map(|w| w.t).collect();
-        if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
-            return Err(invalid(format!(
-                "[trajectory] waypoints: waypoint {} is at t = {}, not after waypoint {} at t = {}: \
-                 give the waypoints in increasing time",
-                k + 1,
-                times[k],
-                k,
-                times[k - 1]
-            )));
-        }
-        if let Some(csv) = &config.trajectory.csv {
-            let path = dir.join(csv);
-            let samples = crate::trajectory::SampledPath::from_csv(&path)
-                .map_err(|e| invalid(format!("[trajectory] csv: {e}")))?;
-            config.trajectory.samples = Some(samples);
-        }
-        if config.trajectory.relative {
-            let Some(frame) = plant_model.end_effector else {
-                return Err(invalid(
-                    "[trajectory] relative = true, but the robot has no end effector to be \
-                     relative to: name one (the end_effector role) or give absolute positions"
-                        .to_string(),
-                ));
-            };
-            let mut data = crate::model::Data::new(&plant_model);
-            config.trajectory.origin =
-                crate::model::frame_placement(&plant_model, &mut data, &q0, frame).translation;
-        }
+        let (description, robot, plant_model, controller_model) =
+            load_models(&config, file, dir, roles)?;
+        let (q0, nu0) = initial_state(&config.initial, &plant_model).map_err(invalid)?;
+        prepare_trajectory(&mut config.trajectory, dir, &plant_model, &q0).map_err(invalid)?;
         Ok(Self {
             file: file.to_string(),
             config,
@@ -747,4 +599,192 @@ impl Scenario {
             &config,
         ))
     }
+}
+
+/// `[simulation]` checked: positive times, a control period that is a whole number of plant
+/// steps and no longer than the run, within the step budget, a whole log period, a positive
+/// torque limit. Returns the timing.
+fn check_simulation(s: &SimulationConfig) -> Result<Timing, String> {
+    for (key, value) in [
+        ("duration", s.duration),
+        ("control_period", s.control_period),
+        ("plant_step", s.plant_step),
+    ] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(format!(
+                "[simulation] {key} = {value}: give a positive time in seconds"
+            ));
+        }
+    }
+    let timing = Timing::from_periods(s.control_period, s.plant_step)
+        .map_err(|e| format!("[simulation] {e}"))?;
+    if s.control_period > s.duration * (1.0 + 1e-9) {
+        return Err(format!(
+            "[simulation] control_period = {} s is longer than duration = {} s: the run would \
+             have no control step; give a duration of at least one control period",
+            s.control_period, s.duration
+        ));
+    }
+    if crate::safety::budget::control_steps(s.duration, s.control_period).is_none() {
+        return Err(format!(
+            "[simulation] duration = {} s at control_period = {} s is {:.3e} control steps, \
+             over the limit of {:.0e} a run may take (docs/cli.md, Limits): shorten the \
+             duration or lengthen the control period",
+            s.duration,
+            s.control_period,
+            s.duration / s.control_period,
+            crate::safety::budget::MAX_CONTROL_STEPS as f64
+        ));
+    }
+    if let Some(log_period) = s.log_period {
+        let ratio = log_period / s.control_period;
+        if !(log_period > 0.0 && log_period.is_finite())
+            || (ratio - ratio.round()).abs() > 1e-6
+            || ratio.round() < 1.0
+        {
+            return Err(format!(
+                "[simulation] log_period = {log_period} s is not a whole multiple of \
+                 control_period = {} s",
+                s.control_period
+            ));
+        }
+    }
+    if let Some(limit) = s.torque_limit {
+        if limit.is_nan() || limit <= 0.0 {
+            return Err(format!(
+                "[simulation] torque_limit = {limit}: give a positive torque in N m"
+            ));
+        }
+    }
+    Ok(timing)
+}
+
+/// The plant's description and where it came from, the plant's model and the controller's
+/// nominal one (the same joints, masses and lengths that may differ).
+fn load_models(
+    config: &ScenarioFile,
+    file: &str,
+    dir: &Path,
+    roles: &RoleOverrides,
+) -> Result<(Description, RobotSource, Model, Model), ScenarioError> {
+    let mut named = config.robot.roles.overrides(&RoleOrigin::Table {
+        file: file.to_string(),
+        table: "robot.roles".into(),
+    });
+    named.merge_from(roles);
+    let load = |p: &PathBuf| {
+        Description::from_urdf_file_with(dir.join(p), &named).map_err(|source| {
+            ScenarioError::Robot {
+                file: file.to_string(),
+                source,
+            }
+        })
+    };
+    let description = load(&config.robot.urdf)?;
+    let robot = RobotSource {
+        urdf: dir.join(&config.robot.urdf),
+        roles: named.clone(),
+    };
+    let plant_model = Model::with_gravity(&description, config.robot.gravity);
+    let controller_model = match &config.robot.controller_urdf {
+        Some(p) => Model::with_gravity(&load(p)?, config.robot.gravity),
+        None => plant_model.clone(),
+    };
+    if controller_model.coordinate_names != plant_model.coordinate_names
+        || controller_model.reduced_names != plant_model.reduced_names
+    {
+        return Err(ScenarioError::Invalid {
+            file: file.to_string(),
+            message: format!(
+                "[robot] controller_urdf must describe the same joints as urdf (the controller's \
+                 model may differ in masses and lengths only): coordinates {} against {}",
+                controller_model.coordinate_names.join(", "),
+                plant_model.coordinate_names.join(", ")
+            ),
+        });
+    }
+    Ok((description, robot, plant_model, controller_model))
+}
+
+/// `[initial]`: the coordinates `q0` (the base pose, the named joints, mimic joints following)
+/// and the reduced rates `nu0`.
+fn initial_state(
+    initial: &InitialConfig,
+    model: &Model,
+) -> Result<(DVector<f64>, DVector<f64>), String> {
+    let mut q0 = model.neutral();
+    let base = initial.base;
+    if base.iter().any(|b| !b.is_finite()) {
+        return Err("[initial] base has a value that is not finite".to_string());
+    }
+    q0[0] = base[0];
+    q0[1] = base[1];
+    q0[2] = base[2];
+    for (name, &value) in &initial.joints {
+        let Some(c) = model
+            .coordinate_index(name)
+            .filter(|&c| c >= FIRST_JOINT)
+        else {
+            return Err(format!(
+                "[initial] joints names '{name}', which is not a movable joint of the robot{}",
+                closest(name, &model.coordinate_names[FIRST_JOINT..])
+            ));
+        };
+        if !value.is_finite() {
+            return Err(format!("[initial] joints.{name} = {value} is not finite"));
+        }
+        q0[c] = value;
+    }
+    model.apply_mimic(&mut q0);
+    let mut nu0 = DVector::zeros(model.nu());
+    for (name, &value) in &initial.rates {
+        let Some(k) = model.reduced_names.iter().position(|n| n == name) else {
+            return Err(format!(
+                "[initial] rates names '{name}', which is not a reduced coordinate ({}){}",
+                model.reduced_names.join(", "),
+                closest(name, &model.reduced_names)
+            ));
+        };
+        nu0[k] = value;
+    }
+    Ok((q0, nu0))
+}
+
+/// `[trajectory]` made ready: waypoints in increasing time, its CSV path read, a relative
+/// path's origin at the end effector's start `q0`.
+fn prepare_trajectory(
+    trajectory: &mut Trajectory,
+    dir: &Path,
+    model: &Model,
+    q0: &DVector<f64>,
+) -> Result<(), String> {
+    let times: Vec<f64> = trajectory.waypoints.iter().map(|w| w.t).collect();
+    if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
+        return Err(format!(
+            "[trajectory] waypoints: waypoint {} is at t = {}, not after waypoint {} at t = {}: \
+             give the waypoints in increasing time",
+            k + 1,
+            times[k],
+            k,
+            times[k - 1]
+        ));
+    }
+    if let Some(csv) = &trajectory.csv {
+        let path = dir.join(csv);
+        let samples = crate::trajectory::SampledPath::from_csv(&path)
+            .map_err(|e| format!("[trajectory] csv: {e}"))?;
+        trajectory.samples = Some(samples);
+    }
+    if trajectory.relative {
+        let Some(frame) = model.end_effector else {
+            return Err(
+                "[trajectory] relative = true, but the robot has no end effector to be \
+                 relative to: name one (the end_effector role) or give absolute positions"
+                    .to_string(),
+            );
+        };
+        let mut data = crate::model::Data::new(model);
+        trajectory.origin = crate::model::frame_placement(model, &mut data, q0, frame).translation;
+    }
+    Ok(())
 }
