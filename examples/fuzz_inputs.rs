@@ -13,6 +13,13 @@
 //! The result of the last long run is in docs/validation.md ("Hostile inputs").
 
 use mobman::safety::guard::catch;
+
+/// `f` run with its panics caught: `Err` a panic's message, `Ok(Err)` the error it returned.
+fn guarded<E: std::fmt::Display>(
+    f: impl FnOnce() -> Result<(), E>,
+) -> Result<Result<(), String>, String> {
+    catch(|| f().map_err(|e| e.to_string())).map_err(|p| p.message)
+}
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -239,25 +246,25 @@ fn main() {
         let outcome: Result<Result<(), String>, String> = match surface {
             "COLLADA" => {
                 let path = file("m.dae", collada(&mut rng).as_bytes());
-                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
+                guarded(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "OBJ" => {
                 let path = file("m.obj", obj(&mut rng).as_bytes());
-                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
+                guarded(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "STL" => {
                 let path = file("m.stl", &stl(&mut rng));
-                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
+                guarded(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "mesh bytes" => {
                 let ext = ["dae", "obj", "stl"][rng.below(3) as usize];
                 let n = rng.below(300) as usize;
                 let path = file(&format!("r.{ext}"), &rng.bytes(n));
-                catch(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
+                guarded(|| mobman::description::mesh::read_triangles(&path).map(|_| ()))
             }
             "CSV trajectory" => {
                 let path = file("path.csv", csv_text(&mut rng).as_bytes());
-                catch(|| {
+                guarded(|| {
                     mobman::trajectory::SampledPath::from_csv(&path)
                         .map(|_| ())
                         .map_err(|e| e.to_string())
@@ -266,7 +273,7 @@ fn main() {
             "log" => {
                 let path = file("log.csv", csv_text(&mut rng).as_bytes());
                 let max = [usize::MAX, 1, 2, 3, 5][rng.below(5) as usize];
-                catch(|| {
+                guarded(|| {
                     mobman::log::Log::read_csv_decimated(&path, max)
                         .map(|_| ())
                         .map_err(|e| e.to_string())
@@ -274,7 +281,7 @@ fn main() {
             }
             "scenario" => {
                 let text = scenario_text(&mut rng, &base);
-                catch(|| {
+                guarded(|| {
                     let config =
                         mobman::simulation::ScenarioFile::parse(&text).map_err(|e| e.message)?;
                     mobman::simulation::Scenario::from_config(config, "fuzz.toml", Path::new(root))
@@ -286,7 +293,7 @@ fn main() {
                 let word = shell_word(&mut rng);
                 // Every 50th word goes through a real shell: it must come back unchanged.
                 let check = k % 50 == 8;
-                catch(
+                guarded(
                     || match mobman::safety::shell::quote_as(&word, "a fuzz word") {
                         Ok(quoted) if check => std::process::Command::new("sh")
                             .arg("-c")

@@ -530,7 +530,7 @@ fn interruptible<T: Send + 'static>(
         });
         receiver = back;
         match received {
-            Ok(value) => break value.map_err(|panic| internal(&panic)),
+            Ok(value) => break value.map_err(|panic| internal(&panic.message)),
             Err(mpsc::RecvTimeoutError::Timeout) => {
                 if raised.is_none() {
                     if let Err(e) = py.check_signals() {
@@ -560,7 +560,7 @@ fn internal(message: &str) -> PyErr {
 /// Runs `f` with a panic turned into a `mobman.Error` (the boundary of the calls that read
 /// files: URDFs, meshes, scenarios).
 fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
-    mobman::safety::guard::catch(f).unwrap_or_else(|panic| Err(internal(&panic)))
+    mobman::safety::guard::catch(f).unwrap_or_else(|panic| Err(internal(&panic.message)))
 }
 
 /// Runs `scenario` on `plant` (the GIL released meanwhile; Ctrl-C stops it at its next step and
@@ -830,7 +830,7 @@ impl NativeSimulation {
         }
         match mobman::safety::guard::catch(|| self.advance()) {
             Ok(done) => done.map_err(|f| self.stop(py, f)),
-            Err(panic) => Err(internal(&panic)),
+            Err(panic) => Err(internal(&panic.message)),
         }
     }
 

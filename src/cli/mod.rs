@@ -492,8 +492,8 @@ pub enum CliError {
     #[error(transparent)]
     Compare(#[from] crate::compare::CompareError),
     /// The signal handler could not be installed.
-    #[error("{0}")]
-    Signals(String),
+    #[error(transparent)]
+    Signals(#[from] crate::safety::interrupt::HandlerError),
     /// A sweep could not run, or was interrupted.
     #[error(transparent)]
     Sweep(#[from] crate::sweep::SweepError),
@@ -581,7 +581,7 @@ impl clap::ValueEnum for PlantKind {
 /// Runs a parsed command line, returning what to print on standard output. Ctrl-C, SIGTERM
 /// and SIGHUP stop a run or a sweep cleanly: what it has written is kept.
 pub fn run(cli: &Cli) -> Result<String, CliError> {
-    crate::simulation::interrupt::install_handler().map_err(CliError::Signals)?;
+    crate::simulation::interrupt::install_handler()?;
     match &cli.command {
         Command::Check {
             urdf,
@@ -623,13 +623,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             nu,
             gravity,
             roles,
-        } => {
-            check_gravity(*gravity)?;
-            let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
-            let model = Model::with_gravity(&description, *gravity);
-            let value = dynamics(&model, q.as_deref(), v.as_deref(), nu.as_deref())?;
-            pretty_json(&value)
-        }
+        } => dynamics_command(
+            urdf,
+            [q.as_deref(), v.as_deref(), nu.as_deref()],
+            *gravity,
+            roles,
+        ),
         Command::Run {
             scenario: file,
             plant,
@@ -644,16 +643,12 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         } => {
             let mut scenario = load_scenario(file, roles, set)?;
             scenario.allow_large = *allow_large;
-            let out = &out
-                .clone()
-                .unwrap_or_else(|| folder::default_folder(&scenario.config.name));
-            let owner = folder::Owner::new(folder::Writer::Run, &scenario.config.name, file);
-            let claim = folder::Claim::new(out, owner, *force, false)?;
-            let result = run::run_scenario(&scenario, plant, out, !*no_plots);
-            let result = run::animated(result, out, *animate);
-            let result = run::viewed(result, out, *view);
-            claim.record()?;
-            result
+            let outputs = run::Outputs {
+                plots: !*no_plots,
+                animate: *animate,
+                view: *view,
+            };
+            run::run_command(&scenario, file, plant, out.as_deref(), *force, outputs)
         }
         Command::Compare { a, b, out } => compare_command(a, b, out.as_deref()),
         Command::Replay {
@@ -675,13 +670,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             let frames = crate::plot::animate(dir, &out, *fps)?;
             Ok(format!("wrote {frames} frames into {}", out.display()))
         }
-        Command::View { dir, out } => {
-            let out = out.clone().unwrap_or_else(|| dir.join("view.html"));
-            eprintln!("view: drawing {} into {}", dir.display(), out.display());
-            let started = std::time::Instant::now();
-            let stats = crate::plot::view::view(dir, &out)?;
-            Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
-        }
+        Command::View { dir, out } => view_command(dir, out.as_deref()),
         Command::Plot { dir } => plot_command(dir),
         Command::Step {
             urdf,
@@ -698,21 +687,39 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             check_gravity(*gravity)?;
             let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
             let model = Model::with_gravity(&description, *gravity);
-            let (torques, nu) = (torques.as_deref(), nu.as_deref());
+            let (torques, nu, out) = (torques.as_deref(), nu.as_deref(), out.as_deref());
+            let times = (*duration, *dt);
             match plant {
-                Some(kind) => step::step_on_plant(
-                    &description,
-                    &model,
-                    *kind,
-                    torques,
-                    nu,
-                    (*duration, *dt),
-                    out.as_deref(),
-                ),
+                Some(kind) => {
+                    step::step_on_plant(&description, &model, *kind, torques, nu, times, out)
+                }
                 None => step(&model, torques, nu, *duration, *dt, *every),
             }
         }
     }
+}
+
+/// `mobman dynamics URDF`: the dynamics at one state as JSON.
+fn dynamics_command(
+    urdf: &std::path::Path,
+    [q, v, nu]: [Option<&[f64]>; 3],
+    gravity: f64,
+    roles: &RoleArgs,
+) -> Result<String, CliError> {
+    check_gravity(gravity)?;
+    let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
+    let model = Model::with_gravity(&description, gravity);
+    let value = dynamics(&model, q, v, nu)?;
+    pretty_json(&value)
+}
+
+/// `mobman view DIR`: the run in 3D.
+fn view_command(dir: &std::path::Path, out: Option<&std::path::Path>) -> Result<String, CliError> {
+    let out = out.map_or_else(|| dir.join("view.html"), PathBuf::from);
+    eprintln!("view: drawing {} into {}", dir.display(), out.display());
+    let started = std::time::Instant::now();
+    let stats = crate::plot::view::view(dir, &out)?;
+    Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
 }
 
 /// A scenario as the command line loads it: its roles and `--set` keys applied, its

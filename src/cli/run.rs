@@ -6,9 +6,44 @@ use crate::compare::{cases_table, run_cases, Case};
 use crate::plant::PlantKind;
 use crate::simulation::{Scenario, Summary};
 
+/// What `mobman run` writes besides the logs and summaries.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Outputs {
+    /// The figures.
+    pub plots: bool,
+    /// `animation.gif`.
+    pub animate: bool,
+    /// `view.html`.
+    pub view: bool,
+}
+
+/// `mobman run SCENARIO`: the folder `out` (default `out/<scenario name>`) claimed for the
+/// scenario `file` (`force`: even if another's outputs are there), the run, its figures,
+/// animation and 3D view, and the folder's manifest recorded whatever happened.
+pub(super) fn run_command(
+    scenario: &Scenario,
+    file: &std::path::Path,
+    plants: &[PlantKind],
+    out: Option<&std::path::Path>,
+    force: bool,
+    outputs: Outputs,
+) -> Result<String, CliError> {
+    let out = &out.map_or_else(
+        || super::folder::default_folder(&scenario.config.name),
+        std::path::PathBuf::from,
+    );
+    let owner = super::folder::Owner::new(super::folder::Writer::Run, &scenario.config.name, file);
+    let claim = super::folder::Claim::new(out, owner, force, false)?;
+    let result = run_scenario(scenario, plants, out, outputs.plots);
+    let result = animated(result, out, outputs.animate);
+    let result = viewed(result, out, outputs.view);
+    claim.record()?;
+    result
+}
+
 /// `mobman run`: one plant into `out`, or several into `out/<plant>`, each compared with the
 /// first (into `out` for two plants, `out/<first>_vs_<other>` for more).
-pub(super) fn run_scenario(
+fn run_scenario(
     scenario: &Scenario,
     plants: &[PlantKind],
     out: &std::path::Path,

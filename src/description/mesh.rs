@@ -17,6 +17,21 @@ use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// Why a mesh cannot be used: its name resolves to no file, or the file is not a mesh mobman
+/// can read (the sentence says which and what to do).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{reason}")]
+pub struct MeshError {
+    /// What is wrong.
+    pub reason: String,
+}
+
+impl From<String> for MeshError {
+    fn from(reason: String) -> Self {
+        Self { reason }
+    }
+}
+
 /// How deep below a search folder a `package.xml` is looked for.
 const PACKAGE_SEARCH_DEPTH: usize = 4;
 
@@ -66,6 +81,14 @@ fn find_package_below(folder: &Path, name: &str, depth: usize) -> Option<PathBuf
 
 /// Resolves a mesh file name as written in a URDF into a path, or says why it cannot.
 pub fn resolve(
+    filename: &str,
+    urdf_folder: &Path,
+    packages: &PackagePaths,
+) -> Result<PathBuf, MeshError> {
+    resolve_path(filename, urdf_folder, packages).map_err(MeshError::from)
+}
+
+fn resolve_path(
     filename: &str,
     urdf_folder: &Path,
     packages: &PackagePaths,
@@ -163,7 +186,11 @@ fn regular_file(path: &Path) -> Result<(), &'static str> {
 /// count="4000000000">` in a file of 1 kB would abort the process on a 48 GB allocation) and
 /// indexes what a `<p>` says. Each number it checks needs at least one byte of the file per
 /// unit, so a number beyond the file's length can only be a lie.
-pub fn check_collada(text: &str) -> Result<(), String> {
+pub fn check_collada(text: &str) -> Result<(), MeshError> {
+    collada_problem(text).map_err(MeshError::from)
+}
+
+fn collada_problem(text: &str) -> Result<(), String> {
     let length = text.len() as u64;
     let options = roxmltree::ParsingOptions {
         allow_dtd: false,
@@ -309,13 +336,17 @@ pub struct TriangleMesh {
 /// crate), in metres where the format says its unit (COLLADA's `<unit meter>` and its nodes'
 /// transforms are applied; STL and OBJ carry no unit: the file's numbers, as URDF tools take
 /// them). COLLADA's `up_axis` is not applied (URDF meshes are conventionally Z-up).
-pub fn read_mesh(path: &Path) -> Result<Vec<Vector3<f64>>, String> {
+pub fn read_mesh(path: &Path) -> Result<Vec<Vector3<f64>>, MeshError> {
     read_triangles(path).map(|m| m.vertices)
 }
 
 /// [`read_mesh`] with the triangles: vertices welded where their coordinates are equal bit for
 /// bit (STL repeats each vertex in every triangle that has it), triangles as indices.
-pub fn read_triangles(path: &Path) -> Result<TriangleMesh, String> {
+pub fn read_triangles(path: &Path) -> Result<TriangleMesh, MeshError> {
+    triangles_of(path).map_err(MeshError::from)
+}
+
+fn triangles_of(path: &Path) -> Result<TriangleMesh, String> {
     let known = path
         .extension()
         .and_then(|e| e.to_str())
@@ -340,7 +371,7 @@ pub fn read_triangles(path: &Path) -> Result<TriangleMesh, String> {
                 e.valid_up_to()
             ))
         })?;
-        check_collada(text).map_err(|e| at(&e))?;
+        collada_problem(text).map_err(|e| at(&e))?;
     }
     // The files a mesh names (an OBJ's material library) are read within the same bounds; a
     // panic of the reader on a damaged file is caught and said.
@@ -509,7 +540,7 @@ mod tests {
             std::fs::write(&path, tetrahedron_with(field, value)).unwrap();
             match read_mesh(&path) {
                 Ok(points) => proptest::prop_assert!(points.len() <= 4),
-                Err(e) => proptest::prop_assert!(e.contains("t.dae"), "{}", e),
+                Err(e) => proptest::prop_assert!(e.reason.contains("t.dae"), "{}", e),
             }
         }
     }
@@ -527,7 +558,7 @@ mod tests {
             (5, 4_000_000_000, "index 4000000000"),
         ] {
             std::fs::write(&path, tetrahedron_with(field, value)).unwrap();
-            let e = read_mesh(&path).unwrap_err();
+            let e = read_mesh(&path).unwrap_err().reason;
             assert!(e.contains(what) && e.contains("damaged or crafted"), "{e}");
         }
         std::fs::write(&path, tetrahedron_with(3, 4)).unwrap();
@@ -599,13 +630,19 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.stl");
         std::fs::write(&path, [0xffu8; 90]).unwrap();
-        let message = read_mesh(&path).unwrap_err();
+        let message = read_mesh(&path).unwrap_err().reason;
         assert!(message.contains("bad.stl"), "{message}");
         std::fs::write(&path, "solid x\nendsolid x\n").unwrap();
-        assert!(read_mesh(&path).unwrap_err().contains("no triangles"));
+        assert!(read_mesh(&path)
+            .unwrap_err()
+            .reason
+            .contains("no triangles"));
         let ply = dir.path().join("m.ply");
         std::fs::write(&ply, "ply\n").unwrap();
-        assert!(read_mesh(&ply).unwrap_err().contains("not a mesh format"));
+        assert!(read_mesh(&ply)
+            .unwrap_err()
+            .reason
+            .contains("not a mesh format"));
     }
 
     #[test]
@@ -631,14 +668,17 @@ mod tests {
             folders: vec![dir.path().to_path_buf()],
         };
         assert_eq!(resolve(url, &elsewhere, &paths).unwrap(), found);
-        let missing = resolve(url, &elsewhere, &PackagePaths::default()).unwrap_err();
+        let missing = resolve(url, &elsewhere, &PackagePaths::default())
+            .unwrap_err()
+            .reason;
         assert!(missing.contains("--package-path"), "{missing}");
         let no_file = resolve(
             "package://my_robot_description/meshes/wheel.stl",
             &pkg.join("urdf"),
             &PackagePaths::default(),
         )
-        .unwrap_err();
+        .unwrap_err()
+        .reason;
         assert!(
             no_file.contains("meshes/wheel.stl there does not exist"),
             "{no_file}"

@@ -352,7 +352,7 @@ fn repair_requested(overrides: &RoleOverrides) -> bool {
 /// that cannot be read keeps the reason and gets a note.
 fn load_meshes(
     tree: &mut urdf::Tree,
-    resolve: &dyn Fn(&str) -> Result<std::path::PathBuf, String>,
+    resolve: &dyn Fn(&str) -> Result<std::path::PathBuf, mesh::MeshError>,
 ) -> std::collections::BTreeMap<String, std::path::PathBuf> {
     let mut resolved = std::collections::BTreeMap::new();
     // Links whose meshes were not used, per reason (a missing package is one note, not one per link).
@@ -387,7 +387,7 @@ fn load_meshes(
                     ));
                     *triangles = Arc::new(m.triangles);
                 }
-                Err(original) => {
+                Err(mesh::MeshError { reason: original }) => {
                     let why = original.replace(filename.as_str(), "the file");
                     let entry = format!("{name} ({filename})");
                     let list = if visual { &mut undrawn } else { &mut unused };
@@ -495,7 +495,7 @@ impl Description {
                 .meshes
                 .get(name)
                 .cloned()
-                .ok_or_else(|| format!("the run's record names no file for the mesh {name}"))
+                .ok_or_else(|| format!("the run's record names no file for the mesh {name}").into())
         });
         let mut description = Self::finish(tree, source.to_string(), roles, "robot.json")?;
         description.provenance = provenance.clone();

@@ -111,7 +111,35 @@ fn nesting_depth(text: &str) -> usize {
 
 /// Parses URDF text and checks the tree structure (names, links, cycles, joint types, numbers).
 pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, DescriptionError> {
+    let robot = read_robot(text, file)?;
     let mut notes = Vec::new();
+    let mut link_index = HashMap::new();
+    let mut links = Vec::with_capacity(robot.links.len());
+    for (i, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.clone(), i).is_some() {
+            return Err(DescriptionError::DuplicateName {
+                file: file.to_string(),
+                element: "link",
+                name: l.name.clone(),
+            });
+        }
+        links.push(link_of(l, &robot.materials, file, repair, &mut notes)?);
+    }
+    let (joints, parent_of) = joints_of(&robot, file, &link_index)?;
+    let root = root_of(file, &links, &joints, &parent_of)?;
+    check_mimics(file, &joints)?;
+    Ok(Tree {
+        robot_name: robot.name,
+        links,
+        joints,
+        root,
+        notes,
+    })
+}
+
+/// The URDF's `<robot>` as urdf-rs reads it, refused if its elements nest deeper than
+/// [`MAX_NESTING`] (before the reader could exhaust the stack) or it has no link.
+fn read_robot(text: &str, file: &str) -> Result<urdf_rs::Robot, DescriptionError> {
     let depth = nesting_depth(text);
     if depth > MAX_NESTING {
         return Err(DescriptionError::Malformed {
@@ -132,96 +160,105 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
             message: "the <robot> has no <link>".to_string(),
         });
     }
-    let mut link_index = HashMap::new();
-    let mut links = Vec::with_capacity(robot.links.len());
-    for (i, l) in robot.links.iter().enumerate() {
-        if link_index.insert(l.name.clone(), i).is_some() {
-            return Err(DescriptionError::DuplicateName {
-                file: file.to_string(),
-                element: "link",
-                name: l.name.clone(),
-            });
-        }
-        let where_inertial = || format!("link '{}' <inertial>", l.name);
-        let inertial = &l.inertial;
-        let it = &inertial.inertia;
-        finite(
-            file,
-            where_inertial,
-            &[
-                inertial.mass.value,
-                it.ixx,
-                it.ixy,
-                it.ixz,
-                it.iyy,
-                it.iyz,
-                it.izz,
-            ],
-        )?;
-        if inertial.mass.value < 0.0 {
-            return Err(DescriptionError::NegativeMass {
-                file: file.to_string(),
-                link: l.name.clone(),
-                mass: inertial.mass.value,
-            });
-        }
-        let frame = placement(file, where_inertial, &inertial.origin)?;
-        let tensor = Matrix3::new(
-            it.ixx, it.ixy, it.ixz, it.ixy, it.iyy, it.iyz, it.ixz, it.iyz, it.izz,
-        );
-        let tensor = match check_tensor(file, &l.name, inertial.mass.value, &tensor, false) {
-            Err(_) if repair => {
-                let (fixed, note) = repair_tensor(inertial.mass.value, &tensor, false);
-                notes.push(super::Note::new(
-                    super::NoteKind::InertiaRepair,
-                    format!("link '{}' <inertia>: {note}", l.name),
-                ));
-                fixed
-            }
-            other => other.map(|()| tensor)?,
-        };
-        // Inertia about the link origin, link axes: the inertial frame may be rotated.
-        let about_com = frame.rotation * tensor * frame.rotation.transpose();
-        let inertia = RigidInertia::from_com(inertial.mass.value, frame.translation, about_com);
-        let mut collisions = Vec::new();
-        for c in &l.collision {
-            let origin = placement(file, || format!("link '{}' <collision>", l.name), &c.origin)?;
-            collisions.push(Collision {
-                origin,
-                shape: shape(&c.geometry),
-            });
-        }
-        let mut visuals = Vec::new();
-        for v in &l.visual {
-            let origin = placement(file, || format!("link '{}' <visual>", l.name), &v.origin)?;
-            let named = |m: &urdf_rs::Material| {
-                m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
-                    robot
-                        .materials
-                        .iter()
-                        .find(|r| r.name == m.name)
-                        .and_then(|r| r.color.as_ref().map(|c| c.rgba.0))
-                })
-            };
-            let rgba = v
-                .material
-                .as_ref()
-                .and_then(named)
-                .filter(|c| c.iter().all(|x| x.is_finite()));
-            visuals.push(Visual {
-                origin,
-                shape: shape(&v.geometry),
-                rgba: rgba.map(|c| c.map(|x| x.clamp(0.0, 1.0))),
-            });
-        }
-        links.push(Link {
-            name: l.name.clone(),
-            inertia,
-            collisions,
-            visuals,
+    Ok(robot)
+}
+
+/// One `<link>`: its inertia checked (repaired with `repair`, noted in `notes`) and taken
+/// about the link origin, its collisions and its visuals with their colours (`materials`: the
+/// robot's named ones).
+fn link_of(
+    l: &urdf_rs::Link,
+    materials: &[urdf_rs::Material],
+    file: &str,
+    repair: bool,
+    notes: &mut Vec<super::Note>,
+) -> Result<Link, DescriptionError> {
+    let where_inertial = || format!("link '{}' <inertial>", l.name);
+    let inertial = &l.inertial;
+    let it = &inertial.inertia;
+    finite(
+        file,
+        where_inertial,
+        &[
+            inertial.mass.value,
+            it.ixx,
+            it.ixy,
+            it.ixz,
+            it.iyy,
+            it.iyz,
+            it.izz,
+        ],
+    )?;
+    if inertial.mass.value < 0.0 {
+        return Err(DescriptionError::NegativeMass {
+            file: file.to_string(),
+            link: l.name.clone(),
+            mass: inertial.mass.value,
         });
     }
+    let frame = placement(file, where_inertial, &inertial.origin)?;
+    let tensor = Matrix3::new(
+        it.ixx, it.ixy, it.ixz, it.ixy, it.iyy, it.iyz, it.ixz, it.iyz, it.izz,
+    );
+    let tensor = match check_tensor(file, &l.name, inertial.mass.value, &tensor, false) {
+        Err(_) if repair => {
+            let (fixed, note) = repair_tensor(inertial.mass.value, &tensor, false);
+            notes.push(super::Note::new(
+                super::NoteKind::InertiaRepair,
+                format!("link '{}' <inertia>: {note}", l.name),
+            ));
+            fixed
+        }
+        other => other.map(|()| tensor)?,
+    };
+    // Inertia about the link origin, link axes: the inertial frame may be rotated.
+    let about_com = frame.rotation * tensor * frame.rotation.transpose();
+    let inertia = RigidInertia::from_com(inertial.mass.value, frame.translation, about_com);
+    let mut collisions = Vec::new();
+    for c in &l.collision {
+        let origin = placement(file, || format!("link '{}' <collision>", l.name), &c.origin)?;
+        collisions.push(Collision {
+            origin,
+            shape: shape(&c.geometry),
+        });
+    }
+    let mut visuals = Vec::new();
+    for v in &l.visual {
+        let origin = placement(file, || format!("link '{}' <visual>", l.name), &v.origin)?;
+        let named = |m: &urdf_rs::Material| {
+            m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                materials
+                    .iter()
+                    .find(|r| r.name == m.name)
+                    .and_then(|r| r.color.as_ref().map(|c| c.rgba.0))
+            })
+        };
+        let rgba = v
+            .material
+            .as_ref()
+            .and_then(named)
+            .filter(|c| c.iter().all(|x| x.is_finite()));
+        visuals.push(Visual {
+            origin,
+            shape: shape(&v.geometry),
+            rgba: rgba.map(|c| c.map(|x| x.clamp(0.0, 1.0))),
+        });
+    }
+    Ok(Link {
+        name: l.name.clone(),
+        inertia,
+        collisions,
+        visuals,
+    })
+}
 
+/// The joints, their links looked up in `link_index`, and each child link's parent joint
+/// (a link with two parents refused).
+fn joints_of(
+    robot: &urdf_rs::Robot,
+    file: &str,
+    link_index: &HashMap<String, usize>,
+) -> Result<(Vec<Joint>, HashMap<usize, usize>), DescriptionError> {
     let mut joints = Vec::with_capacity(robot.joints.len());
     let mut joint_names = HashMap::new();
     let mut parent_of: HashMap<usize, usize> = HashMap::new();
@@ -254,56 +291,75 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
                 second: j.name.clone(),
             });
         }
-        let origin = placement(file, || format!("joint '{}' <origin>", j.name), &j.origin)?;
-        finite(file, || format!("joint '{}' <axis>", j.name), &j.axis.xyz.0)?;
-        let axis = || {
-            let a = Vector3::from(j.axis.xyz.0);
-            Unit::try_new(a, 1e-12).ok_or_else(|| DescriptionError::ZeroAxis {
+        joints.push(joint_of(j, file, parent, child)?);
+    }
+    Ok((joints, parent_of))
+}
+
+/// One `<joint>` between the links `parent` and `child`: its kind, axis, limits, dynamics and
+/// mimic.
+fn joint_of(
+    j: &urdf_rs::Joint,
+    file: &str,
+    parent: usize,
+    child: usize,
+) -> Result<Joint, DescriptionError> {
+    let origin = placement(file, || format!("joint '{}' <origin>", j.name), &j.origin)?;
+    finite(file, || format!("joint '{}' <axis>", j.name), &j.axis.xyz.0)?;
+    let axis = || {
+        let a = Vector3::from(j.axis.xyz.0);
+        Unit::try_new(a, 1e-12).ok_or_else(|| DescriptionError::ZeroAxis {
+            file: file.to_string(),
+            joint: j.name.clone(),
+        })
+    };
+    let kind = match j.joint_type {
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Revolute => JointKind::Revolute {
+            axis: axis()?,
+            lower: j.limit.lower,
+            upper: j.limit.upper,
+        },
+        urdf_rs::JointType::Continuous => JointKind::Continuous { axis: axis()? },
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic {
+            axis: axis()?,
+            lower: j.limit.lower,
+            upper: j.limit.upper,
+        },
+        ref other => {
+            return Err(DescriptionError::UnsupportedJoint {
                 file: file.to_string(),
                 joint: j.name.clone(),
+                kind: format!("{other:?}").to_lowercase(),
             })
-        };
-        let kind = match j.joint_type {
-            urdf_rs::JointType::Fixed => JointKind::Fixed,
-            urdf_rs::JointType::Revolute => JointKind::Revolute {
-                axis: axis()?,
-                lower: j.limit.lower,
-                upper: j.limit.upper,
-            },
-            urdf_rs::JointType::Continuous => JointKind::Continuous { axis: axis()? },
-            urdf_rs::JointType::Prismatic => JointKind::Prismatic {
-                axis: axis()?,
-                lower: j.limit.lower,
-                upper: j.limit.upper,
-            },
-            ref other => {
-                return Err(DescriptionError::UnsupportedJoint {
-                    file: file.to_string(),
-                    joint: j.name.clone(),
-                    kind: format!("{other:?}").to_lowercase(),
-                })
-            }
-        };
-        let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
-        joints.push(Joint {
-            name: j.name.clone(),
-            kind,
-            parent,
-            child,
-            origin,
-            effort_limit: positive_or_inf(j.limit.effort),
-            velocity_limit: positive_or_inf(j.limit.velocity),
-            damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
-            friction: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
-            mimic: j.mimic.as_ref().map(|m| Mimic {
-                joint: m.joint.clone(),
-                multiplier: m.multiplier.unwrap_or(1.0),
-                offset: m.offset.unwrap_or(0.0),
-            }),
-        });
-    }
+        }
+    };
+    let positive_or_inf = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+    Ok(Joint {
+        name: j.name.clone(),
+        kind,
+        parent,
+        child,
+        origin,
+        effort_limit: positive_or_inf(j.limit.effort),
+        velocity_limit: positive_or_inf(j.limit.velocity),
+        damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+        friction: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
+        mimic: j.mimic.as_ref().map(|m| Mimic {
+            joint: m.joint.clone(),
+            multiplier: m.multiplier.unwrap_or(1.0),
+            offset: m.offset.unwrap_or(0.0),
+        }),
+    })
+}
 
-    // Exactly one root, and no cycles (every link reaches the root).
+/// Exactly one root, and no cycles (every link reaches the root).
+fn root_of(
+    file: &str,
+    links: &[Link],
+    joints: &[Joint],
+    parent_of: &HashMap<usize, usize>,
+) -> Result<usize, DescriptionError> {
     let roots: Vec<usize> = (0..links.len())
         .filter(|i| !parent_of.contains_key(i))
         .collect();
@@ -311,7 +367,7 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
         [root] => *root,
         [] => {
             let start = *parent_of.keys().min().unwrap_or(&0);
-            return Err(cycle_error(file, &links, &joints, &parent_of, start));
+            return Err(cycle_error(file, links, joints, parent_of, start));
         }
         many => {
             // Links off the tree: either a forest or a cycle hanging from nowhere.
@@ -333,11 +389,16 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
             current = joints[j].parent;
             seen += 1;
             if seen > links.len() {
-                return Err(cycle_error(file, &links, &joints, &parent_of, start));
+                return Err(cycle_error(file, links, joints, parent_of, start));
             }
         }
     }
-    for j in &joints {
+    Ok(root)
+}
+
+/// Every mimic joint follows a movable joint other than itself, by finite numbers.
+fn check_mimics(file: &str, joints: &[Joint]) -> Result<(), DescriptionError> {
+    for j in joints {
         if let Some(m) = &j.mimic {
             let bad = |reason: &str| DescriptionError::BadMimic {
                 file: file.to_string(),
@@ -360,13 +421,7 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
             )?;
         }
     }
-    Ok(Tree {
-        robot_name: robot.name,
-        links,
-        joints,
-        root,
-        notes,
-    })
+    Ok(())
 }
 
 fn cycle_error(

@@ -73,12 +73,11 @@ impl Track {
                 what: format!("the log has no column '{name}'"),
             })
         };
-        let poses = super::poses::RunPoses::new(&model, log, schema).map_err(|what| {
-            PlotError::Unusable {
+        let poses =
+            super::poses::RunPoses::new(&model, log, schema).map_err(|e| PlotError::Unusable {
                 dir: dir.display().to_string(),
-                what,
-            }
-        })?;
+                what: e.to_string(),
+            })?;
         let axes = |kind: fn(crate::log::Axis) -> SignalKind| {
             let idx: Vec<usize> = crate::log::Axis::ALL
                 .iter()

@@ -101,23 +101,33 @@ pub struct RunPoses {
     height: Option<usize>,
 }
 
+/// Why a log gives no poses.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PosesError {
+    /// A coordinate of the robot is not a column of the log.
+    #[error("the log has no column '{0}'")]
+    NoColumn(String),
+    /// The log has only its header.
+    #[error(
+        "the log has no rows (only its header): the run stopped before its first step, so there \
+         is nothing to draw"
+    )]
+    NoRows,
+}
+
 impl RunPoses {
     /// The poses of `log` (its `schema`) for `model`: an error names a coordinate the log lacks.
-    pub fn new(model: &Model, log: &Log, schema: &Schema) -> Result<Self, String> {
+    pub fn new(model: &Model, log: &Log, schema: &Schema) -> Result<Self, PosesError> {
         let coordinates = model
             .coordinate_names
             .iter()
             .map(|n| {
                 log.column_index(n)
-                    .ok_or_else(|| format!("the log has no column '{n}'"))
+                    .ok_or_else(|| PosesError::NoColumn(n.clone()))
             })
             .collect::<Result<Vec<_>, _>>()?;
         if log.rows.is_empty() {
-            return Err(
-                "the log has no rows (only its header): the run stopped before its first step, \
-                 so there is nothing to draw"
-                    .into(),
-            );
+            return Err(PosesError::NoRows);
         }
         Ok(Self {
             coordinates,

@@ -353,7 +353,7 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         let description = record.description()?;
         let model = Model::new(&description);
         let poses = RunPoses::new(&model, &record.log, &record.schema)
-            .map_err(|what| unusable(dir, what))?;
+            .map_err(|e| unusable(dir, e.to_string()))?;
         let time = time_of(record).ok_or_else(|| unusable(dir, "the log has no time".into()))?;
         let log = &record.log;
         let row_at = |t: f64| {

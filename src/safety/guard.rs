@@ -28,24 +28,34 @@ fn install_quiet_hook() {
     });
 }
 
-/// Runs `f`; a panic in it is returned as `Err(message)`.
+/// A panic caught by [`catch`]: its message.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct Panic {
+    /// The panic's message.
+    pub message: String,
+}
+
+/// Runs `f`; a panic in it is returned as `Err(Panic)` with its message.
 ///
 /// ```
 /// use mobman::safety::guard::catch;
 /// assert_eq!(catch(|| 2 + 2), Ok(4));
 /// let e = catch(|| -> u32 { panic!("index out of bounds") }).unwrap_err();
-/// assert!(e.contains("index out of bounds"));
+/// assert!(e.message.contains("index out of bounds"));
 /// ```
-pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+pub fn catch<T>(f: impl FnOnce() -> T) -> Result<T, Panic> {
     install_quiet_hook();
     let outer = CATCHING.with(|c| c.replace(true));
     let result = catch_unwind(AssertUnwindSafe(f));
     CATCHING.with(|c| c.set(outer));
-    result.map_err(|payload| {
-        payload
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "a panic without a message".to_string())
-    })
+    result
+        .map_err(|payload| {
+            payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a panic without a message".to_string())
+        })
+        .map_err(|message| Panic { message })
 }

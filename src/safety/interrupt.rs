@@ -8,14 +8,23 @@ static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Installs the handler that sets the flag (once; later calls do nothing). Without it a signal
 /// ends the process as usual.
-pub fn install_handler() -> Result<(), String> {
-    static INSTALLED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+pub fn install_handler() -> Result<(), HandlerError> {
+    static INSTALLED: std::sync::OnceLock<Result<(), HandlerError>> = std::sync::OnceLock::new();
     INSTALLED
         .get_or_init(|| {
-            ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst))
-                .map_err(|e| format!("cannot install the signal handler: {e}"))
+            ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst)).map_err(|e| HandlerError {
+                reason: e.to_string(),
+            })
         })
         .clone()
+}
+
+/// The signal handler could not be installed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("cannot install the signal handler: {reason}")]
+pub struct HandlerError {
+    /// The system's message.
+    pub reason: String,
 }
 
 /// Whether a signal asked the process to stop.

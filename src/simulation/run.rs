@@ -525,7 +525,11 @@ pub fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::Tas
 }
 
 /// What a run's summary records of its setting: the scenario, the plant and its timing.
-pub(super) fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::log::Tracking) -> RunInfo {
+pub(super) fn run_info(
+    config: &RunConfig,
+    plant: &dyn Plant,
+    tracking: crate::log::Tracking,
+) -> RunInfo {
     RunInfo {
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
@@ -538,7 +542,6 @@ pub(super) fn run_info(config: &RunConfig, plant: &dyn Plant, tracking: crate::l
         tracking,
     }
 }
-
 
 /// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
 /// (`tau` in the order of `reduced`, the state `q` for the message).

@@ -721,10 +721,7 @@ fn initial_state(
     q0[1] = base[1];
     q0[2] = base[2];
     for (name, &value) in &initial.joints {
-        let Some(c) = model
-            .coordinate_index(name)
-            .filter(|&c| c >= FIRST_JOINT)
-        else {
+        let Some(c) = model.coordinate_index(name).filter(|&c| c >= FIRST_JOINT) else {
             return Err(format!(
                 "[initial] joints names '{name}', which is not a movable joint of the robot{}",
                 closest(name, &model.coordinate_names[FIRST_JOINT..])

@@ -156,85 +156,7 @@ pub(super) fn assign(
     let other_joints: Vec<usize> = (0..d.joints.len())
         .filter(|&j| free(j) && !arm.contains(&j))
         .collect();
-    let names = |joints: &[usize]| -> String {
-        joints
-            .iter()
-            .map(|&j| d.joints[j].name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let mut notes = vec![format!(
-        "driven wheels: right '{}' ({}), left '{}' ({}); radius {:.4} m from {}; track {:.4} m",
-        d.joints[pair.right.joint].name,
-        pair.right_source,
-        d.joints[pair.left.joint].name,
-        pair.left_source,
-        pair.right.radius,
-        pair.right.radius_from,
-        (pair.left.center - pair.right.center).norm()
-    )];
-    let link_names = |links: &[usize]| -> String {
-        links
-            .iter()
-            .map(|&l| d.links[l].name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    notes.push(match casters.as_slice() {
-        [] => "no caster: nothing but the two wheels reaches the ground plane at the zero \
-               configuration, so the platform rests on its wheels alone (the analytic plants do \
-               not mind; on the Rapier plant it tips onto whatever touches first). Name the \
-               casters if a link should carry load"
-            .to_string(),
-        list if list.contains(&d.root) => format!(
-            "supports ({casters_source}): {} (the platform's own collision reaches the ground, \
-             as casters inside a base mesh do: a frictionless support in the Rapier plant)",
-            link_names(list)
-        ),
-        list => format!("casters ({casters_source}): {}", link_names(list)),
-    });
-    if !locked_joints.is_empty() {
-        notes.push(format!(
-            "locked (fixed in the analytic model, free in the Rapier plant): {}",
-            names(&locked_joints)
-        ));
-    }
-    match end_effector {
-        Some(ee) => notes.push(format!(
-            "arm: {} joint(s) {} to the end effector '{}' ({end_effector_source})",
-            arm.len(),
-            names(&arm),
-            d.links[ee].name
-        )),
-        None => notes.push("no arm: no movable joint outside the wheels and casters".into()),
-    }
-    if !other_joints.is_empty() {
-        notes.push(format!(
-            "other joints (held at their initial position unless a scenario drives them): {}",
-            names(&other_joints)
-        ));
-    }
-    let mimics: Vec<usize> = (0..d.joints.len())
-        .filter(|&j| d.joints[j].mimic.is_some())
-        .collect();
-    if !mimics.is_empty() {
-        notes.push(format!(
-            "mimic joints (follow their master): {}",
-            names(&mimics)
-        ));
-    }
     let supports = declared_supports(d, overrides, &locked_joints)?;
-    if !supports.is_empty() {
-        notes.push(format!(
-            "declared supports: {} (frictionless balls in the Rapier plant, support points in \
-             the slip plant and in check)",
-            supports
-                .iter()
-                .map(|s| format!("{} on '{}'", s.name, d.links[s.link].name))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
     let wheel = |c: &WheelCandidate| Wheel {
         joint: c.joint,
         radius: c.radius,
@@ -257,7 +179,96 @@ pub(super) fn assign(
         other_joints,
         supports,
     };
+    let notes = role_notes(d, &roles, &pair.right.radius_from);
     Ok((roles, notes))
+}
+
+/// What the roles are, one sentence each, for `mobman inspect` (`radius_from`: where the wheel
+/// radius was read).
+fn role_notes(d: &Description, roles: &Roles, radius_from: &str) -> Vec<String> {
+    let names = |joints: &[usize]| -> String {
+        joints
+            .iter()
+            .map(|&j| d.joints[j].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let link_names = |links: &[usize]| -> String {
+        links
+            .iter()
+            .map(|&l| d.links[l].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let (right, left) = (&roles.right_wheel, &roles.left_wheel);
+    let mut notes = vec![format!(
+        "driven wheels: right '{}' ({}), left '{}' ({}); radius {:.4} m from {}; track {:.4} m",
+        d.joints[right.joint].name,
+        roles.right_wheel_source,
+        d.joints[left.joint].name,
+        roles.left_wheel_source,
+        right.radius,
+        radius_from,
+        (left.center - right.center).norm()
+    )];
+    let casters_source = &roles.casters_source;
+    notes.push(match roles.casters.as_slice() {
+        [] => "no caster: nothing but the two wheels reaches the ground plane at the zero \
+               configuration, so the platform rests on its wheels alone (the analytic plants do \
+               not mind; on the Rapier plant it tips onto whatever touches first). Name the \
+               casters if a link should carry load"
+            .to_string(),
+        list if list.contains(&d.root) => format!(
+            "supports ({casters_source}): {} (the platform's own collision reaches the ground, \
+             as casters inside a base mesh do: a frictionless support in the Rapier plant)",
+            link_names(list)
+        ),
+        list => format!("casters ({casters_source}): {}", link_names(list)),
+    });
+    if !roles.locked_joints.is_empty() {
+        notes.push(format!(
+            "locked (fixed in the analytic model, free in the Rapier plant): {}",
+            names(&roles.locked_joints)
+        ));
+    }
+    match roles.end_effector {
+        Some(ee) => notes.push(format!(
+            "arm: {} joint(s) {} to the end effector '{}' ({})",
+            roles.arm.len(),
+            names(&roles.arm),
+            d.links[ee].name,
+            roles.end_effector_source
+        )),
+        None => notes.push("no arm: no movable joint outside the wheels and casters".into()),
+    }
+    if !roles.other_joints.is_empty() {
+        notes.push(format!(
+            "other joints (held at their initial position unless a scenario drives them): {}",
+            names(&roles.other_joints)
+        ));
+    }
+    let mimics: Vec<usize> = (0..d.joints.len())
+        .filter(|&j| d.joints[j].mimic.is_some())
+        .collect();
+    if !mimics.is_empty() {
+        notes.push(format!(
+            "mimic joints (follow their master): {}",
+            names(&mimics)
+        ));
+    }
+    if !roles.supports.is_empty() {
+        notes.push(format!(
+            "declared supports: {} (frictionless balls in the Rapier plant, support points in \
+             the slip plant and in check)",
+            roles
+                .supports
+                .iter()
+                .map(|s| format!("{} on '{}'", s.name, d.links[s.link].name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    notes
 }
 
 /// The declared supports, each on a link that nothing but locked joints moves against the
