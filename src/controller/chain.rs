@@ -280,6 +280,106 @@ struct ChainScratch {
 }
 
 impl ChainScratch {
+    /// The weighted, damped pseudo-inverse of the arm Jacobian `j` at the sensed state, and
+    /// its null-space projector: `J⁺ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + λ² 1)⁻¹` (W the arm's mass matrix or
+    /// 1), `1 − J⁺ J`. A Jacobian near a singularity without damping is refused.
+    fn resolve(
+        &mut self,
+        model: &Model,
+        fk: &mut Kinematics,
+        sensed: &Sensed,
+        j: &DMatrix<f64>,
+        gains: &ChainSettings,
+    ) -> Result<(), ControlError> {
+        let arm = &model.arm;
+        let n = arm.len();
+        let configuration_now = || configuration(&model.coordinate_names, &sensed.q);
+        // Conditioning: the singular values of J from those of the 3 × 3 J Jᵀ, computed only
+        // where the cheap bound cannot decide (or for an error message).
+        let jjt = Matrix3::from_fn(|r, c| j.row(r).dot(&j.row(c)));
+        let singular_values = || jjt.symmetric_eigenvalues().map(|x| x.max(0.0).sqrt());
+        let sigma_min = || singular_values().min();
+        let well_conditioned =
+            clearly_well_conditioned(jjt.determinant().max(0.0).sqrt(), jjt.trace()) || {
+                let sigma = singular_values();
+                sigma.min() >= SINGULAR_RATIO * sigma.max() && sigma.min() > 0.0
+            };
+        if !well_conditioned && gains.damping == 0.0 {
+            return Err(ControlError::Singular {
+                time: sensed.time,
+                which: "arm Jacobian J_m".into(),
+                sigma: sigma_min(),
+                configuration: configuration_now(),
+            });
+        }
+        // W⁻¹ Jᵀ
+        j.transpose_to(&mut self.w_inv_jt);
+        if let Weighting::Inertia = gains.chain.weighting {
+            let m = fk.crba();
+            for r in 0..n {
+                for c in 0..n {
+                    self.block[(r, c)] = m[(arm[r], arm[c])];
+                }
+            }
+            let cholesky = nalgebra::Cholesky::new(std::mem::take(&mut self.block));
+            let Some(cholesky) = cholesky else {
+                self.block = DMatrix::zeros(n, n);
+                return Err(ControlError::NotFinite {
+                    time: sensed.time,
+                    what: "arm mass matrix (not positive definite)".into(),
+                    configuration: configuration_now(),
+                });
+            };
+            cholesky.solve_mut(&mut self.w_inv_jt);
+            self.block = cholesky.unpack();
+        }
+        let mut gram = Matrix3::zeros();
+        gram.gemm(1.0, j, &self.w_inv_jt, 0.0);
+        for i in 0..3 {
+            gram[(i, i)] += gains.damping * gains.damping;
+        }
+        let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
+            time: sensed.time,
+            which: "arm Jacobian J_m".into(),
+            sigma: sigma_min(),
+            configuration: configuration_now(),
+        })?;
+        self.pseudo_inverse
+            .gemm(1.0, &self.w_inv_jt, &gram_inv, 0.0);
+        self.projector.gemm(-1.0, &self.pseudo_inverse, j, 0.0);
+        for i in 0..n {
+            self.projector[(i, i)] += 1.0;
+        }
+        Ok(())
+    }
+
+    /// The reference rates from the task's `x_r'`, `x_r''` and the posture's `z'`, `z''`:
+    /// `q_r' = J⁺ x_r' + (1 − J⁺J) z'`, `q_r'' = J⁺ (x_r'' − J' q_r') + (1 − J⁺J) z''` (into
+    /// `command.qr_ddot`), and the sliding variable `s = q' − q_r'`.
+    fn reference_rates(
+        &mut self,
+        j_dot: &DMatrix<f64>,
+        x_r_dot: &Vector3<f64>,
+        x_r_ddot: &Vector3<f64>,
+        command: &mut ArmCommand,
+    ) {
+        let qr_dot = &mut self.qr_dot;
+        qr_dot.gemv(1.0, &self.pseudo_inverse, x_r_dot, 0.0);
+        self.null_motion
+            .gemv(1.0, &self.projector, &self.z_dot, 0.0);
+        *qr_dot += &self.null_motion;
+        let mut j_dot_qr_dot = Vector3::zeros();
+        j_dot_qr_dot.gemv(1.0, j_dot, qr_dot, 0.0);
+        let qr_ddot = &mut command.qr_ddot;
+        qr_ddot.gemv(1.0, &self.pseudo_inverse, &(x_r_ddot - j_dot_qr_dot), 0.0);
+        self.null_motion
+            .gemv(1.0, &self.projector, &self.z_ddot, 0.0);
+        *qr_ddot += &self.null_motion;
+        for k in 0..self.s.len() {
+            self.s[k] = self.qa_dot[k] - qr_dot[k];
+        }
+    }
+
     fn new(model: &Model, parameters: usize) -> Self {
         let (n, nv) = (model.arm.len(), model.nv());
         Self {
@@ -506,106 +606,53 @@ impl ChainArm {
         period: f64,
         command: &mut ArmCommand,
     ) -> Result<Vector3<f64>, ControlError> {
-        let (q, v) = (&sensed.q, &sensed.v);
-        let arm = &model.arm;
-        let n = arm.len();
+        let n = model.arm.len();
         let w = &mut self.scratch;
-        for (k, &c) in arm.iter().enumerate() {
-            w.qa[k] = q[c];
-            w.qa_dot[k] = v[c];
+        for (k, &c) in model.arm.iter().enumerate() {
+            w.qa[k] = sensed.q[c];
+            w.qa_dot[k] = sensed.v[c];
         }
-        let (qa, qa_dot) = (&w.qa, &w.qa_dot);
-        let posture = self.posture.get_or_insert_with(|| qa.clone());
-        let (j, j_dot) = (&geometry.jacobian, &geometry.jacobian_rate);
+        let posture = self.posture.get_or_insert_with(|| w.qa.clone());
+        let j = &geometry.jacobian;
         let x_e = target.rotation_transpose * (geometry.ee - geometry.arm_base);
         let e = x_e - target.position;
         let mut j_qa_dot = Vector3::zeros();
-        j_qa_dot.gemv(1.0, j, qa_dot, 0.0);
+        j_qa_dot.gemv(1.0, j, &w.qa_dot, 0.0);
         let e_dot = j_qa_dot - target.velocity;
         let lambda = &gains.lambda;
         let x_r_dot = target.velocity - lambda.component_mul(&e);
         let x_r_ddot = target.acceleration - lambda.component_mul(&e_dot);
-        let configuration_now = || configuration(&model.coordinate_names, q);
-        // Conditioning: the singular values of J from those of the 3 × 3 J Jᵀ, computed only
-        // where the cheap bound cannot decide (or for an error message).
-        let jjt = Matrix3::from_fn(|r, c| j.row(r).dot(&j.row(c)));
-        let singular_values = || jjt.symmetric_eigenvalues().map(|x| x.max(0.0).sqrt());
-        let sigma_min = || singular_values().min();
-        let well_conditioned =
-            clearly_well_conditioned(jjt.determinant().max(0.0).sqrt(), jjt.trace()) || {
-                let sigma = singular_values();
-                sigma.min() >= SINGULAR_RATIO * sigma.max() && sigma.min() > 0.0
-            };
-        if !well_conditioned && gains.damping == 0.0 {
-            return Err(ControlError::Singular {
-                time: sensed.time,
-                which: "arm Jacobian J_m".into(),
-                sigma: sigma_min(),
-                configuration: configuration_now(),
-            });
-        }
-        // W⁻¹ Jᵀ
-        j.transpose_to(&mut w.w_inv_jt);
-        if let Weighting::Inertia = gains.chain.weighting {
-            let m = fk.crba();
-            for r in 0..n {
-                for c in 0..n {
-                    w.block[(r, c)] = m[(arm[r], arm[c])];
-                }
-            }
-            let cholesky = nalgebra::Cholesky::new(std::mem::take(&mut w.block));
-            let Some(cholesky) = cholesky else {
-                w.block = DMatrix::zeros(n, n);
-                return Err(ControlError::NotFinite {
-                    time: sensed.time,
-                    what: "arm mass matrix (not positive definite)".into(),
-                    configuration: configuration_now(),
-                });
-            };
-            cholesky.solve_mut(&mut w.w_inv_jt);
-            w.block = cholesky.unpack();
-        }
-        let mut gram = Matrix3::zeros();
-        gram.gemm(1.0, j, &w.w_inv_jt, 0.0);
-        for i in 0..3 {
-            gram[(i, i)] += gains.damping * gains.damping;
-        }
-        let gram_inv = gram.try_inverse().ok_or_else(|| ControlError::Singular {
-            time: sensed.time,
-            which: "arm Jacobian J_m".into(),
-            sigma: sigma_min(),
-            configuration: configuration_now(),
-        })?;
-        // J⁺ = W⁻¹ Jᵀ (J W⁻¹ Jᵀ + λ² 1)⁻¹ and the null-space projector 1 − J⁺ J.
-        w.pseudo_inverse.gemm(1.0, &w.w_inv_jt, &gram_inv, 0.0);
-        w.projector.gemm(-1.0, &w.pseudo_inverse, j, 0.0);
-        for i in 0..n {
-            w.projector[(i, i)] += 1.0;
-        }
+        w.resolve(model, fk, sensed, j, gains)?;
         let wn = gains.chain.posture_frequency;
         for k in 0..n {
-            w.z_dot[k] = (qa[k] - posture[k]) * (-wn);
-            w.z_ddot[k] = qa_dot[k] * (-wn);
+            w.z_dot[k] = (w.qa[k] - posture[k]) * (-wn);
+            w.z_ddot[k] = w.qa_dot[k] * (-wn);
         }
-        // q_r' = J⁺ x_r' + (1 − J⁺J) z',  q_r'' = J⁺ (x_r'' − J' q_r') + (1 − J⁺J) z''
-        let qr_dot = &mut w.qr_dot;
-        qr_dot.gemv(1.0, &w.pseudo_inverse, &x_r_dot, 0.0);
-        w.null_motion.gemv(1.0, &w.projector, &w.z_dot, 0.0);
-        *qr_dot += &w.null_motion;
-        let mut j_dot_qr_dot = Vector3::zeros();
-        j_dot_qr_dot.gemv(1.0, j_dot, qr_dot, 0.0);
-        let qr_ddot = &mut command.qr_ddot;
-        qr_ddot.gemv(1.0, &w.pseudo_inverse, &(x_r_ddot - j_dot_qr_dot), 0.0);
-        w.null_motion.gemv(1.0, &w.projector, &w.z_ddot, 0.0);
-        *qr_ddot += &w.null_motion;
-        for k in 0..n {
-            w.s[k] = qa_dot[k] - qr_dot[k];
-        }
+        w.reference_rates(&geometry.jacobian_rate, &x_r_dot, &x_r_ddot, command);
+        self.adapt(model, fk, gains, period, command);
+        command.ee_velocity = j_qa_dot;
+        Ok(e)
+    }
+
+    /// The adaptive arm law at the reference rates in `command.qr_ddot` and the scratch's
+    /// `s`, `q_r'`: `τ = Y π̂ − K_D s` into `command.torques`, and the estimate advanced by
+    /// `π̂' = −σ Γ π̂ − Γ Yᵀ s` over `period`.
+    fn adapt(
+        &mut self,
+        model: &Model,
+        fk: &mut Kinematics,
+        gains: &ChainSettings,
+        period: f64,
+        command: &mut ArmCommand,
+    ) {
+        let arm = &model.arm;
+        let n = arm.len();
+        let w = &mut self.scratch;
         // The regressor of the arm on a still platform: only the arm coordinates move.
         for (k, &c) in arm.iter().enumerate() {
-            w.v_arm[c] = qa_dot[k];
-            w.v_r[c] = qr_dot[k];
-            w.a_r[c] = qr_ddot[k];
+            w.v_arm[c] = w.qa_dot[k];
+            w.v_r[c] = w.qr_dot[k];
+            w.a_r[c] = command.qr_ddot[k];
         }
         fk.placements().slotine_li_regressor_into(
             &w.v_arm,
@@ -636,8 +683,6 @@ impl ChainArm {
             let rate = -(self.gamma[c] * self.estimate[c]) * self.sigma - self.gamma[c] * w.y_s[c];
             self.estimate[c] += rate * period;
         }
-        command.ee_velocity = j_qa_dot;
-        Ok(e)
     }
 
     /// The estimated mass of every carried body.

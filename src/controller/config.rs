@@ -335,6 +335,75 @@ impl ControllerConfig {
         }
     }
 
+    /// The interaction controller's gains of this table (none for another controller's).
+    pub fn interaction_gains(&self) -> Option<InteractionGains> {
+        let ControllerConfig::Interaction {
+            kp,
+            kd,
+            lambda,
+            kd_arm,
+            gamma,
+            gamma_axial,
+            sigma0,
+            a0,
+            estimate_scale,
+            hold,
+            blend,
+            look_ahead,
+            damping,
+            platform,
+            sliding_gain,
+            sliding_boundary,
+            traction_gain,
+            arm_law,
+            gamma_chain,
+            adapt_links,
+            weighting,
+            posture_frequency,
+            hold_frequency,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let chain = ChainGains {
+            gamma: *gamma_chain,
+            adapt_links: adapt_links.clone(),
+            weighting: *weighting,
+            posture_frequency: *posture_frequency,
+            hold_frequency: *hold_frequency,
+        };
+        let mut g = [0.0; PARAMETER_COUNT];
+        g[..8].copy_from_slice(gamma);
+        g[8..].copy_from_slice(gamma_axial);
+        Some(InteractionGains {
+            kp: Vector2::from(*kp),
+            kd: Vector2::from(*kd),
+            lambda: Vector3::from(*lambda),
+            kd_arm: kd_arm.clone(),
+            gamma: ArmParameters::from_column_slice(&g),
+            sigma0: *sigma0,
+            a0: *a0,
+            estimate_scale: *estimate_scale,
+            hold: *hold,
+            blend: *blend,
+            look_ahead: *look_ahead,
+            damping: *damping,
+            platform: match platform {
+                PlatformLawKind::Pd => PlatformLaw::Pd,
+                PlatformLawKind::SlidingMode => PlatformLaw::SlidingMode {
+                    gain: *sliding_gain,
+                    boundary: *sliding_boundary,
+                },
+                PlatformLawKind::TractionControl => PlatformLaw::TractionControl {
+                    gain: *traction_gain,
+                },
+            },
+            arm_law: *arm_law,
+            chain,
+        })
+    }
+
     fn build_unguarded(
         &self,
         model: Model,
@@ -394,71 +463,13 @@ impl ControllerConfig {
                     max_acceleration: *max_acceleration,
                 },
             )?),
-            ControllerConfig::Interaction {
-                kp,
-                kd,
-                lambda,
-                kd_arm,
-                gamma,
-                gamma_axial,
-                sigma0,
-                a0,
-                estimate_scale,
-                hold,
-                blend,
-                look_ahead,
-                damping,
-                platform,
-                sliding_gain,
-                sliding_boundary,
-                traction_gain,
-                arm_law,
-                gamma_chain,
-                adapt_links,
-                weighting,
-                posture_frequency,
-                hold_frequency,
-                ..
-            } => {
-                let chain = ChainGains {
-                    gamma: *gamma_chain,
-                    adapt_links: adapt_links.clone(),
-                    weighting: *weighting,
-                    posture_frequency: *posture_frequency,
-                    hold_frequency: *hold_frequency,
-                };
-                let mut g = [0.0; PARAMETER_COUNT];
-                g[..8].copy_from_slice(gamma);
-                g[8..].copy_from_slice(gamma_axial);
-                Box::new(Interaction::new(
-                    model,
-                    InteractionGains {
-                        kp: Vector2::from(*kp),
-                        kd: Vector2::from(*kd),
-                        lambda: Vector3::from(*lambda),
-                        kd_arm: kd_arm.clone(),
-                        gamma: ArmParameters::from_column_slice(&g),
-                        sigma0: *sigma0,
-                        a0: *a0,
-                        estimate_scale: *estimate_scale,
-                        hold: *hold,
-                        blend: *blend,
-                        look_ahead: *look_ahead,
-                        damping: *damping,
-                        platform: match platform {
-                            PlatformLawKind::Pd => PlatformLaw::Pd,
-                            PlatformLawKind::SlidingMode => PlatformLaw::SlidingMode {
-                                gain: *sliding_gain,
-                                boundary: *sliding_boundary,
-                            },
-                            PlatformLawKind::TractionControl => PlatformLaw::TractionControl {
-                                gain: *traction_gain,
-                            },
-                        },
-                        arm_law: *arm_law,
-                        chain,
-                    },
-                )?)
+            ControllerConfig::Interaction { .. } => {
+                let gains = self
+                    .interaction_gains()
+                    .ok_or_else(|| ControlError::Unsuitable {
+                        reason: "not an interaction controller's table".into(),
+                    })?;
+                Box::new(Interaction::new(model, gains)?)
             }
         })
     }

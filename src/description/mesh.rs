@@ -198,56 +198,76 @@ fn collada_problem(text: &str) -> Result<(), String> {
     };
     let doc = roxmltree::Document::parse_with_options(text, options)
         .map_err(|e| format!("is not well-formed XML: {e}"))?;
-    let number = |node: roxmltree::Node<'_, '_>, name: &str| -> Result<Option<u64>, String> {
-        match node.attribute(name) {
-            None => Ok(None),
-            Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
-                format!(
-                    "<{} {name}=\"{v}\"> is not a non-negative whole number",
-                    node.tag_name().name()
-                )
-            }),
-        }
-    };
-    let beyond = |node: roxmltree::Node<'_, '_>, what: &str, value: u64, limit: u64| {
-        format!(
-            "<{}> has {what} = {value}, more than this {length}-byte file can hold (at most \
-             {limit}): the file is damaged or crafted",
-            node.tag_name().name()
-        )
-    };
-    // The largest count of any array or accessor: what an index may reach.
+    let largest_count = check_counts(&doc, length)?;
+    check_primitives(&doc, length, largest_count)
+}
+
+/// An element's attribute `name` as a non-negative whole number, if it has one.
+fn attribute_number(node: roxmltree::Node<'_, '_>, name: &str) -> Result<Option<u64>, String> {
+    match node.attribute(name) {
+        None => Ok(None),
+        Some(v) => v.trim().parse::<u64>().map(Some).map_err(|_| {
+            format!(
+                "<{} {name}=\"{v}\"> is not a non-negative whole number",
+                node.tag_name().name()
+            )
+        }),
+    }
+}
+
+/// The refusal of a number beyond what a file of `length` bytes can hold.
+fn beyond(
+    node: roxmltree::Node<'_, '_>,
+    what: &str,
+    value: u64,
+    limit: u64,
+    length: u64,
+) -> String {
+    format!(
+        "<{}> has {what} = {value}, more than this {length}-byte file can hold (at most \
+         {limit}): the file is damaged or crafted",
+        node.tag_name().name()
+    )
+}
+
+/// Every element's `count`, `stride`, `offset` and `set` within the file; returns the largest
+/// count of any array or accessor (what an index may reach).
+fn check_counts(doc: &roxmltree::Document<'_>, length: u64) -> Result<u64, String> {
     let mut largest_count = 0u64;
     for node in doc.descendants().filter(roxmltree::Node::is_element) {
-        if let Some(count) = number(node, "count")? {
+        if let Some(count) = attribute_number(node, "count")? {
             if count > length {
-                return Err(beyond(node, "count", count, length));
+                return Err(beyond(node, "count", count, length, length));
             }
             largest_count = largest_count.max(count);
-            if let Some(stride) = number(node, "stride")? {
+            if let Some(stride) = attribute_number(node, "stride")? {
                 if stride > MAX_COLLADA_STRIDE || count.saturating_mul(stride.max(1)) > length {
-                    return Err(beyond(
-                        node,
-                        "count × stride",
-                        count.saturating_mul(stride),
-                        length,
-                    ));
+                    let product = count.saturating_mul(stride);
+                    return Err(beyond(node, "count × stride", product, length, length));
                 }
             }
         }
-        if let Some(offset) = number(node, "offset")? {
+        if let Some(offset) = attribute_number(node, "offset")? {
             if offset > MAX_COLLADA_OFFSET {
-                return Err(beyond(node, "offset", offset, MAX_COLLADA_OFFSET));
+                return Err(beyond(node, "offset", offset, MAX_COLLADA_OFFSET, length));
             }
         }
-        if let Some(set) = number(node, "set")? {
+        if let Some(set) = attribute_number(node, "set")? {
             if set > MAX_COLLADA_OFFSET {
-                return Err(beyond(node, "set", set, MAX_COLLADA_OFFSET));
+                return Err(beyond(node, "set", set, MAX_COLLADA_OFFSET, length));
             }
         }
     }
-    // A primitive's indices: `count` primitives of `inputs` (its largest offset + 1) indices
-    // each; every index and vertex count within the file.
+    Ok(largest_count)
+}
+
+/// A primitive's indices: `count` primitives of `inputs` (its largest offset + 1) indices
+/// each; every index and vertex count within the file.
+fn check_primitives(
+    doc: &roxmltree::Document<'_>,
+    length: u64,
+    largest_count: u64,
+) -> Result<(), String> {
     for node in doc.descendants().filter(roxmltree::Node::is_element) {
         let name = node.tag_name().name();
         if !matches!(
@@ -262,11 +282,11 @@ fn collada_problem(text: &str) -> Result<(), String> {
         ) {
             continue;
         }
-        let count = number(node, "count")?.unwrap_or(0);
+        let count = attribute_number(node, "count")?.unwrap_or(0);
         let inputs = node
             .children()
             .filter(|c| c.has_tag_name("input"))
-            .map(|c| number(c, "offset").map(|o| o.unwrap_or(0)))
+            .map(|c| attribute_number(c, "offset").map(|o| o.unwrap_or(0)))
             .try_fold(0u64, |m, o| o.map(|o| m.max(o)))?
             + 1;
         let per = match name {
@@ -276,7 +296,8 @@ fn collada_problem(text: &str) -> Result<(), String> {
         };
         let indices = count.saturating_mul(per).saturating_mul(inputs);
         if indices > length {
-            return Err(beyond(node, "count × corners × inputs", indices, length));
+            let what = "count × corners × inputs";
+            return Err(beyond(node, what, indices, length, length));
         }
         let mut vertices = 0u64;
         for child in node.children().filter(roxmltree::Node::is_element) {
@@ -289,7 +310,8 @@ fn collada_problem(text: &str) -> Result<(), String> {
                         })?;
                         vertices = vertices.saturating_add(v);
                         if vertices.saturating_mul(inputs) > length {
-                            return Err(beyond(child, "vertices × inputs", vertices, length));
+                            let what = "vertices × inputs";
+                            return Err(beyond(child, what, vertices, length, length));
                         }
                     }
                 }

@@ -242,44 +242,8 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
         1.0 / fps
     };
     register_font();
-    // The views' extents: every shape point at 200 instants of the run and at its last row,
-    // and the actual and desired end-effector paths at every row, padded: nothing leaves the
-    // frame.
     let mut data: Vec<Data> = tracks.iter().map(|t| Data::new(&t.model)).collect();
-    let (mut lo, mut hi) = (
-        Vector3::repeat(f64::INFINITY),
-        Vector3::repeat(f64::NEG_INFINITY),
-    );
-    for (t, d) in tracks.iter().zip(&mut data) {
-        let n = t.log.rows.len();
-        let sampled = (0..n).step_by((n / 200).max(1)).chain(n.checked_sub(1));
-        for row in sampled {
-            t.poses.at(&t.model, d, &t.log, row);
-            for (body, pose, shape) in &t.shapes {
-                for p in outline_points(shape, &d.world[*body].compose(pose)) {
-                    lo = lo.inf(&p);
-                    hi = hi.sup(&p);
-                }
-            }
-        }
-        for columns in [t.ee, t.desired].into_iter().flatten() {
-            for row in &t.log.rows {
-                let p = Vector3::new(row[columns[0]], row[columns[1]], row[columns[2]]);
-                if p.iter().all(|c| c.is_finite()) {
-                    lo = lo.inf(&p);
-                    hi = hi.sup(&p);
-                }
-            }
-        }
-    }
-    if !lo.x.is_finite() {
-        return Err(PlotError::Unusable {
-            dir: dir.display().to_string(),
-            what: "the robot has no collision shapes to draw".into(),
-        });
-    }
-    let pad = 0.1 * (hi - lo).max() + 0.05;
-    let (lo, hi) = (lo - Vector3::repeat(pad), hi + Vector3::repeat(pad));
+    let (lo, hi) = extents(&tracks, &mut data, dir)?;
     // Slip arrows: the run's largest slip speed drawn as a set fraction of the view.
     let largest_slip = tracks
         .iter()
@@ -336,6 +300,49 @@ pub fn animate_runs(dirs: &[PathBuf], out: &Path, fps: f64) -> Result<usize, Plo
     Ok(frames)
 }
 
+/// The views' extents: every shape point at 200 instants of the run and at its last row, and
+/// the actual and desired end-effector paths at every row, padded: nothing leaves the frame.
+fn extents(
+    tracks: &[Track],
+    data: &mut [Data],
+    dir: &Path,
+) -> Result<(Vector3<f64>, Vector3<f64>), PlotError> {
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(f64::NEG_INFINITY),
+    );
+    for (t, d) in tracks.iter().zip(data.iter_mut()) {
+        let n = t.log.rows.len();
+        let sampled = (0..n).step_by((n / 200).max(1)).chain(n.checked_sub(1));
+        for row in sampled {
+            t.poses.at(&t.model, d, &t.log, row);
+            for (body, pose, shape) in &t.shapes {
+                for p in outline_points(shape, &d.world[*body].compose(pose)) {
+                    lo = lo.inf(&p);
+                    hi = hi.sup(&p);
+                }
+            }
+        }
+        for columns in [t.ee, t.desired].into_iter().flatten() {
+            for row in &t.log.rows {
+                let p = Vector3::new(row[columns[0]], row[columns[1]], row[columns[2]]);
+                if p.iter().all(|c| c.is_finite()) {
+                    lo = lo.inf(&p);
+                    hi = hi.sup(&p);
+                }
+            }
+        }
+    }
+    if !lo.x.is_finite() {
+        return Err(PlotError::Unusable {
+            dir: dir.display().to_string(),
+            what: "the robot has no collision shapes to draw".into(),
+        });
+    }
+    let pad = 0.1 * (hi - lo).max() + 0.05;
+    Ok((lo - Vector3::repeat(pad), hi + Vector3::repeat(pad)))
+}
+
 /// A slip speed with a unit that keeps it readable (`0.12 mm/s`, `3.4 cm/s`, `0.21 m/s`).
 fn speed_text(v: f64) -> String {
     if v >= 0.1 {
@@ -381,235 +388,322 @@ fn draw_frame(
     (width, height): (u32, u32),
     tracks: &[Track],
     data: &mut [Data],
-    (lo, hi): (Vector3<f64>, Vector3<f64>),
+    bounds: (Vector3<f64>, Vector3<f64>),
     t: f64,
     slip_scale: f64,
 ) -> Result<(), String> {
     // One colour per plant, as in every figure.
     let plants: Vec<_> = tracks.iter().map(|t| t.plant).collect();
-    let track_colours = super::plant_colours(&plants);
+    let colours: Vec<RGBColor> = super::plant_colours(&plants)
+        .iter()
+        .map(|&c| COLORS[c % COLORS.len()])
+        .collect();
     // The drawing library's message; the caller names the file.
     let root = BitMapBackend::with_buffer(buffer, (width, height)).into_drawing_area();
-    let err = |e: DrawingAreaErrorKind<_>| format!("{e:?}");
-    {
-        root.fill(&WHITE).map_err(err)?;
-        let title = format!(
-            "{} at t = {t:.2} s",
-            tracks
-                .iter()
-                .map(|t| t.label.clone())
-                .collect::<Vec<_>>()
-                .join(" | ")
-        );
-        let body = root.titled(&title, ("sans-serif", 18)).map_err(err)?;
-        let (top, side) = body.split_horizontally(width / 2);
-        for (view, area) in [(0usize, &top), (1usize, &side)] {
-            let (ax, ay) = if view == 0 { (0, 1) } else { (0, 2) };
-            let (w, h) = area.dim_in_pixel();
-            let (pw, ph) = (
-                f64::from(w.saturating_sub(70)),
-                f64::from(h.saturating_sub(60)),
-            );
-            let per_pixel = ((hi[ax] - lo[ax]) / pw).max((hi[ay] - lo[ay]) / ph);
-            let (cx, cy) = (0.5 * (lo[ax] + hi[ax]), 0.5 * (lo[ay] + hi[ay]));
-            let (hx, hy) = (0.5 * per_pixel * pw, 0.5 * per_pixel * ph);
-            let mut chart = ChartBuilder::on(area)
-                .caption(
-                    if view == 0 {
-                        "top view (x, y)"
-                    } else {
-                        "side view (x, z)"
-                    },
-                    ("sans-serif", 14),
-                )
-                .margin(8)
-                .x_label_area_size(30)
-                .y_label_area_size(45)
-                .build_cartesian_2d(cx - hx..cx + hx, cy - hy..cy + hy)
-                .map_err(err)?;
-            chart
-                .configure_mesh()
-                .light_line_style(WHITE)
-                .x_desc("x [m]")
-                .y_desc(if view == 0 { "y [m]" } else { "z [m]" })
-                .x_label_formatter(&super::tick)
-                .y_label_formatter(&super::tick)
-                .label_style(("sans-serif", 11))
-                .draw()
-                .map_err(err)?;
-            if view == 0 && slip_scale > 0.0 {
-                // The arrows' scale: a bar of a tenth of the view and the slip speed it stands for.
-                let bar = 0.1 * (hi[0] - lo[0]);
-                let (x, y) = (cx - hx + 0.05 * hx, cy - hy + 0.08 * hy);
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        vec![(x, y), (x + bar, y)],
-                        RED.stroke_width(3),
-                    )))
-                    .map_err(err)?;
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        format!("slip {}", speed_text(bar / slip_scale)),
-                        (x + 1.1 * bar, y + 0.03 * hy),
-                        ("sans-serif", 12).into_font(),
-                    )))
-                    .map_err(err)?;
-            }
-            if view == 1 {
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        vec![(cx - hx, 0.0), (cx + hx, 0.0)],
-                        BLACK.stroke_width(1),
-                    )))
-                    .map_err(err)?;
-            }
-            for (k, (track, d)) in tracks.iter().zip(data.iter_mut()).enumerate() {
-                let colour = COLORS[track_colours[k] % COLORS.len()];
-                let row = track.row_at(t);
-                // The platform's full pose where the plant logs it (`poses`).
-                let q = track.q(row);
-                track.poses.at(&track.model, d, &track.log, row);
-                if view == 0 {
-                    area.draw(&Text::new(
-                        track.label.clone(),
-                        (60, 30 + 18 * k as i32),
-                        ("sans-serif", 14).into_font().color(&colour),
-                    ))
-                    .map_err(err)?;
-                }
-                // The arm as a stick figure: joint origins to the end effector.
-                let stick: Vec<(f64, f64)> = super::poses::stick_points(&track.model, &d.world)
-                    .iter()
-                    .map(|p| (p[ax], p[ay]))
-                    .collect();
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        stick.clone(),
-                        colour.stroke_width(3),
-                    )))
-                    .map_err(err)?;
-                chart
-                    .draw_series(stick.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-                    .map_err(err)?;
-                for (b, pose, shape) in &track.shapes {
-                    let pts: Vec<(f64, f64)> = outline_points(shape, &d.world[*b].compose(pose))
-                        .iter()
-                        .map(|p| (p[ax], p[ay]))
-                        .collect();
-                    let outline = hull(pts);
-                    chart
-                        .draw_series(std::iter::once(Polygon::new(
-                            outline.clone(),
-                            colour.mix(0.15).filled(),
-                        )))
-                        .map_err(err)?;
-                    let mut closed = outline;
-                    if let Some(&first) = closed.first() {
-                        closed.push(first);
-                    }
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            closed,
-                            colour.stroke_width(1),
-                        )))
-                        .map_err(err)?;
-                }
-                let path = |cols: &Option<[usize; 3]>, upto: usize| -> Vec<(f64, f64)> {
-                    cols.map_or_else(Vec::new, |c| {
-                        track.log.rows[..=upto]
-                            .iter()
-                            .step_by(5)
-                            .map(|r| (r[c[ax]], r[c[ay]]))
-                            .collect()
-                    })
-                };
-                if k == 0 {
-                    let last = track.log.rows.len() - 1;
-                    chart
-                        .draw_series(DashedLineSeries::new(
-                            path(&track.desired, last),
-                            6,
-                            5,
-                            BLACK.mix(0.6).stroke_width(1),
-                        ))
-                        .map_err(err)?;
-                }
-                chart
-                    .draw_series(LineSeries::new(
-                        path(&track.ee, row),
-                        colour.stroke_width(2),
-                    ))
-                    .map_err(err)?;
-                if view == 0 && !track.polygon.is_empty() {
-                    // The support polygon under the platform and the centre of pressure in it.
-                    let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
-                    let mut corners: Vec<(f64, f64)> = track
-                        .polygon
-                        .iter()
-                        .map(|p| (q[0] + c * p.x - s * p.y, q[1] + s * p.x + c * p.y))
-                        .collect();
-                    corners.push(corners[0]);
-                    chart
-                        .draw_series(DashedLineSeries::new(
-                            corners,
-                            4,
-                            3,
-                            colour.mix(0.8).stroke_width(1),
-                        ))
-                        .map_err(err)?;
-                    if let Some([px, py]) = track.pressure {
-                        let p = (track.log.rows[row][px], track.log.rows[row][py]);
-                        if p.0.is_finite() && p.1.is_finite() {
-                            chart
-                                .draw_series(std::iter::once(Cross::new(
-                                    p,
-                                    6,
-                                    colour.stroke_width(2),
-                                )))
-                                .map_err(err)?;
-                        }
-                    }
-                }
-                if view == 0 {
-                    if let Some((at, kind)) = track.event.as_ref().filter(|(at, _)| t >= *at) {
-                        area.draw(&Text::new(
-                            format!("{}: {kind} at t = {at:.3} s", track.label),
-                            (60, h as i32 - 60 - 18 * k as i32),
-                            ("sans-serif", 15).into_font().color(&RED),
-                        ))
-                        .map_err(err)?;
-                    }
-                }
-                if view == 0 {
-                    for &(coordinate, long, lat) in &track.slips {
-                        let Some(w) = track
-                            .model
-                            .wheels
-                            .iter()
-                            .find(|w| w.coordinate == coordinate)
-                        else {
-                            continue;
-                        };
-                        let root_pose = d.world[crate::model::PLATFORM_BODY];
-                        let c = root_pose.transform_point(&w.center);
-                        let forward =
-                            root_pose.rotation * track.model.axle_direction.cross(&Vector3::z());
-                        let axle = root_pose.rotation * track.model.axle_direction;
-                        let r = &track.log.rows[row];
-                        let v = forward * r[long] + axle * r[lat];
-                        let tip = c + v * slip_scale;
-                        chart
-                            .draw_series(std::iter::once(PathElement::new(
-                                vec![(c.x, c.y), (tip.x, tip.y)],
-                                RED.stroke_width(3),
-                            )))
-                            .map_err(err)?;
-                    }
-                }
-            }
+    root.fill(&WHITE).map_err(drawn)?;
+    let title = format!(
+        "{} at t = {t:.2} s",
+        tracks
+            .iter()
+            .map(|t| t.label.clone())
+            .collect::<Vec<_>>()
+            .join(" | ")
+    );
+    let body = root.titled(&title, ("sans-serif", 18)).map_err(drawn)?;
+    let (top, side) = body.split_horizontally(width / 2);
+    let frame = Frame {
+        tracks,
+        colours: &colours,
+        bounds,
+        t,
+        slip_scale,
+    };
+    frame.draw_view(View::Top, &top, data)?;
+    frame.draw_view(View::Side, &side, data)?;
+    root.present().map_err(drawn)
+}
+
+/// The drawing library's error as the message the caller puts after the file's name.
+fn drawn<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+    format!("{e:?}")
+}
+
+/// The two views of a frame: from above (x, y) and from the side (x, z).
+#[derive(Clone, Copy, PartialEq)]
+enum View {
+    Top,
+    Side,
+}
+
+impl View {
+    /// The world axes drawn across and up.
+    fn axes(self) -> (usize, usize) {
+        match self {
+            View::Top => (0, 1),
+            View::Side => (0, 2),
         }
     }
-    root.present().map_err(err)
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// What every view of one frame draws: the tracks in their colours, the bounds of the scene,
+/// the time and the scale of the slip arrows (m per m/s; 0: none).
+struct Frame<'a> {
+    tracks: &'a [Track],
+    colours: &'a [RGBColor],
+    bounds: (Vector3<f64>, Vector3<f64>),
+    t: f64,
+    slip_scale: f64,
+}
+
+impl Frame<'_> {
+    /// One view: its chart at one scale on both axes, its furniture (the slip arrows' scale
+    /// bar, the ground line), then every track.
+    fn draw_view(&self, view: View, area: &Area<'_>, data: &mut [Data]) -> Result<(), String> {
+        let (lo, hi) = self.bounds;
+        let (ax, ay) = view.axes();
+        let (w, h) = area.dim_in_pixel();
+        let (pw, ph) = (
+            f64::from(w.saturating_sub(70)),
+            f64::from(h.saturating_sub(60)),
+        );
+        let per_pixel = ((hi[ax] - lo[ax]) / pw).max((hi[ay] - lo[ay]) / ph);
+        let (cx, cy) = (0.5 * (lo[ax] + hi[ax]), 0.5 * (lo[ay] + hi[ay]));
+        let (hx, hy) = (0.5 * per_pixel * pw, 0.5 * per_pixel * ph);
+        let caption = match view {
+            View::Top => "top view (x, y)",
+            View::Side => "side view (x, z)",
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, ("sans-serif", 14))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(cx - hx..cx + hx, cy - hy..cy + hy)
+            .map_err(drawn)?;
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE)
+            .x_desc("x [m]")
+            .y_desc(if view == View::Top { "y [m]" } else { "z [m]" })
+            .x_label_formatter(&super::tick)
+            .y_label_formatter(&super::tick)
+            .label_style(("sans-serif", 11))
+            .draw()
+            .map_err(drawn)?;
+        if view == View::Top && self.slip_scale > 0.0 {
+            // The arrows' scale: a bar of a tenth of the view and the slip speed it stands for.
+            let bar = 0.1 * (hi[0] - lo[0]);
+            let (x, y) = (cx - hx + 0.05 * hx, cy - hy + 0.08 * hy);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x, y), (x + bar, y)],
+                    RED.stroke_width(3),
+                )))
+                .map_err(drawn)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("slip {}", speed_text(bar / self.slip_scale)),
+                    (x + 1.1 * bar, y + 0.03 * hy),
+                    ("sans-serif", 12).into_font(),
+                )))
+                .map_err(drawn)?;
+        }
+        if view == View::Side {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(cx - hx, 0.0), (cx + hx, 0.0)],
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(drawn)?;
+        }
+        for (k, (track, d)) in self.tracks.iter().zip(data.iter_mut()).enumerate() {
+            self.draw_track(view, area, &mut chart, k, track, d)?;
+        }
+        Ok(())
+    }
+
+    /// Track `k` in a view: its label, the arm as a stick figure, the outlines of its
+    /// shapes, the end effector's path (and the reference under the first), and from above
+    /// its support polygon, centre of pressure, event and slip arrows.
+    fn draw_track(
+        &self,
+        view: View,
+        area: &Area<'_>,
+        chart: &mut Chart<'_, '_>,
+        k: usize,
+        track: &Track,
+        d: &mut Data,
+    ) -> Result<(), String> {
+        let (ax, ay) = view.axes();
+        let colour = self.colours[k];
+        let row = track.row_at(self.t);
+        // The platform's full pose where the plant logs it (`poses`).
+        track.poses.at(&track.model, d, &track.log, row);
+        if view == View::Top {
+            area.draw(&Text::new(
+                track.label.clone(),
+                (60, 30 + 18 * k as i32),
+                ("sans-serif", 14).into_font().color(&colour),
+            ))
+            .map_err(drawn)?;
+        }
+        // The arm as a stick figure: joint origins to the end effector.
+        let stick: Vec<(f64, f64)> = super::poses::stick_points(&track.model, &d.world)
+            .iter()
+            .map(|p| (p[ax], p[ay]))
+            .collect();
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                stick.clone(),
+                colour.stroke_width(3),
+            )))
+            .map_err(drawn)?;
+        chart
+            .draw_series(stick.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+            .map_err(drawn)?;
+        for (b, pose, shape) in &track.shapes {
+            let pts: Vec<(f64, f64)> = outline_points(shape, &d.world[*b].compose(pose))
+                .iter()
+                .map(|p| (p[ax], p[ay]))
+                .collect();
+            let outline = hull(pts);
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    outline.clone(),
+                    colour.mix(0.15).filled(),
+                )))
+                .map_err(drawn)?;
+            let mut closed = outline;
+            if let Some(&first) = closed.first() {
+                closed.push(first);
+            }
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    closed,
+                    colour.stroke_width(1),
+                )))
+                .map_err(drawn)?;
+        }
+        let path = |cols: &Option<[usize; 3]>, upto: usize| -> Vec<(f64, f64)> {
+            cols.map_or_else(Vec::new, |c| {
+                track.log.rows[..=upto]
+                    .iter()
+                    .step_by(5)
+                    .map(|r| (r[c[ax]], r[c[ay]]))
+                    .collect()
+            })
+        };
+        if k == 0 {
+            let last = track.log.rows.len() - 1;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    path(&track.desired, last),
+                    6,
+                    5,
+                    BLACK.mix(0.6).stroke_width(1),
+                ))
+                .map_err(drawn)?;
+        }
+        chart
+            .draw_series(LineSeries::new(
+                path(&track.ee, row),
+                colour.stroke_width(2),
+            ))
+            .map_err(drawn)?;
+        if view == View::Top {
+            self.draw_support(chart, track, row, colour)?;
+            if let Some((at, kind)) = track.event.as_ref().filter(|(at, _)| self.t >= *at) {
+                let (_, h) = area.dim_in_pixel();
+                area.draw(&Text::new(
+                    format!("{}: {kind} at t = {at:.3} s", track.label),
+                    (60, h as i32 - 60 - 18 * k as i32),
+                    ("sans-serif", 15).into_font().color(&RED),
+                ))
+                .map_err(drawn)?;
+            }
+            self.draw_slips(chart, track, d, row)?;
+        }
+        Ok(())
+    }
+
+    /// From above: the support polygon under the platform and the centre of pressure in it.
+    fn draw_support(
+        &self,
+        chart: &mut Chart<'_, '_>,
+        track: &Track,
+        row: usize,
+        colour: RGBColor,
+    ) -> Result<(), String> {
+        if track.polygon.is_empty() {
+            return Ok(());
+        }
+        let q = track.q(row);
+        let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
+        let mut corners: Vec<(f64, f64)> = track
+            .polygon
+            .iter()
+            .map(|p| (q[0] + c * p.x - s * p.y, q[1] + s * p.x + c * p.y))
+            .collect();
+        corners.push(corners[0]);
+        chart
+            .draw_series(DashedLineSeries::new(
+                corners,
+                4,
+                3,
+                colour.mix(0.8).stroke_width(1),
+            ))
+            .map_err(drawn)?;
+        if let Some([px, py]) = track.pressure {
+            let p = (track.log.rows[row][px], track.log.rows[row][py]);
+            if p.0.is_finite() && p.1.is_finite() {
+                chart
+                    .draw_series(std::iter::once(Cross::new(p, 6, colour.stroke_width(2))))
+                    .map_err(drawn)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// From above: each wheel's slip velocity as an arrow from its centre.
+    fn draw_slips(
+        &self,
+        chart: &mut Chart<'_, '_>,
+        track: &Track,
+        d: &Data,
+        row: usize,
+    ) -> Result<(), String> {
+        for &(coordinate, long, lat) in &track.slips {
+            let Some(w) = track
+                .model
+                .wheels
+                .iter()
+                .find(|w| w.coordinate == coordinate)
+            else {
+                continue;
+            };
+            let root_pose = d.world[crate::model::PLATFORM_BODY];
+            let c = root_pose.transform_point(&w.center);
+            let forward = root_pose.rotation * track.model.axle_direction.cross(&Vector3::z());
+            let axle = root_pose.rotation * track.model.axle_direction;
+            let r = &track.log.rows[row];
+            let v = forward * r[long] + axle * r[lat];
+            let tip = c + v * self.slip_scale;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(c.x, c.y), (tip.x, tip.y)],
+                    RED.stroke_width(3),
+                )))
+                .map_err(drawn)?;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -634,29 +634,30 @@ fn estimate_series(log: &Log, schema: &Schema) -> Vec<Option<Series>> {
 /// The report's figure list for a run, from its log and schema; `title` names the scenario and
 /// the plant (`ch4_sim1 (rapier plant, μ = 0.8)`).
 pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
+    let mut figures = arm_figures(log, schema);
+    figures.extend(platform_figures(log, schema));
+    figures.extend(wheel_figures(log, schema));
+    for f in &mut figures {
+        f.title = format!("{title}: {}", f.title);
+    }
+    figures.retain(|f| f.series.iter().any(|s| !s.points.is_empty()));
+    figures
+}
+
+/// Degrees per radian, for the angle figures.
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// The end effector's tracking and error, and the wheels' and arm's torques and angles.
+fn arm_figures(log: &Log, schema: &Schema) -> Vec<Figure> {
     use SignalKind as K;
-    let deg = 180.0 / std::f64::consts::PI;
     let time = K::Time;
-    let base = |name: &str| {
-        schema
-            .find(|k| {
-                matches!(
-                    k,
-                    K::Coordinate {
-                        role: JointRole::Base
-                    }
-                )
-            })
-            .find(|(_, s)| s.name == name)
-            .map(|(_, s)| s.kind.clone())
-    };
     let ee = |axis| K::EndEffector { axis };
     let ee_des = |axis| K::EndEffectorDesired { axis };
     let role_is =
         |role: JointRole| move |k: &K| matches!(k, K::Coordinate { role: r } if *r == role);
     let torque_is =
         |role: JointRole| move |k: &K| matches!(k, K::Torque { role: r, .. } if *r == role);
-    let mut figures = vec![
+    vec![
         Figure::new(
             "xy_tracking",
             "end effector in the horizontal plane",
@@ -722,43 +723,64 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
             "wheel_angles",
             "wheel angles",
             ("t [s]", "angle [deg]"),
-            against_time(log, schema, role_is(JointRole::Wheel), deg),
+            against_time(log, schema, role_is(JointRole::Wheel), DEG),
             false,
         ),
         Figure::new(
             "joint_angles",
             "arm joint angles",
             ("t [s]", "angle [deg]"),
-            against_time(log, schema, role_is(JointRole::Arm), deg),
+            against_time(log, schema, role_is(JointRole::Arm), DEG),
             false,
         ),
-    ];
-    if let (Some(x), Some(y), Some(yaw)) = (base("base_x"), base("base_y"), base("base_yaw")) {
-        figures.push(Figure::new(
+    ]
+}
+
+/// The platform's heading and path, with the set point and look-ahead point it steers by.
+fn platform_figures(log: &Log, schema: &Schema) -> Vec<Figure> {
+    use SignalKind as K;
+    let base = |name: &str| {
+        schema
+            .find(|k| {
+                matches!(
+                    k,
+                    K::Coordinate {
+                        role: JointRole::Base
+                    }
+                )
+            })
+            .find(|(_, s)| s.name == name)
+            .map(|(_, s)| s.kind.clone())
+    };
+    let (Some(x), Some(y), Some(yaw)) = (base("base_x"), base("base_y"), base("base_yaw")) else {
+        return Vec::new();
+    };
+    let set_point = series_of(
+        log,
+        schema,
+        &K::SetPoint { axis: Axis::X },
+        &K::SetPoint { axis: Axis::Y },
+        "set point",
+        1.0,
+    )
+    .map(Series::dashed);
+    let steered = series_of(
+        log,
+        schema,
+        &K::SteeredPoint { axis: Axis::X },
+        &K::SteeredPoint { axis: Axis::Y },
+        "look-ahead point",
+        1.0,
+    );
+    vec![
+        Figure::new(
             "heading",
             "platform heading",
             ("t [s]", "heading [deg]"),
-            vec![series_of(log, schema, &time, &yaw, "base_yaw", deg)],
+            vec![series_of(log, schema, &K::Time, &yaw, "base_yaw", DEG)],
             false,
-        ));
-        let set_point = series_of(
-            log,
-            schema,
-            &K::SetPoint { axis: Axis::X },
-            &K::SetPoint { axis: Axis::Y },
-            "set point",
-            1.0,
-        )
-        .map(Series::dashed);
-        let steered = series_of(
-            log,
-            schema,
-            &K::SteeredPoint { axis: Axis::X },
-            &K::SteeredPoint { axis: Axis::Y },
-            "look-ahead point",
-            1.0,
-        );
-        figures.push(Figure::new(
+        ),
+        Figure::new(
             "platform_xy",
             "platform (root frame) path",
             ("x [m]", "y [m]"),
@@ -768,48 +790,50 @@ pub fn report_figures(log: &Log, schema: &Schema, title: &str) -> Vec<Figure> {
                 series_of(log, schema, &x, &y, "platform", 1.0),
             ],
             true,
-        ));
-    }
-    figures.push(Figure::new(
-        "wheel_slip",
-        "contact-point slip velocity per wheel",
-        ("t [s]", "slip [m/s]"),
-        against_time(log, schema, |k| matches!(k, K::WheelSlip { .. }), 1.0),
-        false,
-    ));
-    figures.push(Figure::new(
-        "wheel_loads",
-        "normal load per wheel",
-        ("t [s]", "load [N]"),
-        against_time(log, schema, |k| matches!(k, K::WheelLoad { .. }), 1.0),
-        false,
-    ));
-    figures.push(Figure::new(
-        "slip_ratio",
-        "slip ratio κ per wheel",
-        ("t [s]", "κ"),
-        against_time(log, schema, |k| matches!(k, K::WheelSlipRatio { .. }), 1.0),
-        false,
-    ));
-    figures.push(Figure::new(
-        "slip_angle",
-        "slip angle α per wheel",
-        ("t [s]", "α [deg]"),
-        against_time(log, schema, |k| matches!(k, K::WheelSlipAngle { .. }), deg),
-        false,
-    ));
-    figures.push(Figure::new(
-        "estimates",
-        "parameter estimates â",
-        ("t [s]", "â [SI]"),
-        estimate_series(log, schema),
-        false,
-    ));
-    for f in &mut figures {
-        f.title = format!("{title}: {}", f.title);
-    }
-    figures.retain(|f| f.series.iter().any(|s| !s.points.is_empty()));
-    figures
+        ),
+    ]
+}
+
+/// The wheels' slip, loads, slip ratios and angles, and the adaptive controller's estimates.
+fn wheel_figures(log: &Log, schema: &Schema) -> Vec<Figure> {
+    use SignalKind as K;
+    vec![
+        Figure::new(
+            "wheel_slip",
+            "contact-point slip velocity per wheel",
+            ("t [s]", "slip [m/s]"),
+            against_time(log, schema, |k| matches!(k, K::WheelSlip { .. }), 1.0),
+            false,
+        ),
+        Figure::new(
+            "wheel_loads",
+            "normal load per wheel",
+            ("t [s]", "load [N]"),
+            against_time(log, schema, |k| matches!(k, K::WheelLoad { .. }), 1.0),
+            false,
+        ),
+        Figure::new(
+            "slip_ratio",
+            "slip ratio κ per wheel",
+            ("t [s]", "κ"),
+            against_time(log, schema, |k| matches!(k, K::WheelSlipRatio { .. }), 1.0),
+            false,
+        ),
+        Figure::new(
+            "slip_angle",
+            "slip angle α per wheel",
+            ("t [s]", "α [deg]"),
+            against_time(log, schema, |k| matches!(k, K::WheelSlipAngle { .. }), DEG),
+            false,
+        ),
+        Figure::new(
+            "estimates",
+            "parameter estimates â",
+            ("t [s]", "â [SI]"),
+            estimate_series(log, schema),
+            false,
+        ),
+    ]
 }
 
 /// Redraws every figure of a run folder from its `log.csv`, `signals.json` and `summary.json`.

@@ -319,144 +319,25 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         .iter()
         .map(|d| RunRecord::read_decimated(d, VIEW_ROWS))
         .collect::<Result<Vec<_>, _>>()?;
-    let unusable = |dir: &Path, what: String| PlotError::Unusable {
-        dir: dir.display().to_string(),
-        what,
-    };
-    let time_of = |r: &RunRecord| -> Option<usize> { r.schema.index_of(&SignalKind::Time) };
-    let duration = records
-        .iter()
-        .filter_map(|r| Some(r.log.rows.last()?[time_of(r)?]))
-        .fold(0.0, f64::max);
-    // At most MAX_FPS, and no more frames than the finest log has rows.
-    let rows_per_second = records
-        .iter()
-        .map(|r| r.log.rows.len().saturating_sub(1) as f64 / duration.max(1e-9))
-        .fold(0.0, f64::max);
-    // And at most MAX_FRAMES over every run drawn, in all.
-    let most_frames = (crate::safety::budget::MAX_FRAMES / records.len().max(1)).max(2);
-    let fps = MAX_FPS
-        .min(rows_per_second.max(1.0))
-        .min((most_frames - 1) as f64 / duration.max(1e-9));
-    let frames = (duration * fps + 1e-9).floor() as usize + 1;
+    let clock = Clock::of(&records);
     let plants: Vec<_> = records.iter().map(RunRecord::plant).collect();
     let colours = super::plant_colours(&plants);
     let mut meshes = Meshes::default();
-    let (mut lo, mut hi) = (
-        Vector3::repeat(f64::INFINITY),
-        Vector3::repeat(f64::NEG_INFINITY),
-    );
+    let mut bounds = Bounds::default();
     let mut tracks = Vec::new();
-    let mut largest_slip = 0.0_f64;
-    let mut slips_raw: Vec<Vec<WheelSlipFrames>> = Vec::new();
+    let mut slips = Vec::new();
     for (k, (record, dir)) in records.iter().zip(dirs).enumerate() {
-        let description = record.description()?;
-        let model = Model::new(&description);
-        let poses = RunPoses::new(&model, &record.log, &record.schema)
-            .map_err(|e| unusable(dir, e.to_string()))?;
-        let time = time_of(record).ok_or_else(|| unusable(dir, "the log has no time".into()))?;
-        let log = &record.log;
-        let row_at = |t: f64| {
-            log.rows
-                .partition_point(|r| r[time] <= t + 1e-9)
-                .saturating_sub(1)
-        };
-        let (visuals, collisions) = shapes(&description, &model, &mut meshes);
-        if visuals.is_empty() {
-            return Err(unusable(dir, "the robot has no geometry to draw".into()));
-        }
-        let mut data = Data::new(&model);
-        let mut pose_data = Vec::with_capacity(frames * model.nv() * 7);
-        let axes = |kind: fn(Axis) -> SignalKind| {
-            let idx: Vec<usize> = Axis::ALL
-                .iter()
-                .filter_map(|&a| record.schema.index_of(&kind(a)))
-                .collect();
-            <[usize; 3]>::try_from(idx).ok()
-        };
-        let ee = axes(|axis| SignalKind::EndEffector { axis });
-        let desired = axes(|axis| SignalKind::EndEffectorDesired { axis });
-        let tracks_ee = record.summary.tracking == crate::log::Tracking::EndEffector;
-        let (mut ee_path, mut desired_path) = (Vec::new(), Vec::new());
-        let mut stick = Vec::new();
-        let wheels = super::poses::wheel_slip_columns(&model, &record.schema);
-        let mut slips: Vec<WheelSlipFrames> = vec![(Vec::new(), Vec::new()); wheels.len()];
-        let yaw_column = poses_yaw_column(&model, log)
-            .ok_or_else(|| unusable(dir, "the log has no heading".into()))?;
-        for frame in 0..frames {
-            super::stop_if_interrupted(|| format!("the page of {}", dir.display()))?;
-            let row = row_at(frame as f64 / fps);
-            let world = poses.at(&model, &mut data, log, row);
-            for p in world {
-                let v = pose_values(p);
-                lo = lo.inf(&p.translation);
-                hi = hi.sup(&p.translation);
-                pose_data.extend(v);
-            }
-            stick.extend(
-                super::poses::stick_points(&model, world)
-                    .iter()
-                    .flat_map(|p| [p.x, p.y, p.z]),
-            );
-            let point = |c: [usize; 3]| {
-                [
-                    log.rows[row][c[0]],
-                    log.rows[row][c[1]],
-                    log.rows[row][c[2]],
-                ]
-            };
-            if let Some(c) = ee {
-                ee_path.extend(point(c));
-            }
-            if let (Some(c), true) = (desired, tracks_ee) {
-                desired_path.extend(point(c));
-            }
-            let yaw = log.rows[row][yaw_column];
-            for (w, &(coordinate, long, lat)) in slips.iter_mut().zip(&wheels) {
-                let centre = world[coordinate].translation;
-                w.0.extend([centre.x, centre.y, 0.0]);
-                let (s, c) = yaw.sin_cos();
-                let (l, a) = (log.rows[row][long], log.rows[row][lat]);
-                let (l, a) = (
-                    if l.is_finite() { l } else { 0.0 },
-                    if a.is_finite() { a } else { 0.0 },
-                );
-                largest_slip = largest_slip.max(l.hypot(a));
-                w.1.push([c * l - s * a, s * l + c * a]);
-            }
-        }
-        let supports = crate::stability::Supports::of(&description, &model);
-        let polygon: Vec<[f64; 2]> = crate::stability::convex_hull(&supports.points)
-            .into_iter()
-            .map(|i| [supports.points[i].x, supports.points[i].y])
-            .collect();
-        let summary = &record.summary;
-        let event = summary
-            .model_violations
-            .iter()
-            .chain(summary.failure.iter())
-            .min_by(|a, b| a.time().total_cmp(&b.time()))
-            .map(|f| json!({"t": f.time(), "kind": f.kind().name().replace('_', " ")}));
-        let end = log.rows.last().map_or(0.0, |r| r[time]);
-        slips_raw.push(slips);
-        tracks.push(json!({
-            "label": record.plant_label(),
-            "plant": plants[k].map(|p| p.name()),
-            "colour": hex(COLORS[colours[k] % COLORS.len()]),
-            "bodies": model.nv(),
-            "root": super::poses::ROOT_BODY,
-            "poses": base64_f32(pose_data),
-            "stick_points": model.arm.len() + usize::from(model.end_effector.is_some()),
-            "stick": base64_f32(stick),
-            "visuals": visuals,
-            "collisions": collisions,
-            "ee": (!ee_path.is_empty()).then(|| base64_f32(ee_path)),
-            "desired": (!desired_path.is_empty()).then(|| base64_f32(desired_path)),
-            "polygon": polygon,
-            "event": event,
-            "end": end,
-        }));
+        let colour = hex(COLORS[colours[k] % COLORS.len()]);
+        let (track, track_slips) =
+            track_scene(record, dir, &clock, colour, &mut meshes, &mut bounds)?;
+        tracks.push(track);
+        slips.push(track_slips);
     }
+    let Bounds {
+        lo,
+        hi,
+        largest_slip,
+    } = bounds;
     if !lo.x.is_finite() {
         return Err(PlotError::Unusable {
             dir: dirs
@@ -471,7 +352,7 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
     } else {
         0.0
     };
-    for (track, slips) in tracks.iter_mut().zip(slips_raw) {
+    for (track, slips) in tracks.iter_mut().zip(slips) {
         let arrows: Vec<Value> = slips
             .into_iter()
             .map(|(points, vectors)| {
@@ -488,15 +369,218 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         .map_or("mobman".to_string(), |r| r.summary.scenario.clone());
     Ok(json!({
         "title": title,
-        "frames": frames,
-        "fps": fps,
-        "duration": duration,
+        "frames": clock.frames,
+        "fps": clock.fps,
+        "duration": clock.duration,
         "extent": {"lo": [lo.x, lo.y, lo.z], "hi": [hi.x, hi.y, hi.z]},
         "slip_scale": scale,
         "meshes": meshes.list,
         "tracks": tracks,
         "three": three_version(),
     }))
+}
+
+/// The page's frames: the longest run's duration at `fps` frames a second (at most
+/// [`MAX_FPS`], no more than the finest log has rows, at most `MAX_FRAMES` over every run).
+struct Clock {
+    duration: f64,
+    fps: f64,
+    frames: usize,
+}
+
+impl Clock {
+    fn of(records: &[RunRecord]) -> Self {
+        let duration = records
+            .iter()
+            .filter_map(|r| Some(r.log.rows.last()?[r.schema.index_of(&SignalKind::Time)?]))
+            .fold(0.0, f64::max);
+        let rows_per_second = records
+            .iter()
+            .map(|r| r.log.rows.len().saturating_sub(1) as f64 / duration.max(1e-9))
+            .fold(0.0, f64::max);
+        let most_frames = (crate::safety::budget::MAX_FRAMES / records.len().max(1)).max(2);
+        let fps = MAX_FPS
+            .min(rows_per_second.max(1.0))
+            .min((most_frames - 1) as f64 / duration.max(1e-9));
+        let frames = (duration * fps + 1e-9).floor() as usize + 1;
+        Self {
+            duration,
+            fps,
+            frames,
+        }
+    }
+}
+
+/// What every track widens: the scene's bounding box and the largest slip speed.
+struct Bounds {
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    largest_slip: f64,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Self {
+            lo: Vector3::repeat(f64::INFINITY),
+            hi: Vector3::repeat(f64::NEG_INFINITY),
+            largest_slip: 0.0,
+        }
+    }
+}
+
+/// One run's track of the scene (its label, colour, shapes, poses per frame, paths, support
+/// polygon and first event) and its wheels' slips per frame, unscaled.
+fn track_scene(
+    record: &RunRecord,
+    dir: &Path,
+    clock: &Clock,
+    colour: String,
+    meshes: &mut Meshes,
+    bounds: &mut Bounds,
+) -> Result<(Value, Vec<WheelSlipFrames>), PlotError> {
+    let unusable = |what: &str| PlotError::Unusable {
+        dir: dir.display().to_string(),
+        what: what.to_string(),
+    };
+    let description = record.description()?;
+    let model = Model::new(&description);
+    let (visuals, collisions) = shapes(&description, &model, meshes);
+    if visuals.is_empty() {
+        return Err(unusable("the robot has no geometry to draw"));
+    }
+    let frames = sampled_frames(record, dir, &model, clock, bounds)?;
+    let supports = crate::stability::Supports::of(&description, &model);
+    let polygon: Vec<[f64; 2]> = crate::stability::convex_hull(&supports.points)
+        .into_iter()
+        .map(|i| [supports.points[i].x, supports.points[i].y])
+        .collect();
+    let summary = &record.summary;
+    let event = summary
+        .model_violations
+        .iter()
+        .chain(summary.failure.iter())
+        .min_by(|a, b| a.time().total_cmp(&b.time()))
+        .map(|f| json!({"t": f.time(), "kind": f.kind().name().replace('_', " ")}));
+    let time = record.schema.index_of(&SignalKind::Time);
+    let end = time
+        .and_then(|t| Some(record.log.rows.last()?[t]))
+        .unwrap_or(0.0);
+    let track = json!({
+        "label": record.plant_label(),
+        "plant": record.plant().map(|p| p.name()),
+        "colour": colour,
+        "bodies": model.nv(),
+        "root": super::poses::ROOT_BODY,
+        "poses": base64_f32(frames.poses),
+        "stick_points": model.arm.len() + usize::from(model.end_effector.is_some()),
+        "stick": base64_f32(frames.stick),
+        "visuals": visuals,
+        "collisions": collisions,
+        "ee": (!frames.ee.is_empty()).then(|| base64_f32(frames.ee)),
+        "desired": (!frames.desired.is_empty()).then(|| base64_f32(frames.desired)),
+        "polygon": polygon,
+        "event": event,
+        "end": end,
+    });
+    Ok((track, frames.slips))
+}
+
+/// A run sampled at the page's frames: every body's pose, the stick figure, the end effector
+/// and its reference, each wheel's centre and slip velocity.
+struct Frames {
+    poses: Vec<f64>,
+    stick: Vec<f64>,
+    ee: Vec<f64>,
+    desired: Vec<f64>,
+    slips: Vec<WheelSlipFrames>,
+}
+
+fn sampled_frames(
+    record: &RunRecord,
+    dir: &Path,
+    model: &Model,
+    clock: &Clock,
+    bounds: &mut Bounds,
+) -> Result<Frames, PlotError> {
+    let unusable = |what: String| PlotError::Unusable {
+        dir: dir.display().to_string(),
+        what,
+    };
+    let log = &record.log;
+    let poses = RunPoses::new(model, log, &record.schema).map_err(|e| unusable(e.to_string()))?;
+    let time = record
+        .schema
+        .index_of(&SignalKind::Time)
+        .ok_or_else(|| unusable("the log has no time".into()))?;
+    let row_at = |t: f64| {
+        log.rows
+            .partition_point(|r| r[time] <= t + 1e-9)
+            .saturating_sub(1)
+    };
+    let axes = |kind: fn(Axis) -> SignalKind| {
+        let idx: Vec<usize> = Axis::ALL
+            .iter()
+            .filter_map(|&a| record.schema.index_of(&kind(a)))
+            .collect();
+        <[usize; 3]>::try_from(idx).ok()
+    };
+    let ee = axes(|axis| SignalKind::EndEffector { axis });
+    let desired = axes(|axis| SignalKind::EndEffectorDesired { axis });
+    let tracks_ee = record.summary.tracking == crate::log::Tracking::EndEffector;
+    let wheels = super::poses::wheel_slip_columns(model, &record.schema);
+    let yaw_column =
+        poses_yaw_column(model, log).ok_or_else(|| unusable("the log has no heading".into()))?;
+    let mut data = Data::new(model);
+    let mut out = Frames {
+        poses: Vec::with_capacity(clock.frames * model.nv() * 7),
+        stick: Vec::new(),
+        ee: Vec::new(),
+        desired: Vec::new(),
+        slips: vec![(Vec::new(), Vec::new()); wheels.len()],
+    };
+    for frame in 0..clock.frames {
+        super::stop_if_interrupted(|| format!("the page of {}", dir.display()))?;
+        let row = row_at(frame as f64 / clock.fps);
+        let world = poses.at(model, &mut data, log, row);
+        for p in world {
+            let v = pose_values(p);
+            bounds.lo = bounds.lo.inf(&p.translation);
+            bounds.hi = bounds.hi.sup(&p.translation);
+            out.poses.extend(v);
+        }
+        out.stick.extend(
+            super::poses::stick_points(model, world)
+                .iter()
+                .flat_map(|p| [p.x, p.y, p.z]),
+        );
+        let point = |c: [usize; 3]| {
+            [
+                log.rows[row][c[0]],
+                log.rows[row][c[1]],
+                log.rows[row][c[2]],
+            ]
+        };
+        if let Some(c) = ee {
+            out.ee.extend(point(c));
+        }
+        if let (Some(c), true) = (desired, tracks_ee) {
+            out.desired.extend(point(c));
+        }
+        let yaw = log.rows[row][yaw_column];
+        for (w, &(coordinate, long, lat)) in out.slips.iter_mut().zip(&wheels) {
+            let centre = world[coordinate].translation;
+            w.0.extend([centre.x, centre.y, 0.0]);
+            let (s, c) = yaw.sin_cos();
+            let (l, a) = (log.rows[row][long], log.rows[row][lat]);
+            let (l, a) = (
+                if l.is_finite() { l } else { 0.0 },
+                if a.is_finite() { a } else { 0.0 },
+            );
+            bounds.largest_slip = bounds.largest_slip.max(l.hypot(a));
+            w.1.push([c * l - s * a, s * l + c * a]);
+        }
+    }
+    Ok(out)
 }
 
 /// The log column of the platform's heading.
