@@ -2,7 +2,7 @@
 //! with the run's summary metrics and its output files.
 //!
 //! - [`scenario`]: scenario files (TOML) and what they build: plants, controllers, runs, replays.
-//! - [`run()`]: the loop and its [`RunConfig`]; [`step`]: the stages of one control step, which
+//! - [`run()`]: the loop; [`config`]: its [`RunConfig`]; [`step`]: the stages of one control step, which
 //!   the loop and Python's `Simulation` both run.
 //! - [`timing`]: the plant step, the plant steps per control period and the control period,
 //!   derived once ([`Timing`]).
@@ -15,6 +15,7 @@
 //! - [`interrupt`]: stopping cleanly on Ctrl-C or SIGTERM.
 //! - [`open_loop`]: constant torques on the analytic plant and the energy balance.
 
+pub mod config;
 pub mod failure;
 pub mod interrupt;
 pub mod monitor;
@@ -30,16 +31,15 @@ pub mod summary;
 pub mod timing;
 
 pub use crate::log::Log;
+pub use config::{coordinate_roles, effort_limits, DivergenceBounds, RunConfig, TorqueLimits};
 pub use failure::{FailureKind, LiftEvidence, RunFailure, TipEvidence};
 pub use monitor::{MonitorConfig, OnModelViolation};
 pub use outputs::write_outputs;
 pub use overrides::{Override, OverrideError};
 pub use record::{RecordError, RunRecord};
-pub use run::{
-    diverged_state, run, task_point, torque_failure, DivergenceBounds, RunConfig, RunOutcome,
-    TorqueLimits,
-};
+pub use recorder::RunOutcome;
+pub use run::{run, task_point};
 pub use scenario::{Deprecation, ParseError, Scenario, ScenarioError, ScenarioFile};
-pub use step::{Actuation, ControlStep};
+pub use step::{diverged_state, torque_failure, Actuation, ControlStep};
 pub use summary::{StabilitySummary, Summary, WheelSlipSummary};
 pub use timing::{Timing, TimingError};

@@ -1,7 +1,7 @@
 //! Open-loop integration of the analytic plant with constant torques, with its energy balance
 //! (`mobman step`): the change of mechanical energy must equal the work of the torques.
 
-use super::run::DivergenceBounds;
+use super::config::DivergenceBounds;
 use crate::log::named_values;
 use crate::model::Model;
 use crate::plant::{Analytic, PlantError};

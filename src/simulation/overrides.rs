@@ -2,11 +2,9 @@
 //! Python's `Scenario.load(path, KEY=VALUE, overrides={...})` both go through [`apply`].
 //!
 //! A key is `table.key` (`rapier.solver_substeps`, `controller.k1`), or a bare key found once in
-//! the file (`mu`), or one of `[simulation]`'s keys ([`SimulationConfig::KEYS`]) even where the
-//! file leaves it out. The result is the scenario's text with the keys set, which the scenario
+//! the file (`mu`), or one of `[simulation]`'s keys (the scenario loader gives them:
+//! `SimulationConfig::KEYS`) even where the file leaves it out. The result is the scenario's text with the keys set, which the scenario
 //! loader then checks as it checks any file: an override can set nothing a file could not.
-
-use super::scenario::SimulationConfig;
 
 /// The longest override key, characters.
 pub const MAX_OVERRIDE_KEY: usize = 256;
@@ -127,20 +125,29 @@ impl Override {
     }
 }
 
-/// A scenario's `text` with `overrides` set, in order (a later one wins over an earlier one).
-pub fn apply(text: &str, overrides: &[Override]) -> Result<String, OverrideError> {
+/// A scenario's `text` with `overrides` set, in order (a later one wins over an earlier one);
+/// `simulation_keys` may be named bare even where the file leaves them out.
+pub fn apply(
+    text: &str,
+    overrides: &[Override],
+    simulation_keys: &[&str],
+) -> Result<String, OverrideError> {
     let mut table: toml::Table =
         toml::from_str(text).map_err(|e| OverrideError::Toml(e.message().to_string()))?;
     for o in overrides {
         o.check_size()?;
-        let path = path_of(&table, &o.key)?;
+        let path = path_of(&table, &o.key, simulation_keys)?;
         set_path(&mut table, &path, o.value.clone())?;
     }
     toml::to_string(&table).map_err(|e| OverrideError::Toml(e.to_string()))
 }
 
 /// Where `key` is: its dotted parts, or the one place a bare key is found, or `[simulation]`.
-fn path_of(table: &toml::Table, key: &str) -> Result<Vec<String>, OverrideError> {
+fn path_of(
+    table: &toml::Table,
+    key: &str,
+    simulation_keys: &[&str],
+) -> Result<Vec<String>, OverrideError> {
     if key.contains('.') {
         let path: Vec<String> = key.split('.').map(str::to_string).collect();
         if path.iter().any(String::is_empty) {
@@ -155,13 +162,11 @@ fn path_of(table: &toml::Table, key: &str) -> Result<Vec<String>, OverrideError>
     find_key(table, key, &mut Vec::new(), &mut found);
     match found.len() {
         1 => Ok(found.remove(0)),
-        0 if SimulationConfig::KEYS.contains(&key) => {
-            Ok(vec!["simulation".to_string(), key.to_string()])
-        }
+        0 if simulation_keys.contains(&key) => Ok(vec!["simulation".to_string(), key.to_string()]),
         0 => {
             let mut names = Vec::new();
             all_keys(table, &mut names);
-            names.extend(SimulationConfig::KEYS.iter().map(|k| k.to_string()));
+            names.extend(simulation_keys.iter().map(|k| k.to_string()));
             Err(OverrideError::Unknown {
                 key: key.to_string(),
                 hint: crate::diagnostics::closest(key, names.iter().map(String::as_str)),
@@ -235,7 +240,8 @@ mod tests {
             .iter()
             .map(|a| Override::parse(a))
             .collect::<Result<_, _>>()?;
-        Ok(toml::from_str(&apply(TEXT, &o)?).expect("TOML"))
+        let keys = crate::simulation::scenario::SimulationConfig::KEYS;
+        Ok(toml::from_str(&apply(TEXT, &o, &keys)?).expect("TOML"))
     }
 
     #[test]
@@ -278,7 +284,7 @@ mod tests {
             Err(OverrideError::KeyTooLong { length: 300, .. })
         ));
         let both = "[a]\nmu = 1\n[b]\nmu = 2\n";
-        let ambiguous = apply(both, &[Override::parse("mu=3").expect("parsed")]);
+        let ambiguous = apply(both, &[Override::parse("mu=3").expect("parsed")], &[]);
         assert!(matches!(
             ambiguous,
             Err(OverrideError::Ambiguous { places, .. }) if places == ["a.mu", "b.mu"]

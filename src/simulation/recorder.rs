@@ -2,11 +2,46 @@
 //! long the run), or not kept at all (a sweep's summary-only runs); with the summary
 //! accumulated row by row, and the budgets checked before anything is allocated.
 
+use super::config::RunConfig;
 use super::failure::RunFailure;
-use super::run::{run_info, RunConfig, RunOutcome};
 use super::summary::{RunInfo, Summary, SummaryAccumulator};
 use crate::log::{Log, RowSink, Schema};
 use crate::plant::Plant;
+
+/// The outcome of a run: the log so far, its schema, and the metrics (with why it stopped
+/// early, if it did).
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// The log (its columns only, when it was streamed to `log_file`).
+    pub log: Log,
+    /// The file the log was streamed to, if it was.
+    pub log_file: Option<std::path::PathBuf>,
+    /// What each column of the log is.
+    pub schema: Schema,
+    /// The metrics.
+    pub summary: Summary,
+    /// The robot as the run loaded it (written beside the log as `robot.urdf`, `robot.json`).
+    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
+}
+
+/// What a run's summary records of its setting: the scenario, the plant and its timing.
+pub(super) fn run_info(
+    config: &RunConfig,
+    plant: &dyn Plant,
+    tracking: crate::log::Tracking,
+) -> RunInfo {
+    RunInfo {
+        scenario: config.name.clone(),
+        scenario_file: config.scenario_file.clone(),
+        plant_settings: config.plant_settings.clone(),
+        robot: config.robot.clone(),
+        plant: plant.name().to_string(),
+        plant_label: config.plant_label.clone(),
+        control_period: config.timing.control_period(),
+        plant_step: config.timing.plant_step(),
+        tracking,
+    }
+}
 
 /// What a run keeps of its control steps.
 pub(super) struct Recorder<'a> {

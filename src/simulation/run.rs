@@ -5,195 +5,17 @@
 //! per control step, at the time the torques are computed. The log is deterministic: the same scenario gives bit-identical rows
 //! on one machine.
 
+use super::config::RunConfig;
 use super::failure::RunFailure;
-use super::recorder::Recorder;
-use super::summary::{RunInfo, Summary};
+use super::recorder::{run_info, Recorder, RunOutcome};
 use crate::controller::Controller;
 use crate::log::{
-    named_values, Axis, JointRole, Log, RowSink, Schema, SchemaBuilder, Signal, SignalId,
-    SignalKind, SignalRange,
+    Axis, JointRole, RowSink, Schema, SchemaBuilder, Signal, SignalId, SignalKind, SignalRange,
 };
-use crate::model::{JointModel, Model, FIRST_JOINT, STANDARD_GRAVITY};
+use crate::model::JointModel;
 use crate::plant::{Plant, Sensed};
 use crate::trajectory::{Desired, Trajectory};
 use nalgebra::DVector;
-
-/// Per-joint torque limits and where they come from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TorqueLimits {
-    /// Largest allowed |τ| of each reduced coordinate, in the plant's reduced order (N m or N;
-    /// infinite: no limit).
-    pub limits: Vec<f64>,
-    /// Where they were given (`the scenario's torque_limit`, `the URDF's effort limit`).
-    pub origin: String,
-}
-
-/// Bounds past which a run counts as diverged, derived from the robot's size, mass and
-/// gravity (see [`DivergenceBounds::for_model`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct DivergenceBounds {
-    /// Largest platform speed and prismatic joint rate, m/s.
-    pub speed: f64,
-    /// Largest |torque|, N m or N.
-    pub torque: f64,
-    /// Largest |rate| of each generalized coordinate: `speed` for the base position and
-    /// prismatic joints, `speed` over the wheel radius for the yaw and revolute joints.
-    pub rates: Vec<f64>,
-    /// How the bounds were derived, for the message.
-    pub derivation: String,
-}
-
-impl DivergenceBounds {
-    /// With L the robot's size ([`Model::characteristic_length`]), m its mass, r its smallest
-    /// wheel radius and g' = max(g, 9.81): speed `100 √(g' L)`, angular rate that speed over
-    /// r, torque `1000 m g' L`. Real runs stay orders of magnitude inside them (the report's
-    /// robot: about 340 m/s, 4600 rad/s, 1.3e6 N m); a run that leaves them has blown up.
-    pub fn for_model(model: &Model) -> Self {
-        let length = model.characteristic_length();
-        let g = (-model.gravity.z).abs().max(STANDARD_GRAVITY);
-        let radius = model.wheels[0].radius.min(model.wheels[1].radius);
-        let speed = 100.0 * (g * length).sqrt();
-        let torque = 1e3 * model.total_mass() * g * length;
-        let rates = model
-            .bodies
-            .iter()
-            .map(|b| match b.joint {
-                JointModel::Prismatic(_) => speed,
-                JointModel::Revolute(_) => speed / radius,
-            })
-            .collect();
-        Self {
-            speed,
-            torque,
-            rates,
-            derivation: format!(
-                "bounds from the robot's size L = {length:.3} m, mass {:.3} kg and wheel radius \
-                 {radius:.4} m: speed 100 √(g L) = {speed:.1} m/s, rate {:.1} rad/s, torque \
-                 1000 m g L = {torque:.3e} N m",
-                model.total_mass(),
-                speed / radius
-            ),
-        }
-    }
-}
-
-/// How to run: everything the loop needs besides the plant, the controller and the trajectory.
-#[derive(Clone, Debug)]
-pub struct RunConfig {
-    /// Scenario name (logs, summary, progress).
-    pub name: String,
-    /// Simulated time, s: the run covers the whole control periods that fit in it.
-    pub duration: f64,
-    /// The plant step and the plant steps per control period (the plant must step by this
-    /// plant step; a run on a plant of another step stops before it starts).
-    pub timing: super::timing::Timing,
-    /// Torque limits (a run that needs more stops with an error), if any.
-    pub torque_limits: Option<TorqueLimits>,
-    /// Divergence bounds.
-    pub divergence: DivergenceBounds,
-    /// The role of each generalized coordinate, in the plant's coordinate order.
-    pub coordinate_roles: Vec<JointRole>,
-    /// The plant and what distinguishes it, for titles (`rapier plant, μ = 0.8`).
-    pub plant_label: String,
-    /// Show a progress bar on a terminal.
-    pub progress: bool,
-    /// The scenario file, recorded in the summary.
-    pub scenario_file: Option<String>,
-    /// The plant's settings, recorded in the summary.
-    pub plant_settings: Option<crate::plant::PlantRunSettings>,
-    /// Where the robot was loaded from, recorded in the summary (figures and animations load
-    /// it again from there).
-    pub robot: Option<crate::description::RobotSource>,
-    /// The robot as loaded (its URDF text, merged roles and resolved meshes), kept in the run
-    /// folder (`robot.urdf`, `robot.json`) so that readers never load it from its files again.
-    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
-    /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
-    /// "Limits"; `--allow-large`).
-    pub allow_large: bool,
-    /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
-    /// stays flat however long the run; the summary is then computed by reading it back).
-    pub stream: Option<std::path::PathBuf>,
-    /// Log every this many control steps (1: every one; the last step is always logged). The
-    /// summary covers the logged rows.
-    pub log_every: usize,
-    /// Keep no log at all, only the summary of every control step (for sweeps): no row is
-    /// formatted, stored or written.
-    pub summary_only: bool,
-    /// What the model monitor checks and what a violation does (see [`super::monitor`]).
-    pub monitor: super::monitor::MonitorConfig,
-}
-
-impl RunConfig {
-    /// A run of `duration` seconds of the robot `model` at `timing`, with its URDF effort
-    /// limits and divergence bounds, without progress display.
-    pub fn new(name: &str, model: &Model, timing: super::timing::Timing, duration: f64) -> Self {
-        Self {
-            name: name.to_string(),
-            duration,
-            timing,
-            torque_limits: effort_limits(model),
-            divergence: DivergenceBounds::for_model(model),
-            coordinate_roles: coordinate_roles(model),
-            plant_label: String::new(),
-            progress: false,
-            scenario_file: None,
-            plant_settings: None,
-            robot: None,
-            provenance: None,
-            allow_large: false,
-            stream: None,
-            log_every: 1,
-            summary_only: false,
-            monitor: super::monitor::MonitorConfig::default(),
-        }
-    }
-}
-
-/// The URDF effort limits of the reduced coordinates, if any joint has one.
-pub fn effort_limits(model: &Model) -> Option<TorqueLimits> {
-    let limits: Vec<f64> = model
-        .reduced_coordinates
-        .iter()
-        .map(|&c| model.effort_limits[c])
-        .collect();
-    limits.iter().any(|l| l.is_finite()).then(|| TorqueLimits {
-        limits,
-        origin: "the URDF's effort limit".to_string(),
-    })
-}
-
-/// The role of each generalized coordinate of `model`.
-pub fn coordinate_roles(model: &Model) -> Vec<JointRole> {
-    (0..model.nv())
-        .map(|c| {
-            if c < FIRST_JOINT {
-                JointRole::Base
-            } else if model.wheels.iter().any(|w| w.coordinate == c) {
-                JointRole::Wheel
-            } else if model.arm.contains(&c) {
-                JointRole::Arm
-            } else {
-                JointRole::Other
-            }
-        })
-        .collect()
-}
-
-/// The outcome of a run: the log so far, its schema, and the metrics (with why it stopped
-/// early, if it did).
-#[derive(Clone, Debug)]
-pub struct RunOutcome {
-    /// The log (its columns only, when it was streamed to `log_file`).
-    pub log: Log,
-    /// The file the log was streamed to, if it was.
-    pub log_file: Option<std::path::PathBuf>,
-    /// What each column of the log is.
-    pub schema: Schema,
-    /// The metrics.
-    pub summary: Summary,
-    /// The robot as the run loaded it (written beside the log as `robot.urdf`, `robot.json`).
-    pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
-}
 
 /// The handles of the loop's own signals: time, coordinates, rates, torques, end effector
 /// (actual, desired, error).
@@ -383,25 +205,6 @@ impl ProgressLines {
     }
 }
 
-/// Why a sensed state has diverged at time `t`, if it has (a rate beyond the run's
-/// divergence bounds, or not finite). Every control step of [`run`] checks it first.
-pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> Option<RunFailure> {
-    let b = &config.divergence;
-    sensed.v.iter().enumerate().find_map(|(i, &x)| {
-        let bound = b.rates.get(i).copied().unwrap_or(b.speed);
-        let unit = if bound == b.speed { "m/s" } else { "rad/s" };
-        (!x.is_finite() || x.abs() > bound).then(|| RunFailure::Diverged {
-            t: sensed.time,
-            quantity: format!("{}_rate", names[i]),
-            value: x,
-            bound,
-            unit: unit.to_string(),
-            derivation: b.derivation.clone(),
-            configuration: named_values(names, &sensed.q),
-        })
-    })
-}
-
 /// Runs a controller on a plant along a trajectory. Never panics on a failure of the run: the
 /// log up to the failure is kept and the reason is in `summary.failure`.
 ///
@@ -522,60 +325,4 @@ pub fn task_point(trajectory: &Trajectory, t: f64, clock: crate::controller::Tas
         desired.acceleration = a * (s * s) + v * s_dot;
     }
     desired
-}
-
-/// What a run's summary records of its setting: the scenario, the plant and its timing.
-pub(super) fn run_info(
-    config: &RunConfig,
-    plant: &dyn Plant,
-    tracking: crate::log::Tracking,
-) -> RunInfo {
-    RunInfo {
-        scenario: config.name.clone(),
-        scenario_file: config.scenario_file.clone(),
-        plant_settings: config.plant_settings.clone(),
-        robot: config.robot.clone(),
-        plant: plant.name().to_string(),
-        plant_label: config.plant_label.clone(),
-        control_period: config.timing.control_period(),
-        plant_step: config.timing.plant_step(),
-        tracking,
-    }
-}
-
-/// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
-/// (`tau` in the order of `reduced`, the state `q` for the message).
-pub fn torque_failure(
-    config: &RunConfig,
-    reduced: &[String],
-    coordinates: &[String],
-    q: &nalgebra::DVector<f64>,
-    tau: &nalgebra::DVector<f64>,
-    t: f64,
-) -> Option<RunFailure> {
-    let bound = config.divergence.torque;
-    if let Some((i, &value)) = tau.iter().enumerate().find(|(_, x)| x.abs() > bound) {
-        return Some(RunFailure::Diverged {
-            t,
-            quantity: format!("tau_{}", reduced[i]),
-            value,
-            bound,
-            unit: "N m".to_string(),
-            derivation: config.divergence.derivation.clone(),
-            configuration: named_values(coordinates, q),
-        });
-    }
-    let limits = config.torque_limits.as_ref()?;
-    let (i, &value) = tau
-        .iter()
-        .enumerate()
-        .find(|(i, x)| x.abs() > limits.limits.get(*i).copied().unwrap_or(f64::INFINITY))?;
-    Some(RunFailure::TorqueLimit {
-        t,
-        joint: reduced[i].clone(),
-        value,
-        limit: limits.limits[i],
-        origin: limits.origin.clone(),
-        configuration: named_values(coordinates, q),
-    })
 }

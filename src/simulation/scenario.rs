@@ -1,7 +1,9 @@
 //! Scenario files (TOML): robot, controller and gains, trajectory, initial state, timing.
 //! Unknown or misspelt keys are rejected with the key, the file and the line.
 
-use super::run::{effort_limits, run, RunConfig, RunOutcome, TorqueLimits};
+use super::config::{effort_limits, RunConfig, TorqueLimits};
+use super::recorder::RunOutcome;
+use super::run::run;
 use super::timing::Timing;
 use crate::controller::{ControlError, Controller, ControllerConfig, Replay};
 use crate::description::roles::{RoleOrigin, RoleTable};
@@ -343,12 +345,12 @@ impl Scenario {
             }
         })?;
         if !overrides.is_empty() {
-            text = super::overrides::apply(&text, overrides).map_err(|source| {
-                ScenarioError::Override {
+            text = super::overrides::apply(&text, overrides, &SimulationConfig::KEYS).map_err(
+                |source| ScenarioError::Override {
                     file: file.clone(),
                     source,
-                }
-            })?;
+                },
+            )?;
         }
         let config = ScenarioFile::parse(&text).map_err(|e| ScenarioError::Parse {
             file: file.clone(),

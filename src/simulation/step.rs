@@ -17,7 +17,8 @@
 //! 6. [`ControlStep::integrate`]: the plant steps of one control period.
 
 use super::monitor::Monitor;
-use super::{diverged_state, torque_failure, RunConfig, RunFailure};
+use super::{RunConfig, RunFailure};
+use crate::log::named_values;
 use crate::plant::{Plant, PlantError};
 use crate::sensing::Sensed;
 use nalgebra::DVector;
@@ -127,4 +128,60 @@ impl ControlStep {
             None => Ok(()),
         }
     }
+}
+
+/// Why a sensed state has diverged at time `t`, if it has (a rate beyond the run's
+/// divergence bounds, or not finite). Every control step of [`super::run()`] checks it first.
+pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> Option<RunFailure> {
+    let b = &config.divergence;
+    sensed.v.iter().enumerate().find_map(|(i, &x)| {
+        let bound = b.rates.get(i).copied().unwrap_or(b.speed);
+        let unit = if bound == b.speed { "m/s" } else { "rad/s" };
+        (!x.is_finite() || x.abs() > bound).then(|| RunFailure::Diverged {
+            t: sensed.time,
+            quantity: format!("{}_rate", names[i]),
+            value: x,
+            bound,
+            unit: unit.to_string(),
+            derivation: b.derivation.clone(),
+            configuration: named_values(names, &sensed.q),
+        })
+    })
+}
+
+/// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
+/// (`tau` in the order of `reduced`, the state `q` for the message).
+pub fn torque_failure(
+    config: &RunConfig,
+    reduced: &[String],
+    coordinates: &[String],
+    q: &nalgebra::DVector<f64>,
+    tau: &nalgebra::DVector<f64>,
+    t: f64,
+) -> Option<RunFailure> {
+    let bound = config.divergence.torque;
+    if let Some((i, &value)) = tau.iter().enumerate().find(|(_, x)| x.abs() > bound) {
+        return Some(RunFailure::Diverged {
+            t,
+            quantity: format!("tau_{}", reduced[i]),
+            value,
+            bound,
+            unit: "N m".to_string(),
+            derivation: config.divergence.derivation.clone(),
+            configuration: named_values(coordinates, q),
+        });
+    }
+    let limits = config.torque_limits.as_ref()?;
+    let (i, &value) = tau
+        .iter()
+        .enumerate()
+        .find(|(i, x)| x.abs() > limits.limits.get(*i).copied().unwrap_or(f64::INFINITY))?;
+    Some(RunFailure::TorqueLimit {
+        t,
+        joint: reduced[i].clone(),
+        value,
+        limit: limits.limits[i],
+        origin: limits.origin.clone(),
+        configuration: named_values(coordinates, q),
+    })
 }
