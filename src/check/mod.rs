@@ -407,9 +407,10 @@ fn posture_checks(
         for (k, &c) in model.reduced_coordinates.iter().enumerate() {
             let limit = model.effort_limits[c];
             if reduced[k].abs() > limit {
+                let unit = model.units(c).effort;
                 warnings.push(format!(
-                    "with {name} gravity alone asks {:.2} of {}, beyond its effort limit {limit}: \
-                     it cannot hold the posture",
+                    "with {name} gravity alone asks {:.2} {unit} of {}, beyond its effort limit \
+                     {limit} {unit}: it cannot hold the posture",
                     reduced[k].abs(),
                     model.coordinate_names[c]
                 ));
@@ -439,9 +440,10 @@ fn joint_warnings(model: &Model, data: &mut Data, warnings: &mut Vec<String>) {
         }
         let friction = model.joint_friction[i];
         if friction > 0.0 && friction >= model.effort_limits[i] {
+            let unit = model.units(i).effort;
             warnings.push(format!(
-                "joint {name}: its Coulomb friction {friction} is at or above its effort limit \
-                 {}: it cannot move",
+                "joint {name}: its Coulomb friction {friction} {unit} is at or above its effort \
+                 limit {} {unit}: it cannot move",
                 model.effort_limits[i]
             ));
         }

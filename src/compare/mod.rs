@@ -103,8 +103,11 @@ pub struct Comparison {
     pub heading_deg: Difference,
     /// Wheel angle differences, rad.
     pub wheel_angles: BTreeMap<String, Difference>,
-    /// Torque differences, N m.
+    /// Torque differences, N m (a prismatic joint's force, N: [`Comparison::effort_units`]).
     pub torques: BTreeMap<String, Difference>,
+    /// The unit of each joint's effort where it is not `N m` (`N` for a prismatic joint).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub effort_units: BTreeMap<String, String>,
     /// Tracking error |e| of run A (RMS, max), m.
     pub tracking_a: Difference,
     /// Tracking error of run B.
@@ -140,8 +143,9 @@ impl Comparison {
             );
         }
         for (j, d) in &self.torques {
+            let unit = self.effort_units.get(j).map_or("N m", String::as_str);
             out += &format!(
-                "  torque {j:<27} rms {:.4} N m, max {:.4} N m\n",
+                "  torque {j:<27} rms {:.4} {unit}, max {:.4} {unit}\n",
                 d.rms, d.max
             );
         }
@@ -228,12 +232,16 @@ pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, CompareError> {
     let (ha, hb) = (a.base("base_yaw", n)?, b.base("base_yaw", n)?);
     let heading_deg = Difference::of((0..n).map(|i| (hb[i] - ha[i]).to_degrees()));
     let mut torques = BTreeMap::new();
+    let mut effort_units = BTreeMap::new();
     let mut wheel_angles = BTreeMap::new();
     for (_, signal) in a.schema.find(|k| matches!(k, SignalKind::Torque { .. })) {
         let (p, q) = (a.column(&signal.kind, n), b.column(&signal.kind, n));
         let SignalKind::Torque { joint, role } = &signal.kind else {
             continue;
         };
+        if signal.unit != "N m" {
+            effort_units.insert(joint.clone(), signal.unit.clone());
+        }
         if let (Ok(p), Ok(q)) = (p, q) {
             torques.insert(joint.clone(), Difference::of((0..n).map(|i| q[i] - p[i])));
         }
@@ -291,6 +299,7 @@ pub fn compare_runs(a: Run, b: Run) -> Result<Comparison, CompareError> {
         heading_deg,
         wheel_angles,
         torques,
+        effort_units,
         tracking_a: Difference::of(err_a[..n].iter().map(norm)),
         tracking_b: Difference::of(err_b[..n].iter().map(norm)),
         slip,

@@ -194,6 +194,17 @@ struct Tree {
     joint_coordinate: Vec<Option<usize>>,
 }
 
+/// The SI units of one generalized coordinate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CoordinateUnits {
+    /// Its position: `m` or `rad`.
+    pub position: &'static str,
+    /// Its rate: `m/s` or `rad/s`.
+    pub rate: &'static str,
+    /// Its effort: `N` or `N m`.
+    pub effort: &'static str,
+}
+
 impl Model {
     /// Builds the model with standard gravity (9.81 m/s² along −z).
     pub fn new(description: &Description) -> Self {
@@ -457,6 +468,39 @@ impl Model {
     /// Index of the coordinate with this name.
     pub fn coordinate_index(&self, name: &str) -> Option<usize> {
         self.coordinate_names.iter().position(|n| n == name)
+    }
+
+    /// Whether the coordinate `coordinate` is a length (the base's x and y, a prismatic joint)
+    /// rather than an angle.
+    pub fn is_linear(&self, coordinate: usize) -> bool {
+        matches!(
+            self.bodies.get(coordinate).map(|b| &b.joint),
+            Some(JointModel::Prismatic(_))
+        )
+    }
+
+    /// The units of the coordinate `coordinate`: its position, its rate and its effort
+    /// (`m`, `m/s`, `N` for a length; `rad`, `rad/s`, `N m` for an angle).
+    pub fn units(&self, coordinate: usize) -> CoordinateUnits {
+        if self.is_linear(coordinate) {
+            CoordinateUnits {
+                position: "m",
+                rate: "m/s",
+                effort: "N",
+            }
+        } else {
+            CoordinateUnits {
+                position: "rad",
+                rate: "rad/s",
+                effort: "N m",
+            }
+        }
+    }
+
+    /// The units of the coordinate named `name` (an angle's if no coordinate has that name).
+    pub fn units_of(&self, name: &str) -> CoordinateUnits {
+        self.coordinate_index(name)
+            .map_or_else(|| self.units(usize::MAX), |c| self.units(c))
     }
 
     /// Column of `ν` of the coordinate `coordinate`, if it has its own.

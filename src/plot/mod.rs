@@ -591,6 +591,30 @@ fn against_time(
         .collect()
 }
 
+/// As [`against_time`], only the signals in `unit` (an arm's angles apart from its prismatic
+/// joints' lengths, its torques apart from their forces).
+fn against_time_in(
+    log: &Log,
+    schema: &Schema,
+    pick: impl Fn(&SignalKind) -> bool,
+    unit: &str,
+    scale: f64,
+) -> Vec<Option<Series>> {
+    let Some(t) = schema.index_of(&SignalKind::Time) else {
+        return Vec::new();
+    };
+    schema
+        .find(pick)
+        .filter(|(_, s)| s.unit == unit)
+        .map(|(i, s)| {
+            Some(Series::solid(
+                &s.name,
+                log.rows.iter().map(|r| (r[t], r[i] * scale)).collect(),
+            ))
+        })
+        .collect()
+}
+
 /// The parameter estimates against time, each with its nominal value dashed in its colour.
 fn estimate_series(log: &Log, schema: &Schema) -> Vec<Option<Series>> {
     let Some(t) = schema.index_of(&SignalKind::Time) else {
@@ -716,7 +740,14 @@ fn arm_figures(log: &Log, schema: &Schema) -> Vec<Figure> {
             "joint_torques",
             "arm joint torques",
             ("t [s]", "torque [N m]"),
-            against_time(log, schema, torque_is(JointRole::Arm), 1.0),
+            against_time_in(log, schema, torque_is(JointRole::Arm), "N m", 1.0),
+            false,
+        ),
+        Figure::new(
+            "joint_forces",
+            "arm prismatic joint forces",
+            ("t [s]", "force [N]"),
+            against_time_in(log, schema, torque_is(JointRole::Arm), "N", 1.0),
             false,
         ),
         Figure::new(
@@ -730,7 +761,14 @@ fn arm_figures(log: &Log, schema: &Schema) -> Vec<Figure> {
             "joint_angles",
             "arm joint angles",
             ("t [s]", "angle [deg]"),
-            against_time(log, schema, role_is(JointRole::Arm), DEG),
+            against_time_in(log, schema, role_is(JointRole::Arm), "rad", DEG),
+            false,
+        ),
+        Figure::new(
+            "joint_positions",
+            "arm prismatic joint positions",
+            ("t [s]", "position [m]"),
+            against_time_in(log, schema, role_is(JointRole::Arm), "m", 1.0),
             false,
         ),
     ]

@@ -46,8 +46,8 @@ pub enum RunFailure {
     },
     /// The controller asked more torque of a joint than its limit.
     #[error(
-        "at t = {t:.4} s the controller asks {value:.3} N m of {joint}, beyond {origin} {limit} \
-         N m, at {configuration}"
+        "at t = {t:.4} s the controller asks {value:.3} {unit} of {joint}, beyond {origin} \
+         {limit} {unit}, at {configuration}"
     )]
     TorqueLimit {
         /// Simulated time, s.
@@ -58,6 +58,9 @@ pub enum RunFailure {
         value: f64,
         /// Its limit, N m or N.
         limit: f64,
+        /// Their unit: `N m`, or `N` for a prismatic joint's force.
+        #[serde(default = "newton_metre")]
+        unit: String,
         /// Where the limit comes from (`the scenario's torque_limit`, `the URDF's effort limit`).
         origin: String,
         /// The configuration, `name=value, …`.
@@ -136,7 +139,10 @@ pub enum RunFailure {
     },
     /// A joint passed its URDF position limit.
     #[error(
-        "at t = {t:.4} s the joint {joint} is at {value:.4}, past its URDF limit {limit:.4} (by more than {tolerance}): the analytic and slip plants do not enforce limits; slow the task, change the trajectory or the posture gains, or widen the <limit>"
+        "at t = {t:.4} s the joint {joint} is at {value:.4} {unit}, past its URDF limit {limit:.4} \
+         {unit} (by more than {tolerance} {unit}){}; slow the task, change the trajectory or the \
+         posture gains, or widen the <limit>",
+        joint_limit_note(plant)
     )]
     JointLimit {
         /// Simulated time, s.
@@ -149,6 +155,12 @@ pub enum RunFailure {
         limit: f64,
         /// The tolerance allowed past it, rad or m.
         tolerance: f64,
+        /// Their unit: `rad`, or `m` for a prismatic joint.
+        #[serde(default = "radian")]
+        unit: String,
+        /// The plant that passed it (empty in failures recorded before it was named).
+        #[serde(default)]
+        plant: String,
     },
     /// A link's collision geometry went below the ground plane.
     #[error(
@@ -608,5 +620,26 @@ mod tests {
             examples()[2],
             RunFailure::Singular { ref which, .. } if which == "arm Jacobian J_m"
         ));
+    }
+}
+
+/// The effort unit of a failure recorded before it named one.
+fn newton_metre() -> String {
+    "N m".to_string()
+}
+
+/// The position unit of a joint-limit failure recorded before it named one.
+fn radian() -> String {
+    "rad".to_string()
+}
+
+/// What the plant `plant` does at a joint limit, for the joint-limit failure's message.
+fn joint_limit_note(plant: &str) -> String {
+    match plant {
+        "" => " (the analytic and slip plants do not enforce limits)".to_string(),
+        "rapier" => " on the rapier plant, whose joint limit did not hold it (the joint was \
+                     driven through its stop; [rapier] joint_limits = false turns the stops off)"
+            .to_string(),
+        other => format!(" on the {other} plant, which does not enforce joint limits"),
     }
 }

@@ -130,6 +130,8 @@ struct MonitorSignals {
 /// The model monitor of one run (see the module's notes).
 pub struct Monitor {
     config: MonitorConfig,
+    /// The plant's name, for the failures it reports.
+    plant: String,
     supports: Vec<String>,
     wheels: usize,
     reaction: GroundReaction,
@@ -169,6 +171,7 @@ impl Monitor {
             .collect();
         Self {
             config,
+            plant: plant.name().to_string(),
             wheels: supports.len().min(2),
             unloaded_since: vec![None; supports.len().min(2)],
             rest_up: None,
@@ -430,6 +433,8 @@ impl Monitor {
                     value,
                     limit,
                     tolerance: JOINT_LIMIT_TOLERANCE,
+                    unit: self.model.units(*i).position.to_string(),
+                    plant: self.plant.clone(),
                 })
             })
             .collect()

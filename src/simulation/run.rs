@@ -12,7 +12,6 @@ use crate::controller::Controller;
 use crate::log::{
     Axis, JointRole, RowSink, Schema, SchemaBuilder, Signal, SignalId, SignalKind, SignalRange,
 };
-use crate::model::JointModel;
 use crate::plant::{Plant, Sensed};
 use crate::trajectory::{Desired, Trajectory};
 use nalgebra::DVector;
@@ -49,14 +48,9 @@ impl LoopSignals {
         // Each coordinate's own unit: metres for the base's x, y and prismatic joints, radians
         // for the yaw and revolute joints (and their rates and torques alike).
         let model = plant.model();
-        let prismatic = |name: &str| {
-            model
-                .coordinate_index(name)
-                .is_some_and(|i| matches!(model.bodies[i].joint, JointModel::Prismatic(_)))
-        };
-        let unit = |name: &str| if prismatic(name) { "m" } else { "rad" };
-        let rate_unit = |name: &str| if prismatic(name) { "m/s" } else { "rad/s" };
-        let torque_unit = |name: &str| if prismatic(name) { "N" } else { "N m" };
+        let unit = |name: &str| model.units_of(name).position;
+        let rate_unit = |name: &str| model.units_of(name).rate;
+        let torque_unit = |name: &str| model.units_of(name).effort;
         let mut schema = SchemaBuilder::new();
         let time = schema.declare("t", "s", SignalKind::Time);
         let coordinate_signals = schema.declare_range(coordinates.iter().map(|c| {

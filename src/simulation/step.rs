@@ -28,6 +28,8 @@ use nalgebra::DVector;
 pub struct ControlStep {
     coordinate_names: Vec<String>,
     reduced_names: Vec<String>,
+    /// The effort unit of each reduced coordinate (`N m`, or `N` for a prismatic joint).
+    effort_units: Vec<&'static str>,
     /// Plant steps per control period.
     plant_steps: usize,
     /// The model monitor: whether the plant's model still holds (see [`super::monitor`]).
@@ -49,6 +51,9 @@ impl ControlStep {
         Self {
             coordinate_names: plant.coordinate_names().to_vec(),
             reduced_names: plant.reduced_names().to_vec(),
+            effort_units: (plant.model().reduced_coordinates.iter())
+                .map(|&c| plant.model().units(c).effort)
+                .collect(),
             plant_steps: config.timing.steps_per_period(),
             monitor: Monitor::new(plant, config.monitor.clone()),
         }
@@ -82,7 +87,7 @@ impl ControlStep {
     ) -> Actuation {
         let torque_stop = torque_failure(
             config,
-            &self.reduced_names,
+            (&self.reduced_names, &self.effort_units),
             &self.coordinate_names,
             &sensed.q,
             tau,
@@ -150,10 +155,11 @@ pub fn diverged_state(config: &RunConfig, names: &[String], sensed: &Sensed) -> 
 }
 
 /// Why the torques of this step end the run: beyond the divergence bound, or beyond a limit
-/// (`tau` in the order of `reduced`, the state `q` for the message).
+/// (`tau` in the order of `reduced`, whose effort `units` the message gives; the state `q` for
+/// the message).
 pub fn torque_failure(
     config: &RunConfig,
-    reduced: &[String],
+    (reduced, units): (&[String], &[&str]),
     coordinates: &[String],
     q: &nalgebra::DVector<f64>,
     tau: &nalgebra::DVector<f64>,
@@ -166,7 +172,7 @@ pub fn torque_failure(
             quantity: format!("tau_{}", reduced[i]),
             value,
             bound,
-            unit: "N m".to_string(),
+            unit: units.get(i).copied().unwrap_or("N m").to_string(),
             derivation: config.divergence.derivation.clone(),
             configuration: named_values(coordinates, q),
         });
@@ -181,6 +187,7 @@ pub fn torque_failure(
         joint: reduced[i].clone(),
         value,
         limit: limits.limits[i],
+        unit: units.get(i).copied().unwrap_or("N m").to_string(),
         origin: limits.origin.clone(),
         configuration: named_values(coordinates, q),
     })

@@ -61,8 +61,12 @@ pub struct Summary {
     pub convergence_time_1mm: Option<f64>,
     /// First time after which |e| stays below 10 mm, s (none if it never does).
     pub convergence_time_10mm: Option<f64>,
-    /// Largest |τ| per joint, N m.
+    /// Largest |τ| per joint, N m (a prismatic joint's force, N: [`Summary::effort_units`]).
     pub max_torque: BTreeMap<String, f64>,
+    /// The unit of each joint's effort where it is not `N m`: `N` for a prismatic joint's force
+    /// (empty in the summaries of releases before it, and for robots without prismatic joints).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub effort_units: BTreeMap<String, String>,
     /// Largest |τ'| per joint (difference quotient between control steps), N m/s.
     pub max_torque_rate: BTreeMap<String, f64>,
     /// RMS distance between a controller's steered point (the platform's look-ahead point) and
@@ -185,6 +189,8 @@ pub struct SummaryAccumulator {
     time: Option<usize>,
     error: [Option<usize>; 3],
     torques: Vec<(String, usize)>,
+    /// The effort unit of each of `torques` that is not `N m`.
+    effort_units: BTreeMap<String, String>,
     estimates: Vec<usize>,
     steered: Option<[usize; 4]>,
     slips: Vec<(String, usize, usize, Option<usize>)>,
@@ -244,6 +250,11 @@ impl SummaryAccumulator {
                 SignalKind::Torque { joint, .. } => Some((joint.clone(), i)),
                 _ => None,
             })
+            .collect();
+        let effort_units: BTreeMap<String, String> = torques
+            .iter()
+            .filter(|(_, i)| schema.signals[*i].unit != "N m")
+            .map(|(joint, i)| (joint.clone(), schema.signals[*i].unit.clone()))
             .collect();
         let estimates: Vec<usize> = schema
             .find(|k| matches!(k, SignalKind::Estimate { .. }))
@@ -311,6 +322,7 @@ impl SummaryAccumulator {
             error,
             final_estimate: vec![0.0; estimates.len()],
             torques,
+            effort_units,
             estimates,
             steered,
             slips,
@@ -505,6 +517,7 @@ impl SummaryAccumulator {
             convergence_time_10mm: settles(&self.settle[1]),
             max_torque,
             max_torque_rate,
+            effort_units: self.effort_units,
             platform_tracking_rms: self
                 .steered
                 .map(|_| mean(self.tracking_sum, self.tracking_n)),
@@ -528,6 +541,11 @@ impl SummaryAccumulator {
 }
 
 impl Summary {
+    /// The unit of the joint `joint`'s effort: `N m`, or `N` for a prismatic joint.
+    pub fn effort_unit(&self, joint: &str) -> &str {
+        self.effort_units.get(joint).map_or("N m", String::as_str)
+    }
+
     /// A short printed summary: the run, its error, when it converged, its largest torques.
     pub fn text(&self) -> String {
         let mm = |x: f64| format!("{:.3} mm", x * 1e3);
@@ -577,9 +595,9 @@ impl Summary {
         let torques: Vec<String> = self
             .max_torque
             .iter()
-            .map(|(k, v)| format!("{k} {v:.2}"))
+            .map(|(k, v)| format!("{k} {v:.2} {}", self.effort_unit(k)))
             .collect();
-        out += &format!("  max |torque| [N m]: {}\n", torques.join(", "));
+        out += &format!("  max |torque|: {}\n", torques.join(", "));
         if let Some(s) = &self.stability {
             out += &format!(
                 "  tip-over: smallest force-angle margin {:.3} N m at t = {:.3} s (edge {} – {}), \
