@@ -86,7 +86,8 @@ pub fn unknown_key_message(text: &str, key: &str, known: &[&str]) -> String {
         .map(|k| format!("`{k}`"))
         .collect::<Vec<_>>()
         .join(", ");
-    let message = format!("unknown field `{key}`, expected one of {expected}");
+    let hint = closest(key, known.iter().copied());
+    let message = format!("unknown field `{key}`{hint}, expected one of {expected}");
     match line {
         Some(i) => {
             let source = text.lines().nth(i).unwrap_or("").trim();

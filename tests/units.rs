@@ -79,7 +79,7 @@ fn a_lift_is_in_metres_and_newtons_in_summaries_failures_and_figures() {
         .find_map(|f| match f {
             RunFailure::JointLimit {
                 joint, unit, plant, ..
-            } if joint == "arm_yaw" => Some((unit.clone(), plant.clone(), f.to_string())),
+            } if joint == "arm_yaw" => Some((unit.to_string(), plant.clone(), f.to_string())),
             _ => None,
         })
         .expect("the lift passed its stop");

@@ -615,13 +615,21 @@ class Simulation:
             e.failure = _failure_of(e)  # type: ignore[attr-defined]
             raise
 
-    def stability(self) -> Dict[str, float]:
+    def stability(self) -> Dict[str, Any]:
         """The model monitor's assessment at the start of the last step, with its torques: the
-        force-angle margin ``stability_margin`` (N m) and its angle and edge, the centre of
-        pressure, the platform's roll and pitch and each support's load (NaN before the first
-        step, and where the plant reports no ground reaction)."""
+        force-angle margin ``stability_margin`` (N m) and its angle, the critical edge
+        ``tip_edge_from`` and ``tip_edge_to`` by the names of its two supports, the centre of
+        pressure, the platform's roll and pitch and each support's load (NaN, and no edge,
+        before the first step and where the plant reports no ground reaction)."""
         names, values = self._native.stability()
-        return dict(zip(names, values.tolist()))
+        supports = self._native.support_names()
+        out: Dict[str, Any] = {}
+        for name, value in zip(names, values.tolist()):
+            if name.startswith("tip_edge_"):
+                index = None if math.isnan(value) else int(value)
+                value = supports[index] if index is not None and 0 <= index < len(supports) else None
+            out[name] = value
+        return out
 
     @property
     def failure(self) -> Optional[Failure]:

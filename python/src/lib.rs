@@ -774,6 +774,11 @@ impl NativeSimulation {
         )
     }
 
+    /// The supports' names, in the order the tip edge's signals index.
+    fn support_names(&self) -> Vec<String> {
+        self.step.monitor.supports().to_vec()
+    }
+
     /// The failure that stopped the simulation (JSON), if one did.
     fn failure_json(&self) -> PyResult<Option<String>> {
         self.failure.as_ref().map(json).transpose()

@@ -148,3 +148,16 @@ def test_a_torque_past_the_divergence_bound_stops_the_simulation(root):
     with pytest.raises(mobman.RunStopped) as e:
         sim.step(tau)
     assert e.value.failure.kind == "diverged", e.value.failure
+
+
+def test_stability_names_the_tip_edge_by_its_supports(root):
+    scenario = mobman.Scenario.load(root / "scenarios/mini_drive.toml")
+    sim = mobman.Simulation(scenario, plant="analytic")
+    for _ in range(10):
+        sim.step(np.zeros(len(sim.reduced_coordinates)))
+    s = sim.stability()
+    supports = [k[len("support_load_"):] for k in s if k.startswith("support_load_")]
+    assert len(supports) >= 3, s
+    assert s["tip_edge_from"] in supports and s["tip_edge_to"] in supports, s
+    assert s["tip_edge_from"] != s["tip_edge_to"]
+    assert s["stability_margin"] > 0

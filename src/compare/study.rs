@@ -105,13 +105,31 @@ pub fn run_cases(
 /// below 10 mm, contact slip (RMS and largest over the wheels), the largest distance of the
 /// platform from the first run's, and the wall time; a failed run says so in its row.
 pub fn cases_table(results: &[CaseResult]) -> String {
+    use crate::log::Tracking;
+    // The tracking columns say what the runs track: the end effector's error against its
+    // trajectory, the platform's twist against its command, or nothing (open loop).
+    let tracking = results.first().map_or(Tracking::Nothing, |r| {
+        let s = &r.outcome.summary;
+        match s.tracking {
+            Tracking::EndEffector if s.arm_joints.is_empty() => Tracking::Nothing,
+            other => other,
+        }
+    });
+    let (names, units): ([&str; 3], [&str; 3]) = match tracking {
+        Tracking::EndEffector => (
+            ["rms err", "final err", "settle 10mm"],
+            ["[mm]", "[mm]", "[s]"],
+        ),
+        Tracking::PlatformTwist => (["v rms err", "ω rms err", ""], ["[mm/s]", "[mrad/s]", ""]),
+        Tracking::Nothing => (["tracking", "", ""], ["(none)", "", ""]),
+    };
     let mut out = format!(
         "{:<26} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
-        "run", "rms err", "final err", "settle 10mm", "slip rms", "slip max", "drift", "wall time"
+        "run", names[0], names[1], names[2], "slip rms", "slip max", "drift", "wall time"
     );
     out += &format!(
         "{:<26} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10}\n",
-        "", "[mm]", "[mm]", "[s]", "[m/s]", "[m/s]", "max [mm]", "[s]"
+        "", units[0], units[1], units[2], "[m/s]", "[m/s]", "max [mm]", "[s]"
     );
     for r in results {
         let s = &r.outcome.summary;
@@ -129,13 +147,29 @@ pub fn cases_table(results: &[CaseResult]) -> String {
         let drift = r.comparison.as_ref().map_or("-".to_string(), |c| {
             format!("{:.3}", c.platform_position.max * 1e3)
         });
+        let tracked: [String; 3] = match tracking {
+            Tracking::EndEffector => [
+                format!("{:.3}", s.rms_error * 1e3),
+                format!("{:.3}", s.final_error * 1e3),
+                s.convergence_time_10mm
+                    .map_or("never".to_string(), |t| format!("{t:.3}")),
+            ],
+            Tracking::PlatformTwist => match s.twist_tracking_rms {
+                Some([v, w]) => [
+                    format!("{:.3}", v * 1e3),
+                    format!("{:.3}", w * 1e3),
+                    String::new(),
+                ],
+                None => ["-".into(), "-".into(), String::new()],
+            },
+            Tracking::Nothing => ["-".into(), String::new(), String::new()],
+        };
         out += &format!(
-            "{:<26} {:>10.3} {:>10.3} {:>12} {:>12} {:>12} {:>14} {:>10.2}\n",
+            "{:<26} {:>10} {:>10} {:>12} {:>12} {:>12} {:>14} {:>10.2}\n",
             r.label,
-            s.rms_error * 1e3,
-            s.final_error * 1e3,
-            s.convergence_time_10mm
-                .map_or("never".to_string(), |t| format!("{t:.3}")),
+            tracked[0],
+            tracked[1],
+            tracked[2],
             slip(slip_rms),
             slip(slip_max),
             drift,

@@ -383,6 +383,12 @@ fn triangles_of(path: &Path) -> Result<TriangleMesh, String> {
     let at = |e: &dyn std::fmt::Display| format!("cannot read {}: {e}", path.display());
     use crate::safety::files::{read_bytes, MAX_MESH_BYTES};
     let bytes = read_bytes(path, MAX_MESH_BYTES, "a mesh").map_err(|e| at(&e))?;
+    if bytes.is_empty() {
+        return Err(format!(
+            "{} is empty (0 bytes): export the mesh again, or give the link a primitive collision",
+            path.display()
+        ));
+    }
     if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("dae"))
@@ -659,6 +665,12 @@ mod tests {
             .unwrap_err()
             .reason
             .contains("no triangles"));
+        std::fs::write(&path, "").unwrap();
+        let empty = read_mesh(&path).unwrap_err().reason;
+        assert!(
+            empty.contains("bad.stl is empty (0 bytes)"),
+            "an empty file is called empty: {empty}"
+        );
         let ply = dir.path().join("m.ply");
         std::fs::write(&ply, "ply\n").unwrap();
         assert!(read_mesh(&ply)

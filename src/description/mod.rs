@@ -376,8 +376,10 @@ fn load_meshes(
             else {
                 continue;
             };
+            let mut found = None;
             let loaded = resolve(filename).and_then(|path| {
                 resolved.insert(filename.clone(), path.clone());
+                found = Some(path.display().to_string());
                 mesh::read_triangles(&path)
             });
             match loaded {
@@ -388,7 +390,11 @@ fn load_meshes(
                     *triangles = Arc::new(m.triangles);
                 }
                 Err(mesh::MeshError { reason: original }) => {
-                    let why = original.replace(filename.as_str(), "the file");
+                    // The reason without the file's name (the names are listed after it), so
+                    // that links sharing one reason are one note: the resolved path where it
+                    // was found, else the name as the URDF writes it.
+                    let named = found.as_deref().unwrap_or(filename.as_str());
+                    let why = original.replace(named, "the file");
                     let entry = format!("{name} ({filename})");
                     let list = if visual { &mut undrawn } else { &mut unused };
                     match list.iter_mut().find(|(w, _)| *w == why) {

@@ -59,8 +59,8 @@ pub enum RunFailure {
         /// Its limit, N m or N.
         limit: f64,
         /// Their unit: `N m`, or `N` for a prismatic joint's force.
-        #[serde(default = "newton_metre")]
-        unit: String,
+        #[serde(default)]
+        unit: EffortUnit,
         /// Where the limit comes from (`the scenario's torque_limit`, `the URDF's effort limit`).
         origin: String,
         /// The configuration, `name=value, …`.
@@ -156,8 +156,8 @@ pub enum RunFailure {
         /// The tolerance allowed past it, rad or m.
         tolerance: f64,
         /// Their unit: `rad`, or `m` for a prismatic joint.
-        #[serde(default = "radian")]
-        unit: String,
+        #[serde(default)]
+        unit: PositionUnit,
         /// The plant that passed it (empty in failures recorded before it was named).
         #[serde(default)]
         plant: String,
@@ -520,6 +520,7 @@ mod tests {
                 joint: "arm_pitch".into(),
                 value: 61.2,
                 limit: 50.0,
+                unit: EffortUnit::Newton,
                 origin: "the scenario's torque_limit".into(),
                 configuration: "arm_pitch=0.1".into(),
             },
@@ -570,6 +571,8 @@ mod tests {
                 value: -1.7,
                 limit: -1.57,
                 tolerance: 1e-3,
+                unit: PositionUnit::Radian,
+                plant: "slip".into(),
             },
             RunFailure::GroundContact {
                 t: 4.0,
@@ -623,14 +626,68 @@ mod tests {
     }
 }
 
-/// The effort unit of a failure recorded before it named one.
-fn newton_metre() -> String {
-    "N m".to_string()
+/// The unit of a joint's effort in a failure: a torque's or a prismatic joint's force's.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum EffortUnit {
+    /// N m (also what a failure recorded before units were named reads as).
+    #[default]
+    #[serde(rename = "N m")]
+    NewtonMetre,
+    /// N.
+    #[serde(rename = "N")]
+    Newton,
 }
 
-/// The position unit of a joint-limit failure recorded before it named one.
-fn radian() -> String {
-    "rad".to_string()
+impl EffortUnit {
+    /// The unit of `text` (`N` or `N m`, as [`crate::model::CoordinateUnits`] spells them).
+    pub fn of(text: &str) -> Self {
+        if text == "N" {
+            EffortUnit::Newton
+        } else {
+            EffortUnit::NewtonMetre
+        }
+    }
+}
+
+impl std::fmt::Display for EffortUnit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            EffortUnit::NewtonMetre => "N m",
+            EffortUnit::Newton => "N",
+        })
+    }
+}
+
+/// The unit of a joint's position in a failure.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PositionUnit {
+    /// rad (also what a failure recorded before units were named reads as).
+    #[default]
+    #[serde(rename = "rad")]
+    Radian,
+    /// m.
+    #[serde(rename = "m")]
+    Metre,
+}
+
+impl PositionUnit {
+    /// The unit of `text` (`m` or `rad`).
+    pub fn of(text: &str) -> Self {
+        if text == "m" {
+            PositionUnit::Metre
+        } else {
+            PositionUnit::Radian
+        }
+    }
+}
+
+impl std::fmt::Display for PositionUnit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PositionUnit::Radian => "rad",
+            PositionUnit::Metre => "m",
+        })
+    }
 }
 
 /// What the plant `plant` does at a joint limit, for the joint-limit failure's message.

@@ -41,5 +41,5 @@ pub use recorder::RunOutcome;
 pub use run::{run, task_point};
 pub use scenario::{Deprecation, ParseError, Scenario, ScenarioError, ScenarioFile};
 pub use step::{diverged_state, torque_failure, Actuation, ControlStep};
-pub use summary::{StabilitySummary, Summary, WheelSlipSummary};
+pub use summary::{contact_settle_time, StabilitySummary, Summary, WheelSlipSummary};
 pub use timing::{Timing, TimingError};

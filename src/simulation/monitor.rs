@@ -156,6 +156,12 @@ pub struct Monitor {
 }
 
 impl Monitor {
+    /// The supports' names (the wheels, then the casters and declared supports), in the order
+    /// the tip edge's signals index.
+    pub fn supports(&self) -> &[String] {
+        &self.supports
+    }
+
     /// The monitor of `plant` with `config`.
     pub fn new(plant: &dyn Plant, config: MonitorConfig) -> Self {
         let model = plant.model().clone();
@@ -433,7 +439,7 @@ impl Monitor {
                     value,
                     limit,
                     tolerance: JOINT_LIMIT_TOLERANCE,
-                    unit: self.model.units(*i).position.to_string(),
+                    unit: super::failure::PositionUnit::of(self.model.units(*i).position),
                     plant: self.plant.clone(),
                 })
             })

@@ -245,15 +245,19 @@ impl ScenarioFile {
         let message = |e: toml::de::Error| ParseError {
             message: crate::diagnostics::toml_message(text, &e),
         };
-        let mut config: ScenarioFile = toml::from_str(text).map_err(message)?;
+        // An unknown top-level key first, named with the closest real one: a misspelt table
+        // (`[simulaton]`) would otherwise be reported as the real one missing.
+        let top: toml::Table = toml::from_str(text).map_err(message)?;
         let plants = PlantSettings::table_names();
-        if let Some(key) = config.tables.keys().find(|k| !plants.contains(k)) {
-            let mut known: Vec<&str> = Self::KEYS.to_vec();
-            known.extend(plants.iter().map(String::as_str));
+        let known = |k: &String| Self::KEYS.contains(&k.as_str()) || plants.contains(k);
+        if let Some(key) = top.keys().find(|k| !known(k)) {
+            let mut names: Vec<&str> = Self::KEYS.to_vec();
+            names.extend(plants.iter().map(String::as_str));
             return Err(ParseError {
-                message: crate::diagnostics::unknown_key_message(text, key, &known),
+                message: crate::diagnostics::unknown_key_message(text, key, &names),
             });
         }
+        let mut config: ScenarioFile = toml::from_str(text).map_err(message)?;
         config.plants = toml::from_str(text).map_err(message)?;
         config.deprecations = Deprecation::ALL
             .into_iter()

@@ -187,7 +187,7 @@ pub fn torque_failure(
         joint: reduced[i].clone(),
         value,
         limit: limits.limits[i],
-        unit: units.get(i).copied().unwrap_or("N m").to_string(),
+        unit: super::failure::EffortUnit::of(units.get(i).copied().unwrap_or("N m")),
         origin: limits.origin.clone(),
         configuration: named_values(coordinates, q),
     })

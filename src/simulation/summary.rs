@@ -112,6 +112,30 @@ pub struct StabilitySummary {
     pub min_pressure_margin: f64,
     /// Largest |roll| or |pitch| of the platform, rad.
     pub max_tilt: f64,
+    /// The time from which the smallest margins are counted, s: 0, or on a contact plant the
+    /// time its ground contacts take to settle ([`contact_settle_time`]; a run shorter than
+    /// that counts every row). The tilt counts every row.
+    #[serde(default)]
+    pub counted_from: f64,
+}
+
+/// How long the Rapier plant's ground contacts take to settle under the robot's weight, s:
+/// three time constants of the slow pole of the contact's spring and damper (natural
+/// frequency `f`, damping ratio `ζ`: `τ = ζ / (π f)` for an overdamped contact, `1 / (2π f ζ)`
+/// for an underdamped one), the transient then down to 5 %. The shipped settings (200 Hz,
+/// ζ = 10) give 48 ms; before it the support loads still swing (a caster's load from 6.1 to
+/// 5.2 N on `mini_drive`) and the force-angle margin with them.
+pub fn contact_settle_time(frequency: f64, damping_ratio: f64) -> f64 {
+    if !(frequency > 0.0 && damping_ratio > 0.0) {
+        return 0.0;
+    }
+    let omega = 2.0 * std::f64::consts::PI * frequency;
+    let tau = if damping_ratio >= 1.0 {
+        2.0 * damping_ratio / omega
+    } else {
+        1.0 / (damping_ratio * omega)
+    };
+    3.0 * tau
 }
 
 /// Slip of one wheel over a run.
@@ -214,13 +238,47 @@ pub struct SummaryAccumulator {
     slip_max: Vec<f64>,
     sliding: Vec<usize>,
     stability: Option<StabilityColumns>,
+    /// The stability over the rows from `counted_from` on, and over every row (what a run
+    /// shorter than the contacts' settling reports).
     stability_summary: Option<StabilitySummary>,
+    stability_all: Option<StabilitySummary>,
+    counted_from: f64,
     /// The twist columns (desired v, ω, measured v, ω) and their squared error sums.
     twist: Option<[usize; 4]>,
     twist_sum: [f64; 2],
     /// The critical edge's support indices at the smallest margin (named at the end, so that a
     /// row allocates nothing).
     min_margin_edge: [f64; 2],
+    min_margin_edge_all: [f64; 2],
+}
+
+/// One row into a stability summary: its margins' minima (with the edge and time of the
+/// smallest force-angle margin) and its largest tilt.
+fn stability_row(
+    summary: &mut Option<StabilitySummary>,
+    edge: &mut [f64; 2],
+    c: &StabilityColumns,
+    row: &[f64],
+    t: f64,
+) {
+    let s = summary.get_or_insert_with(|| StabilitySummary {
+        min_margin: f64::INFINITY,
+        min_angle: f64::INFINITY,
+        min_pressure_margin: f64::INFINITY,
+        ..StabilitySummary::default()
+    });
+    let margin = row[c.margin];
+    if margin < s.min_margin {
+        s.min_margin = margin;
+        s.min_margin_t = t;
+        *edge = [row[c.edge[0]], row[c.edge[1]]];
+    }
+    s.min_angle = s.min_angle.min(row[c.angle]);
+    s.min_pressure_margin = s.min_pressure_margin.min(row[c.pressure_margin]);
+    s.max_tilt = s
+        .max_tilt
+        .max(row[c.tilt[0]].abs())
+        .max(row[c.tilt[1]].abs());
 }
 
 /// The columns of the monitor's stability signals.
@@ -346,6 +404,13 @@ impl SummaryAccumulator {
             sliding: vec![0; ns],
             stability,
             stability_summary: None,
+            stability_all: None,
+            counted_from: match &info.plant_settings {
+                Some(crate::plant::PlantRunSettings::Rapier(r)) => {
+                    contact_settle_time(r.contact_frequency, r.contact_damping_ratio)
+                }
+                _ => 0.0,
+            },
             twist: (|| {
                 let twist = |desired, angular| {
                     schema.index_of(&SignalKind::PlatformTwist { desired, angular })
@@ -359,6 +424,7 @@ impl SummaryAccumulator {
             })(),
             twist_sum: [0.0; 2],
             min_margin_edge: [0.0; 2],
+            min_margin_edge_all: [0.0; 2],
         }
     }
 
@@ -428,25 +494,22 @@ impl SummaryAccumulator {
             let margin = row[c.margin];
             // NaN: no reaction reported on this row (Rapier before its first step).
             if !margin.is_nan() {
-                let s = self
-                    .stability_summary
-                    .get_or_insert_with(|| StabilitySummary {
-                        min_margin: f64::INFINITY,
-                        min_angle: f64::INFINITY,
-                        min_pressure_margin: f64::INFINITY,
-                        ..StabilitySummary::default()
-                    });
-                if margin < s.min_margin {
-                    s.min_margin = margin;
-                    s.min_margin_t = t;
-                    self.min_margin_edge = [row[c.edge[0]], row[c.edge[1]]];
+                stability_row(
+                    &mut self.stability_all,
+                    &mut self.min_margin_edge_all,
+                    c,
+                    row,
+                    t,
+                );
+                if t >= self.counted_from - 1e-12 {
+                    stability_row(
+                        &mut self.stability_summary,
+                        &mut self.min_margin_edge,
+                        c,
+                        row,
+                        t,
+                    );
                 }
-                s.min_angle = s.min_angle.min(row[c.angle]);
-                s.min_pressure_margin = s.min_pressure_margin.min(row[c.pressure_margin]);
-                s.max_tilt = s
-                    .max_tilt
-                    .max(row[c.tilt[0]].abs())
-                    .max(row[c.tilt[1]].abs());
             }
         }
         for (k, (_, long, lat, sliding)) in self.slips.iter().enumerate() {
@@ -525,14 +588,29 @@ impl SummaryAccumulator {
             final_estimate: (!self.estimates.is_empty() && n > 0)
                 .then(|| self.final_estimate.clone()),
             slip,
-            stability: self.stability_summary.clone().map(|mut s| {
-                if let Some(c) = &self.stability {
-                    s.min_margin_edge = self
-                        .min_margin_edge
-                        .map(|k| c.supports.get(k as usize).cloned().unwrap_or_default());
-                }
-                s
-            }),
+            stability: {
+                let (summary, edge, from) = match &self.stability_summary {
+                    Some(settled) => (settled, self.min_margin_edge, self.counted_from),
+                    None => match &self.stability_all {
+                        Some(all) => (all, self.min_margin_edge_all, 0.0),
+                        None => (&StabilitySummary::default(), [0.0; 2], 0.0),
+                    },
+                };
+                let any = self.stability_summary.is_some() || self.stability_all.is_some();
+                any.then(|| {
+                    let mut s = summary.clone();
+                    if let Some(c) = &self.stability {
+                        s.min_margin_edge =
+                            edge.map(|k| c.supports.get(k as usize).cloned().unwrap_or_default());
+                    }
+                    // The tilt counts every row, settling included.
+                    if let Some(all) = &self.stability_all {
+                        s.max_tilt = all.max_tilt;
+                    }
+                    s.counted_from = from;
+                    s
+                })
+            },
             model_violations: Vec::new(),
             task_delay: None,
             failure: None,
@@ -601,13 +679,21 @@ impl Summary {
         if let Some(s) = &self.stability {
             out += &format!(
                 "  tip-over: smallest force-angle margin {:.3} N m at t = {:.3} s (edge {} – {}), \
-                 centre of pressure at least {:.1} mm inside, largest tilt {:.2}°\n",
+                 centre of pressure at least {:.1} mm inside, largest tilt {:.2}°{}\n",
                 s.min_margin,
                 s.min_margin_t,
                 s.min_margin_edge[0],
                 s.min_margin_edge[1],
                 s.min_pressure_margin * 1e3,
-                s.max_tilt.to_degrees()
+                s.max_tilt.to_degrees(),
+                if s.counted_from > 0.0 {
+                    format!(
+                        " (margins from t = {:.3} s, once the contacts have settled)",
+                        s.counted_from
+                    )
+                } else {
+                    String::new()
+                }
             );
         }
         if let Some(delay) = self.task_delay {
