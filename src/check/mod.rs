@@ -35,6 +35,8 @@ use crate::stability::{assess, split, GroundReaction, Split, Supports};
 use nalgebra::{DVector, Vector2, Vector3};
 use serde::Serialize;
 
+/// How far a wheel's radius may differ from what its visual mesh shows before `check` warns, m.
+pub const WHEEL_RADIUS_DISAGREEMENT: f64 = 2e-3;
 /// Largest plausible ratio of a link's inertia trace to its solid bounding box's.
 pub const INERTIA_HIGH: f64 = 3.0;
 /// Smallest plausible ratio of a link's inertia trace to its solid bounding box's.
@@ -137,6 +139,43 @@ pub fn caster_gaps(d: &Description) -> Vec<CasterGap> {
         });
     }
     gaps
+}
+
+/// Each driven wheel's radius as loading read it, against how far the wheel's visual meshes
+/// reach from its axis: a difference beyond [`WHEEL_RADIUS_DISAGREEMENT`] is a warning naming
+/// both and the role to set (a box-shaped collision mesh, a rim drawn thicker than it rolls).
+fn wheel_radius_warnings(d: &Description, warnings: &mut Vec<String>) {
+    let poses = d.zero_poses();
+    for wheel in [&d.roles.right_wheel, &d.roles.left_wheel] {
+        let joint = &d.joints[wheel.joint];
+        let axis = wheel.axis.normalize();
+        let axis_point = poses[joint.child].translation;
+        let mut visual: Option<f64> = None;
+        for v in &d.links[joint.child].visuals {
+            let crate::description::Shape::Mesh {
+                points: Ok(points), ..
+            } = &v.shape
+            else {
+                continue;
+            };
+            let pose = poses[joint.child].compose(&v.origin);
+            for p in points.iter() {
+                let r = pose.transform_point(p) - axis_point;
+                let radial = (r - axis * axis.dot(&r)).norm();
+                visual = Some(visual.map_or(radial, |v: f64| v.max(radial)));
+            }
+        }
+        if let Some(visual) = visual {
+            if (visual - wheel.radius).abs() > WHEEL_RADIUS_DISAGREEMENT {
+                warnings.push(format!(
+                    "wheel {}: its radius is read as {:.4} m, but its visual mesh reaches {:.4} \
+                     m from the axis: if {:.4} m is not the radius it rolls on, name it \
+                     (--wheel-radius, or wheel_radius in [robot.roles] or the sidecar)",
+                    joint.name, wheel.radius, visual, wheel.radius
+                ));
+            }
+        }
+    }
 }
 
 fn caster_gap_warnings(gaps: &[CasterGap], warnings: &mut Vec<String>) {
@@ -256,6 +295,7 @@ pub fn check(d: &Description) -> CheckReport {
     let mut data = Data::new(&model);
     let mut warnings = Vec::new();
     inertia_warnings(d, &mut warnings);
+    wheel_radius_warnings(d, &mut warnings);
     let caster_gaps = caster_gaps(d);
     caster_gap_warnings(&caster_gaps, &mut warnings);
     let supports = Supports::of(d, &model);

@@ -454,15 +454,18 @@ impl ControllerConfig {
                 wheel_bandwidth,
                 posture_frequency,
                 max_acceleration,
-            } => Box::new(Twist::new(
-                model,
-                TwistGains {
-                    script: twist.clone(),
-                    wheel_bandwidth: *wheel_bandwidth,
-                    posture_frequency: *posture_frequency,
-                    max_acceleration: *max_acceleration,
-                },
-            )?),
+            } => Box::new(
+                Twist::new(
+                    model,
+                    TwistGains {
+                        script: twist.clone(),
+                        wheel_bandwidth: *wheel_bandwidth,
+                        posture_frequency: *posture_frequency,
+                        max_acceleration: *max_acceleration,
+                    },
+                )?
+                .with_supports(supports.clone()),
+            ),
             ControllerConfig::Interaction { .. } => {
                 let gains = self
                     .interaction_gains()

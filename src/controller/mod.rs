@@ -131,6 +131,11 @@ pub trait Controller {
     fn task_clock(&self) -> TaskClock {
         TaskClock::ON_TIME
     }
+    /// What the controller chose for this run that its user should know (a limit it derived
+    /// and why), one sentence each: the summary's `controller_notes`.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// Where a task is on its trajectory's time line: `delay` seconds behind the clock, its time

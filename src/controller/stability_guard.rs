@@ -276,4 +276,8 @@ impl Controller for StabilityGuard {
     fn tracks(&self) -> crate::log::Tracking {
         self.inner.tracks()
     }
+
+    fn notes(&self) -> Vec<String> {
+        self.inner.notes()
+    }
 }

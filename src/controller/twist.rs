@@ -18,7 +18,16 @@
 //!
 //! `a_max = ½ min_i (τ_max,i − |b_r,i|) / |(M_r u_v)_i|` (and α_max alike),
 //!
-//! the other half kept for the feedback. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`.
+//! the other half kept for the feedback. The forward limit also stays below half the static
+//! tip-over acceleration: with the centre of mass at height `h` and `d` ahead of the support
+//! polygon's rear edge and behind its front edge (the smaller, on the line through it along the
+//! platform's x axis), an acceleration `a` moves the centre of pressure by `a h / g`, so
+//!
+//! `a_max ≤ ½ g d / h`,
+//!
+//! which a light robot without effort limits (whose effort bound is infinite) would pass at its
+//! first stop. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
+//! `controller_notes` say which bound set the limit.
 
 use super::{configuration, ControlError, Controller};
 use crate::log::{RowSink, SchemaBuilder, Signal, SignalKind, SignalRange};
@@ -86,6 +95,10 @@ pub struct Twist {
     last_time: Option<f64>,
     /// The acceleration limit `(a_max, α_max)`, given or derived at the first step.
     limit: Option<Vector2<f64>>,
+    /// Which bound set `limit`, for the summary.
+    limit_note: Option<String>,
+    /// The robot's supports, for the tip-over bound on the derived forward limit.
+    supports: Option<crate::stability::Supports>,
     saturated: usize,
     /// Commanded and measured (v, ω), once declared, and the saturation count.
     twist_signals: SignalRange,
@@ -145,6 +158,10 @@ impl Twist {
             limit_signals: None,
             last_time: None,
             limit: gains.max_acceleration.map(Vector2::from),
+            limit_note: gains.max_acceleration.map(|a| {
+                format!("acceleration limit {a:?} (m/s², rad/s²), as the scenario gives it")
+            }),
+            supports: None,
             saturated: 0,
             data: Data::new(&model),
             reduced: ReducedData::new(&model),
@@ -158,22 +175,66 @@ impl Twist {
         })
     }
 
-    /// The acceleration limit `(a_max, α_max)` derived at `(q, ν)` (module documentation).
-    fn derived_limit(&mut self, q: &DVector<f64>, nu: &DVector<f64>) -> Vector2<f64> {
+    /// The controller with the robot's supports known: its derived forward acceleration limit
+    /// then also stays below half the static tip-over acceleration (module documentation).
+    pub fn with_supports(mut self, supports: crate::stability::Supports) -> Self {
+        self.supports = Some(supports);
+        self
+    }
+
+    /// The acceleration limit `(a_max, α_max)` derived at `(q, ν)` (module documentation), and
+    /// the sentence that says which bound set it.
+    fn derived_limit(&mut self, q: &DVector<f64>, nu: &DVector<f64>) -> (Vector2<f64>, String) {
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         let m = &self.reduced.mass_matrix;
         let mut limit = [f64::INFINITY; 2];
+        let mut by = [None::<usize>; 2];
         for (axis, unit) in [Vector2::x(), Vector2::y()].into_iter().enumerate() {
             let wheels = self.wheels_from_twist * unit;
             for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
                 let per_unit = (m[(i, 0)] * wheels.x + m[(i, 1)] * wheels.y).abs();
                 let left = self.model.effort_limits[c] - self.reduced.bias[i].abs();
-                if per_unit > 0.0 && left > 0.0 {
-                    limit[axis] = limit[axis].min(0.5 * left / per_unit);
+                if per_unit > 0.0 && left > 0.0 && 0.5 * left / per_unit < limit[axis] {
+                    limit[axis] = 0.5 * left / per_unit;
+                    by[axis] = Some(c);
                 }
             }
         }
-        Vector2::from(limit)
+        let effort = |axis: usize| match by[axis] {
+            Some(c) => format!(
+                "half what {}'s effort limit leaves",
+                self.model.coordinate_names[c]
+            ),
+            None => "no effort limit".to_string(),
+        };
+        let mut forward = format!("{:.3} m/s² ({})", limit[0], effort(0));
+        if let Some(tip) = self
+            .supports
+            .as_ref()
+            .and_then(|s| tip_acceleration(&self.model, &mut self.data, q, s))
+        {
+            if 0.5 * tip.acceleration < limit[0] {
+                limit[0] = 0.5 * tip.acceleration;
+                forward = format!(
+                    "{:.3} m/s² (half the static tip-over acceleration g d / h = {:.3} m/s², the \
+                     centre of mass {:.1} mm from the support polygon's {} edge at {:.1} mm \
+                     height; {})",
+                    limit[0],
+                    tip.acceleration,
+                    tip.distance * 1e3,
+                    tip.edge,
+                    tip.height * 1e3,
+                    effort(0)
+                );
+            }
+        }
+        let note = format!(
+            "twist ramp: forward acceleration limited to {forward}; yaw acceleration to {:.3} \
+             rad/s² ({}); set [controller] max_acceleration to choose them",
+            limit[1],
+            effort(1)
+        );
+        (Vector2::from(limit), note)
     }
 
     /// The acceleration limit `(a_max, α_max)` in use (given, or derived at the first step).
@@ -203,7 +264,9 @@ impl Controller for Twist {
         let (q, nu) = (&sensed.q, &sensed.nu);
         let target = self.command_at(sensed.time);
         if self.limit.is_none() {
-            self.limit = Some(self.derived_limit(q, nu));
+            let (limit, note) = self.derived_limit(q, nu);
+            self.limit = Some(limit);
+            self.limit_note = Some(note);
         }
         let limit = self.limit.unwrap_or_else(|| Vector2::repeat(f64::INFINITY));
         self.command = match self.last_time {
@@ -286,6 +349,10 @@ impl Controller for Twist {
         crate::log::Tracking::PlatformTwist
     }
 
+    fn notes(&self) -> Vec<String> {
+        self.limit_note.iter().cloned().collect()
+    }
+
     fn write_signals(&self, row: &mut RowSink) {
         row.write_range(
             self.twist_signals,
@@ -304,4 +371,64 @@ impl Controller for Twist {
             row.write(w, limit.y);
         }
     }
+}
+
+/// The static tip-over acceleration of a robot at rest in posture `q` on `supports`: the
+/// forward acceleration or deceleration that moves the centre of pressure from below the
+/// centre of mass to the support polygon's rear or front edge (the nearer, on the line through
+/// it along the platform's x axis), `a = g d / h`.
+struct TipAcceleration {
+    acceleration: f64,
+    /// The centre of mass's distance from that edge, m.
+    distance: f64,
+    /// Its height above the ground, m.
+    height: f64,
+    /// `front` or `rear`.
+    edge: &'static str,
+}
+
+fn tip_acceleration(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    supports: &crate::stability::Supports,
+) -> Option<TipAcceleration> {
+    let hull: Vec<nalgebra::Vector2<f64>> = crate::stability::convex_hull(&supports.points)
+        .into_iter()
+        .map(|i| supports.points[i])
+        .collect();
+    if hull.len() < 3 {
+        return None;
+    }
+    let com = crate::model::center_of_mass(model, data, q);
+    let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
+    let (dx, dy) = (com.x - q[0], com.y - q[1]);
+    // The centre of mass in the platform frame, and the polygon's extent along x through it.
+    let (x, y) = (c * dx + s * dy, -s * dx + c * dy);
+    let (mut front, mut rear) = (f64::NEG_INFINITY, f64::INFINITY);
+    for k in 0..hull.len() {
+        let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
+        if (a.y - y) * (b.y - y) > 0.0 || a.y == b.y {
+            continue;
+        }
+        let at = a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x);
+        front = front.max(at);
+        rear = rear.min(at);
+    }
+    let (to_front, to_rear) = (front - x, x - rear);
+    if !(to_front > 0.0 && to_rear > 0.0 && com.z > 0.0) {
+        return None;
+    }
+    let (distance, edge) = if to_front < to_rear {
+        (to_front, "front")
+    } else {
+        (to_rear, "rear")
+    };
+    let g = model.gravity.norm();
+    Some(TipAcceleration {
+        acceleration: g * distance / com.z,
+        distance,
+        height: com.z,
+        edge,
+    })
 }

@@ -300,7 +300,9 @@ pub fn run(
     }
     progress.finish();
     let delay = controller.task_clock().delay;
-    recorder.finish(failure, step.monitor.violations, delay, sensed.time)
+    let mut outcome = recorder.finish(failure, step.monitor.violations, delay, sensed.time);
+    outcome.summary.controller_notes = controller.notes();
+    outcome
 }
 
 /// The reference at the clock's time `t` for a task on `clock`: at the task's time

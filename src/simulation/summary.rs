@@ -95,6 +95,9 @@ pub struct Summary {
     /// numbers it names and a `message`.
     #[serde(with = "super::failure::tagged")]
     pub failure: Option<RunFailure>,
+    /// What the controller chose for this run and why (a limit it derived), one sentence each.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub controller_notes: Vec<String>,
 }
 
 /// Tip-over stability over a run (rows where the plant reported its ground reaction).
@@ -614,6 +617,7 @@ impl SummaryAccumulator {
             model_violations: Vec::new(),
             task_delay: None,
             failure: None,
+            controller_notes: Vec::new(),
         }
     }
 }
@@ -701,6 +705,9 @@ impl Summary {
                 "  task slowed to keep the stability margin: {delay:.3} s behind its schedule at \
                  the end (task_rate and task_delay in the log)\n"
             );
+        }
+        for note in &self.controller_notes {
+            out += &format!("  controller: {note}\n");
         }
         for v in &self.model_violations {
             out += &format!("  model violation (warned): {v}\n");

@@ -26,9 +26,15 @@ pub(super) fn rigid_group(d: &Description, link: usize) -> Vec<usize> {
     group
 }
 
+/// How much farther a wheel mesh may reach from its axis somewhere than below it and still be
+/// taken as round, m (a 32-sided rim of 0.1 m: 0.5 mm).
+const NOT_ROUND: f64 = 2e-3;
+
 /// The round collision of a wheel joint's child: (radius, centre in the root frame, which
-/// shape gave it). A mesh gives the largest distance of its vertices from the joint axis and
-/// the middle of their extent along it.
+/// shape gave it). A mesh gives the largest distance of its vertices from the joint axis (its
+/// rim) and the middle of their extent along it; a mesh that is not round about the axis (a
+/// box: its corners reach [`NOT_ROUND`] farther out than below the axis) gives how far it
+/// reaches below the axis at the zero configuration, where it rests on the ground.
 pub(super) fn wheel_shape(
     d: &Description,
     poses: &[Placement],
@@ -55,16 +61,36 @@ pub(super) fn wheel_shape(
                     points: Ok(points),
                     ..
                 } => {
-                    let (mut radius, mut low, mut high) =
-                        (0.0_f64, f64::INFINITY, f64::NEG_INFINITY);
+                    // The rim: the mesh's farthest point from the axis, and how far it
+                    // reaches below the axis towards the ground at the zero configuration.
+                    let down = -(Vector3::z() - a * a.z);
+                    let down = down.try_normalize(1e-9).unwrap_or(-Vector3::z());
+                    let (mut radius, mut below, mut low, mut high) =
+                        (0.0_f64, 0.0_f64, f64::INFINITY, f64::NEG_INFINITY);
                     for p in points.iter() {
                         let r = pose.transform_point(p) - axis_point;
                         let along = a.dot(&r);
-                        radius = radius.max((r - a * along).norm());
+                        let radial = r - a * along;
+                        radius = radius.max(radial.norm());
+                        below = below.max(radial.dot(&down));
                         low = low.min(along);
                         high = high.max(along);
                     }
                     let center = axis_point + a * (0.5 * (low + high));
+                    // A round wheel reaches as far below its axis as anywhere (a tessellated
+                    // rim of n sides to within R (1 − cos π/n)); a box-shaped collision does
+                    // not: its corners are √2 farther out than the face it rests on. Such a
+                    // wheel rolls on what is below its axis.
+                    if radius - below > NOT_ROUND {
+                        return Some((
+                            below,
+                            center,
+                            format!(
+                                "the lowest point of its mesh {filename} below the axis (the mesh \
+                                 is not round: {radius:.4} m from the axis at its widest)"
+                            ),
+                        ));
+                    }
                     return Some((radius, center, format!("its mesh {filename}")));
                 }
                 _ => {}
