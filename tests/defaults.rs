@@ -1,0 +1,77 @@
+//! Defaults a real robot survives (issue 32, item 3, first part): the twist controller's derived
+//! forward acceleration stays below half the static tip-over acceleration `g d / h`, and says so.
+
+use mobman::plant::PlantKind;
+use mobman::simulation::{Scenario, ScenarioFile};
+
+/// The 1 kg test platform (no effort limits) driving at 0.15 m/s, then asked to stop.
+fn stop() -> Scenario {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = format!(
+        "name = \"tiny_stop\"\n[robot]\nurdf = \"{root}/tests/data/tiny_platform.urdf\"\n\
+         [controller]\nkind = \"twist\"\ntwist = [{{ t = 0.0, v = 0.15 }}, {{ t = 1.0, v = 0.0 }}]\n\
+         [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 1.5\ncontrol_period = 0.001\n\
+         plant_step = 0.001\n"
+    );
+    let config = ScenarioFile::parse(&text).expect("parses");
+    Scenario::from_config(config, "tiny_stop.toml", std::path::Path::new(root)).expect("loads")
+}
+
+#[test]
+fn the_twist_ramp_stays_below_half_the_static_tip_over_acceleration_and_says_so() {
+    let scenario = stop();
+    let model = &scenario.plant_model;
+    // The centre of mass at rest, and the support polygon's front edge on the line through it.
+    let mut data = mobman::model::Data::new(model);
+    let com = mobman::model::center_of_mass(model, &mut data, &scenario.q0);
+    let supports = mobman::stability::Supports::of(&scenario.description, model);
+    let front = supports
+        .points
+        .iter()
+        .filter(|p| p.x > com.x)
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hull = mobman::stability::convex_hull(&supports.points);
+    assert!(hull.len() >= 3);
+    for plant in PlantKind::ALL {
+        let outcome = scenario.run(plant, false).expect("runs");
+        let s = &outcome.summary;
+        assert_eq!(s.failure, None, "{plant}");
+        let note = s.controller_notes.first().expect("a note on the limit");
+        assert!(
+            note.contains("half the static tip-over acceleration g d / h"),
+            "{note}"
+        );
+        let log = &outcome.log;
+        let column = |name: &str| log.column(name).expect(name);
+        let limit = column("twist_accel_limit_v")[0];
+        // Its casters are behind the axle: the front edge is the axle, through the wheels.
+        let expected = 0.5 * 9.81 * (front - com.x) / com.z;
+        assert!(
+            (limit - expected).abs() < 0.02 * expected,
+            "{plant}: limit {limit} against ½ g d / h = {expected} (d {}, h {})",
+            front - com.x,
+            com.z
+        );
+        // Statics checks the formula: braking at a moves the centre of pressure forward by
+        // a h / g (measured over the stop, from the plant's own ground reaction).
+        let (t, v) = (column("t"), column("base_x_rate"));
+        let (cop, x) = (column("cop_x"), column("base_x"));
+        let at = |time: f64| t.iter().position(|&s| s >= time - 1e-9).expect("a row");
+        let (k0, k) = (at(0.95), at(1.06));
+        let deceleration = -(v[k + 5] - v[k - 5]) / (t[k + 5] - t[k - 5]);
+        let shift = (cop[k] - x[k]) - (cop[k0] - x[k0]);
+        let predicted = deceleration * com.z / 9.81;
+        if plant != PlantKind::Rapier {
+            assert!(
+                (shift - predicted).abs() < 0.15 * predicted,
+                "{plant}: the centre of pressure moved {shift} m, statics says {predicted} m"
+            );
+        }
+        // The ramp never asks more than the limit (the wheels follow it with their feedback).
+        let v_des = column("twist_v_des");
+        for w in v_des.windows(2) {
+            assert!(w[0] - w[1] <= limit * 1e-3 * (1.0 + 1e-9), "{plant}");
+        }
+    }
+}
