@@ -94,7 +94,7 @@ fn a_box_shaped_wheel_mesh_rolls_on_its_face_not_its_corners() {
         "{}",
         d.roles.right_wheel.radius
     );
-    assert!((d.roles.left_wheel.radius - 0.033).abs() < 1e-9);
+    assert!((d.roles.left_wheel.radius - 0.033).abs() < 1e-6);
     let notes: Vec<String> = d.notes.iter().map(ToString::to_string).collect();
     assert!(
         notes
@@ -122,8 +122,13 @@ fn a_round_wheel_mesh_gives_its_rim_and_a_visual_that_disagrees_is_a_warning() {
         &round_mesh(0.040, 0.006, 48),
     );
     let d = Description::from_urdf_file(&urdf).expect("loads");
-    // The rim's vertices: 0.033 m, the largest distance (a 32-gon dips 0.16 mm below it).
-    assert!((d.roles.right_wheel.radius - 0.033).abs() < 1e-12);
+    // The rim's vertices: 0.033 m (read as f32), the largest distance (a 32-gon dips 0.16 mm
+    // below it).
+    assert!(
+        (d.roles.right_wheel.radius - 0.033).abs() < 1e-6,
+        "{}",
+        d.roles.right_wheel.radius
+    );
     let report = mobman::check::check(&d);
     let warning = report
         .warnings
