@@ -122,6 +122,17 @@ pub struct StabilitySummary {
     pub counted_from: f64,
 }
 
+/// From when a run's smallest stability margins are counted: the Rapier plant's
+/// [`contact_settle_time`], 0 on the planar plants.
+fn settle_time(info: &RunInfo) -> f64 {
+    match &info.plant_settings {
+        Some(crate::plant::PlantRunSettings::Rapier(r)) => {
+            contact_settle_time(r.contact_frequency, r.contact_damping_ratio)
+        }
+        _ => 0.0,
+    }
+}
+
 /// How long the Rapier plant's ground contacts take to settle under the robot's weight, s:
 /// three time constants of the slow pole of the contact's spring and damper (natural
 /// frequency `f`, damping ratio `ζ`: `τ = ζ / (π f)` for an overdamped contact, `1 / (2π f ζ)`
@@ -294,6 +305,36 @@ struct StabilityColumns {
     tilt: [usize; 2],
 }
 
+impl StabilityColumns {
+    /// The monitor's stability columns of `schema`, if it has them all.
+    fn of(schema: &Schema) -> Option<Self> {
+        let column = |kind: SignalKind| schema.index_of(&kind);
+        (|| {
+            let edge = |end| {
+                schema
+                    .find(move |k| matches!(k, SignalKind::TipEdge { end: e, .. } if *e == end))
+                    .next()
+            };
+            let (from, from_signal) = edge(0)?;
+            let (to, _) = edge(1)?;
+            let SignalKind::TipEdge { supports, .. } = &from_signal.kind else {
+                return None;
+            };
+            Some(StabilityColumns {
+                margin: column(SignalKind::StabilityMargin)?,
+                angle: column(SignalKind::StabilityAngle)?,
+                edge: [from, to],
+                supports: supports.clone(),
+                pressure_margin: column(SignalKind::PressureMargin)?,
+                tilt: [
+                    column(SignalKind::BaseTilt { roll: true })?,
+                    column(SignalKind::BaseTilt { roll: false })?,
+                ],
+            })
+        })()
+    }
+}
+
 /// When the error last reached a bound, and the time of the row after.
 #[derive(Clone, Copy, Default)]
 struct Settle {
@@ -349,29 +390,7 @@ impl SummaryAccumulator {
             })
             .collect();
         let (nt, ns) = (torques.len(), slips.len());
-        let stability = (|| {
-            let edge = |end| {
-                schema
-                    .find(move |k| matches!(k, SignalKind::TipEdge { end: e, .. } if *e == end))
-                    .next()
-            };
-            let (from, from_signal) = edge(0)?;
-            let (to, _) = edge(1)?;
-            let SignalKind::TipEdge { supports, .. } = &from_signal.kind else {
-                return None;
-            };
-            Some(StabilityColumns {
-                margin: column(SignalKind::StabilityMargin)?,
-                angle: column(SignalKind::StabilityAngle)?,
-                edge: [from, to],
-                supports: supports.clone(),
-                pressure_margin: column(SignalKind::PressureMargin)?,
-                tilt: [
-                    column(SignalKind::BaseTilt { roll: true })?,
-                    column(SignalKind::BaseTilt { roll: false })?,
-                ],
-            })
-        })();
+        let stability = StabilityColumns::of(schema);
         Self {
             info: info.clone(),
             schema_wheels: schema.torque_joints(JointRole::Wheel),
@@ -408,12 +427,7 @@ impl SummaryAccumulator {
             stability,
             stability_summary: None,
             stability_all: None,
-            counted_from: match &info.plant_settings {
-                Some(crate::plant::PlantRunSettings::Rapier(r)) => {
-                    contact_settle_time(r.contact_frequency, r.contact_damping_ratio)
-                }
-                _ => 0.0,
-            },
+            counted_from: settle_time(info),
             twist: (|| {
                 let twist = |desired, angular| {
                     schema.index_of(&SignalKind::PlatformTwist { desired, angular })
