@@ -141,3 +141,65 @@ fn a_round_wheel_mesh_gives_its_rim_and_a_visual_that_disagrees_is_a_warning() {
         "{warning}"
     );
 }
+
+#[test]
+fn check_warns_of_any_support_off_the_wheels_plane_and_of_a_platform_that_misses_it() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text =
+        std::fs::read_to_string(format!("{root}/tests/data/tiny_platform.urdf")).expect("URDF");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let load = |text: &str, roles: &mobman::description::RoleOverrides| {
+        let path = dir.path().join("robot.urdf");
+        std::fs::write(&path, text).expect("write");
+        Description::from_urdf_file_with(&path, roles).expect("loads")
+    };
+    // Both casters 5 mm up: beyond the 2 mm that makes a caster, nothing but the wheels touches
+    // the plane; check names the nearest link and its height.
+    let lifted = text.replace(
+        r#"<origin xyz="-0.09 0.04 -0.023" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.09 0.04 -0.018" rpy="0 0 0"/>"#,
+    );
+    let lifted = lifted.replace(
+        r#"<origin xyz="-0.09 -0.04 -0.023" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.09 -0.04 -0.018" rpy="0 0 0"/>"#,
+    );
+    let d = load(&lifted, &Default::default());
+    assert!(d.roles.casters.is_empty());
+    let report = mobman::check::check(&d);
+    let warning = report
+        .warnings
+        .iter()
+        .find(|w| w.contains("nothing but the wheels reaches their ground plane"))
+        .unwrap_or_else(|| panic!("{:?}", report.warnings));
+    assert!(
+        warning.contains("'caster_") && warning.contains("5.00 mm above it"),
+        "{warning}"
+    );
+    // A declared support 0.5 mm above the plane is a warning as a caster's would be.
+    let roles = mobman::description::RoleOverrides {
+        casters: Some(mobman::description::roles::Named {
+            value: Vec::new(),
+            origin: mobman::description::roles::RoleOrigin::Caller("test".into()),
+        }),
+        supports: Some(mobman::description::roles::Named {
+            value: vec![mobman::description::roles::DeclaredSupport {
+                link: "base_link".into(),
+                xyz: [-0.09, 0.0, -0.0225],
+                radius: 0.01,
+            }],
+            origin: mobman::description::roles::RoleOrigin::Caller("test".into()),
+        }),
+        ..Default::default()
+    };
+    let d = load(&text, &roles);
+    let report = mobman::check::check(&d);
+    assert!(
+        report
+            .warnings
+            .iter()
+            .any(|w| w.contains("declared support '")
+                && w.contains("0.50 mm above the ground plane")),
+        "{:?}",
+        report.warnings
+    );
+}

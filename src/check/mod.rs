@@ -89,13 +89,29 @@ pub struct CheckReport {
 /// A caster that misses the wheels' ground plane at the zero configuration.
 #[derive(Clone, Debug, Serialize)]
 pub struct CasterGap {
-    /// The caster link.
+    /// The caster link, the platform's link, the declared support, or the nearest link.
     pub caster: String,
+    /// Which kind of support it is.
+    pub kind: SupportKind,
     /// Height of its lowest point above the plane, m (negative: below it).
     pub gap: f64,
     /// The pitch a contact plant settles at, `|gap| / |x_caster − x_axle|`, rad (none for a
     /// caster on the axle line).
     pub pitch: Option<f64>,
+}
+
+/// What a [`CasterGap`] is off the wheels' plane.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportKind {
+    /// A caster link.
+    Caster,
+    /// The platform's own collision (casters inside a base mesh).
+    Base,
+    /// A support declared in the sidecar, the scenario or by `--support`.
+    Declared,
+    /// Not a support: with nothing but the wheels on the plane, the link that comes nearest it.
+    Nearest,
 }
 
 /// Casters whose lowest point is off the wheels' ground plane at the zero configuration.
@@ -110,11 +126,23 @@ pub fn caster_gaps(d: &Description) -> Vec<CasterGap> {
     let poses = d.zero_poses();
     let axle_x = 0.5 * (d.roles.right_wheel.center.x + d.roles.left_wheel.center.x);
     let mut gaps = Vec::new();
-    for &link in &d.roles.casters {
-        if link == d.root {
-            // The platform's own collision (casters inside a base mesh).
-            continue;
+    // Declared supports: a ball of its radius at its centre.
+    for s in &d.roles.supports {
+        let center = poses[s.link].transform_point(&s.center);
+        let gap = center.z - s.radius - d.roles.ground_height;
+        if gap.abs() > CASTER_GAP {
+            let lever = (center.x - axle_x).abs();
+            gaps.push(CasterGap {
+                caster: s.name.clone(),
+                kind: SupportKind::Declared,
+                gap,
+                pitch: (lever > 1e-3).then(|| gap.abs() / lever),
+            });
         }
+    }
+    for &link in &d.roles.casters {
+        // The platform's own collision (casters inside a base mesh) counts by its lowest point
+        // too, as a caster link's does.
         let lowest = d.links[link]
             .collisions
             .iter()
@@ -134,12 +162,61 @@ pub fn caster_gaps(d: &Description) -> Vec<CasterGap> {
         let lever = (x - axle_x).abs();
         gaps.push(CasterGap {
             caster: d.links[link].name.clone(),
+            kind: if link == d.root {
+                SupportKind::Base
+            } else {
+                SupportKind::Caster
+            },
             gap,
             pitch: (lever > 1e-3).then(|| gap.abs() / lever),
         });
     }
+    if d.roles.casters.is_empty() && d.roles.supports.is_empty() {
+        gaps.extend(nearest_to_the_plane(d, &poses, axle_x));
+    }
     gaps
 }
+
+/// With nothing but the wheels on their plane: the lowest point of any other link's collision
+/// at the zero configuration, if it is within [`NEAREST_SUPPORT`] above the plane (a caster the
+/// wheel radius or a base mesh misses by a few millimetres: the contact plant rocks onto it).
+fn nearest_to_the_plane(
+    d: &Description,
+    poses: &[crate::spatial::Placement],
+    axle_x: f64,
+) -> Option<CasterGap> {
+    let wheels = [
+        d.joints[d.roles.right_wheel.joint].child,
+        d.joints[d.roles.left_wheel.joint].child,
+    ];
+    let mut nearest: Option<(f64, f64, usize)> = None;
+    for (link, l) in d.links.iter().enumerate() {
+        if wheels.contains(&link) {
+            continue;
+        }
+        for c in &l.collisions {
+            let pose = poses[link].compose(&c.origin);
+            if let Some(z) = crate::description::roles::lowest_point(&c.shape, &pose) {
+                if nearest.is_none_or(|(best, _, _)| z < best) {
+                    nearest = Some((z, pose.translation.x, link));
+                }
+            }
+        }
+    }
+    let (z, x, link) = nearest?;
+    let gap = z - d.roles.ground_height;
+    let lever = (x - axle_x).abs();
+    (gap > CASTER_GAP && gap <= NEAREST_SUPPORT).then(|| CasterGap {
+        caster: d.links[link].name.clone(),
+        kind: SupportKind::Nearest,
+        gap,
+        pitch: (lever > 1e-3).then(|| gap / lever),
+    })
+}
+
+/// How far above the wheels' plane the nearest other link is reported when nothing else
+/// touches it, m.
+pub const NEAREST_SUPPORT: f64 = 0.03;
 
 /// Each driven wheel's radius as loading read it, against how far the wheel's visual meshes
 /// reach from its axis: a difference beyond [`WHEEL_RADIUS_DISAGREEMENT`] is a warning naming
@@ -191,14 +268,30 @@ fn caster_gap_warnings(gaps: &[CasterGap], warnings: &mut Vec<String>) {
                 "the contact (Rapier) plant lifts the platform on it and pitches it",
             )
         };
+        let mm = 1e3 * g.gap.abs();
+        if g.kind == SupportKind::Nearest {
+            warnings.push(format!(
+                "nothing but the wheels reaches their ground plane: the nearest other link, \
+                 '{}', is {mm:.2} mm above it at the zero configuration; the contact (Rapier) \
+                 plant tips the platform onto it{pitch}, while the analytic and slip plants hold \
+                 it level on the wheels alone. Name the casters or declare the supports, or \
+                 check the wheel radius (a wrong radius lifts the platform)",
+                g.caster
+            ));
+            continue;
+        }
+        let what = match g.kind {
+            SupportKind::Caster => "caster",
+            SupportKind::Base => "the platform's own collision (a support)",
+            SupportKind::Declared | SupportKind::Nearest => "declared support",
+        };
         warnings.push(format!(
-            "caster '{}': its lowest point is {:.2} mm {side} the ground plane of the wheels at \
+            "{what} '{}': its lowest point is {mm:.2} mm {side} the ground plane of the wheels at \
              the zero configuration; {effect}{pitch} until it rests on the floor, while the \
              analytic and slip plants hold the platform level, so the plants disagree by that \
-             tilt (a model-based controller's arm and wheels feel it). Move the caster's \
-             collision so that it ends on the plane",
-            g.caster,
-            1e3 * g.gap.abs()
+             tilt (a model-based controller's arm and wheels feel it). Move its collision so \
+             that it ends on the plane",
+            g.caster
         ));
     }
 }
