@@ -136,6 +136,9 @@ struct TaskScratch {
     /// direction `W⁻¹ ∇β`.
     margin_gradient: DVector<f64>,
     margin_direction: DVector<f64>,
+    /// The limit weights `d_k` of the weighted-least-norm pseudo-inverse (1: a joint away from
+    /// its limits or moving away from them).
+    limit_scale: DVector<f64>,
 }
 
 impl TaskScratch {
@@ -157,6 +160,7 @@ impl TaskScratch {
             projected: DVector::zeros(n),
             margin_gradient: DVector::zeros(n),
             margin_direction: DVector::zeros(n),
+            limit_scale: DVector::from_element(n, 1.0),
         }
     }
 }
@@ -284,8 +288,13 @@ impl TaskSpace {
                 configuration: configuration_now(),
             });
         }
-        // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is.
+        // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is; with joints near a limit
+        // and moving towards it, of D W D (D = diag d_k, the limit weights): D⁻¹ W⁻¹ D⁻¹ Jᵀ.
         w.j_u.transpose_to(&mut w.w_inv_jt);
+        let limited = self.limit_weights(q, nu, &mut w.limit_scale);
+        if limited {
+            scale_rows(&mut w.w_inv_jt, &w.limit_scale);
+        }
         if let Weighting::Inertia = g.weighting {
             w.mass.copy_from(&self.reduced.mass_matrix);
             let not_definite = || ControlError::NotFinite {
@@ -297,6 +306,9 @@ impl TaskSpace {
             let chol = nalgebra::Cholesky::new(mass).ok_or_else(not_definite)?;
             chol.solve_mut(&mut w.w_inv_jt);
             w.mass = chol.unpack();
+        }
+        if limited {
+            scale_rows(&mut w.w_inv_jt, &w.limit_scale);
         }
         // J⁺ = W⁻¹ Jᵀ G⁻¹ with the Gram matrix G = J W⁻¹ Jᵀ + λ² 1 (symmetric positive
         // definite): J⁺ᵀ = G⁻¹ (W⁻¹ Jᵀ)ᵀ by one Cholesky solve.
@@ -403,6 +415,37 @@ impl TaskSpace {
                 1.0,
             );
         }
+    }
+
+    /// The weighted-least-norm limit weights (Chan and Dubey, 1995) into `scale` as `1 / d_k`:
+    /// a joint inside its `limit_margin` and moving towards the limit weighs
+    /// `d_k² = 1 + LIMIT_WEIGHT p²` in the pseudo-inverse's metric, `p` how far into the margin
+    /// it is (1 at the limit), in its own units (rad or m), so that the task moves it less the
+    /// nearer it is to its limit and the redundant joints take the motion; the null-space push
+    /// brings it back. Returns whether any weight is not 1.
+    fn limit_weights(&self, q: &DVector<f64>, nu: &DVector<f64>, scale: &mut DVector<f64>) -> bool {
+        let mut any = false;
+        for (k, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            scale[k] = 1.0;
+            if self.wheel_column[k] {
+                continue;
+            }
+            let (lower, upper) = self.model.position_limits[c];
+            let margin = self.gains.limit_margin * (upper - lower);
+            if !(margin > 0.0 && margin.is_finite()) {
+                continue;
+            }
+            let depth = if q[c] < lower + margin && nu[k] < 0.0 {
+                (lower + margin - q[c]) / margin
+            } else if q[c] > upper - margin && nu[k] > 0.0 {
+                (q[c] - (upper - margin)) / margin
+            } else {
+                continue;
+            };
+            scale[k] = 1.0 / (1.0 + LIMIT_WEIGHT * depth * depth).sqrt();
+            any = true;
+        }
+        any
     }
 
     /// The null-space acceleration `ν'_0` into `a`: posture hold, wheel damping, limit push,
@@ -542,6 +585,19 @@ impl Controller for TaskSpace {
         row.write_range(self.command_signals, self.last_u.iter().copied());
         if let Some(id) = self.saturated_signal {
             row.write(id, self.saturated);
+        }
+    }
+}
+
+/// How heavily a joint at its limit weighs in the weighted-least-norm pseudo-inverse, relative
+/// to its weight away from it (the task then asks it about 1 % of what it would).
+const LIMIT_WEIGHT: f64 = 1e4;
+
+/// Row `k` of `m` times `scale[k]`.
+fn scale_rows(m: &mut DMatrix<f64>, scale: &DVector<f64>) {
+    for (k, &f) in scale.iter().enumerate() {
+        if f != 1.0 {
+            m.row_mut(k).scale_mut(f);
         }
     }
 }
