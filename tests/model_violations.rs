@@ -303,9 +303,19 @@ fn the_report_robots_shipped_runs_keep_positive_margins_and_chapter_3_says_it_li
                     OnModelViolation::Warn
                 );
                 assert!(stability.min_margin < 0.0, "{name} on {plant}");
+                // The caster lifts at the start on every plant: recorded as what it is, a
+                // lift-off, not a tip-over.
                 let first = &outcome.summary.model_violations[0];
-                assert_eq!(first.kind(), FailureKind::TippedOver, "{name} on {plant}");
+                assert_eq!(
+                    first.kind(),
+                    FailureKind::SupportLiftOff,
+                    "{name} on {plant}"
+                );
                 assert!(first.time() < 0.02, "{name} on {plant}: {first}");
+                let RunFailure::SupportLiftOff { supports, .. } = first else {
+                    panic!("{first}");
+                };
+                assert_eq!(supports, &["caster".to_string()], "{name} on {plant}");
             } else {
                 assert!(
                     stability.min_margin > 0.0,

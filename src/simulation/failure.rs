@@ -126,6 +126,29 @@ pub enum RunFailure {
         /// What the plant saw.
         evidence: TipEvidence,
     },
+    /// Supports off an edge of the support polygon unload and the platform starts to turn
+    /// about that edge, without going over (yet): the centre of mass has not passed the edge.
+    /// Recorded, never the end of a run: a robot that goes on over the edge is
+    /// [`RunFailure::TippedOver`].
+    #[error(
+        "at t = {t:.4} s the support(s) {} lift off: the platform turns about the edge {} – {} \
+         (a support would have to pull), with its centre of mass {:.1} mm inside the edge: it \
+         lands again unless the turn carries the centre of mass over the edge",
+        supports.join(", "),
+        edge[0],
+        edge[1],
+        inside * 1e3
+    )]
+    SupportLiftOff {
+        /// Simulated time, s.
+        t: f64,
+        /// The supports off the edge.
+        supports: Vec<String>,
+        /// The edge the platform turns about (its two supports).
+        edge: [String; 2],
+        /// How far inside the edge the centre of mass was then, horizontally, m.
+        inside: f64,
+    },
     /// A driven wheel carries no load: the rolling constraint (the analytic plant), the tyre
     /// force (the slip plant) or the contact (Rapier) is gone there.
     #[error("at t = {t:.4} s the wheel {wheel} leaves the ground (no normal load): {evidence}")]
@@ -226,6 +249,25 @@ pub enum TipEvidence {
          pull it down (the centre of pressure left the support polygon)"
     )]
     SupportWouldPull,
+    /// A plant that holds the platform level (analytic, slip): a support would have to pull,
+    /// and the platform's turn about the edge, integrated from the moment the ground could not
+    /// give (`I_e φ'' = −m_e`, the robot a point mass at its centre of mass), reached the angle
+    /// at which the centre of mass is over the edge.
+    #[error(
+        "a support would have to pull, and the platform pivoting about the edge (its turn \
+         integrated from the moment the ground cannot give, since t = {since:.4} s) turned \
+         {:.2}°, past the {:.2}° at which its centre of mass is over the edge",
+        angle.to_degrees(),
+        critical.to_degrees()
+    )]
+    Pivoted {
+        /// The turn about the edge, rad.
+        angle: f64,
+        /// The turn that brings the centre of mass over the edge, rad.
+        critical: f64,
+        /// Since when it has been pivoting, s.
+        since: f64,
+    },
     /// A contact plant (Rapier): the supports off the edge lost contact and the platform
     /// turned about the edge.
     #[error(
@@ -282,6 +324,8 @@ pub enum FailureKind {
     TippedOver,
     /// [`RunFailure::WheelLiftOff`].
     WheelLiftOff,
+    /// [`RunFailure::SupportLiftOff`].
+    SupportLiftOff,
     /// [`RunFailure::JointLimit`].
     JointLimit,
     /// [`RunFailure::GroundContact`].
@@ -295,7 +339,7 @@ pub enum FailureKind {
 
 impl FailureKind {
     /// Every kind.
-    pub const ALL: [FailureKind; 13] = [
+    pub const ALL: [FailureKind; 14] = [
         FailureKind::Diverged,
         FailureKind::TorqueLimit,
         FailureKind::Singular,
@@ -305,6 +349,7 @@ impl FailureKind {
         FailureKind::Io,
         FailureKind::TippedOver,
         FailureKind::WheelLiftOff,
+        FailureKind::SupportLiftOff,
         FailureKind::JointLimit,
         FailureKind::GroundContact,
         FailureKind::Setup,
@@ -323,6 +368,7 @@ impl FailureKind {
             FailureKind::Io => "io",
             FailureKind::TippedOver => "tipped_over",
             FailureKind::WheelLiftOff => "wheel_lift_off",
+            FailureKind::SupportLiftOff => "support_lift_off",
             FailureKind::JointLimit => "joint_limit",
             FailureKind::GroundContact => "ground_contact",
             FailureKind::Setup => "setup",
@@ -355,6 +401,7 @@ impl RunFailure {
             RunFailure::Io { .. } => FailureKind::Io,
             RunFailure::TippedOver { .. } => FailureKind::TippedOver,
             RunFailure::WheelLiftOff { .. } => FailureKind::WheelLiftOff,
+            RunFailure::SupportLiftOff { .. } => FailureKind::SupportLiftOff,
             RunFailure::JointLimit { .. } => FailureKind::JointLimit,
             RunFailure::GroundContact { .. } => FailureKind::GroundContact,
             RunFailure::OverBudget { .. } => FailureKind::OverBudget,
@@ -369,6 +416,7 @@ impl RunFailure {
             self.kind(),
             FailureKind::TippedOver
                 | FailureKind::WheelLiftOff
+                | FailureKind::SupportLiftOff
                 | FailureKind::JointLimit
                 | FailureKind::GroundContact
         )
@@ -386,6 +434,7 @@ impl RunFailure {
             | RunFailure::Io { t, .. }
             | RunFailure::TippedOver { t, .. }
             | RunFailure::WheelLiftOff { t, .. }
+            | RunFailure::SupportLiftOff { t, .. }
             | RunFailure::JointLimit { t, .. }
             | RunFailure::GroundContact { t, .. }
             | RunFailure::OverBudget { t, .. }

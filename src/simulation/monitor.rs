@@ -5,12 +5,19 @@
 //! critical edge, the centre of pressure and its margin, the platform's roll and pitch, each
 //! support's load), then checks four assumptions every plant makes:
 //!
-//! - **Tip-over** ([`RunFailure::TippedOver`]). The analytic and slip plants hold the platform on
-//!   the ground plane: the robot tips when no pushing supports can give the ground's wrench
-//!   (the centre of pressure leaves the support polygon; the force-angle measure crosses zero).
-//!   Rapier's contacts are unilateral: the robot tips when every support off the critical edge
-//!   has lost contact and the platform has turned about that edge by more than [`TIP_ANGLE`]
-//!   since it last stood on every support, for [`TIP_TIME`]. On the test robot that tips
+//! - **Tip-over** ([`RunFailure::TippedOver`]) and **lift-off** ([`RunFailure::SupportLiftOff`]).
+//!   The analytic and slip plants hold the platform on the ground plane: where no pushing
+//!   supports can give the ground's wrench (the centre of pressure leaves the support polygon;
+//!   the force-angle measure crosses zero) the supports off the critical edge lift off, and the
+//!   platform's turn about the edge is integrated from the moment the ground cannot give
+//!   (`Monitor::pivot_step`, the robot a point mass at its centre of mass: it errs towards
+//!   tipping); it tips over when the turn brings the centre of mass over the edge (at once when
+//!   it is already past it), and a turn that comes back to zero was a lift-off. Rapier's
+//!   contacts are unilateral: the supports off the critical edge lift off when they have lost
+//!   contact and the platform has turned about that edge by more than [`TIP_ANGLE`] since it
+//!   last stood on every support, for [`TIP_TIME`]; it tips over when, so lifted, its centre of
+//!   mass has passed the edge. A lift-off is recorded (`model_violations`), never the end of a
+//!   run. On the test robot that tips
 //!   quasi-statically (`tests/model_violations.rs`) the caster unloads within a millisecond of
 //!   the analytic plant's crossing, and the slow turn passes the angle about 0.08 s later.
 //! - **Wheel lift-off** ([`RunFailure::WheelLiftOff`]): a driven wheel's load is zero. In the
@@ -149,6 +156,9 @@ pub struct Monitor {
     /// compliance), and since when it has been tipping (contact plants).
     rest_up: Option<Vector3<f64>>,
     tipping_since: Option<f64>,
+    /// The planar plants' pivot about an edge, while one lasts, and the last checked time.
+    pivot: Option<Pivot>,
+    last_t: Option<f64>,
     /// Whether the plant's links meet the ground (Rapier): no ground-contact check then.
     links_meet_the_ground: bool,
     /// Violations recorded in warn mode.
@@ -182,6 +192,8 @@ impl Monitor {
             unloaded_since: vec![None; supports.len().min(2)],
             rest_up: None,
             tipping_since: None,
+            pivot: None,
+            last_t: None,
             supports,
             reaction: GroundReaction::default(),
             assessor: Assessor::default(),
@@ -331,9 +343,8 @@ impl Monitor {
     fn tipped_over(&mut self, t: f64) -> Option<RunFailure> {
         let s = self.stability?;
         let r = &self.reaction;
-        let evidence = if r.infeasible {
-            TipEvidence::SupportWouldPull
-        } else if r.contact {
+        let (inside, critical) = over_the_edge(r, s.edge);
+        let evidence = if r.contact {
             let axis = (r.points[s.edge[1]] - r.points[s.edge[0]]).normalize();
             let rest = self.rest_up.unwrap_or_else(Vector3::z);
             let tilt = tilt_about(&axis, &r.up) - tilt_about(&axis, &rest);
@@ -351,9 +362,17 @@ impl Monitor {
             if t - since < TIP_TIME - 1e-12 {
                 return None;
             }
+            // Lifted and turning, but over the edge only once the centre of mass has passed it
+            // (measured: the contact plant's platform is where it is).
+            if inside > 0.0 {
+                self.record_lift_off(t, s.edge, inside);
+                return None;
+            }
             TipEvidence::LostContact { tilt, since }
         } else {
-            return None;
+            let dt = (t - self.last_t.unwrap_or(t)).max(0.0);
+            self.last_t = Some(t);
+            self.pivot_step(t, dt, &s, inside, critical)?
         };
         if self.already_warned(FailureKind::TippedOver, |f| {
             matches!(f, RunFailure::TippedOver { edge, .. }
@@ -371,6 +390,96 @@ impl Monitor {
             angle: s.angle,
             evidence,
         })
+    }
+
+    /// The planar plants' pivot about the critical edge: it starts where a support would have
+    /// to pull, its turn `φ` integrated over `dt` from the moment about the edge the ground
+    /// cannot give, `I_e φ'' = −m_e` (`m_e` the required ground moment about the edge,
+    /// negative when the supports off it would pull; `I_e = m (d² + h²)`, the robot a point
+    /// mass at its centre of mass, `d` inside the edge and `h` above it), while `φ > 0`. It
+    /// tips over when `φ` reaches `atan2(d, h)`, where the centre of mass is over the edge (at
+    /// once when it is already past it), and lands when `φ` comes back to 0: a lift-off.
+    fn pivot_step(
+        &mut self,
+        t: f64,
+        dt: f64,
+        s: &Stability,
+        inside: f64,
+        critical: f64,
+    ) -> Option<TipEvidence> {
+        if self.pivot.is_none() {
+            if !self.reaction.infeasible {
+                return None;
+            }
+            if critical <= 0.0 {
+                return Some(TipEvidence::SupportWouldPull);
+            }
+            self.pivot = Some(Pivot {
+                edge: s.edge,
+                angle: 0.0,
+                rate: 0.0,
+                since: t,
+                critical,
+            });
+            self.record_lift_off(t, s.edge, inside);
+        }
+        let r = &self.reaction;
+        let mass = self.model.total_mass();
+        let p = self.pivot.as_mut()?;
+        let (a, b) = (r.points[p.edge[0]], r.points[p.edge[1]]);
+        let axis = (b - a).normalize();
+        let arm = r.center_of_mass - a;
+        let moment = axis.dot(&(r.moment + arm.cross(&r.force)));
+        let inward = Vector3::z().cross(&axis);
+        let (d, h) = (inward.dot(&arm), arm.z);
+        let inertia = mass * (d * d + h * h);
+        // A support would pull: the ground's moment about the edge is short by −m_e; with the
+        // supports off the edge pushing again the moment pulls the platform back down.
+        let acceleration = if inertia > 0.0 {
+            -moment / inertia
+        } else {
+            0.0
+        };
+        p.rate += acceleration * dt;
+        p.angle += p.rate * dt;
+        if p.angle >= p.critical {
+            let evidence = TipEvidence::Pivoted {
+                angle: p.angle,
+                critical: p.critical,
+                since: p.since,
+            };
+            return Some(evidence);
+        }
+        if p.angle <= 0.0 && t > p.since {
+            self.pivot = None;
+        }
+        None
+    }
+
+    /// Records that the supports off `edge` lifted at `t` (once per edge): a model violation
+    /// that never stops the run.
+    fn record_lift_off(&mut self, t: f64, edge: [usize; 2], inside: f64) {
+        let names = [
+            self.supports[edge[0]].clone(),
+            self.supports[edge[1]].clone(),
+        ];
+        let known = self
+            .violations
+            .iter()
+            .any(|v| matches!(v, RunFailure::SupportLiftOff { edge: e, .. } if *e == names));
+        if known {
+            return;
+        }
+        let supports = (0..self.supports.len())
+            .filter(|k| !edge.contains(k))
+            .map(|k| self.supports[k].clone())
+            .collect();
+        self.violations.push(RunFailure::SupportLiftOff {
+            t,
+            supports,
+            edge: names,
+            inside,
+        });
     }
 
     /// Whether warn mode already recorded a violation of this kind that `same` matches (so it
@@ -474,4 +583,29 @@ impl Monitor {
         }
         out
     }
+}
+
+/// A planar plant's platform turning about an edge of its support polygon (see
+/// `Monitor::pivot_step`).
+#[derive(Clone, Copy, Debug)]
+struct Pivot {
+    edge: [usize; 2],
+    /// The turn `φ`, rad, and its rate, rad/s.
+    angle: f64,
+    rate: f64,
+    since: f64,
+    /// The turn at which the centre of mass is over the edge, rad.
+    critical: f64,
+}
+
+/// How far the centre of mass is inside the edge `edge` of the reaction's supports,
+/// horizontally (m; negative: past it), and the turn about the edge that brings it over the
+/// edge, `atan2(d, h)` (rad; 0 or less: already over it).
+fn over_the_edge(r: &GroundReaction, edge: [usize; 2]) -> (f64, f64) {
+    let (a, b) = (r.points[edge[0]], r.points[edge[1]]);
+    let axis = (b - a).try_normalize(1e-12).unwrap_or_else(Vector3::x);
+    let arm = r.center_of_mass - a;
+    let inward = Vector3::z().cross(&axis);
+    let inside = inward.dot(&arm);
+    (inside, inside.atan2(arm.z.max(1e-9)))
 }
