@@ -102,7 +102,8 @@ class Table(dict):
 class Failure:
     """Why a run or a simulation stopped early, typed as ``summary.json`` records it.
 
-    ``kind`` is the failure's tag: the model left (``"tipped_over"``, ``"wheel_lift_off"``,
+    ``kind`` is the failure's tag: the model left (``"tipped_over"``, ``"support_lift_off"`` (in
+    ``violations`` only), ``"wheel_lift_off"``,
     ``"joint_limit"``, ``"ground_contact"``), the run ended (``"diverged"``, ``"torque_limit"``,
     ``"singular"``, ``"control"``, ``"plant"``, ``"interrupted"``, ``"io"``); new kinds may
     join. ``t`` is its time when it has one, ``message`` the sentence the command line prints,
