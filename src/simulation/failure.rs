@@ -609,6 +609,23 @@ mod tests {
                 angle: -0.002,
                 evidence: TipEvidence::SupportWouldPull,
             },
+            RunFailure::TippedOver {
+                t: 2.6,
+                edge: ["wheel_right".into(), "caster".into()],
+                margin: -0.2,
+                angle: -0.1,
+                evidence: TipEvidence::Pivoted {
+                    angle: 0.4,
+                    critical: 0.39,
+                    since: 2.4,
+                },
+            },
+            RunFailure::SupportLiftOff {
+                t: 0.01,
+                supports: vec!["caster".into()],
+                edge: ["wheel_left".into(), "wheel_right".into()],
+                inside: 0.0948,
+            },
             RunFailure::WheelLiftOff {
                 t: 1.0,
                 wheel: "wheel_left".into(),
