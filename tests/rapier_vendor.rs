@@ -71,6 +71,13 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     {
         max_acceleration.get_or_insert([f64::INFINITY; 2]);
     }
+    // The task-space controller then weighed no joint by its limits (only the null-space push).
+    if let mobman::controller::ControllerConfig::TaskSpace {
+        limit_weighting, ..
+    } = &mut s.config.controller
+    {
+        *limit_weighting = false;
+    }
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
         s.config.plants.rapier.solver_substeps = 4;
     }

@@ -131,6 +131,11 @@ pub enum ControllerConfig {
         /// Fraction of each joint's range next to its limits where it pushes back (default 0.1).
         #[serde(default = "default_limit_margin")]
         limit_margin: f64,
+        /// Weigh a joint moving into its limit margin more in the pseudo-inverse (the weighted
+        /// least norm; default true). Off: only the null-space push (mobman before, kept to
+        /// compare against references computed then).
+        #[serde(default = "default_true")]
+        limit_weighting: bool,
         /// Gain of the manipulability gradient in the null space (default 0: none).
         #[serde(default)]
         manipulability: f64,
@@ -427,6 +432,7 @@ impl ControllerConfig {
                 weighting,
                 posture_frequency,
                 limit_margin,
+                limit_weighting,
                 manipulability,
                 damping,
                 stability_margin,
@@ -440,6 +446,7 @@ impl ControllerConfig {
                         weighting: *weighting,
                         posture_frequency: *posture_frequency,
                         limit_margin: *limit_margin,
+                        limit_weighting: *limit_weighting,
                         manipulability: *manipulability,
                         damping: *damping,
                     },
@@ -476,4 +483,8 @@ impl ControllerConfig {
             }
         })
     }
+}
+
+fn default_true() -> bool {
+    true
 }

@@ -63,6 +63,9 @@ pub struct TaskSpaceGains {
     pub posture_frequency: f64,
     /// Fraction of a joint's range next to each limit in which the limit pushes back.
     pub limit_margin: f64,
+    /// Weigh a joint moving into its limit margin more in the pseudo-inverse (the weighted
+    /// least norm, [`TaskSpace`]); off: only the null-space push.
+    pub limit_weighting: bool,
     /// Gain k_w of the manipulability task in the null space, `ν'_0 += k_w ∇_q w` over the arm
     /// joints, `w = √det(J Jᵀ)` of the arm's position Jacobian (0: none), 1/s² per unit of w.
     pub manipulability: f64,
@@ -81,6 +84,7 @@ impl Default for TaskSpaceGains {
             weighting: Weighting::Inertia,
             posture_frequency: 2.0,
             limit_margin: 0.1,
+            limit_weighting: true,
             manipulability: 0.0,
             damping: 0.0,
         }
@@ -291,7 +295,7 @@ impl TaskSpace {
         // W⁻¹ Jᵀ, by Cholesky of M_r (inertia weighting) or as is; with joints near a limit
         // and moving towards it, of D W D (D = diag d_k, the limit weights): D⁻¹ W⁻¹ D⁻¹ Jᵀ.
         w.j_u.transpose_to(&mut w.w_inv_jt);
-        let limited = self.limit_weights(q, nu, &mut w.limit_scale);
+        let limited = g.limit_weighting && self.limit_weights(q, nu, &mut w.limit_scale);
         if limited {
             scale_rows(&mut w.w_inv_jt, &w.limit_scale);
         }
