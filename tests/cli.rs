@@ -2,20 +2,9 @@
 
 mod common;
 
-use serde_json::Value;
-use std::process::Command;
+use common::mobman;
 
-fn mobman(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mobman"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use serde_json::Value;
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array()

@@ -2,9 +2,11 @@
 //! the printed summary, `summary.json`, the failures' messages and the figures, never radians,
 //! degrees or newton metres.
 
+mod common;
+
+use common::mobman;
 use mobman::simulation::{RunFailure, RunRecord};
 use serde_json::Value;
-use std::process::Command;
 
 /// The Chapter 4 robot with its first arm joint made a vertical lift (prismatic along z, 2 N
 /// of effort) in `dir`.
@@ -24,18 +26,6 @@ fn lift_robot(dir: &std::path::Path) -> String {
     let path = dir.join("lift.urdf");
     std::fs::write(&path, text).expect("write");
     path.display().to_string()
-}
-
-fn mobman(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mobman"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

@@ -577,18 +577,7 @@ fn against_time(
     pick: impl Fn(&SignalKind) -> bool,
     scale: f64,
 ) -> Vec<Option<Series>> {
-    let Some(t) = schema.index_of(&SignalKind::Time) else {
-        return Vec::new();
-    };
-    schema
-        .find(pick)
-        .map(|(i, s)| {
-            Some(Series::solid(
-                &s.name,
-                log.rows.iter().map(|r| (r[t], r[i] * scale)).collect(),
-            ))
-        })
-        .collect()
+    signals_against_time(log, schema, |s| pick(&s.kind), scale)
 }
 
 /// As [`against_time`], only the signals in `unit` (an arm's angles apart from its prismatic
@@ -600,12 +589,24 @@ fn against_time_in(
     unit: &str,
     scale: f64,
 ) -> Vec<Option<Series>> {
+    signals_against_time(log, schema, |s| pick(&s.kind) && s.unit == unit, scale)
+}
+
+/// One curve against time per signal `keep` keeps, scaled by `scale`.
+fn signals_against_time(
+    log: &Log,
+    schema: &Schema,
+    keep: impl Fn(&crate::log::Signal) -> bool,
+    scale: f64,
+) -> Vec<Option<Series>> {
     let Some(t) = schema.index_of(&SignalKind::Time) else {
         return Vec::new();
     };
     schema
-        .find(pick)
-        .filter(|(_, s)| s.unit == unit)
+        .signals
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| keep(s))
         .map(|(i, s)| {
             Some(Series::solid(
                 &s.name,

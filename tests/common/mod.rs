@@ -79,3 +79,16 @@ pub fn rapier(
     };
     mobman::plant::Rapier::new(&setup, settings).expect("builds")
 }
+
+/// Runs the `mobman` binary with `args`: whether it succeeded, its standard output and error.
+pub fn mobman(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
