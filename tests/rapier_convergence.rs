@@ -225,18 +225,22 @@ fn every_platform_turns_on_rapier_as_without_slip_at_any_substep_count() {
 
 #[test]
 fn joint_friction_is_the_same_law_on_rapier_as_in_the_model() {
-    // big_reach: three wrist joints with 0.05 N m of `<dynamics friction>`. With Rapier's exact
-    // Coulomb motor against the model's `f tanh(q'/ε)` the Rapier plant tracked to 16.8 mm rms
-    // against 3.3 mm on the analytic plant; with the model's law in both, 1.27 mm against
-    // 3.34 mm, and 1.28 mm for the analytic plant at a 0.1 ms step (its RK4 at 1 ms is too
-    // coarse for the stick phase of the lightest wrist, f / (ε I) ≈ 4000 per second).
+    // big_reach: three wrist joints with 0.05 N m of `<dynamics friction>`, exact Coulomb
+    // friction on every plant (implicit, with stiction: the analytic and slip plants'
+    // JointResistance, Rapier's capped friction motor), the controller's nominal friction in the
+    // direction of its commanded motion. Measured: 2.793, 2.793 and 2.801 mm rms on the
+    // analytic, slip and Rapier plants. (With Rapier's motor against a smooth `f tanh(q'/ε)` in
+    // the analytic plant, as mobman once had, the two tracked to 16.8 against 3.3 mm.)
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/big_reach.toml");
     let s = Scenario::load(path).expect("loads");
     let analytic = s.run(PlantKind::Analytic, false).expect("runs");
     let rapier = s.run(PlantKind::Rapier, false).expect("runs");
     let (a, r) = (analytic.summary.rms_error, rapier.summary.rms_error);
-    assert!(r < 1.5 * a, "Rapier {r} m against analytic {a} m");
-    assert!(r < 2e-3, "Rapier tracks big_reach to {r} m rms");
+    assert!(
+        (r - a).abs() < 0.05 * a,
+        "Rapier {r} m against analytic {a} m"
+    );
+    assert!(r < 3.5e-3, "Rapier tracks big_reach to {r} m rms");
 }
 
 #[test]

@@ -63,7 +63,7 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     // The arm's links had no ground colliders then. (Joint limits, on by default since, change
     // no report scenario's run: their arms stay inside; the new platforms' scenarios set them.)
     s.config.plants.rapier.link_colliders = false;
-    s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Motor;
+    s.config.plants.rapier.joint_friction = mobman::plant::JointFriction::Coulomb;
     // The twist controller then took the script's steps as they are (no acceleration limit).
     if let mobman::controller::ControllerConfig::Twist {
         max_acceleration, ..

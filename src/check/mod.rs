@@ -391,6 +391,20 @@ pub fn check(d: &Description) -> CheckReport {
     wheel_radius_warnings(d, &mut warnings);
     let caster_gaps = caster_gaps(d);
     caster_gap_warnings(&caster_gaps, &mut warnings);
+    if !d.roles.flush_platform.is_empty() {
+        let names: Vec<&str> = d
+            .roles
+            .flush_platform
+            .iter()
+            .map(|&l| d.links[l].name.as_str())
+            .collect();
+        warnings.push(format!(
+            "the platform's collision ({}) reaches the wheels' ground plane, but casters carry \
+             the robot: it is taken as drawn flush with the floor and is no support in any \
+             plant. If the real robot rests on it, name it among the casters",
+            names.join(", ")
+        ));
+    }
     let supports = Supports::of(d, &model);
     let (loads, no_polygon) = rest_loads(&model, &mut data, &supports, &mut warnings);
     let postures = postures(&model, &mut data);
@@ -563,12 +577,16 @@ fn joint_warnings(model: &Model, data: &mut Data, warnings: &mut Vec<String>) {
         let name = &model.coordinate_names[i];
         let damping = model.joint_damping[i];
         if damping > 0.0 && m[(i, i)] / damping < 1e-3 {
+            let units = model.units(i);
             warnings.push(format!(
                 "joint {name}: damping {damping} against an inertia of {:.3e} gives a time \
-                 constant of {:.2e} s, below a 1 ms step: stiff (the analytic plants need a \
-                 smaller step)",
+                 constant of {:.2e} s, below a 1 ms step: stiff. Every plant integrates it \
+                 implicitly, so it is stable at any step, but it dominates the joint: {damping} \
+                 {} at 1 {}; check that it is meant",
                 m[(i, i)],
-                m[(i, i)] / damping
+                m[(i, i)] / damping,
+                units.effort,
+                units.rate
             ));
         }
         let friction = model.joint_friction[i];

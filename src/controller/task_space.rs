@@ -29,6 +29,7 @@ use super::{configuration, ControlError, Controller, SINGULAR_RATIO};
 use crate::log::{RowSink, SchemaBuilder, SignalId, SignalKind, SignalRange};
 use crate::model::{
     frame_accelerations, frame_jacobian, frame_placement, product_by_columns, Data, Model,
+    FRICTION_VELOCITY,
 };
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::sensing::Sensed;
@@ -337,6 +338,18 @@ impl TaskSpace {
         w.projected.copy_from(&w.null);
         w.projected.gemv(-1.0, &w.pseudo_inverse, &w.task_null, 1.0);
         w.nu_dot += &w.projected;
+        // The joints' nominal friction in the direction of the commanded motion, the rate a
+        // velocity loop of gain K1 would reach, `f tanh((ν + ν'/K1)/ε)`: at the measured rate it
+        // is zero at a standstill, and a joint that sticks would wait for the error to grow.
+        let look_ahead = 1.0 / g.k1.max();
+        for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
+            let friction = self.model.joint_friction[c];
+            if friction > 0.0 {
+                let aimed = nu[i] + look_ahead * w.nu_dot[i];
+                self.reduced.bias[i] += friction
+                    * ((aimed / FRICTION_VELOCITY).tanh() - (nu[i] / FRICTION_VELOCITY).tanh());
+            }
+        }
         // τ = M_r ν' + h_r
         self.reduced.mass_matrix.mul_to(&w.nu_dot, tau);
         *tau += &self.reduced.bias;

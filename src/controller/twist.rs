@@ -6,7 +6,9 @@
 //! [`Model::base_from_wheels`]: `(v, ω) = K_{x,θ} φ'`), the reduced accelerations asked are
 //! `φ''_c = k_w (φ'_d − φ')` for the wheels and `q''_c = ω_n² (q_0 − q) − 2 ω_n q'` for every other
 //! joint (critically damped at ω_n), and the torques `τ = M_r(q) ν''_c + b_r(q, ν)` of the
-//! nominal reduced model, which include gravity compensation. Torques are saturated at the
+//! nominal reduced model, which include gravity compensation and the joints' `<dynamics>` (a
+//! wheel's friction in the direction of its measured and commanded rates together, so that a
+//! wheel held by stiction starts). Torques are saturated at the
 //! URDF's effort limits, as the task-space controller's are (the loop's torque limit then never
 //! stops the run; `twist_saturated` logs how many joints were saturated each step), and the
 //! commanded twist ramps towards the script's at an acceleration limit `(a_max, α_max)`:
@@ -26,16 +28,20 @@
 //! `a_max ≤ ½ g d / h`,
 //!
 //! which a light robot without effort limits (whose effort bound is infinite) would pass at its
-//! first stop. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
+//! first stop. The yaw limit keeps each wheel's contact within the forward one,
+//! `α_max ≤ a_max / (b / 2)` with `b` the track, and below half the static tip-over yaw
+//! acceleration: a yaw acceleration α about the axle's centre accelerates the centre of mass,
+//! at `r` from it, by `α r` across `r`, so `α_max ≤ ½ g d_⊥ / (h r)` with `d_⊥` the distance
+//! to the polygon's edge that way. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
 //! `controller_notes` say which bound set the limit.
 
 use super::{configuration, ControlError, Controller};
 use crate::log::{RowSink, SchemaBuilder, Signal, SignalKind, SignalRange};
-use crate::model::{Data, Model};
+use crate::model::{Data, Model, FRICTION_VELOCITY};
 use crate::nonholonomic::{reduced_dynamics, ReducedData};
 use crate::sensing::Sensed;
 use crate::trajectory::Desired;
-use nalgebra::{DVector, Matrix2, Vector2};
+use nalgebra::{DVector, Matrix2, Vector2, Vector3};
 use serde::Deserialize;
 
 /// One segment of a twist script: from time `t` on (until the next), the platform's forward
@@ -211,7 +217,7 @@ impl Twist {
         if let Some(tip) = self
             .supports
             .as_ref()
-            .and_then(|s| tip_acceleration(&self.model, &mut self.data, q, s))
+            .and_then(|s| tip_acceleration(&self.model, &mut self.data, q, s, Vector2::x()))
         {
             if 0.5 * tip.acceleration < limit[0] {
                 limit[0] = 0.5 * tip.acceleration;
@@ -228,11 +234,46 @@ impl Twist {
                 );
             }
         }
+        // No wheel's contact accelerates faster in a turn than the forward limit allows.
+        let mut yaw = effort(1);
+        let half_track = 0.5 * (self.model.wheels[0].center - self.model.wheels[1].center).norm();
+        if limit[0].is_finite() && half_track > 0.0 && limit[0] / half_track < limit[1] {
+            limit[1] = limit[0] / half_track;
+            yaw = format!(
+                "the forward limit at each wheel, a_max / (track / 2) with a {:.1} mm track",
+                2e3 * half_track
+            );
+        }
+        // A yaw acceleration α about the axle's centre accelerates the centre of mass by α r
+        // across its arm r: half the static tip-over acceleration that way bounds α too.
+        let center = 0.5 * (self.model.wheels[0].center + self.model.wheels[1].center);
+        let arm = platform_center_of_mass(&self.model, &mut self.data, q).xy() - center.xy();
+        if arm.norm() > 0.0 {
+            let across = Vector2::new(-arm.y, arm.x) / arm.norm();
+            if let Some(tip) = self
+                .supports
+                .as_ref()
+                .and_then(|s| tip_acceleration(&self.model, &mut self.data, q, s, across))
+            {
+                let bound = 0.5 * tip.acceleration / arm.norm();
+                if bound < limit[1] {
+                    limit[1] = bound;
+                    yaw = format!(
+                        "half the static tip-over yaw acceleration g d / (h r) = {:.3} rad/s², \
+                         the centre of mass {:.1} mm from the support polygon's edge across its \
+                         {:.1} mm arm from the axle's centre, at {:.1} mm height",
+                        2.0 * bound,
+                        tip.distance * 1e3,
+                        arm.norm() * 1e3,
+                        tip.height * 1e3
+                    );
+                }
+            }
+        }
         let note = format!(
             "twist ramp: forward acceleration limited to {forward}; yaw acceleration to {:.3} \
-             rad/s² ({}); set [controller] max_acceleration to choose them",
+             rad/s² ({yaw}); set [controller] max_acceleration to choose them",
             limit[1],
-            effort(1)
         );
         (Vector2::from(limit), note)
     }
@@ -306,6 +347,18 @@ impl Controller for Twist {
             };
         }
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        // The wheels' nominal friction in the direction of the measured and the commanded rate
+        // together, `f tanh((φ' + φ'_d)/ε)`: at a standstill `f tanh(φ'/ε)` is zero and a wheel
+        // that sticks would never start; while it turns, the measured rate is the friction's.
+        for (i, commanded) in wheel_rates.iter().enumerate() {
+            let c = self.model.reduced_coordinates[i];
+            let friction = self.model.joint_friction[c];
+            if friction > 0.0 {
+                self.reduced.bias[i] += friction
+                    * (((nu[i] + commanded) / FRICTION_VELOCITY).tanh()
+                        - (nu[i] / FRICTION_VELOCITY).tanh());
+            }
+        }
         // τ = M_ν ν'' + h_ν
         self.reduced.mass_matrix.mul_to(nu_ddot, tau);
         *tau += &self.reduced.bias;
@@ -373,18 +426,27 @@ impl Controller for Twist {
     }
 }
 
-/// The static tip-over acceleration of a robot at rest in posture `q` on `supports`: the
-/// forward acceleration or deceleration that moves the centre of pressure from below the
-/// centre of mass to the support polygon's rear or front edge (the nearer, on the line through
-/// it along the platform's x axis), `a = g d / h`.
+/// The static tip-over acceleration of a robot at rest in posture `q` on `supports` along a
+/// direction of the platform frame: the acceleration of the centre of mass, either way along
+/// it, that moves the centre of pressure from below the centre of mass to the support
+/// polygon's edge (the nearer, on the line through it along that direction), `a = g d / h`.
 struct TipAcceleration {
     acceleration: f64,
     /// The centre of mass's distance from that edge, m.
     distance: f64,
     /// Its height above the ground, m.
     height: f64,
-    /// `front` or `rear`.
+    /// `front` or `rear` along the direction.
     edge: &'static str,
+}
+
+/// The centre of mass in the platform frame (x forward, y left, from the platform origin) and
+/// its height.
+fn platform_center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> Vector3<f64> {
+    let com = crate::model::center_of_mass(model, data, q);
+    let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
+    let (dx, dy) = (com.x - q[0], com.y - q[1]);
+    Vector3::new(c * dx + s * dy, -s * dx + c * dy, com.z)
 }
 
 fn tip_acceleration(
@@ -392,31 +454,41 @@ fn tip_acceleration(
     data: &mut Data,
     q: &DVector<f64>,
     supports: &crate::stability::Supports,
+    direction: Vector2<f64>,
 ) -> Option<TipAcceleration> {
-    let hull: Vec<nalgebra::Vector2<f64>> = crate::stability::convex_hull(&supports.points)
+    let hull: Vec<Vector2<f64>> = crate::stability::convex_hull(&supports.points)
         .into_iter()
         .map(|i| supports.points[i])
         .collect();
     if hull.len() < 3 {
         return None;
     }
-    let com = crate::model::center_of_mass(model, data, q);
-    let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
-    let (dx, dy) = (com.x - q[0], com.y - q[1]);
-    // The centre of mass in the platform frame, and the polygon's extent along x through it.
-    let (x, y) = (c * dx + s * dy, -s * dx + c * dy);
-    let (mut front, mut rear) = (f64::NEG_INFINITY, f64::INFINITY);
+    let com = platform_center_of_mass(model, data, q);
+    let p = com.xy();
+    // The line p + t u meets each edge a + s (b − a), s in [0, 1], at t = (a − p) × e / (u × e).
+    let cross = |a: Vector2<f64>, b: Vector2<f64>| a.x * b.y - a.y * b.x;
+    let (mut to_front, mut to_rear) = (f64::INFINITY, f64::INFINITY);
     for k in 0..hull.len() {
         let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
-        if (a.y - y) * (b.y - y) > 0.0 || a.y == b.y {
+        let e = b - a;
+        let denominator = cross(direction, e);
+        if denominator == 0.0 {
             continue;
         }
-        let at = a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x);
-        front = front.max(at);
-        rear = rear.min(at);
+        let along = cross(a - p, direction) / denominator;
+        if !(0.0..=1.0).contains(&along) {
+            continue;
+        }
+        let t = cross(a - p, e) / denominator;
+        if t >= 0.0 {
+            to_front = to_front.min(t);
+        } else {
+            to_rear = to_rear.min(-t);
+        }
     }
-    let (to_front, to_rear) = (front - x, x - rear);
-    if !(to_front > 0.0 && to_rear > 0.0 && com.z > 0.0) {
+    if !(to_front > 0.0 && to_rear > 0.0 && to_front.is_finite() && to_rear.is_finite())
+        || com.z <= 0.0
+    {
         return None;
     }
     let (distance, edge) = if to_front < to_rear {

@@ -79,6 +79,60 @@ fn find_package_below(folder: &Path, name: &str, depth: usize) -> Option<PathBuf
         .find_map(|c| find_package_below(c, name, depth - 1))
 }
 
+/// Every package (`package.xml` and its `<name>`) below `folder`, up to `depth` levels, into
+/// `found` (a name found before keeps its folder).
+fn packages_below(folder: &Path, depth: usize, found: &mut Vec<(String, PathBuf)>) {
+    if let Some(name) = package_name(&folder.join("package.xml")) {
+        if !found.iter().any(|(n, _)| *n == name) {
+            found.push((name, folder.to_path_buf()));
+        }
+    }
+    if depth == 0 {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    let mut children: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+        .map(|e| e.path())
+        .collect();
+    children.sort();
+    for child in children {
+        packages_below(&child, depth - 1, found);
+    }
+}
+
+/// The packages that `package://NAME` (and xacro's `$(find NAME)`) can name from a file in
+/// `urdf_folder`, by name, in the order [`resolve`] searches: the caller's folders, the
+/// file's folder and its ancestors, the other packages beside the outermost of those (a
+/// workspace's `src/`), then `ROS_PACKAGE_PATH`.
+pub fn package_folders(urdf_folder: &Path, packages: &PackagePaths) -> Vec<(String, PathBuf)> {
+    let mut found = Vec::new();
+    for folder in &packages.folders {
+        packages_below(folder, PACKAGE_SEARCH_DEPTH, &mut found);
+    }
+    let mut outermost = None;
+    for ancestor in urdf_folder.ancestors() {
+        if let Some(name) = package_name(&ancestor.join("package.xml")) {
+            if !found.iter().any(|(n, _)| *n == name) {
+                found.push((name, ancestor.to_path_buf()));
+            }
+            outermost = Some(ancestor);
+        }
+    }
+    if let Some(workspace) = outermost.and_then(Path::parent) {
+        packages_below(workspace, 2, &mut found);
+    }
+    if let Some(paths) = std::env::var_os("ROS_PACKAGE_PATH") {
+        for folder in std::env::split_paths(&paths) {
+            packages_below(&folder, PACKAGE_SEARCH_DEPTH, &mut found);
+        }
+    }
+    found
+}
+
 /// Resolves a mesh file name as written in a URDF into a path, or says why it cannot.
 pub fn resolve(
     filename: &str,

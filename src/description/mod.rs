@@ -459,7 +459,7 @@ impl Description {
         // A missing file is that, whatever its name; an existing xacro file is expanded.
         let is_xacro = path.extension().is_some_and(|e| e == "xacro");
         let text = if is_xacro && path.exists() {
-            xacro::expand(path, &merged.xacro_args)?
+            xacro::expand(path, &merged.xacro_args, &merged.package_paths)?
         } else {
             crate::safety::files::read_input(path, "a URDF").map_err(|source| {
                 DescriptionError::Io {

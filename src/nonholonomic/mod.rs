@@ -151,7 +151,7 @@ impl ReducedData {
 /// The reduced dynamics at `(q, ν)`: `reduced.mass_matrix = Sᵀ M S` and
 /// `reduced.bias = Sᵀ (M S' ν + h(q, S ν) + r(S ν))`, so that `mass_matrix ν' + bias = Sᵀ τ`,
 /// where `r_i = d_i v_i + f_i tanh(v_i/ε)` is the joints' `<dynamics>` resistance
-/// ([`Model::joint_resistance`]; zero for joints without it).
+/// ([`Model::joint_resistance`]; zero for joints without it): the controllers' nominal model.
 /// `M S' ν + h` is one RNEA call with `v = S ν` and `a = S' ν`; the products with `S` use its
 /// sparsity (a few non-zeros per column).
 pub fn reduced_dynamics(
@@ -160,6 +160,30 @@ pub fn reduced_dynamics(
     reduced: &mut ReducedData,
     q: &DVector<f64>,
     nu: &DVector<f64>,
+) {
+    reduced_dynamics_with(model, data, reduced, q, nu, true);
+}
+
+/// [`reduced_dynamics`] without the joints' `<dynamics>` resistance `r`: the rigid bodies
+/// alone, `reduced.bias = Sᵀ (M S' ν + h(q, S ν))`. The plants integrate `r` implicitly over
+/// each step instead (`plant::JointResistance`).
+pub fn reduced_rigid_dynamics(
+    model: &Model,
+    data: &mut Data,
+    reduced: &mut ReducedData,
+    q: &DVector<f64>,
+    nu: &DVector<f64>,
+) {
+    reduced_dynamics_with(model, data, reduced, q, nu, false);
+}
+
+fn reduced_dynamics_with(
+    model: &Model,
+    data: &mut Data,
+    reduced: &mut ReducedData,
+    q: &DVector<f64>,
+    nu: &DVector<f64>,
+    resistance: bool,
 ) {
     constraint_basis_into(model, q, &mut reduced.basis);
     for column in 0..2 {
@@ -194,7 +218,13 @@ pub fn reduced_dynamics(
     for (a, col) in columns.iter().enumerate() {
         reduced.bias[a] = col
             .iter()
-            .map(|&(i, si)| si * (h[i] + model.joint_resistance(i, v[i])))
+            .map(|&(i, si)| {
+                if resistance {
+                    si * (h[i] + model.joint_resistance(i, v[i]))
+                } else {
+                    si * h[i]
+                }
+            })
             .sum();
     }
 }
@@ -203,6 +233,16 @@ pub fn reduced_dynamics(
 /// `a` is overwritten by its factor, `b` by the solution). Returns `false` if `a` is not
 /// positive definite.
 pub fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
+    if !cholesky_factor_in_place(a) {
+        return false;
+    }
+    cholesky_substitute(a, b);
+    true
+}
+
+/// Factors a symmetric positive-definite `a = L Lᵀ` in place: `L` in its lower triangle (the
+/// upper one is left as it was). Returns `false` if `a` is not positive definite.
+pub fn cholesky_factor_in_place(a: &mut DMatrix<f64>) -> bool {
     let n = a.nrows();
     for j in 0..n {
         let mut d = a[(j, j)];
@@ -222,21 +262,27 @@ pub fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bo
             a[(i, j)] = s / d;
         }
     }
+    true
+}
+
+/// Solves `L Lᵀ x = b` in place, `L` the lower triangle of `factor` as
+/// [`cholesky_factor_in_place`] leaves it.
+pub fn cholesky_substitute(factor: &DMatrix<f64>, b: &mut DVector<f64>) {
+    let n = factor.nrows();
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
-            s -= a[(i, k)] * b[k];
+            s -= factor[(i, k)] * b[k];
         }
-        b[i] = s / a[(i, i)];
+        b[i] = s / factor[(i, i)];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
-            s -= a[(k, i)] * b[k];
+            s -= factor[(k, i)] * b[k];
         }
-        b[i] = s / a[(i, i)];
+        b[i] = s / factor[(i, i)];
     }
-    true
 }
 
 /// A full velocity that the rolling constraint does not allow.

@@ -1,10 +1,11 @@
 //! The analytic plant: the reduced dynamics (3.22) integrated by classical RK4 at a fixed step.
 
-use super::{GroundReaction, Plant, PlantError, PlantKind, Sensed, Supports};
+use super::{GroundReaction, JointResistance, Plant, PlantError, PlantKind, Sensed, Supports};
 use crate::log::named_values as named;
-use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model};
+use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model, FIRST_JOINT};
 use crate::nonholonomic::{
-    cholesky_solve_in_place, reduced_dynamics, velocity_from_reduced_into, ReducedData,
+    cholesky_solve_in_place, reduced_dynamics, reduced_rigid_dynamics, velocity_from_reduced_into,
+    ReducedData,
 };
 use nalgebra::DVector;
 
@@ -30,6 +31,9 @@ pub struct Analytic {
     /// Whether the first stage's rates (`dq[0]`, `dnu[0]`) are those of the current state and
     /// torques (computed for the ground reaction), so the next step reuses them.
     first_stage_ready: bool,
+    /// The joints' `<dynamics>` damping and friction, solved implicitly at each step's first
+    /// stage and held over the others (`None` when no joint has any).
+    resistance: Option<JointResistance>,
     /// The supports, once known ([`Analytic::with_supports`]), and scratch for the reaction.
     supports: Option<Supports>,
     acceleration: DVector<f64>,
@@ -71,7 +75,13 @@ impl Analytic {
         let (n, m) = (model.nv(), model.nu());
         let data = Data::new(&model);
         let reduced = ReducedData::new(&model);
+        // A joint coordinate's rate is its column of ν times its factor (mimic joints).
+        let resistance = JointResistance::new(&model, m, |c| {
+            let map = model.reduced_map[c - FIRST_JOINT];
+            map.column.map(|column| (column, map.factor))
+        });
         let plant = Self {
+            resistance,
             data,
             reduced,
             time: 0.0,
@@ -166,16 +176,46 @@ impl Analytic {
             Stage::Current => &self.nu,
             Stage::Trial => &self.stage_nu,
         };
-        reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+        let Some(resistance) = &mut self.resistance else {
+            reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
+            self.dq[out].copy_from(&self.reduced.velocity);
+            let rhs = &mut self.dnu[out];
+            rhs.copy_from(&self.torque);
+            *rhs -= &self.reduced.bias;
+            if !cholesky_solve_in_place(&mut self.reduced.mass_matrix, rhs) {
+                return Err(PlantError::Singular {
+                    time: self.time,
+                    q: named(&self.model.coordinate_names, q),
+                });
+            }
+            return Ok(());
+        };
+        // The rigid bodies, then the joints' resistance: solved at the first stage, held after.
+        reduced_rigid_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         self.dq[out].copy_from(&self.reduced.velocity);
         let rhs = &mut self.dnu[out];
         rhs.copy_from(&self.torque);
         *rhs -= &self.reduced.bias;
+        if out > 0 {
+            *rhs += resistance.force();
+        }
         if !cholesky_solve_in_place(&mut self.reduced.mass_matrix, rhs) {
             return Err(PlantError::Singular {
                 time: self.time,
                 q: named(&self.model.coordinate_names, q),
             });
+        }
+        if out == 0 {
+            resistance
+                .solve(
+                    &self.reduced.mass_matrix,
+                    nu,
+                    rhs,
+                    self.step,
+                    self.time,
+                    &self.model,
+                )
+                .map_err(PlantError::ResistanceNotConverged)?;
         }
         Ok(())
     }

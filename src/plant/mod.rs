@@ -10,6 +10,7 @@
 //! its constructor).
 
 mod analytic;
+mod joint_resistance;
 mod rapier;
 mod registry;
 mod slip;
@@ -17,6 +18,7 @@ mod slip;
 /// What a plant's sensors report (defined below the plants, so that controllers need not import them).
 pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
+pub use joint_resistance::{JointResistance, ResistanceNotConverged};
 pub use rapier::{CoriolisTreatment, JointFriction, Rapier, RapierSettings, SLIDING_SPEED};
 pub use registry::{build_plant, PlantKind, PlantRunSettings, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
@@ -64,6 +66,10 @@ pub enum PlantError {
         /// The configuration with names.
         q: String,
     },
+    /// The joints' `<dynamics>` friction solve found no consistent set of sticking and sliding
+    /// joints ([`JointResistance`]).
+    #[error("{0}")]
+    ResistanceNotConverged(ResistanceNotConverged),
     /// A plant setting is out of range.
     #[error("{plant} plant setting {setting} = {value} (the [{plant}] table): {fix}")]
     Setting {

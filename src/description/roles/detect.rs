@@ -412,21 +412,23 @@ pub(super) fn detect_wheels(
     }
 }
 
-/// The caster links: named, or every link outside the wheels at most two movable joints from
-/// the platform whose collision shapes reach the ground plane.
+/// The caster links and where they came from: named, or every link outside the wheels at most
+/// two movable joints from the platform whose collision shapes reach the ground plane; and the
+/// platform's own links that reach it too but are not supports, because casters of their own
+/// carry the robot (a collision box drawn flush with the floor, as published robots have).
 pub(super) fn casters(
     d: &Description,
     poses: &[Placement],
     overrides: &RoleOverrides,
     wheel_joints: &[usize; 2],
     ground_height: f64,
-) -> Result<(Vec<usize>, RoleSource), DescriptionError> {
+) -> Result<(Vec<usize>, RoleSource, Vec<usize>), DescriptionError> {
     if let Some(named) = &overrides.casters {
         let mut links = Vec::new();
         for name in &named.value {
             links.push(lookup_link(d, "casters", name, &named.origin)?);
         }
-        return Ok((links, RoleSource::Named(named.origin.clone())));
+        return Ok((links, RoleSource::Named(named.origin.clone()), Vec::new()));
     }
     let in_wheel = |link: usize| {
         wheel_joints
@@ -448,8 +450,16 @@ pub(super) fn casters(
                     .is_some_and(|z| z <= ground_height + GROUND_CONTACT_TOLERANCE)
             })
         })
-        .collect();
-    Ok((links, RoleSource::Detected))
+        .collect::<Vec<usize>>();
+    // The platform's own geometry is a support only where nothing else is (casters inside a
+    // base mesh); beside real casters it is a box drawn to the floor.
+    let platform = rigid_group(d, d.root);
+    let (flush, casters): (Vec<usize>, Vec<usize>) =
+        links.iter().partition(|l| platform.contains(l));
+    if casters.is_empty() {
+        return Ok((links, RoleSource::Detected, Vec::new()));
+    }
+    Ok((casters, RoleSource::Detected, flush))
 }
 
 /// The movable joints on the way to each caster (swivels, caster wheels), locked.

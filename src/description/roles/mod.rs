@@ -92,6 +92,11 @@ pub struct Roles {
     pub casters: Vec<usize>,
     /// Where the casters came from.
     pub casters_source: RoleSource,
+    /// Links of the platform whose collision reaches the ground plane but which are not
+    /// supports, because detected casters carry the robot (a collision box drawn flush with the
+    /// floor); no plant lets them touch the ground. Name them among the casters to make them
+    /// supports.
+    pub flush_platform: Vec<usize>,
     /// Movable joints locked (treated as fixed) by the analytic model: caster swivels and wheels.
     pub locked_joints: Vec<usize>,
     /// The arm joints, from the platform to the end effector.
@@ -142,7 +147,7 @@ pub(super) fn assign(
     let poses = d.zero_poses();
     let pair = wheels(d, &poses, overrides, sidecar)?;
     let wheel_joints = [pair.right.joint, pair.left.joint];
-    let (casters, casters_source) =
+    let (casters, casters_source, flush_platform) =
         casters(d, &poses, overrides, &wheel_joints, pair.ground_height)?;
     let locked_joints = locked_joints(d, &casters);
     let free = |j: usize| {
@@ -172,6 +177,7 @@ pub(super) fn assign(
         ground_height: pair.ground_height,
         casters,
         casters_source,
+        flush_platform,
         locked_joints,
         arm,
         end_effector,
@@ -225,6 +231,12 @@ fn role_notes(d: &Description, roles: &Roles, radius_from: &str) -> Vec<String> 
         ),
         list => format!("casters ({casters_source}): {}", link_names(list)),
     });
+    if !roles.flush_platform.is_empty() {
+        notes.push(format!(
+            "not supports: the platform's {} collision reaches the ground plane too, but the              casters carry the robot, so it is taken as drawn flush with the floor and touches              nothing in any plant (name it among the casters to make it a support)",
+            link_names(&roles.flush_platform)
+        ));
+    }
     if !roles.locked_joints.is_empty() {
         notes.push(format!(
             "locked (fixed in the analytic model, free in the Rapier plant): {}",

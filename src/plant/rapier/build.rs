@@ -271,7 +271,7 @@ impl Rapier {
                 builder = builder.limits(free_axis, [lower, upper]);
             }
             let friction = model.joint_friction[i];
-            if friction > 0.0 && joint_friction == JointFriction::Motor {
+            if friction > 0.0 && joint_friction == JointFriction::Coulomb {
                 builder = builder
                     .motor_model(free_axis, MotorModel::ForceBased)
                     .motor_velocity(free_axis, 0.0, friction / FRICTION_MOTOR_VELOCITY)

@@ -22,9 +22,11 @@
 //!   back to the URDF root frame; `tests/rapier_plant.rs` pins it.
 //! - **Joints as the URDF writes them**: `<limit lower upper>` become Rapier joint limits (unless
 //!   `joint_limits = false`, see [`RapierSettings::joint_limits`]);
-//!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` the
-//!   model's own law `f tanh(q'/ε)` (ε = [`FRICTION_VELOCITY`]) applied at each step's start
-//!   rate, so that every plant and the controllers' nominal model resist alike. **Mimic joints** are held to their master by Rapier's
+//!   `<dynamics damping>` is Rapier's (implicit) per-DoF damping and `<dynamics friction>` a
+//!   velocity motor towards zero rate whose force is capped at the friction, solved with the
+//!   contacts: exact Coulomb friction with stiction, the law every plant integrates
+//!   (`plant::JointResistance`; `joint_friction = "smooth"` applies the nominal model's
+//!   `f tanh(q'/ε)`, ε = [`FRICTION_VELOCITY`], instead). **Mimic joints** are held to their master by Rapier's
 //!   multibody DoF coupling, the velocity-level equality `q = m q_master + o` solved with the
 //!   contacts (its constraint force acts on both joints).
 //! - Collision meshes of casters (and of a base whose mesh reaches the ground) are convex hulls
@@ -247,9 +249,9 @@ impl Rapier {
             let coordinate = self.model.reduced_coordinates[k];
             self.apply_generalized_force(coordinate, self.torques[k]);
         }
-        // `<dynamics friction>` as the analytic plants and the controllers' nominal model have
-        // it, `f tanh(q'/ε)` at the step's start rate (its damping is Rapier's own, implicit).
-        if self.joint_friction != JointFriction::Model {
+        // `<dynamics friction>` as the controllers' nominal model has it, `f tanh(q'/ε)` at the
+        // step's start rate, only when asked for (the default is the friction motor).
+        if self.joint_friction != JointFriction::Smooth {
             return;
         }
         for c in FIRST_JOINT..self.model.nv() {

@@ -78,7 +78,7 @@ impl Default for RapierSettings {
             contact_frequency: 200.0,
             contact_damping_ratio: 10.0,
             friction_model: None,
-            joint_friction: JointFriction::Model,
+            joint_friction: JointFriction::Coulomb,
             coupled_friction: true,
             per_substep_dynamics: false,
             fixed_base: false,
@@ -94,15 +94,20 @@ impl Default for RapierSettings {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JointFriction {
-    /// The model's `f tanh(q'/ε)`, as the analytic plants and the controllers' nominal model.
+    /// Exact Coulomb friction with stiction, the law of every plant (`plant::JointResistance`):
+    /// a force-based velocity motor towards zero rate, its force capped at the friction, solved
+    /// with the contacts.
     #[default]
-    Model,
-    /// Exact Coulomb friction with stiction: a force-based velocity motor towards zero rate,
-    /// its force capped at the friction.
-    Motor,
+    #[serde(alias = "motor")]
+    Coulomb,
+    /// The controllers' nominal `f tanh(q'/ε)` as an explicit force at each step's start rate
+    /// (what mobman did before this law was shared; stiff, f/ε, on a light joint), for comparisons
+    /// only.
+    #[serde(alias = "model")]
+    Smooth,
 }
 
-/// Joint rate at which the friction motor of [`JointFriction::Motor`] reaches its cap (rad/s
+/// Joint rate at which the friction motor of [`JointFriction::Coulomb`] reaches its cap (rad/s
 /// or m/s): far below any rate of interest, so the cap is Coulomb friction.
 pub const FRICTION_MOTOR_VELOCITY: f64 = 1e-4;
 

@@ -1,7 +1,9 @@
 //! Building the slip plant: its tyres from the robot and the settings, the normal loads at
 //! rest, and the RK4 substeps a stiff tyre needs.
 
-use super::super::{check_start, GroundReaction, PlantError, PlantSetup, Supports};
+use super::super::{
+    check_start, GroundReaction, JointResistance, PlantError, PlantSetup, Supports,
+};
 use super::{Rate, Slip, SlipSettings, SlipWork, State, TyreWheel, MAX_RK4_SUBSTEPS};
 use crate::model::{forward_kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY};
 use crate::nonholonomic::velocity_from_reduced_into;
@@ -63,7 +65,13 @@ impl Slip {
             flat: Vec::with_capacity(supports),
             split: Default::default(),
         };
+        // A joint coordinate's rate is its row of `P`: one free rate times its factor.
+        let resistance = JointResistance::new(&model, nw, |c| {
+            let map = model.reduced_map[c - FIRST_JOINT];
+            map.column.map(|column| (FIRST_JOINT + column, map.factor))
+        });
         let plant = Self {
+            resistance,
             tyre_signals: Vec::new(),
             last_acceleration: DVector::zeros(model.nv()),
             torques: DVector::zeros(model.nu()),

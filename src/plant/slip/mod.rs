@@ -48,7 +48,7 @@ pub use settings::{SlipSettings, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
 pub use tyre::{dugoff, TyreState};
 use tyre::{TyreSignals, TyreWheel, DEFLECTION_LIMIT, REPORTING_SPEED};
 
-use super::{GroundReaction, Plant, PlantError, PlantKind, Sensed, Supports};
+use super::{GroundReaction, JointResistance, Plant, PlantError, PlantKind, Sensed, Supports};
 use crate::log::{named_values, RowSink, SchemaBuilder};
 use crate::model::{
     kinematics, kinetic_energy, potential_energy, product_by_columns, rnea, Data, Model,
@@ -71,6 +71,9 @@ pub struct Slip {
     basis: DMatrix<f64>,
     /// Whether `P` is the identity (no mimic joints).
     mimic_free: bool,
+    /// The joints' `<dynamics>` damping and friction, solved implicitly at each RK4 substep's
+    /// first stage and held over the others (`None` when no joint has any).
+    resistance: Option<JointResistance>,
     /// RK4 substeps per plant step (a stiff tyre needs more than one) and their signal
     /// (`slip_substeps`).
     rk4_substeps: usize,
@@ -353,6 +356,7 @@ impl Slip {
         state: &State,
         out: &mut Rate,
         work: &mut SlipWork,
+        first_stage: bool,
     ) -> Result<(), PlantError> {
         let q = &state.q;
         self.basis.mul_to(&state.w, &mut work.v);
@@ -363,15 +367,13 @@ impl Slip {
         }
         let tyre_power = work.tyres.iter().map(|t| t.power).sum();
         // Joint torques on the reduced coordinates and the dynamics in the free rates w:
-        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h − r) + [0; τ], r the joints' <dynamics> resistance.
+        // Pᵀ M P w' = Pᵀ (Σ J_cᵀ F − h) + [0; τ] − Jᵀ r, r the joints' <dynamics> resistance
+        // (solved at the first stage, held after: `JointResistance`).
         // Without mimic joints P is the identity and M, h are used as they are.
         let h = crate::model::bias(&self.model, &mut self.data, q, v);
         let rhs = &mut work.rhs;
         for ((r, g), h) in rhs.iter_mut().zip(work.generalized.iter()).zip(h.iter()) {
             *r = g - h;
-        }
-        for i in FIRST_JOINT..v.len() {
-            rhs[i] -= self.model.joint_resistance(i, v[i]);
         }
         let m = crate::model::crba(&self.model, &mut self.data, q);
         let free_rhs = &mut out.w;
@@ -387,11 +389,27 @@ impl Slip {
         for (k, tau) in self.torques.iter().enumerate() {
             free_rhs[FIRST_JOINT + k] += tau;
         }
+        if let (Some(resistance), false) = (&self.resistance, first_stage) {
+            *free_rhs += resistance.force();
+        }
         if !cholesky_solve_in_place(&mut work.m_free, free_rhs) {
             return Err(PlantError::Singular {
                 time: self.time,
                 q: named_values(&self.model.coordinate_names, q),
             });
+        }
+        if let (Some(resistance), true) = (&mut self.resistance, first_stage) {
+            let substep = self.step / self.rk4_substeps as f64;
+            resistance
+                .solve(
+                    &work.m_free,
+                    &state.w,
+                    free_rhs,
+                    substep,
+                    self.time,
+                    &self.model,
+                )
+                .map_err(PlantError::ResistanceNotConverged)?;
         }
         let torque_power = (0..self.model.nu())
             .map(|k| self.torques[k] * state.w[FIRST_JOINT + k])
@@ -438,14 +456,14 @@ impl Slip {
         let mut result = if std::mem::take(&mut self.first_stage_ready) {
             Ok(())
         } else {
-            self.rate_into(&s0, &mut rates[0], work)
+            self.rate_into(&s0, &mut rates[0], work, true)
         };
         for (k, fraction) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
             if result.is_err() {
                 break;
             }
             s0.advanced_into(&rates[k - 1], fraction * h, &mut stage);
-            result = self.rate_into(&stage, &mut rates[k], work);
+            result = self.rate_into(&stage, &mut rates[k], work, false);
         }
         if result.is_ok() {
             for (k, weight) in rates.iter().zip([1.0, 2.0, 2.0, 1.0]) {
@@ -571,7 +589,7 @@ impl Plant for Slip {
             let mut work = std::mem::take(&mut self.work);
             let state = std::mem::take(&mut self.state);
             let mut first = std::mem::take(&mut work.rates[0]);
-            let result = self.rate_into(&state, &mut first, &mut work);
+            let result = self.rate_into(&state, &mut first, &mut work, true);
             work.rates[0] = first;
             self.state = state;
             self.work = work;
