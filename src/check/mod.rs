@@ -112,6 +112,9 @@ pub enum SupportKind {
     Declared,
     /// Not a support: with nothing but the wheels on the plane, the link that comes nearest it.
     Nearest,
+    /// Not a support: beside the casters, a link just above the plane that the platform touches
+    /// when it pitches a little (a second caster drawn a few millimetres up).
+    Near,
 }
 
 /// Casters whose lowest point is off the wheels' ground plane at the zero configuration.
@@ -173,9 +176,22 @@ pub fn caster_gaps(d: &Description) -> Vec<CasterGap> {
     }
     if d.roles.casters.is_empty() && d.roles.supports.is_empty() {
         gaps.extend(nearest_to_the_plane(d, &poses, axle_x));
+    } else if let Some(near) = nearest_to_the_plane(d, &poses, axle_x) {
+        // Beside the supports: a link the platform would touch at a small pitch.
+        let detected = crate::description::roles::GROUND_CONTACT_TOLERANCE;
+        if near.gap > detected && near.pitch.is_some_and(|p| p < NEAR_SUPPORT_PITCH) {
+            gaps.push(CasterGap {
+                kind: SupportKind::Near,
+                ..near
+            });
+        }
     }
     gaps
 }
+
+/// The pitch below which a link just above the wheels' plane, beside the supports, is
+/// reported: the platform touches it on a braking stop or a bump, rad.
+pub const NEAR_SUPPORT_PITCH: f64 = 0.05;
 
 /// With nothing but the wheels on their plane: the lowest point of any other link's collision
 /// at the zero configuration, if it is within [`NEAREST_SUPPORT`] above the plane (a caster the
@@ -191,7 +207,8 @@ fn nearest_to_the_plane(
     ];
     let mut nearest: Option<(f64, f64, usize)> = None;
     for (link, l) in d.links.iter().enumerate() {
-        if wheels.contains(&link) {
+        let wheel = wheels.iter().any(|&w| d.is_ancestor(w, link));
+        if wheel || d.roles.casters.contains(&link) || d.roles.flush_platform.contains(&link) {
             continue;
         }
         for c in &l.collisions {
@@ -280,10 +297,21 @@ fn caster_gap_warnings(gaps: &[CasterGap], warnings: &mut Vec<String>) {
             ));
             continue;
         }
+        if g.kind == SupportKind::Near {
+            warnings.push(format!(
+                "'{}' is {mm:.2} mm above the wheels' ground plane at the zero configuration and \
+                 is no support: the platform touches it when it pitches{pitch} (a braking stop, \
+                 a bump), and the contact (Rapier) plant then rests on it while the analytic and \
+                 slip plants know only the casters. If it is a caster, move its collision onto \
+                 the plane or name it among the casters",
+                g.caster
+            ));
+            continue;
+        }
         let what = match g.kind {
             SupportKind::Caster => "caster",
             SupportKind::Base => "the platform's own collision (a support)",
-            SupportKind::Declared | SupportKind::Nearest => "declared support",
+            SupportKind::Declared | SupportKind::Nearest | SupportKind::Near => "declared support",
         };
         warnings.push(format!(
             "{what} '{}': its lowest point is {mm:.2} mm {side} the ground plane of the wheels at \

@@ -111,7 +111,8 @@ fn packages_below(folder: &Path, depth: usize, found: &mut Vec<(String, PathBuf)
 pub fn package_folders(urdf_folder: &Path, packages: &PackagePaths) -> Vec<(String, PathBuf)> {
     let mut found = Vec::new();
     for folder in &packages.folders {
-        packages_below(folder, PACKAGE_SEARCH_DEPTH, &mut found);
+        let folder = std::path::absolute(folder).unwrap_or_else(|_| folder.clone());
+        packages_below(&folder, PACKAGE_SEARCH_DEPTH, &mut found);
     }
     let mut outermost = None;
     for ancestor in urdf_folder.ancestors() {
@@ -217,13 +218,21 @@ fn resolve_path(
             )),
         };
     }
-    let path = match filename.strip_prefix("file://") {
-        Some(absolute) => PathBuf::from(absolute),
-        None => urdf_folder.join(filename),
-    };
-    regular_file(&path)
-        .map(|()| path.clone())
-        .map_err(|why| format!("{} {why}", path.display()))
+    match filename.strip_prefix("file://") {
+        Some(absolute) => {
+            let path = PathBuf::from(absolute);
+            regular_file(&path)
+                .map(|()| path.clone())
+                .map_err(|why| format!("{} {why}", path.display()))
+        }
+        // A name relative to the URDF's folder: said as written, with the folder after it.
+        None => {
+            let path = urdf_folder.join(filename);
+            regular_file(&path)
+                .map(|()| path.clone())
+                .map_err(|why| format!("{filename} {why} (in {})", urdf_folder.display()))
+        }
+    }
 }
 
 /// Whether `path` is a regular file (a link to one is followed), or what it is instead.

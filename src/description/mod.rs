@@ -11,7 +11,7 @@ mod urdf;
 pub mod xacro;
 
 pub use error::DescriptionError;
-pub use roles::{RoleOverrides, RoleSource, Roles, Wheel};
+pub use roles::{Named, RoleOrigin, RoleOverrides, RoleSource, RoleTable, Roles, Wheel};
 
 /// Where a robot was loaded from: its URDF and the roles named for it, everything
 /// [`Description::from_urdf_file_with`] needs to load it again as it was (a run records it).

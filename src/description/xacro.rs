@@ -33,9 +33,9 @@ pub fn installed() -> bool {
 }
 
 /// The stand-in for ROS's `ament_index_python` (module documentation).
-const AMENT_INDEX_STAND_IN: &str = r#"""ament_index_python's get_package_share_directory for xacro's $(find NAME), written
-by mobman: the packages it found (as it resolves package://NAME), by name, in the environment
-variable MOBMAN_XACRO_PACKAGES (JSON). Used only where ROS's own module is not installed."""
+const AMENT_INDEX_STAND_IN: &str = r#"# ament_index_python's get_package_share_directory for xacro's $(find NAME), written by
+# mobman: the packages it found (as it resolves package://NAME), by name, in the environment
+# variable MOBMAN_XACRO_PACKAGES (JSON). Used only where ROS's own module is not installed.
 import json
 import os
 
@@ -89,9 +89,11 @@ pub fn expand(
     }
     warn_once(path);
     let program = program();
-    let folder = path.parent().unwrap_or(Path::new("."));
+    // Absolute: xacro takes a relative include as relative to the including file.
+    let folder = std::path::absolute(path.parent().unwrap_or(Path::new(".")))
+        .unwrap_or_else(|_| path.parent().unwrap_or(Path::new(".")).to_path_buf());
     let found: serde_json::Map<String, serde_json::Value> =
-        super::mesh::package_folders(folder, packages)
+        super::mesh::package_folders(&folder, packages)
             .into_iter()
             .map(|(name, dir)| (name, dir.display().to_string().into()))
             .collect();

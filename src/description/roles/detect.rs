@@ -451,11 +451,9 @@ pub(super) fn casters(
             })
         })
         .collect::<Vec<usize>>();
-    // The platform's own geometry is a support only where nothing else is (casters inside a
-    // base mesh); beside real casters it is a box drawn to the floor.
-    let platform = rigid_group(d, d.root);
-    let (flush, casters): (Vec<usize>, Vec<usize>) =
-        links.iter().partition(|l| platform.contains(l));
+    // The platform's own geometry (its root link's) is a support only where nothing else is
+    // (casters inside a base mesh); beside real casters it is a box drawn to the floor.
+    let (flush, casters): (Vec<usize>, Vec<usize>) = links.iter().partition(|&&l| l == d.root);
     if casters.is_empty() {
         return Ok((links, RoleSource::Detected, Vec::new()));
     }
