@@ -72,11 +72,15 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
         max_acceleration.get_or_insert([f64::INFINITY; 2]);
     }
     // The task-space controller then weighed no joint by its limits (only the null-space push).
+    // ... and its nominal friction at the measured rate.
     if let mobman::controller::ControllerConfig::TaskSpace {
-        limit_weighting, ..
+        limit_weighting,
+        friction_look_ahead,
+        ..
     } = &mut s.config.controller
     {
         *limit_weighting = false;
+        *friction_look_ahead = Some(0.0);
     }
     if REFERENCE_FOUR_SUBSTEPS.contains(&s.config.name.as_str()) {
         s.config.plants.rapier.solver_substeps = 4;

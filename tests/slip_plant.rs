@@ -447,3 +447,35 @@ fn the_tyre_derived_from_the_robot_drives_every_robot_from_1_to_100_kg_at_a_1_ms
         assert!((1.0..=most).contains(&substeps), "{urdf}: {substeps}");
     }
 }
+
+#[test]
+fn light_wheels_take_one_substep_with_the_implicit_damper_and_agree_with_a_fine_explicit_step() {
+    // The published TurtleBot3 Burger (1 kg, 33 mm wheels of 1.8e-5 kg m²): its default
+    // tyre's carcass damper, made to damp the platform, spins the wheels at a rate that RK4
+    // needs two substeps a 1 ms step for. The damper is then solved implicitly at one substep
+    // (damper.rs); a 0.1 ms step integrates it explicitly. Measured: 0.11 mm and 0.003 mrad
+    // apart after the 3.5 s drive and turn (explicitly at 1 ms, two substeps: 2.5e-5 mm):
+    // backward Euler's first-order error on the stiff mode, for half the work.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/published/scenarios/turtlebot3_burger_drive.toml"
+    );
+    let coarse = Scenario::load(path).expect("loads");
+    let mut fine = coarse.clone();
+    fine.set_plant_step(1e-4)
+        .expect("divides the control period");
+    let runs = [&coarse, &fine].map(|s| s.run(PlantKind::Slip, false).expect("runs"));
+    let last = |o: &mobman::simulation::RunOutcome, c: &str| {
+        *o.log.column(c).expect(c).last().expect("rows")
+    };
+    assert_eq!(last(&runs[0], "slip_substeps"), 1.0, "implicit at 1 ms");
+    assert_eq!(last(&runs[1], "slip_substeps"), 1.0, "explicit at 0.1 ms");
+    let apart = (last(&runs[0], "base_x") - last(&runs[1], "base_x"))
+        .hypot(last(&runs[0], "base_y") - last(&runs[1], "base_y"));
+    let heading = (last(&runs[0], "base_yaw") - last(&runs[1], "base_yaw")).abs();
+    assert!(last(&runs[1], "base_x") > 0.4, "it drives");
+    assert!(
+        apart < 5e-4 && heading < 1e-3,
+        "{apart} m, {heading} rad apart"
+    );
+}

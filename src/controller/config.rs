@@ -136,6 +136,10 @@ pub enum ControllerConfig {
         /// compare against references computed then).
         #[serde(default = "default_true")]
         limit_weighting: bool,
+        /// How far ahead, s, the nominal friction looks along the commanded acceleration
+        /// (default 1 / max K1; 0: at the measured rate, as mobman did before).
+        #[serde(default)]
+        friction_look_ahead: Option<f64>,
         /// Gain of the manipulability gradient in the null space (default 0: none).
         #[serde(default)]
         manipulability: f64,
@@ -433,6 +437,7 @@ impl ControllerConfig {
                 posture_frequency,
                 limit_margin,
                 limit_weighting,
+                friction_look_ahead,
                 manipulability,
                 damping,
                 stability_margin,
@@ -447,6 +452,7 @@ impl ControllerConfig {
                         posture_frequency: *posture_frequency,
                         limit_margin: *limit_margin,
                         limit_weighting: *limit_weighting,
+                        friction_look_ahead: *friction_look_ahead,
                         manipulability: *manipulability,
                         damping: *damping,
                     },

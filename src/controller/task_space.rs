@@ -67,6 +67,9 @@ pub struct TaskSpaceGains {
     /// Weigh a joint moving into its limit margin more in the pseudo-inverse (the weighted
     /// least norm, [`TaskSpace`]); off: only the null-space push.
     pub limit_weighting: bool,
+    /// How far ahead, s, the nominal friction looks along the commanded acceleration,
+    /// `f tanh((ν + T ν')/ε)` (`None`: T = 1 / max K1; 0: at the measured rate).
+    pub friction_look_ahead: Option<f64>,
     /// Gain k_w of the manipulability task in the null space, `ν'_0 += k_w ∇_q w` over the arm
     /// joints, `w = √det(J Jᵀ)` of the arm's position Jacobian (0: none), 1/s² per unit of w.
     pub manipulability: f64,
@@ -86,6 +89,7 @@ impl Default for TaskSpaceGains {
             posture_frequency: 2.0,
             limit_margin: 0.1,
             limit_weighting: true,
+            friction_look_ahead: None,
             manipulability: 0.0,
             damping: 0.0,
         }
@@ -339,9 +343,10 @@ impl TaskSpace {
         w.projected.gemv(-1.0, &w.pseudo_inverse, &w.task_null, 1.0);
         w.nu_dot += &w.projected;
         // The joints' nominal friction in the direction of the commanded motion, the rate a
-        // velocity loop of gain K1 would reach, `f tanh((ν + ν'/K1)/ε)`: at the measured rate it
-        // is zero at a standstill, and a joint that sticks would wait for the error to grow.
-        let look_ahead = 1.0 / g.k1.max();
+        // velocity loop of gain K1 would reach, `f tanh((ν + ν'/K1)/ε)` (`friction_look_ahead`
+        // sets the 1/K1): at the measured rate it is zero at a standstill, and a joint that
+        // sticks would wait for the error to grow.
+        let look_ahead = g.friction_look_ahead.unwrap_or(1.0 / g.k1.max());
         for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
             let friction = self.model.joint_friction[c];
             if friction > 0.0 {

@@ -277,7 +277,7 @@ impl JointResistance {
 
 /// Solves `a x = b` in place by Gaussian elimination with partial pivoting (`b` becomes `x`;
 /// `a` is overwritten). Returns `false` if `a` is singular.
-fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
+pub(crate) fn solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
     let n = b.len();
     for col in 0..n {
         let pivot = (col..n)

@@ -4,7 +4,9 @@
 use super::super::{
     check_start, GroundReaction, JointResistance, PlantError, PlantSetup, Supports,
 };
-use super::{Rate, Slip, SlipSettings, SlipWork, State, TyreWheel, MAX_RK4_SUBSTEPS};
+use super::{
+    CarcassDamper, Rate, Slip, SlipSettings, SlipWork, State, TyreWheel, MAX_RK4_SUBSTEPS,
+};
 use crate::model::{forward_kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY};
 use crate::nonholonomic::velocity_from_reduced_into;
 use nalgebra::{DMatrix, DVector};
@@ -19,7 +21,7 @@ impl Slip {
         let mut data = Data::new(&model);
         let static_loads = Self::static_loads(setup);
         let wheels = Self::wheels(&model, &mut data, settings, &static_loads)?;
-        let rk4_substeps = Self::rk4_substeps_for(&model, &wheels, step)?;
+        let (rk4_substeps, implicit_damper) = Self::rk4_substeps_for(&model, &wheels, step)?;
         let casters = setup.description.caster_support_points();
         if casters.is_empty() {
             return Err(PlantError::Engine {
@@ -64,6 +66,7 @@ impl Slip {
             loads: Vec::with_capacity(supports),
             flat: Vec::with_capacity(supports),
             split: Default::default(),
+            damper: CarcassDamper::new(n_wheels, nv, nw),
         };
         // A joint coordinate's rate is its row of `P`: one free rate times its factor.
         let resistance = JointResistance::new(&model, nw, |c| {
@@ -89,6 +92,7 @@ impl Slip {
             settings: settings.clone(),
             rk4_substeps,
             rk4_substeps_signal: None,
+            implicit_damper,
             time: 0.0,
             steps: 0,
             step,
@@ -173,20 +177,22 @@ impl Slip {
             .collect()
     }
 
-    /// The RK4 substeps a step needs for its stiffest tyre: the wheel's spin against its
-    /// carcass spring is an oscillator of `ω = √(k / m_w)` with a damping rate `c / m_w`
-    /// (`m_w = I_w / r²`, the wheel's inertia about its axle seen at the contact), and RK4 is
-    /// stable only while both times the (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`.
-    /// Light wheels on a stiff tyre (the report's, made for a 100 kg class robot, on a 1 kg
-    /// robot) need tens; more than [`MAX_RK4_SUBSTEPS`] is refused with a tyre and a step that
-    /// pass.
+    /// The RK4 substeps a step needs for its stiffest tyre, and whether the carcass damper is
+    /// integrated implicitly: the wheel's spin against its carcass spring is an oscillator of
+    /// `ω = √(k / m_w)` with a damping rate `c / m_w` (`m_w = I_w / r²`, the wheel's inertia
+    /// about its axle seen at the contact), and RK4 is stable only while both times the
+    /// (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`. Light wheels on a tyre made for
+    /// the robot's mass (the default tyre damps the platform on it critically) have a damping
+    /// rate tens of times their spring's: the damper is then solved implicitly at each
+    /// substep's first stage (`damper.rs`) and the substeps follow the spring alone. More than
+    /// [`MAX_RK4_SUBSTEPS`] is refused with a tyre and a step that pass.
     fn rk4_substeps_for(
         model: &Model,
         wheels: &[TyreWheel],
         step: f64,
-    ) -> Result<usize, PlantError> {
+    ) -> Result<(usize, bool), PlantError> {
         const LIMIT: f64 = 2.5;
-        let mut substeps = 1;
+        let (mut spring_substeps, mut damper_substeps) = (1_usize, 1_usize);
         for w in wheels {
             let body = &model.bodies[w.coordinate];
             let JointModel::Revolute(axis) = body.joint else {
@@ -199,7 +205,7 @@ impl Slip {
             }
             let k = w.stiffness[0].max(w.stiffness[1]);
             let c = w.damping[0].max(w.damping[1]);
-            let rate = (k / m_w).sqrt().max(c / m_w);
+            let rate = (k / m_w).sqrt();
             let needed = (rate * step / LIMIT).ceil();
             if needed > MAX_RK4_SUBSTEPS as f64 {
                 let wheel = &model.coordinate_names[w.coordinate];
@@ -215,9 +221,17 @@ impl Slip {
                     LIMIT * MAX_RK4_SUBSTEPS as f64 / rate
                 ) });
             }
-            substeps = substeps.max(needed.max(1.0) as usize);
+            spring_substeps = spring_substeps.max(needed.max(1.0) as usize);
+            let damper = ((c / m_w) * step / LIMIT).ceil();
+            damper_substeps = damper_substeps.max(damper.clamp(1.0, 1e9) as usize);
         }
-        Ok(substeps)
+        // The damper explicitly while it needs no more substeps than the spring (the report's
+        // robots, whose results stay bit for bit), implicitly once it would.
+        if damper_substeps <= spring_substeps {
+            Ok((spring_substeps, false))
+        } else {
+            Ok((spring_substeps, true))
+        }
     }
 
     /// The RK4 substeps each plant step takes (1 unless a stiff tyre needs more).

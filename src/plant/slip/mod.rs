@@ -41,9 +41,11 @@
 //! Casters are frictionless.
 
 mod build;
+mod damper;
 mod settings;
 mod tyre;
 
+use damper::CarcassDamper;
 pub use settings::{SlipSettings, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
 pub use tyre::{dugoff, TyreState};
 use tyre::{TyreSignals, TyreWheel, DEFLECTION_LIMIT, REPORTING_SPEED};
@@ -78,6 +80,8 @@ pub struct Slip {
     /// (`slip_substeps`).
     rk4_substeps: usize,
     rk4_substeps_signal: Option<crate::log::SignalId>,
+    /// Whether the tyres' carcass damper is solved implicitly (light wheels: `damper.rs`).
+    implicit_damper: bool,
     time: f64,
     /// Steps taken since the start (the time is their number times the step).
     steps: u64,
@@ -124,6 +128,19 @@ struct SlipWork {
     /// supports, and its scratch.
     flat: Vec<nalgebra::Vector2<f64>>,
     split: crate::stability::SplitScratch,
+    /// The implicit carcass damper's prediction and scratch.
+    damper: CarcassDamper,
+}
+
+/// What a rate evaluation does with the joints' `<dynamics>` resistance.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Resistance {
+    /// Solve it (a substep's first stage).
+    Solve,
+    /// Add the force of the last solve (the other stages).
+    Hold,
+    /// Leave it out (the implicit damper's explicit pass, which solves it itself).
+    Skip,
 }
 
 /// The integrated state: coordinates, free rates, tyre deflections, works.
@@ -309,15 +326,44 @@ impl Slip {
             let v_ref = v_x.abs().max(w.radius * spin.abs());
             let sigma = w.slip_stiffness[0] / w.stiffness[0];
             let u = state.deflection[k];
+            // With the implicit damper, the damper and the deflection take the slip velocity
+            // predicted for the substep's end (damper.rs); the record pass notes the rows.
+            let damper = &mut work.damper;
+            if damper.record {
+                damper.current[k] = v_slip;
+                for (row, direction) in [forward, axle].iter().enumerate() {
+                    for i in 0..v.len() {
+                        damper.rows[(2 * k + row, i)] = direction[0] * j[(0, i)]
+                            + direction[1] * j[(1, i)]
+                            + direction[2] * j[(2, i)];
+                    }
+                }
+            }
+            let s = if damper.use_held {
+                damper.held[k]
+            } else {
+                v_slip
+            };
             let mut rate = [
-                -v_slip[0] - v_ref / sigma * u[0],
-                -v_slip[1] - v_x.abs() / sigma * u[1],
+                -s[0] - v_ref / sigma * u[0],
+                -s[1] - v_x.abs() / sigma * u[1],
             ];
             let linear = [
                 w.stiffness[0] * u[0] + w.damping[0] * rate[0],
                 w.stiffness[1] * u[1] + w.damping[1] * rate[1],
             ];
             let (force, lambda) = dugoff(linear, w.slip_stiffness[0], mu, loads[k]);
+            if damper.record {
+                // Dugoff's force is the linear one scaled: by that much the damper acts.
+                let magnitude = linear[0].hypot(linear[1]);
+                let scale = if magnitude > 0.0 {
+                    force[0].hypot(force[1]) / magnitude
+                } else {
+                    1.0
+                };
+                damper.damping[2 * k] = scale * w.damping[0];
+                damper.damping[2 * k + 1] = scale * w.damping[1];
+            }
             // Sliding bounds the deflection (a brush model's patch slides instead of stretching).
             let limit = DEFLECTION_LIMIT * mu * loads[k].max(0.0);
             let spring = (w.stiffness[0] * u[0]).hypot(w.stiffness[1] * u[1]);
@@ -350,13 +396,60 @@ impl Slip {
     }
 
     /// Time derivative of `state` with the held torques into `out`; the tyre states it used
-    /// are left in `work.tyres`.
+    /// are left in `work.tyres`. At a substep's first stage the joints' resistance is solved
+    /// (and held after); with the implicit damper, an explicit pass first gives the force that
+    /// backward Euler on the damper and the joints together turns into the slip velocities the
+    /// stages then hold (`damper.rs`).
     fn rate_into(
         &mut self,
         state: &State,
         out: &mut Rate,
         work: &mut SlipWork,
         first_stage: bool,
+    ) -> Result<(), PlantError> {
+        if !(self.implicit_damper && first_stage) {
+            let resistance = if first_stage {
+                Resistance::Solve
+            } else {
+                Resistance::Hold
+            };
+            return self.rate_core(state, out, work, resistance);
+        }
+        work.damper.use_held = false;
+        work.damper.record = true;
+        let explicit = self.rate_core(state, out, work, Resistance::Skip);
+        work.damper.record = false;
+        explicit?;
+        let substep = self.step / self.rk4_substeps as f64;
+        let basis = (!self.mimic_free).then_some(&self.basis);
+        let SlipWork { damper, .. } = work;
+        damper
+            .predict(
+                basis,
+                &state.w,
+                substep,
+                self.resistance.as_mut(),
+                (self.time, &self.model),
+            )
+            .map_err(|e| match e {
+                damper::PredictError::Singular => PlantError::Singular {
+                    time: self.time,
+                    q: named_values(&self.model.coordinate_names, &state.q),
+                },
+                damper::PredictError::Resistance(e) => PlantError::ResistanceNotConverged(e),
+            })?;
+        work.damper.use_held = true;
+        self.rate_core(state, out, work, Resistance::Hold)
+    }
+
+    /// [`Slip::rate_into`] at the slip velocities the tyres are given (the state's, or the
+    /// damper's held ones), with the joints' resistance solved, held or left out.
+    fn rate_core(
+        &mut self,
+        state: &State,
+        out: &mut Rate,
+        work: &mut SlipWork,
+        resistance_step: Resistance,
     ) -> Result<(), PlantError> {
         let q = &state.q;
         self.basis.mul_to(&state.w, &mut work.v);
@@ -389,8 +482,11 @@ impl Slip {
         for (k, tau) in self.torques.iter().enumerate() {
             free_rhs[FIRST_JOINT + k] += tau;
         }
-        if let (Some(resistance), false) = (&self.resistance, first_stage) {
+        if let (Some(resistance), Resistance::Hold) = (&self.resistance, resistance_step) {
             *free_rhs += resistance.force();
+        }
+        if work.damper.record {
+            work.damper.record_dynamics(&work.m_free, free_rhs);
         }
         if !cholesky_solve_in_place(&mut work.m_free, free_rhs) {
             return Err(PlantError::Singular {
@@ -398,7 +494,7 @@ impl Slip {
                 q: named_values(&self.model.coordinate_names, q),
             });
         }
-        if let (Some(resistance), true) = (&mut self.resistance, first_stage) {
+        if let (Some(resistance), Resistance::Solve) = (&mut self.resistance, resistance_step) {
             let substep = self.step / self.rk4_substeps as f64;
             resistance
                 .solve(
