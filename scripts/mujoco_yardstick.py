@@ -3,85 +3,35 @@
 
     python3 scripts/mujoco_yardstick.py RUN_DIR [--out FILE.csv] [--mu 0.8]
 
-RUN_DIR is a mobman run folder (`log.csv`, `summary.json`): the robot is loaded from the URDF
-its summary records, with the roles `mobman inspect` finds (run through the `mobman` binary:
-`$MOBMAN`, else target/release/mobman, else target/debug/mobman, else `mobman` on the PATH), and
-set at the log's first state. MuJoCo then steps at the log's period with the log's `tau_<joint>`
+RUN_DIR is a mobman run folder (`log.csv`, `summary.json`, `robot.urdf`, `robot.json`): the
+robot is loaded as mobman loaded it, its meshes resolved as mobman resolved them
+(`yardstick_robot.py`), with the roles `mobman inspect` finds, and set at the log's first state. MuJoCo then steps at the log's period with the log's `tau_<joint>`
 columns as generalized forces: open loop on the wheels, and on every other joint around a stiff
 servo to its logged path (an arm replayed open loop falls off its posture). It writes a CSV with
 mobman's column names (`t`, `base_x`, `base_y`, `base_yaw`, the joints).
 
 The model, as the yardstick the issue asks for: a free root; the driven wheels as spheres of the
-wheel radius at the wheel frames (point contacts, friction mu); every other geometry of the robot
-frictionless (condim 1); stiff contacts (solref 0.002, elliptic cones, Newton); no self
-collisions. `scripts/mujoco_yardstick.sh` makes the virtual environment (MuJoCo and NumPy from
+wheel radius at the wheel frames (point contacts, friction mu); the casters' geometry (mobman's
+supports) frictionless (condim 1), no other geometry touching anything; stiff contacts (solref
+0.002, elliptic cones, Newton); no self collisions. `scripts/mujoco_yardstick.sh` makes the virtual environment (MuJoCo and NumPy from
 the registry) and runs it; it is not part of CI.
 """
 
 import argparse
-import csv
-import json
 import math
 import os
-import subprocess
 import sys
 import time
 
 import mujoco
 import numpy as np
 
-
-def mobman_binary(root):
-    for candidate in (os.environ.get("MOBMAN"),
-                      os.path.join(root, "target/release/mobman"),
-                      os.path.join(root, "target/debug/mobman")):
-        if candidate and os.path.exists(candidate):
-            return candidate
-    return "mobman"
-
-
-def inspect(root, urdf, roles):
-    args = [mobman_binary(root), "inspect", urdf, "--json"]
-    flags = {"right_wheel": "--right-wheel", "left_wheel": "--left-wheel",
-             "wheel_radius": "--wheel-radius", "end_effector": "--end-effector"}
-    for key, flag in flags.items():
-        named = roles.get(key)
-        if named is not None:
-            args += [flag, str(named["value"])]
-    if roles.get("casters") is not None:
-        args += ["--casters", ",".join(roles["casters"]["value"])]
-    if roles.get("repair_inertia") is not None:
-        args += ["--repair-inertia"]
-    for folder in roles.get("package_paths", {}).get("folders", []):
-        args += ["--package-path", folder]
-    return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
-
-
-def resolved(urdf):
-    """The URDF's text with `package://NAME/` paths made absolute (MuJoCo does not resolve
-    them): NAME is looked for among the URDF's ancestor folders."""
-    import re
-    text = open(urdf).read()
-    folders = []
-    d = os.path.dirname(os.path.abspath(urdf))
-    while d != os.path.dirname(d):
-        folders.append(d)
-        d = os.path.dirname(d)
-
-    def package(match):
-        name = match.group(1)
-        for f in folders:
-            if os.path.basename(f) == name:
-                return f + "/"
-            if os.path.isdir(os.path.join(f, name)):
-                return os.path.join(f, name) + "/"
-        return match.group(0)
-
-    return re.sub(r"package://([^/]+)/", package, text)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import yardstick_robot  # noqa: E402
 
 
 def build(urdf, facts, mu, dt):
-    spec = mujoco.MjSpec.from_string(resolved(urdf))
+    spec = mujoco.MjSpec.from_file(urdf)
     # A link whose inertia is degenerate (a finger of big_mm) is bounded as mobman's model
     # bounds it, rather than refused.
     spec.compiler.balanceinertia = True
@@ -93,14 +43,26 @@ def build(urdf, facts, mu, dt):
     spec.option.gravity = [0.0, 0.0, -9.81]
     root = spec.worldbody.first_body()
     root.add_freejoint()
+    # The joints' <dynamics> as mobman integrates them: viscous damping and Coulomb friction
+    # (MuJoCo's frictionloss, a constraint with stiction, as mobman's law).
+    import xml.etree.ElementTree as ET
+    for joint in ET.parse(urdf).getroot().iter("joint"):
+        dynamics = joint.find("dynamics")
+        if dynamics is None or joint.get("type") == "fixed":
+            continue
+        for j in spec.joints:
+            if j.name == joint.get("name"):
+                j.damping = [float(dynamics.get("damping", "0"))] * len(j.damping)
+                j.frictionloss = float(dynamics.get("friction", "0"))
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     radius = facts["wheel_radius"]["value"]
     wheel_bodies = [j.parent.name for j in spec.joints if j.name in wheels]
+    supports = set(facts["casters"]["links"])
     for body in spec.bodies:
         if body.name == "world":
             continue
         for geom in body.geoms:
-            if body.name in wheel_bodies:
+            if body.name in wheel_bodies or body.name not in supports:
                 geom.contype, geom.conaffinity = 0, 0
             else:
                 geom.contype, geom.conaffinity = 1, 2
@@ -133,16 +95,8 @@ def main():
     parser.add_argument("--out")
     parser.add_argument("--mu", type=float, default=0.8)
     args = parser.parse_args()
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    summary = json.load(open(os.path.join(args.run, "summary.json")))
-    robot = summary.get("robot")
-    if robot is None:
-        sys.exit(f"{args.run}: the summary names no robot; rerun the scenario with this mobman")
-    with open(os.path.join(args.run, "log.csv")) as f:
-        rows = list(csv.DictReader(f))
-    dt = summary["control_period"]
-    facts = inspect(root, robot["urdf"], robot["roles"])
-    model = build(robot["urdf"], facts, args.mu, dt)
+    rows, dt, urdf, facts = yardstick_robot.load_run(args.run)
+    model = build(urdf, facts, args.mu, dt)
     data = mujoco.MjData(model)
     joints = facts["coordinates"][3:]
     first = rows[0]
@@ -184,15 +138,8 @@ def main():
             data.qfrc_applied[i] += inertia * (omega * omega * error + 2 * omega * rate)
         mujoco.mj_step(model, data)
     seconds = time.perf_counter() - started
-    # Unwrap the heading as mobman logs it (continuous, not modulo 2π).
-    for k in range(1, len(out_rows)):
-        d = out_rows[k][3] - out_rows[k - 1][3]
-        out_rows[k][3] -= 2 * math.pi * round(d / (2 * math.pi))
     out = args.out or os.path.join(args.run, "mujoco.csv")
-    with open(out, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["t", "base_x", "base_y", "base_yaw"] + joints)
-        w.writerows(out_rows)
+    yardstick_robot.write_replay(out, joints, out_rows)
     print(f"{args.run}: {len(rows)} MuJoCo steps in {seconds:.3f} s "
           f"({1e6 * seconds / len(rows):.1f} µs a step); final heading {out_rows[-1][3]:.4f} rad, "
           f"platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; wrote {out}")

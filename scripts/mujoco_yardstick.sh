@@ -6,6 +6,7 @@
 #
 #   scripts/mujoco_yardstick.sh [OUT_DIR] [SCENARIO...]   (default: out/yardstick, the shipped
 #                                                          drive and reach scenarios)
+# A SCENARIO is a name in scenarios/ or a path to a scenario file.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-out/yardstick}"
@@ -20,8 +21,13 @@ if [ -z "${MOBMAN:-}" ]; then
     MOBMAN="$PWD/target/release/mobman"
 fi
 export MOBMAN
-for name in "${scenarios[@]}"; do
-    "$MOBMAN" run "scenarios/$name.toml" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null
+names=()
+for scenario in "${scenarios[@]}"; do
+    file="$scenario"
+    [ -f "$file" ] || file="scenarios/$scenario.toml"
+    name="$(basename "$file" .toml)"
+    names+=("$name")
+    "$MOBMAN" run "$file" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null || true
     "$venv/bin/python" scripts/mujoco_yardstick.py "$out/$name/analytic"
 done
-"$venv/bin/python" scripts/mujoco_table.py "$out" "${scenarios[@]}"
+"$venv/bin/python" scripts/yardstick_table.py "$out" "${names[@]}"

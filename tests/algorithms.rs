@@ -259,3 +259,30 @@ fn the_parameter_regressors_equal_the_general_model() {
         }
     }
 }
+
+#[test]
+fn the_inertia_about_a_line_is_the_mass_matrix_of_a_rotation_about_it() {
+    // CRBA's yaw entry is the whole robot's moment of inertia about the vertical line through
+    // the platform's origin, joints locked; inertia_about_line sums it body by body.
+    let mut rng = Rng::new(11);
+    for model in models() {
+        let mut data = Data::new(&model);
+        for _ in 0..5 {
+            let (q, _) = random_state(&model, &mut rng);
+            let yaw = mobman::model::crba(&model, &mut data, &q)[(2, 2)];
+            mobman::model::forward_kinematics(&model, &mut data, &q);
+            let point = nalgebra::Vector3::new(q[0], q[1], 0.0);
+            let line = mobman::model::inertia_about_line(
+                &model,
+                &data.world,
+                &point,
+                &nalgebra::Vector3::z(),
+            );
+            assert!(
+                (yaw - line).abs() < 1e-10 * yaw.max(1.0),
+                "{}: CRBA {yaw}, about the line {line}",
+                model.name
+            );
+        }
+    }
+}

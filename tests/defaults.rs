@@ -75,3 +75,65 @@ fn the_twist_ramp_stays_below_half_the_static_tip_over_acceleration_and_says_so(
         }
     }
 }
+
+#[test]
+fn a_hard_stop_lifts_the_caster_for_a_moment_on_every_plant_and_none_calls_it_a_tip_over() {
+    // The published TurtleBot3 Burger (1 kg, its centre of mass 4 mm behind the axle, the
+    // caster behind) stopped from 0.15 m/s at once (no acceleration limit): its caster unloads.
+    // The analytic and slip plants say so (`support_lift_off`, naming the caster, warned and
+    // recorded) and decide from the pivoting platform that it lands again; the Rapier plant's
+    // caster leaves the floor for about 60 ms and lands, its pitch moving by 0.3 mrad. Nobody
+    // says `tipped_over`, and every run completes.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = format!(
+        "name = \"burger_hard_stop\"\n[robot]\nurdf = \"{root}/tests/published/turtlebot3_burger/\
+         turtlebot3_description/urdf/turtlebot3_burger.urdf\"\n[controller]\nkind = \"twist\"\n\
+         max_acceleration = [1e9, 1e9]\ntwist = [{{ t = 0.0, v = 0.15 }}, {{ t = 1.0, v = 0.0 }}]\n\
+         [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 2.0\ncontrol_period = 0.001\n\
+         plant_step = 0.001\n"
+    );
+    let config = ScenarioFile::parse(&text).expect("parses");
+    let scenario =
+        Scenario::from_config(config, "burger_hard_stop.toml", std::path::Path::new(root))
+            .expect("loads");
+    let caster = "${namespace}caster_back_link";
+    for plant in PlantKind::ALL {
+        let outcome = scenario.run(plant, false).expect("runs");
+        let s = &outcome.summary;
+        assert_eq!(s.failure, None, "{plant}");
+        let kinds: Vec<_> = s.model_violations.iter().map(|v| v.kind()).collect();
+        assert!(
+            kinds.contains(&mobman::simulation::FailureKind::SupportLiftOff),
+            "{plant}: {kinds:?}"
+        );
+        assert!(
+            !kinds.contains(&mobman::simulation::FailureKind::TippedOver),
+            "{plant}: {kinds:?}"
+        );
+        let lifted = s.model_violations.iter().any(|v| {
+            matches!(v, mobman::simulation::RunFailure::SupportLiftOff { supports, t, .. }
+                if supports.iter().any(|c| c == caster) && (1.0..1.1).contains(t))
+        });
+        assert!(lifted, "{plant}: {:?}", s.model_violations);
+        if plant == PlantKind::Rapier {
+            // The caster's load: zero for a moment after the stop, back by the end.
+            let load = outcome
+                .log
+                .column(&format!("support_load_{caster}"))
+                .expect("caster load");
+            let t = outcome.log.column("t").expect("t");
+            let unloaded: Vec<f64> = t
+                .iter()
+                .zip(&load)
+                .filter(|(t, l)| **t > 0.5 && **l == 0.0)
+                .map(|(t, _)| *t)
+                .collect();
+            let (first, last) = (unloaded[0], unloaded[unloaded.len() - 1]);
+            assert!(
+                first < 1.01 && last - first < 0.1,
+                "unloaded {first}–{last} s"
+            );
+            assert!(*load.last().expect("rows") > 0.0, "the caster lands");
+        }
+    }
+}

@@ -91,8 +91,11 @@ fn check_exact_task(file: &str, orientation: bool) {
     let mut rng = Rng::new(7);
     let mut data = Data::new(&model);
     let mut reduced = ReducedData::new(&model);
+    // The law is exact against the nominal model when its friction is the model's, at the
+    // measured rate (the default looks ahead along the commanded motion, to start stuck joints).
     let gains = TaskSpaceGains {
         orientation: orientation.then_some((25.0, 10.0)),
+        friction_look_ahead: Some(0.0),
         ..TaskSpaceGains::default()
     };
     let mut checked = 0;

@@ -413,6 +413,31 @@ pub fn center_of_mass_of_poses(model: &Model, world: &[Placement]) -> Vector3<f6
     moment / model.total_mass()
 }
 
+/// The whole robot's moment of inertia about the line through `point` along the unit `axis`
+/// (world frame), its joints locked, with its bodies at the world poses `world` (those of
+/// [`forward_kinematics`]), kg m²: each body's own inertia about its centre of mass along the
+/// axis plus its mass times its centre's squared distance from the line (parallel axes).
+pub fn inertia_about_line(
+    model: &Model,
+    world: &[Placement],
+    point: &Vector3<f64>,
+    axis: &Vector3<f64>,
+) -> f64 {
+    model
+        .bodies
+        .iter()
+        .zip(world)
+        .map(|(b, x)| {
+            let (m, c) = (b.inertia.mass, b.inertia.com());
+            let own = b.inertia.rotational
+                - m * (c.norm_squared() * nalgebra::Matrix3::identity() - c * c.transpose());
+            let u = x.rotation.transpose() * axis;
+            let distance = axis.cross(&(x.transform_point(&c) - point)).norm_squared();
+            u.dot(&(own * u)) + m * distance
+        })
+        .sum()
+}
+
 /// Classical (not spatial) linear acceleration of a frame origin in world axes for the motion
 /// `(q, v, a)`, gravity excluded: `p''_WF = J(q) a + J'(q, v) v`. With `a = 0` it is the
 /// velocity-product term `J' v`. From the RNEA forward pass: for a point `r` of body b,

@@ -323,7 +323,7 @@ impl Monitor {
     pub fn check(&mut self, sensed: &Sensed) -> Option<RunFailure> {
         let t = sensed.time;
         let mut found = Vec::new();
-        if let Some(v) = self.tipped_over(t) {
+        if let Some(v) = self.tipped_over(t, &sensed.q) {
             found.push(v);
         }
         found.extend(self.lifted_wheels(t));
@@ -340,7 +340,7 @@ impl Monitor {
         }
     }
 
-    fn tipped_over(&mut self, t: f64) -> Option<RunFailure> {
+    fn tipped_over(&mut self, t: f64, q: &DVector<f64>) -> Option<RunFailure> {
         let s = self.stability?;
         let r = &self.reaction;
         let (inside, critical) = over_the_edge(r, s.edge);
@@ -372,7 +372,7 @@ impl Monitor {
         } else {
             let dt = (t - self.last_t.unwrap_or(t)).max(0.0);
             self.last_t = Some(t);
-            self.pivot_step(t, dt, &s, inside, critical)?
+            self.pivot_step(t, dt, (&s, q), inside, critical)?
         };
         if self.already_warned(FailureKind::TippedOver, |f| {
             matches!(f, RunFailure::TippedOver { edge, .. }
@@ -395,15 +395,16 @@ impl Monitor {
     /// The planar plants' pivot about the critical edge: it starts where a support would have
     /// to pull, its turn `φ` integrated over `dt` from the moment about the edge the ground
     /// cannot give, `I_e φ'' = −m_e` (`m_e` the required ground moment about the edge,
-    /// negative when the supports off it would pull; `I_e = m (d² + h²)`, the robot a point
-    /// mass at its centre of mass, `d` inside the edge and `h` above it), while `φ > 0`. It
+    /// negative when the supports off it would pull; `I_e` the robot's moment of inertia about
+    /// the edge, its joints locked: `m (d² + h²)` of its centre of mass, `d` inside the edge
+    /// and `h` above it, plus its own rotational inertia along the edge), while `φ > 0`. It
     /// tips over when `φ` reaches `atan2(d, h)`, where the centre of mass is over the edge (at
     /// once when it is already past it), and lands when `φ` comes back to 0: a lift-off.
     fn pivot_step(
         &mut self,
         t: f64,
         dt: f64,
-        s: &Stability,
+        (s, q): (&Stability, &DVector<f64>),
         inside: f64,
         critical: f64,
     ) -> Option<TipEvidence> {
@@ -424,15 +425,13 @@ impl Monitor {
             self.record_lift_off(t, s.edge, inside);
         }
         let r = &self.reaction;
-        let mass = self.model.total_mass();
         let p = self.pivot.as_mut()?;
         let (a, b) = (r.points[p.edge[0]], r.points[p.edge[1]]);
         let axis = (b - a).normalize();
         let arm = r.center_of_mass - a;
         let moment = axis.dot(&(r.moment + arm.cross(&r.force)));
-        let inward = Vector3::z().cross(&axis);
-        let (d, h) = (inward.dot(&arm), arm.z);
-        let inertia = mass * (d * d + h * h);
+        crate::model::forward_kinematics(&self.model, &mut self.data, q);
+        let inertia = crate::model::inertia_about_line(&self.model, &self.data.world, &a, &axis);
         // A support would pull: the ground's moment about the edge is short by −m_e; with the
         // supports off the edge pushing again the moment pulls the platform back down.
         let acceleration = if inertia > 0.0 {
