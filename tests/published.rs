@@ -100,9 +100,9 @@ const CORPUS: [Published; 6] = [
             "caster 'center_wheel': its lowest point is 0.50 mm above",
             "link 'center_wheel': its inertia",
         ],
-        // The Rapier plant's drive wheels leave the ground 42 ms in, as the caster, 0.5 mm
-        // above their plane, lands (standing still too); the analytic and slip plants agree.
-        drive_stops: Some((PlantKind::Rapier, FailureKind::WheelLiftOff)),
+        // On the Rapier plant the robot drops 0.5 mm onto its caster and hops on its wheels
+        // for 18 ms as it lands (42–62 ms), before it has settled: no lift-off (monitor.rs).
+        drive_stops: None,
         reach: false,
     },
     Published {

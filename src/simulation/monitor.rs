@@ -22,7 +22,11 @@
 //!   the analytic plant's crossing, and the slow turn passes the angle about 0.08 s later.
 //! - **Wheel lift-off** ([`RunFailure::WheelLiftOff`]): a driven wheel's load is zero. In the
 //!   analytic plant the rolling constraint cannot hold there; in the slip plant the tyre force
-//!   vanishes with it; in Rapier the wheel lost contact for at least [`LIFT_OFF_TIME`].
+//!   vanishes with it; in Rapier the wheel lost contact for at least [`LIFT_OFF_TIME`], once
+//!   the robot has settled on its supports: every support loaded at once, then the contacts'
+//!   settle time ([`MonitorConfig::settle_time`]; without such a moment, from
+//!   [`UNSETTLED_AFTER`] settle times on). A robot published with a caster above the wheels'
+//!   plane drops onto it and can hop on its wheels for a few milliseconds as it lands.
 //! - **Joint limits** ([`RunFailure::JointLimit`]): a joint past its URDF position limit by
 //!   more than [`JOINT_LIMIT_TOLERANCE`]. The analytic and slip plants do not enforce limits
 //!   and stop at the crossing; Rapier holds the joint at its limit and goes on (with
@@ -56,6 +60,9 @@ pub const TIP_ANGLE: f64 = 3e-4;
 pub const TIP_TIME: f64 = 0.01;
 /// How long a contact plant's wheel must carry no load to count as lifted, s.
 pub const LIFT_OFF_TIME: f64 = 0.01;
+/// After how many settle times a contact plant's wheel lift-off is judged even if the robot
+/// never stood on all its supports at once.
+pub const UNSETTLED_AFTER: f64 = 10.0;
 /// How far a joint may pass its URDF limit before it counts, rad or m.
 pub const JOINT_LIMIT_TOLERANCE: f64 = 1e-3;
 /// How deep below the ground a link's collision geometry may go before it counts, m.
@@ -120,6 +127,9 @@ pub struct MonitorConfig {
     pub on_violation: OnModelViolation,
     /// The links checked against the ground (none: no ground-contact check).
     pub links: LinkGeometry,
+    /// How long a contact plant's ground contacts take to settle under the robot's weight, s
+    /// (`contact_settle_time`; 0 for the planar plants).
+    pub settle_time: f64,
 }
 
 /// The monitor's log signals.
@@ -152,6 +162,8 @@ pub struct Monitor {
     model: Model,
     /// Since when each wheel has been unloaded (contact plants).
     unloaded_since: Vec<Option<f64>>,
+    /// When a contact plant's robot first stood on all its supports at once.
+    supported_since: Option<f64>,
     /// The platform's z axis when it last stood on every support (the tilt of its contacts'
     /// compliance), and since when it has been tipping (contact plants).
     rest_up: Option<Vector3<f64>>,
@@ -190,6 +202,7 @@ impl Monitor {
             plant: plant.name().to_string(),
             wheels: supports.len().min(2),
             unloaded_since: vec![None; supports.len().min(2)],
+            supported_since: None,
             rest_up: None,
             tipping_since: None,
             pivot: None,
@@ -492,6 +505,22 @@ impl Monitor {
         let mut out = Vec::new();
         if self.stability.is_none() {
             return out;
+        }
+        if self.reaction.contact {
+            let loads = &self.reaction.loads;
+            if self.supported_since.is_none() && !loads.is_empty() && loads.iter().all(|f| *f > 0.0)
+            {
+                self.supported_since = Some(t);
+            }
+            let settle = self.config.settle_time;
+            let settled = match self.supported_since {
+                Some(since) => t >= since + settle,
+                None => t >= UNSETTLED_AFTER * settle,
+            };
+            if !settled {
+                self.unloaded_since.fill(None);
+                return out;
+            }
         }
         for k in 0..self.wheels {
             let unloaded = self.reaction.loads.get(k).is_some_and(|f| *f <= 0.0);
