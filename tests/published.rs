@@ -254,10 +254,10 @@ fn every_published_robot_drives_on_the_three_plants_alike_or_says_why_not() {
                 (Some(failure), _) => panic!("{} on {kind}: {failure}", robot.name),
             }
         }
-        // Light wheels or heavy, one RK4 substep a step on the slip plant (its carcass damper
-        // implicit where the wheels are light: the Stretch's needed 13 explicitly).
+        // Light wheels or heavy, at most two RK4 substeps a step on the slip plant (its carcass
+        // damper implicit where the wheels are light: the Stretch's needed 13 explicitly).
         let slip = &runs[1].1;
-        assert_eq!(last(slip, "slip_substeps"), 1.0, "{}", robot.name);
+        assert!(last(slip, "slip_substeps") <= 2.0, "{}", robot.name);
         let (_, reference) = finished[0];
         assert!(last(reference, "base_x") > 0.2, "{} drives", robot.name);
         for (kind, outcome) in &finished[1..] {

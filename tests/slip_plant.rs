@@ -479,3 +479,52 @@ fn light_wheels_take_one_substep_with_the_implicit_damper_and_agree_with_a_fine_
         "{apart} m, {heading} rad apart"
     );
 }
+
+#[test]
+fn the_published_stretch_without_its_wheel_dynamics_stays_stable_on_the_slip_plant() {
+    // Its 5.1e-5 kg m² wheels on the default tyre with nothing else to damp them: the implicit
+    // damper takes two substeps (one, at ω h = 0.95 on the carcass spring, diverged in 0.14 s).
+    // Measured: the drive and turn end 0.84 mm and 3.3 mrad from the analytic plant.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let folder = format!("{root}/tests/published/stretch_re2/RE2V0");
+    let text = std::fs::read_to_string(format!(
+        "{folder}/stretch_description_RE2V0_tool_stretch_gripper.urdf"
+    ))
+    .expect("reads");
+    let stripped = text
+        .replace(
+            "<dynamics damping=\"21.75\" friction=\"10.48\" spring_reference=\"0\" \
+             spring_stiffness=\"0\"/>",
+            "",
+        )
+        .replace("\"./meshes/", &format!("\"{folder}/meshes/"));
+    assert!(
+        !stripped.contains("<dynamics"),
+        "the wheels' dynamics removed"
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let urdf = dir.path().join("stretch.urdf");
+    std::fs::write(&urdf, stripped).expect("writes");
+    let scenario_text = std::fs::read_to_string(format!(
+        "{root}/tests/published/scenarios/stretch_re2_drive.toml"
+    ))
+    .expect("reads")
+    .replace(
+        "../stretch_re2/RE2V0/stretch_description_RE2V0_tool_stretch_gripper.urdf",
+        &urdf.display().to_string(),
+    );
+    let file = dir.path().join("drive.toml");
+    std::fs::write(&file, scenario_text).expect("writes");
+    let s = Scenario::load(&file).expect("loads");
+    let slip = s.run(PlantKind::Slip, false).expect("runs");
+    let analytic = s.run(PlantKind::Analytic, false).expect("runs");
+    assert_eq!(slip.summary.failure, None);
+    let last = |o: &mobman::simulation::RunOutcome, c: &str| {
+        *o.log.column(c).expect(c).last().expect("rows")
+    };
+    assert_eq!(last(&slip, "slip_substeps"), 2.0);
+    let apart = (last(&slip, "base_x") - last(&analytic, "base_x"))
+        .hypot(last(&slip, "base_y") - last(&analytic, "base_y"));
+    let heading = (last(&slip, "base_yaw") - last(&analytic, "base_yaw")).abs();
+    assert!(apart < 0.01 && heading < 0.005, "{apart} m, {heading} rad");
+}

@@ -183,8 +183,9 @@ impl Slip {
     /// about its axle seen at the contact), and RK4 is stable only while both times the
     /// (sub)step stay below about 2.5: `n = ⌈rate · h / 2.5⌉`. Light wheels on a tyre made for
     /// the robot's mass (the default tyre damps the platform on it critically) have a damping
-    /// rate tens of times their spring's: the damper is then solved implicitly at each
-    /// substep's first stage (`damper.rs`) and the substeps follow the spring alone. More than
+    /// rate tens of times their spring's: where fewer substeps do with the damper solved
+    /// implicitly at each substep's first stage (`damper.rs`, the spring's `ω h ≤ 0.5`), it is.
+    /// More than
     /// [`MAX_RK4_SUBSTEPS`] is refused with a tyre and a step that pass.
     fn rk4_substeps_for(
         model: &Model,
@@ -192,7 +193,12 @@ impl Slip {
         step: f64,
     ) -> Result<(usize, bool), PlantError> {
         const LIMIT: f64 = 2.5;
+        // With the damper implicit, the spring's `ω h` must stay below 0.5: measured on the
+        // Stretch without its wheel dynamics, one substep (ω h = 0.95) diverges in 0.14 s, two
+        // (0.48) end within 0.1 mrad of thirteen explicit ones.
+        const IMPLICIT_LIMIT: f64 = 0.5;
         let (mut spring_substeps, mut damper_substeps) = (1_usize, 1_usize);
+        let mut implicit_substeps = 1_usize;
         for w in wheels {
             let body = &model.bodies[w.coordinate];
             let JointModel::Revolute(axis) = body.joint else {
@@ -222,15 +228,28 @@ impl Slip {
                 ) });
             }
             spring_substeps = spring_substeps.max(needed.max(1.0) as usize);
+            let implicit = (rate * step / IMPLICIT_LIMIT).ceil().clamp(1.0, 1e9) as usize;
+            implicit_substeps = implicit_substeps.max(implicit);
             let damper = ((c / m_w) * step / LIMIT).ceil();
             damper_substeps = damper_substeps.max(damper.clamp(1.0, 1e9) as usize);
         }
-        // The damper explicitly while it needs no more substeps than the spring (the report's
-        // robots, whose results stay bit for bit), implicitly once it would.
-        if damper_substeps <= spring_substeps {
-            Ok((spring_substeps, false))
+        // Explicitly unless the implicit damper needs fewer substeps (the report's robots, whose
+        // results stay bit for bit, and every shipped scenario stay explicit).
+        let explicit_substeps = spring_substeps.max(damper_substeps);
+        if implicit_substeps < explicit_substeps && implicit_substeps <= MAX_RK4_SUBSTEPS {
+            Ok((implicit_substeps, true))
+        } else if explicit_substeps <= MAX_RK4_SUBSTEPS {
+            Ok((explicit_substeps, false))
         } else {
-            Ok((spring_substeps, true))
+            Err(PlantError::Engine {
+                reason: format!(
+                    "the slip plant's tyre is too stiff for the wheels at a {step} s step: its \
+                     carcass damper would need {explicit_substeps} RK4 substeps explicitly and \
+                     {implicit_substeps} implicitly (at most {MAX_RK4_SUBSTEPS}). Give the [slip] \
+                     table a smaller damping_ratio, cx and cy (or leave them out for a tyre \
+                     derived from the robot), or a smaller plant_step"
+                ),
+            })
         }
     }
 
