@@ -481,7 +481,7 @@ fn light_wheels_take_one_substep_with_the_implicit_damper_and_agree_with_a_fine_
 }
 
 #[test]
-fn the_published_stretch_without_its_wheel_dynamics_stays_stable_on_the_slip_plant() {
+fn the_published_stretch_without_its_wheel_dynamics_stays_stable_on_the_slip_and_rapier_plants() {
     // Its 5.1e-5 kg m² wheels on the default tyre with nothing else to damp them: the implicit
     // damper takes two substeps (one, at ω h = 0.95 on the carcass spring, diverged in 0.14 s).
     // Measured: the drive and turn end 0.84 mm and 3.3 mrad from the analytic plant.
@@ -527,4 +527,12 @@ fn the_published_stretch_without_its_wheel_dynamics_stays_stable_on_the_slip_pla
         .hypot(last(&slip, "base_y") - last(&analytic, "base_y"));
     let heading = (last(&slip, "base_yaw") - last(&analytic, "base_yaw")).abs();
     assert!(apart < 0.01 && heading < 0.005, "{apart} m, {heading} rad");
+    // And the Rapier plant under the default controller: its derived acceleration limit keeps
+    // the light wheels from diverging (with the limit the effort bound alone gave, 2582 m/s²,
+    // the wheel rate reached 4.1e4 rad/s in 7 ms). Measured: 0.33 mm and 0.2 mrad apart.
+    let rapier = s.run(PlantKind::Rapier, false).expect("runs");
+    assert_eq!(rapier.summary.failure, None);
+    let apart = (last(&rapier, "base_x") - last(&analytic, "base_x"))
+        .hypot(last(&rapier, "base_y") - last(&analytic, "base_y"));
+    assert!(apart < 0.01, "Rapier {apart} m from the analytic plant");
 }
