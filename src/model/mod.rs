@@ -173,9 +173,9 @@ pub struct Model {
     pub joint_friction: Vec<f64>,
 }
 
-/// Joint rate (rad/s or m/s) over which Coulomb friction `f tanh(q'/ε)` rises to its full value:
-/// the regularization that keeps the plants smooth, the same in every plant and in the
-/// controllers' nominal model.
+/// Joint rate (rad/s or m/s) over which the controllers' nominal Coulomb friction
+/// `f tanh(q'/ε)` rises to its full value (a feed-forward cannot be set-valued). The plants
+/// integrate exact Coulomb friction with stiction instead (`plant::JointResistance`).
 pub const FRICTION_VELOCITY: f64 = 1e-2;
 
 /// Standard gravity, m/s².
@@ -432,8 +432,9 @@ impl Model {
         map
     }
 
-    /// The generalized force with which joint `i`'s `<dynamics>` resists its rate `v`:
-    /// `d v + f tanh(v / ε)` ([`FRICTION_VELOCITY`] ε), to be subtracted from the applied force.
+    /// The generalized force with which joint `i`'s `<dynamics>` resists its rate `v` in the
+    /// controllers' nominal model: `d v + f tanh(v / ε)` ([`FRICTION_VELOCITY`] ε), to be
+    /// subtracted from the applied force.
     ///
     /// Without friction (`f = +0`) the `tanh` is not evaluated: `d v + 0 · tanh(v / ε)` has the
     /// bits of `d v` (the zero term carries the sign of `v`, as `d v` does when `d = 0`), so this
