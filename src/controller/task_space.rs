@@ -342,19 +342,13 @@ impl TaskSpace {
         w.projected.copy_from(&w.null);
         w.projected.gemv(-1.0, &w.pseudo_inverse, &w.task_null, 1.0);
         w.nu_dot += &w.projected;
-        // The joints' nominal friction in the direction of the commanded motion, the rate a
-        // velocity loop of gain K1 would reach, `f tanh((ν + ν'/K1)/ε)` (`friction_look_ahead`
-        // sets the 1/K1): at the measured rate it is zero at a standstill, and a joint that
-        // sticks would wait for the error to grow.
         let look_ahead = g.friction_look_ahead.unwrap_or(1.0 / g.k1.max());
-        for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
-            let friction = self.model.joint_friction[c];
-            if friction > 0.0 {
-                let aimed = nu[i] + look_ahead * w.nu_dot[i];
-                self.reduced.bias[i] += friction
-                    * ((aimed / FRICTION_VELOCITY).tanh() - (nu[i] / FRICTION_VELOCITY).tanh());
-            }
-        }
+        friction_toward_command(
+            &self.model,
+            &mut self.reduced.bias,
+            (nu, &w.nu_dot),
+            look_ahead,
+        );
         // τ = M_r ν' + h_r
         self.reduced.mass_matrix.mul_to(&w.nu_dot, tau);
         *tau += &self.reduced.bias;
@@ -620,6 +614,26 @@ fn scale_rows(m: &mut DMatrix<f64>, scale: &DVector<f64>) {
     for (k, &f) in scale.iter().enumerate() {
         if f != 1.0 {
             m.row_mut(k).scale_mut(f);
+        }
+    }
+}
+
+/// The joints' nominal friction in the direction of the commanded motion, the rate a velocity
+/// loop of gain K1 would reach, `f tanh((ν + T ν')/ε)` with `T` the look-ahead
+/// (`friction_look_ahead`, default 1/K1), in place of the bias's `f tanh(ν/ε)`: at the measured
+/// rate it is zero at a standstill, and a joint that sticks would wait for the error to grow.
+fn friction_toward_command(
+    model: &Model,
+    bias: &mut DVector<f64>,
+    (nu, nu_dot): (&DVector<f64>, &DVector<f64>),
+    look_ahead: f64,
+) {
+    for (i, &c) in model.reduced_coordinates.iter().enumerate() {
+        let friction = model.joint_friction[c];
+        if friction > 0.0 {
+            let aimed = nu[i] + look_ahead * nu_dot[i];
+            bias[i] += friction
+                * ((aimed / FRICTION_VELOCITY).tanh() - (nu[i] / FRICTION_VELOCITY).tanh());
         }
     }
 }
