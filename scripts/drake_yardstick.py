@@ -168,7 +168,6 @@ def main():
     torques = [c[len("tau_"):] for c in rows[0] if c.startswith("tau_")]
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     servoed = [j for j in joints if j not in wheels]
-    omega = 2 * math.pi * 20.0
     force_port = plant.get_applied_generalized_force_input_port()
     simulator.Initialize()
     out_rows = []
@@ -184,20 +183,13 @@ def main():
             tau[joint[j].velocity_start()] = float(row[f"tau_{j}"])
         if servoed:
             mobility = np.linalg.inv(plant.CalcMassMatrix(plant_context))
-            for j in servoed:
-                i = joint[j].velocity_start()
-                inertia = 1.0 / mobility[i, i]
-                error = float(row[j]) - q[joint[j].position_start()]
-                rate = float(row[f"{j}_rate"]) - v[i]
-                tau[i] += inertia * (omega * omega * error + 2 * omega * rate)
+            yardstick_robot.servo(tau, mobility, row, [
+                (j, q[joint[j].position_start()], v[joint[j].velocity_start()],
+                 joint[j].velocity_start()) for j in servoed])
         force_port.FixValue(plant_context, tau)
         simulator.AdvanceTo(context.get_time() + dt)
-    seconds = time.perf_counter() - started
-    out = args.out or os.path.join(args.run, "drake.csv")
-    yardstick_robot.write_replay(out, joints, out_rows)
-    print(f"{args.run}: {len(rows)} Drake steps in {seconds:.3f} s "
-          f"({1e6 * seconds / len(rows):.1f} µs a step); final heading {out_rows[-1][3]:.4f} rad, "
-          f"platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; wrote {out}")
+    yardstick_robot.finish(args.run, args.out, "Drake", "drake.csv", joints, out_rows,
+                           time.perf_counter() - started)
 
 
 if __name__ == "__main__":

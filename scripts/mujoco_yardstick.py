@@ -110,12 +110,8 @@ def main():
     mujoco.mj_forward(model, data)
     torques = [c[len("tau_"):] for c in rows[0] if c.startswith("tau_")]
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
-    # Every joint but the wheels follows its logged path: a stiff servo (20 Hz, critically
-    # damped, scaled by the joint's own inertia) around the logged torque as feed-forward. An arm
-    # replayed open loop falls off its unstable posture within a second; the wheels, whose
-    # motion is the comparison, get their logged torques alone.
+    # Every joint but the wheels follows its logged path (yardstick_robot.servo).
     servoed = [j for j in joints if j not in wheels]
-    omega = 2 * math.pi * 20.0
     dense = np.zeros((model.nv, model.nv))
     out_rows = []
     started = time.perf_counter()
@@ -130,19 +126,11 @@ def main():
             data.qfrc_applied[dadr[j]] = float(row[f"tau_{j}"])
         mujoco.mj_fullM(model, data, dense)
         mobility = np.linalg.inv(dense)
-        for j in servoed:
-            i = dadr[j]
-            inertia = 1.0 / mobility[i, i]  # the joint's effective inertia
-            error = float(row[j]) - data.qpos[qadr[j]]
-            rate = float(row[f"{j}_rate"]) - data.qvel[i]
-            data.qfrc_applied[i] += inertia * (omega * omega * error + 2 * omega * rate)
+        yardstick_robot.servo(data.qfrc_applied, mobility, row, [
+            (j, data.qpos[qadr[j]], data.qvel[dadr[j]], dadr[j]) for j in servoed])
         mujoco.mj_step(model, data)
-    seconds = time.perf_counter() - started
-    out = args.out or os.path.join(args.run, "mujoco.csv")
-    yardstick_robot.write_replay(out, joints, out_rows)
-    print(f"{args.run}: {len(rows)} MuJoCo steps in {seconds:.3f} s "
-          f"({1e6 * seconds / len(rows):.1f} µs a step); final heading {out_rows[-1][3]:.4f} rad, "
-          f"platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; wrote {out}")
+    yardstick_robot.finish(args.run, args.out, "MuJoCo", "mujoco.csv", joints, out_rows,
+                           time.perf_counter() - started)
 
 
 if __name__ == "__main__":

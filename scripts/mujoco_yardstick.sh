@@ -1,33 +1,4 @@
 #!/usr/bin/env bash
-# MuJoCo as a second contact engine beside mobman's plants (docs/validation.md, "A second
-# engine"): makes a virtual environment with MuJoCo and NumPy from the registry, runs each
-# scenario on the three plants, replays the analytic run's torques in MuJoCo and prints the
-# table. Not part of CI.
-#
-#   scripts/mujoco_yardstick.sh [OUT_DIR] [SCENARIO...]   (default: out/yardstick, the shipped
-#                                                          drive and reach scenarios)
-# A SCENARIO is a name in scenarios/ or a path to a scenario file.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-out="${1:-out/yardstick}"
-shift || true
-scenarios=("$@")
-[ ${#scenarios[@]} -gt 0 ] || scenarios=(ch4_sim1 twist_drive mini_drive mini_reach big_drive big_reach)
-venv="${MUJOCO_VENV:-target/mujoco-venv}"
-[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-"$venv/bin/pip" install --quiet mujoco numpy
-if [ -z "${MOBMAN:-}" ]; then
-    [ -x target/release/mobman ] || cargo build --release --locked --bin mobman
-    MOBMAN="$PWD/target/release/mobman"
-fi
-export MOBMAN
-names=()
-for scenario in "${scenarios[@]}"; do
-    file="$scenario"
-    [ -f "$file" ] || file="scenarios/$scenario.toml"
-    name="$(basename "$file" .toml)"
-    names+=("$name")
-    "$MOBMAN" run "$file" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null || true
-    "$venv/bin/python" scripts/mujoco_yardstick.py "$out/$name/analytic"
-done
-"$venv/bin/python" scripts/yardstick_table.py "$out" "${names[@]}"
+# MuJoCo as a second contact engine (docs/validation.md): scripts/yardstick.sh with MuJoCo.
+#   scripts/mujoco_yardstick.sh [OUT_DIR] [SCENARIO...]
+exec bash "$(dirname "$0")/yardstick.sh" mujoco "$@"

@@ -13,6 +13,7 @@ on the PATH.
 
 import csv
 import json
+import math
 import os
 import subprocess
 import xml.etree.ElementTree as ET
@@ -77,7 +78,6 @@ def load_run(run):
 
 def write_replay(path, joints, out_rows):
     """Writes a replay with mobman's column names, the heading unwrapped as mobman logs it."""
-    import math
     for k in range(1, len(out_rows)):
         d = out_rows[k][3] - out_rows[k - 1][3]
         out_rows[k][3] -= 2 * math.pi * round(d / (2 * math.pi))
@@ -85,3 +85,30 @@ def write_replay(path, joints, out_rows):
         w = csv.writer(f)
         w.writerow(["t", "base_x", "base_y", "base_yaw"] + joints)
         w.writerows(out_rows)
+
+
+# Every joint but the wheels follows its logged path: a stiff servo (20 Hz, critically damped,
+# scaled by the joint's own inertia) around the logged torque as feed-forward. An arm replayed
+# open loop falls off its unstable posture within a second; the wheels, whose motion is the
+# comparison, get their logged torques alone.
+SERVO = 2 * math.pi * 20.0
+
+
+def servo(tau, mobility, row, servoed):
+    """Adds the servo's force to `tau` for each `(name, q, v, index)` of `servoed` (the joint's
+    position and rate now, its velocity index), `mobility` the inverse mass matrix."""
+    for name, q, v, i in servoed:
+        inertia = 1.0 / mobility[i, i]  # the joint's effective inertia
+        error = float(row[name]) - q
+        rate = float(row[f"{name}_rate"]) - v
+        tau[i] += inertia * (SERVO * SERVO * error + 2 * SERVO * rate)
+
+
+def finish(run, out, engine, file, joints, out_rows, seconds):
+    """Writes the replay (`out`, else RUN/FILE) and says what was done."""
+    out = out or os.path.join(run, file)
+    write_replay(out, joints, out_rows)
+    print(f"{run}: {len(out_rows)} {engine} steps in {seconds:.3f} s "
+          f"({1e6 * seconds / len(out_rows):.1f} µs a step); final heading "
+          f"{out_rows[-1][3]:.4f} rad, platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; "
+          f"wrote {out}")
