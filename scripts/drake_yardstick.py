@@ -19,7 +19,6 @@ stiff contacts (point stiffness 1e7 N/m); a half-space floor. `scripts/drake_yar
 the virtual environment (Drake and NumPy from the registry) and runs it; it is not part of CI.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -144,11 +143,7 @@ def build(urdf, facts, mu, dt):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("run")
-    parser.add_argument("--out")
-    parser.add_argument("--mu", type=float, default=0.8)
-    args = parser.parse_args()
+    args = yardstick_robot.arguments(__doc__)
     rows, dt, urdf, facts = yardstick_robot.load_run(args.run)
     plant, diagram = build(urdf, facts, args.mu, dt)
     simulator = Simulator(diagram)

@@ -17,7 +17,6 @@ supports) frictionless (condim 1), no other geometry touching anything; stiff co
 the registry) and runs it; it is not part of CI.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -90,11 +89,7 @@ def build(urdf, facts, mu, dt):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("run")
-    parser.add_argument("--out")
-    parser.add_argument("--mu", type=float, default=0.8)
-    args = parser.parse_args()
+    args = yardstick_robot.arguments(__doc__)
     rows, dt, urdf, facts = yardstick_robot.load_run(args.run)
     model = build(urdf, facts, args.mu, dt)
     data = mujoco.MjData(model)

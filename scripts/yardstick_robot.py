@@ -67,6 +67,16 @@ def resolved_urdf(run):
     return path, provenance.get("roles", {})
 
 
+def arguments(doc):
+    """The command line both yardsticks take: RUN_DIR [--out FILE.csv] [--mu 0.8]."""
+    import argparse
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0])
+    parser.add_argument("run")
+    parser.add_argument("--out")
+    parser.add_argument("--mu", type=float, default=0.8)
+    return parser.parse_args()
+
+
 def load_run(run):
     """The run's log rows, its control period, the resolved URDF's path and its inspect facts."""
     summary = json.load(open(os.path.join(run, "summary.json")))
