@@ -19,7 +19,6 @@ stiff contacts (point stiffness 1e7 N/m); a half-space floor. `scripts/drake_yar
 the virtual environment (Drake and NumPy from the registry) and runs it; it is not part of CI.
 """
 
-import math
 import os
 import sys
 import time
