@@ -2,7 +2,7 @@
 
 use super::{GroundReaction, JointResistance, Plant, PlantError, PlantKind, Sensed, Supports};
 use crate::log::named_values as named;
-use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model, FIRST_JOINT};
+use crate::model::{frame_placement, kinetic_energy, potential_energy, Data, Model};
 use crate::nonholonomic::{
     cholesky_solve_in_place, reduced_dynamics, reduced_rigid_dynamics, velocity_from_reduced_into,
     ReducedData,
@@ -75,11 +75,7 @@ impl Analytic {
         let (n, m) = (model.nv(), model.nu());
         let data = Data::new(&model);
         let reduced = ReducedData::new(&model);
-        // A joint coordinate's rate is its column of ν times its factor (mimic joints).
-        let resistance = JointResistance::new(&model, m, |c| {
-            let map = model.reduced_map[c - FIRST_JOINT];
-            map.column.map(|column| (column, map.factor))
-        });
+        let resistance = JointResistance::new(&model, m, 0);
         let plant = Self {
             resistance,
             data,

@@ -77,14 +77,17 @@ pub struct ResistanceNotConverged {
 }
 
 impl JointResistance {
-    /// The solve for the joints of `model` with damping or friction, whose rates are free rate
-    /// `column` times `factor` (`rows(coordinate)`; `None` for a joint that cannot move), in a
-    /// plant of `n_free` free rates. `None` when no joint resists.
-    pub fn new(
-        model: &Model,
-        n_free: usize,
-        rows: impl Fn(usize) -> Option<(usize, f64)>,
-    ) -> Option<Self> {
+    /// The solve for the joints of `model` with damping or friction in a plant of `n_free` free
+    /// rates whose reduced rates `ν` start at `first_reduced` (0 for the analytic plant's
+    /// `ν`, the base's three rates before them in the slip plant's): each joint's rate is its
+    /// reduced column times its factor (mimic joints; a joint no column drives cannot move).
+    /// `None` when no joint resists.
+    pub fn new(model: &Model, n_free: usize, first_reduced: usize) -> Option<Self> {
+        let rows = |c: usize| {
+            let map = model.reduced_map[c - FIRST_JOINT];
+            map.column
+                .map(|column| (first_reduced + column, map.factor))
+        };
         let joints: Vec<Resisted> = (FIRST_JOINT..model.nv())
             .filter_map(|c| {
                 let (damping, friction) = (model.joint_damping[c], model.joint_friction[c]);

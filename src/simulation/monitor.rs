@@ -24,7 +24,7 @@
 //!   analytic plant the rolling constraint cannot hold there; in the slip plant the tyre force
 //!   vanishes with it; in Rapier the wheel lost contact for at least [`LIFT_OFF_TIME`], once
 //!   the robot has settled on its supports: every support loaded at once, then the contacts'
-//!   settle time ([`MonitorConfig::settle_time`]; without such a moment, from
+//!   settle time (the plant's, as the summary's margins; without such a moment, from
 //!   [`UNSETTLED_AFTER`] settle times on). A robot published with a caster above the wheels'
 //!   plane drops onto it and can hop on its wheels for a few milliseconds as it lands.
 //! - **Joint limits** ([`RunFailure::JointLimit`]): a joint past its URDF position limit by
@@ -127,9 +127,6 @@ pub struct MonitorConfig {
     pub on_violation: OnModelViolation,
     /// The links checked against the ground (none: no ground-contact check).
     pub links: LinkGeometry,
-    /// How long a contact plant's ground contacts take to settle under the robot's weight, s
-    /// (`contact_settle_time`; 0 for the planar plants).
-    pub settle_time: f64,
 }
 
 /// The monitor's log signals.
@@ -162,8 +159,10 @@ pub struct Monitor {
     model: Model,
     /// Since when each wheel has been unloaded (contact plants).
     unloaded_since: Vec<Option<f64>>,
-    /// When a contact plant's robot first stood on all its supports at once.
+    /// When a contact plant's robot first stood on all its supports at once, and how long its
+    /// contacts then take to settle, s.
     supported_since: Option<f64>,
+    settle_time: f64,
     /// The platform's z axis when it last stood on every support (the tilt of its contacts'
     /// compliance), and since when it has been tipping (contact plants).
     rest_up: Option<Vector3<f64>>,
@@ -184,8 +183,9 @@ impl Monitor {
         &self.supports
     }
 
-    /// The monitor of `plant` with `config`.
-    pub fn new(plant: &dyn Plant, config: MonitorConfig) -> Self {
+    /// The monitor of `plant` with `config`, its contacts settling in `settle_time` s (0 for
+    /// the planar plants).
+    pub fn new(plant: &dyn Plant, config: MonitorConfig, settle_time: f64) -> Self {
         let model = plant.model().clone();
         let supports = plant.supports().map_or_else(Vec::new, |s| s.names.clone());
         let wheel_coordinates: Vec<usize> = model.wheels.iter().map(|w| w.coordinate).collect();
@@ -203,6 +203,7 @@ impl Monitor {
             wheels: supports.len().min(2),
             unloaded_since: vec![None; supports.len().min(2)],
             supported_since: None,
+            settle_time,
             rest_up: None,
             tipping_since: None,
             pivot: None,
@@ -512,7 +513,7 @@ impl Monitor {
             {
                 self.supported_since = Some(t);
             }
-            let settle = self.config.settle_time;
+            let settle = self.settle_time;
             let settled = match self.supported_since {
                 Some(since) => t >= since + settle,
                 None => t >= UNSETTLED_AFTER * settle,

@@ -519,17 +519,9 @@ impl Scenario {
         });
         config.provenance = Some(std::sync::Arc::new(self.description.provenance.clone()));
         config.allow_large = self.allow_large;
-        let rapier = &self.config.plants.rapier;
         config.monitor = super::monitor::MonitorConfig {
             on_violation: sim.on_model_violation,
             links: super::monitor::LinkGeometry::of(&self.description, &self.plant_model),
-            settle_time: match kind {
-                PlantKind::Rapier => super::contact_settle_time(
-                    rapier.contact_frequency,
-                    rapier.contact_damping_ratio,
-                ),
-                _ => 0.0,
-            },
         };
         config
     }

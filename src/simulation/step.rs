@@ -55,7 +55,11 @@ impl ControlStep {
                 .map(|&c| plant.model().units(c).effort)
                 .collect(),
             plant_steps: config.timing.steps_per_period(),
-            monitor: Monitor::new(plant, config.monitor.clone()),
+            monitor: Monitor::new(
+                plant,
+                config.monitor.clone(),
+                super::summary::settle_time_of(config.plant_settings.as_ref()),
+            ),
         }
     }
 

@@ -122,10 +122,16 @@ pub struct StabilitySummary {
     pub counted_from: f64,
 }
 
-/// From when a run's smallest stability margins are counted: the Rapier plant's
-/// [`contact_settle_time`], 0 on the planar plants.
+/// From when a run's smallest stability margins are counted: [`settle_time_of`] its plant.
 fn settle_time(info: &RunInfo) -> f64 {
-    match &info.plant_settings {
+    settle_time_of(info.plant_settings.as_ref())
+}
+
+/// How long a plant run with `settings` takes to settle on its supports: the Rapier plant's
+/// [`contact_settle_time`], 0 on the planar plants (and without settings). The summary counts
+/// margins from then and the monitor judges wheel lift-off from then.
+pub(crate) fn settle_time_of(settings: Option<&crate::plant::PlantRunSettings>) -> f64 {
+    match settings {
         Some(crate::plant::PlantRunSettings::Rapier(r)) => {
             contact_settle_time(r.contact_frequency, r.contact_damping_ratio)
         }

@@ -68,11 +68,7 @@ impl Slip {
             split: Default::default(),
             damper: CarcassDamper::new(n_wheels, nv, nw),
         };
-        // A joint coordinate's rate is its row of `P`: one free rate times its factor.
-        let resistance = JointResistance::new(&model, nw, |c| {
-            let map = model.reduced_map[c - FIRST_JOINT];
-            map.column.map(|column| (FIRST_JOINT + column, map.factor))
-        });
+        let resistance = JointResistance::new(&model, nw, FIRST_JOINT);
         let plant = Self {
             resistance,
             tyre_signals: Vec::new(),
