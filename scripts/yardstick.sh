@@ -4,9 +4,10 @@
 # three plants, replays the analytic run's torques in the engine and prints the table (with the
 # other engine's rows where its replays are already there). Not part of CI.
 #
-#   scripts/yardstick.sh ENGINE [OUT_DIR] [SCENARIO...]   (ENGINE: mujoco or drake; default
-#                                                          OUT_DIR out/yardstick, the shipped
-#                                                          drive and reach scenarios)
+#   scripts/yardstick.sh ENGINE [--replay] [OUT_DIR] [SCENARIO...]
+#       ENGINE: mujoco or drake; default OUT_DIR out/yardstick, the shipped drive and reach
+#       scenarios. --replay: the slip and Rapier plants replay the analytic run's torques open
+#       loop too (`mobman replay`), as the engine does, instead of running the controller.
 # A SCENARIO is a name in scenarios/ or a path to a scenario file. ENGINE_VENV (MUJOCO_VENV,
 # DRAKE_VENV) names the virtual environment, else target/ENGINE-venv; MOBMAN the binary.
 set -euo pipefail
@@ -18,6 +19,11 @@ case "$engine" in
     drake) package=drake; venv="${DRAKE_VENV:-target/drake-venv}" ;;
     *) echo "usage: scripts/yardstick.sh mujoco|drake [OUT_DIR] [SCENARIO...]" >&2; exit 2 ;;
 esac
+replay=false
+if [ "${1:-}" = "--replay" ]; then
+    replay=true
+    shift
+fi
 out="${1:-out/yardstick}"
 shift || true
 scenarios=("$@")
@@ -35,7 +41,17 @@ for scenario in "${scenarios[@]}"; do
     [ -f "$file" ] || file="scenarios/$scenario.toml"
     name="$(basename "$file" .toml)"
     names+=("$name")
-    "$MOBMAN" run "$file" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null || true
+    if $replay; then
+        "$MOBMAN" run "$file" --plant analytic --out "$out/$name/analytic" --no-plots > /dev/null || true
+        log="$out/$name/analytic/log.csv"
+        duration="$(tail -n 1 "$log" | cut -d, -f1)"
+        for plant in slip rapier; do
+            "$MOBMAN" replay "$log" --scenario "$file" --plant "$plant" --duration "$duration" \
+                --out "$out/$name/$plant" > /dev/null || true
+        done
+    else
+        "$MOBMAN" run "$file" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null || true
+    fi
     "$venv/bin/python" "scripts/${engine}_yardstick.py" "$out/$name/analytic"
 done
 "$venv/bin/python" scripts/yardstick_table.py "$out" "${names[@]}"

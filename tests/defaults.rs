@@ -1,17 +1,23 @@
-//! Defaults a real robot survives (issue 32, item 3, first part): the twist controller's derived
-//! forward acceleration stays below half the static tip-over acceleration `g d / h`, and says so.
+//! Defaults a real robot survives (issue 32, item 3): the twist controller's derived forward
+//! acceleration stays below half the static tip-over acceleration `g d / h` and below half the
+//! traction limit `μ g N_w / W`, and says which bound set it.
 
 use mobman::plant::PlantKind;
 use mobman::simulation::{Scenario, ScenarioFile};
 
 /// The 1 kg test platform (no effort limits) driving at 0.15 m/s, then asked to stop.
 fn stop() -> Scenario {
+    stop_on("")
+}
+
+/// [`stop`] with `extra` appended to its scenario file.
+fn stop_on(extra: &str) -> Scenario {
     let root = env!("CARGO_MANIFEST_DIR");
     let text = format!(
         "name = \"tiny_stop\"\n[robot]\nurdf = \"{root}/tests/data/tiny_platform.urdf\"\n\
          [controller]\nkind = \"twist\"\ntwist = [{{ t = 0.0, v = 0.15 }}, {{ t = 1.0, v = 0.0 }}]\n\
          [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 1.5\ncontrol_period = 0.001\n\
-         plant_step = 0.001\n"
+         plant_step = 0.001\n{extra}"
     );
     let config = ScenarioFile::parse(&text).expect("parses");
     Scenario::from_config(config, "tiny_stop.toml", std::path::Path::new(root)).expect("loads")
@@ -135,5 +141,72 @@ fn a_hard_stop_lifts_the_caster_for_a_moment_on_every_plant_and_none_calls_it_a_
             );
             assert!(*load.last().expect("rows") > 0.0, "the caster lands");
         }
+    }
+}
+
+/// On a slippery floor (μ = 0.05) the traction, not the tip-over, bounds the ramp: half of
+/// `μ g N_w / W`, the driven wheels' share of the weight from the statics of its supports (two
+/// casters side by side behind the axle: the moment about the axle gives the casters' share
+/// `(x_com − x_axle) / (x_caster − x_axle)`), and no plant's wheels slide under it.
+#[test]
+fn on_a_slippery_floor_the_twist_ramp_stays_below_half_the_traction_limit() {
+    let scenario = stop_on("[rapier]\nfriction = 0.05\n[slip]\nmu = 0.05\n");
+    let model = &scenario.plant_model;
+    let mut data = mobman::model::Data::new(model);
+    let com = mobman::model::center_of_mass(model, &mut data, &scenario.q0);
+    let supports = mobman::stability::Supports::of(&scenario.description, model);
+    assert_eq!(supports.points.len(), 4, "two wheels and two casters");
+    let (axle, caster) = (supports.points[0].x, supports.points[2].x);
+    assert!((supports.points[1].x - axle).abs() < 1e-12);
+    assert!((supports.points[3].x - caster).abs() < 1e-12);
+    let share = 1.0 - (com.x - axle) / (caster - axle);
+    let expected = 0.5 * 0.05 * 9.81 * share;
+    let mut finals = Vec::new();
+    for plant in PlantKind::ALL {
+        let outcome = scenario.run(plant, false).expect("runs");
+        assert_eq!(outcome.summary.failure, None, "{plant}");
+        let note = outcome.summary.controller_notes.first().expect("a note");
+        assert!(
+            note.contains("half the traction limit μ g N_w / W"),
+            "{note}"
+        );
+        let log = &outcome.log;
+        let limit = log.column("twist_accel_limit_v").expect("limit")[0];
+        assert!(
+            (limit - expected).abs() < 1e-9 * expected,
+            "{plant}: limit {limit} against ½ μ g N_w / W = {expected} (share {share})"
+        );
+        finals.push(
+            log.column("base_x")
+                .expect("x")
+                .last()
+                .copied()
+                .expect("a row"),
+        );
+        // Rapier's Coulomb contacts grip throughout once they have settled (its first steps
+        // drop the robot onto its contacts: 50 ms). (The slip plant's Dugoff tyre is flagged
+        // sliding from half its friction on, which the ramp at half the traction limit reaches:
+        // its platform must still go where the others go.)
+        if plant == PlantKind::Rapier {
+            for column in log.columns.iter().filter(|c| c.starts_with("sliding_")) {
+                let t = log.column("t").expect("t");
+                let sliding: Vec<f64> = log.column(column).expect("column");
+                let sliding: Vec<f64> = t
+                    .iter()
+                    .zip(sliding)
+                    .filter(|(t, _)| **t >= 0.05)
+                    .map(|(_, s)| s)
+                    .collect();
+                let steps = sliding.iter().filter(|s| **s > 0.5).count();
+                let first = sliding.iter().position(|s| *s > 0.5);
+                assert_eq!(
+                    steps, 0,
+                    "{plant}: {column} slides for {steps} steps from {first:?}"
+                );
+            }
+        }
+    }
+    for x in &finals[1..] {
+        assert!((x - finals[0]).abs() < 2e-3, "final x {finals:?}");
     }
 }

@@ -320,3 +320,91 @@ fn the_published_mobile_manipulators_reach_on_the_three_plants_within_their_limi
         }
     }
 }
+
+/// Final heading of a run, rad.
+fn final_heading(outcome: &RunOutcome) -> f64 {
+    last(outcome, "base_yaw")
+}
+
+/// The published TurtleBot3 Burger rests tilted on its caster (0.49 mm above the wheels' plane,
+/// a pitch of 5.1 mrad on the contact plants) and its URDF tilts both wheel axles by 0.8 mrad
+/// (`rpy="-1.57 0 0"`). Its analytic run's torques of a drive, a turn and a stop, replayed open
+/// loop for 8 s, end the turn short of the no-slip heading by 4.94 mrad in MuJoCo 4.2 and 4.48 in
+/// Drake 1.51 (docs/validation.md, `scripts/yardstick.sh ENGINE --replay`); the Rapier plant
+/// must land within 1.5 mrad of both, at one and four solver substeps. It used to end 9.7 mrad
+/// short (26.5 at four substeps): Rapier's warm start kept an internal lateral squeeze of the
+/// two wheels (0.48 N at rest) that the tilted axles turn into a yaw couple; the plant now
+/// splits the wheels' lateral friction by load after each step (`wheel_lateral_split`).
+#[test]
+fn the_tilted_burger_turns_open_loop_as_the_other_engines_do() {
+    const MUJOCO: f64 = -4.94e-3;
+    const DRAKE: f64 = -4.48e-3;
+    let file = format!(
+        "{}/tests/published/scenarios/turtlebot3_burger_turn.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut s = Scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let recorded = s.run(PlantKind::Analytic, false).expect("analytic").log;
+    let no_slip = recorded.column("base_yaw").and_then(|c| c.last().copied());
+    let no_slip = no_slip.expect("heading column");
+    assert!((no_slip - 1.5).abs() < 1e-4, "no-slip heading {no_slip}");
+    let replay = |s: &Scenario| {
+        let outcome = s
+            .replay(&recorded, "analytic", PlantKind::Rapier, 8.0)
+            .expect("replay");
+        assert_eq!(outcome.summary.failure, None);
+        final_heading(&outcome) - no_slip
+    };
+    for substeps in [1, 4] {
+        s.config.plants.rapier.solver_substeps = substeps;
+        let gap = replay(&s);
+        assert!(
+            (gap - MUJOCO).abs() < 1.5e-3 && (gap - DRAKE).abs() < 1.5e-3,
+            "{substeps} substeps: {:.2} mrad short, MuJoCo {:.2}, Drake {:.2}",
+            -1e3 * gap,
+            -1e3 * MUJOCO,
+            -1e3 * DRAKE
+        );
+    }
+    // The squeeze as Rapier's solver leaves it: the same torques end far from both.
+    s.config.plants.rapier.solver_substeps = 1;
+    s.config.plants.rapier.wheel_lateral_split = mobman::plant::LateralSplit::Solver;
+    let gap = replay(&s);
+    assert!(
+        gap < MUJOCO - 3e-3,
+        "with the squeeze: {:.2} mrad",
+        -1e3 * gap
+    );
+}
+
+/// At rest with no torque, the tilted Burger stays put on the Rapier plant: no yaw from the
+/// wheels' lateral squeeze (2 mrad in 8 s, and growing, as Rapier's solver left it).
+#[test]
+fn the_tilted_burger_at_rest_does_not_turn_on_the_spot() {
+    let file = format!(
+        "{}/tests/published/scenarios/turtlebot3_burger_turn.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut s = Scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+    let mut recorded = s.run(PlantKind::Analytic, false).expect("analytic").log;
+    let torques: Vec<usize> = (0..recorded.columns.len())
+        .filter(|&i| recorded.columns[i].starts_with("tau_"))
+        .collect();
+    assert_eq!(torques.len(), 2, "the two wheels' torque columns");
+    for row in &mut recorded.rows {
+        for &i in &torques {
+            row[i] = 0.0;
+        }
+    }
+    let mut yaw_at_rest = |split| {
+        s.config.plants.rapier.wheel_lateral_split = split;
+        let outcome = s
+            .replay(&recorded, "zero torques", PlantKind::Rapier, 4.0)
+            .expect("replay");
+        final_heading(&outcome).abs()
+    };
+    let relaxed = yaw_at_rest(mobman::plant::LateralSplit::Load);
+    let kept = yaw_at_rest(mobman::plant::LateralSplit::Solver);
+    assert!(relaxed < 5e-5, "turned {relaxed} rad at rest");
+    assert!(kept > 3e-4, "the squeeze kept turns it ({kept} rad)");
+}

@@ -275,13 +275,14 @@ const LIMIT_END_EFFECTOR: f64 = 2e-3;
 #[test]
 fn real_sliding_is_the_tyre_models_difference_only() {
     // `ch5_low_friction` (μ = 0.05): the wheels slide for a second. Rapier's rigid Coulomb contact
-    // and the slip plant's Dugoff tyre put the platform up to 1.53 mm apart, at the moment the
-    // wheels grip again (t = 1.98 s), and not because either is unconverged: four Rapier
-    // substeps give 1.67 mm, both plants at a 0.2 ms step 1.68 mm. It is the tyre's transient:
-    // the slip plant builds its force over a relaxation length σ (the wheel radius, 75 mm, by
-    // default) where Coulomb's contact has it at once, and the gap closes with σ. Measured:
-    // 1.53 / 0.81 / 0.38 mm at σ = 75 / 20 / 5 mm. At the default σ, over the first 2 s (the
-    // slide and the grip), the gap is 0.64 mm rms and 1.47 mm at 2 s; by 3 s it is 0.18 mm.
+    // and the slip plant's Dugoff tyre put the platform up to 1.57 mm apart, about when the
+    // wheels grip again (t ≈ 2 s), and not because either is unconverged (before the Rapier
+    // plant split its wheels' lateral friction by load, 1.53 mm; then four Rapier substeps gave
+    // 1.67 mm, both plants at a 0.2 ms step 1.68 mm). It is the tyre's transient: the slip
+    // plant builds its force over a relaxation length σ (the wheel radius, 75 mm, by default)
+    // where Coulomb's contact has it at once, and the gap closes with σ. Measured: 1.57 / 0.85 /
+    // 0.41 mm at σ = 75 / 20 / 5 mm. At the default σ, over the first 2 s (the slide and the
+    // grip), the gap is 0.65 mm rms and 1.51 mm at 2 s.
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/ch5_low_friction.toml"
@@ -313,7 +314,7 @@ fn real_sliding_is_the_tyre_models_difference_only() {
     let rms = (first.iter().map(|d| d * d).sum::<f64>() / first.len() as f64).sqrt();
     let at_two = first.last().map_or(f64::INFINITY, |d| d.abs());
     assert!(
-        rms < 1e-3 && at_two < 1.5e-3,
+        rms < 1e-3 && at_two < 1.6e-3,
         "over 2 s: {rms} m rms, {at_two} m at 2 s"
     );
     assert!(

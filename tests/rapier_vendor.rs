@@ -60,6 +60,9 @@ fn rapier_trajectory(file: &Path, dx: f64, coriolis: CoriolisTreatment) -> (Stri
     s.config.plants.rapier.contact_frequency = REFERENCE_CONTACT_FREQUENCY;
     s.config.plants.rapier.coupled_friction = false;
     s.config.plants.rapier.per_substep_dynamics = true;
+    // The wheels' lateral friction as Rapier's solver splits it (the plant's split by load in
+    // the warm start came later and changes the solution deliberately: tests/published.rs).
+    s.config.plants.rapier.wheel_lateral_split = mobman::plant::LateralSplit::Solver;
     // The arm's links had no ground colliders then. (Joint limits, on by default since, change
     // no report scenario's run: their arms stay inside; the new platforms' scenarios set them.)
     s.config.plants.rapier.link_colliders = false;

@@ -325,14 +325,17 @@ impl ControllerConfig {
         }
     }
 
-    /// Builds the controller on its nominal `model`, whose robot stands on `supports` (a
-    /// `stability_margin` guards it with a [`StabilityGuard`] on them).
+    /// Builds the controller on its nominal `model`, whose robot stands on `supports` with a
+    /// wheel–ground friction coefficient `ground_friction` (a `stability_margin` guards it with a
+    /// [`StabilityGuard`] on them; the twist controller's derived acceleration limit respects
+    /// the traction).
     pub fn build(
         &self,
         model: Model,
         supports: &Supports,
+        ground_friction: f64,
     ) -> Result<Box<dyn Controller>, ControlError> {
-        let controller = self.build_unguarded(model.clone(), supports)?;
+        let controller = self.build_unguarded(model.clone(), supports, ground_friction)?;
         match self.stability_margin() {
             Some(margin) => Ok(Box::new(StabilityGuard::new(
                 controller,
@@ -417,6 +420,7 @@ impl ControllerConfig {
         &self,
         model: Model,
         supports: &Supports,
+        ground_friction: f64,
     ) -> Result<Box<dyn Controller>, ControlError> {
         Ok(match self {
             ControllerConfig::IoLinearization {
@@ -477,7 +481,8 @@ impl ControllerConfig {
                         max_acceleration: *max_acceleration,
                     },
                 )?
-                .with_supports(supports.clone()),
+                .with_supports(supports.clone())
+                .with_ground_friction(ground_friction),
             ),
             ControllerConfig::Interaction { .. } => {
                 let gains = self

@@ -28,11 +28,21 @@
 //! `a_max ≤ ½ g d / h`,
 //!
 //! which a light robot without effort limits (whose effort bound is infinite) would pass at its
-//! first stop. The yaw limit keeps each wheel's contact within the forward one,
+//! first stop. It also stays below half the traction limit: the driven wheels, carrying `N_w` of
+//! the weight `W` at rest (the unilateral split over the supports), give at most `μ N_w` of
+//! friction, so
+//!
+//! `a_max ≤ ½ μ g N_w / W`,
+//!
+//! beyond which the wheels slip, the no-slip model stops holding, and a light wheel (whose
+//! spin-up time constant `J / (r² ∂F/∂v)` is far below the step once it slides) spins up within
+//! a step: the bound that keeps light wheels' dynamics followable at the step. `μ` is the
+//! scenario's wheel–ground friction (the smaller of `[rapier] friction` and `[slip] mu`). The yaw limit keeps each wheel's contact within the forward one,
 //! `α_max ≤ a_max / (b / 2)` with `b` the track, and below half the static tip-over yaw
 //! acceleration: a yaw acceleration α about the axle's centre accelerates the centre of mass,
 //! at `r` from it, by `α r` across `r`, so `α_max ≤ ½ g d_⊥ / (h r)` with `d_⊥` the distance
-//! to the polygon's edge that way. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
+//! to the polygon's edge that way; the wheels' friction carries that sideways acceleration too
+//! (frictionless casters carry none), so `α_max ≤ ½ μ g N_w / (W r)`. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
 //! `controller_notes` say which bound set the limit.
 
 use super::{configuration, ControlError, Controller};
@@ -105,6 +115,8 @@ pub struct Twist {
     limit_note: Option<String>,
     /// The robot's supports, for the tip-over bound on the derived forward limit.
     supports: Option<crate::stability::Supports>,
+    /// The wheel–ground friction coefficient, for the traction bound on the derived limit.
+    ground_friction: Option<f64>,
     saturated: usize,
     /// Commanded and measured (v, ω), once declared, and the saturation count.
     twist_signals: SignalRange,
@@ -168,6 +180,7 @@ impl Twist {
                 format!("acceleration limit {a:?} (m/s², rad/s²), as the scenario gives it")
             }),
             supports: None,
+            ground_friction: None,
             saturated: 0,
             data: Data::new(&model),
             reduced: ReducedData::new(&model),
@@ -185,6 +198,14 @@ impl Twist {
     /// then also stays below half the static tip-over acceleration (module documentation).
     pub fn with_supports(mut self, supports: crate::stability::Supports) -> Self {
         self.supports = Some(supports);
+        self
+    }
+
+    /// The controller with the wheel–ground friction coefficient μ known: its derived forward
+    /// acceleration limit then also stays below half the traction limit (module documentation).
+    /// Needs the supports ([`Twist::with_supports`]) too.
+    pub fn with_ground_friction(mut self, mu: f64) -> Self {
+        self.ground_friction = (mu.is_finite() && mu > 0.0).then_some(mu);
         self
     }
 
@@ -234,6 +255,25 @@ impl Twist {
                 );
             }
         }
+        // The driven wheels' friction carries the acceleration: beyond μ g N_w / W they slip,
+        // the no-slip model no longer holds, and a light wheel spins up within a step.
+        if let (Some(mu), Some(supports)) = (self.ground_friction, self.supports.as_ref()) {
+            if let Some(share) = driven_share_of_weight(&self.model, &mut self.data, q, supports) {
+                let traction = mu * self.model.gravity.norm() * share;
+                if 0.5 * traction < limit[0] {
+                    limit[0] = 0.5 * traction;
+                    forward = format!(
+                        "{:.3} m/s² (half the traction limit μ g N_w / W = {:.3} m/s², the driven \
+                         wheels carrying {:.1} % of the weight at rest at μ = {}; {})",
+                        limit[0],
+                        traction,
+                        share * 100.0,
+                        mu,
+                        effort(0)
+                    );
+                }
+            }
+        }
         // No wheel's contact accelerates faster in a turn than the forward limit allows.
         let mut yaw = effort(1);
         let half_track = 0.5 * (self.model.wheels[0].center - self.model.wheels[1].center).norm();
@@ -266,6 +306,29 @@ impl Twist {
                         tip.distance * 1e3,
                         arm.norm() * 1e3,
                         tip.height * 1e3
+                    );
+                }
+            }
+        }
+        // The wheels' friction also carries the centre of mass's sideways acceleration α r in a
+        // yaw acceleration (the casters carry none): half the traction limit that way bounds α.
+        if let (Some(mu), Some(supports), true) = (
+            self.ground_friction,
+            self.supports.as_ref(),
+            arm.norm() > 0.0,
+        ) {
+            if let Some(share) = driven_share_of_weight(&self.model, &mut self.data, q, supports) {
+                let bound = 0.5 * mu * self.model.gravity.norm() * share / arm.norm();
+                if bound < limit[1] {
+                    limit[1] = bound;
+                    yaw = format!(
+                        "half the traction limit μ g N_w / (W r) = {:.3} rad/s² on the centre of \
+                         mass's sideways acceleration, its arm r = {:.1} mm from the axle's centre, \
+                         the driven wheels carrying {:.1} % of the weight at μ = {}",
+                        2.0 * bound,
+                        arm.norm() * 1e3,
+                        share * 100.0,
+                        mu
                     );
                 }
             }
@@ -447,6 +510,24 @@ fn platform_center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> 
     let (s, c) = q[crate::model::PLATFORM_BODY].sin_cos();
     let (dx, dy) = (com.x - q[0], com.y - q[1]);
     Vector3::new(c * dx + s * dy, -s * dx + c * dy, com.z)
+}
+
+/// The share of the weight that the two driven wheels (the first two supports) carry at rest in
+/// posture `q`: the unilateral split of the weight over the supports ([`crate::stability::loads`]).
+/// `None` if the robot cannot stand on them.
+fn driven_share_of_weight(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    supports: &crate::stability::Supports,
+) -> Option<f64> {
+    if supports.points.len() < 2 {
+        return None;
+    }
+    let com = platform_center_of_mass(model, data, q);
+    let mut loads = Vec::with_capacity(supports.points.len());
+    let split = crate::stability::loads::split(&supports.points, [1.0, com.y, -com.x], &mut loads);
+    (split != crate::stability::loads::Split::Infeasible).then(|| loads[0] + loads[1])
 }
 
 fn tip_acceleration(

@@ -19,7 +19,9 @@ mod slip;
 pub use crate::sensing::Sensed;
 pub use analytic::Analytic;
 pub use joint_resistance::{JointResistance, ResistanceNotConverged};
-pub use rapier::{CoriolisTreatment, JointFriction, Rapier, RapierSettings, SLIDING_SPEED};
+pub use rapier::{
+    CoriolisTreatment, JointFriction, LateralSplit, Rapier, RapierSettings, SLIDING_SPEED,
+};
 pub use registry::{build_plant, PlantKind, PlantRunSettings, PlantSettings, PlantSetup};
 pub use slip::{dugoff, Slip, SlipSettings, TyreState, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
 

@@ -435,6 +435,13 @@ impl Scenario {
             .collect()
     }
 
+    /// The wheel–ground friction coefficient the scenario's contact plants share: the smaller
+    /// of `[rapier] friction` and `[slip] mu` (the controllers' traction bound).
+    pub fn ground_friction(&self) -> f64 {
+        let plants = &self.config.plants;
+        plants.rapier.friction.min(plants.slip.mu)
+    }
+
     /// A fresh controller with its nominal model (an error if it does not fit the robot).
     pub fn controller(&self) -> Result<Box<dyn Controller>, ScenarioError> {
         self.config
@@ -442,6 +449,7 @@ impl Scenario {
             .build(
                 self.controller_model.clone(),
                 &crate::stability::Supports::of(&self.description, &self.controller_model),
+                self.ground_friction(),
             )
             .map_err(|source| ScenarioError::Controller {
                 file: self.file.clone(),

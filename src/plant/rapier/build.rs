@@ -179,6 +179,7 @@ impl Rapier {
             friction: settings.friction,
             yaw: q0[PLATFORM_BODY],
             joint_friction: settings.joint_friction,
+            lateral_split: settings.wheel_lateral_split,
             contacts: [ContactReading::default(); 2],
             contact_signals: Vec::new(),
             height_signal: None,

@@ -35,9 +35,11 @@
 //!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
 
 mod build;
+mod lateral_split;
 mod settings;
 
 use build::{to_iso, vec3};
+pub use lateral_split::LateralSplit;
 pub use settings::{CoriolisTreatment, JointFriction, RapierSettings, FRICTION_MOTOR_VELOCITY};
 
 use super::{
@@ -89,6 +91,8 @@ pub struct Rapier {
     yaw: f64,
     /// How `<dynamics friction>` acts.
     joint_friction: JointFriction,
+    /// How the warm start's lateral friction is split between the wheels after each step.
+    lateral_split: LateralSplit,
     /// Each wheel's contact after the last step, and the handles of its signals once declared.
     contacts: [ContactReading; 2],
     contact_signals: Vec<ContactSignals>,
@@ -236,6 +240,20 @@ impl Rapier {
     /// Height of the platform's root frame above the ground, m.
     pub fn base_height(&self) -> f64 {
         self.root_pose().map_or(f64::NAN, |p| p.translation.z)
+    }
+
+    /// The wheels' lateral squeeze taken out of the warm start ([`lateral_split`]).
+    fn relax_lateral_squeeze(&mut self) {
+        let Some(pose) = self.root_pose() else {
+            return;
+        };
+        let a = pose.rotation * self.model.axle_direction;
+        lateral_split::relax_lateral_squeeze(
+            &mut self.world.narrow_phase,
+            [self.wheels[0].collider, self.wheels[1].collider],
+            self.ground,
+            rapier3d_f64::math::Vector::new(a.x, a.y, a.z),
+        );
     }
 
     fn apply_joint_torques(&mut self) {
@@ -442,6 +460,9 @@ impl Plant for Rapier {
     fn step(&mut self) -> Result<(), PlantError> {
         self.apply_joint_torques();
         self.world.step();
+        if self.lateral_split == LateralSplit::Load {
+            self.relax_lateral_squeeze();
+        }
         // t = k h exactly, not a running sum that gathers rounding.
         self.steps += 1;
         self.time = self.steps as f64 * self.step;

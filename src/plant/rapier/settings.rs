@@ -1,6 +1,7 @@
 //! The Rapier plant's settings: a scenario's `[rapier]` table, checked before anything is built.
 
 use super::super::PlantError;
+use super::lateral_split::LateralSplit;
 use serde::Deserialize;
 use std::borrow::Cow;
 
@@ -30,11 +31,17 @@ pub struct RapierSettings {
     /// friction cone per contact point.
     #[serde(skip_serializing)]
     pub friction_model: Option<String>,
-    /// How `<dynamics friction>` acts: `model` (default), the analytic plants' law
-    /// `f tanh(q'/ε)` applied at each step's start rate, so every plant resists alike; or
-    /// `motor`, exact Coulomb friction with stiction through a velocity motor capped at `f`
-    /// (mobman's treatment before, which the analytic plants cannot match).
+    /// How `<dynamics friction>` acts: `coulomb` (default, alias `motor`), exact Coulomb
+    /// friction with stiction through a velocity motor capped at `f`, the law every plant
+    /// integrates; or `smooth` (alias `model`), the controllers' nominal `f tanh(q'/ε)` at each
+    /// step's start rate, for comparisons.
     pub joint_friction: JointFriction,
+    /// How the warm start splits the lateral friction between the two driven wheels after each
+    /// step: `load` (default), in proportion to their loads, as compliant tyres and the
+    /// regularized solvers of MuJoCo and Drake share it; or `solver`, as Rapier's solver left
+    /// it, which keeps an internal squeeze of the axle that a tilted wheel axle on a pitched
+    /// platform turns into a yaw couple (docs/plants.md).
+    pub wheel_lateral_split: LateralSplit,
     /// Solve each wheel contact's two friction directions as one coupled 2×2 block (the
     /// vendored patch 0011, default), or each with its own diagonal (Rapier 0.36.1, whose
     /// wheels slip artificially in turns; kept to compare against the published crate).
@@ -79,6 +86,7 @@ impl Default for RapierSettings {
             contact_damping_ratio: 10.0,
             friction_model: None,
             joint_friction: JointFriction::Coulomb,
+            wheel_lateral_split: LateralSplit::Load,
             coupled_friction: true,
             per_substep_dynamics: false,
             fixed_base: false,
