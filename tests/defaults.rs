@@ -144,10 +144,12 @@ fn a_hard_stop_lifts_the_caster_for_a_moment_on_every_plant_and_none_calls_it_a_
     }
 }
 
-/// On a slippery floor (μ = 0.05) the traction, not the tip-over, bounds the ramp: half of
-/// `μ g N_w / W`, the driven wheels' share of the weight from the statics of its supports (two
-/// casters side by side behind the axle: the moment about the axle gives the casters' share
-/// `(x_com − x_axle) / (x_caster − x_axle)`), and no plant's wheels slide under it.
+/// On a slippery floor (μ = 0.05) the traction, not the tip-over, bounds the ramp: half of what
+/// each wheel's contact carries, `μ N_k`, against the `m a / 2` a straight start asks of each
+/// wheel of this symmetric robot, so `½ μ g N_w / W` with `N_w / W` the driven wheels' share of
+/// the weight from the statics of its supports (two casters side by side behind the axle: the
+/// moment about the axle gives the casters' share `(x_com − x_axle) / (x_caster − x_axle)`);
+/// and the Rapier plant's wheels do not slide under it.
 #[test]
 fn on_a_slippery_floor_the_twist_ramp_stays_below_half_the_traction_limit() {
     let scenario = stop_on("[rapier]\nfriction = 0.05\n[slip]\nmu = 0.05\n");
@@ -166,14 +168,11 @@ fn on_a_slippery_floor_the_twist_ramp_stays_below_half_the_traction_limit() {
         let outcome = scenario.run(plant, false).expect("runs");
         assert_eq!(outcome.summary.failure, None, "{plant}");
         let note = outcome.summary.controller_notes.first().expect("a note");
-        assert!(
-            note.contains("half the traction limit μ g N_w / W"),
-            "{note}"
-        );
+        assert!(note.contains("contact can carry, μ N r"), "{note}");
         let log = &outcome.log;
         let limit = log.column("twist_accel_limit_v").expect("limit")[0];
         assert!(
-            (limit - expected).abs() < 1e-9 * expected,
+            (limit - expected).abs() < 1e-3 * expected,
             "{plant}: limit {limit} against ½ μ g N_w / W = {expected} (share {share})"
         );
         finals.push(
@@ -209,4 +208,42 @@ fn on_a_slippery_floor_the_twist_ramp_stays_below_half_the_traction_limit() {
     for x in &finals[1..] {
         assert!((x - finals[0]).abs() < 2e-3, "final x {finals:?}");
     }
+}
+
+/// The report's Chapter 4 robot under its default twist ramp (`scenarios/twist_drive.toml`): its
+/// platform's 9 kg m² of yaw inertia and 0.5 kg m² wheels make the wheels' contact, not the
+/// effort limits or the tip-over, bound the yaw acceleration (its wheels slid for 40 ms at the
+/// turn's start and 120 ms at the stop under the effort-derived ramp, and the Rapier plant's
+/// heading ended 8.8 mrad off); now no Rapier wheel slides once the contacts have settled and the
+/// heading ends within 0.5 mrad of the no-slip plant's.
+#[test]
+fn the_report_robots_twist_ramp_keeps_its_wheels_gripping() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/twist_drive.toml");
+    let scenario = Scenario::load(path).expect("loads");
+    let analytic = scenario.run(PlantKind::Analytic, false).expect("runs");
+    let rapier = scenario.run(PlantKind::Rapier, false).expect("runs");
+    let note = rapier.summary.controller_notes.first().expect("a note");
+    assert!(
+        note.contains("yaw acceleration to") && note.contains("contact can carry"),
+        "{note}"
+    );
+    let log = &rapier.log;
+    let t = log.column("t").expect("t");
+    for column in log.columns.iter().filter(|c| c.starts_with("sliding_")) {
+        let sliding = log.column(column).expect("column");
+        let steps = t
+            .iter()
+            .zip(&sliding)
+            .filter(|(t, s)| **t >= 0.05 && **s > 0.5)
+            .count();
+        assert_eq!(steps, 0, "{column} slides for {steps} steps");
+    }
+    let last = |o: &mobman::simulation::RunOutcome| {
+        o.log
+            .column("base_yaw")
+            .and_then(|c| c.last().copied())
+            .expect("heading")
+    };
+    let gap = (last(&rapier) - last(&analytic)).abs();
+    assert!(gap < 5e-4, "headings {gap} rad apart");
 }

@@ -28,16 +28,17 @@
 //! `a_max ≤ ½ g d / h`,
 //!
 //! which a light robot without effort limits (whose effort bound is infinite) would pass at its
-//! first stop. It also stays below half the traction limit: the driven wheels, carrying `N_w` of
-//! the weight `W` at rest (the unilateral split over the supports), give at most `μ N_w` of
-//! friction, so
+//! first stop. Both limits also stay below half of what each driven wheel's contact can carry:
+//! wheel k, carrying `N_k` at rest (the unilateral split of the weight over the supports), gives
+//! at most `μ N_k` of friction, and of its torque per unit acceleration `(M_r u)_k` the part
+//! `J_k u_k` spins the wheel itself (`J_k` its inertia about the axle), so
 //!
-//! `a_max ≤ ½ μ g N_w / W`,
+//! `a_max ≤ ½ μ N_k r / |(M_r u_v)_k − J_k (u_v)_k|` (and `α_max` alike with `u_ω`),
 //!
-//! beyond which the wheels slip, the no-slip model stops holding, and a light wheel (whose
-//! spin-up time constant `J / (r² ∂F/∂v)` is far below the step once it slides) spins up within
-//! a step: the bound that keeps light wheels' dynamics followable at the step. `μ` is the
-//! scenario's wheel–ground friction (the smaller of `[rapier] friction` and `[slip] mu`). The yaw limit keeps each wheel's contact within the forward one,
+//! `½ μ g N_k / (W / 2)` for a straight start of a symmetric robot. Beyond it the wheels slide,
+//! the no-slip model stops holding, and a light wheel, no longer held by the ground, spins up
+//! within a step: the bound that keeps light wheels' dynamics followable at the step. `μ` is
+//! the scenario's wheel–ground friction (the smaller of `[rapier] friction` and `[slip] mu`). The yaw limit keeps each wheel's contact within the forward one,
 //! `α_max ≤ a_max / (b / 2)` with `b` the track, and below half the static tip-over yaw
 //! acceleration: a yaw acceleration α about the axle's centre accelerates the centre of mass,
 //! at `r` from it, by `α r` across `r`, so `α_max ≤ ½ g d_⊥ / (h r)` with `d_⊥` the distance
@@ -212,10 +213,30 @@ impl Twist {
     /// The acceleration limit `(a_max, α_max)` derived at `(q, ν)` (module documentation), and
     /// the sentence that says which bound set it.
     fn derived_limit(&mut self, q: &DVector<f64>, nu: &DVector<f64>) -> (Vector2<f64>, String) {
+        // The driven wheels' static loads, N (the unilateral split of the weight over the
+        // supports), for the traction bounds.
+        let wheel_loads = match (self.ground_friction, self.supports.as_ref()) {
+            (Some(_), Some(supports)) => {
+                wheel_shares_of_weight(&self.model, &mut self.data, q, supports).map(|shares| {
+                    shares.map(|s| s * self.model.total_mass() * self.model.gravity.norm())
+                })
+            }
+            _ => None,
+        };
+        // Each driven wheel's own inertia about its axle (with whatever it carries), whose share
+        // of the wheel torque spins the wheel and goes through no contact.
+        let spin_inertia = {
+            let full = crate::model::crba(&self.model, &mut self.data, q);
+            self.model
+                .wheels
+                .each_ref()
+                .map(|w| full[(w.coordinate, w.coordinate)])
+        };
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         let m = &self.reduced.mass_matrix;
         let mut limit = [f64::INFINITY; 2];
         let mut by = [None::<usize>; 2];
+        let mut traction_by = [None::<usize>; 2];
         for (axis, unit) in [Vector2::x(), Vector2::y()].into_iter().enumerate() {
             let wheels = self.wheels_from_twist * unit;
             for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
@@ -224,9 +245,38 @@ impl Twist {
                 if per_unit > 0.0 && left > 0.0 && 0.5 * left / per_unit < limit[axis] {
                     limit[axis] = 0.5 * left / per_unit;
                     by[axis] = Some(c);
+                    traction_by[axis] = None;
+                }
+                // A wheel whose contact must carry more than μ N: the torque through the
+                // contact, r F = τ − J φ'', the wheel's torque less what spins the wheel itself.
+                let wheel = self.model.wheels.iter().position(|w| w.coordinate == c);
+                if let (Some(k), Some(loads), Some(mu)) = (wheel, wheel_loads, self.ground_friction)
+                {
+                    let signed = m[(i, 0)] * wheels.x + m[(i, 1)] * wheels.y;
+                    let contact = (signed - spin_inertia[k] * wheels[k]).abs();
+                    let traction = mu * loads[k] * self.model.wheels[k].radius;
+                    if contact > 0.0 && 0.5 * traction / contact < limit[axis] {
+                        limit[axis] = 0.5 * traction / contact;
+                        traction_by[axis] = Some(k);
+                    }
                 }
             }
         }
+        let traction_note = |axis: usize, model: &Model| {
+            traction_by[axis].map(|k| {
+                let wheel = &model.wheels[k];
+                format!(
+                    "half what {}'s contact can carry, μ N r = {:.3} N m of the torque that does \
+                     not spin the wheel itself, its static load N = {:.1} N at μ = {}",
+                    model.coordinate_names[wheel.coordinate],
+                    self.ground_friction.unwrap_or(0.0)
+                        * wheel_loads.map_or(0.0, |l| l[k])
+                        * wheel.radius,
+                    wheel_loads.map_or(0.0, |l| l[k]),
+                    self.ground_friction.unwrap_or(0.0),
+                )
+            })
+        };
         let effort = |axis: usize| match by[axis] {
             Some(c) => format!(
                 "half what {}'s effort limit leaves",
@@ -234,7 +284,11 @@ impl Twist {
             ),
             None => "no effort limit".to_string(),
         };
-        let mut forward = format!("{:.3} m/s² ({})", limit[0], effort(0));
+        let mut forward = format!(
+            "{:.3} m/s² ({})",
+            limit[0],
+            traction_note(0, &self.model).unwrap_or_else(|| effort(0))
+        );
         if let Some(tip) = self
             .supports
             .as_ref()
@@ -255,27 +309,8 @@ impl Twist {
                 );
             }
         }
-        // The driven wheels' friction carries the acceleration: beyond μ g N_w / W they slip,
-        // the no-slip model no longer holds, and a light wheel spins up within a step.
-        if let (Some(mu), Some(supports)) = (self.ground_friction, self.supports.as_ref()) {
-            if let Some(share) = driven_share_of_weight(&self.model, &mut self.data, q, supports) {
-                let traction = mu * self.model.gravity.norm() * share;
-                if 0.5 * traction < limit[0] {
-                    limit[0] = 0.5 * traction;
-                    forward = format!(
-                        "{:.3} m/s² (half the traction limit μ g N_w / W = {:.3} m/s², the driven \
-                         wheels carrying {:.1} % of the weight at rest at μ = {}; {})",
-                        limit[0],
-                        traction,
-                        share * 100.0,
-                        mu,
-                        effort(0)
-                    );
-                }
-            }
-        }
         // No wheel's contact accelerates faster in a turn than the forward limit allows.
-        let mut yaw = effort(1);
+        let mut yaw = traction_note(1, &self.model).unwrap_or_else(|| effort(1));
         let half_track = 0.5 * (self.model.wheels[0].center - self.model.wheels[1].center).norm();
         if limit[0].is_finite() && half_track > 0.0 && limit[0] / half_track < limit[1] {
             limit[1] = limit[0] / half_track;
@@ -521,13 +556,23 @@ fn driven_share_of_weight(
     q: &DVector<f64>,
     supports: &crate::stability::Supports,
 ) -> Option<f64> {
+    wheel_shares_of_weight(model, data, q, supports).map(|[right, left]| right + left)
+}
+
+/// The share of the weight each driven wheel carries at rest (see [`driven_share_of_weight`]).
+fn wheel_shares_of_weight(
+    model: &Model,
+    data: &mut Data,
+    q: &DVector<f64>,
+    supports: &crate::stability::Supports,
+) -> Option<[f64; 2]> {
     if supports.points.len() < 2 {
         return None;
     }
     let com = platform_center_of_mass(model, data, q);
     let mut loads = Vec::with_capacity(supports.points.len());
     let split = crate::stability::loads::split(&supports.points, [1.0, com.y, -com.x], &mut loads);
-    (split != crate::stability::loads::Split::Infeasible).then(|| loads[0] + loads[1])
+    (split != crate::stability::loads::Split::Infeasible).then(|| [loads[0], loads[1]])
 }
 
 fn tip_acceleration(
