@@ -77,13 +77,31 @@ def arguments(doc):
     return parser.parse_args()
 
 
+def freeze_joints(urdf, coordinates):
+    """Makes every movable joint of `urdf` that is none of mobman's `coordinates` fixed, in place:
+    the joints mobman holds rigid (a caster's swivel and wheel, which it models as a support) are
+    rigid in the engine too. Left free, a frictionless caster's swivel keeps its own yaw inertia
+    out of the platform's, and the engine's platform turned 7 mrad further on the Pioneer 3-DX."""
+    tree = ET.parse(urdf)
+    for joint in tree.getroot().iter("joint"):
+        if joint.get("type") not in ("fixed", "floating") and joint.get("name") not in coordinates:
+            joint.set("type", "fixed")
+            for tag in ("axis", "limit", "dynamics", "mimic"):
+                for element in joint.findall(tag):
+                    joint.remove(element)
+    tree.write(urdf)
+
+
 def load_run(run):
-    """The run's log rows, its control period, the resolved URDF's path and its inspect facts."""
+    """The run's log rows, its control period, the resolved URDF's path and its inspect facts
+    (the URDF's joints that mobman holds rigid made fixed: `freeze_joints`)."""
     summary = json.load(open(os.path.join(run, "summary.json")))
     with open(os.path.join(run, "log.csv")) as f:
         rows = list(csv.DictReader(f))
     urdf, roles = resolved_urdf(run)
-    return rows, summary["control_period"], urdf, inspect(urdf, roles)
+    facts = inspect(urdf, roles)
+    freeze_joints(urdf, set(facts["coordinates"]))
+    return rows, summary["control_period"], urdf, facts
 
 
 def write_replay(path, joints, out_rows):
