@@ -53,6 +53,14 @@ def build(urdf, facts, mu, dt):
             if j.name == joint.get("name"):
                 j.damping = [float(dynamics.get("damping", "0"))] * len(j.damping)
                 j.frictionloss = float(dynamics.get("friction", "0"))
+    # The run's gearboxes ([actuators]): the reflected rotor inertia as MuJoCo's armature, the
+    # gear's friction and damping on the joint.
+    for gearbox in facts.get("actuators", []):
+        for j in spec.joints:
+            if j.name == gearbox["joint"]:
+                j.armature = j.armature + gearbox["reflected_inertia"]
+                j.frictionloss = j.frictionloss + gearbox["gearbox"].get("friction", 0.0)
+                j.damping = [d + gearbox["gearbox"].get("damping", 0.0) for d in j.damping]
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     radius = facts["wheel_radius"]["value"]
     wheel_bodies = [j.parent.name for j in spec.joints if j.name in wheels]

@@ -101,6 +101,9 @@ def load_run(run):
     urdf, roles = resolved_urdf(run)
     facts = inspect(urdf, roles)
     freeze_joints(urdf, set(facts["coordinates"]))
+    # The gearboxes the run's joints had ([actuators]): their reflected rotor inertia and the
+    # gear's friction and damping, for the engine's joints.
+    facts["actuators"] = summary.get("actuators", [])
     return rows, summary["control_period"], urdf, facts
 
 

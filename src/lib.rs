@@ -10,6 +10,8 @@
 //!   [`diagnostics`]: the wording of user errors (TOML positions, did-you-mean).
 //! - [`description`]: URDF → checked description with the roles of a mobile manipulator.
 //! - [`model`]: the general rigid-body model and its algorithms (FK, Jacobians, CRBA, RNEA).
+//! - [`drivetrain`]: what drives each joint (a scenario's `[actuators]`: gearboxes and the
+//!   rotor inertia they reflect onto the joint).
 //! - [`nonholonomic`]: the rolling constraint, its basis and the reduced dynamics.
 //! - [`report`]: the report's closed-form models, corrected (docs/ERRATA.md).
 //! - [`trajectory`]: desired end-effector trajectories with exact derivatives.
@@ -50,6 +52,7 @@ pub mod compare;
 pub mod controller;
 pub mod description;
 pub mod diagnostics;
+pub mod drivetrain;
 pub mod log;
 pub mod model;
 pub mod nonholonomic;

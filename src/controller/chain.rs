@@ -666,10 +666,15 @@ impl ChainArm {
                 w.y[(r, c)] = w.full[(row, column)];
             }
         }
-        // τ = Y π̂ − K_D s
+        // τ = Y π̂ + A q_r'' − K_D s, A the joints' known armature (a gearbox's reflected rotor
+        // inertia, no rigid-body parameter the regressor adapts)
         command.torques.gemv(1.0, &w.y, &self.estimate, 0.0);
-        for k in 0..n {
+        for (k, &c) in arm.iter().enumerate() {
             command.torques[k] -= self.kd[k] * w.s[k];
+            let armature = model.armature[c];
+            if armature != 0.0 {
+                command.torques[k] += armature * command.qr_ddot[k];
+            }
         }
         // π̂' = −σ Γ π̂ − Γ Yᵀ s (Yᵀ s summed row after row, as the product with Yᵀ does)
         self.sigma = sigma_modification(self.estimate.norm(), self.a0, gains.sigma0);

@@ -380,7 +380,15 @@ impl ReportArm {
             &qr_dot.component_mul(&sg),
             &qr_ddot.component_mul(&sg),
         );
-        let torques = (y * report.estimate).component_mul(&sg) - report.kd.component_mul(&s);
+        let mut torques = (y * report.estimate).component_mul(&sg) - report.kd.component_mul(&s);
+        // The joints' known armature (a gearbox's reflected rotor inertia), which the regressor
+        // of rigid-body parameters does not hold: A q_r''.
+        for k in 0..3 {
+            let armature = model.armature[arm_coordinates[k]];
+            if armature != 0.0 {
+                torques[k] += armature * qr_ddot[k];
+            }
+        }
         // Adaptation with the switching σ-modification (4.29)–(4.30), over one control period.
         report.sigma = sigma_modification(report.estimate.norm(), report.a0, g.sigma0);
         let s_report = s.component_mul(&sg);

@@ -220,6 +220,10 @@ fn rnea_from_placements<'a>(
     for i in (0..model.bodies.len()).rev() {
         let body = &model.bodies[i];
         data.tau[i] = body.joint.motion_subspace().dot(&data.forces[i]);
+        // A rotor's reflected inertia, spinning with the coordinate (the model's armature).
+        if model.armature[i] != 0.0 {
+            data.tau[i] += model.armature[i] * a[i];
+        }
         if let Some(p) = body.parent {
             let f = data.placements[i].force_to_parent(&data.forces[i]);
             data.forces[p] += f;
@@ -249,6 +253,9 @@ fn crba_from_placements<'a>(model: &Model, data: &'a mut Data) -> &'a DMatrix<f6
     for i in 0..model.bodies.len() {
         let mut f = data.composite[i].apply(&model.bodies[i].joint.motion_subspace());
         data.mass_matrix[(i, i)] = model.bodies[i].joint.motion_subspace().dot(&f);
+        if model.armature[i] != 0.0 {
+            data.mass_matrix[(i, i)] += model.armature[i];
+        }
         let mut j = i;
         while let Some(p) = model.bodies[j].parent {
             f = data.placements[j].force_to_parent(&f);

@@ -171,6 +171,11 @@ pub struct Model {
     pub joint_damping: Vec<f64>,
     /// Coulomb friction `f` of each coordinate from `<dynamics friction>`, N m or N.
     pub joint_friction: Vec<f64>,
+    /// Armature of each coordinate, kg m² or kg: inertia added to the mass matrix's diagonal,
+    /// as a gearbox's reflected rotor inertia `N² J_rotor` is (MuJoCo's `armature`, Pinocchio's
+    /// `model.armature`, Drake's reflected inertia). Zero unless a scenario's `[actuators]`
+    /// gives a rotor inertia (`crate::drivetrain`); the URDF has no such element.
+    pub armature: Vec<f64>,
 }
 
 /// Joint rate (rad/s or m/s) over which the controllers' nominal Coulomb friction
@@ -248,6 +253,7 @@ impl Model {
             base_from_wheels,
             effort_limits: tree.effort_limits,
             position_limits: tree.position_limits,
+            armature: vec![0.0; tree.joint_damping.len()],
             joint_damping: tree.joint_damping,
             joint_friction: tree.joint_friction,
         }

@@ -34,6 +34,7 @@ pub(super) fn run_info(
         scenario: config.name.clone(),
         scenario_file: config.scenario_file.clone(),
         plant_settings: config.plant_settings.clone(),
+        actuators: config.actuators.clone(),
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),

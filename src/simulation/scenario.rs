@@ -171,6 +171,9 @@ pub struct ScenarioFile {
     pub initial: InitialConfig,
     /// Timing and limits.
     pub simulation: SimulationConfig,
+    /// What drives each joint (optional: none, ideal torques at the joints).
+    #[serde(default)]
+    pub actuators: crate::drivetrain::ActuatorsConfig,
     /// Every plant's settings, each from its table (`[rapier]`, `[slip]`), all optional
     /// (defaults: `RapierSettings::default()`, a tyre derived from the robot, `SlipSettings::default()`). Filled by
     /// [`ScenarioFile::parse`], which reads them from the file directly (so that their errors
@@ -228,7 +231,7 @@ impl Deprecation {
 
 impl ScenarioFile {
     /// The top-level keys of a scenario file besides the plants' tables.
-    const KEYS: [&'static str; 7] = [
+    const KEYS: [&'static str; 8] = [
         "name",
         "description",
         "robot",
@@ -236,6 +239,7 @@ impl ScenarioFile {
         "trajectory",
         "initial",
         "simulation",
+        "actuators",
     ];
 
     /// Parses a scenario file's text (the one way to read one: it fills the plants' settings
@@ -300,6 +304,10 @@ pub struct Scenario {
     /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
     /// "Limits"): `--allow-large` on the command line, `allow_large=True` in Python.
     pub allow_large: bool,
+    /// The gearboxes of `[actuators]` as applied to the plant's model (and, unless
+    /// `nominal_rotor_inertia = false`, their rotor inertia to the controller's), recorded in
+    /// every run's summary.
+    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
 }
 
 fn closest(name: &str, names: &[String]) -> String {
@@ -400,8 +408,23 @@ impl Scenario {
                 config.robot.gravity
             )));
         }
-        let (description, robot, plant_model, controller_model) =
+        let (description, robot, mut plant_model, mut controller_model) =
             load_models(&config, file, dir, roles)?;
+        let mut actuators = Vec::new();
+        if !config.actuators.is_empty() {
+            let applied = config
+                .actuators
+                .resolve(&plant_model)
+                .map_err(|e| invalid(e.to_string()))?;
+            crate::drivetrain::apply(&mut plant_model, &applied, true);
+            let nominal = config
+                .actuators
+                .resolve(&controller_model)
+                .map_err(|e| invalid(format!("{e} (the controller's robot)")))?;
+            let rotor_inertia = config.actuators.nominal_rotor_inertia;
+            crate::drivetrain::apply(&mut controller_model, &nominal, rotor_inertia);
+            actuators = applied.into_iter().map(|(_, a)| a).collect();
+        }
         let (q0, nu0) = initial_state(&config.initial, &plant_model).map_err(invalid)?;
         prepare_trajectory(&mut config.trajectory, dir, &plant_model, &q0).map_err(invalid)?;
         Ok(Self {
@@ -415,6 +438,7 @@ impl Scenario {
             nu0,
             timing,
             allow_large: false,
+            actuators,
         })
     }
 
@@ -515,6 +539,7 @@ impl Scenario {
         config.torque_limits = self.torque_limits();
         config.plant_label = self.config.plant_settings().label(kind);
         config.plant_settings = Some(self.config.plant_settings().of(kind));
+        config.actuators = self.actuators.clone();
         config.progress = progress;
         config.scenario_file = Some(
             std::fs::canonicalize(&self.file)

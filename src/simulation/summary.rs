@@ -24,6 +24,9 @@ pub struct Summary {
     /// The settings the plant ran with (its scenario table with every default filled in).
     #[serde(default)]
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
+    /// The gearboxes that drove the joints (a scenario's `[actuators]`; none: ideal torques).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
     /// Simulated time reached, s.
     pub duration: f64,
     /// Control steps logged.
@@ -180,6 +183,8 @@ pub struct RunInfo {
     pub robot: Option<crate::description::RobotSource>,
     /// The plant's settings.
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
+    /// The gearboxes driving the joints.
+    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -583,6 +588,7 @@ impl SummaryAccumulator {
             scenario_file: self.info.scenario_file.clone(),
             robot: self.info.robot.clone(),
             plant_settings: self.info.plant_settings.clone(),
+            actuators: self.info.actuators.clone(),
             plant: self.info.plant.clone(),
             plant_label: self.info.plant_label.clone(),
             duration: if n == 0 { 0.0 } else { self.last_t },

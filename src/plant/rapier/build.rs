@@ -341,14 +341,21 @@ impl Rapier {
         let mut v0 = DVector::zeros(model.nv());
         crate::nonholonomic::velocity_from_reduced_into(model, q0, nu0, &mut v0);
         let mut damping = vec![0.0; mb.ndofs()];
+        let mut armature = vec![0.0; mb.ndofs()];
         for i in FIRST_JOINT..model.nv() {
             if let Some(link) = links[i].and_then(|l| mb.link(l)) {
                 displacement[link.assembly_id()] = q0[i];
                 velocity[link.assembly_id()] = v0[i];
                 damping[link.assembly_id()] = model.joint_damping[i];
+                armature[link.assembly_id()] = model.armature[i];
             }
         }
         mb.damping_mut().copy_from_slice(&damping);
+        // A gearbox's reflected rotor inertia (the model's armature): Rapier adds it to the
+        // multibody mass matrix's diagonal, as mobman's CRBA does.
+        if armature.iter().any(|a| *a != 0.0) {
+            mb.armature_mut().copy_from_slice(&armature);
+        }
         // Mimic joints: a coordinate whose reduced column belongs to another coordinate.
         for i in FIRST_JOINT..model.nv() {
             let map = model.reduced_map[i - FIRST_JOINT];

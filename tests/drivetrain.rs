@@ -1,0 +1,184 @@
+//! Gearboxes (a scenario's `[actuators]`, issue 34 item 1, first part): a rotor's inertia
+//! reflected through its gear, `N² J_rotor`, on the joint's coordinate of every plant and of the
+//! controllers' nominal model, the summary recording what was used, and clear errors.
+
+use mobman::log::Log;
+use mobman::model::{crba, rnea, Data, FIRST_JOINT};
+use mobman::plant::PlantKind;
+use mobman::simulation::{Scenario, ScenarioFile};
+
+/// The 1 kg test platform (`tests/data/tiny_platform.urdf`: 0.90 kg base, two 0.03 kg wheels of
+/// radius 0.033 m and 1.6e-5 kg m² about their axles, two 0.002 kg casters) with `extra`
+/// appended to its scenario.
+fn tiny(extra: &str) -> Result<Scenario, String> {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = format!(
+        "name = \"tiny_gear\"\n[robot]\nurdf = \"{root}/tests/data/tiny_platform.urdf\"\n\
+         [controller]\nkind = \"twist\"\ntwist = [{{ t = 0.0, v = 0.0 }}]\n\
+         [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 1.0\n\
+         control_period = 0.001\nplant_step = 0.001\n{extra}"
+    );
+    let config = ScenarioFile::parse(&text).expect("parses");
+    Scenario::from_config(config, "tiny_gear.toml", std::path::Path::new(root))
+        .map_err(|e| e.to_string())
+}
+
+const GEAR: &str = "[actuators.wheels]\ngear_ratio = 50.0\nrotor_inertia = 2.0e-7\n";
+
+#[test]
+fn the_reflected_inertia_is_on_the_mass_matrix_diagonal_and_in_rnea() {
+    let plain = tiny("").expect("loads");
+    let geared = tiny(GEAR).expect("loads");
+    let (m0, m1) = (&plain.plant_model, &geared.plant_model);
+    let q = &plain.q0;
+    let (mut d0, mut d1) = (Data::new(m0), Data::new(m1));
+    let (a, b) = (crba(m0, &mut d0, q).clone(), crba(m1, &mut d1, q).clone());
+    for i in 0..m0.nv() {
+        for j in 0..m0.nv() {
+            let wheel = i == j && m0.wheels.iter().any(|w| w.coordinate == i);
+            let expected = if wheel { 50.0 * 50.0 * 2.0e-7 } else { 0.0 };
+            assert!(
+                (b[(i, j)] - a[(i, j)] - expected).abs() < 1e-15,
+                "M[{i}, {j}]"
+            );
+        }
+    }
+    // RNEA at zero rate and gravity-free acceleration a is M a: CRBA against RNEA, with the
+    // armature in both.
+    let acc = nalgebra::DVector::from_fn(m1.nv(), |i, _| 0.3 + 0.1 * i as f64);
+    let zero = nalgebra::DVector::zeros(m1.nv());
+    let mut no_gravity = m1.clone();
+    no_gravity.gravity = nalgebra::Vector3::zeros();
+    let mut d2 = Data::new(&no_gravity);
+    let tau = rnea(&no_gravity, &mut d2, q, &zero, &acc).clone();
+    let ma = &b * &acc;
+    assert!((tau - ma).amax() < 1e-12);
+    // The controller's nominal model carries it too, unless told not to.
+    assert_eq!(geared.controller_model.armature, m1.armature);
+    let blind = tiny(&format!(
+        "[actuators]\nnominal_rotor_inertia = false\n{GEAR}"
+    ))
+    .unwrap();
+    assert!(blind.controller_model.armature.iter().all(|a| *a == 0.0));
+    assert_eq!(blind.plant_model.armature, m1.armature);
+}
+
+/// Equal constant torques τ on both wheels from rest: the platform accelerates straight at
+/// `a = r τ / J` with `J = m r² / 2 + J_wheel + N² J_rotor` per wheel (the kinetic energy
+/// `½ m v² + 2 · ½ (J_wheel + N² J_rotor) (v / r)²`), on every plant.
+#[test]
+fn every_plant_accelerates_through_the_reflected_inertia_as_the_closed_form_says() {
+    let (r, m, j_wheel) = (0.033, 0.90 + 2.0 * 0.03 + 2.0 * 0.002, 1.6e-5);
+    let tau = 2.0e-3;
+    for (extra, reflected) in [("", 0.0), (GEAR, 50.0 * 50.0 * 2.0e-7)] {
+        let scenario = tiny(extra).expect("loads");
+        let j = m * r * r / 2.0 + j_wheel + reflected;
+        let a = r * tau / j;
+        // Each wheel's torque in the direction that rolls it forward.
+        let wheels = &scenario.plant_model.wheels;
+        let (right, left) = (tau * wheels[0].forward_sign, tau * wheels[1].forward_sign);
+        let log = Log {
+            columns: vec![
+                "t".into(),
+                format!("tau_{}", wheels[0].name),
+                format!("tau_{}", wheels[1].name),
+            ],
+            rows: vec![vec![0.0, right, left], vec![1.0, right, left]],
+        };
+        for plant in PlantKind::ALL {
+            let outcome = scenario
+                .replay(&log, "constant torques", plant, 1.0)
+                .expect("replays");
+            assert_eq!(outcome.summary.failure, None, "{plant}");
+            let t = outcome.log.column("t").expect("t");
+            let x = outcome.log.column("base_x").expect("x");
+            let (t, x) = (t[t.len() - 1], x[x.len() - 1]);
+            let expected = 0.5 * a * t * t;
+            assert!(
+                (x - expected).abs() < 0.01 * expected,
+                "{plant}, reflected {reflected}: x = {x} m at {t} s, closed form {expected} m"
+            );
+            if reflected > 0.0 {
+                let recorded = &outcome.summary.actuators;
+                assert_eq!(recorded.len(), 2, "both wheels recorded");
+                assert!(
+                    recorded
+                        .iter()
+                        .all(|g| g.from == "wheels"
+                            && (g.reflected_inertia - reflected).abs() < 1e-18)
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_bad_actuator_entry_is_named_with_what_to_write() {
+    let message = |extra: &str| tiny(extra).err().unwrap_or_default();
+    let typo = message("[actuators.wheel_left_jiont]\ngear_ratio = 10.0\n");
+    assert!(typo.contains("did you mean 'wheel_left_joint'"), "{typo}");
+    let zero = message("[actuators.wheels]\ngear_ratio = 0.0\n");
+    assert!(
+        zero.contains("gear_ratio = 0") && zero.contains("> 0"),
+        "{zero}"
+    );
+    let negative = message("[actuators.wheels]\ngear_ratio = 5.0\nrotor_inertia = -1.0\n");
+    assert!(negative.contains("rotor_inertia = -1"), "{negative}");
+    let no_arm = message("[actuators.arm]\ngear_ratio = 5.0\n");
+    assert!(no_arm.contains("no arm joint"), "{no_arm}");
+    // A joint's own entry wins over its role's.
+    let both = tiny(
+        "[actuators.wheels]\ngear_ratio = 10.0\nrotor_inertia = 1.0e-6\n\
+         [actuators.wheel_left_joint]\ngear_ratio = 20.0\nrotor_inertia = 1.0e-6\n",
+    )
+    .expect("loads");
+    let m = &both.plant_model;
+    let left = m
+        .coordinate_names
+        .iter()
+        .position(|c| c == "wheel_left_joint")
+        .unwrap();
+    let right = m
+        .coordinate_names
+        .iter()
+        .position(|c| c == "wheel_right_joint")
+        .unwrap();
+    assert!(left >= FIRST_JOINT && right >= FIRST_JOINT);
+    assert!((m.armature[left] - 4.0e-4).abs() < 1e-15);
+    assert!((m.armature[right] - 1.0e-4).abs() < 1e-15);
+}
+
+/// The published TurtleBot3 Burger through geared wheel motors
+/// (`tests/published/scenarios/turtlebot3_burger_geared.toml`: 258.5:1, a rotor reflecting
+/// 6.7e-4 kg m² per wheel, more than the robot's own 5.4e-4): its default twist drive ends alike
+/// on the three plants. (MuJoCo with the same armature replays it to 0.13 mm; without it,
+/// 366 mm away: docs/validation.md.)
+#[test]
+fn a_geared_published_robot_drives_alike_on_the_three_plants() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/published/scenarios/turtlebot3_burger_geared.toml"
+    );
+    let scenario = Scenario::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let ends: Vec<[f64; 3]> = PlantKind::ALL
+        .iter()
+        .map(|&plant| {
+            let outcome = scenario.run(plant, false).expect("runs");
+            assert_eq!(outcome.summary.failure, None, "{plant}");
+            assert_eq!(outcome.summary.actuators.len(), 2, "{plant}");
+            let last = |c: &str| {
+                outcome
+                    .log
+                    .column(c)
+                    .and_then(|v| v.last().copied())
+                    .unwrap()
+            };
+            [last("base_x"), last("base_y"), last("base_yaw")]
+        })
+        .collect();
+    for end in &ends[1..] {
+        let d = (end[0] - ends[0][0]).hypot(end[1] - ends[0][1]);
+        let heading = (end[2] - ends[0][2]).abs();
+        assert!(d < 2e-3 && heading < 2e-3, "{end:?} against {:?}", ends[0]);
+    }
+}
