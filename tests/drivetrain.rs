@@ -182,3 +182,62 @@ fn a_geared_published_robot_drives_alike_on_the_three_plants() {
         assert!(d < 2e-3 && heading < 2e-3, "{end:?} against {:?}", ends[0]);
     }
 }
+
+/// An `[actuators]` entry without `gear_ratio` takes the joint's URDF `<transmission>`
+/// (`<mechanicalReduction>`, ROS 1's spelling inside `<actuator>` or ROS 2's beside it), and
+/// says so in the summary; without one it is an error that says what to give.
+#[test]
+fn a_gear_ratio_left_out_comes_from_the_urdf_transmission() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let urdf = std::fs::read_to_string(format!("{root}/tests/data/tiny_platform.urdf")).unwrap();
+    let transmissions = r#"
+  <transmission name="left_transmission">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="wheel_left_joint"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_motor"><mechanicalReduction>-75.0</mechanicalReduction></actuator>
+  </transmission>
+  <transmission name="right_transmission">
+    <joint name="wheel_right_joint"/>
+    <actuator name="right_motor"/>
+    <mechanicalReduction>30.0</mechanicalReduction>
+  </transmission>
+</robot>"#;
+    let text = urdf.replace("</robot>", transmissions);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tiny_transmissions.urdf");
+    std::fs::write(&path, text).unwrap();
+    let scenario = |extra: &str| {
+        let text = format!(
+            "name = \"tiny_transmission\"\n[robot]\nurdf = \"{}\"\n[controller]\nkind = \"twist\"\n\
+             twist = [{{ t = 0.0, v = 0.0 }}]\n[initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\n\
+             duration = 0.1\ncontrol_period = 0.001\nplant_step = 0.001\n{extra}",
+            path.display()
+        );
+        let config = ScenarioFile::parse(&text).expect("parses");
+        Scenario::from_config(config, "tiny_transmission.toml", dir.path())
+            .map_err(|e| e.to_string())
+    };
+    let s = scenario("[actuators.wheels]\nrotor_inertia = 1.0e-7\n").expect("loads");
+    let outcome = s.run(PlantKind::Analytic, false).expect("runs");
+    let recorded = &outcome.summary.actuators;
+    let of = |joint: &str| recorded.iter().find(|g| g.joint == joint).expect(joint);
+    let (left, right) = (of("wheel_left_joint"), of("wheel_right_joint"));
+    assert_eq!(left.gearbox.gear_ratio, Some(75.0));
+    assert_eq!(right.gearbox.gear_ratio, Some(30.0));
+    assert_eq!(left.gear_ratio_from, "urdf <transmission>");
+    assert!((left.reflected_inertia - 75.0 * 75.0 * 1.0e-7).abs() < 1e-15);
+    // A gear ratio given wins; the plain robot, with no transmission, needs one.
+    let given =
+        scenario("[actuators.wheels]\ngear_ratio = 10.0\nrotor_inertia = 1.0e-7\n").unwrap();
+    assert!(given
+        .actuators
+        .iter()
+        .all(|g| g.gear_ratio_from == "scenario"));
+    let missing = tiny("[actuators.wheels]\nrotor_inertia = 1.0e-7\n")
+        .err()
+        .unwrap_or_default();
+    assert!(
+        missing.contains("no <transmission>") && missing.contains("give gear_ratio"),
+        "{missing}"
+    );
+}

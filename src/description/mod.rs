@@ -289,6 +289,8 @@ pub enum NoteKind {
     Mesh,
     /// A role loading chose or was given (wheels, casters, arm, end effector).
     Role,
+    /// A `<transmission>` whose gear ratio could not be used.
+    Transmission,
 }
 
 /// One thing loading decided, repaired or could not use: its kind and its sentence.
@@ -341,6 +343,10 @@ pub struct Description {
     pub notes: Vec<Note>,
     /// How it was loaded, to load it again as it was (a run folder keeps it).
     pub provenance: Provenance,
+    /// The gear ratio of each joint a URDF `<transmission>` drives alone (its
+    /// `<mechanicalReduction>`, as a magnitude), by joint name: what a scenario's `[actuators]`
+    /// entry takes when it gives no `gear_ratio`.
+    pub transmissions: std::collections::BTreeMap<String, f64>,
 }
 
 /// Whether the caller or the sidecar asked for inertia repair.
@@ -545,6 +551,7 @@ impl Description {
             roles: Roles::default(),
             notes: tree.notes,
             provenance: Provenance::default(),
+            transmissions: tree.transmissions,
         };
         let (roles, role_notes) = roles::assign(&description, overrides, sidecar)?;
         description.roles = roles;

@@ -14,6 +14,7 @@ pub(super) struct Tree {
     pub joints: Vec<Joint>,
     pub root: usize,
     pub notes: Vec<super::Note>,
+    pub transmissions: std::collections::BTreeMap<String, f64>,
 }
 
 fn finite(
@@ -128,13 +129,66 @@ pub(super) fn parse(text: &str, file: &str, repair: bool) -> Result<Tree, Descri
     let (joints, parent_of) = joints_of(&robot, file, &link_index)?;
     let root = root_of(file, &links, &joints, &parent_of)?;
     check_mimics(file, &joints)?;
+    let transmissions = transmissions(text, &mut notes);
     Ok(Tree {
         robot_name: robot.name,
         links,
         joints,
         root,
         notes,
+        transmissions,
     })
+}
+
+/// The gear ratio of each joint that a `<transmission>` drives alone: its
+/// `<mechanicalReduction>` (in the transmission or in its `<actuator>`, ROS 1 and ROS 2
+/// spellings alike), as a magnitude (a negative one reverses the direction, which a gear's
+/// reflected inertia does not see). A transmission of several joints, or one whose reduction is
+/// no positive finite number, is left out with a note. (urdf-rs does not read transmissions, so
+/// they are read from the text, whose nesting [`read_robot`] has bounded.)
+fn transmissions(
+    text: &str,
+    notes: &mut Vec<super::Note>,
+) -> std::collections::BTreeMap<String, f64> {
+    let mut out = std::collections::BTreeMap::new();
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        ..roxmltree::ParsingOptions::default()
+    };
+    let Ok(doc) = roxmltree::Document::parse_with_options(text, options) else {
+        return out;
+    };
+    let element = |n: &roxmltree::Node, name: &str| n.is_element() && n.tag_name().name() == name;
+    for t in doc.descendants().filter(|n| element(n, "transmission")) {
+        let name = t.attribute("name").unwrap_or("?");
+        let joints: Vec<&str> = t
+            .children()
+            .filter(|n| element(n, "joint"))
+            .filter_map(|n| n.attribute("name"))
+            .collect();
+        let reduction = t
+            .descendants()
+            .find(|n| element(n, "mechanicalReduction"))
+            .and_then(|n| n.text())
+            .map(|s| s.trim().parse::<f64>());
+        let note = |why: String| super::Note::new(super::NoteKind::Transmission, why);
+        match (joints.as_slice(), reduction) {
+            ([joint], Some(Ok(n))) if n.is_finite() && n != 0.0 => {
+                out.insert(joint.to_string(), n.abs());
+            }
+            ([_], None) => {}
+            ([joint], _) => notes.push(note(format!(
+                "transmission '{name}' of joint '{joint}': its <mechanicalReduction> is no \
+                 nonzero number, so it gives no gear ratio"
+            ))),
+            (several, Some(_)) if several.len() > 1 => notes.push(note(format!(
+                "transmission '{name}' drives {} joints: no single gear ratio is taken from it",
+                several.len()
+            ))),
+            _ => {}
+        }
+    }
+    out
 }
 
 /// The URDF's `<robot>` as urdf-rs reads it, refused if its elements nest deeper than

@@ -17,7 +17,7 @@
 //! [actuators]
 //! nominal_rotor_inertia = true   # the controllers' model knows the rotors (default)
 //! [actuators.wheels]             # a role (`wheels`, `arm`) or a joint's name
-//! gear_ratio = 258.5
+//! gear_ratio = 258.5             # default: the URDF <transmission>'s <mechanicalReduction>
 //! rotor_inertia = 1.0e-7         # kg m², at the motor
 //! friction = 0.05                # N m at the joint (default 0)
 //! damping = 0.0                  # N m s/rad at the joint (default 0)
@@ -31,8 +31,11 @@ use std::collections::BTreeMap;
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Gearbox {
-    /// Gear ratio `N`: rotor turns per joint turn (> 0).
-    pub gear_ratio: f64,
+    /// Gear ratio `N`: rotor turns per joint turn (> 0); left out, the `<mechanicalReduction>`
+    /// of the URDF `<transmission>` that drives the joint. As applied (the summary's), always
+    /// given.
+    #[serde(default)]
+    pub gear_ratio: Option<f64>,
     /// The rotor's inertia about its axis, at the motor, kg m² (≥ 0); reflected as `N² J`.
     #[serde(default)]
     pub rotor_inertia: f64,
@@ -47,7 +50,8 @@ pub struct Gearbox {
 impl Gearbox {
     /// The rotor's inertia reflected to the joint, `N² J_rotor`.
     pub fn reflected_inertia(&self) -> f64 {
-        self.gear_ratio * self.gear_ratio * self.rotor_inertia
+        let n = self.gear_ratio.unwrap_or(0.0);
+        n * n * self.rotor_inertia
     }
 }
 
@@ -75,6 +79,8 @@ pub struct AppliedGearbox {
     pub joint: String,
     /// The `[actuators]` entry it came from (the joint's name or a role).
     pub from: String,
+    /// Where its gear ratio came from: `scenario`, or `urdf <transmission>`.
+    pub gear_ratio_from: String,
     /// The gearbox.
     pub gearbox: Gearbox,
     /// `N² J_rotor` on the joint's coordinate, kg m² or kg.
@@ -115,6 +121,17 @@ pub enum ActuatorError {
         /// The role.
         key: String,
     },
+    /// No gear ratio in the entry and no `<transmission>` for the joint.
+    #[error(
+        "[actuators.{key}]: no gear_ratio, and the URDF has no <transmission> with a \
+         <mechanicalReduction> for joint '{joint}'; give gear_ratio"
+    )]
+    NoGearRatio {
+        /// The key.
+        key: String,
+        /// The joint.
+        joint: String,
+    },
 }
 
 impl ActuatorsConfig {
@@ -124,8 +141,13 @@ impl ActuatorsConfig {
     }
 
     /// Checks every entry against `model` and returns the gearbox of each joint it drives, in
-    /// coordinate order.
-    pub fn resolve(&self, model: &Model) -> Result<Vec<(usize, AppliedGearbox)>, ActuatorError> {
+    /// coordinate order; an entry without `gear_ratio` takes the joint's from `transmissions`
+    /// (the URDF's, [`crate::description::Description::transmissions`]).
+    pub fn resolve(
+        &self,
+        model: &Model,
+        transmissions: &BTreeMap<String, f64>,
+    ) -> Result<Vec<(usize, AppliedGearbox)>, ActuatorError> {
         let joints: Vec<&str> = model.coordinate_names[FIRST_JOINT..]
             .iter()
             .map(String::as_str)
@@ -163,21 +185,36 @@ impl ActuatorsConfig {
                 }
             }
         }
-        Ok(by_coordinate
+        by_coordinate
             .into_iter()
-            .map(|(c, (_, from, gearbox))| {
+            .map(|(c, (_, from, mut gearbox))| {
+                let joint = model.coordinate_names[c].clone();
+                let gear_ratio_from = match gearbox.gear_ratio {
+                    Some(_) => "scenario",
+                    None => {
+                        let n = transmissions.get(&joint).copied().ok_or_else(|| {
+                            ActuatorError::NoGearRatio {
+                                key: from.clone(),
+                                joint: joint.clone(),
+                            }
+                        })?;
+                        gearbox.gear_ratio = Some(n);
+                        "urdf <transmission>"
+                    }
+                };
                 let reflected_inertia = gearbox.reflected_inertia();
-                (
+                Ok((
                     c,
                     AppliedGearbox {
-                        joint: model.coordinate_names[c].clone(),
+                        joint,
                         from,
+                        gear_ratio_from: gear_ratio_from.to_string(),
                         gearbox,
                         reflected_inertia,
                     },
-                )
+                ))
             })
-            .collect())
+            .collect()
     }
 }
 
@@ -190,12 +227,14 @@ fn check(key: &str, g: &Gearbox) -> Result<(), ActuatorError> {
             fix,
         })
     };
-    if !(g.gear_ratio.is_finite() && g.gear_ratio > 0.0) {
-        return bad(
-            "gear_ratio",
-            g.gear_ratio,
-            "give the rotor's turns per joint turn, > 0",
-        );
+    if let Some(n) = g.gear_ratio {
+        if !(n.is_finite() && n > 0.0) {
+            return bad(
+                "gear_ratio",
+                n,
+                "give the rotor's turns per joint turn, > 0",
+            );
+        }
     }
     for (field, value) in [
         ("rotor_inertia", g.rotor_inertia),

@@ -412,14 +412,15 @@ impl Scenario {
             load_models(&config, file, dir, roles)?;
         let mut actuators = Vec::new();
         if !config.actuators.is_empty() {
+            let transmissions = &description.transmissions;
             let applied = config
                 .actuators
-                .resolve(&plant_model)
+                .resolve(&plant_model, transmissions)
                 .map_err(|e| invalid(e.to_string()))?;
             crate::drivetrain::apply(&mut plant_model, &applied, true);
             let nominal = config
                 .actuators
-                .resolve(&controller_model)
+                .resolve(&controller_model, transmissions)
                 .map_err(|e| invalid(format!("{e} (the controller's robot)")))?;
             let rotor_inertia = config.actuators.nominal_rotor_inertia;
             crate::drivetrain::apply(&mut controller_model, &nominal, rotor_inertia);
