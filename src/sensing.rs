@@ -20,7 +20,7 @@ pub struct Sensed {
 }
 
 impl Sensed {
-    /// A zero state sized for `model`, to be filled by [`Plant::sense_into`].
+    /// A zero state sized for `model`, to be filled by [`crate::plant::Plant::sense_into`].
     pub fn zeros(model: &Model) -> Self {
         Self {
             time: 0.0,

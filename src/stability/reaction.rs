@@ -9,7 +9,7 @@ use nalgebra::{DVector, Vector2, Vector3};
 /// accelerations `a` it integrates, into `out`: the ground's wrench on the platform is the
 /// force the base's virtual joints transmit in the full model's inverse dynamics (exact: every
 /// other force on the robot is gravity, which RNEA includes); its vertical force and tilting
-/// moments are split over the supports by [`split`] (no support pulls).
+/// moments are split over the supports by [`super::loads::split`] (no support pulls).
 pub fn planar_ground_reaction(
     model: &Model,
     data: &mut Data,

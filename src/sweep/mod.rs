@@ -2,8 +2,8 @@
 //! run in `sweep.csv`, and a figure of a chosen metric against a swept value.
 //!
 //! - this file: the sweep file ([`SweepFile`], [`Grid`]) and its grid points ([`Variation`]);
-//! - [`table`]: a run's metrics ([`Metrics`]) and `sweep.csv`, read and written by column name;
-//! - [`cluster`]: running a sweep on all cores, in shards, their merge and Slurm job scripts;
+//! - `table`: a run's metrics ([`Metrics`]) and `sweep.csv`, read and written by column name;
+//! - `cluster`: running a sweep on all cores, in shards, their merge and Slurm job scripts;
 //! - [`figure()`]: the metric against a swept value.
 //!
 //! A sweep file names the scenario, the metric and the grid:

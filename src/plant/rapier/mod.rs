@@ -33,6 +33,10 @@
 //!   of their STL vertices.
 //! - Friction is Rapier's `Coulomb` model (one friction cone per contact point), not its default
 //!   `Simplified` model, whose extra twist constraint resists turning on point contacts.
+//! - **The two wheels' lateral friction is split by load in the warm start** after every step
+//!   ([`lateral_split`], `[rapier] wheel_lateral_split`): rigid contacts leave the split
+//!   undetermined, and the squeeze Rapier's warm start kept turned into a yaw couple on a robot
+//!   whose axles are tilted in a pitched platform (docs/plants.md).
 
 mod build;
 mod lateral_split;
