@@ -2,6 +2,7 @@
 //! reflected through its gear, `N² J_rotor`, on the joint's coordinate of every plant and of the
 //! controllers' nominal model, the summary recording what was used, and clear errors.
 
+use mobman::drivetrain::GearRatioSource;
 use mobman::log::Log;
 use mobman::model::{crba, rnea, Data, FIRST_JOINT};
 use mobman::plant::PlantKind;
@@ -18,7 +19,7 @@ fn tiny(extra: &str) -> Result<Scenario, String> {
          [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 1.0\n\
          control_period = 0.001\nplant_step = 0.001\n{extra}"
     );
-    let config = ScenarioFile::parse(&text).expect("parses");
+    let config = ScenarioFile::parse(&text).map_err(|e| e.to_string())?;
     Scenario::from_config(config, "tiny_gear.toml", std::path::Path::new(root))
         .map_err(|e| e.to_string())
 }
@@ -124,6 +125,11 @@ fn a_bad_actuator_entry_is_named_with_what_to_write() {
     );
     let negative = message("[actuators.wheels]\ngear_ratio = 5.0\nrotor_inertia = -1.0\n");
     assert!(negative.contains("rotor_inertia = -1"), "{negative}");
+    let setting = message("[actuators]\nnominal_rotor_inertai = false\n");
+    assert!(
+        setting.contains("did you mean 'nominal_rotor_inertia'"),
+        "{setting}"
+    );
     let no_arm = message("[actuators.arm]\ngear_ratio = 5.0\n");
     assert!(no_arm.contains("no arm joint"), "{no_arm}");
     // A joint's own entry wins over its role's.
@@ -224,7 +230,7 @@ fn a_gear_ratio_left_out_comes_from_the_urdf_transmission() {
     let (left, right) = (of("wheel_left_joint"), of("wheel_right_joint"));
     assert_eq!(left.gearbox.gear_ratio, Some(75.0));
     assert_eq!(right.gearbox.gear_ratio, Some(30.0));
-    assert_eq!(left.gear_ratio_from, "urdf <transmission>");
+    assert_eq!(left.gear_ratio_from, GearRatioSource::UrdfTransmission);
     assert!((left.reflected_inertia - 75.0 * 75.0 * 1.0e-7).abs() < 1e-15);
     // A gear ratio given wins; the plain robot, with no transmission, needs one.
     let given =
@@ -232,7 +238,7 @@ fn a_gear_ratio_left_out_comes_from_the_urdf_transmission() {
     assert!(given
         .actuators
         .iter()
-        .all(|g| g.gear_ratio_from == "scenario"));
+        .all(|g| g.gear_ratio_from == GearRatioSource::Scenario));
     let missing = tiny("[actuators.wheels]\nrotor_inertia = 1.0e-7\n")
         .err()
         .unwrap_or_default();

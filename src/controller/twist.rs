@@ -38,13 +38,15 @@
 //! `½ μ g N_k / (W / 2)` for a straight start of a symmetric robot. Beyond it the wheels slide,
 //! the no-slip model stops holding, and a light wheel, no longer held by the ground, spins up
 //! within a step: the bound that keeps light wheels' dynamics followable at the step. `μ` is
-//! the scenario's wheel–ground friction (the smaller of `[rapier] friction` and `[slip] mu`). The yaw limit keeps each wheel's contact within the forward one,
+//! the scenario's wheel–ground friction (the smaller of `[rapier] friction` and `[slip] mu`).
+//! The yaw limit keeps each wheel's contact within the forward one,
 //! `α_max ≤ a_max / (b / 2)` with `b` the track, and below half the static tip-over yaw
 //! acceleration: a yaw acceleration α about the axle's centre accelerates the centre of mass,
 //! at `r` from it, by `α r` across `r`, so `α_max ≤ ½ g d_⊥ / (h r)` with `d_⊥` the distance
 //! to the polygon's edge that way; the wheels' friction carries that sideways acceleration too
-//! (frictionless casters carry none), so `α_max ≤ ½ μ g N_w / (W r)`. Logged as `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's
-//! `controller_notes` say which bound set the limit.
+//! (frictionless casters carry none), so `α_max ≤ ½ μ g N_w / (W r)`. Logged as
+//! `twist_accel_limit_v`, `twist_accel_limit_omega`; the summary's `controller_notes` say which
+//! bound set the limit.
 
 use super::{configuration, ControlError, Controller};
 use crate::log::{RowSink, SchemaBuilder, Signal, SignalKind, SignalRange};
@@ -213,30 +215,31 @@ impl Twist {
     /// The acceleration limit `(a_max, α_max)` derived at `(q, ν)` (module documentation), and
     /// the sentence that says which bound set it.
     fn derived_limit(&mut self, q: &DVector<f64>, nu: &DVector<f64>) -> (Vector2<f64>, String) {
-        // The driven wheels' static loads, N (the unilateral split of the weight over the
-        // supports), for the traction bounds.
-        let wheel_loads = match (self.ground_friction, self.supports.as_ref()) {
-            (Some(_), Some(supports)) => {
+        // The traction bounds' data, when μ and the supports are known: μ, each driven wheel's
+        // share of the weight at rest (the unilateral split over the supports), and its own
+        // inertia about its axle (with whatever it carries), whose share of the wheel torque
+        // spins the wheel and goes through no contact.
+        let traction = match (self.ground_friction, self.supports.as_ref()) {
+            (Some(mu), Some(supports)) => {
                 wheel_shares_of_weight(&self.model, &mut self.data, q, supports).map(|shares| {
-                    shares.map(|s| s * self.model.total_mass() * self.model.gravity.norm())
+                    let full = crate::model::crba(&self.model, &mut self.data, q);
+                    let spin = self
+                        .model
+                        .wheels
+                        .each_ref()
+                        .map(|w| full[(w.coordinate, w.coordinate)]);
+                    (mu, shares, spin)
                 })
             }
             _ => None,
         };
-        // Each driven wheel's own inertia about its axle (with whatever it carries), whose share
-        // of the wheel torque spins the wheel and goes through no contact.
-        let spin_inertia = {
-            let full = crate::model::crba(&self.model, &mut self.data, q);
-            self.model
-                .wheels
-                .each_ref()
-                .map(|w| full[(w.coordinate, w.coordinate)])
-        };
+        let weight = self.model.total_mass() * self.model.gravity.norm();
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         let m = &self.reduced.mass_matrix;
         let mut limit = [f64::INFINITY; 2];
         let mut by = [None::<usize>; 2];
-        let mut traction_by = [None::<usize>; 2];
+        // The wheel whose contact set a limit, with its μ N r and its load N.
+        let mut traction_by = [None::<(usize, f64, f64)>; 2];
         for (axis, unit) in [Vector2::x(), Vector2::y()].into_iter().enumerate() {
             let wheels = self.wheels_from_twist * unit;
             for (i, &c) in self.model.reduced_coordinates.iter().enumerate() {
@@ -250,30 +253,25 @@ impl Twist {
                 // A wheel whose contact must carry more than μ N: the torque through the
                 // contact, r F = τ − J φ'', the wheel's torque less what spins the wheel itself.
                 let wheel = self.model.wheels.iter().position(|w| w.coordinate == c);
-                if let (Some(k), Some(loads), Some(mu)) = (wheel, wheel_loads, self.ground_friction)
-                {
+                if let (Some(k), Some((mu, shares, spin))) = (wheel, traction) {
                     let signed = m[(i, 0)] * wheels.x + m[(i, 1)] * wheels.y;
-                    let contact = (signed - spin_inertia[k] * wheels[k]).abs();
-                    let traction = mu * loads[k] * self.model.wheels[k].radius;
-                    if contact > 0.0 && 0.5 * traction / contact < limit[axis] {
-                        limit[axis] = 0.5 * traction / contact;
-                        traction_by[axis] = Some(k);
+                    let contact = (signed - spin[k] * wheels[k]).abs();
+                    let load = shares[k] * weight;
+                    let carried = mu * load * self.model.wheels[k].radius;
+                    if contact > 0.0 && 0.5 * carried / contact < limit[axis] {
+                        limit[axis] = 0.5 * carried / contact;
+                        traction_by[axis] = Some((k, carried, load));
                     }
                 }
             }
         }
         let traction_note = |axis: usize, model: &Model| {
-            traction_by[axis].map(|k| {
-                let wheel = &model.wheels[k];
+            let mu = traction.map_or(0.0, |t| t.0);
+            traction_by[axis].map(|(k, carried, load)| {
                 format!(
-                    "half what {}'s contact can carry, μ N r = {:.3} N m of the torque that does \
-                     not spin the wheel itself, its static load N = {:.1} N at μ = {}",
-                    model.coordinate_names[wheel.coordinate],
-                    self.ground_friction.unwrap_or(0.0)
-                        * wheel_loads.map_or(0.0, |l| l[k])
-                        * wheel.radius,
-                    wheel_loads.map_or(0.0, |l| l[k]),
-                    self.ground_friction.unwrap_or(0.0),
+                    "half what {}'s contact can carry, μ N r = {carried:.3} N m of the torque that \
+                     does not spin the wheel itself, its static load N = {load:.1} N at μ = {mu}",
+                    model.coordinate_names[model.wheels[k].coordinate],
                 )
             })
         };
@@ -347,25 +345,20 @@ impl Twist {
         }
         // The wheels' friction also carries the centre of mass's sideways acceleration α r in a
         // yaw acceleration (the casters carry none): half the traction limit that way bounds α.
-        if let (Some(mu), Some(supports), true) = (
-            self.ground_friction,
-            self.supports.as_ref(),
-            arm.norm() > 0.0,
-        ) {
-            if let Some(share) = driven_share_of_weight(&self.model, &mut self.data, q, supports) {
-                let bound = 0.5 * mu * self.model.gravity.norm() * share / arm.norm();
-                if bound < limit[1] {
-                    limit[1] = bound;
-                    yaw = format!(
-                        "half the traction limit μ g N_w / (W r) = {:.3} rad/s² on the centre of \
-                         mass's sideways acceleration, its arm r = {:.1} mm from the axle's centre, \
-                         the driven wheels carrying {:.1} % of the weight at μ = {}",
-                        2.0 * bound,
-                        arm.norm() * 1e3,
-                        share * 100.0,
-                        mu
-                    );
-                }
+        if let (Some((mu, shares, _)), true) = (traction, arm.norm() > 0.0) {
+            let share = shares[0] + shares[1];
+            let bound = 0.5 * mu * self.model.gravity.norm() * share / arm.norm();
+            if bound < limit[1] {
+                limit[1] = bound;
+                yaw = format!(
+                    "half the traction limit μ g N_w / (W r) = {:.3} rad/s² on the centre of \
+                     mass's sideways acceleration, its arm r = {:.1} mm from the axle's centre, \
+                     the driven wheels carrying {:.1} % of the weight at μ = {}",
+                    2.0 * bound,
+                    arm.norm() * 1e3,
+                    share * 100.0,
+                    mu
+                );
             }
         }
         let note = format!(
@@ -547,19 +540,9 @@ fn platform_center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> 
     Vector3::new(c * dx + s * dy, -s * dx + c * dy, com.z)
 }
 
-/// The share of the weight that the two driven wheels (the first two supports) carry at rest in
-/// posture `q`: the unilateral split of the weight over the supports ([`crate::stability::loads`]).
+/// The share of the weight each driven wheel (the first two supports) carries at rest in posture
+/// `q`: the unilateral split of the weight over the supports ([`crate::stability::loads`]).
 /// `None` if the robot cannot stand on them.
-fn driven_share_of_weight(
-    model: &Model,
-    data: &mut Data,
-    q: &DVector<f64>,
-    supports: &crate::stability::Supports,
-) -> Option<f64> {
-    wheel_shares_of_weight(model, data, q, supports).map(|[right, left]| right + left)
-}
-
-/// The share of the weight each driven wheel carries at rest (see [`driven_share_of_weight`]).
 fn wheel_shares_of_weight(
     model: &Model,
     data: &mut Data,

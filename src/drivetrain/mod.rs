@@ -79,12 +79,22 @@ pub struct AppliedGearbox {
     pub joint: String,
     /// The `[actuators]` entry it came from (the joint's name or a role).
     pub from: String,
-    /// Where its gear ratio came from: `scenario`, or `urdf <transmission>`.
-    pub gear_ratio_from: String,
+    /// Where its gear ratio came from.
+    pub gear_ratio_from: GearRatioSource,
     /// The gearbox.
     pub gearbox: Gearbox,
     /// `N² J_rotor` on the joint's coordinate, kg m² or kg.
     pub reflected_inertia: f64,
+}
+
+/// Where a gearbox's ratio came from (the summary's `gear_ratio_from`).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GearRatioSource {
+    /// The scenario's `[actuators]` entry gave it.
+    Scenario,
+    /// The `<mechanicalReduction>` of the URDF `<transmission>` that drives the joint.
+    UrdfTransmission,
 }
 
 /// An `[actuators]` entry that cannot be applied.
@@ -135,6 +145,9 @@ pub enum ActuatorError {
 }
 
 impl ActuatorsConfig {
+    /// The table's own settings (every other key is a joint's or a role's gearbox).
+    pub const SETTINGS: [&'static str; 1] = ["nominal_rotor_inertia"];
+
     /// Whether the table gives no gearbox (then nothing changes, bit for bit).
     pub fn is_empty(&self) -> bool {
         self.gearboxes.is_empty()
@@ -190,7 +203,7 @@ impl ActuatorsConfig {
             .map(|(c, (_, from, mut gearbox))| {
                 let joint = model.coordinate_names[c].clone();
                 let gear_ratio_from = match gearbox.gear_ratio {
-                    Some(_) => "scenario",
+                    Some(_) => GearRatioSource::Scenario,
                     None => {
                         let n = transmissions.get(&joint).copied().ok_or_else(|| {
                             ActuatorError::NoGearRatio {
@@ -199,7 +212,7 @@ impl ActuatorsConfig {
                             }
                         })?;
                         gearbox.gear_ratio = Some(n);
-                        "urdf <transmission>"
+                        GearRatioSource::UrdfTransmission
                     }
                 };
                 let reflected_inertia = gearbox.reflected_inertia();
@@ -208,7 +221,7 @@ impl ActuatorsConfig {
                     AppliedGearbox {
                         joint,
                         from,
-                        gear_ratio_from: gear_ratio_from.to_string(),
+                        gear_ratio_from,
                         gearbox,
                         reflected_inertia,
                     },

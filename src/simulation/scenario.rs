@@ -261,6 +261,21 @@ impl ScenarioFile {
                 message: crate::diagnostics::unknown_key_message(text, key, &names),
             });
         }
+        // In `[actuators]`, every table is a joint's or a role's gearbox: a key that holds no
+        // table is a setting, and a misspelt one is named with the real one (serde would say it
+        // is no gearbox).
+        if let Some(actuators) = top.get("actuators").and_then(toml::Value::as_table) {
+            let settings = crate::drivetrain::ActuatorsConfig::SETTINGS;
+            if let Some(key) = actuators
+                .iter()
+                .find(|(k, v)| !v.is_table() && !settings.contains(&k.as_str()))
+                .map(|(k, _)| k)
+            {
+                return Err(ParseError {
+                    message: crate::diagnostics::unknown_key_message(text, key, &settings),
+                });
+            }
+        }
         let mut config: ScenarioFile = toml::from_str(text).map_err(message)?;
         config.plants = toml::from_str(text).map_err(message)?;
         config.deprecations = Deprecation::ALL
@@ -418,12 +433,10 @@ impl Scenario {
                 .resolve(&plant_model, transmissions)
                 .map_err(|e| invalid(e.to_string()))?;
             crate::drivetrain::apply(&mut plant_model, &applied, true);
-            let nominal = config
-                .actuators
-                .resolve(&controller_model, transmissions)
-                .map_err(|e| invalid(format!("{e} (the controller's robot)")))?;
+            // The controller's robot has the plant's coordinates (`load_models` checks it), so
+            // the same coordinates carry the same gearboxes.
             let rotor_inertia = config.actuators.nominal_rotor_inertia;
-            crate::drivetrain::apply(&mut controller_model, &nominal, rotor_inertia);
+            crate::drivetrain::apply(&mut controller_model, &applied, rotor_inertia);
             actuators = applied.into_iter().map(|(_, a)| a).collect();
         }
         let (q0, nu0) = initial_state(&config.initial, &plant_model).map_err(invalid)?;
