@@ -228,8 +228,8 @@ fn a_gear_ratio_left_out_comes_from_the_urdf_transmission() {
     let recorded = &outcome.summary.actuators;
     let of = |joint: &str| recorded.iter().find(|g| g.joint == joint).expect(joint);
     let (left, right) = (of("wheel_left_joint"), of("wheel_right_joint"));
-    assert_eq!(left.gearbox.gear_ratio, Some(75.0));
-    assert_eq!(right.gearbox.gear_ratio, Some(30.0));
+    assert_eq!(left.actuator.gear_ratio, Some(75.0));
+    assert_eq!(right.actuator.gear_ratio, Some(30.0));
     assert_eq!(left.gear_ratio_from, GearRatioSource::UrdfTransmission);
     assert!((left.reflected_inertia - 75.0 * 75.0 * 1.0e-7).abs() < 1e-15);
     // A gear ratio given wins; the plain robot, with no transmission, needs one.
@@ -246,4 +246,85 @@ fn a_gear_ratio_left_out_comes_from_the_urdf_transmission() {
         missing.contains("no <transmission>") && missing.contains("give gear_ratio"),
         "{missing}"
     );
+}
+
+/// The step-response motor of the tiny platform's wheels: 50:1, a 2e-7 kg m² rotor, K_t = 0.01
+/// N m/A, R = 16 Ω, a 3 V supply (no-load 6 rad/s at the wheel, 0.2 m/s), its current limit
+/// above the stall current so that the supply alone bounds it.
+const MOTOR: &str = "[actuators]\nsustained_saturation = inf\n[actuators.wheels]\n\
+     gear_ratio = 50.0\nrotor_inertia = 2.0e-7\n[actuators.wheels.motor]\n\
+     torque_constant = 0.01\nresistance = 16.0\nsupply_voltage = 0.5\ncurrent_limit = 10.0\n";
+
+/// When the step response's voltage step comes, s.
+const T0: f64 = 0.05;
+
+/// A DC motor's step response against its closed form (issue 34, item 5): both wheels
+/// commanded far past what the motor gives, so that each sits on its torque–speed line from
+/// rest. With `J = m r²/2 + J_wheel + N² J_rotor` per wheel (the straight drive), the wheel
+/// rate rises as `ω_nl (1 − e^(−t/τ_m))` to the no-load speed `ω_nl = V / (K N)` with the
+/// mechanical time constant `τ_m = J R / (N K)²`, and the current falls as
+/// `(V / R) e^(−t/τ_m)`: within 1 % of `ω_nl` and of the stall current on all three plants.
+#[test]
+fn a_dc_motor_step_response_follows_its_closed_form_on_every_plant() {
+    let (r, m, j_wheel) = (0.033, 0.90 + 2.0 * 0.03 + 2.0 * 0.002, 1.6e-5);
+    let (n, k, res, v) = (50.0, 0.01, 16.0, 0.5);
+    let j = m * r * r / 2.0 + j_wheel + n * n * 2.0e-7;
+    let (no_load, tau_m, stall) = (v / (k * n), j * res / (n * k * n * k), v / res);
+    // The closed form rolls without slipping: the slip plant's tyre is made stiff (1000 times
+    // its load per unit slip; the default 10 lags by its deflection F / k, 4.8 % of the travel
+    // at any voltage on this light robot).
+    let scenario = tiny(&format!("{MOTOR}[slip]\nload_stiffness = 1000.0\n")).expect("loads");
+    let wheels = &scenario.plant_model.wheels;
+    let (right, left) = (wheels[0].forward_sign, wheels[1].forward_sign);
+    let log = Log {
+        columns: vec![
+            "t".into(),
+            format!("tau_{}", wheels[0].name),
+            format!("tau_{}", wheels[1].name),
+        ],
+        // At rest until t0 (the contact plant's robot settles on its contacts), then the step.
+        rows: vec![
+            vec![0.0, 0.0, 0.0],
+            vec![T0, right, left],
+            vec![1.0, right, left],
+        ],
+    };
+    for plant in PlantKind::ALL {
+        let outcome = scenario
+            .replay(&log, "a voltage step", plant, T0 + 0.3)
+            .expect("replays");
+        assert_eq!(outcome.summary.failure, None, "{plant}");
+        let name = &wheels[1].name;
+        let col = |c: &str| outcome.log.column(c).unwrap_or_else(|| panic!("{c}"));
+        let (t, rate, current) = (
+            col("t"),
+            col(&format!("{name}_rate")),
+            col(&format!("current_{name}")),
+        );
+        let (mut speed_error, mut current_error) = (0.0_f64, 0.0_f64);
+        for i in 0..t.len() {
+            if t[i] < T0 - 1e-9 {
+                assert_eq!(current[i], 0.0, "{plant}: no current before the step");
+                continue;
+            }
+            let decay = (-(t[i] - T0) / tau_m).exp();
+            speed_error = speed_error.max((left * rate[i] - no_load * (1.0 - decay)).abs());
+            current_error = current_error.max((left * current[i] - stall * decay).abs());
+        }
+        println!(
+            "{plant}: τ_m = {tau_m:.4} s, speed error {:.3} % of no-load, current {:.3} % of stall",
+            100.0 * speed_error / no_load,
+            100.0 * current_error / stall
+        );
+        assert!(speed_error < 0.01 * no_load, "{plant}: {speed_error} rad/s");
+        assert!(current_error < 0.01 * stall, "{plant}: {current_error} A");
+        let saturation = &outcome.summary.saturation;
+        assert_eq!(saturation.len(), 2, "{plant}");
+        assert!(
+            saturation
+                .iter()
+                .all(|s| s.voltage > 0.29 && s.current == 0.0),
+            "{plant}"
+        );
+    }
 }

@@ -552,11 +552,14 @@ class Sensed:
 class Simulation:
     """A plant stepped from Python, for controllers written in Python.
 
-    ``sense()`` reads the state, ``step(tau)`` holds the reduced torques ``tau`` (one per
-    ``reduced_coordinates``) for one control period (the scenario's ``control_period``, that
-    many plant steps), with the checks of ``mobman run``'s loop: a state that diverges, a torque
-    past its limit or the plant leaving its model (tip-over, a wheel lifting, a joint past its
-    limit, a link in the floor) raises :class:`RunStopped`, whose ``failure`` says which.
+    ``sense()`` reads the state, ``step(commands)`` holds the reduced commands (one per
+    ``reduced_coordinates``, each in its joint's interface, :attr:`command_interfaces`: a
+    torque for ``effort``, a rate for ``velocity``, a position for ``position``, as the
+    scenario's ``[actuators]`` say; all torques without them) for one control period (the
+    scenario's ``control_period``, that many plant steps), with the checks of ``mobman run``'s
+    loop: a state that diverges, a torque past its limit or the plant leaving its model
+    (tip-over, a wheel lifting, a joint past its limit, a link in the floor, a motor at its
+    limit too long) raises :class:`RunStopped`, whose ``failure`` says which.
     """
 
     def __init__(self, scenario: Union[Scenario, PathLike], plant: str = "rapier") -> None:
@@ -599,8 +602,28 @@ class Simulation:
         t, q, v, nu, values, ee = self._native.sense()
         return Sensed(t, q, v, nu, values, ee, self._signal_names)
 
+    @property
+    def command_interfaces(self) -> List[str]:
+        """The interface of each reduced coordinate's command: ``effort``, ``velocity`` or
+        ``position`` (the scenario's ``[actuators]``; ``effort`` without them)."""
+        return list(self._native.command_interfaces)
+
+    def drive(self) -> Dict[str, float]:
+        """The drivetrain at the start of the last step, by signal name: each driven joint's
+        motor ``current_<joint>`` (A) and ``voltage_<joint>`` (V), the ``drive_torque_<joint>``
+        on the joint and the limits it is at, ``saturation_<joint>`` (bits: 1 current, 2
+        voltage, 4 velocity); empty without a drivetrain."""
+        names, values = self._native.drive()
+        return dict(zip(names, values.tolist()))
+
+    def saturation(self) -> List[Dict[str, Any]]:
+        """How long each driven joint was at its current, voltage and velocity limits so far,
+        s (``first``: when it first reached one; ``longest``: its longest stretch)."""
+        return json.loads(self._native.saturation_json())
+
     def step(self, tau: ArrayLike) -> None:
-        """Holds ``tau`` (N m or N, reduced order) for one control period."""
+        """Holds the commands ``tau`` (reduced order, each in its :attr:`command_interfaces`
+        unit: N m or N, rad/s or m/s, rad or m) for one control period."""
         try:
             self._native.step(tau)
         except RunStopped as e:

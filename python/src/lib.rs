@@ -648,6 +648,8 @@ struct NativeSimulation {
     row: RowSink,
     stability_signals: Schema,
     stability_row: RowSink,
+    drive_signals: Schema,
+    drive_row: RowSink,
     coordinate_names: Vec<String>,
     reduced_names: Vec<String>,
     failure: Option<RunFailure>,
@@ -695,6 +697,10 @@ impl NativeSimulation {
         step.monitor.declare(&mut builder, plant.as_ref());
         let stability_signals = builder.finish();
         let stability_row = RowSink::for_schema(&stability_signals);
+        let mut builder = SchemaBuilder::new();
+        step.declare_drive(&mut builder, plant.as_ref());
+        let drive_signals = builder.finish();
+        let drive_row = RowSink::for_schema(&drive_signals);
         let sensed = Sensed::zeros(plant.model());
         let tau = DVector::zeros(plant.model().nu());
         let coordinate_names = plant.coordinate_names().to_vec();
@@ -710,6 +716,8 @@ impl NativeSimulation {
             row,
             stability_signals,
             stability_row,
+            drive_signals,
+            drive_row,
             coordinate_names,
             reduced_names,
             failure: None,
@@ -772,6 +780,39 @@ impl NativeSimulation {
             self.stability_signals.names(),
             PyArray1::from_slice(py, self.stability_row.values()),
         )
+    }
+
+    /// The interface each reduced coordinate's command is in (`effort`, `velocity`,
+    /// `position`: the scenario's `[actuators]`), in `reduced_coordinates` order.
+    #[getter]
+    fn command_interfaces(&self) -> Vec<String> {
+        (0..self.reduced_names.len())
+            .map(|j| {
+                let interface = self
+                    .step
+                    .drivetrain()
+                    .map_or(mobman::drivetrain::CommandInterface::Effort, |d| {
+                        d.interface(j)
+                    });
+                interface.name().to_string()
+            })
+            .collect()
+    }
+
+    /// The drivetrain at the start of the last step: `(names, values)` of each driven joint's
+    /// `current_`, `voltage_`, `drive_torque_` and `saturation_` (empty without one).
+    fn drive<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
+        self.drive_row.start_row();
+        self.step.write_drive(&mut self.drive_row);
+        (
+            self.drive_signals.names(),
+            PyArray1::from_slice(py, self.drive_row.values()),
+        )
+    }
+
+    /// How long each driven joint was at each limit so far (JSON list).
+    fn saturation_json(&self) -> PyResult<String> {
+        json(&self.step.saturation())
     }
 
     /// The supports' names, in the order the tip edge's signals index.

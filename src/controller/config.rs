@@ -166,6 +166,11 @@ pub enum ControllerConfig {
         /// steps as given; default: derived from the effort limits and the robot's inertia).
         #[serde(default)]
         max_acceleration: Option<[f64; 2]>,
+        /// What the wheels are commanded: `"effort"` (torques from the nominal model, the
+        /// default) or `"velocity"` (wheel rates, as ros2_control's `diff_drive_controller`
+        /// writes them, for the wheels' drivetrain's velocity loop).
+        #[serde(default)]
+        wheel_interface: crate::drivetrain::CommandInterface,
     },
     /// Chapter 4's interaction controller.
     Interaction {
@@ -471,6 +476,7 @@ impl ControllerConfig {
                 wheel_bandwidth,
                 posture_frequency,
                 max_acceleration,
+                wheel_interface,
             } => Box::new(
                 Twist::new(
                     model,
@@ -479,6 +485,7 @@ impl ControllerConfig {
                         wheel_bandwidth: *wheel_bandwidth,
                         posture_frequency: *posture_frequency,
                         max_acceleration: *max_acceleration,
+                        wheel_interface: *wheel_interface,
                     },
                 )?
                 .with_supports(supports.clone())

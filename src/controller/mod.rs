@@ -99,6 +99,13 @@ pub trait Controller {
         period: f64,
         torques: &mut DVector<f64>,
     ) -> Result<(), ControlError>;
+    /// The interface its command for reduced coordinate `j` is in (effort unless it says
+    /// otherwise): a run refuses a controller whose commands a joint's drivetrain does not
+    /// take (`[actuators]`, [`crate::drivetrain::CommandInterface`]).
+    fn command_interface(&self, j: usize) -> crate::drivetrain::CommandInterface {
+        let _ = j;
+        crate::drivetrain::CommandInterface::Effort
+    }
     /// [`Controller::control_into`] into a new vector.
     fn control(
         &mut self,

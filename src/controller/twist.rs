@@ -83,6 +83,9 @@ pub struct TwistGains {
     /// Largest rate of change of the commanded twist, `[m/s², rad/s²]` (`inf`: the script's
     /// steps as they are; none: derived from the effort limits and the robot's inertia).
     pub max_acceleration: Option<[f64; 2]>,
+    /// What the wheels are commanded: torques (effort, the default) or the ramped twist's
+    /// wheel rates (velocity), for a drivetrain's velocity loop.
+    pub wheel_interface: crate::drivetrain::CommandInterface,
 }
 
 impl Default for TwistGains {
@@ -93,6 +96,7 @@ impl Default for TwistGains {
             wheel_bandwidth: 10.0,
             posture_frequency: 5.0,
             max_acceleration: None,
+            wheel_interface: crate::drivetrain::CommandInterface::Effort,
         }
     }
 }
@@ -462,7 +466,18 @@ impl Controller for Twist {
         }
         // Saturated at the effort limits (as the task-space controller does).
         self.saturated = 0;
-        for (t, &c) in tau.iter_mut().zip(&self.model.reduced_coordinates) {
+        let velocity = self.gains.wheel_interface == crate::drivetrain::CommandInterface::Velocity;
+        for (i, (t, &c)) in tau
+            .iter_mut()
+            .zip(&self.model.reduced_coordinates)
+            .enumerate()
+        {
+            // Through velocity interfaces the wheels take their rates: their drivetrain's loop
+            // and limits make the torque.
+            if velocity && i < 2 {
+                *t = wheel_rates[i];
+                continue;
+            }
             let limit = self.model.effort_limits[c];
             if t.abs() > limit {
                 *t = t.clamp(-limit, limit);
@@ -491,6 +506,14 @@ impl Controller for Twist {
 
     fn tracks(&self) -> crate::log::Tracking {
         crate::log::Tracking::PlatformTwist
+    }
+
+    fn command_interface(&self, j: usize) -> crate::drivetrain::CommandInterface {
+        if j < 2 {
+            self.gains.wheel_interface
+        } else {
+            crate::drivetrain::CommandInterface::Effort
+        }
     }
 
     fn notes(&self) -> Vec<String> {

@@ -10,7 +10,9 @@
 mod schema;
 mod sink;
 
-pub use schema::{Axis, JointRole, Schema, Signal, SignalKind, SlipDirection, Tracking};
+pub use schema::{
+    Axis, DriveQuantity, JointRole, Schema, Signal, SignalKind, SlipDirection, Tracking,
+};
 pub use sink::{RowSink, SchemaBuilder, SignalId, SignalRange};
 
 use nalgebra::DVector;

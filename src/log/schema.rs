@@ -202,6 +202,28 @@ pub enum SignalKind {
         /// The support (a wheel joint, a caster link, `<link>.<k>`).
         support: String,
     },
+    /// A quantity of a joint's drivetrain (a scenario's `[actuators]`): its motor's current or
+    /// voltage, the torque it puts on the joint, or which limits it is at.
+    Drive {
+        /// The joint.
+        joint: String,
+        /// Which quantity.
+        quantity: DriveQuantity,
+    },
+}
+
+/// What a drivetrain signal ([`SignalKind::Drive`]) measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveQuantity {
+    /// The motor's winding current, A.
+    Current,
+    /// The voltage across the motor's terminals, V.
+    Voltage,
+    /// The torque (or force) the drivetrain puts on the joint, N m or N.
+    JointTorque,
+    /// The limits reached, as bits: 1 current (or effort), 2 voltage, 4 velocity.
+    Saturation,
 }
 
 /// What a run's controller tracks, so that its summary leads with the metric that means

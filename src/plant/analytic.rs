@@ -34,6 +34,8 @@ pub struct Analytic {
     /// The joints' `<dynamics>` damping and friction, solved implicitly at each step's first
     /// stage and held over the others (`None` when no joint has any).
     resistance: Option<JointResistance>,
+    /// A drivetrain's damping on the reduced coordinates (`Plant::set_drive_damping`).
+    drive_damping: Vec<f64>,
     /// The supports, once known ([`Analytic::with_supports`]), and scratch for the reaction.
     supports: Option<Supports>,
     acceleration: DVector<f64>,
@@ -78,6 +80,7 @@ impl Analytic {
         let resistance = JointResistance::new(&model, m, 0);
         let plant = Self {
             resistance,
+            drive_damping: vec![0.0; m],
             data,
             reduced,
             time: 0.0,
@@ -295,6 +298,21 @@ impl Plant for Analytic {
     }
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError> {
         Analytic::set_torques(self, torques)
+    }
+    fn set_drive_damping(&mut self, damping: &[f64]) -> Result<(), PlantError> {
+        super::check_damping(self.time, damping, &self.model.reduced_names)?;
+        if self
+            .drive_damping
+            .iter()
+            .zip(damping)
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            self.first_stage_ready = false;
+            self.drive_damping.copy_from_slice(damping);
+            let free = (self.model.nu(), 0);
+            JointResistance::set_drive_damping(&mut self.resistance, &self.model, free, damping);
+        }
+        Ok(())
     }
     fn step(&mut self) -> Result<(), PlantError> {
         Analytic::step(self)

@@ -44,6 +44,15 @@ struct Resisted {
     factor: f64,
     damping: f64,
     friction: f64,
+    /// A drivetrain's damping on top of `damping` for the coming steps (`Plant::set_drive_damping`).
+    drive_damping: f64,
+}
+
+impl Resisted {
+    /// The damping the step integrates: the joint's and its drivetrain's.
+    fn total_damping(&self) -> f64 {
+        self.damping + self.drive_damping
+    }
 }
 
 /// The resistance solve of one plant, with its scratch (a step allocates nothing).
@@ -83,6 +92,12 @@ impl JointResistance {
     /// reduced column times its factor (mimic joints; a joint no column drives cannot move).
     /// `None` when no joint resists.
     pub fn new(model: &Model, n_free: usize, first_reduced: usize) -> Option<Self> {
+        Self::covering(model, n_free, first_reduced, false)
+    }
+
+    /// [`Self::new`], with every reduced coordinate's joint solved for too when `drives` (a
+    /// drivetrain may give it a damping: [`Self::set_drive_damping`]).
+    fn covering(model: &Model, n_free: usize, first_reduced: usize, drives: bool) -> Option<Self> {
         let rows = |c: usize| {
             let map = model.reduced_map[c - FIRST_JOINT];
             map.column
@@ -91,7 +106,8 @@ impl JointResistance {
         let joints: Vec<Resisted> = (FIRST_JOINT..model.nv())
             .filter_map(|c| {
                 let (damping, friction) = (model.joint_damping[c], model.joint_friction[c]);
-                if damping <= 0.0 && friction <= 0.0 {
+                let driven = drives && model.reduced_coordinates.contains(&c);
+                if damping <= 0.0 && friction <= 0.0 && !driven {
                     return None;
                 }
                 let (column, factor) = rows(c)?;
@@ -101,6 +117,7 @@ impl JointResistance {
                     factor,
                     damping,
                     friction,
+                    drive_damping: 0.0,
                 })
             })
             .collect();
@@ -120,6 +137,54 @@ impl JointResistance {
             force: DVector::zeros(n_free),
             joints,
         })
+    }
+
+    /// Sets a drivetrain's extra damping `damping` (per reduced coordinate, ≥ 0) on the
+    /// joints of `slot`'s solve for the coming steps, building the solve over every reduced
+    /// coordinate's joint first if a damped joint is not in it (once; then nothing allocates).
+    pub fn set_drive_damping(
+        slot: &mut Option<Self>,
+        model: &Model,
+        (n_free, first_reduced): (usize, usize),
+        damping: &[f64],
+    ) {
+        let covered = |r: &Self| {
+            damping.iter().enumerate().all(|(j, &d)| {
+                d == 0.0
+                    || r.joints
+                        .iter()
+                        .any(|joint| joint.coordinate == model.reduced_coordinates[j])
+            })
+        };
+        if !slot.as_ref().is_some_and(covered) {
+            if damping.iter().all(|d| *d == 0.0) {
+                return;
+            }
+            let previous = slot.take();
+            *slot = Self::covering(model, n_free, first_reduced, true);
+            // The previous solve's impulses stay the first guess of the joints it had.
+            if let (Some(new), Some(old)) = (slot.as_mut(), previous) {
+                for (i, joint) in new.joints.iter().enumerate() {
+                    if let Some(k) = old
+                        .joints
+                        .iter()
+                        .position(|o| o.coordinate == joint.coordinate)
+                    {
+                        new.impulses[i] = old.impulses[k];
+                    }
+                }
+                new.force.copy_from(&old.force);
+            }
+        }
+        if let Some(r) = slot.as_mut() {
+            for joint in &mut r.joints {
+                joint.drive_damping = model
+                    .reduced_coordinates
+                    .iter()
+                    .position(|&c| c == joint.coordinate)
+                    .map_or(0.0, |j| damping[j]);
+            }
+        }
     }
 
     /// The generalized force `−Jᵀ r` of the last solve on the free rates (zero before the
@@ -189,8 +254,9 @@ impl JointResistance {
                 self.impulses[i] = if b.abs() <= cap {
                     b / w
                 } else {
-                    let u = (b - b.signum() * cap) / (1.0 + w * h * joint.damping);
-                    h * (joint.damping * u + joint.friction * b.signum())
+                    let d = joint.total_damping();
+                    let u = (b - b.signum() * cap) / (1.0 + w * h * d);
+                    h * (d * u + joint.friction * b.signum())
                 };
             }
         }
@@ -219,7 +285,7 @@ impl JointResistance {
                         self.rhs[i] = self.free_rates[i];
                     }
                     Some(sign) => {
-                        let hd = h * joint.damping;
+                        let hd = h * joint.total_damping();
                         for j in 0..k {
                             self.system[(i, j)] = hd * self.delassus[(i, j)];
                         }

@@ -111,6 +111,16 @@ pub enum PlantError {
         /// The configuration, `name=value, …`.
         configuration: String,
     },
+    /// The plant cannot take what was asked of it.
+    #[error("the {plant} plant cannot take {what}; {fix}")]
+    Unsupported {
+        /// Which plant.
+        plant: String,
+        /// What it cannot take.
+        what: Cow<'static, str>,
+        /// What to do.
+        fix: Cow<'static, str>,
+    },
     /// The time step is not positive.
     #[error("the time step must be positive and finite, not {step} s")]
     TimeStep {
@@ -166,6 +176,23 @@ pub(crate) fn check_torques(
         time,
         what: "torque".into(),
         values: crate::log::named_values(names, &DVector::from_column_slice(torques)),
+    })
+}
+
+/// `Ok` if `damping` has one finite value ≥ 0 per reduced coordinate of `names`.
+pub(crate) fn check_damping(
+    time: f64,
+    damping: &[f64],
+    names: &[String],
+) -> Result<(), PlantError> {
+    check_length("drive damping", damping.len(), names)?;
+    if damping.iter().all(|d| d.is_finite() && *d >= 0.0) {
+        return Ok(());
+    }
+    Err(PlantError::NotFinite {
+        time,
+        what: "drive damping (finite, ≥ 0)".into(),
+        values: crate::log::named_values(names, &DVector::from_column_slice(damping)),
     })
 }
 
@@ -264,6 +291,23 @@ pub trait Plant {
     }
     /// Sets the torques on the reduced coordinates (N m), held until changed.
     fn set_torques(&mut self, torques: &[f64]) -> Result<(), PlantError>;
+    /// Sets an extra viscous damping on each reduced coordinate's joint for the coming steps
+    /// (N m s/rad or N s/m, ≥ 0, in the order of the torques): a drivetrain's back-EMF on the
+    /// torque–speed line, or its driver's rate gain (`crate::drivetrain`), integrated
+    /// implicitly as `<dynamics damping>` is, so that a stiff one is stable at any step. A
+    /// plant that cannot refuses any non-zero damping.
+    fn set_drive_damping(&mut self, damping: &[f64]) -> Result<(), PlantError> {
+        if damping.iter().all(|d| *d == 0.0) {
+            return Ok(());
+        }
+        Err(PlantError::Unsupported {
+            plant: self.name().to_string(),
+            what: "a drivetrain's damping (a motor at its voltage limit, a velocity loop)".into(),
+            fix: "implement Plant::set_drive_damping, or drive it through effort interfaces \
+                  without motors"
+                .into(),
+        })
+    }
     /// Advances one step.
     fn step(&mut self) -> Result<(), PlantError>;
     /// Actual end-effector position in the world (the truth, not a sensor), if there is an arm.

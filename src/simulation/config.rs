@@ -87,8 +87,8 @@ pub struct RunConfig {
     pub scenario_file: Option<String>,
     /// The plant's settings, recorded in the summary.
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
-    /// The gearboxes driving the joints (a scenario's `[actuators]`), recorded in the summary.
-    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
+    /// The actuators driving the joints (a scenario's `[actuators]`), recorded in the summary.
+    pub actuators: Vec<crate::drivetrain::AppliedActuator>,
     /// Where the robot was loaded from, recorded in the summary (figures and animations load
     /// it again from there).
     pub robot: Option<crate::description::RobotSource>,

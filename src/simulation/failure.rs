@@ -227,6 +227,43 @@ pub enum RunFailure {
         /// The timing's plant step, s.
         timing_step: f64,
     },
+    /// A joint's drivetrain stayed at its current or voltage limit longer than
+    /// `[actuators] sustained_saturation`: the motor cannot give what the controller asks, and
+    /// the controller's model of the robot (an ideal torque) no longer holds.
+    #[error(
+        "at t = {t:.4} s joint {joint} has been at its {limits} limit since t = {since:.4} s, \
+         longer than the {allowed} s [actuators] sustained_saturation allows: its motor cannot \
+         give what the controller asks; give it more current or voltage, slow the task, or \
+         raise sustained_saturation"
+    )]
+    Saturated {
+        /// Simulated time, s.
+        t: f64,
+        /// The joint.
+        joint: String,
+        /// The limits it is at (`current`, `voltage`).
+        limits: String,
+        /// Since when, s.
+        since: f64,
+        /// The duration allowed, s.
+        allowed: f64,
+    },
+    /// The controller commands a joint through another interface than its drivetrain takes.
+    #[error(
+        "the controller commands joint {joint} by {controller}, but its [actuators] entry \
+         takes {drivetrain}: set the entry's interface = \"{controller}\" (or choose the \
+         controller's command, for the twist controller wheel_interface)"
+    )]
+    InterfaceMismatch {
+        /// Simulated time, s (0: the run never started).
+        t: f64,
+        /// The joint.
+        joint: String,
+        /// What the controller commands.
+        controller: String,
+        /// What the drivetrain takes.
+        drivetrain: String,
+    },
     /// The log could not be written.
     #[error("{path}: {error}")]
     Io {
@@ -330,6 +367,8 @@ pub enum FailureKind {
     JointLimit,
     /// [`RunFailure::GroundContact`].
     GroundContact,
+    /// [`RunFailure::Saturated`].
+    Saturated,
     /// The run could not start: its scenario or plant could not be built, or the plant does
     /// not step at the run's timing ([`RunFailure::TimingMismatch`]).
     Setup,
@@ -339,7 +378,7 @@ pub enum FailureKind {
 
 impl FailureKind {
     /// Every kind.
-    pub const ALL: [FailureKind; 14] = [
+    pub const ALL: [FailureKind; 15] = [
         FailureKind::Diverged,
         FailureKind::TorqueLimit,
         FailureKind::Singular,
@@ -352,6 +391,7 @@ impl FailureKind {
         FailureKind::SupportLiftOff,
         FailureKind::JointLimit,
         FailureKind::GroundContact,
+        FailureKind::Saturated,
         FailureKind::Setup,
         FailureKind::OverBudget,
     ];
@@ -371,6 +411,7 @@ impl FailureKind {
             FailureKind::SupportLiftOff => "support_lift_off",
             FailureKind::JointLimit => "joint_limit",
             FailureKind::GroundContact => "ground_contact",
+            FailureKind::Saturated => "saturated",
             FailureKind::Setup => "setup",
             FailureKind::OverBudget => "over_budget",
         }
@@ -405,7 +446,10 @@ impl RunFailure {
             RunFailure::JointLimit { .. } => FailureKind::JointLimit,
             RunFailure::GroundContact { .. } => FailureKind::GroundContact,
             RunFailure::OverBudget { .. } => FailureKind::OverBudget,
-            RunFailure::TimingMismatch { .. } => FailureKind::Setup,
+            RunFailure::TimingMismatch { .. } | RunFailure::InterfaceMismatch { .. } => {
+                FailureKind::Setup
+            }
+            RunFailure::Saturated { .. } => FailureKind::Saturated,
         }
     }
 
@@ -419,6 +463,7 @@ impl RunFailure {
                 | FailureKind::SupportLiftOff
                 | FailureKind::JointLimit
                 | FailureKind::GroundContact
+                | FailureKind::Saturated
         )
     }
 
@@ -438,7 +483,9 @@ impl RunFailure {
             | RunFailure::JointLimit { t, .. }
             | RunFailure::GroundContact { t, .. }
             | RunFailure::OverBudget { t, .. }
-            | RunFailure::TimingMismatch { t, .. } => *t,
+            | RunFailure::TimingMismatch { t, .. }
+            | RunFailure::Saturated { t, .. }
+            | RunFailure::InterfaceMismatch { t, .. } => *t,
         }
     }
 

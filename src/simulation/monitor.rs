@@ -177,6 +177,11 @@ pub struct Monitor {
 }
 
 impl Monitor {
+    /// What a violation does to the run.
+    pub fn on_violation(&self) -> OnModelViolation {
+        self.config.on_violation
+    }
+
     /// The supports' names (the wheels, then the casters and declared supports), in the order
     /// the tip edge's signals index.
     pub fn supports(&self) -> &[String] {

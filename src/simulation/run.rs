@@ -34,7 +34,7 @@ impl LoopSignals {
     fn declare(
         plant: &mut dyn Plant,
         controller: &mut dyn Controller,
-        monitor: &mut super::monitor::Monitor,
+        step: &mut super::step::ControlStep,
         roles: &[JointRole],
     ) -> (Self, Schema) {
         let coordinates = plant.coordinate_names().to_vec();
@@ -88,7 +88,7 @@ impl LoopSignals {
         let error = axes("ee_err", |axis| SignalKind::EndEffectorError { axis });
         controller.declare_signals(&mut schema);
         plant.declare_signals(&mut schema);
-        monitor.declare(&mut schema, plant);
+        step.declare(&mut schema, plant);
         let handles = Self {
             time,
             coordinates: coordinate_signals,
@@ -236,24 +236,23 @@ pub fn run(
 ) -> RunOutcome {
     let period = config.timing.control_period();
     let mut step = super::step::ControlStep::new(plant, config);
-    let (signals, schema) = LoopSignals::declare(
-        plant,
-        controller,
-        &mut step.monitor,
-        &config.coordinate_roles,
-    );
+    let (signals, schema) =
+        LoopSignals::declare(plant, controller, &mut step, &config.coordinate_roles);
     let info = run_info(config, plant, controller.tracks());
     let mut recorder = match Recorder::open(config, plant, schema, info) {
         Ok(recorder) => recorder,
         Err(failed) => return *failed,
     };
+    let mut failure = step.check_interfaces(controller).err();
     let steps = recorder.steps;
     // The sensed state and the torques live in buffers reused every control step.
     let mut sensed = Sensed::zeros(plant.model());
     let mut tau = DVector::zeros(plant.model().nu());
     let mut progress = Progress::new(config, steps, plant.name());
-    let mut failure = None;
     for k in 0..=steps {
+        if failure.is_some() {
+            break;
+        }
         // The stages of super::step, with the controller between sensing and actuation and
         // the log row between actuation and the verdict (the row of a failing step is kept).
         let t = match step.sense(plant, config, &mut sensed) {
@@ -281,7 +280,7 @@ pub fn run(
         // (the planar plants compute it from the accelerations these torques give); the last
         // step's are logged, not applied.
         let actuation = step.actuate(plant, config, &sensed, &tau, k < steps);
-        step.monitor.write(row);
+        step.write(row);
         if let Err(e) = recorder.keep_row(k, t) {
             failure = Some(e);
             break;
@@ -300,8 +299,10 @@ pub fn run(
     }
     progress.finish();
     let delay = controller.task_clock().delay;
+    let saturation = step.saturation();
     let mut outcome = recorder.finish(failure, step.monitor.violations, delay, sensed.time);
     outcome.summary.controller_notes = controller.notes();
+    outcome.summary.saturation = saturation;
     outcome
 }
 

@@ -261,9 +261,9 @@ impl ScenarioFile {
                 message: crate::diagnostics::unknown_key_message(text, key, &names),
             });
         }
-        // In `[actuators]`, every table is a joint's or a role's gearbox: a key that holds no
+        // In `[actuators]`, every table is a joint's or a role's actuator: a key that holds no
         // table is a setting, and a misspelt one is named with the real one (serde would say it
-        // is no gearbox).
+        // is no actuator).
         if let Some(actuators) = top.get("actuators").and_then(toml::Value::as_table) {
             let settings = crate::drivetrain::ActuatorsConfig::SETTINGS;
             if let Some(key) = actuators
@@ -319,10 +319,34 @@ pub struct Scenario {
     /// Run even where the log's estimated size passes the stated budget (docs/cli.md,
     /// "Limits"): `--allow-large` on the command line, `allow_large=True` in Python.
     pub allow_large: bool,
-    /// The gearboxes of `[actuators]` as applied to the plant's model (and, unless
+    /// The actuators of `[actuators]` as applied to the plant's model (and, unless
     /// `nominal_rotor_inertia = false`, their rotor inertia to the controller's), recorded in
     /// every run's summary.
-    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
+    pub actuators: Vec<crate::drivetrain::AppliedActuator>,
+}
+
+/// A sampled driver's period must be a whole number of plant steps.
+fn check_driver_rates(
+    applied: &[(usize, crate::drivetrain::AppliedActuator)],
+    timing: &Timing,
+) -> Result<(), String> {
+    let h = timing.plant_step();
+    for (_, a) in applied {
+        let Some(rate) = a.actuator.driver.as_ref().and_then(|d| d.rate) else {
+            continue;
+        };
+        let steps = 1.0 / (rate * h);
+        if (steps - steps.round()).abs() > 1e-6 * steps || steps.round() < 1.0 {
+            return Err(format!(
+                "[actuators.{}.driver] rate = {rate} Hz: its period {:.6} s is not a whole \
+                 number of {h} s plant steps; give a rate that divides {:.1} Hz",
+                a.from,
+                1.0 / rate,
+                1.0 / h
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn closest(name: &str, names: &[String]) -> String {
@@ -425,21 +449,23 @@ impl Scenario {
         }
         let (description, robot, mut plant_model, mut controller_model) =
             load_models(&config, file, dir, roles)?;
-        let mut actuators = Vec::new();
+        let mut applied = Vec::new();
         if !config.actuators.is_empty() {
-            let transmissions = &description.transmissions;
-            let applied = config
+            applied = config
                 .actuators
-                .resolve(&plant_model, transmissions)
+                .resolve(&plant_model, &description)
                 .map_err(|e| invalid(e.to_string()))?;
+            check_driver_rates(&applied, &timing).map_err(invalid)?;
             crate::drivetrain::apply(&mut plant_model, &applied, true);
             // The controller's robot has the plant's coordinates (`load_models` checks it), so
-            // the same coordinates carry the same gearboxes.
+            // the same coordinates carry the same actuators.
             let rotor_inertia = config.actuators.nominal_rotor_inertia;
             crate::drivetrain::apply(&mut controller_model, &applied, rotor_inertia);
-            actuators = applied.into_iter().map(|(_, a)| a).collect();
         }
         let (q0, nu0) = initial_state(&config.initial, &plant_model).map_err(invalid)?;
+        // The drivers' default gains from the joints' inertia where the robot starts.
+        crate::drivetrain::resolve_driver_gains(&mut applied, &plant_model, &q0);
+        let actuators = applied.into_iter().map(|(_, a)| a).collect();
         prepare_trajectory(&mut config.trajectory, dir, &plant_model, &q0).map_err(invalid)?;
         Ok(Self {
             file: file.to_string(),

@@ -9,16 +9,20 @@
 //!    check on it (a rate beyond the bounds derived from the robot: [`super::DivergenceBounds`]);
 //! 2. the torques are computed by the caller (the controller, or given);
 //! 3. [`ControlStep::actuate`]: the torque check ([`super::torque_failure`]); unless it fails
-//!    (or the caller holds the last step), the torques are set on the plant and the model monitor
+//!    (or the caller holds the last step), the torques are set on the plant (through the
+//!    drivetrain, if the scenario's `[actuators]` give one: then the commands are each joint's
+//!    interface's, and the drive of the first plant step is set) and the model monitor
 //!    observes the ground reaction they give;
 //! 4. the caller writes its log row (the row of a failing step is kept);
-//! 5. [`ControlStep::verdict`]: the torque check's failure, the plant's refusal, or the model
-//!    monitor's violation, in that order;
-//! 6. [`ControlStep::integrate`]: the plant steps of one control period.
+//! 5. [`ControlStep::verdict`]: the torque check's failure, the plant's refusal, the model
+//!    monitor's violation, or a sustained saturation of a drivetrain, in that order;
+//! 6. [`ControlStep::integrate`]: the plant steps of one control period (the drivetrain's
+//!    drive evaluated again at the start of each).
 
-use super::monitor::Monitor;
+use super::monitor::{Monitor, OnModelViolation};
 use super::{RunConfig, RunFailure};
-use crate::log::named_values;
+use crate::drivetrain::{Drivetrain, JointSaturation};
+use crate::log::{named_values, RowSink, SchemaBuilder};
 use crate::plant::{Plant, PlantError};
 use crate::sensing::Sensed;
 use nalgebra::DVector;
@@ -34,6 +38,12 @@ pub struct ControlStep {
     plant_steps: usize,
     /// The model monitor: whether the plant's model still holds (see [`super::monitor`]).
     pub monitor: Monitor,
+    /// The drivetrain between the commands and the plant (none: the commands are the torques).
+    drive: Option<Drivetrain>,
+    /// The state at a plant step's start, for the drivetrain (scratch).
+    drive_state: Sensed,
+    /// The commands with the driven joints' left out, for the torque check (scratch).
+    checked: DVector<f64>,
 }
 
 /// What [`ControlStep::actuate`] found, for [`ControlStep::verdict`] once the row is written.
@@ -48,7 +58,12 @@ impl ControlStep {
     /// The stages for `plant` run as `config` says (its monitor settings, its plant steps per
     /// control period).
     pub fn new(plant: &dyn Plant, config: &RunConfig) -> Self {
+        let model = plant.model();
+        let drive = Drivetrain::new(&config.actuators, model, config.timing.plant_step());
         Self {
+            drive,
+            drive_state: Sensed::zeros(model),
+            checked: DVector::zeros(model.nu()),
             coordinate_names: plant.coordinate_names().to_vec(),
             reduced_names: plant.reduced_names().to_vec(),
             effort_units: (plant.model().reduced_coordinates.iter())
@@ -61,6 +76,73 @@ impl ControlStep {
                 super::summary::settle_time_of(config.plant_settings.as_ref()),
             ),
         }
+    }
+
+    /// Declares the signals of the monitor and of the drivetrain.
+    pub fn declare(&mut self, schema: &mut SchemaBuilder, plant: &dyn Plant) {
+        self.monitor.declare(schema, plant);
+        if let Some(drive) = &mut self.drive {
+            drive.declare(schema, plant.model());
+        }
+    }
+
+    /// Writes the signals of the monitor and of the drivetrain (the drive of the control
+    /// step's first plant step).
+    pub fn write(&self, row: &mut RowSink) {
+        self.monitor.write(row);
+        if let Some(drive) = &self.drive {
+            drive.write(row);
+        }
+    }
+
+    /// Declares the drivetrain's signals alone (a Python simulation reads them apart from the
+    /// monitor's).
+    pub fn declare_drive(&mut self, schema: &mut SchemaBuilder, plant: &dyn Plant) {
+        if let Some(drive) = &mut self.drive {
+            drive.declare(schema, plant.model());
+        }
+    }
+
+    /// Writes the drivetrain's signals alone.
+    pub fn write_drive(&self, row: &mut RowSink) {
+        if let Some(drive) = &self.drive {
+            drive.write(row);
+        }
+    }
+
+    /// The drivetrain, if the run has one.
+    pub fn drivetrain(&self) -> Option<&Drivetrain> {
+        self.drive.as_ref()
+    }
+
+    /// How long each driven joint was at each limit (empty without a drivetrain).
+    pub fn saturation(&self) -> Vec<JointSaturation> {
+        self.drive
+            .as_ref()
+            .map_or(Vec::new(), Drivetrain::saturation)
+    }
+
+    /// Refuses a controller that commands a driven joint through another interface than its
+    /// drivetrain takes (before the first step).
+    pub fn check_interfaces(
+        &self,
+        controller: &dyn crate::controller::Controller,
+    ) -> Result<(), RunFailure> {
+        let Some(drive) = &self.drive else {
+            return Ok(());
+        };
+        for (j, joint) in self.reduced_names.iter().enumerate() {
+            let (commanded, taken) = (controller.command_interface(j), drive.interface(j));
+            if commanded != taken {
+                return Err(RunFailure::InterfaceMismatch {
+                    t: 0.0,
+                    joint: joint.clone(),
+                    controller: commanded.name().to_string(),
+                    drivetrain: taken.name().to_string(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Stage 1: the plant's state into `sensed`, refused if a rate diverged. Returns its time.
@@ -89,16 +171,37 @@ impl ControlStep {
         tau: &DVector<f64>,
         apply: bool,
     ) -> Actuation {
+        // A driven joint's command is its interface's, bounded by its drivetrain: not a torque
+        // to check as one.
+        let checked = match &self.drive {
+            Some(drive) => {
+                self.checked.copy_from(tau);
+                for (j, c) in self.checked.iter_mut().enumerate() {
+                    if drive.drives(j) {
+                        *c = 0.0;
+                    }
+                }
+                &self.checked
+            }
+            None => tau,
+        };
         let torque_stop = torque_failure(
             config,
             (&self.reduced_names, &self.effort_units),
             &self.coordinate_names,
             &sensed.q,
-            tau,
+            checked,
             sensed.time,
         );
         let applied = if torque_stop.is_none() && apply {
-            plant.set_torques(tau.as_slice())
+            match &mut self.drive {
+                Some(drive) => {
+                    drive.command(tau);
+                    drive.drive(sensed);
+                    set_drive(plant, drive)
+                }
+                None => plant.set_torques(tau.as_slice()),
+            }
         } else {
             Ok(())
         };
@@ -123,20 +226,62 @@ impl ControlStep {
                 error,
             });
         }
-        match self.monitor.check(sensed) {
-            Some(violation) => Err(violation),
-            None => Ok(()),
+        if let Some(violation) = self.monitor.check(sensed) {
+            return Err(violation);
+        }
+        let Some(sustained) = self.drive.as_ref().and_then(|d| d.sustained(sensed.time)) else {
+            return Ok(());
+        };
+        let violation = RunFailure::Saturated {
+            t: sensed.time,
+            joint: sustained.joint,
+            limits: sustained.limits.names().join(" and "),
+            since: sustained.since,
+            allowed: sustained.allowed,
+        };
+        match self.monitor.on_violation() {
+            OnModelViolation::Stop => Err(violation),
+            OnModelViolation::Warn => {
+                let joint_of = |v: &RunFailure| match v {
+                    RunFailure::Saturated { joint, .. } => Some(joint.clone()),
+                    _ => None,
+                };
+                let this = joint_of(&violation);
+                if !self.monitor.violations.iter().any(|v| joint_of(v) == this) {
+                    self.monitor.violations.push(violation);
+                }
+                Ok(())
+            }
         }
     }
 
     /// Stage 6: the plant steps of one control period (the failure is dated `t`, the step's
     /// start).
-    pub fn integrate(&self, plant: &mut dyn Plant, t: f64) -> Result<(), RunFailure> {
-        match (0..self.plant_steps).find_map(|_| plant.step().err()) {
-            Some(error) => Err(RunFailure::Plant { t, error }),
-            None => Ok(()),
+    pub fn integrate(&mut self, plant: &mut dyn Plant, t: f64) -> Result<(), RunFailure> {
+        let failed = |error| RunFailure::Plant { t, error };
+        let Some(drive) = &mut self.drive else {
+            return match (0..self.plant_steps).find_map(|_| plant.step().err()) {
+                Some(error) => Err(failed(error)),
+                None => Ok(()),
+            };
+        };
+        for k in 0..self.plant_steps {
+            // The first plant step's drive was set with the commands (stage 3).
+            if k > 0 {
+                plant.sense_into(&mut self.drive_state);
+                drive.drive(&self.drive_state);
+                set_drive(plant, drive).map_err(failed)?;
+            }
+            plant.step().map_err(failed)?;
         }
+        Ok(())
     }
+}
+
+/// Sets the drivetrain's last drive on `plant`: its torques and its implicit damping.
+fn set_drive(plant: &mut dyn Plant, drive: &Drivetrain) -> Result<(), PlantError> {
+    plant.set_torques(drive.torques())?;
+    plant.set_drive_damping(drive.damping())
 }
 
 /// Why a sensed state has diverged at time `t`, if it has (a rate beyond the run's

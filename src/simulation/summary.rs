@@ -24,9 +24,10 @@ pub struct Summary {
     /// The settings the plant ran with (its scenario table with every default filled in).
     #[serde(default)]
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
-    /// The gearboxes that drove the joints (a scenario's `[actuators]`; none: ideal torques).
+    /// The actuators that drove the joints (a scenario's `[actuators]`, every default filled in;
+    /// none: ideal torques).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
+    pub actuators: Vec<crate::drivetrain::AppliedActuator>,
     /// Simulated time reached, s.
     pub duration: f64,
     /// Control steps logged.
@@ -101,6 +102,10 @@ pub struct Summary {
     /// What the controller chose for this run and why (a limit it derived), one sentence each.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub controller_notes: Vec<String>,
+    /// How long each driven joint's drivetrain was at its current, voltage and velocity limits
+    /// (a scenario's `[actuators]` with a motor or a velocity or position interface).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub saturation: Vec<crate::drivetrain::JointSaturation>,
 }
 
 /// Tip-over stability over a run (rows where the plant reported its ground reaction).
@@ -183,8 +188,8 @@ pub struct RunInfo {
     pub robot: Option<crate::description::RobotSource>,
     /// The plant's settings.
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
-    /// The gearboxes driving the joints.
-    pub actuators: Vec<crate::drivetrain::AppliedGearbox>,
+    /// The actuators driving the joints.
+    pub actuators: Vec<crate::drivetrain::AppliedActuator>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -644,6 +649,7 @@ impl SummaryAccumulator {
             task_delay: None,
             failure: None,
             controller_notes: Vec::new(),
+            saturation: Vec::new(),
         }
     }
 }
@@ -734,6 +740,18 @@ impl Summary {
         }
         for note in &self.controller_notes {
             out += &format!("  controller: {note}\n");
+        }
+        for s in self.saturation.iter().filter(|s| s.first.is_some()) {
+            out += &format!(
+                "  drivetrain {}: at its current limit {:.3} s, voltage {:.3} s, velocity {:.3} s \
+                 (first at t = {:.3} s, longest {:.3} s at current or voltage)\n",
+                s.joint,
+                s.current,
+                s.voltage,
+                s.velocity,
+                s.first.unwrap_or(0.0),
+                s.longest
+            );
         }
         for v in &self.model_violations {
             out += &format!("  model violation (warned): {v}\n");

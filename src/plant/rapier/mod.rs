@@ -461,6 +461,27 @@ impl Plant for Rapier {
         self.torques.copy_from_slice(torques);
         Ok(())
     }
+    /// A drivetrain's damping on top of the URDF's, as Rapier's implicit per-DoF damping.
+    fn set_drive_damping(&mut self, damping: &[f64]) -> Result<(), PlantError> {
+        super::check_damping(self.time, damping, &self.model.reduced_names)?;
+        let Some(mb) = self
+            .world
+            .multibody_joints
+            .get_multibody_mut(self.multibody)
+        else {
+            return Err(PlantError::Engine {
+                reason: "the robot's multibody is missing".into(),
+            });
+        };
+        for (j, &extra) in damping.iter().enumerate() {
+            let c = self.model.reduced_coordinates[j];
+            if let Some(link) = self.links[c].and_then(|l| mb.link(l)) {
+                let dof = link.assembly_id();
+                mb.damping_mut()[dof] = self.model.joint_damping[c] + extra;
+            }
+        }
+        Ok(())
+    }
     fn step(&mut self) -> Result<(), PlantError> {
         self.apply_joint_torques();
         self.world.step();

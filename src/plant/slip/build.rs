@@ -71,6 +71,7 @@ impl Slip {
         let resistance = JointResistance::new(&model, nw, FIRST_JOINT);
         let plant = Self {
             resistance,
+            drive_damping: vec![0.0; model.nu()],
             tyre_signals: Vec::new(),
             last_acceleration: DVector::zeros(model.nv()),
             torques: DVector::zeros(model.nu()),

@@ -76,6 +76,8 @@ pub struct Slip {
     /// The joints' `<dynamics>` damping and friction, solved implicitly at each RK4 substep's
     /// first stage and held over the others (`None` when no joint has any).
     resistance: Option<JointResistance>,
+    /// A drivetrain's damping on the reduced coordinates (`Plant::set_drive_damping`).
+    drive_damping: Vec<f64>,
     /// RK4 substeps per plant step (a stiff tyre needs more than one) and their signal
     /// (`slip_substeps`).
     rk4_substeps: usize,
@@ -650,6 +652,21 @@ impl Plant for Slip {
             self.first_stage_ready = false;
         }
         self.torques.copy_from_slice(torques);
+        Ok(())
+    }
+    fn set_drive_damping(&mut self, damping: &[f64]) -> Result<(), PlantError> {
+        super::check_damping(self.time, damping, &self.model.reduced_names)?;
+        if self
+            .drive_damping
+            .iter()
+            .zip(damping)
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            self.first_stage_ready = false;
+            self.drive_damping.copy_from_slice(damping);
+            let free = (self.state.w.len(), crate::model::FIRST_JOINT);
+            JointResistance::set_drive_damping(&mut self.resistance, &self.model, free, damping);
+        }
         Ok(())
     }
     fn step(&mut self) -> Result<(), PlantError> {

@@ -1,0 +1,191 @@
+//! A permanent-magnet DC motor behind a gear (docs/drivetrains.md, "The motor").
+//!
+//! With `K_t` the torque constant (in SI units also the back-EMF constant), `R` the winding
+//! resistance, `N` the gear ratio and `q'` the joint's rate, the winding carries
+//!
+//! `V = R i + K_t N q'`  (the inductance's `L di/dt` is left out: a gearmotor's electrical time
+//! constant `L / R`, 0.1–1 ms, is below the plant step, so the current settles within a step)
+//!
+//! and the joint feels `τ = g i` with `g = η N K_t` while the motor drives the joint (`i q' ≥ 0`)
+//! and `g = N K_t / η_b` while the joint drives the motor. The driver holds the current at what
+//! the command asks, `i* = τ* / g`, within the current limit `|i| ≤ I` and what the supply can
+//! push through the back-EMF, `(−V_s − K_t N q') / R ≤ i ≤ (V_s − K_t N q') / R`. At the
+//! voltage limit the joint torque is the torque–speed line
+//!
+//! `τ = g (±V_s − K_t N q') / R`, a torque `± g V_s / R` and a damping `g K_t N / R`,
+//!
+//! which the plants integrate implicitly (the damping of a small gearmotor is stiff against
+//! its wheel's inertia: the TurtleBot3's XL430 gives 0.23 N m s/rad on a 1.6e-5 kg m² wheel).
+
+use serde::{Deserialize, Serialize};
+
+/// A DC motor's data sheet (the `motor` table of an `[actuators]` entry).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DcMotor {
+    /// Torque constant `K_t` at the motor, N m/A (equal to the back-EMF constant in V s/rad).
+    pub torque_constant: f64,
+    /// Winding resistance `R`, Ω.
+    pub resistance: f64,
+    /// Supply voltage `V_s` the driver switches, V.
+    pub supply_voltage: f64,
+    /// The driver's current limit `I`, A; left out, the URDF's `<limit effort>` through the gear
+    /// (`effort / (η N K_t)`), else the stall current `V_s / R` alone bounds it.
+    #[serde(default)]
+    pub current_limit: Option<f64>,
+}
+
+/// Bits of [`super::Saturation`]: the limit a joint's drive is at.
+pub(crate) const CURRENT: u8 = 1;
+/// At the supply voltage.
+pub(crate) const VOLTAGE: u8 = 2;
+
+/// The drive of one plant step: the joint torque `offset − damping q'⁺` (the damping integrated
+/// implicitly by the plant), and the motor's current, voltage and limits at the step's start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct MotorDrive {
+    pub offset: f64,
+    pub damping: f64,
+    pub current: f64,
+    pub voltage: f64,
+    pub saturation: u8,
+}
+
+impl DcMotor {
+    /// `Err((field, value, fix))` for a value out of range.
+    pub(crate) fn check(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        for (field, value) in [
+            ("torque_constant", self.torque_constant),
+            ("resistance", self.resistance),
+            ("supply_voltage", self.supply_voltage),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((field, value, "give the data sheet's value, finite and > 0"));
+            }
+        }
+        if let Some(i) = self.current_limit {
+            if i.is_nan() || i <= 0.0 {
+                return Err(("current_limit", i, "give a current in A > 0 (inf: none)"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The no-load speed at the joint, `V_s / (K_t N)`, rad/s.
+    pub fn no_load_speed(&self, gear_ratio: f64) -> f64 {
+        self.supply_voltage / (self.torque_constant * gear_ratio)
+    }
+
+    /// The drive for a desired joint torque `desired_offset − desired_damping q'⁺` at the joint
+    /// rate `rate` (the step's start, where the limits are decided): the desired torque while
+    /// its current is within both limits, else the limit's (module documentation).
+    pub(crate) fn drive(
+        &self,
+        gear: (f64, f64, f64),
+        (desired_offset, desired_damping): (f64, f64),
+        rate: f64,
+    ) -> MotorDrive {
+        let (n, eta, eta_back) = gear;
+        let k = self.torque_constant;
+        let gain = |current: f64| {
+            if current * rate >= 0.0 {
+                eta * n * k
+            } else {
+                n * k / eta_back
+            }
+        };
+        let desired = desired_offset - desired_damping * rate;
+        let wanted = desired / gain(desired);
+        let emf = k * n * rate;
+        let limit = self.current_limit.unwrap_or(f64::INFINITY);
+        let (high, low) = (
+            (self.supply_voltage - emf) / self.resistance,
+            (-self.supply_voltage - emf) / self.resistance,
+        );
+        let at_voltage = |sign: f64, current: f64| {
+            let g = gain(current);
+            MotorDrive {
+                offset: sign * g * self.supply_voltage / self.resistance,
+                damping: g * k * n / self.resistance,
+                current,
+                voltage: sign * self.supply_voltage,
+                saturation: VOLTAGE,
+            }
+        };
+        let at_current = |current: f64| MotorDrive {
+            offset: gain(current) * current,
+            damping: 0.0,
+            current,
+            voltage: self.resistance * current + emf,
+            saturation: CURRENT,
+        };
+        if wanted > high.min(limit) {
+            if high <= limit {
+                at_voltage(1.0, high)
+            } else {
+                at_current(limit)
+            }
+        } else if wanted < low.max(-limit) {
+            if low >= -limit {
+                at_voltage(-1.0, low)
+            } else {
+                at_current(-limit)
+            }
+        } else {
+            MotorDrive {
+                offset: desired_offset,
+                damping: desired_damping,
+                current: wanted,
+                voltage: self.resistance * wanted + emf,
+                saturation: 0,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motor() -> DcMotor {
+        DcMotor {
+            torque_constant: 0.02,
+            resistance: 2.0,
+            supply_voltage: 12.0,
+            current_limit: Some(3.0),
+        }
+    }
+
+    #[test]
+    fn the_voltage_limit_is_the_torque_speed_line() {
+        let m = motor();
+        let gear = (10.0, 1.0, 1.0);
+        // At rest the stall current 6 A passes the 3 A limit: the current limit binds.
+        let d = m.drive(gear, (100.0, 0.0), 0.0);
+        assert_eq!(d.saturation, CURRENT);
+        assert!((d.offset - 10.0 * 0.02 * 3.0).abs() < 1e-12);
+        // Near the no-load speed 60 rad/s the supply binds: τ = N K (V − K N q') / R.
+        let rate = 50.0;
+        let d = m.drive(gear, (100.0, 0.0), rate);
+        assert_eq!(d.saturation, VOLTAGE);
+        let line = 10.0 * 0.02 * (12.0 - 0.02 * 10.0 * rate) / 2.0;
+        assert!((d.offset - d.damping * rate - line).abs() < 1e-12);
+        assert!((d.voltage - 12.0).abs() < 1e-12);
+        assert!((d.current - (12.0 - 0.02 * 10.0 * rate) / 2.0).abs() < 1e-12);
+        assert!((m.no_load_speed(10.0) - 60.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn within_its_limits_the_motor_gives_the_desired_torque_and_loses_through_the_gear() {
+        let m = motor();
+        let d = m.drive((10.0, 0.8, 0.5), (0.2, 0.01), 5.0);
+        assert_eq!(d.saturation, 0);
+        assert_eq!((d.offset, d.damping), (0.2, 0.01));
+        // Driving: τ = η N K i.
+        assert!((d.current - 0.15 / (0.8 * 10.0 * 0.02)).abs() < 1e-12);
+        // Back-driven (braking a joint that turns forward): τ = N K i / η_b.
+        let d = m.drive((10.0, 0.8, 0.5), (-0.2, 0.0), 5.0);
+        assert!((d.current - -0.2 * 0.5 / (10.0 * 0.02)).abs() < 1e-12);
+        assert!((d.voltage - (2.0 * d.current + 0.02 * 10.0 * 5.0)).abs() < 1e-12);
+    }
+}
