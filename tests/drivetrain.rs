@@ -328,3 +328,171 @@ fn a_dc_motor_step_response_follows_its_closed_form_on_every_plant() {
         );
     }
 }
+
+/// The published TurtleBot3 Burger as ros2_control drives it (issue 34's done-when): the twist
+/// controller writes wheel rates into velocity interfaces, and the drivers of its XL430 motors
+/// (data sheet numbers, `tests/published/scenarios/turtlebot3_burger_motors.toml`) make the
+/// torques. Its drive, turn and stop from 0.15 m/s, with the twist ramp derived from the
+/// drivetrain: the caster never lifts on any plant, the robot ends at rest, and the three
+/// plants agree within 1 cm and 5 mrad all along.
+#[test]
+fn velocity_controlled_motors_stop_the_published_burger_without_lifting_its_caster() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/published/scenarios/turtlebot3_burger_motors.toml"
+    );
+    let scenario = Scenario::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let runs: Vec<(PlantKind, mobman::simulation::RunOutcome)> = PlantKind::ALL
+        .iter()
+        .map(|&plant| (plant, scenario.run(plant, false).expect("runs")))
+        .collect();
+    for (plant, outcome) in &runs {
+        assert_eq!(outcome.summary.failure, None, "{plant}");
+        let log = &outcome.log;
+        let t = log.column("t").unwrap();
+        let settle = if *plant == PlantKind::Rapier {
+            0.05
+        } else {
+            0.0
+        };
+        for support in log
+            .columns
+            .iter()
+            .filter(|c| c.starts_with("support_load_"))
+        {
+            let loads = log.column(support).unwrap();
+            let least = (0..t.len())
+                .filter(|&i| t[i] >= settle)
+                .map(|i| loads[i])
+                .fold(f64::INFINITY, f64::min);
+            assert!(least > 0.0, "{plant}: {support} down to {least} N");
+        }
+        // Velocity commands in rad/s, the applied torques in N m, the motors within limits.
+        let wheel = &scenario.plant_model.wheels[0].name;
+        assert!(log.column(&format!("command_{wheel}")).is_some());
+        assert!(outcome.summary.saturation.iter().all(|s| s.longest < 0.5));
+        let speed = log.column("twist_v").unwrap();
+        assert!(speed.last().unwrap().abs() < 2e-3, "{plant}: still moving");
+    }
+    let (_, reference) = &runs[0];
+    let column = |o: &mobman::simulation::RunOutcome, c: &str| o.log.column(c).unwrap();
+    for (plant, outcome) in &runs[1..] {
+        let (x0, y0, yaw0) = (
+            column(reference, "base_x"),
+            column(reference, "base_y"),
+            column(reference, "base_yaw"),
+        );
+        let (x, y, yaw) = (
+            column(outcome, "base_x"),
+            column(outcome, "base_y"),
+            column(outcome, "base_yaw"),
+        );
+        let (mut distance, mut heading) = (0.0_f64, 0.0_f64);
+        for i in 0..x.len().min(x0.len()) {
+            distance = distance.max((x[i] - x0[i]).hypot(y[i] - y0[i]));
+            heading = heading.max((yaw[i] - yaw0[i]).abs());
+        }
+        println!(
+            "{plant} against analytic: {:.2} mm, {:.3} mrad",
+            distance * 1e3,
+            heading * 1e3
+        );
+        assert!(distance < 0.01 && heading < 5e-3, "{plant}");
+    }
+}
+
+/// A motor that cannot give what the controller asks (issue 34, item 3): both wheels commanded
+/// past the motor, on the tiny platform. The saturation is logged per joint (`saturation_`
+/// bits, 2: the voltage), counted in the summary, and once it lasts longer than
+/// `sustained_saturation` it is a model violation: the run stops, typed, unless
+/// `on_model_violation = "warn"`, which records it once per joint and runs on.
+#[test]
+fn a_sustained_saturation_is_a_typed_model_violation() {
+    let motor = MOTOR.replace("sustained_saturation = inf", "sustained_saturation = 0.1");
+    let run = |warn: bool| {
+        let mut scenario = tiny(&motor).expect("loads");
+        if warn {
+            scenario.config.simulation.on_model_violation =
+                mobman::simulation::OnModelViolation::Warn;
+        }
+        let wheels = &scenario.plant_model.wheels;
+        let (right, left) = (wheels[0].forward_sign, wheels[1].forward_sign);
+        let log = Log {
+            columns: vec![
+                "t".into(),
+                format!("tau_{}", wheels[0].name),
+                format!("tau_{}", wheels[1].name),
+            ],
+            rows: vec![vec![0.0, right, left], vec![1.0, right, left]],
+        };
+        (
+            scenario
+                .replay(&log, "past the motor", PlantKind::Analytic, 0.3)
+                .expect("replays"),
+            wheels[1].name.clone(),
+        )
+    };
+    let (stopped, wheel) = run(false);
+    let failure = stopped.summary.failure.clone().expect("stopped");
+    assert_eq!(failure.kind(), mobman::simulation::FailureKind::Saturated);
+    assert!(failure.is_model_violation());
+    let message = failure.to_string();
+    assert!(
+        message.contains("voltage limit") && message.contains("sustained_saturation"),
+        "{message}"
+    );
+    assert!((failure.time() - 0.1).abs() < 2e-3, "{}", failure.time());
+    let bits = stopped.log.column(&format!("saturation_{wheel}")).unwrap();
+    assert!(bits.iter().all(|b| *b == 2.0));
+    let (warned, _) = run(true);
+    assert_eq!(warned.summary.failure, None);
+    let saturated: Vec<_> = warned
+        .summary
+        .model_violations
+        .iter()
+        .filter(|v| v.kind() == mobman::simulation::FailureKind::Saturated)
+        .collect();
+    assert_eq!(saturated.len(), 2, "once per wheel: {saturated:?}");
+    let counted = &warned.summary.saturation;
+    assert!(counted
+        .iter()
+        .all(|s| (s.voltage - 0.301).abs() < 2e-3 && s.first == Some(0.0)));
+}
+
+/// A controller whose commands a drivetrain does not take is refused before the first step,
+/// and a bad motor entry is named with what to write.
+#[test]
+fn a_mismatched_interface_and_a_bad_motor_are_refused_clearly() {
+    let velocity = format!("{MOTOR}interface = \"velocity\"\n")
+        .replace("[actuators.wheels.motor]\n", "")
+        .replace("torque_constant", "# torque_constant")
+        .replace("resistance", "# resistance")
+        .replace("supply_voltage", "# supply_voltage")
+        .replace("current_limit", "# current_limit");
+    let scenario = tiny(&velocity).expect("loads");
+    let outcome = scenario.run(PlantKind::Analytic, false).expect("runs");
+    let failure = outcome.summary.failure.expect("refused");
+    assert_eq!(failure.kind(), mobman::simulation::FailureKind::Setup);
+    assert!(failure.to_string().contains("wheel_interface"), "{failure}");
+    assert_eq!(failure.time(), 0.0);
+    let message = |extra: &str| tiny(extra).err().unwrap_or_default();
+    let no_resistance = message(
+        "[actuators.wheels]\ngear_ratio = 10.0\n[actuators.wheels.motor]\n\
+         torque_constant = 0.01\nresistance = 0.0\nsupply_voltage = 12.0\n",
+    );
+    assert!(
+        no_resistance.contains("[actuators.wheels.motor] resistance = 0"),
+        "{no_resistance}"
+    );
+    let no_ratio = message(
+        "[actuators.wheels.motor]\ntorque_constant = 0.01\nresistance = 1.0\n\
+         supply_voltage = 12.0\n",
+    );
+    assert!(no_ratio.contains("give gear_ratio"), "{no_ratio}");
+    let efficiency = message("[actuators.wheels]\nefficiency = 1.5\n");
+    assert!(efficiency.contains("efficiency = 1.5"), "{efficiency}");
+    let rate = message(
+        "[actuators.wheels]\ninterface = \"velocity\"\n[actuators.wheels.driver]\nrate = 300.0\n",
+    );
+    assert!(rate.contains("not a whole number"), "{rate}");
+}

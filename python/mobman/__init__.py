@@ -610,11 +610,29 @@ class Simulation:
 
     def drive(self) -> Dict[str, float]:
         """The drivetrain at the start of the last step, by signal name: each driven joint's
-        motor ``current_<joint>`` (A) and ``voltage_<joint>`` (V), the ``drive_torque_<joint>``
-        on the joint and the limits it is at, ``saturation_<joint>`` (bits: 1 current, 2
-        voltage, 4 velocity); empty without a drivetrain."""
+        ``command_<joint>`` (in its interface's unit), its motor's ``current_<joint>`` (A) and
+        ``voltage_<joint>`` (V), and the limits it is at, ``saturation_<joint>`` (bits: 1
+        current, 2 voltage, 4 velocity); empty without a drivetrain."""
         names, values = self._native.drive()
         return dict(zip(names, values.tolist()))
+
+    def sensed(self) -> Optional[Sensed]:
+        """What the scenario's ``[sensors]`` read at the start of the last step: joint angles in
+        whole encoder counts, their rates from the counts' difference, the platform pose from
+        wheel odometry (``None`` without ``[sensors]``). :meth:`sense` is the plant's truth."""
+        got = self._native.sensed()
+        if got is None:
+            return None
+        t, q, v, nu = got
+        return Sensed(t, q, v, nu, np.zeros(0), None, [])
+
+    def imu(self) -> Optional[Dict[str, Any]]:
+        """The IMU's last reading: ``gyro_z`` (rad/s) and ``accel`` (the specific force in the
+        platform frame, m/s²); ``None`` without ``[sensors.imu]``."""
+        got = self._native.imu()
+        if got is None:
+            return None
+        return {"gyro_z": got[0], "accel": list(got[1])}
 
     def saturation(self) -> List[Dict[str, Any]]:
         """How long each driven joint was at its current, voltage and velocity limits so far,

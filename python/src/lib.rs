@@ -800,7 +800,7 @@ impl NativeSimulation {
     }
 
     /// The drivetrain at the start of the last step: `(names, values)` of each driven joint's
-    /// `current_`, `voltage_`, `drive_torque_` and `saturation_` (empty without one).
+    /// `command_`, `current_`, `voltage_` and `saturation_` (empty without one).
     fn drive<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
         self.drive_row.start_row();
         self.step.write_drive(&mut self.drive_row);
@@ -808,6 +808,33 @@ impl NativeSimulation {
             self.drive_signals.names(),
             PyArray1::from_slice(py, self.drive_row.values()),
         )
+    }
+
+    /// What the sensors read at the start of the last step (`[sensors]`: encoders, odometry):
+    /// `(t, q, v, nu)`; none without sensors.
+    #[allow(clippy::type_complexity)]
+    fn sensed<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> Option<(
+        f64,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
+        let s = self.step.sensors()?.sensed();
+        Some((
+            s.time,
+            vector(py, &s.q),
+            vector(py, &s.v),
+            vector(py, &s.nu),
+        ))
+    }
+
+    /// The IMU's last reading `(gyro_z, [accel_x, accel_y, accel_z])`, if there is an IMU.
+    fn imu(&self) -> Option<(f64, [f64; 3])> {
+        let r = self.step.sensors()?.imu()?;
+        Some((r.gyro_z, r.accel))
     }
 
     /// How long each driven joint was at each limit so far (JSON list).
@@ -932,8 +959,10 @@ impl NativeController {
         simulation: &mut NativeSimulation,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         simulation.refresh();
-        let sensed = self.sensed.get_or_insert_with(|| simulation.sensed.clone());
-        sensed.clone_from(&simulation.sensed);
+        // What the scenario's controller reads: the sensors' reading, or the truth.
+        let view = simulation.step.view(&simulation.sensed);
+        let sensed = self.sensed.get_or_insert_with(|| view.clone());
+        sensed.clone_from(view);
         let desired = task_point(&self.trajectory, sensed.time, self.controller.task_clock());
         self.controller
             .control_into(sensed, &desired, self.period, &mut self.tau)

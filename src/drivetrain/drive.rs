@@ -60,9 +60,9 @@ pub struct JointSaturation {
 
 /// A sustained saturation: a joint at its current or voltage limit longer than allowed.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SustainedSaturation {
+pub struct SustainedSaturation<'a> {
     /// The joint.
-    pub joint: String,
+    pub joint: &'a str,
     /// The limits it is at.
     pub limits: Saturation,
     /// Since when, s.
@@ -239,7 +239,16 @@ impl Drivetrain {
         self.steps += 1;
     }
 
-    /// The joint torques of the last [`Self::drive`], per reduced coordinate (N m or N).
+    /// Writes the driven joints' torques of the last [`Self::drive`] at the step's start rate
+    /// (`a − b q'`) into `torques` (per reduced coordinate; the others are left).
+    pub fn joint_torques_into(&self, torques: &mut DVector<f64>) {
+        for d in &self.joints {
+            torques[d.reduced] = d.torque;
+        }
+    }
+
+    /// The torques to set for the last [`Self::drive`], per reduced coordinate (N m or N): the
+    /// driven joints' `a` (their damping `b` apart, [`Self::damping`]), the others' commands.
     pub fn torques(&self) -> &[f64] {
         &self.torques
     }
@@ -250,12 +259,12 @@ impl Drivetrain {
         &self.damping
     }
 
-    /// The first joint at its current or voltage limit for longer than allowed at time `t`.
-    pub fn sustained(&self, t: f64) -> Option<SustainedSaturation> {
-        self.joints.iter().find_map(|d| {
+    /// The joints at their current or voltage limit for longer than allowed at time `t`.
+    pub fn sustained(&self, t: f64) -> impl Iterator<Item = SustainedSaturation<'_>> {
+        self.joints.iter().filter_map(move |d| {
             let since = d.since?;
             (t - since + 0.5 * self.plant_step >= d.sustained).then(|| SustainedSaturation {
-                joint: d.name.clone(),
+                joint: &d.name,
                 limits: Saturation(d.drive.saturation),
                 since,
                 allowed: d.sustained,
@@ -268,16 +277,27 @@ impl Drivetrain {
         self.joints.iter().map(|d| d.stats.clone()).collect()
     }
 
-    /// Declares each driven joint's signals: `current_`, `voltage_` (with a motor),
-    /// `drive_torque_`, `saturation_<joint>`.
+    /// Declares each driven joint's signals: `command_` (in its interface's unit), `current_`
+    /// and `voltage_` (zero without a motor), `saturation_<joint>`. The loop's `tau_<joint>` is
+    /// the drive's joint torque.
     pub fn declare(&mut self, schema: &mut SchemaBuilder, model: &Model) {
         for d in &mut self.joints {
             let units = model.units(d.coordinate);
+            let command_unit = match d.interface {
+                CommandInterface::Effort => units.effort,
+                CommandInterface::Velocity => units.rate,
+                CommandInterface::Position => units.position,
+            };
             let kind = |quantity| SignalKind::Drive {
                 joint: d.name.clone(),
                 quantity,
             };
             d.signals = Some([
+                schema.declare(
+                    format!("command_{}", d.name),
+                    command_unit,
+                    kind(DriveQuantity::Command),
+                ),
                 schema.declare(
                     format!("current_{}", d.name),
                     "A",
@@ -287,11 +307,6 @@ impl Drivetrain {
                     format!("voltage_{}", d.name),
                     "V",
                     kind(DriveQuantity::Voltage),
-                ),
-                schema.declare(
-                    format!("drive_torque_{}", d.name),
-                    units.effort,
-                    kind(DriveQuantity::JointTorque),
                 ),
                 schema.declare(
                     format!("saturation_{}", d.name),
@@ -305,10 +320,10 @@ impl Drivetrain {
     /// Writes the drive of the control step's first plant step.
     pub fn write(&self, row: &mut RowSink) {
         for d in &self.joints {
-            if let Some([current, voltage, torque, saturation]) = d.signals {
+            if let Some([command, current, voltage, saturation]) = d.signals {
+                row.write(command, self.commands[d.reduced]);
                 row.write(current, d.drive.current);
                 row.write(voltage, d.drive.voltage);
-                row.write(torque, d.torque);
                 row.write(saturation, f64::from(d.drive.saturation));
             }
         }

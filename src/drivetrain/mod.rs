@@ -44,7 +44,7 @@ mod drive;
 mod driver;
 mod motor;
 
-pub use drive::{Drivetrain, JointSaturation, Saturation};
+pub use drive::{Drivetrain, JointSaturation, Saturation, SustainedSaturation};
 pub use driver::{DriverGains, DEFAULT_BANDWIDTH};
 pub use motor::DcMotor;
 

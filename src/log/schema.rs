@@ -202,8 +202,24 @@ pub enum SignalKind {
         /// The support (a wheel joint, a caster link, `<link>.<k>`).
         support: String,
     },
-    /// A quantity of a joint's drivetrain (a scenario's `[actuators]`): its motor's current or
-    /// voltage, the torque it puts on the joint, or which limits it is at.
+    /// A coordinate (or its rate) as the sensors read it (a scenario's `[sensors]`: encoders,
+    /// odometry), beside the truth.
+    Sensed {
+        /// The coordinate.
+        coordinate: String,
+        /// Its rate (true) or itself.
+        rate: bool,
+    },
+    /// An IMU reading on the platform: the gyro's yaw rate or the accelerometer's specific force.
+    Imu {
+        /// The axis (platform frame).
+        axis: Axis,
+        /// The gyro (true) or the accelerometer.
+        angular: bool,
+    },
+    /// A quantity of a joint's drivetrain (a scenario's `[actuators]`): the command it takes,
+    /// its motor's current or voltage, or which limits it is at (the joint torque it gives is
+    /// the loop's `tau_<joint>`).
     Drive {
         /// The joint.
         joint: String,
@@ -216,12 +232,13 @@ pub enum SignalKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DriveQuantity {
+    /// The controller's command, in the joint's interface's unit (a torque, a rate, a
+    /// position).
+    Command,
     /// The motor's winding current, A.
     Current,
     /// The voltage across the motor's terminals, V.
     Voltage,
-    /// The torque (or force) the drivetrain puts on the joint, N m or N.
-    JointTorque,
     /// The limits reached, as bits: 1 current (or effort), 2 voltage, 4 velocity.
     Saturation,
 }

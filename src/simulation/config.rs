@@ -89,6 +89,9 @@ pub struct RunConfig {
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
     /// The actuators driving the joints (a scenario's `[actuators]`), recorded in the summary.
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
+    /// The sensors between the plant and the controller (a scenario's `[sensors]`; none: the
+    /// controller reads the plant's exact state), recorded in the summary.
+    pub sensors: Option<crate::sensing::SensorsConfig>,
     /// Where the robot was loaded from, recorded in the summary (figures and animations load
     /// it again from there).
     pub robot: Option<crate::description::RobotSource>,
@@ -127,6 +130,7 @@ impl RunConfig {
             scenario_file: None,
             plant_settings: None,
             actuators: Vec::new(),
+            sensors: None,
             robot: None,
             provenance: None,
             allow_large: false,

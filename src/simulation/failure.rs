@@ -692,6 +692,13 @@ mod tests {
                 link: "forearm".into(),
                 depth: 0.004,
             },
+            RunFailure::Saturated {
+                t: 0.6,
+                joint: "wheel_left".into(),
+                limits: "current".into(),
+                since: 0.1,
+                allowed: 0.5,
+            },
             RunFailure::over_budget(crate::safety::budget::OverBudget {
                 what: "the log, estimated".into(),
                 amount: "3.1 GB".into(),

@@ -35,6 +35,7 @@ pub(super) fn run_info(
         scenario_file: config.scenario_file.clone(),
         plant_settings: config.plant_settings.clone(),
         actuators: config.actuators.clone(),
+        sensors: config.sensors.clone(),
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),

@@ -101,27 +101,30 @@ impl LoopSignals {
         (handles, schema.finish())
     }
 
-    /// The loop's own signals of a control step into `row`, then the controller's and the
-    /// plant's.
+    /// The loop's own signals of a control step into `row` (but the torques:
+    /// [`Self::write_torques`]), then the controller's and the plant's.
     fn write(
         &self,
         row: &mut RowSink,
         plant: &mut dyn Plant,
         controller: &dyn Controller,
         sensed: &Sensed,
-        tau: &DVector<f64>,
         desired: &Desired,
     ) {
         let ee = plant.end_effector_position().unwrap_or_default();
         row.write(self.time, sensed.time);
         row.write_range(self.coordinates, sensed.q.iter().copied());
         row.write_range(self.rates, sensed.v.iter().copied());
-        row.write_range(self.torques, tau.iter().copied());
         row.write_range(self.end_effector, ee.iter().copied());
         row.write_range(self.desired, desired.position.iter().copied());
         row.write_range(self.error, (ee - desired.position).iter().copied());
         controller.write_signals(row);
         plant.write_signals(row);
+    }
+
+    /// The torques the step applies (the commands, or a drivetrain's drive of them).
+    fn write_torques(&self, row: &mut RowSink, tau: &DVector<f64>) {
+        row.write_range(self.torques, tau.iter().copied());
     }
 }
 
@@ -270,16 +273,17 @@ pub fn run(
         // The task's clock: the trajectory on time, unless the controller slows its task (its
         // delay stays exactly 0 while it runs at full rate).
         let desired = task_point(trajectory, t, controller.task_clock());
-        if let Err(e) = controller.control_into(&sensed, &desired, period, &mut tau) {
+        if let Err(e) = controller.control_into(step.view(&sensed), &desired, period, &mut tau) {
             failure = Some(RunFailure::from_control(t, e));
             break;
         }
         let row = recorder.start_row();
-        signals.write(row, plant, controller, &sensed, &tau, &desired);
+        signals.write(row, plant, controller, &sensed, &desired);
         // The torques of the next step are set before the monitor reads the ground reaction
         // (the planar plants compute it from the accelerations these torques give); the last
         // step's are logged, not applied.
         let actuation = step.actuate(plant, config, &sensed, &tau, k < steps);
+        signals.write_torques(row, step.applied_torques(&tau));
         step.write(row);
         if let Err(e) = recorder.keep_row(k, t) {
             failure = Some(e);

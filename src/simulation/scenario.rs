@@ -174,6 +174,9 @@ pub struct ScenarioFile {
     /// What drives each joint (optional: none, ideal torques at the joints).
     #[serde(default)]
     pub actuators: crate::drivetrain::ActuatorsConfig,
+    /// What the controller reads (optional: none, the plant's exact state).
+    #[serde(default)]
+    pub sensors: Option<crate::sensing::SensorsConfig>,
     /// Every plant's settings, each from its table (`[rapier]`, `[slip]`), all optional
     /// (defaults: `RapierSettings::default()`, a tyre derived from the robot, `SlipSettings::default()`). Filled by
     /// [`ScenarioFile::parse`], which reads them from the file directly (so that their errors
@@ -231,7 +234,7 @@ impl Deprecation {
 
 impl ScenarioFile {
     /// The top-level keys of a scenario file besides the plants' tables.
-    const KEYS: [&'static str; 8] = [
+    const KEYS: [&'static str; 9] = [
         "name",
         "description",
         "robot",
@@ -240,6 +243,7 @@ impl ScenarioFile {
         "initial",
         "simulation",
         "actuators",
+        "sensors",
     ];
 
     /// Parses a scenario file's text (the one way to read one: it fills the plants' settings
@@ -462,6 +466,9 @@ impl Scenario {
             let rotor_inertia = config.actuators.nominal_rotor_inertia;
             crate::drivetrain::apply(&mut controller_model, &applied, rotor_inertia);
         }
+        if let Some(sensors) = &config.sensors {
+            sensors.check(&plant_model).map_err(invalid)?;
+        }
         let (q0, nu0) = initial_state(&config.initial, &plant_model).map_err(invalid)?;
         // The drivers' default gains from the joints' inertia where the robot starts.
         crate::drivetrain::resolve_driver_gains(&mut applied, &plant_model, &q0);
@@ -580,6 +587,7 @@ impl Scenario {
         config.plant_label = self.config.plant_settings().label(kind);
         config.plant_settings = Some(self.config.plant_settings().of(kind));
         config.actuators = self.actuators.clone();
+        config.sensors = self.config.sensors.clone();
         config.progress = progress;
         config.scenario_file = Some(
             std::fs::canonicalize(&self.file)

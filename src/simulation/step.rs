@@ -25,6 +25,7 @@ use crate::drivetrain::{Drivetrain, JointSaturation};
 use crate::log::{named_values, RowSink, SchemaBuilder};
 use crate::plant::{Plant, PlantError};
 use crate::sensing::Sensed;
+use crate::sensing::Sensors;
 use nalgebra::DVector;
 
 /// The stages of a control step on one plant, with the state they carry between steps: the
@@ -44,6 +45,10 @@ pub struct ControlStep {
     drive_state: Sensed,
     /// The commands with the driven joints' left out, for the torque check (scratch).
     checked: DVector<f64>,
+    /// The torques applied at the step's start, the drive's on the driven joints (scratch).
+    applied: DVector<f64>,
+    /// The sensors between the plant and the controller (none: the controller reads the truth).
+    sensors: Option<Sensors>,
 }
 
 /// What [`ControlStep::actuate`] found, for [`ControlStep::verdict`] once the row is written.
@@ -64,6 +69,9 @@ impl ControlStep {
             drive,
             drive_state: Sensed::zeros(model),
             checked: DVector::zeros(model.nu()),
+            applied: DVector::zeros(model.nu()),
+            sensors: (config.sensors.as_ref())
+                .map(|s| Sensors::new(s, model, config.timing.control_period())),
             coordinate_names: plant.coordinate_names().to_vec(),
             reduced_names: plant.reduced_names().to_vec(),
             effort_units: (plant.model().reduced_coordinates.iter())
@@ -84,6 +92,9 @@ impl ControlStep {
         if let Some(drive) = &mut self.drive {
             drive.declare(schema, plant.model());
         }
+        if let Some(sensors) = &mut self.sensors {
+            sensors.declare(schema, plant.model());
+        }
     }
 
     /// Writes the signals of the monitor and of the drivetrain (the drive of the control
@@ -93,6 +104,34 @@ impl ControlStep {
         if let Some(drive) = &self.drive {
             drive.write(row);
         }
+        if let Some(sensors) = &self.sensors {
+            sensors.write(row);
+        }
+    }
+
+    /// The sensors, if the run has them.
+    pub fn sensors(&self) -> Option<&Sensors> {
+        self.sensors.as_ref()
+    }
+
+    /// What the controller reads for the plant's state `truth` (stage 1's): the sensors'
+    /// reading, or the truth itself.
+    pub fn view<'a>(&'a self, truth: &'a Sensed) -> &'a Sensed {
+        match &self.sensors {
+            Some(sensors) => sensors.view(truth),
+            None => truth,
+        }
+    }
+
+    /// The torques stage 3 applied for the commands `tau`: `tau` itself, or with a drivetrain
+    /// its drive's joint torques at the step's start rate on the driven joints.
+    pub fn applied_torques<'a>(&'a mut self, tau: &'a DVector<f64>) -> &'a DVector<f64> {
+        let Some(drive) = &self.drive else {
+            return tau;
+        };
+        self.applied.copy_from(tau);
+        drive.joint_torques_into(&mut self.applied);
+        &self.applied
     }
 
     /// Declares the drivetrain's signals alone (a Python simulation reads them apart from the
@@ -145,18 +184,22 @@ impl ControlStep {
         Ok(())
     }
 
-    /// Stage 1: the plant's state into `sensed`, refused if a rate diverged. Returns its time.
+    /// Stage 1: the plant's state into `sensed` (the truth), refused if a rate diverged, and
+    /// the sensors read at it (what the controller reads: [`Self::view`]). Returns its time.
     pub fn sense(
-        &self,
+        &mut self,
         plant: &dyn Plant,
         config: &RunConfig,
         sensed: &mut Sensed,
     ) -> Result<f64, RunFailure> {
         plant.sense_into(sensed);
-        match diverged_state(config, &self.coordinate_names, sensed) {
-            Some(diverged) => Err(diverged),
-            None => Ok(sensed.time),
+        if let Some(diverged) = diverged_state(config, &self.coordinate_names, sensed) {
+            return Err(diverged);
         }
+        if let Some(sensors) = &mut self.sensors {
+            sensors.read(sensed);
+        }
+        Ok(sensed.time)
     }
 
     /// Stage 3: the torques `tau` checked against their limits and, unless they pass one or
@@ -193,17 +236,16 @@ impl ControlStep {
             checked,
             sensed.time,
         );
-        let applied = if torque_stop.is_none() && apply {
-            match &mut self.drive {
-                Some(drive) => {
-                    drive.command(tau);
-                    drive.drive(sensed);
-                    set_drive(plant, drive)
-                }
-                None => plant.set_torques(tau.as_slice()),
-            }
-        } else {
-            Ok(())
+        // The drive is evaluated for the log even on the last step, whose torques are not
+        // applied.
+        if let (None, Some(drive)) = (&torque_stop, &mut self.drive) {
+            drive.command(tau);
+            drive.drive(sensed);
+        }
+        let applied = match (&torque_stop, &self.drive) {
+            (None, Some(drive)) if apply => set_drive(plant, drive),
+            (None, None) if apply => plant.set_torques(tau.as_slice()),
+            _ => Ok(()),
         };
         if applied.is_ok() {
             self.monitor.observe(plant);
@@ -229,26 +271,30 @@ impl ControlStep {
         if let Some(violation) = self.monitor.check(sensed) {
             return Err(violation);
         }
-        let Some(sustained) = self.drive.as_ref().and_then(|d| d.sustained(sensed.time)) else {
+        let Some(drive) = &self.drive else {
             return Ok(());
         };
-        let violation = RunFailure::Saturated {
+        let violation = |s: crate::drivetrain::SustainedSaturation| RunFailure::Saturated {
             t: sensed.time,
-            joint: sustained.joint,
-            limits: sustained.limits.names().join(" and "),
-            since: sustained.since,
-            allowed: sustained.allowed,
+            joint: s.joint.to_string(),
+            limits: s.limits.names().join(" and "),
+            since: s.since,
+            allowed: s.allowed,
         };
         match self.monitor.on_violation() {
-            OnModelViolation::Stop => Err(violation),
+            OnModelViolation::Stop => match drive.sustained(sensed.time).next() {
+                Some(s) => Err(violation(s)),
+                None => Ok(()),
+            },
+            // Recorded once per joint.
             OnModelViolation::Warn => {
-                let joint_of = |v: &RunFailure| match v {
-                    RunFailure::Saturated { joint, .. } => Some(joint.clone()),
-                    _ => None,
-                };
-                let this = joint_of(&violation);
-                if !self.monitor.violations.iter().any(|v| joint_of(v) == this) {
-                    self.monitor.violations.push(violation);
+                for s in drive.sustained(sensed.time) {
+                    let recorded = self.monitor.violations.iter().any(
+                        |v| matches!(v, RunFailure::Saturated { joint, .. } if joint == s.joint),
+                    );
+                    if !recorded {
+                        self.monitor.violations.push(violation(s));
+                    }
                 }
                 Ok(())
             }

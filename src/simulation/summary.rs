@@ -28,6 +28,9 @@ pub struct Summary {
     /// none: ideal torques).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
+    /// The sensors the controller read (a scenario's `[sensors]`; none: the exact state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::sensing::SensorsConfig>,
     /// Simulated time reached, s.
     pub duration: f64,
     /// Control steps logged.
@@ -190,6 +193,8 @@ pub struct RunInfo {
     pub plant_settings: Option<crate::plant::PlantRunSettings>,
     /// The actuators driving the joints.
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
+    /// The sensors the controller read.
+    pub sensors: Option<crate::sensing::SensorsConfig>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -594,6 +599,7 @@ impl SummaryAccumulator {
             robot: self.info.robot.clone(),
             plant_settings: self.info.plant_settings.clone(),
             actuators: self.info.actuators.clone(),
+            sensors: self.info.sensors.clone(),
             plant: self.info.plant.clone(),
             plant_label: self.info.plant_label.clone(),
             duration: if n == 0 { 0.0 } else { self.last_t },
