@@ -106,9 +106,53 @@ fn whole_run(c: &mut Criterion) {
     );
 }
 
+/// The drivetrain's cost (issue 34): Chapter 4's Simulation I closed loop, summary only (the step
+/// without the log), as shipped (`ch4_sim1`, ideal torques) and through its DC motors
+/// (`ch4_motors`, the same run with `[actuators]`): the ratio is what docs/performance.md states.
+fn drivetrain(c: &mut Criterion) {
+    let load = |name: &str| {
+        let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    };
+    for name in ["ch4_sim1", "ch4_motors"] {
+        let s = load(name);
+        for kind in [PlantKind::Analytic, PlantKind::Rapier] {
+            let mut config = s.run_config(kind, false);
+            config.duration = 0.999;
+            config.summary_only = true;
+            c.bench_function(
+                &format!(
+                    "drivetrain/{}: {name} closed loop x1000, summary only",
+                    kind.name()
+                ),
+                |b| {
+                    b.iter_batched(
+                        || {
+                            (
+                                s.plant(kind).unwrap_or_else(|e| panic!("{e}")),
+                                s.controller().unwrap_or_else(|e| panic!("{e}")),
+                            )
+                        },
+                        |(mut p, mut controller)| {
+                            let outcome = run(
+                                p.as_mut(),
+                                controller.as_mut(),
+                                &s.config.trajectory,
+                                &config,
+                            );
+                            black_box(outcome.summary.rms_error)
+                        },
+                        BatchSize::LargeInput,
+                    )
+                },
+            );
+        }
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = whole_run
+    targets = whole_run, drivetrain
 }
 criterion_main!(benches);

@@ -90,9 +90,19 @@ fn allocations_per_step(scenario: &str, kind: PlantKind, stream: bool) -> f64 {
 /// Allocations per control step of a closed-loop run of `s` (the difference of a 0.4 s and a
 /// 0.2 s run, so the setup cancels).
 fn allocations_per_step_of(s: &Scenario, kind: PlantKind, stream: bool) -> f64 {
+    allocations_per_step_between(s, kind, stream, [0.2, 0.4])
+}
+
+/// Allocations per control step of a closed-loop run of `s` between the two `durations`.
+fn allocations_per_step_between(
+    s: &Scenario,
+    kind: PlantKind,
+    stream: bool,
+    durations: [f64; 2],
+) -> f64 {
     let dir = tempfile::tempdir().expect("temporary folder");
     let mut counts = Vec::new();
-    for duration in [0.2, 0.4] {
+    for duration in durations {
         let mut plant = s.plant(kind).expect("plant");
         let mut controller = s.controller().expect("controller");
         let mut config = s.run_config(kind, false);
@@ -109,7 +119,8 @@ fn allocations_per_step_of(s: &Scenario, kind: PlantKind, stream: bool) -> f64 {
             assert_eq!(outcome.summary.failure, None);
         }));
     }
-    (counts[1] as f64 - counts[0] as f64) / (0.2 / s.config.simulation.control_period)
+    let steps = (durations[1] - durations[0]) / s.config.simulation.control_period;
+    (counts[1] as f64 - counts[0] as f64) / steps
 }
 
 #[test]
@@ -127,6 +138,7 @@ fn closed_loops_allocate_nothing_per_step() {
         "mini_reach",
         "big_reach",
         "mini_drive",
+        "ch4_motors",
     ] {
         for (kind, stream) in [
             (PlantKind::Analytic, false),
@@ -139,6 +151,37 @@ fn closed_loops_allocate_nothing_per_step() {
                 "{scenario} on {kind:?} (log streamed: {stream}) allocates {per_step} times per step"
             );
         }
+    }
+}
+
+/// A drivetrain with velocity loops and motors (its drive's damping in every plant's implicit
+/// solve) and sensors (encoders, odometry, a noisy IMU) between the plant and the controller,
+/// on the 1 kg platform's drive: nothing allocated per step on any plant. (The published
+/// Burger is not used here: parry3d's contact of its box caster with the ground allocates once
+/// per step on the Rapier plant, drivetrain or not.) Counted from 0.4 s on: the Rapier plant
+/// grows a buffer once early in the turn.
+#[test]
+fn drivetrains_and_sensors_allocate_nothing_per_step() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = format!(
+        "name = \"tiny_motors\"\n[robot]\nurdf = \"{root}/tests/data/tiny_platform.urdf\"\n\
+         [controller]\nkind = \"twist\"\nwheel_interface = \"velocity\"\n\
+         twist = [{{ t = 0.0, v = 0.1 }}, {{ t = 0.05, v = 0.1, omega = 0.5 }}]\n\
+         [initial]\nbase = [0.0, 0.0, 0.0]\n[simulation]\nduration = 0.4\n\
+         control_period = 0.002\nplant_step = 0.001\n\
+         [actuators.wheels]\ngear_ratio = 50.0\nrotor_inertia = 2.0e-7\ninterface = \"velocity\"\n\
+         [actuators.wheels.motor]\ntorque_constant = 0.01\nresistance = 4.0\nsupply_voltage = 6.0\n\
+         [sensors]\nseed = 3\nencoders = {{ wheels = 4096 }}\n[sensors.imu]\ngyro_noise = 1e-3\n"
+    );
+    let config = mobman::simulation::ScenarioFile::parse(&text).expect("parses");
+    let s = Scenario::from_config(config, "tiny_motors.toml", std::path::Path::new(root))
+        .expect("loads");
+    for kind in PlantKind::ALL {
+        let per_step = allocations_per_step_between(&s, kind, false, [0.4, 0.6]);
+        assert_eq!(
+            per_step, 0.0,
+            "{kind:?} allocates {per_step} times per step"
+        );
     }
 }
 

@@ -161,3 +161,61 @@ def test_stability_names_the_tip_edge_by_its_supports(root):
     assert s["tip_edge_from"] in supports and s["tip_edge_to"] in supports, s
     assert s["tip_edge_from"] != s["tip_edge_to"]
     assert s["stability_margin"] > 0
+
+
+def interfaces_scenario(root, tmp_path):
+    """The small platform with its wheels behind velocity loops, its arm behind position loops
+    (ideal torque sources within the URDF's effort limits) and encoders on both."""
+    text = (root / "scenarios/mini_drive.toml").read_text()
+    text = text.replace('urdf = "../urdf/mini_mm.urdf"', f'urdf = "{root / "urdf/mini_mm.urdf"}"')
+    text += (
+        '\n[actuators.wheels]\ninterface = "velocity"\n'
+        '[actuators.arm]\ninterface = "position"\n'
+        "[sensors]\nencoders = { wheels = 4096, arm = 4096 }\n"
+    )
+    path = tmp_path / "mini_interfaces.toml"
+    path.write_text(text)
+    return mobman.Scenario.load(path, duration=1.0)
+
+
+def test_a_simulation_steps_commands_in_each_interface_and_reads_sensed_and_true_state(
+    root, tmp_path
+):
+    sim = mobman.Simulation(interfaces_scenario(root, tmp_path), plant="analytic")
+    interfaces = dict(zip(sim.reduced_coordinates, sim.command_interfaces))
+    assert interfaces["wheel_left_joint"] == "velocity"
+    assert interfaces["joint1"] == "position"
+    assert interfaces["finger_left_joint"] == "effort"
+    start = sim.sense()
+    columns = [sim.coordinates.index(n) for n in sim.reduced_coordinates]
+    target = start.q[columns].copy()
+    arm = [i for i, n in enumerate(sim.reduced_coordinates) if interfaces[n] == "position"]
+    target[arm] += 0.2
+    # Ramped over half a second (a step would tip this light robot: its motors are strong).
+    for k in range(800):
+        ramp = min(1.0, k / 500)
+        commands = np.zeros(len(columns))
+        for i, name in enumerate(sim.reduced_coordinates):
+            if interfaces[name] == "velocity":
+                commands[i] = 3.0 * ramp  # rad/s
+            elif interfaces[name] == "position":
+                commands[i] = start.q[columns][i] + (target[i] - start.q[columns][i]) * ramp
+        sim.step(commands)
+    truth, sensed = sim.sense(), sim.sensed()
+    assert sensed is not None
+    wheels = [i for i, n in enumerate(sim.reduced_coordinates) if interfaces[n] == "velocity"]
+    assert np.allclose(truth.nu[wheels], 3.0, atol=0.05), truth.nu[wheels]
+    assert np.allclose(truth.q[columns][arm], target[arm], atol=0.01), truth.q[columns][arm]
+    # The encoders read whole counts below the truth (of the step's start, one period ago).
+    quantum = 2 * np.pi / 4096
+    joint1 = sim.coordinates.index("joint1")
+    assert abs(sensed.q[joint1] / quantum - round(sensed.q[joint1] / quantum)) < 1e-6
+    assert abs(sensed.q[joint1] - truth.q[joint1]) < quantum + 0.01
+    drive = sim.drive()
+    assert set(drive) >= {"command_wheel_left_joint", "saturation_joint1"}
+    assert drive["command_wheel_left_joint"] == 3.0
+    assert all(s["joint"] for s in sim.saturation())
+    # Without [sensors] or [actuators]: nothing sensed apart, every command a torque.
+    plain = mobman.Simulation(twist_scenario(root), plant="analytic")
+    assert plain.sensed() is None and plain.imu() is None and plain.drive() == {}
+    assert set(plain.command_interfaces) == {"effort"}

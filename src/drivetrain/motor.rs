@@ -15,7 +15,7 @@
 //! `τ = g (±V_s − K_t N q') / R`, a torque `± g V_s / R` and a damping `g K_t N / R`,
 //!
 //! which the plants integrate implicitly (the damping of a small gearmotor is stiff against
-//! its wheel's inertia: the TurtleBot3's XL430 gives 0.23 N m s/rad on a 1.6e-5 kg m² wheel).
+//! a light wheel's inertia: the TurtleBot3's XL430 gives 0.23 N m s/rad against 1.6e-5 kg m²).
 
 use serde::{Deserialize, Serialize};
 
