@@ -28,6 +28,10 @@ pub struct Metrics {
     pub slip_rms: Option<f64>,
     /// Largest contact slip speed, m/s.
     pub slip_max: Option<f64>,
+    /// Longest time a driven joint spent at its motor's current or voltage limit, s (a
+    /// scenario's `[actuators]` with a motor or a loop; empty without).
+    #[serde(default)]
+    pub saturated_time: Option<f64>,
     /// Simulated time reached, s.
     pub duration: Option<f64>,
 }
@@ -48,6 +52,12 @@ impl Metrics {
             platform_tracking_rms: s.platform_tracking_rms,
             slip_rms: slip.map(|(rms, _)| rms),
             slip_max: slip.map(|(_, max)| max),
+            saturated_time: (!s.saturation.is_empty()).then(|| {
+                s.saturation
+                    .iter()
+                    .map(|j| j.current + j.voltage)
+                    .fold(0.0, f64::max)
+            }),
             duration: Some(s.duration),
         }
     }
@@ -55,7 +65,7 @@ impl Metrics {
     /// Every metric: its column name, how to read it, and its unit and scale on a figure
     /// (lengths in mm, times in s, speeds in m/s). In column order (a test holds it to the
     /// struct's serialized columns).
-    const FIELDS: [MetricField; 8] = [
+    const FIELDS: [MetricField; 9] = [
         ("rms_error", |m| m.rms_error, "mm", 1e3),
         ("max_error", |m| m.max_error, "mm", 1e3),
         ("final_error", |m| m.final_error, "mm", 1e3),
@@ -73,6 +83,7 @@ impl Metrics {
         ),
         ("slip_rms", |m| m.slip_rms, "m/s", 1.0),
         ("slip_max", |m| m.slip_max, "m/s", 1.0),
+        ("saturated_time", |m| m.saturated_time, "s", 1.0),
         ("duration", |m| m.duration, "s", 1.0),
     ];
 
@@ -391,6 +402,7 @@ mod tests {
             platform_tracking_rms: Some(5.0),
             slip_rms: Some(6.0),
             slip_max: Some(7.0),
+            saturated_time: Some(7.5),
             duration: Some(8.0),
         };
         let (names, values) = columns(&m).expect("columns");
