@@ -7,7 +7,10 @@ RUN_DIR is a mobman run folder (`log.csv`, `summary.json`, `robot.urdf`, `robot.
 robot is loaded as mobman loaded it, its meshes resolved as mobman resolved them
 (`yardstick_robot.py`), with the roles `mobman inspect` finds, and set at the log's first state. MuJoCo then steps at the log's period with the log's `tau_<joint>`
 columns as generalized forces: open loop on the wheels, and on every other joint around a stiff
-servo to its logged path (an arm replayed open loop falls off its posture). It writes a CSV with
+servo to its logged path (an arm replayed open loop falls off its posture). A joint with a
+drivetrain (a motor, a velocity or position loop: the summary's `actuators`) takes the log's
+`command_<joint>` through mobman's drive written again in Python (`yardstick_robot.Drive`), its
+back-EMF and loop damping as MuJoCo's joint damping. It writes a CSV with
 mobman's column names (`t`, `base_x`, `base_y`, `base_yaw`, the joints).
 
 The model, as the yardstick the issue asks for: a free root; the driven wheels as spheres of the
@@ -53,14 +56,15 @@ def build(urdf, facts, mu, dt):
             if j.name == joint.get("name"):
                 j.damping = [float(dynamics.get("damping", "0"))] * len(j.damping)
                 j.frictionloss = float(dynamics.get("friction", "0"))
-    # The run's gearboxes ([actuators]): the reflected rotor inertia as MuJoCo's armature, the
+    # The run's actuators ([actuators]): the reflected rotor inertia as MuJoCo's armature, the
     # gear's friction and damping on the joint.
-    for gearbox in facts.get("actuators", []):
+    for applied in facts.get("actuators", []):
+        gear = yardstick_robot.actuator_of(applied)
         for j in spec.joints:
-            if j.name == gearbox["joint"]:
-                j.armature = j.armature + gearbox["reflected_inertia"]
-                j.frictionloss = j.frictionloss + gearbox["gearbox"].get("friction", 0.0)
-                j.damping = [d + gearbox["gearbox"].get("damping", 0.0) for d in j.damping]
+            if j.name == applied["joint"]:
+                j.armature = j.armature + applied["reflected_inertia"]
+                j.frictionloss = j.frictionloss + gear.get("friction", 0.0)
+                j.damping = [d + gear.get("damping", 0.0) for d in j.damping]
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     radius = facts["wheel_radius"]["value"]
     wheel_bodies = [j.parent.name for j in spec.joints if j.name in wheels]
@@ -111,7 +115,15 @@ def main():
     for j in joints:
         data.qpos[qadr[j]] = float(first[j])
     mujoco.mj_forward(model, data)
-    torques = [c[len("tau_"):] for c in rows[0] if c.startswith("tau_")]
+    # A joint with a drivetrain (a motor, a velocity or position loop) runs the run's commands
+    # through mobman's drive written again (yardstick_robot.Drive), its damping as MuJoCo's
+    # joint damping (implicit in MuJoCo's Euler integrator); every other joint replays its
+    # torques.
+    drives = {a["joint"]: yardstick_robot.Drive(a, dt)
+              for a in facts.get("actuators", []) if yardstick_robot.Drive.drives(a)}
+    base_damping = {j: model.dof_damping[dadr[j]] for j in drives}
+    torques = [c[len("tau_"):] for c in rows[0]
+               if c.startswith("tau_") and c[len("tau_"):] not in drives]
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     # Every joint but the wheels follows its logged path (yardstick_robot.servo).
     servoed = [j for j in joints if j not in wheels]
@@ -127,6 +139,11 @@ def main():
         data.qfrc_applied[:] = 0.0
         for j in torques:
             data.qfrc_applied[dadr[j]] = float(row[f"tau_{j}"])
+        for j, drive in drives.items():
+            offset, damping = drive.step(float(row[f"command_{j}"]), data.qpos[qadr[j]],
+                                         data.qvel[dadr[j]])
+            data.qfrc_applied[dadr[j]] = offset
+            model.dof_damping[dadr[j]] = base_damping[j] + damping
         mujoco.mj_fullM(model, data, dense)
         mobility = np.linalg.inv(dense)
         yardstick_robot.servo(data.qfrc_applied, mobility, row, [

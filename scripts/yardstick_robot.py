@@ -101,8 +101,8 @@ def load_run(run):
     urdf, roles = resolved_urdf(run)
     facts = inspect(urdf, roles)
     freeze_joints(urdf, set(facts["coordinates"]))
-    # The gearboxes the run's joints had ([actuators]): their reflected rotor inertia and the
-    # gear's friction and damping, for the engine's joints.
+    # The actuators the run's joints had ([actuators]): their reflected rotor inertia, the
+    # gear's friction and damping, and the drivetrains that `Drive` runs again.
     facts["actuators"] = summary.get("actuators", [])
     return rows, summary["control_period"], urdf, facts
 
@@ -143,3 +143,87 @@ def finish(run, out, engine, file, joints, out_rows, seconds):
           f"({1e6 * seconds / len(out_rows):.1f} µs a step); final heading "
           f"{out_rows[-1][3]:.4f} rad, platform ({out_rows[-1][1]:.4f}, {out_rows[-1][2]:.4f}) m; "
           f"wrote {out}")
+
+
+def actuator_of(applied):
+    """The `[actuators]` entry of one summary record (`actuator`; `gearbox` in older runs)."""
+    return applied.get("actuator", applied.get("gearbox", {}))
+
+
+class Drive:
+    """mobman's drivetrain (docs/drivetrains.md) written again, for an engine to run a run's
+    commands (`command_<joint>`) through: the driver's continuous PI (velocity) or PID
+    (position), then the DC motor's current and voltage limits on the torque-speed line. Each
+    step gives the joint torque as `offset - damping * rate_after`, `damping` for the engine to
+    integrate implicitly (its joint damping), decided at the step's start rate, as mobman's
+    plants do. An independent transcription: a sampled driver (`rate`) is not supported."""
+
+    def __init__(self, applied, dt):
+        a = actuator_of(applied)
+        self.joint = applied["joint"]
+        self.interface = a.get("interface", "effort")
+        self.n = a.get("gear_ratio") or 1.0
+        self.eta = a.get("efficiency") or 1.0
+        self.eta_back = a.get("backdrive_efficiency") or self.eta
+        self.motor = a.get("motor")
+        driver = a.get("driver") or {}
+        if driver.get("rate") is not None:
+            raise SystemExit(f"{self.joint}: a sampled driver (rate) is not transcribed here")
+        self.kp, self.ki, self.kd = (driver.get(k) or 0.0 for k in ("kp", "ki", "kd"))
+        limit = a.get("velocity_limit")
+        self.velocity_limit = math.inf if limit is None else float(limit)
+        self.dt = dt
+        self.integral = 0.0
+        self.held = 0.0
+
+    @staticmethod
+    def drives(applied):
+        a = actuator_of(applied)
+        return a.get("motor") is not None or a.get("interface", "effort") != "effort"
+
+    def step(self, command, position, rate):
+        """The drive `(offset, damping)` of one step for `command` at the joint's state."""
+        if self.interface == "velocity":
+            command = max(-self.velocity_limit, min(self.velocity_limit, command))
+            error = command - rate
+            desired = (self.kp * command + self.ki * self.integral, self.kp)
+        elif self.interface == "position":
+            error = command - position
+            desired = (self.kp * error + self.ki * self.integral, self.kd)
+        else:
+            error = 0.0
+            desired = (command, 0.0)
+        offset, damping, saturated = self.limit(desired, rate)
+        # Anti-windup as mobman's: no integration while the last step's drive was held at a
+        # limit in the direction the error pushes.
+        if self.interface != "effort" and not (self.held != 0.0 and error * self.held > 0.0):
+            self.integral += error * self.dt
+        self.held = math.copysign(1.0, offset - damping * rate) if saturated else 0.0
+        return offset, damping
+
+    def limit(self, desired, rate):
+        """The motor's limits on the desired `(offset, damping)`, and whether one binds."""
+        if self.motor is None:
+            return desired[0], desired[1], False
+        k, r, v = (self.motor[x] for x in ("torque_constant", "resistance", "supply_voltage"))
+        limit = self.motor.get("current_limit")
+        limit = math.inf if limit is None else float(limit)
+
+        def gain(current):
+            return self.eta * self.n * k if current * rate >= 0.0 else self.n * k / self.eta_back
+
+        torque = desired[0] - desired[1] * rate
+        wanted = torque / gain(torque)
+        emf = k * self.n * rate
+        high, low = (v - emf) / r, (-v - emf) / r
+        if wanted > min(high, limit):
+            if high <= limit:
+                g = gain(high)
+                return g * v / r, g * k * self.n / r, True
+            return gain(limit) * limit, 0.0, True
+        if wanted < max(low, -limit):
+            if low >= -limit:
+                g = gain(low)
+                return -g * v / r, g * k * self.n / r, True
+            return -gain(-limit) * limit, 0.0, True
+        return desired[0], desired[1], False
