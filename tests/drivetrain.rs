@@ -496,3 +496,52 @@ fn a_mismatched_interface_and_a_bad_motor_are_refused_clearly() {
     );
     assert!(rate.contains("not a whole number"), "{rate}");
 }
+
+/// `mobman dynamics --scenario` gives the plant's model with its actuators (issue 34, item 5):
+/// the published Burger through its 258.5:1 gears has `N² J_rotor` more on each wheel's
+/// diagonal of the mass matrix and of the reduced one than the same robot without, and nothing
+/// else changes.
+#[test]
+fn mobman_dynamics_of_a_geared_scenario_carries_the_reflected_inertia() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dynamics = |name: &str| -> serde_json::Value {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mobman"))
+            .args(["dynamics", "--scenario"])
+            .arg(format!("{root}/tests/published/scenarios/{name}.toml"))
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("JSON")
+    };
+    let (plain, geared) = (
+        dynamics("turtlebot3_burger_drive"),
+        dynamics("turtlebot3_burger_geared"),
+    );
+    let reflected = 258.5 * 258.5 * 1.0e-8;
+    let names: Vec<String> = serde_json::from_value(plain["coordinates"].clone()).unwrap();
+    for key in ["mass_matrix", "reduced_mass_matrix"] {
+        let (a, b) = (&plain[key], &geared[key]);
+        let labels: Vec<String> = if key == "mass_matrix" {
+            names.clone()
+        } else {
+            serde_json::from_value(plain["reduced_coordinates"].clone()).unwrap()
+        };
+        for (i, row) in labels.iter().enumerate() {
+            for j in 0..labels.len() {
+                let d = b[i][j].as_f64().unwrap() - a[i][j].as_f64().unwrap();
+                let expected = if i == j && row.contains("wheel") {
+                    reflected
+                } else {
+                    0.0
+                };
+                assert!((d - expected).abs() < 1e-12, "{key}[{row}, {j}]: {d}");
+            }
+        }
+    }
+    let armature: Vec<f64> = serde_json::from_value(geared["armature"].clone()).unwrap();
+    assert_eq!(armature.iter().filter(|a| **a > 0.0).count(), 2);
+}

@@ -71,5 +71,6 @@ pub fn dynamics(
         "reduced_mass_matrix": rows(&d.reduced_mass_matrix),
         "reduced_bias": vector(&d.reduced_bias),
         "gravity_acceleration": -model.gravity.z,
+        "armature": model.armature,
     }))
 }

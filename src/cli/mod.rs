@@ -105,7 +105,12 @@ pub enum Command {
     /// Print M(q), h(q, v), g(q), S(q) and the reduced dynamics at one state as one JSON object.
     Dynamics {
         /// The URDF file.
-        urdf: PathBuf,
+        #[arg(required_unless_present = "scenario")]
+        urdf: Option<PathBuf>,
+        /// The plant's model of this scenario instead (its gravity, its `[actuators]`' rotor
+        /// inertia as armature), at its initial state unless --q, --v or --nu say otherwise.
+        #[arg(long, conflicts_with_all = ["urdf", "gravity"])]
+        scenario: Option<PathBuf>,
         /// Generalized coordinates, comma-separated in `inspect`'s order (default: all zero).
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         q: Option<Vec<f64>>,
@@ -618,13 +623,14 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
         ),
         Command::Dynamics {
             urdf,
+            scenario,
             q,
             v,
             nu,
             gravity,
             roles,
         } => dynamics_command(
-            urdf,
+            (urdf.as_deref(), scenario.as_deref()),
             [q.as_deref(), v.as_deref(), nu.as_deref()],
             *gravity,
             roles,
@@ -701,15 +707,30 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
 
 /// `mobman dynamics URDF`: the dynamics at one state as JSON.
 fn dynamics_command(
-    urdf: &std::path::Path,
+    (urdf, scenario): (Option<&std::path::Path>, Option<&std::path::Path>),
     [q, v, nu]: [Option<&[f64]>; 3],
     gravity: f64,
     roles: &RoleArgs,
 ) -> Result<String, CliError> {
-    check_gravity(gravity)?;
-    let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
-    let model = Model::with_gravity(&description, gravity);
-    let value = dynamics(&model, q, v, nu)?;
+    let value = match (scenario, urdf) {
+        (Some(path), _) => {
+            let scenario = load_scenario(path, roles, &[])?;
+            let start = scenario.q0.as_slice().to_vec();
+            let nu0 = scenario.nu0.as_slice().to_vec();
+            let (q, nu) = match (q, v, nu) {
+                (None, None, None) => (Some(start.as_slice()), Some(nu0.as_slice())),
+                _ => (q.or(Some(start.as_slice())), nu),
+            };
+            dynamics(&scenario.plant_model, q, v, nu)?
+        }
+        (None, Some(urdf)) => {
+            check_gravity(gravity)?;
+            let description = Description::from_urdf_file_with(urdf, &roles.overrides())?;
+            let model = Model::with_gravity(&description, gravity);
+            dynamics(&model, q, v, nu)?
+        }
+        (None, None) => return Err(CliError::Argument("give a URDF or --scenario".into())),
+    };
     pretty_json(&value)
 }
 
