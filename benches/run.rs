@@ -16,6 +16,36 @@ fn scenario() -> Scenario {
     }
 }
 
+/// The closed loop of `s` on `kind` as `config` runs it, one bench named `label`.
+fn closed_loop(
+    c: &mut Criterion,
+    label: &str,
+    s: &Scenario,
+    kind: PlantKind,
+    config: &mobman::simulation::RunConfig,
+) {
+    c.bench_function(label, |b| {
+        b.iter_batched(
+            || {
+                (
+                    s.plant(kind).unwrap_or_else(|e| panic!("{e}")),
+                    s.controller().unwrap_or_else(|e| panic!("{e}")),
+                )
+            },
+            |(mut p, mut controller)| {
+                let outcome = run(
+                    p.as_mut(),
+                    controller.as_mut(),
+                    &s.config.trajectory,
+                    config,
+                );
+                black_box(outcome.summary.rms_error)
+            },
+            BatchSize::LargeInput,
+        )
+    });
+}
+
 fn whole_run(c: &mut Criterion) {
     let s = scenario();
     let dir = match tempfile::tempdir() {
@@ -45,26 +75,8 @@ fn whole_run(c: &mut Criterion) {
             if !summary_only {
                 config.stream = Some(dir.path().join(format!("{name}.csv")));
             }
-            c.bench_function(&format!("run/{name}: closed loop x1000, {label}"), |b| {
-                b.iter_batched(
-                    || {
-                        (
-                            s.plant(kind).unwrap_or_else(|e| panic!("{e}")),
-                            s.controller().unwrap_or_else(|e| panic!("{e}")),
-                        )
-                    },
-                    |(mut p, mut controller)| {
-                        let outcome = run(
-                            p.as_mut(),
-                            controller.as_mut(),
-                            &s.config.trajectory,
-                            &config,
-                        );
-                        black_box(outcome.summary.rms_error)
-                    },
-                    BatchSize::LargeInput,
-                )
-            });
+            let label = format!("run/{name}: closed loop x1000, {label}");
+            closed_loop(c, &label, &s, kind, &config);
         }
     }
     // The log writer alone: 1000 rows of the Rapier run's width.
@@ -110,42 +122,18 @@ fn whole_run(c: &mut Criterion) {
 /// without the log), as shipped (`ch4_sim1`, ideal torques) and through its DC motors
 /// (`ch4_motors`, the same run with `[actuators]`): the ratio is what docs/performance.md states.
 fn drivetrain(c: &mut Criterion) {
-    let load = |name: &str| {
-        let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
-    };
     for name in ["ch4_sim1", "ch4_motors"] {
-        let s = load(name);
+        let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
         for kind in [PlantKind::Analytic, PlantKind::Rapier] {
             let mut config = s.run_config(kind, false);
             config.duration = 0.999;
             config.summary_only = true;
-            c.bench_function(
-                &format!(
-                    "drivetrain/{}: {name} closed loop x1000, summary only",
-                    kind.name()
-                ),
-                |b| {
-                    b.iter_batched(
-                        || {
-                            (
-                                s.plant(kind).unwrap_or_else(|e| panic!("{e}")),
-                                s.controller().unwrap_or_else(|e| panic!("{e}")),
-                            )
-                        },
-                        |(mut p, mut controller)| {
-                            let outcome = run(
-                                p.as_mut(),
-                                controller.as_mut(),
-                                &s.config.trajectory,
-                                &config,
-                            );
-                            black_box(outcome.summary.rms_error)
-                        },
-                        BatchSize::LargeInput,
-                    )
-                },
+            let label = format!(
+                "drivetrain/{}: {name} closed loop x1000, summary only",
+                kind.name()
             );
+            closed_loop(c, &label, &s, kind, &config);
         }
     }
 }

@@ -26,6 +26,24 @@ fn tiny(extra: &str) -> Result<Scenario, String> {
 
 const GEAR: &str = "[actuators.wheels]\ngear_ratio = 50.0\nrotor_inertia = 2.0e-7\n";
 
+/// A log of both wheels' commands to replay: from each `(t, c)` on, `c` in the direction that
+/// rolls each wheel forward.
+fn wheel_log(scenario: &Scenario, steps: &[(f64, f64)]) -> Log {
+    let wheels = &scenario.plant_model.wheels;
+    let (right, left) = (wheels[0].forward_sign, wheels[1].forward_sign);
+    Log {
+        columns: vec![
+            "t".into(),
+            format!("tau_{}", wheels[0].name),
+            format!("tau_{}", wheels[1].name),
+        ],
+        rows: steps
+            .iter()
+            .map(|&(t, c)| vec![t, c * right, c * left])
+            .collect(),
+    }
+}
+
 #[test]
 fn the_reflected_inertia_is_on_the_mass_matrix_diagonal_and_in_rnea() {
     let plain = tiny("").expect("loads");
@@ -75,17 +93,7 @@ fn every_plant_accelerates_through_the_reflected_inertia_as_the_closed_form_says
         let scenario = tiny(extra).expect("loads");
         let j = m * r * r / 2.0 + j_wheel + reflected;
         let a = r * tau / j;
-        // Each wheel's torque in the direction that rolls it forward.
-        let wheels = &scenario.plant_model.wheels;
-        let (right, left) = (tau * wheels[0].forward_sign, tau * wheels[1].forward_sign);
-        let log = Log {
-            columns: vec![
-                "t".into(),
-                format!("tau_{}", wheels[0].name),
-                format!("tau_{}", wheels[1].name),
-            ],
-            rows: vec![vec![0.0, right, left], vec![1.0, right, left]],
-        };
+        let log = wheel_log(&scenario, &[(0.0, tau), (1.0, tau)]);
         for plant in PlantKind::ALL {
             let outcome = scenario
                 .replay(&log, "constant torques", plant, 1.0)
@@ -275,20 +283,9 @@ fn a_dc_motor_step_response_follows_its_closed_form_on_every_plant() {
     // at any voltage on this light robot).
     let scenario = tiny(&format!("{MOTOR}[slip]\nload_stiffness = 1000.0\n")).expect("loads");
     let wheels = &scenario.plant_model.wheels;
-    let (right, left) = (wheels[0].forward_sign, wheels[1].forward_sign);
-    let log = Log {
-        columns: vec![
-            "t".into(),
-            format!("tau_{}", wheels[0].name),
-            format!("tau_{}", wheels[1].name),
-        ],
-        // At rest until t0 (the contact plant's robot settles on its contacts), then the step.
-        rows: vec![
-            vec![0.0, 0.0, 0.0],
-            vec![T0, right, left],
-            vec![1.0, right, left],
-        ],
-    };
+    let left = wheels[1].forward_sign;
+    // At rest until t0 (the contact plant's robot settles on its contacts), then the step.
+    let log = wheel_log(&scenario, &[(0.0, 0.0), (T0, 1.0), (1.0, 1.0)]);
     for plant in PlantKind::ALL {
         let outcome = scenario
             .replay(&log, "a voltage step", plant, T0 + 0.3)
@@ -415,21 +412,12 @@ fn a_sustained_saturation_is_a_typed_model_violation() {
             scenario.config.simulation.on_model_violation =
                 mobman::simulation::OnModelViolation::Warn;
         }
-        let wheels = &scenario.plant_model.wheels;
-        let (right, left) = (wheels[0].forward_sign, wheels[1].forward_sign);
-        let log = Log {
-            columns: vec![
-                "t".into(),
-                format!("tau_{}", wheels[0].name),
-                format!("tau_{}", wheels[1].name),
-            ],
-            rows: vec![vec![0.0, right, left], vec![1.0, right, left]],
-        };
+        let log = wheel_log(&scenario, &[(0.0, 1.0), (1.0, 1.0)]);
         (
             scenario
                 .replay(&log, "past the motor", PlantKind::Analytic, 0.3)
                 .expect("replays"),
-            wheels[1].name.clone(),
+            scenario.plant_model.wheels[1].name.clone(),
         )
     };
     let (stopped, wheel) = run(false);

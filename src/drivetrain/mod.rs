@@ -49,7 +49,7 @@ pub use driver::{DriverGains, DEFAULT_BANDWIDTH};
 pub use motor::DcMotor;
 
 use crate::description::Description;
-use crate::model::{Model, FIRST_JOINT};
+use crate::model::Model;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -250,17 +250,12 @@ pub enum LimitSource {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ActuatorError {
     /// The key is neither a joint of the robot nor a role.
-    #[error(
-        "[actuators.{key}]: no joint or role of that name{hint}; give a joint's name (one of \
-         {joints}) or a role (`wheels`, `arm`)"
-    )]
+    #[error("[actuators.{key}]: no joint or role of that name{tail}")]
     UnknownJoint {
         /// The key.
         key: String,
-        /// `, did you mean '…'?`, or empty.
-        hint: String,
-        /// The robot's joints.
-        joints: String,
+        /// The closest joint, if any, and what to give ([`Model::joints_named`]).
+        tail: String,
     },
     /// A value out of its range.
     #[error("[actuators.{key}] {field} = {value}: {fix}")]
@@ -332,30 +327,16 @@ impl ActuatorsConfig {
                 fix: "give a duration in seconds > 0 (inf: never a violation)",
             });
         }
-        let joints: Vec<&str> = model.coordinate_names[FIRST_JOINT..]
-            .iter()
-            .map(String::as_str)
-            .collect();
         let mut by_coordinate: BTreeMap<usize, (bool, String, Actuator)> = BTreeMap::new();
         for (key, actuator) in &self.actuators {
             check(key, actuator)?;
-            let (coordinates, own): (Vec<usize>, bool) = match key.as_str() {
-                "wheels" => (model.wheels.iter().map(|w| w.coordinate).collect(), false),
-                "arm" => (model.arm.clone(), false),
-                name => match model.coordinate_names.iter().position(|c| c == name) {
-                    Some(c) if c >= FIRST_JOINT => (vec![c], true),
-                    _ => {
-                        return Err(ActuatorError::UnknownJoint {
-                            key: key.clone(),
-                            hint: crate::diagnostics::closest(
-                                name,
-                                joints.iter().copied().chain(["wheels", "arm"]),
-                            ),
-                            joints: joints.join(", "),
-                        })
-                    }
-                },
-            };
+            let (coordinates, own) =
+                model
+                    .joints_named(key)
+                    .map_err(|tail| ActuatorError::UnknownJoint {
+                        key: key.clone(),
+                        tail,
+                    })?;
             if coordinates.is_empty() {
                 return Err(ActuatorError::EmptyRole { key: key.clone() });
             }

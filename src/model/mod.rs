@@ -510,6 +510,29 @@ impl Model {
             .map_or_else(|| self.units(usize::MAX), |c| self.units(c))
     }
 
+    /// The joint coordinates a scenario table's key names: a role (`wheels`: both driven
+    /// wheels, `arm`: every arm joint; then `false`) or one joint's own name (then `true`, its
+    /// entry winning over its role's); `Err` with the message's tail naming the closest joint
+    /// and every joint (`, did you mean '…'?; give a joint's name (one of …) or a role`).
+    pub fn joints_named(&self, key: &str) -> Result<(Vec<usize>, bool), String> {
+        match key {
+            "wheels" => Ok((self.wheels.iter().map(|w| w.coordinate).collect(), false)),
+            "arm" => Ok((self.arm.clone(), false)),
+            name => match self.coordinate_index(name) {
+                Some(c) if c >= FIRST_JOINT => Ok((vec![c], true)),
+                _ => {
+                    let joints = &self.coordinate_names[FIRST_JOINT..];
+                    let names = joints.iter().map(String::as_str);
+                    Err(format!(
+                        "{}; give a joint's name (one of {}) or a role (`wheels`, `arm`)",
+                        crate::diagnostics::closest(name, names.chain(["wheels", "arm"])),
+                        joints.join(", ")
+                    ))
+                }
+            },
+        }
+    }
+
     /// Column of `ν` of the coordinate `coordinate`, if it has its own.
     pub fn reduced_column(&self, coordinate: usize) -> Option<usize> {
         self.reduced_coordinates

@@ -139,6 +139,28 @@ impl JointResistance {
         })
     }
 
+    /// A plant's `Plant::set_drive_damping`: `damping` (per reduced coordinate, ≥ 0) kept in
+    /// `held` and set on `slot`'s solve when it differs from `held` bit for bit; `true` then
+    /// (the plant's cached first stage is stale).
+    pub fn update_drive_damping(
+        slot: &mut Option<Self>,
+        held: &mut [f64],
+        model: &Model,
+        free: (usize, usize),
+        damping: &[f64],
+    ) -> bool {
+        if held
+            .iter()
+            .zip(damping)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            return false;
+        }
+        held.copy_from_slice(damping);
+        Self::set_drive_damping(slot, model, free, damping);
+        true
+    }
+
     /// Sets a drivetrain's extra damping `damping` (per reduced coordinate, ≥ 0) on the
     /// joints of `slot`'s solve for the coming steps, building the solve over every reduced
     /// coordinate's joint first if a damped joint is not in it (once; then nothing allocates).

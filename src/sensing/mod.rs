@@ -112,10 +112,6 @@ impl SensorsConfig {
     /// role's.
     fn resolutions(&self, model: &Model) -> Result<Vec<Option<f64>>, String> {
         let mut out: Vec<(Option<f64>, bool)> = vec![(None, false); model.nv()];
-        let joints: Vec<&str> = model.coordinate_names[FIRST_JOINT..]
-            .iter()
-            .map(String::as_str)
-            .collect();
         for (key, &counts) in &self.encoders {
             if !(counts.is_finite() && counts > 0.0) {
                 return Err(format!(
@@ -123,24 +119,9 @@ impl SensorsConfig {
                      metre on a prismatic joint), > 0"
                 ));
             }
-            let (coordinates, own): (Vec<usize>, bool) = match key.as_str() {
-                "wheels" => (model.wheels.iter().map(|w| w.coordinate).collect(), false),
-                "arm" => (model.arm.clone(), false),
-                name => match model.coordinate_names.iter().position(|c| c == name) {
-                    Some(c) if c >= FIRST_JOINT => (vec![c], true),
-                    _ => {
-                        return Err(format!(
-                            "[sensors.encoders] {key}: no joint or role of that name{}; give a \
-                             joint's name (one of {}) or a role (`wheels`, `arm`)",
-                            crate::diagnostics::closest(
-                                name,
-                                joints.iter().copied().chain(["wheels", "arm"])
-                            ),
-                            joints.join(", ")
-                        ))
-                    }
-                },
-            };
+            let (coordinates, own) = model.joints_named(key).map_err(|tail| {
+                format!("[sensors.encoders] {key}: no joint or role of that name{tail}")
+            })?;
             for c in coordinates {
                 if own || !out[c].1 {
                     out[c] = (Some(counts), own);

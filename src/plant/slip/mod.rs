@@ -656,16 +656,10 @@ impl Plant for Slip {
     }
     fn set_drive_damping(&mut self, damping: &[f64]) -> Result<(), PlantError> {
         super::check_damping(self.time, damping, &self.model.reduced_names)?;
-        if self
-            .drive_damping
-            .iter()
-            .zip(damping)
-            .any(|(a, b)| a.to_bits() != b.to_bits())
-        {
+        let free = (self.state.w.len(), crate::model::FIRST_JOINT);
+        let (slot, held) = (&mut self.resistance, &mut self.drive_damping);
+        if JointResistance::update_drive_damping(slot, held, &self.model, free, damping) {
             self.first_stage_ready = false;
-            self.drive_damping.copy_from_slice(damping);
-            let free = (self.state.w.len(), crate::model::FIRST_JOINT);
-            JointResistance::set_drive_damping(&mut self.resistance, &self.model, free, damping);
         }
         Ok(())
     }
