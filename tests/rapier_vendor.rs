@@ -34,6 +34,30 @@ const REFERENCE_FOUR_SUBSTEPS: [&str; 6] = [
 /// The references cover at most this much of each scenario, s.
 const HORIZON: f64 = 6.0;
 
+/// The shipped scenarios the references cover: those shipped when they were blessed (every
+/// reference has its scenario; a scenario added since, such as the drivetrain's `ch4_motors`,
+/// has none: the published crate cannot be rerun under today's plant, whose warm-start edit
+/// needs patch 0013, so the corpus stays the blessed one). Unless blessing.
+fn referenced_scenarios() -> Vec<PathBuf> {
+    let bless = std::env::var_os("MOBMAN_BLESS").is_some();
+    let (with, without): (Vec<PathBuf>, Vec<PathBuf>) =
+        common::shipped_scenarios().into_iter().partition(|f| {
+            let name = f.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+            bless || reference_file(name).exists()
+        });
+    if !without.is_empty() {
+        println!("scenarios added after the references (not compared): {without:?}");
+    }
+    let references = std::fs::read_dir(reference_file("x").parent().expect("folder"))
+        .expect("references folder")
+        .count();
+    assert!(
+        bless || with.len() == references,
+        "every reference has its scenario"
+    );
+    with
+}
+
 fn reference_file(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/rapier_reference")
@@ -189,7 +213,7 @@ const PERTURBATION: f64 = 1e-12;
 fn exact_patches_reproduce_the_published_crate() {
     let bless = std::env::var_os("MOBMAN_BLESS").is_some();
     let mut table = Vec::new();
-    for file in common::shipped_scenarios() {
+    for file in referenced_scenarios() {
         let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Implicit);
         let path = reference_file(&name);
         if bless {
@@ -235,7 +259,7 @@ const CHAOTIC_FACTOR: f64 = 100.0;
 #[test]
 fn explicit_coriolis_stays_near_the_published_crate() {
     let mut table = Vec::new();
-    for file in common::shipped_scenarios() {
+    for file in referenced_scenarios() {
         let (name, run) = rapier_trajectory(&file, 0.0, CoriolisTreatment::Explicit);
         let (dq, dv) = deviation(&read(&reference_file(&name)), &run);
         let (_, perturbed) = rapier_trajectory(&file, PERTURBATION, CoriolisTreatment::Explicit);

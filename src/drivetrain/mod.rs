@@ -119,7 +119,7 @@ pub struct Actuator {
     /// The joint's rate limit, rad/s or m/s: a velocity command is clamped to it and a rate
     /// beyond it is a saturation event. As applied, the URDF's `<limit velocity>` when not
     /// given (infinite: none).
-    #[serde(default)]
+    #[serde(default, with = "crate::log::extended::option")]
     pub velocity_limit: Option<f64>,
 }
 
@@ -171,7 +171,7 @@ pub struct ActuatorsConfig {
     /// How long, s, a joint may stay at its current or voltage limit before that is a model
     /// violation (`[simulation] on_model_violation` says whether it stops the run; default
     /// 0.5 s, `inf`: never).
-    #[serde(default = "default_sustained")]
+    #[serde(default = "default_sustained", with = "crate::log::extended")]
     pub sustained_saturation: f64,
     /// The actuators, by joint name or role (`wheels`: both driven wheels; `arm`: every arm
     /// joint); a joint's own entry wins over its role's.
@@ -218,7 +218,7 @@ pub struct AppliedActuator {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current_limit_from: Option<LimitSource>,
     /// How long a saturation may last before it is a model violation, s (the table's).
-    #[serde(default = "default_sustained")]
+    #[serde(default = "default_sustained", with = "crate::log::extended")]
     pub sustained_saturation: f64,
 }
 

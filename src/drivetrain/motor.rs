@@ -31,7 +31,7 @@ pub struct DcMotor {
     pub supply_voltage: f64,
     /// The driver's current limit `I`, A; left out, the URDF's `<limit effort>` through the gear
     /// (`effort / (η N K_t)`), else the stall current `V_s / R` alone bounds it.
-    #[serde(default)]
+    #[serde(default, with = "crate::log::extended::option")]
     pub current_limit: Option<f64>,
 }
 

@@ -7,6 +7,7 @@
 //! [`crate::plant::Plant::declare_signals`]), keeps their handles and writes their values through
 //! them into a [`RowSink`]; the generic code picks them up. This module sits below plants, controllers and the simulation.
 
+pub mod extended;
 mod schema;
 mod sink;
 
