@@ -166,6 +166,9 @@ class Drive:
         self.eta = a.get("efficiency") or 1.0
         self.eta_back = a.get("backdrive_efficiency") or self.eta
         self.motor = a.get("motor")
+        if self.motor and (self.motor.get("inductance") or 0.0) >= dt * self.motor["resistance"]:
+            raise SystemExit(f"{self.joint}: an inductive winding (L/R >= the step) is not "
+                             "transcribed here")
         driver = a.get("driver") or {}
         if driver.get("rate") is not None:
             raise SystemExit(f"{self.joint}: a sampled driver (rate) is not transcribed here")

@@ -533,3 +533,60 @@ fn mobman_dynamics_of_a_geared_scenario_carries_the_reflected_inertia() {
     let armature: Vec<f64> = serde_json::from_value(geared["armature"].clone()).unwrap();
     assert_eq!(armature.iter().filter(|a| **a > 0.0).count(), 2);
 }
+
+/// Where the winding's inductance matters at the step (`L / R = 10 ms`, ten plant steps), the
+/// step response is second order: `J L s² + J R s + η N² K_t² = 0` with the motor at rest and
+/// no current, `ω = ω_nl (1 + (s₂ e^(s₁ t) − s₁ e^(s₂ t)) / (s₁ − s₂))` and
+/// `i = (J ω_nl / (η N K_t)) s₁ s₂ (e^(s₁ t) − e^(s₂ t)) / (s₁ − s₂)`: within 1 % of the
+/// no-load speed and of the stall current on the three plants (at a 0.5 ms step).
+#[test]
+fn an_inductive_motor_step_response_follows_its_second_order_closed_form() {
+    let (r, m, j_wheel) = (0.033, 0.90 + 2.0 * 0.03 + 2.0 * 0.002, 1.6e-5);
+    let (n, k, res, v, l): (f64, f64, f64, f64, f64) = (50.0, 0.01, 16.0, 0.5, 0.16);
+    let j = m * r * r / 2.0 + j_wheel + n * n * 2.0e-7;
+    let no_load = v / (k * n);
+    let (a, b, c) = (j * l, j * res, n * k * n * k);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let (s1, s2) = ((-b + disc) / (2.0 * a), (-b - disc) / (2.0 * a));
+    let motor = MOTOR.replace(
+        "current_limit = 10.0\n",
+        "current_limit = 10.0\ninductance = 0.16\n",
+    );
+    let text = format!("{motor}[slip]\nload_stiffness = 1000.0\n");
+    let mut scenario = tiny(&text).expect("loads");
+    scenario.set_plant_step(5e-4).expect("a 0.5 ms step");
+    let name = scenario.plant_model.wheels[1].name.clone();
+    let left = scenario.plant_model.wheels[1].forward_sign;
+    let log = wheel_log(&scenario, &[(0.0, 0.0), (T0, 1.0), (1.0, 1.0)]);
+    for plant in PlantKind::ALL {
+        let outcome = scenario
+            .replay(&log, "a voltage step", plant, T0 + 0.3)
+            .expect("replays");
+        assert_eq!(outcome.summary.failure, None, "{plant}");
+        let col = |c: &str| outcome.log.column(c).unwrap_or_else(|| panic!("{c}"));
+        let (t, rate, current) = (
+            col("t"),
+            col(&format!("{name}_rate")),
+            col(&format!("current_{name}")),
+        );
+        let (mut speed_error, mut current_error) = (0.0_f64, 0.0_f64);
+        for i in 0..t.len() {
+            if t[i] < T0 - 1e-9 {
+                continue;
+            }
+            let tt = t[i] - T0;
+            let (e1, e2) = ((s1 * tt).exp(), (s2 * tt).exp());
+            let omega = no_load * (1.0 + (s2 * e1 - s1 * e2) / (s1 - s2));
+            let amps = j * no_load / (n * k) * s1 * s2 * (e1 - e2) / (s1 - s2);
+            speed_error = speed_error.max((left * rate[i] - omega).abs());
+            current_error = current_error.max((left * current[i] - amps).abs());
+        }
+        println!(
+            "{plant}: speed error {:.3} % of no-load, current {:.3} % of stall",
+            100.0 * speed_error / no_load,
+            100.0 * current_error / (v / res)
+        );
+        assert!(speed_error < 0.01 * no_load, "{plant}: {speed_error} rad/s");
+        assert!(current_error < 0.01 * v / res, "{plant}: {current_error} A");
+    }
+}

@@ -88,6 +88,8 @@ struct DrivenJoint {
     drive: MotorDrive,
     /// The joint torque at the step's start rate.
     torque: f64,
+    /// The winding's current where its inductance matters at the step (its state), A.
+    winding: f64,
     since: Option<f64>,
     stats: JointSaturation,
     signals: Option<[SignalId; 4]>,
@@ -154,6 +156,7 @@ impl Drivetrain {
                     sustained: applied.sustained_saturation,
                     drive: MotorDrive::default(),
                     torque: 0.0,
+                    winding: 0.0,
                     since: None,
                     stats: JointSaturation {
                         joint: applied.joint.clone(),
@@ -226,6 +229,11 @@ impl Drivetrain {
                 None => (command, 0.0),
             };
             d.drive = match &d.motor {
+                Some(motor) if motor.inductive_at(h) => {
+                    let (drive, end) = motor.drive_inductive(d.gear, desired, (rate, d.winding), h);
+                    d.winding = end;
+                    drive
+                }
                 Some(motor) => motor.drive(d.gear, desired, rate),
                 None => bounded(desired, rate, d.effort_limit),
             };

@@ -33,6 +33,11 @@ pub struct DcMotor {
     /// (`effort / (η N K_t)`), else the stall current `V_s / R` alone bounds it.
     #[serde(default, with = "crate::log::extended::option")]
     pub current_limit: Option<f64>,
+    /// The winding's inductance `L`, H (default 0): where its time constant `L / R` is at
+    /// least the plant step, the current follows `L di/dt = V − R i − K_t N q'`
+    /// ([`DcMotor::drive_inductive`]); below it the current settles within a step.
+    #[serde(default)]
+    pub inductance: f64,
 }
 
 /// Bits of [`super::Saturation`]: the limit a joint's drive is at.
@@ -63,12 +68,83 @@ impl DcMotor {
                 return Err((field, value, "give the data sheet's value, finite and > 0"));
             }
         }
+        if !(self.inductance.is_finite() && self.inductance >= 0.0) {
+            return Err((
+                "inductance",
+                self.inductance,
+                "give the winding's inductance in H, ≥ 0",
+            ));
+        }
         if let Some(i) = self.current_limit {
             if i.is_nan() || i <= 0.0 {
                 return Err(("current_limit", i, "give a current in A > 0 (inf: none)"));
             }
         }
         Ok(())
+    }
+
+    /// The winding's electrical time constant `L / R`, s.
+    pub fn electrical_time_constant(&self) -> f64 {
+        self.inductance / self.resistance
+    }
+
+    /// Whether the winding's inductance matters at the plant step `h`: `L / R ≥ h`.
+    pub fn inductive_at(&self, h: f64) -> bool {
+        self.inductance > 0.0 && self.electrical_time_constant() >= h
+    }
+
+    /// The drive of one plant step `h` of a motor whose winding's time constant `τ_e = L / R`
+    /// matters at the step, from the winding's current `current` at the step's start. The
+    /// driver drives the current to the desired torque's (within the current limit) as fast as
+    /// its supply allows: over the step, at the step's start rate, the winding follows
+    /// `i(t) = i_∞ + (i₀ − i_∞) e^(−t/τ_e)` with `i_∞ = (V − K_t N q') / R`, and the driver
+    /// applies the `V` that ends the step at the target, within `±V_s`. The joint gets the
+    /// step's mean current's torque, explicitly. Returns the drive and the current at the
+    /// step's end.
+    pub(crate) fn drive_inductive(
+        &self,
+        gear: (f64, f64, f64),
+        (desired_offset, desired_damping): (f64, f64),
+        (rate, current): (f64, f64),
+        h: f64,
+    ) -> (MotorDrive, f64) {
+        let (n, eta, eta_back) = gear;
+        let k = self.torque_constant;
+        let gain = |i: f64| {
+            if i * rate >= 0.0 {
+                eta * n * k
+            } else {
+                n * k / eta_back
+            }
+        };
+        let desired = desired_offset - desired_damping * rate;
+        let limit = self.current_limit.unwrap_or(f64::INFINITY);
+        let mut saturation = 0;
+        let mut target = desired / gain(desired);
+        if target.abs() > limit {
+            target = target.clamp(-limit, limit);
+            saturation |= CURRENT;
+        }
+        let tau_e = self.electrical_time_constant();
+        let decay = (-h / tau_e).exp();
+        let emf = k * n * rate;
+        let mut steady = (target - current * decay) / (1.0 - decay);
+        let mut voltage = self.resistance * steady + emf;
+        if voltage.abs() > self.supply_voltage {
+            voltage = voltage.clamp(-self.supply_voltage, self.supply_voltage);
+            steady = (voltage - emf) / self.resistance;
+            saturation |= VOLTAGE;
+        }
+        let end = steady + (current - steady) * decay;
+        let mean = steady + (current - steady) * (tau_e / h) * (1.0 - decay);
+        let drive = MotorDrive {
+            offset: gain(mean) * mean,
+            damping: 0.0,
+            current,
+            voltage,
+            saturation,
+        };
+        (drive, end)
     }
 
     /// The no-load speed at the joint, `V_s / (K_t N)`, rad/s.
@@ -153,7 +229,26 @@ mod tests {
             resistance: 2.0,
             supply_voltage: 12.0,
             current_limit: Some(3.0),
+            inductance: 0.0,
         }
+    }
+
+    #[test]
+    fn an_inductive_winding_reaches_its_current_as_its_exponential_says() {
+        let m = DcMotor {
+            inductance: 0.02,
+            current_limit: None,
+            ..motor()
+        };
+        assert!(m.inductive_at(1e-3) && !motor().inductive_at(1e-3));
+        // At rest, a small target is reached in one step (the driver picks the voltage).
+        let (d, end) = m.drive_inductive((10.0, 1.0, 1.0), (0.1, 0.0), (0.0, 0.0), 1e-3);
+        assert!((end - 0.1 / (10.0 * 0.02)).abs() < 1e-12 && d.saturation == 0);
+        // A large one is limited by the supply: i(h) = (V/R)(1 − e^(−h R/L)).
+        let (d, end) = m.drive_inductive((10.0, 1.0, 1.0), (100.0, 0.0), (0.0, 0.0), 1e-3);
+        let expected = 12.0 / 2.0 * (1.0 - (-1e-3 * 2.0 / 0.02_f64).exp());
+        assert!((end - expected).abs() < 1e-12 && d.saturation == VOLTAGE);
+        assert_eq!(d.voltage, 12.0);
     }
 
     #[test]
