@@ -590,3 +590,35 @@ fn an_inductive_motor_step_response_follows_its_second_order_closed_form() {
         assert!(current_error < 0.01 * v / res, "{plant}: {current_error} A");
     }
 }
+
+/// A run whose wheels took velocity commands replays those commands (`command_<joint>`)
+/// through the same drivetrain: on the same plant the replay is the run, bit for bit; on the
+/// others it ends where their own closed loops do, within a millimetre.
+#[test]
+fn a_velocity_commanded_run_replays_its_commands_through_the_drivetrain() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/published/scenarios/turtlebot3_burger_motors.toml"
+    );
+    let scenario = Scenario::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let run = scenario.run(PlantKind::Analytic, false).expect("runs");
+    let again = scenario
+        .replay(&run.log, "the run", PlantKind::Analytic, 3.5)
+        .expect("replays");
+    assert_eq!(again.summary.failure, None);
+    for c in ["base_x", "base_yaw"] {
+        assert_eq!(run.log.column(c), again.log.column(c), "{c}");
+    }
+    for plant in [PlantKind::Slip, PlantKind::Rapier] {
+        let replayed = scenario
+            .replay(&run.log, "the run", plant, 3.5)
+            .expect("replays");
+        assert_eq!(replayed.summary.failure, None, "{plant}");
+        let end = |o: &mobman::simulation::RunOutcome, c: &str| {
+            o.log.column(c).and_then(|v| v.last().copied()).unwrap()
+        };
+        let d = (end(&replayed, "base_x") - end(&run, "base_x"))
+            .hypot(end(&replayed, "base_y") - end(&run, "base_y"));
+        assert!(d < 1e-3, "{plant}: {d} m");
+    }
+}

@@ -669,8 +669,19 @@ impl Scenario {
         duration: f64,
     ) -> Result<RunOutcome, ScenarioError> {
         let mut plant = self.plant(kind)?;
+        // A joint whose drivetrain takes rates or positions replays its recorded commands.
+        let interfaces: Vec<_> = (plant.reduced_names().iter())
+            .map(|name| {
+                (self.actuators.iter())
+                    .find(|a| &a.joint == name)
+                    .map_or(crate::drivetrain::CommandInterface::Effort, |a| {
+                        a.actuator.interface
+                    })
+            })
+            .collect();
         let mut controller =
-            Replay::from_log(log, plant.reduced_names(), log_file).map_err(ScenarioError::Log)?;
+            Replay::from_log_with(log, plant.reduced_names(), &interfaces, log_file)
+                .map_err(ScenarioError::Log)?;
         let last = log
             .column("t")
             .and_then(|t| t.last().copied())
