@@ -282,39 +282,11 @@ fn a_dc_motor_step_response_follows_its_closed_form_on_every_plant() {
     // its load per unit slip; the default 10 lags by its deflection F / k, 4.8 % of the travel
     // at any voltage on this light robot).
     let scenario = tiny(&format!("{MOTOR}[slip]\nload_stiffness = 1000.0\n")).expect("loads");
-    let wheels = &scenario.plant_model.wheels;
-    let left = wheels[1].forward_sign;
-    // At rest until t0 (the contact plant's robot settles on its contacts), then the step.
-    let log = wheel_log(&scenario, &[(0.0, 0.0), (T0, 1.0), (1.0, 1.0)]);
-    for plant in PlantKind::ALL {
-        let outcome = scenario
-            .replay(&log, "a voltage step", plant, T0 + 0.3)
-            .expect("replays");
-        assert_eq!(outcome.summary.failure, None, "{plant}");
-        let name = &wheels[1].name;
-        let col = |c: &str| outcome.log.column(c).unwrap_or_else(|| panic!("{c}"));
-        let (t, rate, current) = (
-            col("t"),
-            col(&format!("{name}_rate")),
-            col(&format!("current_{name}")),
-        );
-        let (mut speed_error, mut current_error) = (0.0_f64, 0.0_f64);
-        for i in 0..t.len() {
-            if t[i] < T0 - 1e-9 {
-                assert_eq!(current[i], 0.0, "{plant}: no current before the step");
-                continue;
-            }
-            let decay = (-(t[i] - T0) / tau_m).exp();
-            speed_error = speed_error.max((left * rate[i] - no_load * (1.0 - decay)).abs());
-            current_error = current_error.max((left * current[i] - stall * decay).abs());
-        }
-        println!(
-            "{plant}: τ_m = {tau_m:.4} s, speed error {:.3} % of no-load, current {:.3} % of stall",
-            100.0 * speed_error / no_load,
-            100.0 * current_error / stall
-        );
-        assert!(speed_error < 0.01 * no_load, "{plant}: {speed_error} rad/s");
-        assert!(current_error < 0.01 * stall, "{plant}: {current_error} A");
+    let closed_form = |t: f64| {
+        let decay = (-t / tau_m).exp();
+        (no_load * (1.0 - decay), stall * decay)
+    };
+    for (plant, outcome) in step_responses(&scenario, closed_form, (no_load, stall)) {
         let saturation = &outcome.summary.saturation;
         assert_eq!(saturation.len(), 2, "{plant}");
         assert!(
@@ -324,6 +296,53 @@ fn a_dc_motor_step_response_follows_its_closed_form_on_every_plant() {
             "{plant}"
         );
     }
+}
+
+/// Each plant's replay of a voltage step on both wheels at `T0` (at rest before it, the
+/// contact plant's robot settled on its contacts), checked against `closed_form`: the left
+/// wheel's forward rate and current `t` s after the step, within 1 % of `scale` (the no-load
+/// speed, the stall current). Returns the runs.
+fn step_responses(
+    scenario: &Scenario,
+    closed_form: impl Fn(f64) -> (f64, f64),
+    (no_load, stall): (f64, f64),
+) -> Vec<(PlantKind, mobman::simulation::RunOutcome)> {
+    let wheel = &scenario.plant_model.wheels[1];
+    let (name, left) = (&wheel.name, wheel.forward_sign);
+    let log = wheel_log(scenario, &[(0.0, 0.0), (T0, 1.0), (1.0, 1.0)]);
+    PlantKind::ALL
+        .into_iter()
+        .map(|plant| {
+            let outcome = scenario
+                .replay(&log, "a voltage step", plant, T0 + 0.3)
+                .expect("replays");
+            assert_eq!(outcome.summary.failure, None, "{plant}");
+            let col = |c: &str| outcome.log.column(c).unwrap_or_else(|| panic!("{c}"));
+            let (t, rate, current) = (
+                col("t"),
+                col(&format!("{name}_rate")),
+                col(&format!("current_{name}")),
+            );
+            let (mut speed_error, mut current_error) = (0.0_f64, 0.0_f64);
+            for i in 0..t.len() {
+                if t[i] < T0 - 1e-9 {
+                    assert_eq!(current[i], 0.0, "{plant}: no current before the step");
+                    continue;
+                }
+                let (omega, amps) = closed_form(t[i] - T0);
+                speed_error = speed_error.max((left * rate[i] - omega).abs());
+                current_error = current_error.max((left * current[i] - amps).abs());
+            }
+            println!(
+                "{plant}: speed error {:.3} % of no-load, current {:.3} % of stall",
+                100.0 * speed_error / no_load,
+                100.0 * current_error / stall
+            );
+            assert!(speed_error < 0.01 * no_load, "{plant}: {speed_error} rad/s");
+            assert!(current_error < 0.01 * stall, "{plant}: {current_error} A");
+            (plant, outcome)
+        })
+        .collect()
 }
 
 /// The published TurtleBot3 Burger as ros2_control drives it (issue 34's done-when): the twist
@@ -552,43 +571,16 @@ fn an_inductive_motor_step_response_follows_its_second_order_closed_form() {
         "current_limit = 10.0\n",
         "current_limit = 10.0\ninductance = 0.16\n",
     );
-    let text = format!("{motor}[slip]\nload_stiffness = 1000.0\n");
-    let mut scenario = tiny(&text).expect("loads");
+    let mut scenario = tiny(&format!("{motor}[slip]\nload_stiffness = 1000.0\n")).expect("loads");
     scenario.set_plant_step(5e-4).expect("a 0.5 ms step");
-    let name = scenario.plant_model.wheels[1].name.clone();
-    let left = scenario.plant_model.wheels[1].forward_sign;
-    let log = wheel_log(&scenario, &[(0.0, 0.0), (T0, 1.0), (1.0, 1.0)]);
-    for plant in PlantKind::ALL {
-        let outcome = scenario
-            .replay(&log, "a voltage step", plant, T0 + 0.3)
-            .expect("replays");
-        assert_eq!(outcome.summary.failure, None, "{plant}");
-        let col = |c: &str| outcome.log.column(c).unwrap_or_else(|| panic!("{c}"));
-        let (t, rate, current) = (
-            col("t"),
-            col(&format!("{name}_rate")),
-            col(&format!("current_{name}")),
-        );
-        let (mut speed_error, mut current_error) = (0.0_f64, 0.0_f64);
-        for i in 0..t.len() {
-            if t[i] < T0 - 1e-9 {
-                continue;
-            }
-            let tt = t[i] - T0;
-            let (e1, e2) = ((s1 * tt).exp(), (s2 * tt).exp());
-            let omega = no_load * (1.0 + (s2 * e1 - s1 * e2) / (s1 - s2));
-            let amps = j * no_load / (n * k) * s1 * s2 * (e1 - e2) / (s1 - s2);
-            speed_error = speed_error.max((left * rate[i] - omega).abs());
-            current_error = current_error.max((left * current[i] - amps).abs());
-        }
-        println!(
-            "{plant}: speed error {:.3} % of no-load, current {:.3} % of stall",
-            100.0 * speed_error / no_load,
-            100.0 * current_error / (v / res)
-        );
-        assert!(speed_error < 0.01 * no_load, "{plant}: {speed_error} rad/s");
-        assert!(current_error < 0.01 * v / res, "{plant}: {current_error} A");
-    }
+    let closed_form = |t: f64| {
+        let (e1, e2) = ((s1 * t).exp(), (s2 * t).exp());
+        (
+            no_load * (1.0 + (s2 * e1 - s1 * e2) / (s1 - s2)),
+            j * no_load / (n * k) * s1 * s2 * (e1 - e2) / (s1 - s2),
+        )
+    };
+    step_responses(&scenario, closed_form, (no_load, v / res));
 }
 
 /// A run whose wheels took velocity commands replays those commands (`command_<joint>`)

@@ -7,7 +7,7 @@
 //! driving actuator passes its command through as the torque, bit for bit.
 
 use super::driver::DriverLoop;
-use super::motor::{DcMotor, MotorDrive, CURRENT, VOLTAGE};
+use super::motor::{DcMotor, Gear, MotorDrive, CURRENT, VOLTAGE};
 use super::{AppliedActuator, CommandInterface};
 use crate::log::{DriveQuantity, RowSink, SchemaBuilder, SignalId, SignalKind};
 use crate::model::Model;
@@ -77,8 +77,7 @@ struct DrivenJoint {
     coordinate: usize,
     name: String,
     interface: CommandInterface,
-    /// `(N, η, η_b)`.
-    gear: (f64, f64, f64),
+    gear: Gear,
     motor: Option<DcMotor>,
     /// Without a motor, the bound of the loop's torque (the URDF effort limit).
     effort_limit: f64,
@@ -144,11 +143,11 @@ impl Drivetrain {
                     coordinate,
                     name: applied.joint.clone(),
                     interface: a.interface,
-                    gear: (
-                        a.gear_ratio.unwrap_or(1.0),
-                        a.efficiency(),
-                        a.backdrive_efficiency(),
-                    ),
+                    gear: Gear {
+                        ratio: a.gear_ratio.unwrap_or(1.0),
+                        efficiency: a.efficiency(),
+                        backdrive_efficiency: a.backdrive_efficiency(),
+                    },
                     motor: a.motor.clone(),
                     effort_limit: model.effort_limits[coordinate],
                     velocity_limit: a.velocity_limit.unwrap_or(f64::INFINITY),

@@ -67,6 +67,12 @@ pub enum CommandInterface {
     Position,
 }
 
+impl std::fmt::Display for CommandInterface {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl CommandInterface {
     /// The name a scenario gives it.
     pub fn name(self) -> &'static str {

@@ -40,6 +40,28 @@ pub struct DcMotor {
     pub inductance: f64,
 }
 
+/// The gear between a motor and its joint: ratio `N`, efficiency driving `η` and back-driven
+/// `η_b`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Gear {
+    pub ratio: f64,
+    pub efficiency: f64,
+    pub backdrive_efficiency: f64,
+}
+
+impl Gear {
+    /// The joint torque per ampere of a motor of torque constant `k` carrying `current` at the
+    /// joint rate `rate`: `η N K_t` while the motor drives the joint (`i q' ≥ 0`), `N K_t / η_b`
+    /// while the joint drives the motor.
+    fn torque_per_ampere(&self, k: f64, current: f64, rate: f64) -> f64 {
+        if current * rate >= 0.0 {
+            self.efficiency * self.ratio * k
+        } else {
+            self.ratio * k / self.backdrive_efficiency
+        }
+    }
+}
+
 /// Bits of [`super::Saturation`]: the limit a joint's drive is at.
 pub(crate) const CURRENT: u8 = 1;
 /// At the supply voltage.
@@ -103,20 +125,13 @@ impl DcMotor {
     /// step's end.
     pub(crate) fn drive_inductive(
         &self,
-        gear: (f64, f64, f64),
+        gear: Gear,
         (desired_offset, desired_damping): (f64, f64),
         (rate, current): (f64, f64),
         h: f64,
     ) -> (MotorDrive, f64) {
-        let (n, eta, eta_back) = gear;
-        let k = self.torque_constant;
-        let gain = |i: f64| {
-            if i * rate >= 0.0 {
-                eta * n * k
-            } else {
-                n * k / eta_back
-            }
-        };
+        let (n, k) = (gear.ratio, self.torque_constant);
+        let gain = |i: f64| gear.torque_per_ampere(k, i, rate);
         let desired = desired_offset - desired_damping * rate;
         let limit = self.current_limit.unwrap_or(f64::INFINITY);
         let mut saturation = 0;
@@ -157,19 +172,12 @@ impl DcMotor {
     /// its current is within both limits, else the limit's (module documentation).
     pub(crate) fn drive(
         &self,
-        gear: (f64, f64, f64),
+        gear: Gear,
         (desired_offset, desired_damping): (f64, f64),
         rate: f64,
     ) -> MotorDrive {
-        let (n, eta, eta_back) = gear;
-        let k = self.torque_constant;
-        let gain = |current: f64| {
-            if current * rate >= 0.0 {
-                eta * n * k
-            } else {
-                n * k / eta_back
-            }
-        };
+        let (n, k) = (gear.ratio, self.torque_constant);
+        let gain = |current: f64| gear.torque_per_ampere(k, current, rate);
         let desired = desired_offset - desired_damping * rate;
         let wanted = desired / gain(desired);
         let emf = k * n * rate;
@@ -223,6 +231,14 @@ impl DcMotor {
 mod tests {
     use super::*;
 
+    fn gear(ratio: f64, efficiency: f64, backdrive_efficiency: f64) -> Gear {
+        Gear {
+            ratio,
+            efficiency,
+            backdrive_efficiency,
+        }
+    }
+
     fn motor() -> DcMotor {
         DcMotor {
             torque_constant: 0.02,
@@ -242,10 +258,10 @@ mod tests {
         };
         assert!(m.inductive_at(1e-3) && !motor().inductive_at(1e-3));
         // At rest, a small target is reached in one step (the driver picks the voltage).
-        let (d, end) = m.drive_inductive((10.0, 1.0, 1.0), (0.1, 0.0), (0.0, 0.0), 1e-3);
+        let (d, end) = m.drive_inductive(gear(10.0, 1.0, 1.0), (0.1, 0.0), (0.0, 0.0), 1e-3);
         assert!((end - 0.1 / (10.0 * 0.02)).abs() < 1e-12 && d.saturation == 0);
         // A large one is limited by the supply: i(h) = (V/R)(1 − e^(−h R/L)).
-        let (d, end) = m.drive_inductive((10.0, 1.0, 1.0), (100.0, 0.0), (0.0, 0.0), 1e-3);
+        let (d, end) = m.drive_inductive(gear(10.0, 1.0, 1.0), (100.0, 0.0), (0.0, 0.0), 1e-3);
         let expected = 12.0 / 2.0 * (1.0 - (-1e-3 * 2.0 / 0.02_f64).exp());
         assert!((end - expected).abs() < 1e-12 && d.saturation == VOLTAGE);
         assert_eq!(d.voltage, 12.0);
@@ -254,7 +270,7 @@ mod tests {
     #[test]
     fn the_voltage_limit_is_the_torque_speed_line() {
         let m = motor();
-        let gear = (10.0, 1.0, 1.0);
+        let gear = gear(10.0, 1.0, 1.0);
         // At rest the stall current 6 A passes the 3 A limit: the current limit binds.
         let d = m.drive(gear, (100.0, 0.0), 0.0);
         assert_eq!(d.saturation, CURRENT);
@@ -273,13 +289,13 @@ mod tests {
     #[test]
     fn within_its_limits_the_motor_gives_the_desired_torque_and_loses_through_the_gear() {
         let m = motor();
-        let d = m.drive((10.0, 0.8, 0.5), (0.2, 0.01), 5.0);
+        let d = m.drive(gear(10.0, 0.8, 0.5), (0.2, 0.01), 5.0);
         assert_eq!(d.saturation, 0);
         assert_eq!((d.offset, d.damping), (0.2, 0.01));
         // Driving: τ = η N K i.
         assert!((d.current - 0.15 / (0.8 * 10.0 * 0.02)).abs() < 1e-12);
         // Back-driven (braking a joint that turns forward): τ = N K i / η_b.
-        let d = m.drive((10.0, 0.8, 0.5), (-0.2, 0.0), 5.0);
+        let d = m.drive(gear(10.0, 0.8, 0.5), (-0.2, 0.0), 5.0);
         assert!((d.current - -0.2 * 0.5 / (10.0 * 0.02)).abs() < 1e-12);
         assert!((d.voltage - (2.0 * d.current + 0.02 * 10.0 * 5.0)).abs() < 1e-12);
     }

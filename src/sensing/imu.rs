@@ -97,16 +97,17 @@ impl Imu {
     /// A reading of the true yaw rate `yaw_rate` and specific force `specific_force` (platform
     /// frame), sampled at period `period`; the biases then drift.
     pub(crate) fn sample(&mut self, yaw_rate: f64, specific_force: [f64; 3], period: f64) {
-        let c = self.config.clone();
-        let white = |density: f64| density / period.sqrt();
-        let gyro = yaw_rate + self.gyro_bias + white(c.gyro_noise) * self.normal();
+        let (root, c) = (period.sqrt(), &self.config);
+        let (gyro_white, accel_white) = (c.gyro_noise / root, c.accel_noise / root);
+        let (gyro_walk, accel_walk) = (c.gyro_bias_walk * root, c.accel_bias_walk * root);
+        let gyro = yaw_rate + self.gyro_bias + gyro_white * self.normal();
         let mut accel = [0.0; 3];
         for (k, a) in accel.iter_mut().enumerate() {
-            *a = specific_force[k] + self.accel_bias[k] + white(c.accel_noise) * self.normal();
+            *a = specific_force[k] + self.accel_bias[k] + accel_white * self.normal();
         }
-        self.gyro_bias += c.gyro_bias_walk * period.sqrt() * self.normal();
+        self.gyro_bias += gyro_walk * self.normal();
         for k in 0..3 {
-            self.accel_bias[k] += c.accel_bias_walk * period.sqrt() * self.normal();
+            self.accel_bias[k] += accel_walk * self.normal();
         }
         self.reading = ImuReading {
             gyro_z: gyro,

@@ -260,9 +260,9 @@ pub enum RunFailure {
         /// The joint.
         joint: String,
         /// What the controller commands.
-        controller: String,
+        controller: crate::drivetrain::CommandInterface,
         /// What the drivetrain takes.
-        drivetrain: String,
+        drivetrain: crate::drivetrain::CommandInterface,
     },
     /// The log could not be written.
     #[error("{path}: {error}")]

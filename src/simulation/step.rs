@@ -176,8 +176,8 @@ impl ControlStep {
                 return Err(RunFailure::InterfaceMismatch {
                     t: 0.0,
                     joint: joint.clone(),
-                    controller: commanded.name().to_string(),
-                    drivetrain: taken.name().to_string(),
+                    controller: commanded,
+                    drivetrain: taken,
                 });
             }
         }
