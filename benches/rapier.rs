@@ -24,6 +24,7 @@ fn plant(s: &Scenario) -> Rapier {
         q0: &s.q0,
         nu0: &s.nu0,
         step: s.config.simulation.plant_step,
+        terrain: None,
     };
     match Rapier::new(&setup, &s.config.plants.rapier) {
         Ok(p) => p,

@@ -39,10 +39,14 @@ def build(urdf, facts, mu, dt):
     spec.compiler.balanceinertia = True
     spec.compiler.boundinertia = 1e-9
     spec.compiler.boundmass = 1e-6
+    # A link without <inertial> is massless, as in mobman, not given its geometry's mass at
+    # water's density (MuJoCo's default: the report's 3 cm caster sphere weighed 0.113 kg).
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
     spec.option.timestep = dt
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    spec.option.gravity = [0.0, 0.0, -9.81]
+    # The scenario's g, tilted in the ground's frame on a grade (yardstick_robot.gravity).
+    spec.option.gravity = facts["gravity"]
     root = spec.worldbody.first_body()
     root.add_freejoint()
     # The joints' <dynamics> as mobman integrates them: viscous damping and Coulomb friction
@@ -82,6 +86,7 @@ def build(urdf, facts, mu, dt):
                 geom.solref = [0.002, 1.0]
         if body.name in wheel_bodies:
             ball = body.add_geom()
+            ball.name = f"mobman_wheel_ball_{body.name}"
             ball.type = mujoco.mjtGeom.mjGEOM_SPHERE
             ball.size = [radius, 0.0, 0.0]
             ball.contype, ball.conaffinity = 1, 2
@@ -98,6 +103,13 @@ def build(urdf, facts, mu, dt):
     floor.friction = [0.0, 0.0, 0.0]
     floor.solref = [0.002, 1.0]
     return spec.compile()
+
+
+def wheel_body_names(model):
+    """The bodies that carry a wheel ball (`build`)."""
+    prefix = "mobman_wheel_ball_"
+    names = [model.geom(i).name for i in range(model.ngeom)]
+    return [n[len(prefix):] for n in names if n.startswith(prefix)]
 
 
 def main():
@@ -127,6 +139,11 @@ def main():
     wheels = {facts["right_wheel"]["joint"], facts["left_wheel"]["joint"]}
     # Every joint but the wheels follows its logged path (yardstick_robot.servo).
     servoed = [j for j in joints if j not in wheels]
+    # A friction map ([terrain] regions): each wheel ball's μ set every step to the μ at its
+    # contact point (MuJoCo's pair friction is the larger of the two geoms'; the floor's is 0).
+    terrain = facts.get("terrain", {})
+    balls = [(model.geom(f"mobman_wheel_ball_{b}").id, model.geom_size[model.geom(f"mobman_wheel_ball_{b}").id][0])
+             for b in wheel_body_names(model)] if terrain.get("regions") or "mu" in terrain else []
     dense = np.zeros((model.nv, model.nv))
     out_rows = []
     started = time.perf_counter()
@@ -137,6 +154,9 @@ def main():
         out_rows.append([data.time, data.qpos[0], data.qpos[1], yaw]
                         + [data.qpos[qadr[j]] for j in joints])
         data.qfrc_applied[:] = 0.0
+        for geom, radius in balls:
+            x, y = data.geom_xpos[geom][0], data.geom_xpos[geom][1]
+            model.geom_friction[geom][0] = yardstick_robot.mu_at(terrain, args.mu, x, y)
         for j in torques:
             data.qfrc_applied[dadr[j]] = float(row[f"tau_{j}"])
         for j, drive in drives.items():

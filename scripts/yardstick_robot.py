@@ -104,7 +104,58 @@ def load_run(run):
     # The actuators the run's joints had ([actuators]): their reflected rotor inertia, the
     # gear's friction and damping, and the drivetrains that `Drive` runs again.
     facts["actuators"] = summary.get("actuators", [])
+    facts["terrain"] = summary.get("terrain") or {}
+    facts["gravity"] = gravity(summary)
     return rows, summary["control_period"], urdf, facts
+
+
+def gravity(summary):
+    """The run's gravity in the ground's frame: the scenario's `[robot] gravity` (default 9.81)
+    tilted by its `[terrain]` grade towards `uphill` (docs/terrain.md), as mobman's plants have it."""
+    import math
+    import tomllib
+    g = 9.81
+    scenario = summary.get("scenario_file")
+    if scenario and os.path.exists(scenario):
+        with open(scenario, "rb") as f:
+            g = float(tomllib.load(f).get("robot", {}).get("gravity", g))
+    terrain = summary.get("terrain") or {}
+    slope = math.atan(float(terrain.get("grade", 0.0)))
+    uphill = float(terrain.get("uphill", 0.0))
+    if slope == 0.0:
+        return [0.0, 0.0, -g]
+    return [-g * math.sin(slope) * math.cos(uphill), -g * math.sin(slope) * math.sin(uphill),
+            -g * math.cos(slope)]
+
+
+def region_contains(region, x, y):
+    """Whether the ground point (x, y) lies on a `[[terrain.regions]]` entry (src/terrain/friction.rs)."""
+    import math
+    if "rectangle" in region:
+        r = region["rectangle"]
+        return r["min"][0] <= x <= r["max"][0] and r["min"][1] <= y <= r["max"][1]
+    if "disc" in region:
+        d = region["disc"]
+        return math.hypot(x - d["center"][0], y - d["center"][1]) <= d["radius"]
+    if "strip" in region:
+        s = region["strip"]
+        a = s.get("direction", 0.0)
+        across = -math.sin(a) * x + math.cos(a) * y
+        return float(s["from"]) <= across <= float(s["to"])
+    inside, v = False, region.get("polygon", [])
+    for i in range(len(v)):
+        (ax, ay), (bx, by) = v[i], v[i - 1]
+        if (ay > y) != (by > y) and x < ax + (y - ay) / (by - ay) * (bx - ax):
+            inside = not inside
+    return inside
+
+
+def mu_at(terrain, own, x, y):
+    """The μ at (x, y): the last region containing it, else the table's `mu`, else `own`."""
+    for region in reversed(terrain.get("regions", [])):
+        if region_contains(region, x, y):
+            return float(region["mu"])
+    return float(terrain.get("mu", own))
 
 
 def write_replay(path, joints, out_rows):

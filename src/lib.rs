@@ -66,4 +66,5 @@ pub mod simulation;
 pub mod spatial;
 pub mod stability;
 pub mod sweep;
+pub mod terrain;
 pub mod trajectory;

@@ -264,6 +264,7 @@ fn rapier_couples_the_mimicked_finger_and_honours_limits() {
         q0: &q0,
         nu0: &nu0,
         step: 1e-3,
+        terrain: None,
     };
     let settings = RapierSettings {
         fixed_base: true,

@@ -202,7 +202,11 @@ fn every_scenario_runs_on_every_plant() {
     let dir = format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"));
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("scenarios")
-        .filter_map(|e| e.ok()?.path().file_stem()?.to_str().map(str::to_string))
+        .filter_map(|e| {
+            let path = e.ok()?.path();
+            let toml = path.extension().is_some_and(|x| x == "toml");
+            toml.then(|| path.file_stem()?.to_str().map(str::to_string))?
+        })
         .collect();
     names.sort();
     assert!(names.len() >= 11);

@@ -31,12 +31,19 @@ fn load_error(name: &str, edit: impl Fn(String) -> String) -> String {
 
 #[test]
 fn every_shipped_scenario_loads() {
-    for entry in
-        std::fs::read_dir(format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"))).expect("dir")
-    {
-        let path = entry.expect("entry").path();
-        Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    // The top folder's scenarios and those of `scenarios/terrain/`.
+    let root = format!("{}/scenarios", env!("CARGO_MANIFEST_DIR"));
+    let mut count = 0;
+    for dir in [root.clone(), format!("{root}/terrain")] {
+        for entry in std::fs::read_dir(dir).expect("dir") {
+            let path = entry.expect("entry").path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                count += 1;
+            }
+        }
     }
+    assert!(count >= 25, "{count} scenarios");
 }
 
 #[test]

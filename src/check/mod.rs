@@ -638,9 +638,13 @@ fn joint_warnings(model: &Model, data: &mut Data, warnings: &mut Vec<String>) {
     }
 }
 
-/// The stability of the robot at rest in posture `q` (standard gravity, the platform at the
-/// origin): the centre of mass's distance inside the support polygon (m) and the force-angle
-/// assessment of the ground holding its weight. `None` without a polygon.
+/// The stability of the robot at rest in posture `q` (the model's gravity: on a `[terrain]`
+/// grade, tilted in the plane's frame; a model of standard gravity where it has none), the
+/// platform where `q` puts it: the centre of mass's distance inside the support polygon (m)
+/// and the force-angle assessment of the ground holding its weight. At rest the ground's force
+/// is `F = −m g` and its moment about the origin `c × F`; the supports' normal loads split that
+/// moment's x and y parts (the tangential forces, on the ground, add only to its z part).
+/// `None` without a polygon.
 pub fn resting_stability(
     model: &Model,
     data: &mut Data,
@@ -648,9 +652,16 @@ pub fn resting_stability(
     q: &nalgebra::DVector<f64>,
 ) -> Option<(f64, crate::stability::Stability)> {
     let c = center_of_mass(model, data, q);
-    let weight = model.total_mass() * crate::model::STANDARD_GRAVITY;
+    let g = if model.gravity.norm() > 0.0 {
+        model.gravity
+    } else {
+        Vector3::new(0.0, 0.0, -crate::model::STANDARD_GRAVITY)
+    };
+    let force = -model.total_mass() * g;
+    let about_origin = c.cross(&force);
     let mut reaction = GroundReaction {
-        force: Vector3::new(0.0, 0.0, weight),
+        wheel_traction: Vec::new(),
+        force,
         center_of_mass: c,
         up: Vector3::z(),
         ..GroundReaction::default()
@@ -659,7 +670,7 @@ pub fn resting_stability(
     let flat: Vec<Vector2<f64>> = reaction.points.iter().map(|p| p.xy()).collect();
     split(
         &flat,
-        [weight, weight * c.y, -weight * c.x],
+        [force.z, about_origin.x, about_origin.y],
         &mut reaction.loads,
     );
     let s = assess(&reaction)?;

@@ -25,6 +25,39 @@ pub struct Convergence {
     pub end_effector: Option<f64>,
     /// Why a run stopped early, if one did (the comparison then covers what both ran).
     pub failures: Vec<RunFailure>,
+    /// The robot's stability at rest where it starts, on the scenario's ground (none without
+    /// a support polygon).
+    pub at_rest: Option<RestingStability>,
+}
+
+/// The stability at rest where a scenario's robot starts (its `[terrain]`'s gravity).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RestingStability {
+    /// The centre of mass's distance inside the support polygon, m (negative: outside).
+    pub center_of_mass_margin: f64,
+    /// The force-angle measure β, N m (negative: it tips).
+    pub force_angle: f64,
+    /// The critical edge's angle θ, rad.
+    pub angle: f64,
+    /// The critical edge's two supports.
+    pub edge: [String; 2],
+}
+
+impl RestingStability {
+    /// That of `scenario`'s plant model at its initial state.
+    pub fn of(scenario: &Scenario) -> Option<Self> {
+        let model = &scenario.plant_model;
+        let supports = crate::stability::Supports::of(&scenario.description, model);
+        let mut data = crate::model::Data::new(model);
+        let (margin, s) =
+            crate::check::resting_stability(model, &mut data, &supports, &scenario.q0)?;
+        Some(Self {
+            center_of_mass_margin: margin,
+            force_angle: s.margin,
+            angle: s.angle,
+            edge: s.edge.map(|k| supports.names[k].clone()),
+        })
+    }
 }
 
 impl Convergence {
@@ -45,6 +78,17 @@ impl Convergence {
         }
         for f in &self.failures {
             out += &format!("  a run stopped early: {f}\n");
+        }
+        if let Some(r) = &self.at_rest {
+            out += &format!(
+                "  at rest where it starts: centre of mass {} inside the support polygon, \
+                 force-angle margin {:.3} N m (θ = {:.4} rad about {}–{})\n",
+                mm(r.center_of_mass_margin),
+                r.force_angle,
+                r.angle,
+                r.edge[0],
+                r.edge[1]
+            );
         }
         out
     }
@@ -115,5 +159,6 @@ pub fn rapier_convergence(
             .into_iter()
             .flatten()
             .collect(),
+        at_rest: RestingStability::of(scenario),
     })
 }

@@ -5,7 +5,7 @@
 mod convergence;
 mod study;
 
-pub use convergence::{rapier_convergence, Convergence};
+pub use convergence::{rapier_convergence, Convergence, RestingStability};
 pub use study::{cases_table, run_cases, Case, CaseResult, StudyError};
 
 use crate::log::{JointRole, Log, Schema, SignalKind, SlipDirection};

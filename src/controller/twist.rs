@@ -238,6 +238,7 @@ impl Twist {
             _ => None,
         };
         let weight = self.model.total_mass() * self.model.gravity.norm();
+        let grade = Grade::of(&self.model.gravity);
         reduced_dynamics(&self.model, &mut self.data, &mut self.reduced, q, nu);
         let m = &self.reduced.mass_matrix;
         let mut limit = [f64::INFINITY; 2];
@@ -260,8 +261,11 @@ impl Twist {
                 if let (Some(k), Some((mu, shares, spin))) = (wheel, traction) {
                     let signed = m[(i, 0)] * wheels.x + m[(i, 1)] * wheels.y;
                     let contact = (signed - spin[k] * wheels[k]).abs();
-                    let load = shares[k] * weight;
-                    let carried = mu * load * self.model.wheels[k].radius;
+                    let load = shares[k] * weight * grade.cos;
+                    // On a grade the wheels also hold the weight's part along the ground (in
+                    // proportion to their loads, facing any way): what is left accelerates.
+                    let held = shares[k] / (shares[0] + shares[1]) * weight * grade.sin;
+                    let carried = (mu * load - held).max(0.0) * self.model.wheels[k].radius;
                     if contact > 0.0 && 0.5 * carried / contact < limit[axis] {
                         limit[axis] = 0.5 * carried / contact;
                         traction_by[axis] = Some((k, carried, load));
@@ -566,6 +570,26 @@ fn platform_center_of_mass(model: &Model, data: &mut Data, q: &DVector<f64>) -> 
 /// The share of the weight each driven wheel (the first two supports) carries at rest in posture
 /// `q`: the unilateral split of the weight over the supports ([`crate::stability::loads`]).
 /// `None` if the robot cannot stand on them.
+/// The ground's slope as gravity in the plane's frame gives it (`[terrain] grade`): the
+/// parts of the weight along (`sin α`) and into (`cos α`) the ground.
+struct Grade {
+    sin: f64,
+    cos: f64,
+}
+
+impl Grade {
+    fn of(gravity: &nalgebra::Vector3<f64>) -> Self {
+        let g = gravity.norm();
+        if gravity.x == 0.0 && gravity.y == 0.0 || g == 0.0 {
+            return Self { sin: 0.0, cos: 1.0 };
+        }
+        Self {
+            sin: gravity.xy().norm() / g,
+            cos: -gravity.z / g,
+        }
+    }
+}
+
 fn wheel_shares_of_weight(
     model: &Model,
     data: &mut Data,

@@ -317,6 +317,9 @@ impl Plant for Analytic {
     fn supports(&self) -> Option<&Supports> {
         self.supports.as_ref()
     }
+    fn rolls_without_slipping(&self) -> bool {
+        true
+    }
     /// The reaction at the accelerations of the current state and torques: the first stage of
     /// the next step, computed here and reused there (bit for bit the same step).
     fn ground_reaction_into(&mut self, out: &mut GroundReaction) -> bool {
@@ -348,6 +351,17 @@ impl Plant for Analytic {
             out,
         );
         self.supports = Some(supports);
+        // Each wheel's rolling force: the contact's generalized force on the wheel's own
+        // coordinate is what the equations of motion need there (RNEA) less what the joint
+        // gets (the torque and its resistance), `r F` (the constraint's split between the
+        // wheels along the axle is not known; along the rolling direction it is).
+        out.wheel_traction.clear();
+        for (k, wheel) in self.model.wheels.iter().enumerate() {
+            let resistance = self.resistance.as_ref().map_or(0.0, |r| r.force()[k]);
+            let applied = self.torque[k] + resistance;
+            out.wheel_traction
+                .push((self.data.tau[wheel.coordinate] - applied) / wheel.radius);
+        }
         true
     }
 }

@@ -321,6 +321,18 @@ pub trait Plant {
     fn write_signals(&mut self, row: &mut RowSink) {
         let _ = row;
     }
+    /// Whether the plant holds its wheels to the ground by a rolling constraint (the analytic
+    /// plant): the friction that constraint needs is then checked against the ground's
+    /// (`[terrain]`).
+    fn rolls_without_slipping(&self) -> bool {
+        false
+    }
+    /// Whether the plant has the terrain's obstacles and heightfield as geometry (Rapier);
+    /// the planar plants' model is the plane, and their supports are checked against the
+    /// raised ground instead.
+    fn models_terrain(&self) -> bool {
+        false
+    }
     /// Whether the arm's links collide with the ground in this plant (then a link at the
     /// floor is physics, not a model violation).
     fn links_meet_the_ground(&self) -> bool {

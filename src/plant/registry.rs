@@ -144,6 +144,8 @@ pub struct PlantSetup<'a> {
     pub nu0: &'a DVector<f64>,
     /// Integration step, s.
     pub step: f64,
+    /// The ground (`[terrain]`; none: the flat plane with the plant's own friction).
+    pub terrain: Option<&'a std::sync::Arc<crate::terrain::Terrain>>,
 }
 
 impl<'a> PlantSetup<'a> {
@@ -162,6 +164,7 @@ impl<'a> PlantSetup<'a> {
             q0,
             nu0,
             step,
+            terrain: None,
         }
     }
 }

@@ -39,6 +39,8 @@ struct Track {
     pressure: Option<[usize; 2]>,
     /// The first model violation: its time and kind.
     event: Option<(f64, String)>,
+    /// The ground of the run's `[terrain]` (none: the plane).
+    terrain: Option<crate::terrain::Terrain>,
 }
 
 /// The longest slip arrow, as a fraction of the top view's larger extent: the arrows are scaled
@@ -115,6 +117,7 @@ impl Track {
                 },
             ),
             event,
+            terrain: super::terrain::of_summary(&record.summary),
             label: record.plant_label().to_string(),
             plant: record.plant(),
             time: column("t")?,
@@ -413,6 +416,7 @@ fn draw_frame(
     let (top, side) = body.split_horizontally(width / 2);
     let frame = Frame {
         tracks,
+        terrain: tracks.first().and_then(|t| t.terrain.as_ref()),
         colours: &colours,
         bounds,
         t,
@@ -456,6 +460,7 @@ type Chart<'a, 'b> = ChartContext<
 /// the time and the scale of the slip arrows (m per m/s; 0: none).
 struct Frame<'a> {
     tracks: &'a [Track],
+    terrain: Option<&'a crate::terrain::Terrain>,
     colours: &'a [RGBColor],
     bounds: (Vector3<f64>, Vector3<f64>),
     t: f64,
@@ -523,8 +528,105 @@ impl Frame<'_> {
                 )))
                 .map_err(drawn)?;
         }
+        if let Some(terrain) = self.terrain {
+            self.draw_terrain(
+                view,
+                &mut chart,
+                terrain,
+                (cx - hx, cx + hx),
+                (cy - hy, cy + hy),
+            )?;
+        }
         for (k, (track, d)) in self.tracks.iter().zip(data.iter_mut()).enumerate() {
             self.draw_track(view, area, &mut chart, k, track, d)?;
+        }
+        Ok(())
+    }
+
+    /// The terrain under the tracks: from above its friction regions (coloured by μ, named),
+    /// its obstacles' footprints and its heightfield's raised cells (darker the higher); from
+    /// the side its obstacles' profiles.
+    fn draw_terrain(
+        &self,
+        view: View,
+        chart: &mut Chart<'_, '_>,
+        terrain: &crate::terrain::Terrain,
+        xs: (f64, f64),
+        ys: (f64, f64),
+    ) -> Result<(), String> {
+        let (ax, ay) = view.axes();
+        let grey = RGBColor(150, 140, 120);
+        if view == View::Top {
+            let (lo, hi) = (
+                nalgebra::Vector2::new(xs.0, ys.0),
+                nalgebra::Vector2::new(xs.1, ys.1),
+            );
+            for (i, r) in terrain.config.regions.iter().enumerate() {
+                let points: Vec<(f64, f64)> = super::terrain::region_polygon(r, lo, hi)
+                    .into_iter()
+                    .map(|[x, y]| (x.clamp(xs.0, xs.1), y.clamp(ys.0, ys.1)))
+                    .collect();
+                let Some(&first) = points.first() else {
+                    continue;
+                };
+                let colour = super::terrain::mu_colour(r.mu);
+                chart
+                    .draw_series(std::iter::once(Polygon::new(
+                        points.clone(),
+                        colour.mix(0.3).filled(),
+                    )))
+                    .map_err(drawn)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{}: μ = {}", r.label(i), r.mu),
+                        first,
+                        ("sans-serif", 11).into_font().color(&colour),
+                    )))
+                    .map_err(drawn)?;
+            }
+            if let Some(g) = &terrain.grid {
+                // At most 100 cells a side, each its highest sample's shade.
+                let (width, depth) = g.extent();
+                let step = g.rows.max(g.cols).div_ceil(100).max(1);
+                let top = g.max_height().max(1e-9);
+                let (x0, y0) = (g.center.x - 0.5 * width, g.center.y + 0.5 * depth);
+                let mut cells = Vec::new();
+                for i in (0..g.rows - 1).step_by(step) {
+                    for j in (0..g.cols - 1).step_by(step) {
+                        let h = g.at(i, j);
+                        if h > terrain.plane_tolerance() {
+                            let shade = (230.0 - 120.0 * h / top) as u8;
+                            let (x, y) = (x0 + j as f64 * g.cell, y0 - i as f64 * g.cell);
+                            let d = step as f64 * g.cell;
+                            cells.push(Rectangle::new(
+                                [(x, y), (x + d, y - d)],
+                                RGBColor(shade, shade, shade).filled(),
+                            ));
+                        }
+                    }
+                }
+                chart.draw_series(cells).map_err(drawn)?;
+            }
+        }
+        for o in &terrain.config.obstacles {
+            let points: Vec<(f64, f64)> = o.vertices().iter().map(|p| (p[ax], p[ay])).collect();
+            let outline = hull(points);
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    outline.clone(),
+                    grey.mix(0.6).filled(),
+                )))
+                .map_err(drawn)?;
+            let mut closed = outline;
+            if let Some(&first) = closed.first() {
+                closed.push(first);
+            }
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    closed,
+                    grey.stroke_width(1),
+                )))
+                .map_err(drawn)?;
         }
         Ok(())
     }

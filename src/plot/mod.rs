@@ -7,6 +7,7 @@
 
 mod animate;
 pub mod poses;
+pub mod terrain;
 pub mod view;
 
 pub use animate::{animate, animate_runs, run_dirs};
@@ -65,7 +66,9 @@ pub(crate) fn stop_if_interrupted(what: impl FnOnce() -> String) -> Result<(), P
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-pub(crate) fn register_font() {
+/// Registers the embedded DejaVu Sans as plotters' "sans-serif" (once; every figure of
+/// mobman calls it, and so must a program that draws with plotters itself).
+pub fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The font is compiled in; registering it cannot fail for a valid TTF.
@@ -920,6 +923,9 @@ fn draw_record(
         first_violation,
         &title,
     ));
+    if let (Some(terrain), Some(supports)) = (terrain::of_summary(summary), supports.as_ref()) {
+        figures.extend(terrain_figures(&record.log, &terrain, supports, &title));
+    }
     figures
         .iter()
         .map(|f| {
@@ -929,6 +935,56 @@ fn draw_record(
             save(f, &record.dir)
         })
         .collect()
+}
+
+/// The ground under the supports of a run on a `[terrain]`: the μ of the friction map under
+/// each support against time (which region it was on, and when), and the ground's height
+/// under each (where it has obstacles or a heightfield). From the logged platform pose.
+pub fn terrain_figures(
+    log: &Log,
+    terrain: &crate::terrain::Terrain,
+    supports: &crate::stability::Supports,
+    title: &str,
+) -> Vec<Figure> {
+    let columns = ["t", "base_x", "base_y", "base_yaw"].map(|c| log.column_index(c));
+    let [Some(t), Some(x), Some(y), Some(yaw)] = columns else {
+        return Vec::new();
+    };
+    let n = supports.names.len();
+    let (mut mu, mut height) = (vec![Vec::new(); n], vec![Vec::new(); n]);
+    let mut points = Vec::new();
+    for row in &log.rows {
+        supports.world_points_into([row[x], row[y], row[yaw]], &mut points);
+        for (k, p) in points.iter().enumerate() {
+            mu[k].push((row[t], terrain.mu_at(p.xy()).0));
+            height[k].push((row[t], 1e3 * terrain.height_at(p.xy())));
+        }
+    }
+    let curves = |values: Vec<Vec<(f64, f64)>>| {
+        (supports.names.iter().zip(values))
+            .map(|(name, points)| Some(Series::solid(name, points)))
+            .collect()
+    };
+    let mut figures = Vec::new();
+    if terrain.has_regions() {
+        figures.push(Figure::new(
+            "terrain_mu",
+            &format!("{title}: the friction under each support"),
+            ("t [s]", "μ of the ground under it"),
+            curves(mu),
+            false,
+        ));
+    }
+    if terrain.config.has_geometry() {
+        figures.push(Figure::new(
+            "terrain_height",
+            &format!("{title}: the ground's height under each support"),
+            ("t [s]", "height above the plane [mm]"),
+            curves(height),
+            false,
+        ));
+    }
+    figures
 }
 
 /// The tip-over figures of a run whose plant reported its ground reaction: the force-angle

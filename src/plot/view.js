@@ -63,14 +63,25 @@ async function main() {
   const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, size / 200, size * 100);
   camera.up.set(0, 0, 1);
 
+  // Everything on the ground lives in `content`, in the ground's frame: on a grade
+  // ([terrain]) turned so that the ground rises towards its uphill direction on screen.
+  const content = new THREE.Group();
+  world.add(content);
+  const terrain = scene.terrain;
+  if (terrain && terrain.slope) {
+    const u = terrain.uphill;
+    content.setRotationFromAxisAngle(new THREE.Vector3(-Math.sin(u), Math.cos(u), 0), -terrain.slope);
+  }
+
   // The floor: a grid of 0.1 m (1 m lines stronger) under the whole run.
   const span = Math.ceil(Math.max(hi.x - lo.x, hi.y - lo.y) + 2 * size + 1);
   const grid = new THREE.GridHelper(span, Math.round(span * 10), 0xb0b0b0, 0xdedede);
   grid.rotation.x = Math.PI / 2;
   grid.position.set(Math.round((lo.x + hi.x) / 2), Math.round((lo.y + hi.y) / 2), 0);
-  world.add(grid);
+  content.add(grid);
   const axes = new THREE.AxesHelper(0.3);
-  world.add(axes);
+  content.add(axes);
+  if (terrain) drawTerrain(THREE, content, terrain);
 
   const meshes = scene.meshes.map((m) => {
     const g = new THREE.BufferGeometry();
@@ -100,13 +111,16 @@ async function main() {
   const frames = scene.frames;
   const tracks = scene.tracks.map((t, k) => {
     const colour = new THREE.Color(t.colour);
-    const opacity = several ? 0.55 : 1.0;
+    // Solid, opaque: plants that coincide are told apart by drawing only the first solid and
+    // the others as outlines (`style`), not by blending see-through solids (which z-fight
+    // into a patchwork of their colours).
     const material = flat
       ? new THREE.MeshBasicMaterial({ color: colour })
-      : new THREE.MeshLambertMaterial({ color: colour, transparent: several, opacity, depthWrite: !several });
+      : new THREE.MeshLambertMaterial({ color: colour });
     const wire = new THREE.MeshBasicMaterial({ color: colour, wireframe: true });
+    const edgeMaterial = new THREE.LineBasicMaterial({ color: colour });
     const root = new THREE.Group();
-    world.add(root);
+    content.add(root);
     const bodies = [];
     for (let b = 0; b < t.bodies; b++) {
       const g = new THREE.Group();
@@ -118,12 +132,18 @@ async function main() {
       object.position.set(origin[0], origin[1], origin[2]);
       object.quaternion.set(origin[3], origin[4], origin[5], origin[6]);
     };
-    const visuals = [];
+    const visuals = [], outlines = [];
     for (const s of t.visuals) {
-      const m = new THREE.Mesh(geometry(s.geometry), material);
+      const g = geometry(s.geometry);
+      const m = new THREE.Mesh(g, material);
       place(m, s.origin);
       bodies[s.body].add(m);
       visuals.push(m);
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(g, 25), edgeMaterial);
+      place(edges, s.origin);
+      edges.visible = false;
+      bodies[s.body].add(edges);
+      outlines.push(edges);
     }
     const collisions = [];
     for (const s of t.collisions) {
@@ -181,8 +201,18 @@ async function main() {
       root.add(arrow);
       return { arrow, points: floats(w.points), vectors: floats(w.vectors) };
     });
-    return { t, k, root, bodies, visuals, collisions, poses, stick, rods, joints, thickness, ee, desired, polygon, arrows, visible: true };
+    return { t, k, root, bodies, visuals, outlines, material, wire, collisions, poses, stick, rods, joints, thickness, ee, desired, polygon, arrows, visible: true };
   });
+  // Overlaid, every plant after the first is drawn as outlines over the first's solid;
+  // side by side, all are solid.
+  function style(side) {
+    for (const tr of tracks) {
+      const solid = side || tr.k === 0;
+      for (const m of tr.visuals) m.visible = solid;
+      for (const m of tr.outlines) m.visible = !solid;
+      for (const m of [...tr.rods, ...tr.joints]) m.material = solid ? tr.material : tr.wire;
+    }
+  }
 
   // Side by side: each plant moved across by the scene's width plus a margin.
   const across = (hi.y - lo.y) + 0.4 * size;
@@ -215,6 +245,14 @@ async function main() {
     const swatch = document.createElement('i');
     swatch.style.background = tr.t.colour;
     item.append(box, swatch, document.createTextNode(tr.t.label + (tr.t.event ? ` (${tr.t.event.kind} at ${tr.t.event.t.toFixed(2)} s)` : '')));
+    legend.appendChild(item);
+  }
+
+  for (const r of terrain ? terrain.regions : []) {
+    const item = document.createElement('span');
+    const swatch = document.createElement('i');
+    swatch.style.background = r.colour;
+    item.append(swatch, document.createTextNode(`${r.name}: μ = ${r.mu}`));
     legend.appendChild(item);
   }
 
@@ -281,11 +319,12 @@ async function main() {
     radius = 1.4 * Math.max(size, hi.x - lo.x, hi.y - lo.y + wide) + 0.5;
   }
   function placeCamera() {
+    const at = content.localToWorld(tmp.copy(target));
     camera.position.set(
-      target.x + radius * Math.cos(elevation) * Math.cos(azimuth),
-      target.y + radius * Math.cos(elevation) * Math.sin(azimuth),
-      target.z + radius * Math.sin(elevation));
-    camera.lookAt(target);
+      at.x + radius * Math.cos(elevation) * Math.cos(azimuth),
+      at.y + radius * Math.cos(elevation) * Math.sin(azimuth),
+      at.z + radius * Math.sin(elevation));
+    camera.lookAt(at);
   }
   let drag = null;
   renderer.domElement.addEventListener('pointerdown', (e) => {
@@ -321,6 +360,7 @@ async function main() {
     for (const tr of tracks) {
       if (!tr.visible) continue;
       tr.bodies[tr.t.root].getWorldPosition(tmp);
+      content.worldToLocal(tmp);
       mean.add(tmp);
       n++;
     }
@@ -370,7 +410,7 @@ async function main() {
   window.addEventListener('keydown', (e) => { if (e.code === 'Space') { e.preventDefault(); setPlaying(!playing); } });
   time.addEventListener('input', () => { frame = Number(time.value); clock = frame / scene.fps; draw(); });
   for (const box of [follow, showCollisions, showPaths, showSlip, showPolygon]) box.addEventListener('change', draw);
-  side.addEventListener('change', () => { layout(side.checked); frameScene(side.checked); draw(); });
+  side.addEventListener('change', () => { layout(side.checked); style(side.checked); frameScene(side.checked); draw(); });
   window.addEventListener('resize', () => {
     renderer.setSize(container.clientWidth, container.clientHeight);
     camera.aspect = container.clientWidth / container.clientHeight;
@@ -383,9 +423,57 @@ async function main() {
   side.checked = params.get('side') === '1';
   follow.checked = params.get('follow') === '1';
   layout(side.checked);
+  style(side.checked);
   frameScene(side.checked);
   draw();
   status.textContent = `ready: ${frames} frames at ${scene.fps.toFixed(0)} per second, ${tracks.length} run${tracks.length > 1 ? 's' : ''}`;
   status.dataset.ready = '1';
   if (params.get('play') !== '0' && requested === null) setPlaying(true);
+}
+
+// The ground of a [terrain]: its friction regions coloured by μ (and named), its obstacles and
+// its heightfield, in the ground's frame.
+function drawTerrain(THREE, content, terrain) {
+  for (const r of terrain.regions) {
+    const shape = new THREE.Shape(r.polygon.map(([x, y]) => new THREE.Vector2(x, y)));
+    const g = new THREE.ShapeGeometry(shape);
+    const m = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: new THREE.Color(r.colour), transparent: true, opacity: 0.45, depthWrite: false, side: THREE.DoubleSide }));
+    m.position.z = 0.001;
+    content.add(m);
+    const outline = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(r.polygon.map(([x, y]) => new THREE.Vector3(x, y, 0.0012))), new THREE.LineBasicMaterial({ color: new THREE.Color(r.colour) }));
+    content.add(outline);
+  }
+  const ground = new THREE.MeshLambertMaterial({ color: 0x9c8f7a });
+  for (const o of terrain.obstacles) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(o.vertices), 3));
+    g.setIndex(o.triangles);
+    g.computeVertexNormals();
+    content.add(new THREE.Mesh(g, ground));
+    content.add(new THREE.LineSegments(new THREE.EdgesGeometry(g, 25), new THREE.LineBasicMaterial({ color: 0x5a5040 })));
+  }
+  const h = terrain.heightfield;
+  if (h) {
+    const bytes = Uint8Array.from(atob(h.heights), (c) => c.charCodeAt(0));
+    const heights = new Float32Array(bytes.buffer);
+    const positions = new Float32Array(h.rows * h.cols * 3);
+    const index = [];
+    for (let i = 0; i < h.rows; i++) {
+      for (let j = 0; j < h.cols; j++) {
+        const o = 3 * (i * h.cols + j);
+        positions[o] = h.x0 + j * h.dx;
+        positions[o + 1] = h.y0 - i * h.dy;
+        positions[o + 2] = heights[i * h.cols + j];
+        if (i + 1 < h.rows && j + 1 < h.cols) {
+          const a = i * h.cols + j, b = a + h.cols, c = a + 1, d = b + 1;
+          index.push(a, b, c, b, d, c);
+        }
+      }
+    }
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+    g.setIndex(index);
+    g.computeVertexNormals();
+    content.add(new THREE.Mesh(g, new THREE.MeshLambertMaterial({ color: 0xb8ab92, side: THREE.DoubleSide })));
+  }
 }

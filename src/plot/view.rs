@@ -367,8 +367,13 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
     let title = records
         .first()
         .map_or("mobman".to_string(), |r| r.summary.scenario.clone());
+    let terrain = records
+        .first()
+        .and_then(|r| super::terrain::of_summary(&r.summary))
+        .map(|t| terrain_scene(&t, lo, hi));
     Ok(json!({
         "title": title,
+        "terrain": terrain,
         "frames": clock.frames,
         "fps": clock.fps,
         "duration": clock.duration,
@@ -378,6 +383,57 @@ fn scene(dirs: &[PathBuf]) -> Result<Value, PlotError> {
         "tracks": tracks,
         "three": three_version(),
     }))
+}
+
+/// The most heightfield samples a side the page draws (a finer grid is sampled).
+const VIEW_HEIGHTFIELD_SIDE: usize = 257;
+
+/// The ground of a `[terrain]` for the page: its slope, its regions (coloured by μ), its
+/// obstacles' meshes and its heightfield (sampled to [`VIEW_HEIGHTFIELD_SIDE`] a side).
+fn terrain_scene(terrain: &crate::terrain::Terrain, lo: Vector3<f64>, hi: Vector3<f64>) -> Value {
+    let (lo2, hi2) = (lo.xy(), hi.xy());
+    let regions: Vec<Value> = (terrain.config.regions.iter().enumerate())
+        .map(|(i, r)| {
+            json!({
+                "name": r.label(i),
+                "mu": r.mu,
+                "colour": super::terrain::hex(super::terrain::mu_colour(r.mu)),
+                "polygon": super::terrain::region_polygon(r, lo2, hi2),
+            })
+        })
+        .collect();
+    let obstacles: Vec<Value> = (terrain.config.obstacles.iter())
+        .map(|o| {
+            let v = o.vertices();
+            json!({
+                "vertices": v.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<_>>(),
+                "triangles": super::terrain::obstacle_triangles(&v),
+            })
+        })
+        .collect();
+    let heightfield = terrain.grid.as_ref().map(|g| {
+        let stride = |n: usize| n.div_ceil(VIEW_HEIGHTFIELD_SIDE).max(1);
+        let (si, sj) = (stride(g.rows), stride(g.cols));
+        let (rows, cols) = ((g.rows - 1) / si + 1, (g.cols - 1) / sj + 1);
+        let (width, depth) = g.extent();
+        let heights = (0..rows).flat_map(|i| (0..cols).map(move |j| g.at(i * si, j * sj)));
+        json!({
+            "rows": rows,
+            "cols": cols,
+            "x0": g.center.x - 0.5 * width,
+            "y0": g.center.y + 0.5 * depth,
+            "dx": g.cell * sj as f64,
+            "dy": g.cell * si as f64,
+            "heights": base64_f32(heights),
+        })
+    });
+    json!({
+        "slope": terrain.config.slope(),
+        "uphill": terrain.config.uphill,
+        "regions": regions,
+        "obstacles": obstacles,
+        "heightfield": heightfield,
+    })
 }
 
 /// The page's frames: the longest run's duration at `fps` frames a second (at most

@@ -92,6 +92,8 @@ pub struct RunConfig {
     /// The sensors between the plant and the controller (a scenario's `[sensors]`; none: the
     /// controller reads the plant's exact state), recorded in the summary.
     pub sensors: Option<crate::sensing::SensorsConfig>,
+    /// The ground (a scenario's `[terrain]`; none: the flat plane), recorded in the summary.
+    pub terrain: Option<crate::terrain::TerrainConfig>,
     /// Where the robot was loaded from, recorded in the summary (figures and animations load
     /// it again from there).
     pub robot: Option<crate::description::RobotSource>,
@@ -131,6 +133,7 @@ impl RunConfig {
             plant_settings: None,
             actuators: Vec::new(),
             sensors: None,
+            terrain: None,
             robot: None,
             provenance: None,
             allow_large: false,

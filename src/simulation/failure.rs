@@ -227,6 +227,52 @@ pub enum RunFailure {
         /// The timing's plant step, s.
         timing_step: f64,
     },
+    /// The no-slip plant's rolling constraint needs more friction than the ground gives: its
+    /// wheels would slide (a scenario's `[terrain]` sets the μ it is checked against).
+    #[error(
+        "at t = {t:.4} s the {plant} plant's rolling constraint needs {needed:.3} N of friction \
+         from the ground, more than μ N = {available:.3} N (μ = {mu}): the wheels would slide \
+         and the no-slip model stops holding; run the slip or the Rapier plant, or a gentler task"
+    )]
+    TractionLost {
+        /// Simulated time, s.
+        t: f64,
+        /// The tangential force the constraint needs, N.
+        needed: f64,
+        /// What the ground gives, μ times the normal force, N.
+        available: f64,
+        /// The ground's μ.
+        mu: f64,
+        /// The plant.
+        plant: String,
+    },
+    /// A support of a planar plant (analytic, slip) meets ground raised above the plane its
+    /// model rolls on (a step, a bump, a heightfield: `[terrain]`): the supports no longer lie
+    /// on one plane and the model stops holding there.
+    #[error(
+        "at t = {t:.4} s the {plant} plant's support {support} meets ground {:.1} mm above the \
+         plane at ({:.3}, {:.3}) m, {:.1} mm into its rim: its supports no longer lie on one \
+         plane and the planar model stops holding; run the Rapier plant on this terrain (or \
+         raise [terrain] plane_tolerance)",
+        height * 1e3,
+        at[0],
+        at[1],
+        overlap * 1e3
+    )]
+    UnevenGround {
+        /// Simulated time, s.
+        t: f64,
+        /// The support.
+        support: String,
+        /// The ground's height above the plane there, m.
+        height: f64,
+        /// How far it rises into the support's rim, m.
+        overlap: f64,
+        /// Where, plane frame, m.
+        at: [f64; 2],
+        /// The plant.
+        plant: String,
+    },
     /// A joint's drivetrain stayed at its current or voltage limit longer than
     /// `[actuators] sustained_saturation`: the motor cannot give what the controller asks, and
     /// the controller's model of the robot (an ideal torque) no longer holds.
@@ -369,6 +415,10 @@ pub enum FailureKind {
     GroundContact,
     /// [`RunFailure::Saturated`].
     Saturated,
+    /// [`RunFailure::TractionLost`].
+    TractionLost,
+    /// [`RunFailure::UnevenGround`].
+    UnevenGround,
     /// The run could not start: its scenario or plant could not be built, or the plant does
     /// not step at the run's timing ([`RunFailure::TimingMismatch`]).
     Setup,
@@ -378,7 +428,7 @@ pub enum FailureKind {
 
 impl FailureKind {
     /// Every kind.
-    pub const ALL: [FailureKind; 15] = [
+    pub const ALL: [FailureKind; 17] = [
         FailureKind::Diverged,
         FailureKind::TorqueLimit,
         FailureKind::Singular,
@@ -392,6 +442,8 @@ impl FailureKind {
         FailureKind::JointLimit,
         FailureKind::GroundContact,
         FailureKind::Saturated,
+        FailureKind::TractionLost,
+        FailureKind::UnevenGround,
         FailureKind::Setup,
         FailureKind::OverBudget,
     ];
@@ -412,6 +464,8 @@ impl FailureKind {
             FailureKind::JointLimit => "joint_limit",
             FailureKind::GroundContact => "ground_contact",
             FailureKind::Saturated => "saturated",
+            FailureKind::TractionLost => "traction_lost",
+            FailureKind::UnevenGround => "uneven_ground",
             FailureKind::Setup => "setup",
             FailureKind::OverBudget => "over_budget",
         }
@@ -450,6 +504,8 @@ impl RunFailure {
                 FailureKind::Setup
             }
             RunFailure::Saturated { .. } => FailureKind::Saturated,
+            RunFailure::TractionLost { .. } => FailureKind::TractionLost,
+            RunFailure::UnevenGround { .. } => FailureKind::UnevenGround,
         }
     }
 
@@ -464,6 +520,8 @@ impl RunFailure {
                 | FailureKind::JointLimit
                 | FailureKind::GroundContact
                 | FailureKind::Saturated
+                | FailureKind::TractionLost
+                | FailureKind::UnevenGround
         )
     }
 
@@ -485,6 +543,8 @@ impl RunFailure {
             | RunFailure::OverBudget { t, .. }
             | RunFailure::TimingMismatch { t, .. }
             | RunFailure::Saturated { t, .. }
+            | RunFailure::TractionLost { t, .. }
+            | RunFailure::UnevenGround { t, .. }
             | RunFailure::InterfaceMismatch { t, .. } => *t,
         }
     }
@@ -691,6 +751,21 @@ mod tests {
                 t: 4.0,
                 link: "forearm".into(),
                 depth: 0.004,
+            },
+            RunFailure::UnevenGround {
+                t: 2.0,
+                support: "wheel_left_joint".into(),
+                height: 0.02,
+                overlap: 0.004,
+                at: [1.0, 0.2],
+                plant: "slip".into(),
+            },
+            RunFailure::TractionLost {
+                t: 1.2,
+                needed: 3.0,
+                available: 2.5,
+                mu: 0.1,
+                plant: "analytic".into(),
             },
             RunFailure::Saturated {
                 t: 0.6,

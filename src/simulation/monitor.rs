@@ -125,6 +125,12 @@ impl LinkGeometry {
 pub struct MonitorConfig {
     /// Stop or warn.
     pub on_violation: OnModelViolation,
+    /// The ground (a scenario's `[terrain]`; none: no terrain checks). The no-slip plant's
+    /// traction is checked against its friction map (where the friction the rolling constraint
+    /// needs passes the local `μ N`, the plant's model stops holding), and the planar plants'
+    /// supports against its obstacles and heightfield (where one meets raised ground, their
+    /// plane stops being the ground).
+    pub terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
     /// The links checked against the ground (none: no ground-contact check).
     pub links: LinkGeometry,
 }
@@ -172,6 +178,14 @@ pub struct Monitor {
     last_t: Option<f64>,
     /// Whether the plant's links meet the ground (Rapier): no ground-contact check then.
     links_meet_the_ground: bool,
+    /// Whether the plant holds its wheels by a rolling constraint (the analytic plant): its
+    /// traction is then checked against the terrain's friction map.
+    rolls: bool,
+    /// Whether the plant has the terrain as geometry (Rapier): else its supports are checked
+    /// against the terrain's raised ground.
+    models_terrain: bool,
+    /// Each support's radius along the ground (the wheels', zero for the casters).
+    support_radii: Vec<f64>,
     /// Violations recorded in warn mode.
     pub violations: Vec<RunFailure>,
 }
@@ -202,6 +216,9 @@ impl Monitor {
                     .then(|| (i, model.coordinate_names[i].clone(), lower, upper))
             })
             .collect();
+        let support_radii = (0..supports.len())
+            .map(|k| model.wheels.get(k).map_or(0.0, |w| w.radius))
+            .collect();
         Self {
             config,
             plant: plant.name().to_string(),
@@ -222,6 +239,9 @@ impl Monitor {
             data: Data::new(&model),
             model,
             links_meet_the_ground: plant.links_meet_the_ground(),
+            rolls: plant.rolls_without_slipping(),
+            models_terrain: plant.models_terrain(),
+            support_radii,
             violations: Vec::new(),
         }
     }
@@ -348,6 +368,8 @@ impl Monitor {
         found.extend(self.lifted_wheels(t));
         found.extend(self.joint_limits(t, &sensed.q));
         found.extend(self.ground_contact(t, &sensed.q));
+        found.extend(self.traction(t));
+        found.extend(self.uneven_ground(t, &sensed.q));
         match self.config.on_violation {
             OnModelViolation::Stop => found.into_iter().next(),
             // Each check builds only what warn mode has not recorded yet
@@ -505,6 +527,77 @@ impl Monitor {
     fn already_warned(&self, kind: FailureKind, same: impl Fn(&RunFailure) -> bool) -> bool {
         self.config.on_violation == OnModelViolation::Warn
             && self.violations.iter().any(|v| v.kind() == kind && same(v))
+    }
+
+    /// The no-slip plant's traction: each wheel's rolling force within the local `μ N` of its
+    /// load (μ from the terrain's friction map at its contact), and the ground's tangential
+    /// force on the robot within the lowest such `μ` of its normal force (a necessary
+    /// condition: the split of the lateral force between the wheels is not known to a rigid
+    /// constraint; the casters carry none).
+    fn traction(&self, t: f64) -> Option<RunFailure> {
+        let terrain = self.config.terrain.as_ref().filter(|_| self.rolls)?;
+        self.stability?;
+        let r = &self.reaction;
+        let mut lowest = f64::INFINITY;
+        let mut wheel = None;
+        for (k, (f, n)) in r.wheel_traction.iter().zip(&r.loads).enumerate() {
+            let (mu, _) = terrain.mu_at(r.points[k].xy());
+            lowest = lowest.min(mu);
+            let available = mu * n.max(0.0);
+            if wheel.is_none() && f.abs() > available * (1.0 + 1e-9) + 1e-12 {
+                wheel = Some((f.abs(), available, mu));
+            }
+        }
+        if !lowest.is_finite() {
+            lowest = terrain.default_mu;
+        }
+        let total = (r.force.xy().norm(), lowest * r.force.z.max(0.0), lowest);
+        let (needed, available, mu) = match wheel {
+            Some(w) => w,
+            None if total.0 > total.1 * (1.0 + 1e-9) => total,
+            None => return None,
+        };
+        if self.already_warned(FailureKind::TractionLost, |_| true) {
+            return None;
+        }
+        Some(RunFailure::TractionLost {
+            t,
+            needed,
+            available,
+            mu,
+            plant: self.plant.clone(),
+        })
+    }
+
+    /// The planar plants' supports on the terrain: the first support whose wheel rim (or caster
+    /// point) meets ground raised above the plane by more than the terrain's tolerance.
+    fn uneven_ground(&self, t: f64, q: &DVector<f64>) -> Option<RunFailure> {
+        let terrain = self
+            .config
+            .terrain
+            .as_ref()
+            .filter(|_| !self.models_terrain)?;
+        if !terrain.config.has_geometry() || self.reaction.points.len() != self.supports.len() {
+            return None;
+        }
+        let (sin, cos) = q[PLATFORM_BODY].sin_cos();
+        let forward = nalgebra::Vector2::new(cos, sin);
+        let (k, raised) = self.reaction.points.iter().enumerate().find_map(|(k, p)| {
+            terrain
+                .support_meets(p.xy(), forward, self.support_radii[k])
+                .map(|raised| (k, raised))
+        })?;
+        if self.already_warned(FailureKind::UnevenGround, |_| true) {
+            return None;
+        }
+        Some(RunFailure::UnevenGround {
+            t,
+            support: self.supports[k].clone(),
+            height: raised.height,
+            overlap: raised.overlap,
+            at: [raised.at.x, raised.at.y],
+            plant: self.plant.clone(),
+        })
     }
 
     fn lifted_wheels(&mut self, t: f64) -> Vec<RunFailure> {

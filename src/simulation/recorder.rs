@@ -36,6 +36,7 @@ pub(super) fn run_info(
         plant_settings: config.plant_settings.clone(),
         actuators: config.actuators.clone(),
         sensors: config.sensors.clone(),
+        terrain: config.terrain.clone(),
         robot: config.robot.clone(),
         plant: plant.name().to_string(),
         plant_label: config.plant_label.clone(),

@@ -177,6 +177,9 @@ pub struct ScenarioFile {
     /// What the controller reads (optional: none, the plant's exact state).
     #[serde(default)]
     pub sensors: Option<crate::sensing::SensorsConfig>,
+    /// The ground (optional: none, the flat plane z = 0).
+    #[serde(default)]
+    pub terrain: Option<crate::terrain::TerrainConfig>,
     /// Every plant's settings, each from its table (`[rapier]`, `[slip]`), all optional
     /// (defaults: `RapierSettings::default()`, a tyre derived from the robot, `SlipSettings::default()`). Filled by
     /// [`ScenarioFile::parse`], which reads them from the file directly (so that their errors
@@ -234,7 +237,7 @@ impl Deprecation {
 
 impl ScenarioFile {
     /// The top-level keys of a scenario file besides the plants' tables.
-    const KEYS: [&'static str; 9] = [
+    const KEYS: [&'static str; 10] = [
         "name",
         "description",
         "robot",
@@ -244,6 +247,7 @@ impl ScenarioFile {
         "simulation",
         "actuators",
         "sensors",
+        "terrain",
     ];
 
     /// Parses a scenario file's text (the one way to read one: it fills the plants' settings
@@ -327,6 +331,8 @@ pub struct Scenario {
     /// `nominal_rotor_inertia = false`, their rotor inertia to the controller's), recorded in
     /// every run's summary.
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
+    /// The ground of `[terrain]`, built (its heightfield loaded); none: the flat plane.
+    pub terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
 }
 
 /// A sampled driver's period must be a whole number of plant steps.
@@ -453,6 +459,16 @@ impl Scenario {
         }
         let (description, robot, mut plant_model, mut controller_model) =
             load_models(&config, file, dir, roles)?;
+        // On an inclined plane both models work in the plane's frame, gravity tilted in it.
+        let mut terrain = None;
+        if let Some(table) = &config.terrain {
+            let plants = &config.plants;
+            let default_mu = plants.rapier.friction.min(plants.slip.mu);
+            let built = crate::terrain::Terrain::build(table, dir, default_mu).map_err(invalid)?;
+            table.apply(&mut plant_model);
+            table.apply(&mut controller_model);
+            terrain = Some(std::sync::Arc::new(built));
+        }
         let mut applied = Vec::new();
         if !config.actuators.is_empty() {
             applied = config
@@ -486,6 +502,7 @@ impl Scenario {
             timing,
             allow_large: false,
             actuators,
+            terrain,
         })
     }
 
@@ -506,9 +523,35 @@ impl Scenario {
             .collect()
     }
 
+    /// The plant's label for tables and figures: its settings' (`rapier plant, μ = 0.8`), the
+    /// `[terrain]`'s μ in place of the plant's own where it gives one, and the number of
+    /// friction regions.
+    pub fn plant_label(&self, kind: PlantKind) -> String {
+        let label = self.config.plant_settings().label(kind);
+        let Some(terrain) = &self.terrain else {
+            return label;
+        };
+        let mut label = match (kind, terrain.config.mu) {
+            (PlantKind::Analytic, _) | (_, None) => label,
+            (_, Some(mu)) => format!("{} plant, μ = {mu}", kind.name()),
+        };
+        let regions = terrain.config.regions.len();
+        if regions > 0 && kind != PlantKind::Analytic {
+            label.push_str(&format!(
+                " ({regions} friction region{})",
+                if regions == 1 { "" } else { "s" }
+            ));
+        }
+        label
+    }
+
     /// The wheel–ground friction coefficient the scenario's contact plants share: the smaller
     /// of `[rapier] friction` and `[slip] mu` (the controllers' traction bound).
+    /// With a `[terrain]`, the lowest μ anywhere on its friction map.
     pub fn ground_friction(&self) -> f64 {
+        if let Some(terrain) = &self.terrain {
+            return terrain.lowest_mu();
+        }
         let plants = &self.config.plants;
         plants.rapier.friction.min(plants.slip.mu)
     }
@@ -550,6 +593,7 @@ impl Scenario {
             q0: &self.q0,
             nu0: &self.nu0,
             step: self.timing.plant_step(),
+            terrain: self.terrain.as_ref(),
         };
         build_plant(kind, &setup, &self.config.plant_settings()).map_err(|source| {
             ScenarioError::Plant {
@@ -584,10 +628,11 @@ impl Scenario {
             .log_period
             .map_or(1, |p| (p / sim.control_period).round().max(1.0) as usize);
         config.torque_limits = self.torque_limits();
-        config.plant_label = self.config.plant_settings().label(kind);
+        config.plant_label = self.plant_label(kind);
         config.plant_settings = Some(self.config.plant_settings().of(kind));
         config.actuators = self.actuators.clone();
         config.sensors = self.config.sensors.clone();
+        config.terrain = self.config.terrain.clone();
         config.progress = progress;
         config.scenario_file = Some(
             std::fs::canonicalize(&self.file)
@@ -601,6 +646,8 @@ impl Scenario {
         config.provenance = Some(std::sync::Arc::new(self.description.provenance.clone()));
         config.allow_large = self.allow_large;
         config.monitor = super::monitor::MonitorConfig {
+            // With a [terrain] table the planar plants check their traction and supports on it.
+            terrain: self.terrain.clone(),
             on_violation: sim.on_model_violation,
             links: super::monitor::LinkGeometry::of(&self.description, &self.plant_model),
         };

@@ -31,6 +31,9 @@ pub struct Summary {
     /// The sensors the controller read (a scenario's `[sensors]`; none: the exact state).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensors: Option<crate::sensing::SensorsConfig>,
+    /// The ground (a scenario's `[terrain]`; none: the flat plane).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<crate::terrain::TerrainConfig>,
     /// Simulated time reached, s.
     pub duration: f64,
     /// Control steps logged.
@@ -195,6 +198,8 @@ pub struct RunInfo {
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
     /// The sensors the controller read.
     pub sensors: Option<crate::sensing::SensorsConfig>,
+    /// The ground.
+    pub terrain: Option<crate::terrain::TerrainConfig>,
     /// Plant name.
     pub plant: String,
     /// Plant label for titles.
@@ -600,6 +605,7 @@ impl SummaryAccumulator {
             plant_settings: self.info.plant_settings.clone(),
             actuators: self.info.actuators.clone(),
             sensors: self.info.sensors.clone(),
+            terrain: self.info.terrain.clone(),
             plant: self.info.plant.clone(),
             plant_label: self.info.plant_label.clone(),
             duration: if n == 0 { 0.0 } else { self.last_t },

@@ -109,6 +109,9 @@ pub struct GroundReaction {
     pub pitch: f64,
     /// The platform's z axis in the world (+z in the planar plants).
     pub up: Vector3<f64>,
+    /// The force along its rolling direction each driven wheel needs from the ground, N (the
+    /// no-slip plant's, from its equations of motion; empty where the plant does not say).
+    pub wheel_traction: Vec<f64>,
 }
 
 /// The tip-over stability of one instant.
@@ -253,6 +256,7 @@ mod tests {
         // The ground pushes up by the weight below the centre of mass: its line of action
         // passes through c, no moment about it.
         GroundReaction {
+            wheel_traction: Vec::new(),
             points,
             loads,
             force: Vector3::new(0.0, 0.0, weight),

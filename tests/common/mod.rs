@@ -76,6 +76,7 @@ pub fn rapier(
         q0,
         nu0,
         step: dt,
+        terrain: None,
     };
     mobman::plant::Rapier::new(&setup, settings).expect("builds")
 }

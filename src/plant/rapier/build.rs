@@ -3,13 +3,14 @@
 //! colliders, and the initial state. [`Rapier::new`] runs these stages in order.
 
 use super::super::{check_start, ContactReading, PlantError, PlantSetup, Supports};
+use super::convert::{to_iso, to_pose, vec3};
 use super::{
     CoriolisTreatment, JointFriction, Rapier, RapierSettings, WheelContact, FRICTION_MOTOR_VELOCITY,
 };
 use crate::description::{Description, Shape};
 use crate::model::{forward_kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY};
 use crate::spatial::{Placement, RigidInertia};
-use nalgebra::{DVector, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
 /// How a URDF cylinder becomes a Rapier collider.
@@ -56,19 +57,6 @@ fn collider_of(
         }
         Shape::Mesh { .. } => return None,
     })
-}
-
-pub(super) fn to_iso(p: &Placement) -> Isometry3<f64> {
-    let rotation = UnitQuaternion::from_matrix(&p.rotation);
-    Isometry3::from_parts(Translation3::from(p.translation), rotation)
-}
-
-fn to_pose(p: &Placement) -> Pose {
-    to_iso(p).into()
-}
-
-pub(super) fn vec3(v: &Vector3<f64>) -> Vector {
-    Vector::new(v.x, v.y, v.z)
 }
 
 /// A rotation whose x axis is `axis` (Rapier's revolute and prismatic joints move along local x).
@@ -120,7 +108,7 @@ impl Rapier {
     /// let description = Description::from_urdf_file(urdf)?;
     /// let model = Model::new(&description);
     /// let (q0, nu0) = (model.neutral(), DVector::zeros(model.nu()));
-    /// let setup = PlantSetup { description: &description, model: &model, q0: &q0, nu0: &nu0, step: 1e-3 };
+    /// let setup = PlantSetup { description: &description, model: &model, q0: &q0, nu0: &nu0, step: 1e-3, terrain: None };
     /// let mut plant = Rapier::new(&setup, &RapierSettings::default())?;
     /// plant.set_torques(&[1.0, 1.0, 0.0, 0.0, 0.0])?;
     /// for _ in 0..100 {
@@ -133,6 +121,16 @@ impl Rapier {
         let (model, q0, nu0, step) = (setup.model.clone(), setup.q0, setup.nu0, setup.step);
         check_start(&model, q0, nu0, step)?;
         settings.check()?;
+        // A `[terrain] mu` is the ground's and the wheels' friction.
+        let terrain = setup.terrain.cloned();
+        let mut owned = None;
+        if let Some(mu) = terrain.as_ref().and_then(|t| t.config.mu) {
+            owned = Some(RapierSettings {
+                friction: mu,
+                ..settings.clone()
+            });
+        }
+        let settings = owned.as_ref().unwrap_or(settings);
         let mut world = PhysicsWorld::new();
         world.gravity = vec3(&model.gravity);
         let p = &mut world.integration_parameters;
@@ -150,11 +148,28 @@ impl Rapier {
         let bodies = Self::insert_bodies(&mut world, &model, &mut data, q0, settings.fixed_base);
         let (multibody, links) = Self::insert_joints(&mut world, &model, &bodies, settings)?;
         Self::set_initial_state(&mut world, &model, multibody, &links, q0, nu0, settings)?;
+        // With a friction map or uneven ground every ground collider asks the hook.
+        let hooked = terrain
+            .as_ref()
+            .is_some_and(|t| t.has_regions() || t.config.has_geometry());
+        let hooks = if hooked {
+            ActiveHooks::MODIFY_SOLVER_CONTACTS
+        } else {
+            ActiveHooks::empty()
+        };
         let ground = world.insert_collider(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
-                .friction(settings.friction),
+                .friction(settings.friction)
+                .active_hooks(hooks),
             None,
         );
+        let terrain_colliders = terrain.as_ref().map_or_else(Vec::new, |t| {
+            super::terrain::insert_terrain(&mut world, t, settings.friction, hooks)
+        });
+        let terrain_hook = terrain.as_ref().and_then(|t| {
+            let ground = std::iter::once(ground).chain(terrain_colliders.iter().copied());
+            super::terrain::TerrainHook::of(t, ground.collect(), settings.friction)
+        });
         let wheels = Self::insert_wheels(&mut world, setup.description, &model, &bodies, settings)?;
         let caster_colliders =
             Self::insert_casters(&mut world, setup.description, &model, &bodies, settings)?;
@@ -171,6 +186,9 @@ impl Rapier {
             links,
             multibody,
             ground,
+            terrain_colliders,
+            terrain_hook,
+            terrain,
             wheels,
             torques: DVector::zeros(nu),
             time: 0.0,

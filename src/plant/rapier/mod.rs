@@ -39,10 +39,12 @@
 //!   whose axles are tilted in a pitched platform (docs/plants.md).
 
 mod build;
+mod convert;
 mod lateral_split;
 mod settings;
+mod terrain;
 
-use build::{to_iso, vec3};
+use convert::{to_iso, vec3};
 pub use lateral_split::LateralSplit;
 pub use settings::{CoriolisTreatment, JointFriction, RapierSettings, FRICTION_MOTOR_VELOCITY};
 
@@ -85,6 +87,13 @@ pub struct Rapier {
     links: Vec<Option<usize>>,
     multibody: MultibodyIndex,
     ground: ColliderHandle,
+    /// The terrain's obstacles and heightfield (`[terrain]`), fixed colliders beside the
+    /// ground's half-space.
+    terrain_colliders: Vec<ColliderHandle>,
+    /// The terrain's hook (a `[terrain]` with regions or uneven ground).
+    terrain_hook: Option<terrain::TerrainHook>,
+    /// The ground (`[terrain]`).
+    terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
     wheels: [WheelContact; 2],
     torques: DVector<f64>,
     time: f64,
@@ -229,11 +238,48 @@ impl Rapier {
         ))
     }
 
+    /// Whether `collider` is the ground's: its half-space or a terrain collider.
+    fn is_ground(&self, collider: ColliderHandle) -> bool {
+        collider == self.ground || self.terrain_colliders.contains(&collider)
+    }
+
+    /// The normal and the tangential force of the ground's contacts on the wheel `collider`
+    /// over the last step, N.
+    fn wheel_contact_forces(&self, collider: ColliderHandle) -> (f64, f64) {
+        let (mut n, mut t) = (0.0, 0.0);
+        let mut add = |pair: &ContactPair| {
+            for m in pair.solver_manifolds() {
+                for point in &m.points {
+                    n += point.data.impulse;
+                    t += point.data.tangent_impulse.norm();
+                }
+            }
+        };
+        let narrow = &self.world.narrow_phase;
+        if self.terrain_colliders.is_empty() {
+            if let Some(pair) = narrow.contact_pair(collider, self.ground) {
+                add(pair);
+            }
+        } else {
+            for pair in narrow.contact_pairs_with(collider) {
+                let other = if pair.collider1 == collider {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                if self.is_ground(other) {
+                    add(pair);
+                }
+            }
+        }
+        (n / self.step, t / self.step)
+    }
+
     /// Normal load on each wheel contact and on everything else touching the ground, N.
     pub fn ground_loads(&self) -> (f64, f64, f64) {
         let mut total = 0.0;
         for pair in self.world.narrow_phase.contact_pairs() {
-            if pair.collider1 == self.ground || pair.collider2 == self.ground {
+            if self.is_ground(pair.collider1) || self.is_ground(pair.collider2) {
                 total += pair.total_impulse().z.abs() / self.step;
             }
         }
@@ -383,26 +429,13 @@ impl Rapier {
             0.0,
         );
         let forward = axle.cross(&Vector3::z());
+        let forces = self
+            .wheels
+            .each_ref()
+            .map(|w| self.wheel_contact_forces(w.collider));
         let mut kinematics = kinematics(&self.model, &mut self.data, q);
-        for k in 0..2 {
+        for (k, (load, tangential)) in forces.into_iter().enumerate() {
             let w = self.wheels[k].clone();
-            let (load, tangential) = match self
-                .world
-                .narrow_phase
-                .contact_pair(w.collider, self.ground)
-            {
-                Some(pair) => {
-                    let (mut n, mut t) = (0.0, 0.0);
-                    for m in pair.manifolds() {
-                        for point in &m.points {
-                            n += point.data.impulse;
-                            t += point.data.tangent_impulse.norm();
-                        }
-                    }
-                    (n / self.step, t / self.step)
-                }
-                None => (0.0, 0.0),
-            };
             // Velocity of the wheel's material point at the contact, from the multibody state.
             let x = kinematics.frame_pose(w.frame);
             let j = kinematics.frame_jacobian_at(w.frame, &x.translation);
@@ -418,7 +451,9 @@ impl Rapier {
             // Sliding: the contact point moves faster than SLIDING_SPEED (a sticking ball contact
             // creeps at about 4e-5 m/s), or the friction force is at the Coulomb limit.
             let slip_speed = (v_contact.x * v_contact.x + v_contact.y * v_contact.y).sqrt();
-            let saturated = load > 0.0 && tangential >= 0.999 * self.friction * load;
+            let mu = (self.terrain.as_ref())
+                .map_or(self.friction, |t| t.mu_or(center.xy(), self.friction));
+            let saturated = load > 0.0 && tangential >= 0.999 * mu * load;
             let sliding =
                 slip_speed > SLIDING_SPEED || (saturated && slip_speed > 0.1 * SLIDING_SPEED);
             self.contacts[k] = ContactReading {
@@ -484,7 +519,10 @@ impl Plant for Rapier {
     }
     fn step(&mut self) -> Result<(), PlantError> {
         self.apply_joint_torques();
-        self.world.step();
+        match &self.terrain_hook {
+            Some(hook) => self.world.step_with_events(hook, &()),
+            None => self.world.step(),
+        }
         if self.lateral_split == LateralSplit::Load {
             self.relax_lateral_squeeze();
         }
@@ -529,10 +567,13 @@ impl Plant for Rapier {
     fn links_meet_the_ground(&self) -> bool {
         self.link_colliders
     }
+    fn models_terrain(&self) -> bool {
+        true
+    }
     /// The reaction of the last step's contacts: each support's load is the normal impulse of
     /// its colliders' ground contacts over the step, the vertical force their sum with every
     /// other link's ground contacts, the horizontal force the rate of the robot's linear
-    /// momentum over the step (the friction forces' sum: gravity is vertical), and the moment
+    /// momentum over the step less gravity's part along the ground (the friction forces' sum), and the moment
     /// about the centre of mass that of the normal forces at their contact points plus that of
     /// the horizontal force on the ground plane.
     fn ground_reaction_into(&mut self, out: &mut GroundReaction) -> bool {
@@ -545,18 +586,21 @@ impl Plant for Rapier {
         };
         let height = -self.model.base_height;
         out.points.clear();
+        let terrain = self.terrain.as_ref().filter(|t| t.config.has_geometry());
         out.points.extend(self.supports.points.iter().map(|p| {
             let w = root.transform_point(&nalgebra::Point3::new(p.x, p.y, height));
-            Vector3::new(w.x, w.y, 0.0)
+            // On uneven ground each support stands at the ground's height below it.
+            let z = terrain.map_or(0.0, |t| t.height_at(nalgebra::Vector2::new(w.x, w.y)));
+            Vector3::new(w.x, w.y, z)
         }));
         out.loads.clear();
         out.loads.resize(out.points.len(), 0.0);
-        let (_, com) = self.mass_center();
+        let (mass, com) = self.mass_center();
         let (mut f_z, mut moment) = (0.0, Vector3::zeros());
         for pair in self.world.narrow_phase.contact_pairs() {
-            let other = if pair.collider1 == self.ground {
+            let other = if self.is_ground(pair.collider1) {
                 pair.collider2
-            } else if pair.collider2 == self.ground {
+            } else if self.is_ground(pair.collider2) {
                 pair.collider1
             } else {
                 continue;
@@ -567,7 +611,7 @@ impl Plant for Rapier {
             }) else {
                 continue;
             };
-            for m in pair.manifolds() {
+            for m in pair.solver_manifolds() {
                 for point in &m.points {
                     let f = point.data.impulse / self.step;
                     if f <= 0.0 {
@@ -588,7 +632,14 @@ impl Plant for Rapier {
                 }
             }
         }
-        let horizontal = Vector3::new(self.momentum_rate.x, self.momentum_rate.y, 0.0);
+        // The ground's force along the plane: the momentum's rate less gravity's part along it
+        // (none on a level ground).
+        let g = self.model.gravity;
+        let horizontal = Vector3::new(
+            self.momentum_rate.x - mass * g.x,
+            self.momentum_rate.y - mass * g.y,
+            0.0,
+        );
         moment += Vector3::new(0.0, 0.0, -com.z).cross(&horizontal);
         out.force = Vector3::new(horizontal.x, horizontal.y, f_z);
         out.moment = moment;

@@ -87,6 +87,7 @@ impl Slip {
             casters,
             wheels,
             settings: settings.clone(),
+            terrain: setup.terrain.cloned(),
             rk4_substeps,
             rk4_substeps_signal: None,
             implicit_damper,

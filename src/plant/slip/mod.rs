@@ -66,6 +66,8 @@ pub struct Slip {
     model: Model,
     data: Data,
     settings: SlipSettings,
+    /// The ground's friction map (`[terrain]`): μ at each wheel's contact point.
+    terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
     wheels: Vec<TyreWheel>,
     /// Caster support points in the platform frame (x, y).
     casters: Vec<Vector3<f64>>,
@@ -317,6 +319,10 @@ impl Slip {
                 .body_pose(w.coordinate)
                 .transform_point(&w.center_in_body);
             let contact = center - Vector3::new(0.0, 0.0, w.radius);
+            let mu = self
+                .terrain
+                .as_ref()
+                .map_or(mu, |t| t.mu_or(contact.xy(), mu));
             let j = kin.frame_jacobian_at(w.frame, &contact).rows(0, 3);
             let mut v_contact = Vector3::zeros();
             v_contact.gemv(1.0, &j, &v, 0.0);
