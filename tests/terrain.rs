@@ -14,6 +14,25 @@ fn terrain_scenario(name: &str) -> Scenario {
     Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The no-slip plant's run of `s`, which must stop with a failure of `kind`.
+fn stops_typed(
+    s: &Scenario,
+    plant: PlantKind,
+    kind: FailureKind,
+) -> mobman::simulation::RunFailure {
+    let run = s.run(plant, false).expect("runs");
+    let failure = run.summary.failure.clone().expect("the plant stops");
+    assert_eq!(failure.kind(), kind, "{plant}: {failure}");
+    failure
+}
+
+/// The last value of `name` in `s`'s run on `plant`, which must run to its end.
+fn final_value(s: &Scenario, plant: PlantKind, name: &str) -> f64 {
+    let run = s.run(plant, false).expect("runs");
+    assert_eq!(run.summary.failure, None, "{plant}");
+    *column(&run, name).last().expect("rows")
+}
+
 fn column(outcome: &RunOutcome, name: &str) -> Vec<f64> {
     outcome
         .log
@@ -103,21 +122,10 @@ fn parked_on_a_twenty_percent_grade_the_robot_stays_on_every_plant() {
 #[test]
 fn steeper_than_mu_allows_the_contact_plants_slide_alike_and_the_no_slip_plant_stops_typed() {
     let s = terrain_scenario("grade_slide");
-    let analytic = s.run(PlantKind::Analytic, false).expect("runs");
-    let failure = analytic
-        .summary
-        .failure
-        .clone()
-        .expect("the no-slip plant stops");
-    assert_eq!(failure.kind(), FailureKind::TractionLost, "{failure}");
+    let failure = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
     assert!(failure.time() < 0.01, "at once: {failure}");
-    let speed = |plant| {
-        let run = s.run(plant, false).expect("runs");
-        assert_eq!(run.summary.failure, None, "{plant}");
-        let x = column(&run, "base_x");
-        let n = x.len();
-        (x[n - 1] - x[n - 101]) / 0.1
-    };
+    // The speed down the slope at the end: its last 0.1 s.
+    let speed = |plant| final_value(&s, plant, "base_x_rate");
     let (rapier, slip) = (speed(PlantKind::Rapier), speed(PlantKind::Slip));
     assert!(
         rapier < -1.0 && slip < -1.0,
@@ -132,19 +140,9 @@ fn steeper_than_mu_allows_the_contact_plants_slide_alike_and_the_no_slip_plant_s
 #[test]
 fn braking_on_split_mu_the_contact_plants_yaw_alike_and_the_no_slip_plant_stops_typed() {
     let s = terrain_scenario("split_mu_brake");
-    let analytic = s.run(PlantKind::Analytic, false).expect("runs");
-    let failure = analytic
-        .summary
-        .failure
-        .clone()
-        .expect("the no-slip plant stops");
-    assert_eq!(failure.kind(), FailureKind::TractionLost, "{failure}");
+    let failure = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
     assert!(failure.time() >= 2.0, "when it brakes: {failure}");
-    let yaw = |plant| {
-        let run = s.run(plant, false).expect("runs");
-        assert_eq!(run.summary.failure, None, "{plant}");
-        *column(&run, "base_yaw").last().expect("rows")
-    };
+    let yaw = |plant| final_value(&s, plant, "base_yaw");
     let (rapier, slip) = (yaw(PlantKind::Rapier), yaw(PlantKind::Slip));
     // The right wheel grips, the left slides: the robot turns right (clockwise).
     assert!(rapier < -0.05 && slip < -0.05, "yaw {rapier}, {slip} rad");

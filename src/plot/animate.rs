@@ -427,6 +427,26 @@ fn draw_frame(
     root.present().map_err(drawn)
 }
 
+/// A convex outline filled with `fill` and drawn round with `stroke`.
+fn draw_outlined(
+    chart: &mut Chart<'_, '_>,
+    outline: Vec<(f64, f64)>,
+    fill: ShapeStyle,
+    stroke: ShapeStyle,
+) -> Result<(), String> {
+    let mut closed = outline.clone();
+    chart
+        .draw_series(std::iter::once(Polygon::new(outline, fill)))
+        .map_err(drawn)?;
+    if let Some(&first) = closed.first() {
+        closed.push(first);
+    }
+    chart
+        .draw_series(std::iter::once(PathElement::new(closed, stroke)))
+        .map_err(drawn)?;
+    Ok(())
+}
+
 /// The drawing library's error as the message the caller puts after the file's name.
 fn drawn<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
     format!("{e:?}")
@@ -610,23 +630,12 @@ impl Frame<'_> {
         }
         for o in &terrain.config.obstacles {
             let points: Vec<(f64, f64)> = o.vertices().iter().map(|p| (p[ax], p[ay])).collect();
-            let outline = hull(points);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    outline.clone(),
-                    grey.mix(0.6).filled(),
-                )))
-                .map_err(drawn)?;
-            let mut closed = outline;
-            if let Some(&first) = closed.first() {
-                closed.push(first);
-            }
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    closed,
-                    grey.stroke_width(1),
-                )))
-                .map_err(drawn)?;
+            draw_outlined(
+                chart,
+                hull(points),
+                grey.mix(0.6).filled(),
+                grey.stroke_width(1),
+            )?;
         }
         Ok(())
     }
@@ -675,23 +684,12 @@ impl Frame<'_> {
                 .iter()
                 .map(|p| (p[ax], p[ay]))
                 .collect();
-            let outline = hull(pts);
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    outline.clone(),
-                    colour.mix(0.15).filled(),
-                )))
-                .map_err(drawn)?;
-            let mut closed = outline;
-            if let Some(&first) = closed.first() {
-                closed.push(first);
-            }
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    closed,
-                    colour.stroke_width(1),
-                )))
-                .map_err(drawn)?;
+            draw_outlined(
+                chart,
+                hull(pts),
+                colour.mix(0.15).filled(),
+                colour.stroke_width(1),
+            )?;
         }
         let path = |cols: &Option<[usize; 3]>, upto: usize| -> Vec<(f64, f64)> {
             cols.map_or_else(Vec::new, |c| {
