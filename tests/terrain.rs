@@ -14,16 +14,16 @@ fn terrain_scenario(name: &str) -> Scenario {
     Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The no-slip plant's run of `s`, which must stop with a failure of `kind`.
+/// `s`'s run on `plant`, which must stop with a failure of `kind`, and that failure.
 fn stops_typed(
     s: &Scenario,
     plant: PlantKind,
     kind: FailureKind,
-) -> mobman::simulation::RunFailure {
+) -> (RunOutcome, mobman::simulation::RunFailure) {
     let run = s.run(plant, false).expect("runs");
     let failure = run.summary.failure.clone().expect("the plant stops");
     assert_eq!(failure.kind(), kind, "{plant}: {failure}");
-    failure
+    (run, failure)
 }
 
 /// The last value of `name` in `s`'s run on `plant`, which must run to its end.
@@ -122,7 +122,7 @@ fn parked_on_a_twenty_percent_grade_the_robot_stays_on_every_plant() {
 #[test]
 fn steeper_than_mu_allows_the_contact_plants_slide_alike_and_the_no_slip_plant_stops_typed() {
     let s = terrain_scenario("grade_slide");
-    let failure = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
+    let (_, failure) = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
     assert!(failure.time() < 0.01, "at once: {failure}");
     // The speed down the slope at the end: its last 0.1 s.
     let speed = |plant| final_value(&s, plant, "base_x_rate");
@@ -140,7 +140,7 @@ fn steeper_than_mu_allows_the_contact_plants_slide_alike_and_the_no_slip_plant_s
 #[test]
 fn braking_on_split_mu_the_contact_plants_yaw_alike_and_the_no_slip_plant_stops_typed() {
     let s = terrain_scenario("split_mu_brake");
-    let failure = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
+    let (_, failure) = stops_typed(&s, PlantKind::Analytic, FailureKind::TractionLost);
     assert!(failure.time() >= 2.0, "when it brakes: {failure}");
     let yaw = |plant| final_value(&s, plant, "base_yaw");
     let (rapier, slip) = (yaw(PlantKind::Rapier), yaw(PlantKind::Slip));
@@ -171,13 +171,7 @@ fn a_two_centimetre_step_is_climbed_by_rapier_and_stops_the_planar_plants_where_
     // its contact point: the axle, at the wheels' contact, is that far from the edge.
     let reach = (0.075_f64.powi(2) - 0.055_f64.powi(2)).sqrt();
     for plant in [PlantKind::Analytic, PlantKind::Slip] {
-        let run = s.run(plant, false).expect("runs");
-        let failure = run.summary.failure.clone().expect("stops");
-        assert_eq!(
-            failure.kind(),
-            FailureKind::UnevenGround,
-            "{plant}: {failure}"
-        );
+        let (run, failure) = stops_typed(&s, plant, FailureKind::UnevenGround);
         let text = failure.to_string();
         assert!(text.contains("wheel") && text.contains("20.0 mm"), "{text}");
         let x = *column(&run, "base_x").last().expect("rows");
@@ -388,13 +382,7 @@ fn over_rough_ground_rapier_drives_on_and_the_planar_plants_stop_where_a_support
     );
     let mut stops = Vec::new();
     for plant in [PlantKind::Analytic, PlantKind::Slip] {
-        let run = s.run(plant, false).expect("runs");
-        let failure = run.summary.failure.clone().expect("stops");
-        assert_eq!(
-            failure.kind(),
-            FailureKind::UnevenGround,
-            "{plant}: {failure}"
-        );
+        let (_, failure) = stops_typed(&s, plant, FailureKind::UnevenGround);
         stops.push(failure.time());
     }
     // The same ground under the same path: both stop within a few steps of each other.
