@@ -372,14 +372,10 @@ fn over_rough_ground_rapier_drives_on_and_the_planar_plants_stop_where_a_support
         high - low > 3e-3,
         "the platform rode the bumps: {low}..{high} m"
     );
-    // Every support carries load (the heightfield's contacts counted): the caster, meeting
-    // the bumps first, hops off one for a few milliseconds (69 of 7000 steps).
+    // Every support carries load all along: each ball on its contact plane, one contact.
     let caster = column(&rapier, "support_load_caster");
-    let loaded = caster[1000..].iter().filter(|&&f| f > 100.0).count();
-    assert!(
-        loaded as f64 > 0.98 * 7001.0,
-        "caster loaded {loaded} of 7001 steps"
-    );
+    let unloaded = caster[1000..].iter().filter(|&&f| f <= 100.0).count();
+    assert_eq!(unloaded, 0, "the caster unloaded on {unloaded} steps");
     let mut stops = Vec::new();
     for plant in [PlantKind::Analytic, PlantKind::Slip] {
         let (_, failure) = stops_typed(&s, plant, FailureKind::UnevenGround);

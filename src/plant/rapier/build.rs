@@ -163,19 +163,34 @@ impl Rapier {
                 .active_hooks(hooks),
             None,
         );
-        let terrain_colliders = terrain.as_ref().map_or_else(Vec::new, |t| {
-            super::terrain::insert_terrain(&mut world, t, settings.friction, hooks)
-        });
-        let terrain_hook = terrain.as_ref().and_then(|t| {
-            let ground = std::iter::once(ground).chain(terrain_colliders.iter().copied());
-            super::terrain::TerrainHook::of(t, ground.collect(), settings.friction)
-        });
+        let (mut terrain_colliders, heightfield) =
+            terrain.as_ref().map_or((Vec::new(), None), |t| {
+                super::terrain::insert_terrain(&mut world, t, settings.friction, hooks)
+            });
         let wheels = Self::insert_wheels(&mut world, setup.description, &model, &bodies, settings)?;
         let caster_colliders =
             Self::insert_casters(&mut world, setup.description, &model, &bodies, settings)?;
         if settings.link_colliders {
             Self::insert_links(&mut world, setup.description, &model, &bodies, settings)?;
         }
+        // Over a heightfield each ball support meets a contact plane of its own.
+        let supports: Vec<ColliderHandle> = (wheels.iter().map(|w| w.collider))
+            .chain(caster_colliders.iter().copied())
+            .collect();
+        let contact_planes = super::terrain::ContactPlanes::insert(
+            &mut world,
+            heightfield,
+            ground,
+            &terrain_colliders,
+            &supports,
+            settings.friction,
+            hooks,
+        );
+        terrain_colliders.extend(contact_planes.iter().flat_map(|p| p.colliders()));
+        let terrain_hook = terrain.as_ref().and_then(|t| {
+            let ground = std::iter::once(ground).chain(terrain_colliders.iter().copied());
+            super::terrain::TerrainHook::of(t, ground.collect(), settings.friction)
+        });
         let nu = model.nu();
         let mut plant = Self {
             world,
@@ -187,6 +202,7 @@ impl Rapier {
             multibody,
             ground,
             terrain_colliders,
+            contact_planes,
             terrain_hook,
             terrain,
             wheels,

@@ -90,6 +90,8 @@ pub struct Rapier {
     /// The terrain's obstacles and heightfield (`[terrain]`), fixed colliders beside the
     /// ground's half-space.
     terrain_colliders: Vec<ColliderHandle>,
+    /// The ball supports' contact planes over a heightfield.
+    contact_planes: Option<terrain::ContactPlanes>,
     /// The terrain's hook (a `[terrain]` with regions or uneven ground).
     terrain_hook: Option<terrain::TerrainHook>,
     /// The ground (`[terrain]`).
@@ -519,6 +521,9 @@ impl Plant for Rapier {
     }
     fn step(&mut self) -> Result<(), PlantError> {
         self.apply_joint_torques();
+        if let Some(planes) = &self.contact_planes {
+            planes.place(&mut self.world);
+        }
         match &self.terrain_hook {
             Some(hook) => self.world.step_with_events(hook, &()),
             None => self.world.step(),

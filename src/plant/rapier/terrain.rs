@@ -16,13 +16,13 @@ use rapier3d_f64::prelude::*;
 use std::sync::Arc;
 
 /// Inserts the terrain's obstacles and heightfield into `world` as fixed colliders of friction
-/// `mu`; returns their handles.
+/// `mu`; returns their handles and the heightfield's (the last of them).
 pub(super) fn insert_terrain(
     world: &mut PhysicsWorld,
     terrain: &Terrain,
     mu: f64,
     hooks: ActiveHooks,
-) -> Vec<ColliderHandle> {
+) -> (Vec<ColliderHandle>, Option<ColliderHandle>) {
     let mut handles = Vec::new();
     for obstacle in &terrain.config.obstacles {
         let Some((shape, block)) = obstacle.shape() else {
@@ -86,9 +86,11 @@ pub(super) fn insert_terrain(
             .position(to_pose(&pose))
             .friction(mu)
             .active_hooks(hooks);
-        handles.push(world.insert_collider(builder, None));
+        let field = world.insert_collider(builder, None);
+        handles.push(field);
+        return (handles, Some(field));
     }
-    handles
+    (handles, None)
 }
 
 /// How far from touching a contact on uneven ground may be and still be solved, m: a ball
@@ -165,5 +167,162 @@ impl PhysicsHooks for TerrainHook {
         };
         let mu = self.terrain.mu_or(Vector2::new(p.x, p.y), self.own);
         *rigid.friction = keeps_own.map_or(mu, |own| mu.min(own));
+    }
+}
+
+/// One contact plane per ball support over a heightfield (docs/terrain.md, "Uneven ground").
+///
+/// Against a heightfield a wheel's ball is within Rapier's prediction distance of tens of
+/// triangles, each a manifold, a convex–ball contact and a clustering pass. Each ball support
+/// instead meets one half-space of its own, placed before every step tangent to the ground at
+/// the ground's closest point to the ball's centre: the heightfield's closest point (parry's
+/// projection, within the ball's radius and a margin) or the plane's, whichever is nearer, which
+/// is the ground's surface `max(plane, heightfield)`. Collision groups keep each ball to its own
+/// plane: the balls do not meet the ground's half-space or the heightfield, which every other
+/// collider still meets; obstacles stay real geometry for all. One contact per support, as on
+/// the plane.
+pub(super) struct ContactPlanes {
+    heightfield: ColliderHandle,
+    /// Each ball support's collider, its plane's and the ball's radius.
+    planes: Vec<(ColliderHandle, ColliderHandle, f64)>,
+}
+
+/// The bits of the contact planes' collision groups.
+mod groups {
+    /// The ground's half-space and the heightfield.
+    pub const GROUND: u32 = 1;
+    /// Every robot collider but the ball supports.
+    pub const ROBOT: u32 = 1 << 1;
+    /// The obstacles.
+    pub const OBSTACLES: u32 = 1 << 2;
+    /// The first ball support's bit; its plane's is `BALL << count`.
+    pub const BALL: u32 = 1 << 3;
+    /// The most ball supports that have planes (two bits each above `BALL`).
+    pub const MOST: usize = 14;
+}
+
+impl ContactPlanes {
+    /// Inserts a plane for each ball collider of `supports` (the wheels' and the casters')
+    /// and sets every collider's groups; none without a heightfield or ball supports.
+    pub(super) fn insert(
+        world: &mut PhysicsWorld,
+        heightfield: Option<ColliderHandle>,
+        ground: ColliderHandle,
+        obstacles: &[ColliderHandle],
+        supports: &[ColliderHandle],
+        mu: f64,
+        hooks: ActiveHooks,
+    ) -> Option<Self> {
+        let heightfield = heightfield?;
+        let balls: Vec<(ColliderHandle, f64)> = supports
+            .iter()
+            .filter_map(|&h| Some((h, world.colliders.get(h)?.shape().as_ball()?.radius)))
+            .take(groups::MOST)
+            .collect();
+        if balls.is_empty() {
+            return None;
+        }
+        let n = balls.len() as u32;
+        let all = u32::MAX;
+        let ball_bits = ((1u32 << n) - 1) * groups::BALL;
+        let plane_bits = ball_bits << n;
+        let set = |world: &mut PhysicsWorld, h: ColliderHandle, memberships: u32, filter: u32| {
+            if let Some(c) = world.colliders.get_mut(h) {
+                c.set_collision_groups(InteractionGroups::new(
+                    Group::from_bits_truncate(memberships),
+                    Group::from_bits_truncate(filter),
+                    InteractionTestMode::And,
+                ));
+            }
+        };
+        let robot: Vec<ColliderHandle> = world
+            .colliders
+            .iter()
+            .filter(|(h, c)| c.parent().is_some() && !balls.iter().any(|(b, _)| b == h))
+            .map(|(h, _)| h)
+            .collect();
+        for h in robot {
+            set(world, h, groups::ROBOT, all & !plane_bits);
+        }
+        for h in [ground, heightfield] {
+            set(world, h, groups::GROUND, groups::ROBOT | groups::OBSTACLES);
+        }
+        for &h in obstacles.iter().filter(|&&h| h != heightfield) {
+            set(world, h, groups::OBSTACLES, all);
+        }
+        let mut planes = Vec::with_capacity(balls.len());
+        for (k, &(ball, radius)) in balls.iter().enumerate() {
+            let (ball_bit, plane_bit) = (groups::BALL << k, groups::BALL << (n as usize + k));
+            set(
+                world,
+                ball,
+                ball_bit,
+                (all & !groups::GROUND & !plane_bits) | plane_bit,
+            );
+            let plane = world.insert_collider(
+                ColliderBuilder::halfspace(Unit::new_unchecked(Vector::Z))
+                    .friction(mu)
+                    .active_hooks(hooks)
+                    .collision_groups(InteractionGroups::new(
+                        Group::from_bits_truncate(plane_bit),
+                        Group::from_bits_truncate(ball_bit),
+                        InteractionTestMode::And,
+                    )),
+                None,
+            );
+            planes.push((ball, plane, radius));
+        }
+        let planes = Self {
+            heightfield,
+            planes,
+        };
+        planes.place(world);
+        Some(planes)
+    }
+
+    /// The planes' colliders.
+    pub(super) fn colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
+        self.planes.iter().map(|&(_, plane, _)| plane)
+    }
+
+    /// Puts each plane tangent to the ground at its ball's closest ground point.
+    pub(super) fn place(&self, world: &mut PhysicsWorld) {
+        let Some(field) = world.colliders.get(self.heightfield) else {
+            return;
+        };
+        let (shape, field_pose) = (field.shared_shape().clone(), *field.position());
+        for &(ball, plane, radius) in &self.planes {
+            let Some(c) = world.colliders.get(ball).map(|b| b.position().translation) else {
+                continue;
+            };
+            // The plane's point below the centre, and the heightfield's nearest within reach.
+            let mut point = Vector::new(c.x, c.y, 0.0);
+            let mut distance = c.z;
+            let reach = radius + 2.0 * SPECULATIVE_MARGIN;
+            if let Some(p) = shape.project_point_with_max_dist(&field_pose, c, false, reach) {
+                let d = (c - p.point).length();
+                if p.point.z >= 0.0 && d < distance {
+                    (point, distance) = (p.point, d);
+                }
+            }
+            let mut normal = if distance > 1e-12 {
+                (c - point) / distance
+            } else {
+                Vector::Z
+            };
+            if normal.z < 0.0 {
+                normal = -normal;
+            }
+            let n = Vector3::new(normal.x, normal.y, normal.z);
+            let turn = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &n)
+                .unwrap_or_else(nalgebra::UnitQuaternion::identity);
+            let pose = nalgebra::Isometry3::from_parts(
+                nalgebra::Translation3::new(point.x, point.y, point.z),
+                turn,
+            );
+            if let Some(p) = world.colliders.get_mut(plane) {
+                p.set_position(pose.into());
+            }
+        }
     }
 }
