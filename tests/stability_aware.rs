@@ -185,3 +185,33 @@ fn a_stability_margin_that_cannot_be_kept_or_measured_is_a_clear_error() {
         assert!(message.contains("bad.toml"), "{message}");
     }
 }
+
+#[test]
+fn facing_down_a_five_percent_grade_the_guard_keeps_the_margin_on_every_plant() {
+    // The two-link robot's reach, its platform facing down a 5 % grade ([terrain]: the ground
+    // rises towards −x): at rest its margin is 0.012 N m against 0.023 on the flat (on 10 % it
+    // is 0, and no guard can help). Unguarded it tips over its wheels on every plant; guarded
+    // at m = 0.004, the margin stays above m.
+    let grade = |t: String| t + "\n[terrain]\ngrade = 0.05\nuphill = 3.141592653589793\n";
+    for plant in PlantKind::ALL {
+        let outcome = run("tippy_arm2_reach.toml", "tippy_arm2_mm.urdf", plant, grade);
+        match outcome.summary.failure {
+            Some(RunFailure::TippedOver { .. }) => {}
+            other => panic!("{plant}: {other:?}"),
+        }
+    }
+    let m = 0.004;
+    let guarded = |t: String| grade(with_margin(m)(t).replace("duration = 5.0", "duration = 13.0"));
+    for plant in PlantKind::ALL {
+        let outcome = run(
+            "tippy_arm2_reach.toml",
+            "tippy_arm2_mm.urdf",
+            plant,
+            guarded,
+        );
+        assert_eq!(outcome.summary.failure, None, "{plant}");
+        let smallest = smallest_margin(&outcome.log);
+        assert!(smallest >= m, "{plant}: margin {smallest} below {m}");
+        eprintln!("{plant} downhill: margin ≥ {smallest:.4} N m");
+    }
+}

@@ -640,8 +640,8 @@ fn joint_warnings(model: &Model, data: &mut Data, warnings: &mut Vec<String>) {
 
 /// The stability of the robot at rest in posture `q` (the model's gravity: on a `[terrain]`
 /// grade, tilted in the plane's frame; a model of standard gravity where it has none), the
-/// platform where `q` puts it: the centre of mass's distance inside the support polygon (m)
-/// and the force-angle assessment of the ground holding its weight. At rest the ground's force
+/// platform where `q` puts it: the centre of mass's distance inside the support polygon (m;
+/// its shadow along gravity) and the force-angle assessment of the ground holding its weight. At rest the ground's force
 /// is `F = −m g` and its moment about the origin `c × F`; the supports' normal loads split that
 /// moment's x and y parts (the tangential forces, on the ground, add only to its z part).
 /// `None` without a polygon.
@@ -675,7 +675,9 @@ pub fn resting_stability(
     );
     let s = assess(&reaction)?;
     let hull = crate::stability::convex_hull(&flat);
-    let (margin, _) = crate::stability::distance_inside(&flat, &hull, &c.xy())?;
+    // The centre of mass seen along gravity: on a grade its shadow on the plane moves downhill.
+    let shadow = if g.z != 0.0 { c - g * (c.z / g.z) } else { c };
+    let (margin, _) = crate::stability::distance_inside(&flat, &hull, &shadow.xy())?;
     Some((margin, s))
 }
 

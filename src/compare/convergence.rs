@@ -33,7 +33,8 @@ pub struct Convergence {
 /// The stability at rest where a scenario's robot starts (its `[terrain]`'s gravity).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RestingStability {
-    /// The centre of mass's distance inside the support polygon, m (negative: outside).
+    /// The centre of mass's distance inside the support polygon along gravity, m (negative:
+    /// outside).
     pub center_of_mass_margin: f64,
     /// The force-angle measure β, N m (negative: it tips).
     pub force_angle: f64,
