@@ -33,11 +33,6 @@ pub fn mu_colour(mu: f64) -> RGBColor {
     RGBColor(mix(40.0, 170.0), mix(110.0, 100.0), mix(200.0, 40.0))
 }
 
-/// The colour as `#rrggbb`.
-pub fn hex(c: RGBColor) -> String {
-    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
-}
-
 /// A region's outline as a polygon, strips cut to the box `lo`..`hi` (x, y).
 pub fn region_polygon(
     region: &FrictionRegion,

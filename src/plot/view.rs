@@ -397,7 +397,7 @@ fn terrain_scene(terrain: &crate::terrain::Terrain, lo: Vector3<f64>, hi: Vector
             json!({
                 "name": r.label(i),
                 "mu": r.mu,
-                "colour": super::terrain::hex(super::terrain::mu_colour(r.mu)),
+                "colour": hex(super::terrain::mu_colour(r.mu)),
                 "polygon": super::terrain::region_polygon(r, lo2, hi2),
             })
         })

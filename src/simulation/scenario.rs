@@ -527,14 +527,14 @@ impl Scenario {
     /// `[terrain]`'s μ in place of the plant's own where it gives one, and the number of
     /// friction regions.
     pub fn plant_label(&self, kind: PlantKind) -> String {
-        let label = self.config.plant_settings().label(kind);
+        let mut settings = self.config.plant_settings();
         let Some(terrain) = &self.terrain else {
-            return label;
+            return settings.label(kind);
         };
-        let mut label = match (kind, terrain.config.mu) {
-            (PlantKind::Analytic, _) | (_, None) => label,
-            (_, Some(mu)) => format!("{} plant, μ = {mu}", kind.name()),
-        };
+        if let Some(mu) = terrain.config.mu {
+            settings.set_friction(mu);
+        }
+        let mut label = settings.label(kind);
         let regions = terrain.config.regions.len();
         if regions > 0 && kind != PlantKind::Analytic {
             label.push_str(&format!(

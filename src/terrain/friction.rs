@@ -170,15 +170,10 @@ fn inside_polygon(vertices: &[[f64; 2]], p: Vector2<f64>) -> bool {
     inside
 }
 
-/// The μ at ground point `p`: the last region of `regions` that contains it, else `default`;
-/// with the index of that region (none: the default).
-pub fn mu_at(regions: &[FrictionRegion], default: f64, p: Vector2<f64>) -> (f64, Option<usize>) {
-    regions
-        .iter()
-        .enumerate()
-        .rev()
-        .find(|(_, r)| r.contains(p))
-        .map_or((default, None), |(i, r)| (r.mu, Some(i)))
+/// The index of the last region of `regions` that contains the ground point `p` (the one
+/// whose μ holds there), if any.
+pub fn region_at(regions: &[FrictionRegion], p: Vector2<f64>) -> Option<usize> {
+    regions.iter().rposition(|r| r.contains(p))
 }
 
 #[cfg(test)]
@@ -233,9 +228,9 @@ mod tests {
         assert!(triangle.contains(p(5.5, 0.5)) && !triangle.contains(p(6.5, 1.0)));
         assert!(left.contains(p(-3.0, 0.1)) && !left.contains(p(-3.0, -0.1)));
         let map = [rectangle, disc];
-        assert_eq!(mu_at(&map, 0.8, p(1.0, 0.0)), (0.1, Some(1)));
-        assert_eq!(mu_at(&map, 0.8, p(0.1, 0.9)), (0.2, Some(0)));
-        assert_eq!(mu_at(&map, 0.8, p(-1.0, 0.0)), (0.8, None));
+        assert_eq!(region_at(&map, p(1.0, 0.0)), Some(1));
+        assert_eq!(region_at(&map, p(0.1, 0.9)), Some(0));
+        assert_eq!(region_at(&map, p(-1.0, 0.0)), None);
     }
 
     #[test]

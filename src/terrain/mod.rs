@@ -20,7 +20,7 @@ pub mod friction;
 pub mod heightfield;
 pub mod obstacles;
 
-pub use friction::{mu_at, FrictionRegion};
+pub use friction::{region_at, FrictionRegion};
 pub use heightfield::{Grid, HeightfieldConfig};
 pub use obstacles::{Obstacle, ObstacleShape};
 
@@ -185,15 +185,18 @@ impl Terrain {
 
     /// The μ at ground point `p` and the region it comes from (none: the default).
     pub fn mu_at(&self, p: Vector2<f64>) -> (f64, Option<usize>) {
-        mu_at(&self.config.regions, self.default_mu, p)
+        let region = region_at(&self.config.regions, p);
+        (
+            region.map_or(self.default_mu, |i| self.config.regions[i].mu),
+            region,
+        )
     }
 
     /// The μ a plant whose own friction is `own` meets at `p`: its region's, else the table's
     /// `mu`, else `own` (so that a `[terrain]` without a μ keeps each plant's own).
     pub fn mu_or(&self, p: Vector2<f64>, own: f64) -> f64 {
-        let regions = &self.config.regions;
-        match regions.iter().rev().find(|r| r.contains(p)) {
-            Some(r) => r.mu,
+        match region_at(&self.config.regions, p) {
+            Some(i) => self.config.regions[i].mu,
             None => self.config.mu.unwrap_or(own),
         }
     }

@@ -163,10 +163,9 @@ impl Rapier {
                 .active_hooks(hooks),
             None,
         );
-        let (mut terrain_colliders, heightfield) =
-            terrain.as_ref().map_or((Vec::new(), None), |t| {
-                super::terrain::insert_terrain(&mut world, t, settings.friction, hooks)
-            });
+        let (terrain_colliders, heightfield) = terrain.as_ref().map_or((Vec::new(), None), |t| {
+            super::terrain::insert_terrain(&mut world, t, settings.friction, hooks)
+        });
         let wheels = Self::insert_wheels(&mut world, setup.description, &model, &bodies, settings)?;
         let caster_colliders =
             Self::insert_casters(&mut world, setup.description, &model, &bodies, settings)?;
@@ -186,11 +185,8 @@ impl Rapier {
             settings.friction,
             hooks,
         );
-        terrain_colliders.extend(contact_planes.iter().flat_map(|p| p.colliders()));
-        let terrain_hook = terrain.as_ref().and_then(|t| {
-            let ground = std::iter::once(ground).chain(terrain_colliders.iter().copied());
-            super::terrain::TerrainHook::of(t, ground.collect(), settings.friction)
-        });
+        let terrain_hook =
+            (terrain.as_ref()).and_then(|t| super::terrain::TerrainHook::of(t, settings.friction));
         let nu = model.nu();
         let mut plant = Self {
             world,
@@ -201,7 +197,7 @@ impl Rapier {
             links,
             multibody,
             ground,
-            terrain_colliders,
+            terrain_geometry: !terrain_colliders.is_empty(),
             contact_planes,
             terrain_hook,
             terrain,

@@ -87,9 +87,10 @@ pub struct Rapier {
     links: Vec<Option<usize>>,
     multibody: MultibodyIndex,
     ground: ColliderHandle,
-    /// The terrain's obstacles and heightfield (`[terrain]`), fixed colliders beside the
-    /// ground's half-space.
-    terrain_colliders: Vec<ColliderHandle>,
+    /// Whether the ground has colliders besides its half-space (`[terrain]` obstacles, a
+    /// heightfield and its contact planes): a wheel's ground contacts are then gathered from
+    /// every ground collider.
+    terrain_geometry: bool,
     /// The ball supports' contact planes over a heightfield.
     contact_planes: Option<terrain::ContactPlanes>,
     /// The terrain's hook (a `[terrain]` with regions or uneven ground).
@@ -242,7 +243,7 @@ impl Rapier {
 
     /// Whether `collider` is the ground's: its half-space or a terrain collider.
     fn is_ground(&self, collider: ColliderHandle) -> bool {
-        collider == self.ground || self.terrain_colliders.contains(&collider)
+        terrain::is_ground(&self.world.colliders, collider)
     }
 
     /// The normal and the tangential force of the ground's contacts on the wheel `collider`
@@ -258,7 +259,7 @@ impl Rapier {
             }
         };
         let narrow = &self.world.narrow_phase;
-        if self.terrain_colliders.is_empty() {
+        if !self.terrain_geometry {
             if let Some(pair) = narrow.contact_pair(collider, self.ground) {
                 add(pair);
             }

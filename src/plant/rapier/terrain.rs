@@ -103,8 +103,6 @@ pub const SPECULATIVE_MARGIN: f64 = 1e-3;
 /// contact, and on uneven ground the far speculative contacts dropped.
 pub(super) struct TerrainHook {
     pub(super) terrain: Arc<Terrain>,
-    /// The ground's colliders: the half-space, then the terrain's.
-    pub(super) ground: Vec<ColliderHandle>,
     /// The μ off every region.
     pub(super) own: f64,
     /// Whether μ comes from the friction map (it has regions).
@@ -114,17 +112,13 @@ pub(super) struct TerrainHook {
 }
 
 impl TerrainHook {
-    /// The hook the terrain needs, with the colliders it watches; none for a terrain that is
-    /// one plane of one μ (no hook: the step is as without a terrain).
-    pub(super) fn of(
-        terrain: &Arc<Terrain>,
-        ground: Vec<ColliderHandle>,
-        own: f64,
-    ) -> Option<Self> {
+    /// The hook the terrain needs; none for a terrain that is one plane of one μ (no hook: the
+    /// step is as without a terrain). It watches the ground's colliders, those fixed to no
+    /// body ([`is_ground`]).
+    pub(super) fn of(terrain: &Arc<Terrain>, own: f64) -> Option<Self> {
         let (map, uneven) = (terrain.has_regions(), terrain.config.has_geometry());
         (map || uneven).then(|| Self {
             terrain: terrain.clone(),
-            ground,
             own,
             map,
             uneven,
@@ -134,10 +128,10 @@ impl TerrainHook {
 
 impl PhysicsHooks for TerrainHook {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
-        let first_is_ground = self.ground.contains(&context.collider1);
+        let first_is_ground = is_ground(context.colliders, context.collider1);
         let other = if first_is_ground {
             context.collider2
-        } else if self.ground.contains(&context.collider2) {
+        } else if is_ground(context.colliders, context.collider2) {
             context.collider1
         } else {
             return;
@@ -168,6 +162,14 @@ impl PhysicsHooks for TerrainHook {
         let mu = self.terrain.mu_or(Vector2::new(p.x, p.y), self.own);
         *rigid.friction = keeps_own.map_or(mu, |own| mu.min(own));
     }
+}
+
+/// Whether `collider` is the ground's (the half-space, an obstacle, the heightfield, a contact
+/// plane): the only colliders fixed to no body, every robot collider being fixed to its link.
+pub(super) fn is_ground(colliders: &ColliderSet, collider: ColliderHandle) -> bool {
+    colliders
+        .get(collider)
+        .is_some_and(|c| c.parent().is_none())
 }
 
 /// One contact plane per ball support over a heightfield (docs/terrain.md, "Uneven ground").
@@ -278,11 +280,6 @@ impl ContactPlanes {
         };
         planes.place(world);
         Some(planes)
-    }
-
-    /// The planes' colliders.
-    pub(super) fn colliders(&self) -> impl Iterator<Item = ColliderHandle> + '_ {
-        self.planes.iter().map(|&(_, plane, _)| plane)
     }
 
     /// Puts each plane tangent to the ground at its ball's closest ground point.
