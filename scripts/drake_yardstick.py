@@ -144,6 +144,10 @@ def build(urdf, facts, mu, dt):
 def main():
     args = yardstick_robot.arguments(__doc__)
     rows, dt, urdf, facts = yardstick_robot.load_run(args.run)
+    terrain = facts["terrain"]
+    if any(terrain.get(k) for k in ("grade", "mu", "regions", "obstacles", "heightfield")):
+        raise SystemExit(f"{args.run}: the run has a [terrain]; the Drake yardstick models the "
+                         "flat floor with one μ only (scripts/mujoco_yardstick.sh models terrain)")
     plant, diagram = build(urdf, facts, args.mu, dt)
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()

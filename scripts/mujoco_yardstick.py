@@ -16,7 +16,10 @@ mobman's column names (`t`, `base_x`, `base_y`, `base_yaw`, the joints).
 The model, as the yardstick the issue asks for: a free root; the driven wheels as spheres of the
 wheel radius at the wheel frames (point contacts, friction mu); the casters' geometry (mobman's
 supports) frictionless (condim 1), no other geometry touching anything; stiff contacts (solref
-0.002, elliptic cones, Newton); no self collisions. `scripts/mujoco_yardstick.sh` makes the virtual environment (MuJoCo and NumPy from
+0.002, elliptic cones, Newton); no self collisions. The ground is the run's: its grade (gravity
+tilted), its friction map (each ball's μ set every step), its obstacles and its heightfield
+(`add_terrain`). On uneven ground the planar plants stop, so `yardstick.sh` replays the Rapier
+run's torques there (RUN_DIR its rapier folder). `scripts/mujoco_yardstick.sh` makes the virtual environment (MuJoCo and NumPy from
 the registry) and runs it; it is not part of CI.
 """
 
@@ -98,11 +101,73 @@ def build(urdf, facts, mu, dt):
     floor = spec.worldbody.add_geom()
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
     floor.size = [0.0, 0.0, 1.0]
-    floor.contype, floor.conaffinity = 2, 1
-    floor.condim = 1
-    floor.friction = [0.0, 0.0, 0.0]
-    floor.solref = [0.002, 1.0]
+    ground(floor)
+    add_terrain(spec, facts)
     return spec.compile()
+
+
+def ground(geom):
+    """A geom of the ground: touched by the wheel balls and supports only, frictionless itself
+    (a pair takes the larger geom's friction: the ball's), stiff."""
+    geom.contype, geom.conaffinity = 2, 1
+    geom.condim = 1
+    geom.friction = [0.0, 0.0, 0.0]
+    geom.solref = [0.002, 1.0]
+
+
+def add_terrain(spec, facts):
+    """The run's uneven ground (its `[terrain]`) as ground geoms: each box obstacle a box, each
+    wedge a convex mesh of its six corners (src/terrain/obstacles.rs), and the heightfield the
+    run drove on (the run folder's `heightfield.csv`) as MuJoCo's hfield. MuJoCo's hfield cells
+    are split into two triangles along the same diagonal as parry's, and its elevations are
+    normalised to [0, 1]: the geom is put at the lowest height with the range as its scale."""
+    terrain = facts["terrain"]
+    for i, obstacle in enumerate(terrain.get("obstacles", [])):
+        shape = "box" if "box" in obstacle else "wedge"
+        block = obstacle[shape]
+        (cx, cy), (length, width, height) = block["center"], block["size"]
+        yaw = float(block.get("yaw", 0.0))
+        geom = spec.worldbody.add_geom()
+        geom.name = f"mobman_obstacle_{i}"
+        geom.quat = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+        if shape == "box":
+            geom.type = mujoco.mjtGeom.mjGEOM_BOX
+            geom.size = [length / 2, width / 2, height / 2]
+            geom.pos = [cx, cy, height / 2]
+        else:
+            mesh = spec.add_mesh()
+            mesh.name = f"mobman_wedge_{i}"
+            a, b = length / 2, width / 2
+            mesh.uservert = [c for y in (-b, b)
+                             for c in (-a, y, 0.0, a, y, 0.0, a, y, height)]
+            geom.type = mujoco.mjtGeom.mjGEOM_MESH
+            geom.meshname = mesh.name
+            geom.pos = [cx, cy, 0.0]
+        ground(geom)
+    config = terrain.get("heightfield")
+    if config:
+        path = os.path.join(facts["run"], "heightfield.csv")
+        if not os.path.exists(path):
+            raise SystemExit(f"{path}: the run's heightfield is missing (a run over a "
+                             "heightfield writes it; run the scenario again)")
+        rows = [[float(h) for h in line.split(",")] for line in open(path)
+                if line.strip() and not line.startswith("#")]
+        low = min(min(r) for r in rows)
+        high = max(max(r) for r in rows)
+        if high > low:
+            nrow, ncol, cell = len(rows), len(rows[0]), float(config["cell"])
+            field = spec.add_hfield()
+            field.name = "mobman_heightfield"
+            field.nrow, field.ncol = nrow, ncol
+            field.size = [cell * (ncol - 1) / 2, cell * (nrow - 1) / 2, high - low, 0.01]
+            # MuJoCo's first row lies at -y; mobman's first row at +y.
+            field.userdata = [h for r in reversed(rows) for h in r]
+            geom = spec.worldbody.add_geom()
+            geom.type = mujoco.mjtGeom.mjGEOM_HFIELD
+            geom.hfieldname = field.name
+            center = config.get("center", [0.0, 0.0])
+            geom.pos = [center[0], center[1], low]
+            ground(geom)
 
 
 def wheel_body_names(model):
@@ -152,7 +217,7 @@ def main():
         x_, y_ = data.qpos[4], data.qpos[5]
         yaw = math.atan2(2 * (w * z + x_ * y_), 1 - 2 * (y_ * y_ + z * z))
         out_rows.append([data.time, data.qpos[0], data.qpos[1], yaw]
-                        + [data.qpos[qadr[j]] for j in joints])
+                        + [data.qpos[qadr[j]] for j in joints] + [data.qpos[2]])
         data.qfrc_applied[:] = 0.0
         for geom, radius in balls:
             x, y = data.geom_xpos[geom][0], data.geom_xpos[geom][1]
@@ -169,7 +234,8 @@ def main():
         yardstick_robot.servo(data.qfrc_applied, mobility, row, [
             (j, data.qpos[qadr[j]], data.qvel[dadr[j]], dadr[j]) for j in servoed])
         mujoco.mj_step(model, data)
-    yardstick_robot.finish(args.run, args.out, "MuJoCo", "mujoco.csv", joints, out_rows,
+    # The root's height after the joints: how far the platform climbed on uneven ground.
+    yardstick_robot.finish(args.run, args.out, "MuJoCo", "mujoco.csv", joints + ["base_z"], out_rows,
                            time.perf_counter() - started)
 
 

@@ -2,7 +2,9 @@
 # A second contact engine beside mobman's plants (docs/validation.md, "Second engines"): makes a
 # virtual environment with the engine and NumPy from the registry, runs each scenario on the
 # three plants, replays the analytic run's torques in the engine and prints the table (with the
-# other engine's rows where its replays are already there). Not part of CI.
+# other engine's rows where its replays are already there). On uneven ground (obstacles or a
+# heightfield: the planar plants stop there, typed) the engine replays the Rapier run's torques
+# instead. Not part of CI.
 #
 #   scripts/yardstick.sh ENGINE [--replay] [OUT_DIR] [SCENARIO...]
 #       ENGINE: mujoco or drake; default OUT_DIR out/yardstick, the shipped drive and reach
@@ -41,7 +43,12 @@ for scenario in "${scenarios[@]}"; do
     [ -f "$file" ] || file="scenarios/$scenario.toml"
     name="$(basename "$file" .toml)"
     names+=("$name")
-    if $replay; then
+    replayed=analytic
+    if "$venv/bin/python" scripts/yardstick_robot.py --uneven "$file"; then
+        # Uneven ground: the planar plants stop, typed; the engine replays the Rapier run.
+        replayed=rapier
+    fi
+    if $replay && [ "$replayed" = analytic ]; then
         "$MOBMAN" run "$file" --plant analytic --out "$out/$name/analytic" --no-plots > /dev/null || true
         log="$out/$name/analytic/log.csv"
         duration="$(tail -n 1 "$log" | cut -d, -f1)"
@@ -52,6 +59,6 @@ for scenario in "${scenarios[@]}"; do
     else
         "$MOBMAN" run "$file" --plant analytic,slip,rapier --out "$out/$name" --no-plots > /dev/null || true
     fi
-    "$venv/bin/python" "scripts/${engine}_yardstick.py" "$out/$name/analytic"
+    "$venv/bin/python" "scripts/${engine}_yardstick.py" "$out/$name/$replayed"
 done
 "$venv/bin/python" scripts/yardstick_table.py "$out" "${names[@]}"

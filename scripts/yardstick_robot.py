@@ -16,6 +16,7 @@ import json
 import math
 import os
 import subprocess
+import sys
 import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -105,6 +106,7 @@ def load_run(run):
     # gear's friction and damping, and the drivetrains that `Drive` runs again.
     facts["actuators"] = summary.get("actuators", [])
     facts["terrain"] = summary.get("terrain") or {}
+    facts["run"] = run
     facts["gravity"] = gravity(summary)
     return rows, summary["control_period"], urdf, facts
 
@@ -126,6 +128,13 @@ def gravity(summary):
         return [0.0, 0.0, -g]
     return [-g * math.sin(slope) * math.cos(uphill), -g * math.sin(slope) * math.sin(uphill),
             -g * math.cos(slope)]
+
+
+def uneven(record):
+    """Whether the ground of a run's summary (or a scenario's table) has obstacles or a
+    heightfield: the planar plants stop there."""
+    terrain = record.get("terrain") or {}
+    return bool(terrain.get("obstacles") or terrain.get("heightfield"))
 
 
 def region_contains(region, x, y):
@@ -281,3 +290,13 @@ class Drive:
                 return -g * v / r, g * k * self.n / r, True
             return -gain(-limit) * limit, 0.0, True
         return desired[0], desired[1], False
+
+
+if __name__ == "__main__":
+    # `yardstick_robot.py --uneven SCENARIO.toml`: exit 0 where the scenario's ground has
+    # obstacles or a heightfield (yardstick.sh then replays the Rapier run).
+    if len(sys.argv) == 3 and sys.argv[1] == "--uneven":
+        import tomllib
+        with open(sys.argv[2], "rb") as f:
+            sys.exit(0 if uneven(tomllib.load(f)) else 1)
+    sys.exit("usage: yardstick_robot.py --uneven SCENARIO.toml")

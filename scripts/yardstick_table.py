@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """The yardstick table: mobman's three plants against the second engines' replays of the
-analytic run (MuJoCo, Drake; whichever replays exist).
+analytic run (MuJoCo, Drake; whichever replays exist), or on uneven ground of the Rapier run.
 
     python3 scripts/yardstick_table.py OUT_DIR SCENARIO...
 
 OUT_DIR/<scenario>/{analytic,slip,rapier} are the folders of `mobman run SCENARIO --plant
 analytic,slip,rapier --out OUT_DIR/<scenario>`, and OUT_DIR/<scenario>/analytic/mujoco.csv and
-drake.csv the replays (`scripts/mujoco_yardstick.py`, `scripts/drake_yardstick.py`). Prints one
+drake.csv the replays (in rapier/ instead on uneven ground) (`scripts/mujoco_yardstick.py`, `scripts/drake_yardstick.py`). Prints one
 Markdown row per scenario and engine: the final heading of each plant and of the engine, and the
 largest distance of each plant's platform from the engine's.
 """
@@ -31,9 +31,13 @@ def main():
     print("|---|---|---|---|")
     for name in scenarios:
         for file, engine in ENGINES:
-            replay = os.path.join(out, name, "analytic", file)
-            if not os.path.exists(replay):
+            # The analytic run's replay, or on uneven ground the Rapier run's (yardstick.sh).
+            replays = [(plant, os.path.join(out, name, plant, file)) for plant in ("analytic", "rapier")]
+            replays = [(plant, path) for plant, path in replays if os.path.exists(path)]
+            if not replays:
                 continue
+            replayed, replay = replays[0]
+            label = engine if replayed == "analytic" else f"{engine} (replays Rapier)"
             other = load(replay)
             headings, distances = [], []
             for plant in ("analytic", "slip", "rapier"):
@@ -49,7 +53,7 @@ def main():
                         for a, b in zip(rows, other))
                 distances.append(f"{1e3 * d:.2f}")
             headings.append(f"{float(other[-1]['base_yaw']):.4f}")
-            print(f"| `{name}` | {engine} | {' / '.join(headings)} | {' / '.join(distances)} |")
+            print(f"| `{name}` | {label} | {' / '.join(headings)} | {' / '.join(distances)} |")
 
 
 if __name__ == "__main__":

@@ -376,6 +376,25 @@ fn over_rough_ground_rapier_drives_on_and_the_planar_plants_stop_where_a_support
     let caster = column(&rapier, "support_load_caster");
     let unloaded = caster[1000..].iter().filter(|&&f| f <= 100.0).count();
     assert_eq!(unloaded, 0, "the caster unloaded on {unloaded} steps");
+    // The run folder holds the ground the run drove on, which reads back as the same grid.
+    let dir = tempfile_dir("rough-folder");
+    mobman::simulation::write_outputs(&rapier, &dir).expect("writes");
+    let again = edited_terrain_scenario("rough_ground", |text| {
+        let csv = dir.join("heightfield.csv");
+        text.replace(
+            "generate = { rows = 256, cols = 256, amplitude = 0.01, seed = 35, feature = 4, \
+             clear_radius = 1.0 }",
+            &format!("file = {:?}", csv.display().to_string()),
+        )
+    });
+    let (grid, read) = (
+        s.terrain.as_ref().and_then(|t| t.grid.as_ref()),
+        again.terrain.as_ref().and_then(|t| t.grid.as_ref()),
+    );
+    assert!(grid.is_some() && read.is_some(), "both have a grid");
+    let read_from = again.terrain.as_ref().and_then(|t| t.config.heightfield.as_ref());
+    assert!(read_from.is_some_and(|h| h.file.is_some()), "read from the file");
+    assert_eq!(read, grid, "heightfield.csv is the run's grid");
     let mut stops = Vec::new();
     for plant in [PlantKind::Analytic, PlantKind::Slip] {
         let (_, failure) = stops_typed(&s, plant, FailureKind::UnevenGround);
@@ -384,4 +403,105 @@ fn over_rough_ground_rapier_drives_on_and_the_planar_plants_stop_where_a_support
     // The same ground under the same path: both stop within a few steps of each other.
     assert!((stops[0] - stops[1]).abs() < 0.05, "{stops:?}");
     assert!(stops[0] > 1.0, "not before the bumps: {stops:?}");
+}
+
+/// The shipped terrain scenario `name` with `edit` applied to its text, loaded from a folder of
+/// its own (its robot's path made absolute).
+fn edited_terrain_scenario(name: &str, edit: impl Fn(String) -> String) -> Scenario {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text =
+        std::fs::read_to_string(format!("{root}/scenarios/terrain/{name}.toml")).expect("reads");
+    static EDITS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let edit_number = EDITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = tempfile_dir(&format!("edited-{name}-{edit_number}"));
+    let path = dir.join(format!("{name}.toml"));
+    let text = text.replace("../../urdf/", &format!("{root}/urdf/"));
+    std::fs::write(&path, edit(text)).expect("writes");
+    Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_regions_own_tyre_holds_on_it_and_the_tyre_elsewhere() {
+    // Everywhere a region that gives the [slip] table's own tyre: the same run, bit for bit
+    // (the lookup at every wheel, every stage, changes nothing it should not).
+    let shipped = terrain_scenario("split_mu_brake");
+    let everywhere = edited_terrain_scenario("split_mu_brake", |text| {
+        let (head, _) = text.split_once("[slip]").expect("a [slip] table");
+        head.replace(
+            "[[terrain.regions]]                  # from x = 1 m",
+            "[[terrain.regions]]\nmu = 0.8\ncx = 40034.0\ncy = 40034.0\n\
+             strip = { from = -inf, to = inf }\n\n[[terrain.regions]]                  # from x = 1 m",
+        )
+        .replace("mu = 0.1\n", "mu = 0.1\ncx = 40034.0\ncy = 40034.0\n")
+    });
+    let (a, b) = (
+        shipped.run(PlantKind::Slip, false).expect("runs"),
+        everywhere.run(PlantKind::Slip, false).expect("runs"),
+    );
+    assert_eq!(a.log.columns, b.log.columns);
+    assert!(
+        (a.log.rows.iter().zip(&b.log.rows))
+            .all(|(x, y)| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())),
+        "bit for bit"
+    );
+
+    // Up the 10 % grade at a steady 0.5 m/s each wheel pulls F = m g sin α / 2 below its grip,
+    // where Dugoff's law is linear: the slip ratio is F / C_x. On a patch whose tyre has half
+    // the C_x, it doubles; off the patch it is the tyre's own again.
+    let patch = edited_terrain_scenario("grade_drive", |text| {
+        text + "\n[[terrain.regions]]\nname = \"soft\"\nmu = 0.8\ncx = 200170.0\n\
+                rectangle = { min = [2.0, -5.0], max = [3.5, 5.0] }\n"
+    });
+    let run = patch.run(PlantKind::Slip, false).expect("runs");
+    assert_eq!(run.summary.failure, None);
+    let (x, kappa) = (
+        column(&run, "base_x"),
+        column(&run, "slip_ratio_right_wheel_joint"),
+    );
+    let mean_over = |from: f64, to: f64| {
+        let picked: Vec<f64> = (0..x.len())
+            .filter(|&i| x[i] > from && x[i] < to)
+            .map(|i| kappa[i])
+            .collect();
+        picked.iter().sum::<f64>() / picked.len() as f64
+    };
+    let (before, on, after) = (
+        mean_over(1.2, 1.7),
+        mean_over(2.6, 3.1),
+        mean_over(4.0, 4.5),
+    );
+    assert!(before > 1e-5, "the climbing wheel creeps: κ = {before}");
+    assert!(
+        (on / before - 2.0).abs() < 0.05,
+        "κ = {on} on the soft patch against {before} before it"
+    );
+    assert!(
+        (after / before - 1.0).abs() < 0.02,
+        "κ = {after} after it, {before} before"
+    );
+}
+
+#[test]
+fn a_region_whose_tyre_is_too_stiff_for_the_step_is_refused_by_name() {
+    let stiff = edited_terrain_scenario("split_mu_brake", |text| {
+        text.replace("mu = 0.1\n", "mu = 0.1\ncx = 4e15\n")
+    });
+    let error = match stiff.run(PlantKind::Slip, false) {
+        Ok(_) => panic!("a tyre of 4e15 N per unit slip is refused"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        error.contains("tyre on wet") && error.contains("[[terrain.regions]] wet cx"),
+        "{error}"
+    );
+    let negative = std::panic::catch_unwind(|| {
+        edited_terrain_scenario("split_mu_brake", |text| {
+            text.replace("mu = 0.1\n", "mu = 0.1\ncy = -1.0\n")
+        })
+    });
+    let message = match negative {
+        Ok(_) => panic!("a negative cy is refused on load"),
+        Err(e) => e.downcast_ref::<String>().cloned().unwrap_or_default(),
+    };
+    assert!(message.contains("wet: cy = -1"), "{message}");
 }

@@ -3,6 +3,8 @@
 //! it: `robot.urdf` (its URDF text, a `.xacro` expanded) and `robot.json` (its merged roles and
 //! the file each mesh resolved to). Readers of the folder load the robot from those two, so a
 //! folder received from someone else never makes mobman run xacro (which evaluates Python).
+//! A run over a heightfield also writes the grid it drove on, `heightfield.csv` (a generated
+//! ground cannot be read back from anywhere else: the second engines' yardstick reads it).
 
 use super::RunOutcome;
 use crate::log::FileError;
@@ -12,9 +14,12 @@ use std::path::Path;
 pub const ROBOT_URDF: &str = "robot.urdf";
 /// The run folder's record of the robot's roles and mesh files.
 pub const ROBOT_JSON: &str = "robot.json";
+/// The run folder's copy of the heightfield the run drove on.
+pub const HEIGHTFIELD_CSV: &str = "heightfield.csv";
 
-/// Writes `log.csv`, `signals.json`, `summary.json` and (where the run knows its robot)
-/// `robot.urdf` and `robot.json` into `dir` (created if needed).
+/// Writes `log.csv`, `signals.json`, `summary.json`, (where the run knows its robot)
+/// `robot.urdf` and `robot.json`, and (over a heightfield) `heightfield.csv` into `dir`
+/// (created if needed).
 pub fn write_outputs(outcome: &RunOutcome, dir: &Path) -> Result<(), FileError> {
     std::fs::create_dir_all(dir)
         .map_err(|e| FileError::new(dir, format!("cannot create the output folder: {e}")))?;
@@ -37,6 +42,9 @@ pub fn write_outputs(outcome: &RunOutcome, dir: &Path) -> Result<(), FileError> 
     crate::log::write_atomic(&summary_path, (json + "\n").as_bytes())?;
     if let Some(provenance) = outcome.provenance.as_deref().filter(|p| !p.urdf.is_empty()) {
         write_robot(provenance, dir)?;
+    }
+    if let Some(grid) = outcome.terrain.as_deref().and_then(|t| t.grid.as_ref()) {
+        crate::log::write_atomic(&dir.join(HEIGHTFIELD_CSV), grid.to_csv().as_bytes())?;
     }
     Ok(())
 }

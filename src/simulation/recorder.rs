@@ -22,6 +22,9 @@ pub struct RunOutcome {
     pub summary: Summary,
     /// The robot as the run loaded it (written beside the log as `robot.urdf`, `robot.json`).
     pub provenance: Option<std::sync::Arc<crate::description::Provenance>>,
+    /// The ground the run drove on (its heightfield written beside the log as
+    /// `heightfield.csv`).
+    pub terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
 }
 
 /// What a run's summary records of its setting: the scenario, the plant and its timing.
@@ -203,6 +206,7 @@ impl<'a> Recorder<'a> {
             schema,
             summary,
             provenance: self.config.provenance.clone(),
+            terrain: self.config.monitor.terrain.clone(),
         }
     }
 }
@@ -224,6 +228,7 @@ fn failed_before_start(
         schema,
         summary,
         provenance: config.provenance.clone(),
+        terrain: config.monitor.terrain.clone(),
     }
 }
 

@@ -56,6 +56,14 @@ pub struct FrictionRegion {
     pub name: Option<String>,
     /// The friction coefficient on the region.
     pub mu: f64,
+    /// The slip plant's longitudinal slip stiffness C_x on the region, N per unit slip (left
+    /// out: the tyre's own, `[slip] cx` or derived from the load). The contact plants' rigid
+    /// contacts have no tyre: only μ differs for them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cx: Option<f64>,
+    /// The slip plant's cornering stiffness C_y on the region, N/rad (left out: the tyre's own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cy: Option<f64>,
     /// An axis-aligned rectangle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rectangle: Option<Rectangle>,
@@ -86,6 +94,16 @@ impl FrictionRegion {
                 "{label}: mu = {}: give a friction coefficient ≥ 0",
                 self.mu
             ));
+        }
+        for (key, value) in [("cx", self.cx), ("cy", self.cy)] {
+            if let Some(c) = value {
+                if !(c.is_finite() && c > 0.0) {
+                    return Err(format!(
+                        "{label}: {key} = {c}: give the slip plant's slip stiffness on the \
+                         region, > 0 N (or leave it out for the tyre's own)"
+                    ));
+                }
+            }
         }
         let shapes = [
             self.rectangle.is_some(),
@@ -184,6 +202,8 @@ mod tests {
         FrictionRegion {
             name: None,
             mu,
+            cx: None,
+            cy: None,
             rectangle: None,
             disc: None,
             polygon: None,

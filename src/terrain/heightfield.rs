@@ -99,6 +99,28 @@ impl Grid {
         self.heights[i * self.cols + j]
     }
 
+    /// The grid as a heightfield CSV that `[terrain.heightfield] file` reads back bit for bit
+    /// (with the grid's `cell` and `center`, `scale` 1): a header of `#` comments, then one row
+    /// of heights a line, from the top (+y) down, each in the shortest form that round-trips.
+    pub fn to_csv(&self) -> String {
+        use std::fmt::Write;
+        let mut out = format!(
+            "# mobman: a heightfield of {} rows by {} columns, heights in m above the plane, rows \
+             from +y down to -y\n# read back by [terrain.heightfield] file = \"heightfield.csv\", \
+             cell = {}, center = [{}, {}]\n",
+            self.rows, self.cols, self.cell, self.center.x, self.center.y
+        );
+        for row in self.heights.chunks(self.cols) {
+            for (j, h) in row.iter().enumerate() {
+                let separator = if j == 0 { "" } else { "," };
+                // Writing into a String cannot fail.
+                let _ = write!(out, "{separator}{h}");
+            }
+            out.push('\n');
+        }
+        out
+    }
+
     /// The grid's extent `(width along x, depth along y)`, m.
     pub fn extent(&self) -> (f64, f64) {
         (
@@ -493,5 +515,34 @@ mod tests {
             Some(0.0),
             "flat at the start"
         );
+    }
+
+    #[test]
+    fn a_grid_written_as_csv_reads_back_bit_for_bit() {
+        let rough = HeightfieldConfig {
+            file: None,
+            generate: Some(RoughGround {
+                rows: 33,
+                cols: 47,
+                amplitude: 0.03,
+                seed: 11,
+                feature: 3,
+                clear_radius: 0.2,
+            }),
+            cell: 0.07,
+            scale: 1.0,
+            center: [1.5, -0.25],
+        };
+        let grid = rough.load(Path::new(".")).unwrap();
+        let path = scratch("written.csv", grid.to_csv().as_bytes());
+        let mut again = config(&path);
+        (again.cell, again.center) = (grid.cell, [grid.center.x, grid.center.y]);
+        let read = again.load(Path::new("/")).unwrap();
+        assert_eq!((read.rows, read.cols), (33, 47));
+        assert!(
+            (read.heights.iter().zip(&grid.heights)).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "bit for bit"
+        );
+        assert_eq!(read, grid);
     }
 }

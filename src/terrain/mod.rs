@@ -195,9 +195,14 @@ impl Terrain {
     /// The μ a plant whose own friction is `own` meets at `p`: its region's, else the table's
     /// `mu`, else `own` (so that a `[terrain]` without a μ keeps each plant's own).
     pub fn mu_or(&self, p: Vector2<f64>, own: f64) -> f64 {
+        self.region_or(p, own).0
+    }
+
+    /// [`Terrain::mu_or`] and the friction region it comes from (none: off every region).
+    pub fn region_or(&self, p: Vector2<f64>, own: f64) -> (f64, Option<usize>) {
         match region_at(&self.config.regions, p) {
-            Some(i) => self.config.regions[i].mu,
-            None => self.config.mu.unwrap_or(own),
+            Some(i) => (self.config.regions[i].mu, Some(i)),
+            None => (self.config.mu.unwrap_or(own), None),
         }
     }
 

@@ -5,10 +5,11 @@ use super::super::{
     check_start, GroundReaction, JointResistance, PlantError, PlantSetup, Supports,
 };
 use super::{
-    CarcassDamper, Rate, Slip, SlipSettings, SlipWork, State, TyreWheel, MAX_RK4_SUBSTEPS,
+    CarcassDamper, Rate, Slip, SlipSettings, SlipWork, State, TyreLaw, TyreWheel, MAX_RK4_SUBSTEPS,
 };
 use crate::model::{forward_kinematics, Data, JointModel, Model, FIRST_JOINT, PLATFORM_BODY};
 use crate::nonholonomic::velocity_from_reduced_into;
+use crate::terrain::FrictionRegion;
 use nalgebra::{DMatrix, DVector};
 
 impl Slip {
@@ -20,8 +21,10 @@ impl Slip {
         settings.check()?;
         let mut data = Data::new(&model);
         let static_loads = Self::static_loads(setup);
-        let wheels = Self::wheels(&model, &mut data, settings, &static_loads)?;
-        let (rk4_substeps, implicit_damper) = Self::rk4_substeps_for(&model, &wheels, step)?;
+        let regions = setup.terrain.map_or(&[][..], |t| &t.config.regions[..]);
+        let wheels = Self::wheels(&model, &mut data, settings, &static_loads, regions)?;
+        let (rk4_substeps, implicit_damper) =
+            Self::rk4_substeps_for(&model, &wheels, regions, step)?;
         let casters = setup.description.caster_support_points();
         if casters.is_empty() {
             return Err(PlantError::Engine {
@@ -123,6 +126,7 @@ impl Slip {
         data: &mut Data,
         settings: &SlipSettings,
         static_loads: &[f64],
+        regions: &[FrictionRegion],
     ) -> Result<Vec<TyreWheel>, PlantError> {
         let weight = -model.gravity.z * model.total_mass();
         let share = weight / static_loads.len().max(1) as f64;
@@ -142,7 +146,7 @@ impl Slip {
                     .filter(|f| *f > 0.0)
                     .unwrap_or(share);
                 let derived = settings.load_stiffness * load;
-                let slip_stiffness = [
+                let own = [
                     settings.cx.unwrap_or(derived),
                     settings.cy.unwrap_or(derived),
                 ];
@@ -158,18 +162,23 @@ impl Slip {
                     .inverse()
                     .transform_point(&root.transform_point(&w.center));
                 let sigma = settings.relaxation_length.unwrap_or(w.radius);
-                let stiffness = slip_stiffness.map(|c| c / sigma);
-                let damping =
-                    stiffness.map(|k| 2.0 * settings.damping_ratio * (k * half_mass).sqrt());
+                let law = |c| TyreLaw::new(c, sigma, settings.damping_ratio, half_mass);
+                // A region's own cx or cy replaces the tyre's there (the other stays).
+                let region_laws = regions
+                    .iter()
+                    .map(|r| {
+                        (r.cx.is_some() || r.cy.is_some())
+                            .then(|| law([r.cx.unwrap_or(own[0]), r.cy.unwrap_or(own[1])]))
+                    })
+                    .collect();
                 Ok(TyreWheel {
                     coordinate: w.coordinate,
                     frame,
                     center_in_body,
                     radius: w.radius,
                     forward_sign: w.forward_sign,
-                    slip_stiffness,
-                    stiffness,
-                    damping,
+                    law: law(own),
+                    region_laws,
                 })
             })
             .collect()
@@ -188,6 +197,7 @@ impl Slip {
     fn rk4_substeps_for(
         model: &Model,
         wheels: &[TyreWheel],
+        regions: &[FrictionRegion],
         step: f64,
     ) -> Result<(usize, bool), PlantError> {
         const LIMIT: f64 = 2.5;
@@ -207,29 +217,46 @@ impl Slip {
             if m_w.is_nan() || m_w <= 0.0 {
                 continue;
             }
-            let k = w.stiffness[0].max(w.stiffness[1]);
-            let c = w.damping[0].max(w.damping[1]);
-            let rate = (k / m_w).sqrt();
-            let needed = (rate * step / LIMIT).ceil();
-            if needed > MAX_RK4_SUBSTEPS as f64 {
-                let wheel = &model.coordinate_names[w.coordinate];
-                let scale = (LIMIT * MAX_RK4_SUBSTEPS as f64 / (rate * step)).powi(2);
-                return Err(PlantError::Engine { reason: format!(
-                    "the slip plant's tyre is too stiff for wheel {wheel} at a {step} s step: its \
-                     spin against the carcass spring (k = {k:.3e} N/m, c = {c:.3e} N s/m) on a wheel \
-                     of {inertia:.3e} kg m² has a rate of {rate:.3e} 1/s, and RK4 would need \
-                     {needed} RK4 substeps (at most {MAX_RK4_SUBSTEPS}). Give the [slip] table cx and \
-                     cy below {:.3e} N (or leave them out for a tyre derived from the robot), or a \
-                     plant_step below {:.3e} s",
-                    w.slip_stiffness[0].max(w.slip_stiffness[1]) * scale,
-                    LIMIT * MAX_RK4_SUBSTEPS as f64 / rate
-                ) });
+            for (region, law) in w.laws() {
+                let k = law.stiffness[0].max(law.stiffness[1]);
+                let c = law.damping[0].max(law.damping[1]);
+                let rate = (k / m_w).sqrt();
+                let needed = (rate * step / LIMIT).ceil();
+                if needed > MAX_RK4_SUBSTEPS as f64 {
+                    let wheel = &model.coordinate_names[w.coordinate];
+                    let scale = (LIMIT * MAX_RK4_SUBSTEPS as f64 / (rate * step)).powi(2);
+                    let (tyre, table, otherwise) = match region {
+                        None => (
+                            "tyre".to_string(),
+                            "the [slip] table".to_string(),
+                            "a tyre derived from the robot",
+                        ),
+                        Some(i) => {
+                            let r = regions[i].label(i);
+                            let table = format!("[[terrain.regions]] {r}");
+                            (format!("tyre on {r}"), table, "the tyre's own")
+                        }
+                    };
+                    let stiffest = law.slip_stiffness[0].max(law.slip_stiffness[1]) * scale;
+                    let step_below = LIMIT * MAX_RK4_SUBSTEPS as f64 / rate;
+                    return Err(PlantError::Engine {
+                        reason: format!(
+                            "the slip plant's {tyre} is too stiff for wheel {wheel} at a {step} s \
+                             step: its spin against the carcass spring (k = {k:.3e} N/m, c = \
+                             {c:.3e} N s/m) on a wheel of {inertia:.3e} kg m² has a rate of \
+                             {rate:.3e} 1/s, and RK4 would need {needed} RK4 substeps (at most \
+                             {MAX_RK4_SUBSTEPS}). Give {table} cx and cy below {stiffest:.3e} N \
+                             (or leave them out for {otherwise}), or a plant_step below \
+                             {step_below:.3e} s"
+                        ),
+                    });
+                }
+                spring_substeps = spring_substeps.max(needed.max(1.0) as usize);
+                let implicit = (rate * step / IMPLICIT_LIMIT).ceil().clamp(1.0, 1e9) as usize;
+                implicit_substeps = implicit_substeps.max(implicit);
+                let damper = ((c / m_w) * step / LIMIT).ceil();
+                damper_substeps = damper_substeps.max(damper.clamp(1.0, 1e9) as usize);
             }
-            spring_substeps = spring_substeps.max(needed.max(1.0) as usize);
-            let implicit = (rate * step / IMPLICIT_LIMIT).ceil().clamp(1.0, 1e9) as usize;
-            implicit_substeps = implicit_substeps.max(implicit);
-            let damper = ((c / m_w) * step / LIMIT).ceil();
-            damper_substeps = damper_substeps.max(damper.clamp(1.0, 1e9) as usize);
         }
         // Explicitly unless the implicit damper needs fewer substeps (the report's robots, whose
         // results stay bit for bit, and every shipped scenario stay explicit).

@@ -48,7 +48,7 @@ mod tyre;
 use damper::CarcassDamper;
 pub use settings::{SlipSettings, DEFAULT_LOAD_STIFFNESS, MAX_RK4_SUBSTEPS};
 pub use tyre::{dugoff, TyreState};
-use tyre::{TyreSignals, TyreWheel, DEFLECTION_LIMIT, REPORTING_SPEED};
+use tyre::{TyreLaw, TyreSignals, TyreWheel, DEFLECTION_LIMIT, REPORTING_SPEED};
 
 use super::{GroundReaction, JointResistance, Plant, PlantError, PlantKind, Sensed, Supports};
 use crate::log::{named_values, RowSink, SchemaBuilder};
@@ -319,10 +319,11 @@ impl Slip {
                 .body_pose(w.coordinate)
                 .transform_point(&w.center_in_body);
             let contact = center - Vector3::new(0.0, 0.0, w.radius);
-            let mu = self
+            let (mu, region) = self
                 .terrain
                 .as_ref()
-                .map_or(mu, |t| t.mu_or(contact.xy(), mu));
+                .map_or((mu, None), |t| t.region_or(contact.xy(), mu));
+            let law = w.law_on(region);
             let j = kin.frame_jacobian_at(w.frame, &contact).rows(0, 3);
             let mut v_contact = Vector3::zeros();
             v_contact.gemv(1.0, &j, &v, 0.0);
@@ -332,7 +333,7 @@ impl Slip {
             let v_x = v_slip[0] + w.radius * spin;
             let v_y = v_slip[1];
             let v_ref = v_x.abs().max(w.radius * spin.abs());
-            let sigma = w.slip_stiffness[0] / w.stiffness[0];
+            let sigma = law.slip_stiffness[0] / law.stiffness[0];
             let u = state.deflection[k];
             // With the implicit damper, the damper and the deflection take the slip velocity
             // predicted for the substep's end (damper.rs); the record pass notes the rows.
@@ -357,10 +358,10 @@ impl Slip {
                 -s[1] - v_x.abs() / sigma * u[1],
             ];
             let linear = [
-                w.stiffness[0] * u[0] + w.damping[0] * rate[0],
-                w.stiffness[1] * u[1] + w.damping[1] * rate[1],
+                law.stiffness[0] * u[0] + law.damping[0] * rate[0],
+                law.stiffness[1] * u[1] + law.damping[1] * rate[1],
             ];
-            let (force, lambda) = dugoff(linear, w.slip_stiffness[0], mu, loads[k]);
+            let (force, lambda) = dugoff(linear, law.slip_stiffness[0], mu, loads[k]);
             if damper.record {
                 // Dugoff's force is the linear one scaled: by that much the damper acts.
                 let magnitude = linear[0].hypot(linear[1]);
@@ -369,12 +370,12 @@ impl Slip {
                 } else {
                     1.0
                 };
-                damper.damping[2 * k] = scale * w.damping[0];
-                damper.damping[2 * k + 1] = scale * w.damping[1];
+                damper.damping[2 * k] = scale * law.damping[0];
+                damper.damping[2 * k + 1] = scale * law.damping[1];
             }
             // Sliding bounds the deflection (a brush model's patch slides instead of stretching).
             let limit = DEFLECTION_LIMIT * mu * loads[k].max(0.0);
-            let spring = (w.stiffness[0] * u[0]).hypot(w.stiffness[1] * u[1]);
+            let spring = (law.stiffness[0] * u[0]).hypot(law.stiffness[1] * u[1]);
             if spring > limit {
                 for i in 0..2 {
                     if rate[i] * u[i] > 0.0 {

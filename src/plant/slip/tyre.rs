@@ -23,12 +23,62 @@ pub(super) struct TyreWheel {
     pub(super) radius: f64,
     /// +1 when a positive wheel rate rolls the wheel forward.
     pub(super) forward_sign: f64,
+    /// The tyre's law off every friction region that gives its own.
+    pub(super) law: TyreLaw,
+    /// The law on each friction region of the terrain (`[[terrain.regions]]`) that gives its
+    /// own `cx` or `cy`, by the region's index (none: the wheel's own law holds there).
+    pub(super) region_laws: Vec<Option<TyreLaw>>,
+}
+
+impl TyreWheel {
+    /// The law that holds on the friction region `region` (none: off every region).
+    pub(super) fn law_on(&self, region: Option<usize>) -> &TyreLaw {
+        region
+            .and_then(|i| self.region_laws.get(i))
+            .and_then(Option::as_ref)
+            .unwrap_or(&self.law)
+    }
+
+    /// Every law the wheel may meet, each with the region that gives it (none: its own).
+    pub(super) fn laws(&self) -> impl Iterator<Item = (Option<usize>, &TyreLaw)> {
+        std::iter::once((None, &self.law)).chain(
+            self.region_laws
+                .iter()
+                .enumerate()
+                .filter_map(|(i, l)| l.as_ref().map(|l| (Some(i), l))),
+        )
+    }
+}
+
+/// A tyre's linear law on one surface: its slip stiffnesses and the carcass spring and damper
+/// that give them over the relaxation length σ (`k = C / σ`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct TyreLaw {
     /// Slip stiffness C, N per unit slip (longitudinal, lateral).
     pub(super) slip_stiffness: [f64; 2],
     /// Carcass stiffness k = C/σ, N/m (longitudinal, lateral).
     pub(super) stiffness: [f64; 2],
-    /// Carcass damping c, N s/m.
+    /// Carcass damping c = 2 ζ √(k m/2), N s/m (longitudinal, lateral).
     pub(super) damping: [f64; 2],
+}
+
+impl TyreLaw {
+    /// The law of slip stiffnesses `slip_stiffness` over the relaxation length `sigma`, its
+    /// carcass damped at the ratio `damping_ratio` against the mass `half_mass`.
+    pub(super) fn new(
+        slip_stiffness: [f64; 2],
+        sigma: f64,
+        damping_ratio: f64,
+        half_mass: f64,
+    ) -> Self {
+        let stiffness = slip_stiffness.map(|c| c / sigma);
+        let damping = stiffness.map(|k| 2.0 * damping_ratio * (k * half_mass).sqrt());
+        Self {
+            slip_stiffness,
+            stiffness,
+            damping,
+        }
+    }
 }
 
 /// What the tyre model gives for one wheel at one state.
