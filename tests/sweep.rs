@@ -210,3 +210,59 @@ fn a_sweep_figure_is_one_panel_per_platform_law_on_a_log_axis_in_the_plants_colo
     }
     assert!(dir.path().join("sweep.png").exists() && dir.path().join("sweep.svg").exists());
 }
+
+#[test]
+fn a_grade_axis_tilts_the_ground_and_its_rows_say_where_the_no_slip_model_stops_holding() {
+    // The report's robot parked on μ = 0.3 (scenarios/terrain/grade_slide.toml, cut to 0.3 s):
+    // on a 10 % grade it holds; on 50 %, steeper than μ allows, the no-slip plant stops at
+    // once with its typed traction failure, a row with its kind.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scenario = std::fs::read_to_string(format!("{root}/scenarios/terrain/grade_slide.toml"))
+        .expect("read")
+        .replace("../../urdf/", &format!("{root}/urdf/"))
+        .replace("duration = 2.0", "duration = 0.3");
+    std::fs::write(dir.path().join("slide.toml"), scenario).expect("write");
+    let path = dir.path().join("sweep.toml");
+    std::fs::write(
+        &path,
+        "scenario = \"slide.toml\"\nmetric = \"slip_max\"\nx = \"grade\"\n[grid]\n\
+         plant = [\"analytic\", \"slip\"]\ngrade = [0.1, 0.5]\n",
+    )
+    .expect("write");
+    let sweep = Sweep::load(&path).expect("loads");
+    let rows = run_sweep(&sweep, &dir.path().join("out"), 2, false).expect("runs");
+    let grades: Vec<_> = rows.iter().map(|r| r.variation.grade).collect();
+    assert_eq!(grades, [Some(0.1), Some(0.5), Some(0.1), Some(0.5)]);
+    use mobman::simulation::FailureKind;
+    let kinds: Vec<_> = rows
+        .iter()
+        .map(|r| r.failure.as_ref().map(|f| f.kind))
+        .collect();
+    assert_eq!(kinds, [None, Some(FailureKind::TractionLost), None, None]);
+    // The slip plant slides on 50 % (1 m/s by 0.3 s) and on 10 % only settles onto its tyres
+    // (a few mm/s as they deflect, the study's threshold of sliding is 1 cm/s).
+    let slip = |i: usize| rows[i].metrics.slip_max.expect("a slip plant's slip");
+    assert!(
+        slip(2) < 0.01 && slip(3) > 0.5,
+        "{} and {} m/s",
+        slip(2),
+        slip(3)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("out/sweep.csv")).expect("csv");
+    let header = csv.lines().next().expect("header");
+    assert!(header.split(',').any(|c| c == "grade"), "{header}");
+
+    // A scenario without a [terrain] table gets one with the swept grade.
+    let path = sweep_file(dir.path(), 1.0, "grade = [0.05]\n");
+    let sweep = Sweep::load(&path).expect("loads");
+    let v = &sweep.variations()[0];
+    let s = sweep.scenario(v).expect("builds");
+    assert_eq!(s.config.terrain.as_ref().map(|t| t.grade), Some(0.05));
+    let bad = sweep_file(dir.path(), 1.0, "grade = [1.5]\n");
+    let message = Sweep::load(&bad)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("[grid] grade"), "{message}");
+}

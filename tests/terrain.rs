@@ -392,8 +392,14 @@ fn over_rough_ground_rapier_drives_on_and_the_planar_plants_stop_where_a_support
         again.terrain.as_ref().and_then(|t| t.grid.as_ref()),
     );
     assert!(grid.is_some() && read.is_some(), "both have a grid");
-    let read_from = again.terrain.as_ref().and_then(|t| t.config.heightfield.as_ref());
-    assert!(read_from.is_some_and(|h| h.file.is_some()), "read from the file");
+    let read_from = again
+        .terrain
+        .as_ref()
+        .and_then(|t| t.config.heightfield.as_ref());
+    assert!(
+        read_from.is_some_and(|h| h.file.is_some()),
+        "read from the file"
+    );
     assert_eq!(read, grid, "heightfield.csv is the run's grid");
     let mut stops = Vec::new();
     for plant in [PlantKind::Analytic, PlantKind::Slip] {

@@ -77,13 +77,22 @@ fn slurm(file: &Path, out: &Path, shards: usize, allow_large: bool) -> Result<St
     ))
 }
 
-/// The rows of a sweep as a short table.
+/// The rows of a sweep as a short table (a grade column where the grade is swept).
 fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
+    let graded = rows.iter().any(|r| r.variation.grade.is_some());
+    let grade = |value: String| {
+        if graded {
+            format!(" {value:>6}")
+        } else {
+            String::new()
+        }
+    };
     let mut text = format!(
-        "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10} {:>12} {:>12} {:>10}\n",
+        "{:>5} {:<8} {:>6}{} {:>6} {:>8} {:<17} {:>10} {:>12} {:>12} {:>10}\n",
         "run",
         "plant",
         "μ",
+        grade("grade".into()),
         "speed",
         "payload",
         "platform",
@@ -98,10 +107,11 @@ fn sweep_text(rows: &[crate::sweep::Row], out: &std::path::Path) -> String {
         let v = &r.variation;
         let m = &r.metrics;
         text += &format!(
-            "{:>5} {:<8} {:>6} {:>6} {:>8} {:<17} {:>10.3} {:>12.3} {:>12.3} {:>10.2e}\n",
+            "{:>5} {:<8} {:>6}{} {:>6} {:>8} {:<17} {:>10.3} {:>12.3} {:>12.3} {:>10.2e}\n",
             v.index,
             v.plant.name(),
             v.mu.map_or("-".to_string(), |x| x.to_string()),
+            grade(v.grade.map_or("-".to_string(), |x| x.to_string())),
             v.speed,
             v.payload,
             v.platform.map_or("-", |p| p.name()),

@@ -37,6 +37,7 @@ fn panel_by(sweep: &Sweep, x: SweptAxis) -> Option<PanelBy> {
         SweptAxis::Payload,
         SweptAxis::GainScale,
         SweptAxis::Mu,
+        SweptAxis::Grade,
     ]
     .into_iter()
     .find(|&a| a != x && a.count(g) > 1)
@@ -53,6 +54,7 @@ fn panel_name(by: PanelBy, v: &Variation) -> String {
         PanelBy::Axis(SweptAxis::Payload) => format!("payload {} kg", v.payload),
         PanelBy::Axis(SweptAxis::GainScale) => format!("gains ×{}", v.gain_scale),
         PanelBy::Axis(SweptAxis::Mu) => format!("μ {}", v.mu.unwrap_or(f64::NAN)),
+        PanelBy::Axis(SweptAxis::Grade) => format!("grade {}", v.grade.unwrap_or(f64::NAN)),
     }
 }
 
@@ -87,6 +89,9 @@ pub fn figure(sweep: &Sweep, rows: &[Row]) -> Vec<Figure> {
         }
         if free(SweptAxis::GainScale) {
             parts.push(format!("gains ×{}", v.gain_scale));
+        }
+        if free(SweptAxis::Grade) {
+            parts.push(format!("grade {}", v.grade.unwrap_or(f64::NAN)));
         }
         parts.join(", ")
     };

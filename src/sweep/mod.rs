@@ -19,6 +19,7 @@
 //! payload = [0.0, 4.0]                      # kg at the end effector, in the plant only
 //! platform = ["pd", "traction_control"]     # the interaction controller's platform law
 //! gain_scale = [0.5, 1.0, 2.0]              # every feedback loop this many times faster
+//! grade = [0.0, 0.1, 0.2]                   # the ground's grade ([terrain] grade; rise over run)
 //! ```
 //!
 //! A run that fails or diverges is a row with its reason, never the end of the sweep. Rows are
@@ -65,6 +66,10 @@ pub struct Grid {
     /// K2, K_p times g², rate gains K1, K_d, Λ, K_D times g).
     #[serde(default)]
     pub gain_scale: Vec<f64>,
+    /// The ground's grade, rise over run (the scenario's `[terrain] grade`, its table made where
+    /// the file has none; the direction stays the file's `uphill`, else +x).
+    #[serde(default)]
+    pub grade: Vec<f64>,
 }
 
 /// A sweep file.
@@ -99,15 +104,18 @@ pub enum SweptAxis {
     Payload,
     /// Gain scale.
     GainScale,
+    /// The ground's grade.
+    Grade,
 }
 
 impl SweptAxis {
     /// Every axis, in the order the figure picks a default from.
-    pub const ALL: [SweptAxis; 4] = [
+    pub const ALL: [SweptAxis; 5] = [
         SweptAxis::Mu,
         SweptAxis::Speed,
         SweptAxis::Payload,
         SweptAxis::GainScale,
+        SweptAxis::Grade,
     ];
 
     /// Its name in a sweep file and in `sweep.csv` (`gain_scale`).
@@ -117,6 +125,7 @@ impl SweptAxis {
             SweptAxis::Speed => "speed",
             SweptAxis::Payload => "payload",
             SweptAxis::GainScale => "gain_scale",
+            SweptAxis::Grade => "grade",
         }
     }
 
@@ -127,16 +136,18 @@ impl SweptAxis {
             SweptAxis::Speed => grid.speed.len(),
             SweptAxis::Payload => grid.payload.len(),
             SweptAxis::GainScale => grid.gain_scale.len(),
+            SweptAxis::Grade => grid.grade.len(),
         }
     }
 
-    /// Its value at a grid point (NaN for μ where μ is not swept).
+    /// Its value at a grid point (NaN for μ and the grade where they are not swept).
     pub fn value(self, v: &Variation) -> f64 {
         match self {
             SweptAxis::Mu => v.mu.unwrap_or(f64::NAN),
             SweptAxis::Speed => v.speed,
             SweptAxis::Payload => v.payload,
             SweptAxis::GainScale => v.gain_scale,
+            SweptAxis::Grade => v.grade.unwrap_or(f64::NAN),
         }
     }
 }
@@ -158,6 +169,10 @@ pub struct Variation {
     pub platform: Option<PlatformLawKind>,
     /// Gain scale.
     pub gain_scale: f64,
+    /// The ground's grade, if swept (the last of the grid's columns: a `sweep.csv` written
+    /// before it existed reads as not swept).
+    #[serde(default)]
+    pub grade: Option<f64>,
 }
 
 /// What went wrong with a sweep file or its outputs.
@@ -303,6 +318,7 @@ impl Sweep {
             g.payload.len(),
             g.platform.len(),
             g.gain_scale.len(),
+            g.grade.len(),
         ])
     }
 
@@ -354,6 +370,9 @@ impl Sweep {
         if g.gain_scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
             return bad("[grid] gain_scale: give positive scales".into());
         }
+        if g.grade.iter().any(|s| !(s.is_finite() && s.abs() <= 1.0)) {
+            return bad("[grid] grade: give grades as rise over run, |grade| ≤ 1 (45°)".into());
+        }
         if !g.platform.is_empty()
             && !matches!(self.base.0.controller, ControllerConfig::Interaction { .. })
         {
@@ -374,12 +393,17 @@ impl Sweep {
         Ok(())
     }
 
-    /// Every grid point, in grid order (plant slowest, then μ, speed, payload, platform, gains).
+    /// Every grid point, in grid order (plant slowest, then μ, grade, speed, payload, platform,
+    /// gains).
     pub fn variations(&self) -> Vec<Variation> {
         let g = &self.config.grid;
+        let grades: Vec<Option<f64>> = g.grade.iter().map(|&a| Some(a)).collect();
         let mut out = Vec::new();
         for plant in or_keep(&g.plant, PlantKind::Analytic) {
-            for mu in or_keep(&g.mu.iter().map(|&m| Some(m)).collect::<Vec<_>>(), None) {
+            for (mu, grade) in or_keep(&g.mu.iter().map(|&m| Some(m)).collect::<Vec<_>>(), None)
+                .into_iter()
+                .flat_map(|mu| or_keep(&grades, None).into_iter().map(move |a| (mu, a)))
+            {
                 for speed in or_keep(&g.speed, 1.0) {
                     for payload in or_keep(&g.payload, 0.0) {
                         let platforms: Vec<Option<PlatformLawKind>> =
@@ -394,6 +418,7 @@ impl Sweep {
                                     payload,
                                     platform,
                                     gain_scale,
+                                    grade,
                                 });
                             }
                         }
@@ -423,6 +448,9 @@ impl Sweep {
         }
         if v.gain_scale != 1.0 {
             c.controller.scale_gains(v.gain_scale);
+        }
+        if let Some(grade) = v.grade {
+            c.terrain.get_or_insert_with(Default::default).grade = grade;
         }
         let mut scenario = Scenario::from_config(c, file, dir)?;
         if v.payload > 0.0 {

@@ -200,6 +200,10 @@ impl Row {
     }
 }
 
+/// Columns added to `sweep.csv` after its first version: a file without them reads them as
+/// empty (not swept, undefined).
+const LATER_COLUMNS: [&str; 2] = ["saturated_time", "grade"];
+
 /// The column names and cells of one flat serde struct, as the CSV writer spells them.
 fn columns<T: Serialize>(value: &T) -> Result<(Vec<String>, Vec<String>), csv::Error> {
     let mut writer = csv::Writer::from_writer(Vec::new());
@@ -224,11 +228,12 @@ fn part<T: Serialize + DeserializeOwned + Default>(
     let (names, _) = columns(&T::default()).map_err(|e| e.to_string())?;
     let mut cells = csv::StringRecord::new();
     for name in &names {
-        let i = header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| format!("no column {name}"))?;
-        cells.push_field(record.get(i).unwrap_or(""));
+        match header.iter().position(|h| h == name) {
+            Some(i) => cells.push_field(record.get(i).unwrap_or("")),
+            // A column added since the file was written reads as undefined.
+            None if LATER_COLUMNS.contains(&name.as_str()) => cells.push_field(""),
+            None => return Err(format!("no column {name}")),
+        }
     }
     let names = csv::StringRecord::from(names);
     cells.deserialize(Some(&names)).map_err(|e| e.to_string())
@@ -244,6 +249,7 @@ impl Default for Variation {
             payload: 0.0,
             platform: None,
             gain_scale: 1.0,
+            grade: None,
         }
     }
 }
@@ -356,6 +362,7 @@ mod tests {
                 payload: 0.5,
                 platform: Some(PlatformLawKind::TractionControl),
                 gain_scale: 1.0,
+                grade: Some(0.1),
             },
             metrics: Metrics {
                 rms_error: Some(1.234_567_890_123e-3),
@@ -389,6 +396,32 @@ mod tests {
         w.write_record(record.iter().rev()).unwrap();
         drop(w);
         assert_eq!(read_rows(&path).unwrap(), vec![row.clone()]);
+        // A file written before the grade was a column reads as not swept.
+        let g = header
+            .iter()
+            .position(|h| h == "grade")
+            .expect("a grade column");
+        let mut w = csv::Writer::from_path(&path).unwrap();
+        w.write_record(
+            header
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != g)
+                .map(|p| p.1),
+        )
+        .unwrap();
+        w.write_record(
+            record
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != g)
+                .map(|p| p.1),
+        )
+        .unwrap();
+        drop(w);
+        let older = read_rows(&path).unwrap();
+        assert_eq!(older[0].variation.grade, None);
+        assert_eq!(older[0].variation.mu, row.variation.mu);
         assert_eq!(row.metrics.get("rms_error"), Some(1.234_567_890_123e-3));
         assert_eq!(row.metrics.get("max_error"), None);
         assert_eq!(row.metrics.get("no_such_metric"), None);
