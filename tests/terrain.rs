@@ -511,3 +511,48 @@ fn a_region_whose_tyre_is_too_stiff_for_the_step_is_refused_by_name() {
     };
     assert!(message.contains("wet: cy = -1"), "{message}");
 }
+
+/// A published robot's shipped scenario (tests/published/) on a grade, with `extra` set.
+fn published_on_grade(name: &str, grade: f64, extra: &[&str]) -> Scenario {
+    use mobman::simulation::Override;
+    let path = format!(
+        "{}/tests/published/scenarios/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut sets = vec![Override::parse(&format!("terrain.grade={grade}")).expect("parses")];
+    sets.extend(extra.iter().map(|s| Override::parse(s).expect("parses")));
+    Scenario::load_overridden(&path, &Default::default(), &sets)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+}
+
+#[test]
+fn published_robots_as_their_makers_published_them_drive_a_ten_percent_grade_on_every_plant() {
+    // The Burger and the MiR100 driving, turning and stopping on a 10 % grade: the no-slip and
+    // Rapier plants agree as on the flat. The slip plant's default tyre (C = 10 F_z) creeps by
+    // its own law, κ = F / C, under the grade's steady pull (on the flat it agrees within
+    // 1.1 mm); ten times the stiffness takes the creep ten times down.
+    for (name, creep) in [("turtlebot3_burger_drive", 0.006), ("mir100_drive", 0.016)] {
+        let s = published_on_grade(name, 0.1, &[]);
+        let runs: Vec<RunOutcome> = PlantKind::ALL
+            .iter()
+            .map(|&p| s.run(p, false).expect("runs"))
+            .collect();
+        for (run, plant) in runs.iter().zip(PlantKind::ALL) {
+            assert_eq!(run.summary.failure, None, "{name} on {plant}");
+        }
+        let (position, heading) = apart(&runs[0], &runs[2]);
+        assert!(
+            position < 3e-3 && heading < 1e-3,
+            "{name}: analytic and Rapier {position} m, {heading} rad apart"
+        );
+        let (soft, _) = apart(&runs[0], &runs[1]);
+        assert!(soft < creep, "{name}: the slip plant {soft} m from the no-slip one");
+        let stiff = published_on_grade(name, 0.1, &["slip.load_stiffness=100"]);
+        let (hard, _) = apart(&runs[0], &stiff.run(PlantKind::Slip, false).expect("runs"));
+        assert!(
+            hard < 0.15 * soft,
+            "{name}: a tyre ten times stiffer creeps {hard} m against {soft} m"
+        );
+    }
+}
