@@ -547,7 +547,10 @@ fn published_robots_as_their_makers_published_them_drive_a_ten_percent_grade_on_
             "{name}: analytic and Rapier {position} m, {heading} rad apart"
         );
         let (soft, _) = apart(&runs[0], &runs[1]);
-        assert!(soft < creep, "{name}: the slip plant {soft} m from the no-slip one");
+        assert!(
+            soft < creep,
+            "{name}: the slip plant {soft} m from the no-slip one"
+        );
         let stiff = published_on_grade(name, 0.1, &["slip.load_stiffness=100"]);
         let (hard, _) = apart(&runs[0], &stiff.run(PlantKind::Slip, false).expect("runs"));
         assert!(

@@ -36,7 +36,7 @@ import tempfile
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -52,6 +52,7 @@ from ._native import (
 
 __all__ = [
     "ArgumentError",
+    "Batch",
     "CONTROLLERS",
     "Controller",
     "Dynamics",
@@ -686,6 +687,112 @@ class Simulation:
 
     def __repr__(self) -> str:
         return f"Simulation({self.scenario.name!r} on {self.plant}, t = {self.t:.4f} s)"
+
+
+class Batch:
+    """Many simulations of one scenario stepped in lockstep across cores, with NumPy arrays
+    of shape (N, ...) in and out (the GIL released while the members step).
+
+    ``members`` is the number N of identical members, or a list of N dicts, each with its
+    ``overrides`` (scenario keys, as :meth:`Scenario.load` takes them: ``{"slip.mu": 0.3}``)
+    and its ``seed`` (of its ``[sensors]`` noise). :meth:`step` holds each member's torques (a
+    row of ``tau``, in :attr:`reduced_coordinates` order) for one control period with the checks
+    of ``mobman run``'s loop; a member that fails stops alone, keeps its typed
+    :meth:`failure`, and runs again after :meth:`reset`. A member's results equal its scenario
+    stepped alone (:class:`Simulation`) bit for bit, whatever ``threads``.
+    """
+
+    def __init__(
+        self,
+        scenario: PathLike,
+        plant: str = "analytic",
+        members: Union[int, Sequence[Mapping[str, Any]]] = 1,
+        threads: Optional[int] = None,
+    ) -> None:
+        if isinstance(scenario, Scenario):
+            scenario = scenario.file
+        if isinstance(members, (int, np.integer)):
+            if members < 1:
+                raise ArgumentError(f"members = {members}: give at least one")
+            listed: List[Dict[str, Any]] = [{} for _ in range(int(members))]
+        else:
+            listed = []
+            for i, m in enumerate(members):
+                if not isinstance(m, Mapping):
+                    raise ArgumentError(f"members[{i}]: give a dict with 'overrides' and 'seed'")
+                unknown = set(m) - {"overrides", "seed"}
+                if unknown:
+                    raise ArgumentError(f"members[{i}]: unknown keys {sorted(unknown)}; give 'overrides' and 'seed'")
+                listed.append({
+                    "overrides": _override_items(m.get("overrides"), {}),
+                    "seed": m.get("seed"),
+                })
+        if threads is not None and int(threads) < 1:
+            raise ArgumentError(f"threads = {threads}: give at least one")
+        self._native = _native.Batch(os.fspath(scenario), _plant(plant), listed,
+                                     None if threads is None else int(threads))
+        self._nu = self._native.dimensions[2]
+
+    def __len__(self) -> int:
+        return self._native.size
+
+    @property
+    def plant(self) -> str:
+        """The plant every member runs."""
+        return self._native.plant
+
+    @property
+    def threads(self) -> int:
+        """The threads the members step on."""
+        return self._native.threads
+
+    @property
+    def control_period(self) -> float:
+        """The time one :meth:`step` advances, s."""
+        return self._native.control_period
+
+    @property
+    def coordinates(self) -> List[str]:
+        """Names of the columns of ``q`` (and ``v``)."""
+        return self._native.coordinates
+
+    @property
+    def reduced_coordinates(self) -> List[str]:
+        """Names of the columns of ``nu`` and of ``tau``."""
+        return self._native.reduced_coordinates
+
+    def sense(self) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(t, q, v, nu)`` of every member: shapes (N,), (N, nq), (N, nv), (N, nu)."""
+        return self._native.sense()
+
+    def step(self, tau: ArrayLike) -> np.ndarray:
+        """One control period of every running member with its row of ``tau`` (N, nu) held;
+        returns which members still run, (N,) booleans."""
+        array = np.asarray(tau)
+        if np.iscomplexobj(array):
+            raise ArgumentError("tau: give real numbers; a complex array would lose its imaginary parts")
+        if array.dtype != np.float64 or not array.flags.c_contiguous:
+            array = np.ascontiguousarray(array, dtype=np.float64)
+        if array.ndim != 2:
+            raise ArgumentError(f"tau: give an array of shape ({len(self)}, {self._nu}), not {array.shape}")
+        return self._native.step(array)
+
+    def step_many(self, tau: ArrayLike, n: int) -> None:
+        """``n`` control periods with ``tau`` held, looped in Rust (the baseline of the
+        overhead benchmark: the same work as ``n`` calls of :meth:`step`)."""
+        self._native.step_many(np.ascontiguousarray(tau, dtype=np.float64), int(n))
+
+    def reset(self, i: int) -> None:
+        """Starts member ``i`` again from its scenario's initial state."""
+        self._native.reset(int(i))
+
+    def failure(self, i: int) -> Optional[Failure]:
+        """Why member ``i`` stopped (``None`` while it runs)."""
+        text = self._native.failure_json(int(i))
+        return None if text is None else Failure._from(json.loads(text), "")
+
+    def __repr__(self) -> str:
+        return f"Batch({len(self)} members on {self.plant}, {self.threads} threads)"
 
 
 class Controller:

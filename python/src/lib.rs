@@ -9,12 +9,16 @@ use mobman::description::roles::{RoleOrigin, RoleTable};
 use mobman::description::Description;
 use mobman::log::{RowSink, Schema, SchemaBuilder};
 use mobman::model::Model;
-use mobman::plant::{Plant, PlantKind};
+use mobman::plant::PlantKind;
 use mobman::reports::{evaluate, Rates};
 use mobman::sensing::Sensed;
-use mobman::simulation::{task_point, ControlStep, RunConfig, RunFailure, RunOutcome, Scenario};
+use mobman::simulation::batch::{Batch, BatchError, BatchMember};
+use mobman::simulation::stepper::Stepper;
+use mobman::simulation::{task_point, RunFailure, RunOutcome, Scenario};
 use nalgebra::{DMatrix, DVector};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -637,13 +641,9 @@ fn sweep(py: Python<'_>, path: PathBuf, out: PathBuf, threads: usize) -> PyResul
 /// as `mobman run`'s loop (divergence, torque limits, the model monitor).
 #[pyclass(module = "mobman._native", name = "Simulation", unsendable)]
 struct NativeSimulation {
-    plant: Box<dyn Plant>,
-    kind: PlantKind,
-    config: RunConfig,
-    /// The stages of a control step, the loop's own (`simulation::step`), with its monitor.
-    step: ControlStep,
-    sensed: Sensed,
-    tau: DVector<f64>,
+    /// The plant and the stages of a control step, the loop's own (`simulation::step`), with
+    /// its monitor, stepped with the torques Python gives.
+    stepper: Stepper,
     signals: Schema,
     row: RowSink,
     stability_signals: Schema,
@@ -652,66 +652,30 @@ struct NativeSimulation {
     drive_row: RowSink,
     coordinate_names: Vec<String>,
     reduced_names: Vec<String>,
-    failure: Option<RunFailure>,
 }
 
 impl NativeSimulation {
-    fn refresh(&mut self) {
-        self.plant.sense_into(&mut self.sensed);
-    }
-
-    /// One control period with `tau` held (already checked), as `mobman run` steps.
-    /// One control period with `self.tau`, through the stages `mobman run`'s loop runs
-    /// (`simulation::step`): sense and the divergence check, the torque check and actuation with
-    /// the monitor's observation, the verdict, the plant steps.
-    fn advance(&mut self) -> Result<(), RunFailure> {
-        if let Some(f) = &self.failure {
-            return Err(f.clone());
-        }
-        let t = self
-            .step
-            .sense(self.plant.as_ref(), &self.config, &mut self.sensed)?;
-        let actuation = self.step.actuate(
-            self.plant.as_mut(),
-            &self.config,
-            &self.sensed,
-            &self.tau,
-            true,
-        );
-        self.step.verdict(actuation, &self.sensed)?;
-        self.step.integrate(self.plant.as_mut(), t)
-    }
-
     fn create(scenario: &NativeScenario, plant: &str) -> PyResult<Self> {
         let kind = plant_kind(plant)?;
-        let s = &scenario.scenario;
-        let mut plant = s.plant(kind).map_err(plant_error)?;
-        let config = s.run_config(kind, false);
-        let mut step = ControlStep::new(plant.as_ref(), &config);
+        let mut stepper = Stepper::new(&scenario.scenario, kind).map_err(plant_error)?;
         let mut builder = SchemaBuilder::new();
-        plant.declare_signals(&mut builder);
+        stepper.plant_mut().declare_signals(&mut builder);
         let signals = builder.finish();
         let row = RowSink::for_schema(&signals);
         // The monitor assesses only once its signals are declared (as `run` declares them).
+        let (plant, step) = stepper.parts_mut();
         let mut builder = SchemaBuilder::new();
-        step.monitor.declare(&mut builder, plant.as_ref());
+        step.monitor.declare(&mut builder, plant);
         let stability_signals = builder.finish();
         let stability_row = RowSink::for_schema(&stability_signals);
         let mut builder = SchemaBuilder::new();
-        step.declare_drive(&mut builder, plant.as_ref());
+        step.declare_drive(&mut builder, plant);
         let drive_signals = builder.finish();
         let drive_row = RowSink::for_schema(&drive_signals);
-        let sensed = Sensed::zeros(plant.model());
-        let tau = DVector::zeros(plant.model().nu());
-        let coordinate_names = plant.coordinate_names().to_vec();
-        let reduced_names = plant.reduced_names().to_vec();
-        let mut sim = Self {
-            plant,
-            kind,
-            config,
-            step,
-            sensed,
-            tau,
+        let coordinate_names = stepper.plant().coordinate_names().to_vec();
+        let reduced_names = stepper.plant().reduced_names().to_vec();
+        Ok(Self {
+            stepper,
             signals,
             row,
             stability_signals,
@@ -720,16 +684,12 @@ impl NativeSimulation {
             drive_row,
             coordinate_names,
             reduced_names,
-            failure: None,
-        };
-        sim.refresh();
-        Ok(sim)
+        })
     }
 
-    fn stop(&mut self, py: Python<'_>, failure: RunFailure) -> PyErr {
-        let err = stopped(py, &failure);
-        self.failure = Some(failure);
-        err
+    /// One control period with the torques set, through the stepper; a failure raised.
+    fn advance(&mut self, py: Python<'_>) -> PyResult<()> {
+        self.stepper.advance().map_err(|f| stopped(py, &f))
     }
 }
 
@@ -742,17 +702,17 @@ impl NativeSimulation {
 
     #[getter]
     fn plant(&self) -> String {
-        self.kind.name().to_string()
+        self.stepper.kind().name().to_string()
     }
 
     #[getter]
     fn t(&self) -> f64 {
-        self.plant.time()
+        self.stepper.plant().time()
     }
 
     #[getter]
     fn control_period(&self) -> f64 {
-        self.config.timing.control_period()
+        self.stepper.config().timing.control_period()
     }
 
     #[getter]
@@ -775,7 +735,10 @@ impl NativeSimulation {
     /// platform's roll and pitch, each support's load; NaN before the first step).
     fn stability<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
         self.stability_row.start_row();
-        self.step.monitor.write(&mut self.stability_row);
+        self.stepper
+            .control_step()
+            .monitor
+            .write(&mut self.stability_row);
         (
             self.stability_signals.names(),
             PyArray1::from_slice(py, self.stability_row.values()),
@@ -789,7 +752,8 @@ impl NativeSimulation {
         (0..self.reduced_names.len())
             .map(|j| {
                 let interface = self
-                    .step
+                    .stepper
+                    .control_step()
                     .drivetrain()
                     .map_or(mobman::drivetrain::CommandInterface::Effort, |d| {
                         d.interface(j)
@@ -803,7 +767,7 @@ impl NativeSimulation {
     /// `command_`, `current_`, `voltage_` and `saturation_` (empty without one).
     fn drive<'py>(&mut self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray1<f64>>) {
         self.drive_row.start_row();
-        self.step.write_drive(&mut self.drive_row);
+        self.stepper.control_step().write_drive(&mut self.drive_row);
         (
             self.drive_signals.names(),
             PyArray1::from_slice(py, self.drive_row.values()),
@@ -822,7 +786,7 @@ impl NativeSimulation {
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
     )> {
-        let s = self.step.sensors()?.sensed();
+        let s = self.stepper.control_step().sensors()?.sensed();
         Some((
             s.time,
             vector(py, &s.q),
@@ -833,28 +797,28 @@ impl NativeSimulation {
 
     /// The IMU's last reading `(gyro_z, [accel_x, accel_y, accel_z])`, if there is an IMU.
     fn imu(&self) -> Option<(f64, [f64; 3])> {
-        let r = self.step.sensors()?.imu()?;
+        let r = self.stepper.control_step().sensors()?.imu()?;
         Some((r.gyro_z, r.accel))
     }
 
     /// How long each driven joint was at each limit so far (JSON list).
     fn saturation_json(&self) -> PyResult<String> {
-        json(&self.step.saturation())
+        json(&self.stepper.control_step().saturation())
     }
 
     /// The supports' names, in the order the tip edge's signals index.
     fn support_names(&self) -> Vec<String> {
-        self.step.monitor.supports().to_vec()
+        self.stepper.control_step().monitor.supports().to_vec()
     }
 
     /// The failure that stopped the simulation (JSON), if one did.
     fn failure_json(&self) -> PyResult<Option<String>> {
-        self.failure.as_ref().map(json).transpose()
+        self.stepper.failure().map(json).transpose()
     }
 
     /// Model violations recorded in `on_model_violation = "warn"` mode (JSON list).
     fn violations_json(&self) -> PyResult<String> {
-        json(&self.step.monitor.violations)
+        json(&self.stepper.control_step().monitor.violations)
     }
 
     /// `(t, q, v, nu, signals, end_effector)` now: coordinates, full rates, reduced rates, the
@@ -871,15 +835,16 @@ impl NativeSimulation {
         Bound<'py, PyArray1<f64>>,
         Option<Bound<'py, PyArray1<f64>>>,
     ) {
-        self.refresh();
-        let ee = self.plant.end_effector_position();
+        self.stepper.refresh();
+        let ee = self.stepper.plant_mut().end_effector_position();
         self.row.start_row();
-        self.plant.write_signals(&mut self.row);
+        self.stepper.plant_mut().write_signals(&mut self.row);
+        let sensed = self.stepper.sensed();
         (
-            self.sensed.time,
-            vector(py, &self.sensed.q),
-            vector(py, &self.sensed.v),
-            vector(py, &self.sensed.nu),
+            sensed.time,
+            vector(py, &sensed.q),
+            vector(py, &sensed.v),
+            vector(py, &sensed.nu),
             PyArray1::from_slice(py, self.row.values()),
             ee.map(|p| PyArray1::from_slice(py, p.as_slice())),
         )
@@ -890,8 +855,11 @@ impl NativeSimulation {
         // The hot path: a contiguous float array is read in place.
         let ok = match tau.extract::<PyReadonlyArray1<'_, f64>>() {
             Ok(a) => match a.as_slice() {
-                Ok(s) if s.len() == self.tau.len() && s.iter().all(|x| x.is_finite()) => {
-                    self.tau.as_mut_slice().copy_from_slice(s);
+                Ok(s)
+                    if s.len() == self.stepper.torques().len()
+                        && s.iter().all(|x| x.is_finite()) =>
+                {
+                    self.stepper.torques_mut().as_mut_slice().copy_from_slice(s);
                     true
                 }
                 _ => false,
@@ -899,10 +867,10 @@ impl NativeSimulation {
             Err(_) => false,
         };
         if !ok {
-            self.tau = sized("tau", tau, &self.reduced_names)?;
+            *self.stepper.torques_mut() = sized("tau", tau, &self.reduced_names)?;
         }
-        match mobman::safety::guard::catch(|| self.advance()) {
-            Ok(done) => done.map_err(|f| self.stop(py, f)),
+        match mobman::safety::guard::catch(|| self.stepper.advance()) {
+            Ok(done) => done.map_err(|f| stopped(py, &f)),
             Err(panic) => Err(internal(&panic.message)),
         }
     }
@@ -915,13 +883,229 @@ impl NativeSimulation {
                 "step_many(tau, n = {n}): give a number of control periods n >= 0"
             ))
         })?;
-        self.tau = sized("tau", tau, &self.reduced_names)?;
+        *self.stepper.torques_mut() = sized("tau", tau, &self.reduced_names)?;
         for _ in 0..n {
-            if let Err(f) = self.advance() {
-                return Err(self.stop(py, f));
-            }
+            self.advance(py)?;
         }
         Ok(())
+    }
+}
+
+/// Many simulations of one scenario stepped in lockstep across cores (`simulation::batch`):
+/// NumPy arrays of shape (N, …) in and out, the GIL released while the members step.
+#[pyclass(module = "mobman._native", name = "Batch", unsendable)]
+struct NativeBatch {
+    batch: Batch,
+    running: Vec<bool>,
+    t: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    nu: Vec<f64>,
+}
+
+impl NativeBatch {
+    fn create(
+        path: &Path,
+        plant: &str,
+        members: &Bound<'_, pyo3::types::PyList>,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        let kind = plant_kind(plant)?;
+        let mut list = Vec::with_capacity(members.len());
+        for (i, member) in members.iter().enumerate() {
+            let member = member.cast_into::<PyDict>().map_err(|_| {
+                argument_error(format!(
+                    "members[{i}]: give a dict of {{\"overrides\": {{key: value}}, \"seed\": int}}"
+                ))
+            })?;
+            let mut overrides = Vec::new();
+            if let Some(given) = member.get_item("overrides")? {
+                let given = given.cast_into::<PyDict>().map_err(|_| {
+                    argument_error(format!("members[{i}][\"overrides\"]: give a dict"))
+                })?;
+                for (key, value) in given.iter() {
+                    let key = key.str()?.to_string();
+                    let value = toml_of(&key, &value, 1)?;
+                    overrides.push(mobman::simulation::Override { key, value });
+                }
+            }
+            let seed = match member.get_item("seed")? {
+                Some(seed) if !seed.is_none() => Some(seed.extract::<u64>().map_err(|_| {
+                    argument_error(format!("members[{i}][\"seed\"]: give an integer ≥ 0"))
+                })?),
+                _ => None,
+            };
+            list.push(BatchMember { overrides, seed });
+        }
+        let batch = Batch::load(path, kind, &list, threads).map_err(|e| match e {
+            BatchError::Count(_) | BatchError::Shape { .. } => argument_error(e),
+            e => scenario_error(e),
+        })?;
+        let n = batch.len();
+        Ok(Self {
+            running: vec![true; n],
+            t: vec![0.0; n],
+            q: vec![0.0; n * batch.nq()],
+            v: vec![0.0; n * batch.nv()],
+            nu: vec![0.0; n * batch.nu()],
+            batch,
+        })
+    }
+
+    /// The torques `tau` of shape (N, nu) as one contiguous row-major slice.
+    fn torques<'a>(&self, tau: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [f64]> {
+        let shape = tau.shape();
+        let (n, nu) = (self.batch.len(), self.batch.nu());
+        if shape != [n, nu] {
+            return Err(argument_error(format!(
+                "tau: shape ({}, {}) where the batch needs ({n}, {nu})",
+                shape[0], shape[1]
+            )));
+        }
+        tau.as_slice()
+            .map_err(|_| argument_error("tau: give a C-contiguous array (numpy.ascontiguousarray)"))
+    }
+}
+
+#[pymethods]
+impl NativeBatch {
+    #[new]
+    #[pyo3(signature = (path, plant, members, threads=None))]
+    fn new(
+        path: PathBuf,
+        plant: &str,
+        members: &Bound<'_, pyo3::types::PyList>,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        guarded(|| Self::create(&path, plant, members, threads))
+    }
+
+    #[getter]
+    fn size(&self) -> usize {
+        self.batch.len()
+    }
+
+    #[getter]
+    fn threads(&self) -> usize {
+        self.batch.threads()
+    }
+
+    #[getter]
+    fn plant(&self) -> String {
+        self.batch.kind().name().to_string()
+    }
+
+    /// `(nq, nv, nu)`: coordinates, velocities and reduced coordinates per member.
+    #[getter]
+    fn dimensions(&self) -> (usize, usize, usize) {
+        (self.batch.nq(), self.batch.nv(), self.batch.nu())
+    }
+
+    #[getter]
+    fn coordinates(&self) -> Vec<String> {
+        (self.batch.member(0)).map_or_else(Vec::new, |m| m.plant().coordinate_names().to_vec())
+    }
+
+    #[getter]
+    fn reduced_coordinates(&self) -> Vec<String> {
+        (self.batch.member(0)).map_or_else(Vec::new, |m| m.plant().reduced_names().to_vec())
+    }
+
+    #[getter]
+    fn control_period(&self) -> f64 {
+        (self.batch.member(0)).map_or(f64::NAN, |m| m.config().timing.control_period())
+    }
+
+    /// One control period of every running member with the torques `tau` (N, nu); returns
+    /// which members still run (N,). The GIL is released while they step.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        tau: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        let tau = self.torques(&tau)?;
+        let (batch, running) = (&mut self.batch, &mut self.running);
+        let stepped = py.detach(|| mobman::safety::guard::catch(|| batch.step(tau, running)));
+        match stepped {
+            Ok(result) => result.map_err(argument_error)?,
+            Err(panic) => return Err(internal(&panic.message)),
+        }
+        Ok(PyArray1::from_slice(py, &self.running))
+    }
+
+    /// `n` control periods with `tau` held, all in Rust: the baseline of the overhead
+    /// benchmark (the same work as `n` calls of `step`).
+    fn step_many(
+        &mut self,
+        py: Python<'_>,
+        tau: PyReadonlyArray2<'_, f64>,
+        n: usize,
+    ) -> PyResult<()> {
+        let tau = self.torques(&tau)?;
+        let (batch, running) = (&mut self.batch, &mut self.running);
+        let stepped = py.detach(|| {
+            mobman::safety::guard::catch(|| (0..n).try_for_each(|_| batch.step(tau, running)))
+        });
+        match stepped {
+            Ok(result) => result.map_err(argument_error),
+            Err(panic) => Err(internal(&panic.message)),
+        }
+    }
+
+    /// `(t, q, v, nu)` of every member now: shapes (N,), (N, nq), (N, nv), (N, nu).
+    #[allow(clippy::type_complexity)]
+    fn sense<'py>(
+        &mut self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let (batch, t, q, v, nu) = (
+            &mut self.batch,
+            &mut self.t,
+            &mut self.q,
+            &mut self.v,
+            &mut self.nu,
+        );
+        py.detach(|| batch.sense_into(t, q, v, nu))
+            .map_err(argument_error)?;
+        let n = self.batch.len();
+        let matrix =
+            |values: &[f64], columns: usize| PyArray1::from_slice(py, values).reshape([n, columns]);
+        Ok((
+            PyArray1::from_slice(py, &self.t),
+            matrix(&self.q, self.batch.nq())?,
+            matrix(&self.v, self.batch.nv())?,
+            matrix(&self.nu, self.batch.nu())?,
+        ))
+    }
+
+    /// Starts member `i` again from its scenario's initial state.
+    fn reset(&mut self, i: usize) -> PyResult<()> {
+        guarded(|| {
+            self.batch.reset(i).map_err(|e| match e {
+                BatchError::NoSuchMember(..) => argument_error(e),
+                e => plant_error(e),
+            })?;
+            if let Some(r) = self.running.get_mut(i) {
+                *r = true;
+            }
+            Ok(())
+        })
+    }
+
+    /// Member `i`'s failure (JSON, `summary.json`'s form), if it stopped.
+    fn failure_json(&self, i: usize) -> PyResult<Option<String>> {
+        if i >= self.batch.len() {
+            return Err(argument_error(format!(
+                "member {i} of a batch of {}",
+                self.batch.len()
+            )));
+        }
+        self.batch.failure(i).map(json).transpose()
     }
 }
 
@@ -958,9 +1142,9 @@ impl NativeController {
         py: Python<'py>,
         simulation: &mut NativeSimulation,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        simulation.refresh();
+        simulation.stepper.refresh();
         // What the scenario's controller reads: the sensors' reading, or the truth.
-        let view = simulation.step.view(&simulation.sensed);
+        let view = simulation.stepper.controller_view();
         let sensed = self.sensed.get_or_insert_with(|| view.clone());
         sensed.clone_from(view);
         let desired = task_point(&self.trajectory, sensed.time, self.controller.task_clock());
@@ -1010,6 +1194,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeRun>()?;
     m.add_class::<NativeSimulation>()?;
     m.add_class::<NativeController>()?;
+    m.add_class::<NativeBatch>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare_json, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

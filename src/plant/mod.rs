@@ -261,8 +261,9 @@ impl ContactSignals {
     }
 }
 
-/// A plant driven by joint torques.
-pub trait Plant {
+/// A plant driven by joint torques. `Send`, so that a batch of them steps across cores
+/// ([`crate::simulation::batch`]).
+pub trait Plant: Send {
     /// A short name for logs and folders (`analytic`, `rapier`; a plant of your own names
     /// itself).
     fn name(&self) -> &str;

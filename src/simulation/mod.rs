@@ -15,6 +15,7 @@
 //! - [`interrupt`]: stopping cleanly on Ctrl-C or SIGTERM.
 //! - [`open_loop`]: constant torques on the analytic plant and the energy balance.
 
+pub mod batch;
 pub mod config;
 pub mod failure;
 pub mod interrupt;
@@ -27,6 +28,7 @@ mod recorder;
 pub mod run;
 pub mod scenario;
 pub mod step;
+pub mod stepper;
 pub mod summary;
 pub mod timing;
 

@@ -1,0 +1,377 @@
+//! Many simulations of one scenario stepped in lockstep across cores: parameter studies,
+//! learning and domain randomization on the real wheel–ground models (docs/performance.md,
+//! "Batches").
+//!
+//! Each member is a [`Stepper`] of the scenario with its own overrides (any key `--set` takes:
+//! `slip.mu`, `terrain.grade`, a gain) and its own seed (the `[sensors] seed` of its noise). A
+//! step copies each member's torques from one row-major array and advances every member that
+//! has not failed, on a pool of threads of the batch's own; a member that fails keeps its typed
+//! failure and stops alone, and [`Batch::reset`] starts it again. Members never share state, so
+//! a member's results equal those of its scenario stepped alone, bit for bit, whatever the
+//! thread count (`tests/batch.rs`). Stepping allocates nothing: the torques and states go
+//! through buffers the members own and the caller's slices.
+
+use super::overrides::Override;
+use super::stepper::Stepper;
+use super::{RunFailure, Scenario, ScenarioError};
+use crate::plant::PlantKind;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// The most members a batch may have (each holds a whole plant).
+pub const MAX_MEMBERS: usize = 1 << 16;
+
+/// What makes one member differ from the scenario.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BatchMember {
+    /// Keys set on the scenario for this member, as `--set` sets them.
+    pub overrides: Vec<Override>,
+    /// The seed of the member's sensor noise (`[sensors] seed`); none: the scenario's. A
+    /// scenario without `[sensors]` has no noise, and its members ignore the seed.
+    pub seed: Option<u64>,
+}
+
+/// Why a batch cannot be made or stepped.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// A member's scenario does not load or its plant does not build.
+    #[error("member {member}: {source}")]
+    Member {
+        /// The member's index.
+        member: usize,
+        /// Why.
+        #[source]
+        source: ScenarioError,
+    },
+    /// No members, or more than [`MAX_MEMBERS`].
+    #[error("a batch of {0} members: give 1 to {MAX_MEMBERS}")]
+    Count(usize),
+    /// A member's robot has other dimensions than member 0's (an override changed the robot).
+    #[error(
+        "member {member} has {got} {what} where member 0 has {expected}: a batch's members share \
+         one robot (override its parameters, not its structure)"
+    )]
+    Shape {
+        /// The member's index.
+        member: usize,
+        /// `coordinates`, `velocities` or `torques`.
+        what: &'static str,
+        /// The member's count.
+        got: usize,
+        /// Member 0's.
+        expected: usize,
+    },
+    /// An array of the wrong length for the batch.
+    #[error("{what}: {got} values where the batch needs {expected} ({members} members × {each})")]
+    Size {
+        /// What the array is.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The length needed.
+        expected: usize,
+        /// Members.
+        members: usize,
+        /// Values per member.
+        each: usize,
+    },
+    /// A torque that is not finite.
+    #[error("torques: member {member}'s value {index} is {value}: give finite torques")]
+    NotFinite {
+        /// The member.
+        member: usize,
+        /// The index in its row.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A member index past the batch.
+    #[error("member {0} of a batch of {1}")]
+    NoSuchMember(usize, usize),
+    /// The thread pool could not start.
+    #[error("the batch's {threads} threads cannot start: {reason}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A batch of simulations of one scenario on one plant kind.
+pub struct Batch {
+    scenarios: Vec<Scenario>,
+    members: Vec<Stepper>,
+    kind: PlantKind,
+    pool: rayon::ThreadPool,
+    threads: usize,
+    shape: Shape,
+}
+
+/// The dimensions every member shares.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Shape {
+    nq: usize,
+    nv: usize,
+    nu: usize,
+}
+
+impl Shape {
+    fn of(s: &Stepper) -> Self {
+        let sensed = s.sensed();
+        Self {
+            nq: sensed.q.len(),
+            nv: sensed.v.len(),
+            nu: sensed.nu.len(),
+        }
+    }
+}
+
+impl Batch {
+    /// The scenario file `path` once per member, each with its overrides and seed, on
+    /// `kind` plants, stepped on `threads` threads (none: one per core).
+    pub fn load(
+        path: impl AsRef<Path>,
+        kind: PlantKind,
+        members: &[BatchMember],
+        threads: Option<usize>,
+    ) -> Result<Self, BatchError> {
+        if members.is_empty() || members.len() > MAX_MEMBERS {
+            return Err(BatchError::Count(members.len()));
+        }
+        let path = path.as_ref();
+        let load = |member: usize, overrides: &[Override]| {
+            Scenario::load_overridden(path, &Default::default(), overrides)
+                .map(|(s, _)| s)
+                .map_err(|source| BatchError::Member { member, source })
+        };
+        let has_sensors = load(0, &members[0].overrides)?.config.sensors.is_some();
+        let scenarios = (members.iter().enumerate())
+            .map(|(i, m)| {
+                let mut overrides = m.overrides.clone();
+                if let (Some(seed), true) = (m.seed, has_sensors) {
+                    overrides.push(Override {
+                        key: "sensors.seed".into(),
+                        value: toml::Value::Integer(i64::try_from(seed).unwrap_or(i64::MAX)),
+                    });
+                }
+                load(i, &overrides)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::new(scenarios, kind, threads)
+    }
+
+    /// A batch of one member per scenario (one robot for all), on `kind` plants, stepped on
+    /// `threads` threads (none: one per core).
+    pub fn new(
+        scenarios: Vec<Scenario>,
+        kind: PlantKind,
+        threads: Option<usize>,
+    ) -> Result<Self, BatchError> {
+        if scenarios.is_empty() || scenarios.len() > MAX_MEMBERS {
+            return Err(BatchError::Count(scenarios.len()));
+        }
+        let threads = threads.unwrap_or_else(rayon::current_num_threads).max(1);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("mobman-batch-{i}"))
+            .build()
+            .map_err(|e| BatchError::Threads {
+                threads,
+                reason: e.to_string(),
+            })?;
+        let members = pool.install(|| {
+            (scenarios.par_iter().enumerate())
+                .map(|(member, s)| {
+                    Stepper::new(s, kind).map_err(|source| BatchError::Member { member, source })
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?;
+        let shape = Shape::of(&members[0]);
+        for (member, m) in members.iter().enumerate() {
+            let other = Shape::of(m);
+            for (what, got, expected) in [
+                ("coordinates", other.nq, shape.nq),
+                ("velocities", other.nv, shape.nv),
+                ("torques", other.nu, shape.nu),
+            ] {
+                if got != expected {
+                    return Err(BatchError::Shape {
+                        member,
+                        what,
+                        got,
+                        expected,
+                    });
+                }
+            }
+        }
+        Ok(Self {
+            scenarios,
+            members,
+            kind,
+            pool,
+            threads,
+            shape,
+        })
+    }
+
+    /// The number of members.
+    pub fn len(&self) -> usize {
+        self.members.len()
+    }
+
+    /// Whether the batch has no members (never: a batch has at least one).
+    pub fn is_empty(&self) -> bool {
+        self.members.is_empty()
+    }
+
+    /// The plant kind every member runs.
+    pub fn kind(&self) -> PlantKind {
+        self.kind
+    }
+
+    /// The threads the batch steps on.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Coordinates per member (the length of a row of `q`).
+    pub fn nq(&self) -> usize {
+        self.shape.nq
+    }
+
+    /// Velocities per member (a row of `v`).
+    pub fn nv(&self) -> usize {
+        self.shape.nv
+    }
+
+    /// Reduced coordinates per member (a row of torques and of `nu`).
+    pub fn nu(&self) -> usize {
+        self.shape.nu
+    }
+
+    /// Member `i`.
+    pub fn member(&self, i: usize) -> Option<&Stepper> {
+        self.members.get(i)
+    }
+
+    /// Member `i`'s scenario.
+    pub fn scenario(&self, i: usize) -> Option<&Scenario> {
+        self.scenarios.get(i)
+    }
+
+    /// Member `i`'s failure, if it stopped.
+    pub fn failure(&self, i: usize) -> Option<&RunFailure> {
+        self.members.get(i).and_then(Stepper::failure)
+    }
+
+    /// One control period of every member that has not failed, member `i` holding the torques
+    /// `tau[i nu .. (i + 1) nu]` (row-major, `len() × nu()`). Writes whether each member is
+    /// still running into `running` (`len()` values). The torques are all checked first: a
+    /// wrong length or a value that is not finite steps nothing.
+    pub fn step(&mut self, tau: &[f64], running: &mut [bool]) -> Result<(), BatchError> {
+        let nu = self.shape.nu;
+        self.check_size("torques", tau.len(), nu)?;
+        self.check_size("running", running.len(), 1)?;
+        if let Some((k, value)) = tau.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(BatchError::NotFinite {
+                member: k / nu.max(1),
+                index: k % nu.max(1),
+                value: *value,
+            });
+        }
+        let step_one = |(m, t): (&mut Stepper, &[f64]), running: &mut bool| {
+            if m.failure().is_none() {
+                m.torques_mut().as_mut_slice().copy_from_slice(&t[..nu]);
+                // A failure is kept by the member (`Stepper::failure`).
+                let _ = m.advance();
+            }
+            *running = m.failure().is_none();
+        };
+        let members = &mut self.members;
+        if self.threads == 1 {
+            // One thread: a plain loop, without the pool's work splitting.
+            for (m, running) in members.iter_mut().zip(tau.chunks(nu.max(1))).zip(running) {
+                step_one(m, running);
+            }
+        } else {
+            // One contiguous share of the members a thread: no work is split finer than the
+            // threads need, so a step synchronizes the pool once.
+            let share = members.len().div_ceil(self.threads);
+            self.pool.install(|| {
+                (members.par_iter_mut().zip(tau.par_chunks(nu.max(1))))
+                    .zip(running.par_iter_mut())
+                    .with_min_len(share)
+                    .for_each(|(m, running)| step_one(m, running))
+            });
+        }
+        Ok(())
+    }
+
+    /// Every member's state now: its time into `t` (`len()`), coordinates into `q`
+    /// (`len() × nq()`), velocities into `v` (`len() × nv()`) and reduced rates into `nu`
+    /// (`len() × nu()`), row-major. A failed member's is its state where it stopped.
+    pub fn sense_into(
+        &mut self,
+        t: &mut [f64],
+        q: &mut [f64],
+        v: &mut [f64],
+        nu: &mut [f64],
+    ) -> Result<(), BatchError> {
+        let Shape {
+            nq,
+            nv,
+            nu: n_reduced,
+        } = self.shape;
+        self.check_size("t", t.len(), 1)?;
+        self.check_size("q", q.len(), nq)?;
+        self.check_size("v", v.len(), nv)?;
+        self.check_size("nu", nu.len(), n_reduced)?;
+        let members = &mut self.members;
+        self.pool.install(|| {
+            members
+                .par_iter_mut()
+                .zip(t.par_iter_mut())
+                .zip(q.par_chunks_mut(nq.max(1)))
+                .zip(v.par_chunks_mut(nv.max(1)))
+                .zip(nu.par_chunks_mut(n_reduced.max(1)))
+                .for_each(|((((m, t), q), v), nu)| {
+                    m.refresh();
+                    let s = m.sensed();
+                    *t = s.time;
+                    q[..nq].copy_from_slice(s.q.as_slice());
+                    v[..nv].copy_from_slice(s.v.as_slice());
+                    nu[..n_reduced].copy_from_slice(s.nu.as_slice());
+                })
+        });
+        Ok(())
+    }
+
+    /// Starts member `i` again from its scenario's initial state (its failure cleared).
+    pub fn reset(&mut self, i: usize) -> Result<(), BatchError> {
+        let n = self.members.len();
+        let scenario = self
+            .scenarios
+            .get(i)
+            .ok_or(BatchError::NoSuchMember(i, n))?;
+        self.members[i] = Stepper::new(scenario, self.kind)
+            .map_err(|source| BatchError::Member { member: i, source })?;
+        Ok(())
+    }
+
+    fn check_size(&self, what: &'static str, got: usize, each: usize) -> Result<(), BatchError> {
+        let members = self.members.len();
+        let expected = members * each;
+        if got == expected {
+            Ok(())
+        } else {
+            Err(BatchError::Size {
+                what,
+                got,
+                expected,
+                members,
+                each,
+            })
+        }
+    }
+}
