@@ -39,9 +39,9 @@ pub enum BatchError {
     Member {
         /// The member's index.
         member: usize,
-        /// Why.
+        /// Why (boxed: a scenario's error is large, a batch's is returned every step).
         #[source]
-        source: ScenarioError,
+        source: Box<ScenarioError>,
     },
     /// No members, or more than [`MAX_MEMBERS`].
     #[error("a batch of {0} members: give 1 to {MAX_MEMBERS}")]
@@ -143,7 +143,10 @@ impl Batch {
         let load = |member: usize, overrides: &[Override]| {
             Scenario::load_overridden(path, &Default::default(), overrides)
                 .map(|(s, _)| s)
-                .map_err(|source| BatchError::Member { member, source })
+                .map_err(|source| BatchError::Member {
+                    member,
+                    source: Box::new(source),
+                })
         };
         let has_sensors = load(0, &members[0].overrides)?.config.sensors.is_some();
         let scenarios = (members.iter().enumerate())
@@ -183,7 +186,10 @@ impl Batch {
         let members = pool.install(|| {
             (scenarios.par_iter().enumerate())
                 .map(|(member, s)| {
-                    Stepper::new(s, kind).map_err(|source| BatchError::Member { member, source })
+                    Stepper::new(s, kind).map_err(|source| BatchError::Member {
+                        member,
+                        source: Box::new(source),
+                    })
                 })
                 .collect::<Result<Vec<_>, _>>()
         })?;
@@ -354,8 +360,11 @@ impl Batch {
             .scenarios
             .get(i)
             .ok_or(BatchError::NoSuchMember(i, n))?;
-        self.members[i] = Stepper::new(scenario, self.kind)
-            .map_err(|source| BatchError::Member { member: i, source })?;
+        self.members[i] =
+            Stepper::new(scenario, self.kind).map_err(|source| BatchError::Member {
+                member: i,
+                source: Box::new(source),
+            })?;
         Ok(())
     }
 
