@@ -84,43 +84,7 @@ fn one_after_another(c: &mut Criterion) {
     });
 }
 
-fn scoped_halves(c: &mut Criterion) {
-    let scenario = Scenario::load(path()).unwrap_or_else(|e| panic!("{e}"));
-    let fresh = || -> Vec<Stepper> {
-        (0..MEMBERS)
-            .map(|_| Stepper::new(&scenario, PlantKind::Analytic).unwrap_or_else(|e| panic!("{e}")))
-            .collect()
-    };
-    let mut members = fresh();
-    let mut since_reset = 0;
-    c.bench_function("64 analytic steppers, two scoped threads", |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                if since_reset == STEPS_BETWEEN_RESETS {
-                    members = fresh();
-                    since_reset = 0;
-                }
-                let start = Instant::now();
-                let (a, b) = members.split_at_mut(MEMBERS / 2);
-                std::thread::scope(|s| {
-                    s.spawn(|| {
-                        a.iter_mut()
-                            .for_each(|m| m.advance().unwrap_or_else(|e| panic!("{e}")))
-                    });
-                    b.iter_mut()
-                        .for_each(|m| m.advance().unwrap_or_else(|e| panic!("{e}")));
-                });
-                total += start.elapsed();
-                since_reset += 1;
-            }
-            total
-        })
-    });
-}
-
 fn benches(c: &mut Criterion) {
-    scoped_halves(c);
     one_after_another(c);
     batched(c, 1);
     batched(c, 2);
