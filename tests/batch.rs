@@ -235,3 +235,42 @@ fn a_member_stepped_in_a_batch_equals_a_stepper_alone() {
     );
     assert_eq!(t, [alone.sensed().time; 3]);
 }
+
+#[test]
+fn a_member_reset_with_new_overrides_is_its_scenario_loaded_with_them() {
+    let path = scenario_path("twist_drive");
+    let mut batch = Batch::load(
+        &path,
+        PlantKind::Rapier,
+        &[member(&[]), member(&[])],
+        Some(2),
+    )
+    .expect("loads");
+    let new = member(&["initial.base=[0.5, -0.25, 0.3]"]);
+    batch.reset_with(1, &new).expect("resets");
+    let q = batch.member(1).expect("1").sensed().q.clone();
+    // (Rapier's pose, through its quaternion, to roundoff.)
+    for (got, want) in [(q[0], 0.5), (q[1], -0.25), (q[2], 0.3)] {
+        assert!((got - want).abs() < 1e-12, "{got} against {want}");
+    }
+    assert_eq!(
+        batch.scenario(1).expect("1").config.initial.base,
+        [0.5, -0.25, 0.3]
+    );
+    // The end effectors: each member's own (the robot of twist_drive has an arm).
+    let mut ee = vec![0.0; 6];
+    batch.end_effectors_into(&mut ee).expect("senses");
+    assert!(ee.iter().all(|x| x.is_finite()));
+    assert!((ee[3] - ee[0] - 0.5).abs() > 1e-3, "moved with its base");
+    let e = batch
+        .reset_with(1, &member(&["robot.urdf=\"../urdf/mini_mm.urdf\""]))
+        .expect_err("another robot");
+    // Another robot: its scenario no longer loads (the joints it names are not the robot's).
+    assert!(e.to_string().starts_with("member 1:"), "{e}");
+    assert!(matches!(
+        batch.reset_with(2, &new),
+        Err(BatchError::NoSuchMember(2, 2))
+    ));
+    let limits = batch.torque_limits();
+    assert_eq!(limits.len(), batch.nu());
+}

@@ -782,9 +782,22 @@ class Batch:
         overhead benchmark: the same work as ``n`` calls of :meth:`step`)."""
         self._native.step_many(np.ascontiguousarray(tau, dtype=np.float64), int(n))
 
-    def reset(self, i: int) -> None:
-        """Starts member ``i`` again from its scenario's initial state."""
-        self._native.reset(int(i))
+    def reset(self, i: int, overrides: Optional[Mapping[str, Any]] = None, seed: Optional[int] = None) -> None:
+        """Starts member ``i`` again from its scenario's initial state; with ``overrides`` or
+        ``seed``, from the scenario file loaded again with them (a new draw of its parameters)."""
+        if overrides is None and seed is None:
+            self._native.reset(int(i))
+        else:
+            self._native.reset_with(int(i), {"overrides": _override_items(overrides, {}), "seed": seed})
+
+    def end_effectors(self) -> np.ndarray:
+        """Every member's end-effector position now, (N, 3) (NaN for a robot without an arm)."""
+        return self._native.end_effectors()
+
+    @property
+    def torque_limits(self) -> np.ndarray:
+        """The largest |τ| of each reduced coordinate, (nu,) (``inf``: none), as the run checks."""
+        return np.asarray(self._native.torque_limits, dtype=float)
 
     def failure(self, i: int) -> Optional[Failure]:
         """Why member ``i`` stopped (``None`` while it runs)."""

@@ -891,6 +891,32 @@ impl NativeSimulation {
     }
 }
 
+/// A batch member from its dict: `overrides` (key → value) and `seed`; `what` names it in
+/// messages.
+fn batch_member(what: &str, member: &Bound<'_, PyDict>) -> PyResult<BatchMember> {
+    let mut overrides = Vec::new();
+    if let Some(given) = member.get_item("overrides")? {
+        if !given.is_none() {
+            let given = given
+                .cast_into::<PyDict>()
+                .map_err(|_| argument_error(format!("{what}[\"overrides\"]: give a dict")))?;
+            for (key, value) in given.iter() {
+                let key = key.str()?.to_string();
+                let value = toml_of(&key, &value, 1)?;
+                overrides.push(mobman::simulation::Override { key, value });
+            }
+        }
+    }
+    let seed = match member.get_item("seed")? {
+        Some(seed) if !seed.is_none() => Some(
+            seed.extract::<u64>()
+                .map_err(|_| argument_error(format!("{what}[\"seed\"]: give an integer ≥ 0")))?,
+        ),
+        _ => None,
+    };
+    Ok(BatchMember { overrides, seed })
+}
+
 /// Many simulations of one scenario stepped in lockstep across cores (`simulation::batch`):
 /// NumPy arrays of shape (N, …) in and out, the GIL released while the members step.
 #[pyclass(module = "mobman._native", name = "Batch", unsendable)]
@@ -918,24 +944,7 @@ impl NativeBatch {
                     "members[{i}]: give a dict of {{\"overrides\": {{key: value}}, \"seed\": int}}"
                 ))
             })?;
-            let mut overrides = Vec::new();
-            if let Some(given) = member.get_item("overrides")? {
-                let given = given.cast_into::<PyDict>().map_err(|_| {
-                    argument_error(format!("members[{i}][\"overrides\"]: give a dict"))
-                })?;
-                for (key, value) in given.iter() {
-                    let key = key.str()?.to_string();
-                    let value = toml_of(&key, &value, 1)?;
-                    overrides.push(mobman::simulation::Override { key, value });
-                }
-            }
-            let seed = match member.get_item("seed")? {
-                Some(seed) if !seed.is_none() => Some(seed.extract::<u64>().map_err(|_| {
-                    argument_error(format!("members[{i}][\"seed\"]: give an integer ≥ 0"))
-                })?),
-                _ => None,
-            };
-            list.push(BatchMember { overrides, seed });
+            list.push(batch_member(&format!("members[{i}]"), &member)?);
         }
         let batch = Batch::load(path, kind, &list, threads).map_err(|e| match e {
             BatchError::Count(_) | BatchError::Shape { .. } => argument_error(e),
@@ -1095,6 +1104,37 @@ impl NativeBatch {
             }
             Ok(())
         })
+    }
+
+    /// Starts member `i` again with `member`'s overrides and seed (a dict as in `members`).
+    fn reset_with(&mut self, i: usize, member: &Bound<'_, PyDict>) -> PyResult<()> {
+        let member = batch_member(&format!("reset_with({i})"), member)?;
+        guarded(|| {
+            self.batch.reset_with(i, &member).map_err(|e| match e {
+                BatchError::NoSuchMember(..) | BatchError::Shape { .. } => argument_error(e),
+                e => scenario_error(e),
+            })?;
+            if let Some(r) = self.running.get_mut(i) {
+                *r = true;
+            }
+            Ok(())
+        })
+    }
+
+    /// Every member's end-effector position now, (N, 3) (NaN without an arm).
+    fn end_effectors<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = self.batch.len();
+        let mut out = vec![0.0; 3 * n];
+        self.batch
+            .end_effectors_into(&mut out)
+            .map_err(argument_error)?;
+        PyArray1::from_slice(py, &out).reshape([n, 3])
+    }
+
+    /// The largest |τ| of each reduced coordinate (infinite: none).
+    #[getter]
+    fn torque_limits(&self) -> Vec<f64> {
+        self.batch.torque_limits()
     }
 
     /// Member `i`'s failure (JSON, `summary.json`'s form), if it stopped.

@@ -88,6 +88,11 @@ pub enum BatchError {
     /// A member index past the batch.
     #[error("member {0} of a batch of {1}")]
     NoSuchMember(usize, usize),
+    /// [`Batch::reset_with`] on a batch not loaded from a file.
+    #[error(
+        "this batch was made from scenarios, not loaded from a file: reset_with needs the file"
+    )]
+    NotFromFile,
     /// The thread pool could not start.
     #[error("the batch's {threads} threads cannot start: {reason}")]
     Threads {
@@ -98,8 +103,23 @@ pub enum BatchError {
     },
 }
 
+/// A member's overrides, with its seed as `[sensors] seed` where the scenario has sensors.
+fn member_overrides(member: &BatchMember, has_sensors: bool) -> Vec<Override> {
+    let mut overrides = member.overrides.clone();
+    if let (Some(seed), true) = (member.seed, has_sensors) {
+        overrides.push(Override {
+            key: "sensors.seed".into(),
+            value: toml::Value::Integer(i64::try_from(seed).unwrap_or(i64::MAX)),
+        });
+    }
+    overrides
+}
+
 /// A batch of simulations of one scenario on one plant kind.
 pub struct Batch {
+    /// The scenario file the members were loaded from ([`Batch::load`]), for
+    /// [`Batch::reset_with`], and whether it has `[sensors]` (a seed to set).
+    source: Option<(std::path::PathBuf, bool)>,
     scenarios: Vec<Scenario>,
     members: Vec<Stepper>,
     kind: PlantKind,
@@ -150,18 +170,11 @@ impl Batch {
         };
         let has_sensors = load(0, &members[0].overrides)?.config.sensors.is_some();
         let scenarios = (members.iter().enumerate())
-            .map(|(i, m)| {
-                let mut overrides = m.overrides.clone();
-                if let (Some(seed), true) = (m.seed, has_sensors) {
-                    overrides.push(Override {
-                        key: "sensors.seed".into(),
-                        value: toml::Value::Integer(i64::try_from(seed).unwrap_or(i64::MAX)),
-                    });
-                }
-                load(i, &overrides)
-            })
+            .map(|(i, m)| load(i, &member_overrides(m, has_sensors)))
             .collect::<Result<Vec<_>, _>>()?;
-        Self::new(scenarios, kind, threads)
+        let mut batch = Self::new(scenarios, kind, threads)?;
+        batch.source = Some((path.to_path_buf(), has_sensors));
+        Ok(batch)
     }
 
     /// A batch of one member per scenario (one robot for all), on `kind` plants, stepped on
@@ -212,6 +225,7 @@ impl Batch {
             }
         }
         Ok(Self {
+            source: None,
             scenarios,
             members,
             kind,
@@ -366,6 +380,66 @@ impl Batch {
                 source: Box::new(source),
             })?;
         Ok(())
+    }
+
+    /// Starts member `i` again as `member` says: the scenario file loaded again with its
+    /// overrides and seed (domain randomization between episodes). Only for a batch made by
+    /// [`Batch::load`]; the robot's dimensions must stay member 0's.
+    pub fn reset_with(&mut self, i: usize, member: &BatchMember) -> Result<(), BatchError> {
+        let n = self.members.len();
+        if i >= n {
+            return Err(BatchError::NoSuchMember(i, n));
+        }
+        let Some((path, has_sensors)) = &self.source else {
+            return Err(BatchError::NotFromFile);
+        };
+        let wrap = |source| BatchError::Member {
+            member: i,
+            source: Box::new(source),
+        };
+        let overrides = member_overrides(member, *has_sensors);
+        let (scenario, _) =
+            Scenario::load_overridden(path, &Default::default(), &overrides).map_err(wrap)?;
+        let stepper = Stepper::new(&scenario, self.kind).map_err(wrap)?;
+        let other = Shape::of(&stepper);
+        for (what, got, expected) in [
+            ("coordinates", other.nq, self.shape.nq),
+            ("velocities", other.nv, self.shape.nv),
+            ("torques", other.nu, self.shape.nu),
+        ] {
+            if got != expected {
+                return Err(BatchError::Shape {
+                    member: i,
+                    what,
+                    got,
+                    expected,
+                });
+            }
+        }
+        self.scenarios[i] = scenario;
+        self.members[i] = stepper;
+        Ok(())
+    }
+
+    /// Every member's end-effector position now, into `out` (`len() × 3`, row-major; NaN for
+    /// a robot without an arm).
+    pub fn end_effectors_into(&mut self, out: &mut [f64]) -> Result<(), BatchError> {
+        self.check_size("end effectors", out.len(), 3)?;
+        let members = &mut self.members;
+        self.pool.install(|| {
+            (members.par_iter_mut().zip(out.par_chunks_mut(3))).for_each(|(m, row)| {
+                let p = m.plant_mut().end_effector_position();
+                row.copy_from_slice(&p.map_or([f64::NAN; 3], |p| [p.x, p.y, p.z]));
+            })
+        });
+        Ok(())
+    }
+
+    /// The largest |τ| each reduced coordinate may take (the scenario's `torque_limit`, else
+    /// the URDF's effort limits; infinite: none), as member 0's run checks them.
+    pub fn torque_limits(&self) -> Vec<f64> {
+        let limits = self.members[0].config().torque_limits.as_ref();
+        limits.map_or_else(|| vec![f64::INFINITY; self.shape.nu], |l| l.limits.clone())
     }
 
     fn check_size(&self, what: &'static str, got: usize, each: usize) -> Result<(), BatchError> {
