@@ -710,7 +710,10 @@ class Batch:
         threads: Optional[int] = None,
     ) -> None:
         if isinstance(scenario, Scenario):
-            scenario = scenario.file
+            # A loaded Scenario may carry overrides the file does not: they would be lost.
+            raise ArgumentError(
+                f"Batch({scenario.name!r}): give the scenario's file ({scenario.file!r}); each "
+                "member's overrides go in members=[{'overrides': {...}}]")
         if isinstance(members, (int, np.integer)):
             if members < 1:
                 raise ArgumentError(f"members = {members}: give at least one")

@@ -70,5 +70,7 @@ def test_bad_arguments_are_clear_errors():
         mobman.Batch(CH4, "analytic", members=0)
     with pytest.raises(mobman.ArgumentError, match="unknown keys"):
         mobman.Batch(CH4, "analytic", members=[{"overides": {}}])
+    with pytest.raises(mobman.ArgumentError, match="give the scenario's file"):
+        mobman.Batch(mobman.Scenario.load(CH4, duration=1.0), "analytic", members=1)
     with pytest.raises(mobman.ScenarioError, match="member 1"):
         mobman.Batch(CH4, "analytic", members=[{}, {"overrides": {"controller.no_such_gain": 1.0}}])
