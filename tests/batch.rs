@@ -274,3 +274,35 @@ fn a_member_reset_with_new_overrides_is_its_scenario_loaded_with_them() {
     let limits = batch.torque_limits();
     assert_eq!(limits.len(), batch.nu());
 }
+
+#[test]
+fn a_members_seed_is_its_sensors_seed_and_one_past_the_files_integers_is_refused() {
+    let path = scenario_path("ch4_sim1");
+    let seeded = |seed| BatchMember {
+        seed: Some(seed),
+        ..member(&["sensors.seed=0"])
+    };
+    let batch =
+        Batch::load(&path, PlantKind::Analytic, &[seeded(7), seeded(8)], Some(1)).expect("loads");
+    let seed = |i: usize| {
+        batch
+            .scenario(i)
+            .and_then(|s| s.config.sensors.as_ref())
+            .map(|s| s.seed)
+    };
+    assert_eq!((seed(0), seed(1)), (Some(7), Some(8)));
+    let e = Batch::load(&path, PlantKind::Analytic, &[seeded(u64::MAX)], None)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(e.contains("member 0: seed 18446744073709551615"), "{e}");
+    // Without [sensors] there is no noise: the seed is ignored.
+    let plain = BatchMember {
+        seed: Some(u64::MAX),
+        ..member(&[])
+    };
+    let batch = Batch::load(&path, PlantKind::Analytic, &[plain], None).expect("loads");
+    assert!(batch
+        .scenario(0)
+        .is_some_and(|s| s.config.sensors.is_none()));
+}

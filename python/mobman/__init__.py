@@ -734,7 +734,7 @@ class Batch:
             raise ArgumentError(f"threads = {threads}: give at least one")
         self._native = _native.Batch(os.fspath(scenario), _plant(plant), listed,
                                      None if threads is None else int(threads))
-        self._nu = self._native.dimensions[2]
+        self._nu = self.dimensions[2]
 
     def __len__(self) -> int:
         return self._native.size
@@ -753,6 +753,11 @@ class Batch:
     def control_period(self) -> float:
         """The time one :meth:`step` advances, s."""
         return self._native.control_period
+
+    @property
+    def dimensions(self) -> Tuple[int, int, int]:
+        """``(nq, nv, nu)``: the columns of ``q``, ``v`` and ``nu`` (and of ``tau``)."""
+        return self._native.dimensions
 
     @property
     def coordinates(self) -> List[str]:
@@ -780,10 +785,11 @@ class Batch:
             raise ArgumentError(f"tau: give an array of shape ({len(self)}, {self._nu}), not {array.shape}")
         return self._native.step(array)
 
-    def step_many(self, tau: ArrayLike, n: int) -> None:
-        """``n`` control periods with ``tau`` held, looped in Rust (the baseline of the
-        overhead benchmark: the same work as ``n`` calls of :meth:`step`)."""
-        self._native.step_many(np.ascontiguousarray(tau, dtype=np.float64), int(n))
+    def step_many(self, tau: ArrayLike, n: int) -> np.ndarray:
+        """``n`` control periods with ``tau`` held, looped in Rust (the same work as ``n`` calls
+        of :meth:`step`, the baseline of the overhead benchmark); returns which members still
+        run, (N,) booleans."""
+        return self._native.step_many(np.ascontiguousarray(tau, dtype=np.float64), int(n))
 
     def reset(self, i: int, overrides: Optional[Mapping[str, Any]] = None, seed: Optional[int] = None) -> None:
         """Starts member ``i`` again from its scenario's initial state; with ``overrides`` or

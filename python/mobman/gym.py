@@ -139,7 +139,7 @@ class BatchVectorEnv(VectorEnv):
         self.action_repeat, self.failure_penalty = int(action_repeat), float(failure_penalty)
         self.num_envs = int(num_envs)
         self.batch = mobman.Batch(task.scenario, task.plant, members=self.num_envs, threads=threads)
-        nq, _, nu = self.batch._native.dimensions
+        nq, _, nu = self.batch.dimensions
         limits = self.batch.torque_limits
         if torque_scale is None:
             self._scale = np.where(np.isfinite(limits), limits, 1.0)
@@ -181,11 +181,7 @@ class BatchVectorEnv(VectorEnv):
     def step(self, actions):
         actions = np.clip(np.asarray(actions, dtype=np.float64).reshape(self.action_space.shape), -1.0, 1.0)
         tau = np.ascontiguousarray(actions * self._scale)
-        if self.action_repeat == 1:
-            running = self.batch.step(tau)
-        else:
-            self.batch.step_many(tau, self.action_repeat)
-            running = np.array([self.batch.failure(i) is None for i in range(self.num_envs)])
+        running = self.batch.step_many(tau, self.action_repeat)
         self._steps += 1
         state = self._state()
         observations = self.task.observe(state, self._goals)

@@ -1032,33 +1032,27 @@ impl NativeBatch {
         py: Python<'py>,
         tau: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        let tau = self.torques(&tau)?;
-        let (batch, running) = (&mut self.batch, &mut self.running);
-        let stepped = py.detach(|| mobman::safety::guard::catch(|| batch.step(tau, running)));
-        match stepped {
-            Ok(result) => result.map_err(argument_error)?,
-            Err(panic) => return Err(internal(&panic.message)),
-        }
-        Ok(PyArray1::from_slice(py, &self.running))
+        self.step_many(py, tau, 1)
     }
 
-    /// `n` control periods with `tau` held, all in Rust: the baseline of the overhead
-    /// benchmark (the same work as `n` calls of `step`).
-    fn step_many(
+    /// `n` control periods with `tau` held, all in Rust (the baseline of the overhead
+    /// benchmark: the same work as `n` calls of `step`); returns which members still run.
+    fn step_many<'py>(
         &mut self,
-        py: Python<'_>,
-        tau: PyReadonlyArray2<'_, f64>,
+        py: Python<'py>,
+        tau: PyReadonlyArray2<'py, f64>,
         n: usize,
-    ) -> PyResult<()> {
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let tau = self.torques(&tau)?;
         let (batch, running) = (&mut self.batch, &mut self.running);
         let stepped = py.detach(|| {
             mobman::safety::guard::catch(|| (0..n).try_for_each(|_| batch.step(tau, running)))
         });
         match stepped {
-            Ok(result) => result.map_err(argument_error),
-            Err(panic) => Err(internal(&panic.message)),
+            Ok(result) => result.map_err(argument_error)?,
+            Err(panic) => return Err(internal(&panic.message)),
         }
+        Ok(PyArray1::from_slice(py, &self.running))
     }
 
     /// `(t, q, v, nu)` of every member now: shapes (N,), (N, nq), (N, nv), (N, nu).

@@ -88,6 +88,16 @@ pub enum BatchError {
     /// A member index past the batch.
     #[error("member {0} of a batch of {1}")]
     NoSuchMember(usize, usize),
+    /// A seed past what a scenario file's integers hold.
+    #[error(
+        "member {member}: seed {seed} is beyond a scenario's integers: give a seed below 2^63"
+    )]
+    Seed {
+        /// The member.
+        member: usize,
+        /// The seed.
+        seed: u64,
+    },
     /// [`Batch::reset_with`] on a batch not loaded from a file.
     #[error(
         "this batch was made from scenarios, not loaded from a file: reset_with needs the file"
@@ -104,15 +114,24 @@ pub enum BatchError {
 }
 
 /// A member's overrides, with its seed as `[sensors] seed` where the scenario has sensors.
-fn member_overrides(member: &BatchMember, has_sensors: bool) -> Vec<Override> {
+/// A seed beyond what a scenario file can hold (TOML's integers) is refused.
+fn member_overrides(
+    index: usize,
+    member: &BatchMember,
+    has_sensors: bool,
+) -> Result<Vec<Override>, BatchError> {
     let mut overrides = member.overrides.clone();
     if let (Some(seed), true) = (member.seed, has_sensors) {
+        let value = i64::try_from(seed).map_err(|_| BatchError::Seed {
+            member: index,
+            seed,
+        })?;
         overrides.push(Override {
             key: "sensors.seed".into(),
-            value: toml::Value::Integer(i64::try_from(seed).unwrap_or(i64::MAX)),
+            value: toml::Value::Integer(value),
         });
     }
-    overrides
+    Ok(overrides)
 }
 
 /// A batch of simulations of one scenario on one plant kind.
@@ -137,6 +156,26 @@ struct Shape {
 }
 
 impl Shape {
+    /// `Ok` if `stepper`, member `member`, has this shape (member 0's), else which part differs.
+    fn check(&self, member: usize, stepper: &Stepper) -> Result<(), BatchError> {
+        let other = Shape::of(stepper);
+        for (what, got, expected) in [
+            ("coordinates", other.nq, self.nq),
+            ("velocities", other.nv, self.nv),
+            ("torques", other.nu, self.nu),
+        ] {
+            if got != expected {
+                return Err(BatchError::Shape {
+                    member,
+                    what,
+                    got,
+                    expected,
+                });
+            }
+        }
+        Ok(())
+    }
+
     fn of(s: &Stepper) -> Self {
         let sensed = s.sensed();
         Self {
@@ -170,7 +209,7 @@ impl Batch {
         };
         let has_sensors = load(0, &members[0].overrides)?.config.sensors.is_some();
         let scenarios = (members.iter().enumerate())
-            .map(|(i, m)| load(i, &member_overrides(m, has_sensors)))
+            .map(|(i, m)| load(i, &member_overrides(i, m, has_sensors)?))
             .collect::<Result<Vec<_>, _>>()?;
         let mut batch = Self::new(scenarios, kind, threads)?;
         batch.source = Some((path.to_path_buf(), has_sensors));
@@ -208,21 +247,7 @@ impl Batch {
         })?;
         let shape = Shape::of(&members[0]);
         for (member, m) in members.iter().enumerate() {
-            let other = Shape::of(m);
-            for (what, got, expected) in [
-                ("coordinates", other.nq, shape.nq),
-                ("velocities", other.nv, shape.nv),
-                ("torques", other.nu, shape.nu),
-            ] {
-                if got != expected {
-                    return Err(BatchError::Shape {
-                        member,
-                        what,
-                        got,
-                        expected,
-                    });
-                }
-            }
+            shape.check(member, m)?;
         }
         Ok(Self {
             source: None,
@@ -397,25 +422,11 @@ impl Batch {
             member: i,
             source: Box::new(source),
         };
-        let overrides = member_overrides(member, *has_sensors);
+        let overrides = member_overrides(i, member, *has_sensors)?;
         let (scenario, _) =
             Scenario::load_overridden(path, &Default::default(), &overrides).map_err(wrap)?;
         let stepper = Stepper::new(&scenario, self.kind).map_err(wrap)?;
-        let other = Shape::of(&stepper);
-        for (what, got, expected) in [
-            ("coordinates", other.nq, self.shape.nq),
-            ("velocities", other.nv, self.shape.nv),
-            ("torques", other.nu, self.shape.nu),
-        ] {
-            if got != expected {
-                return Err(BatchError::Shape {
-                    member: i,
-                    what,
-                    got,
-                    expected,
-                });
-            }
-        }
+        self.shape.check(i, &stepper)?;
         self.scenarios[i] = scenario;
         self.members[i] = stepper;
         Ok(())
