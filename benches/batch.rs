@@ -1,8 +1,8 @@
 //! A batch of simulations (issue 36, docs/performance.md "Batches"): one control step of 64
-//! analytic-plant members of the Chapter 4 robot, on one thread and on two, against the same 64
-//! members stepped one after another without the batch. The ratio of the one- and two-thread
-//! times is the batch's speed-up; criterion prints the time per batch step (64 member-steps).
-//! Run with `cargo bench --bench batch`.
+//! members of the Chapter 4 robot on each plant (analytic, slip, Rapier), on one thread and on
+//! two, against the same 64 members stepped one after another without the batch. The ratio of
+//! the one- and two-thread times is the batch's speed-up; criterion prints the time per batch
+//! step (64 member-steps). Run with `cargo bench --bench batch` (`-- analytic`: one plant).
 //!
 //! The members hold zero torques, so the arm falls towards a joint limit; the timed loop resets
 //! every member before any can stop (outside the timing), so every timed step steps all 64.
@@ -22,18 +22,17 @@ fn path() -> String {
     format!("{}/scenarios/ch4_sim1.toml", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn batch(threads: usize) -> Batch {
+fn batch(kind: PlantKind, threads: usize) -> Batch {
     let members = vec![BatchMember::default(); MEMBERS];
-    Batch::load(path(), PlantKind::Analytic, &members, Some(threads))
-        .unwrap_or_else(|e| panic!("{e}"))
+    Batch::load(path(), kind, &members, Some(threads)).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn batched(c: &mut Criterion, threads: usize) {
-    let mut b64 = batch(threads);
+fn batched(c: &mut Criterion, kind: PlantKind, threads: usize) {
+    let mut b64 = batch(kind, threads);
     let tau = vec![0.0; MEMBERS * b64.nu()];
     let mut running = vec![true; MEMBERS];
     let mut since_reset = 0;
-    c.bench_function(&format!("batch 64 analytic, {threads} thread(s)"), |b| {
+    c.bench_function(&format!("batch 64 {kind}, {threads} thread(s)"), |b| {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
             for _ in 0..iters {
@@ -55,16 +54,16 @@ fn batched(c: &mut Criterion, threads: usize) {
     });
 }
 
-fn one_after_another(c: &mut Criterion) {
+fn one_after_another(c: &mut Criterion, kind: PlantKind) {
     let scenario = Scenario::load(path()).unwrap_or_else(|e| panic!("{e}"));
     let fresh = || -> Vec<Stepper> {
         (0..MEMBERS)
-            .map(|_| Stepper::new(&scenario, PlantKind::Analytic).unwrap_or_else(|e| panic!("{e}")))
+            .map(|_| Stepper::new(&scenario, kind).unwrap_or_else(|e| panic!("{e}")))
             .collect()
     };
     let mut members = fresh();
     let mut since_reset = 0;
-    c.bench_function("64 analytic steppers, one after another", |b| {
+    c.bench_function(&format!("64 {kind} steppers, one after another"), |b| {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
             for _ in 0..iters {
@@ -85,9 +84,11 @@ fn one_after_another(c: &mut Criterion) {
 }
 
 fn benches(c: &mut Criterion) {
-    one_after_another(c);
-    batched(c, 1);
-    batched(c, 2);
+    for kind in [PlantKind::Analytic, PlantKind::Slip, PlantKind::Rapier] {
+        one_after_another(c, kind);
+        batched(c, kind, 1);
+        batched(c, kind, 2);
+    }
 }
 
 criterion_group!(batch_benches, benches);

@@ -306,3 +306,69 @@ fn a_members_seed_is_its_sensors_seed_and_one_past_the_files_integers_is_refused
         .scenario(0)
         .is_some_and(|s| s.config.sensors.is_none()));
 }
+
+/// `[robot] payload` (a scenario key, so a batch member or `--set` can vary it): a point mass
+/// at the plant's end effector that the controller's model does not know. Checked against the
+/// report's payload URDF, which carries 8 kg at the tool as a small sphere: the two mass
+/// matrices differ by exactly the sphere's rotational inertia, `J_ωᵀ (0.004 I) J_ω`.
+#[test]
+fn a_payload_key_adds_a_point_mass_at_the_end_effector() {
+    use mobman::model::{crba, frame_jacobian, Data};
+    let load = |name: &str, sets: &[&str]| {
+        let overrides: Vec<_> = sets
+            .iter()
+            .map(|s| Override::parse(s).expect("parses"))
+            .collect();
+        Scenario::load_overridden(scenario_path(name), &Default::default(), &overrides)
+            .map(|(s, _)| s)
+            .map_err(|e| e.to_string())
+    };
+    let keyed = load("ch5_sim1", &["robot.payload=8.0"]).expect("loads");
+    let urdf = load("ch5_payload", &[]).expect("loads");
+    let bare = load("ch5_sim1", &[]).expect("loads");
+    let model = &keyed.plant_model;
+    let mut q = model.neutral();
+    for (i, x) in q.iter_mut().enumerate().skip(3) {
+        *x += 0.3 + 0.17 * i as f64;
+    }
+    let mut data = Data::new(model);
+    let m_keyed = crba(model, &mut data, &q).clone();
+    let frame = model.end_effector.expect("an end effector");
+    let j = frame_jacobian(model, &mut data, &q, frame).clone();
+    let j_w = j.rows(3, 3);
+    let sphere: nalgebra::DMatrix<f64> = j_w.transpose() * j_w * 0.004;
+    let mut data_urdf = Data::new(&urdf.plant_model);
+    let m_urdf = crba(&urdf.plant_model, &mut data_urdf, &q).clone();
+    let gap = (&m_keyed + &sphere - &m_urdf).abs().max();
+
+    assert!(gap < 1e-12, "payload key against the payload URDF: {gap:e}");
+    // It changes the plant only: the controller's model is the payload-free one.
+    let mut data_bare = Data::new(&bare.controller_model);
+    let m_bare = crba(&bare.controller_model, &mut data_bare, &q).clone();
+    let mut data_ctrl = Data::new(&keyed.controller_model);
+    assert_eq!(crba(&keyed.controller_model, &mut data_ctrl, &q), &m_bare);
+    assert!((&m_keyed - &m_bare).abs().max() > 1.0);
+    // A batch randomizes it per member like any key, and its members then move differently.
+    let mut batch = Batch::load(
+        scenario_path("ch4_sim1"),
+        PlantKind::Analytic,
+        &[member(&[]), member(&["robot.payload=2.0"])],
+        Some(2),
+    )
+    .expect("batch");
+    let tau = vec![0.0; 2 * batch.nu()];
+    let mut running = vec![true; 2];
+    for _ in 0..50 {
+        batch.step(&tau, &mut running).expect("steps");
+    }
+    let (a, b) = (batch.member(0).expect("0"), batch.member(1).expect("1"));
+    assert_ne!(bits(a.sensed().q.as_slice()), bits(b.sensed().q.as_slice()));
+    // A payload that is not a mass is refused by its key.
+    for bad in ["robot.payload=-1.0", "robot.payload=nan"] {
+        let message = load("ch4_sim1", &[bad])
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(message.contains("[robot] payload"), "{bad}: {message}");
+    }
+}

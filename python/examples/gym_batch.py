@@ -71,7 +71,8 @@ def main() -> None:
                            num_envs=args.envs, randomize={"slip.mu": (0.6, 0.9)}, torque_scale=0.1)
     reach_task = ReachTask(ROOT / "scenarios/mini_reach.toml", horizon=100)
     limits = BatchVectorEnv(reach_task, num_envs=1).batch.torque_limits
-    reach = BatchVectorEnv(reach_task, num_envs=args.envs, torque_scale=0.1 * limits)
+    reach = BatchVectorEnv(reach_task, num_envs=args.envs, torque_scale=0.1 * limits,
+                           randomize={"robot.payload": (0.0, 0.05)})
     rng = np.random.default_rng(0)
     rows = [
         ("drive", "random", drive, lambda o: rng.uniform(-1.0, 1.0, size=drive.action_space.shape)),

@@ -61,6 +61,25 @@ def test_a_member_steps_as_a_simulation_of_its_scenario():
     assert q[1].tobytes() == q[0].tobytes()
 
 
+def test_a_randomized_payload_loads_each_member_with_its_own():
+    # A payload is a scenario key ([robot] payload): a member drawn with one moves as the
+    # scenario loaded with it, and unlike one without.
+    env = BatchVectorEnv(ReachTask(REACH, horizon=100), num_envs=2, action_repeat=2,
+                         randomize={"robot.payload": (0.05, 0.05)})
+    env.reset(seed=2)
+    plain = BatchVectorEnv(ReachTask(REACH, horizon=100), num_envs=1, action_repeat=2)
+    plain.reset(seed=2)
+    sim = mobman.Simulation(mobman.Scenario.load(REACH, overrides={"robot.payload": 0.05}), "slip")
+    for _ in range(5):
+        env.step(np.zeros(env.action_space.shape))
+        plain.step(np.zeros(plain.action_space.shape))
+        for _ in range(2):
+            sim.step(np.zeros(env.action_space.shape[1]))
+    q = env.batch.sense()[1]
+    assert q[0].tobytes() == sim.sense().q.tobytes()
+    assert q[0].tobytes() != plain.batch.sense()[1][0].tobytes()
+
+
 def test_a_failing_member_ends_its_episode_with_the_penalty_and_its_kind():
     env = BatchVectorEnv(ReachTask(REACH, horizon=50), num_envs=2, failure_penalty=-5.0)
     env.reset(seed=3)

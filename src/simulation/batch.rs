@@ -15,8 +15,8 @@ use super::overrides::Override;
 use super::stepper::Stepper;
 use super::{RunFailure, Scenario, ScenarioError};
 use crate::plant::PlantKind;
-use rayon::prelude::*;
 use std::path::Path;
+use std::sync::{Mutex, PoisonError};
 
 /// The most members a batch may have (each holds a whole plant).
 pub const MAX_MEMBERS: usize = 1 << 16;
@@ -142,8 +142,7 @@ pub struct Batch {
     scenarios: Vec<Scenario>,
     members: Vec<Stepper>,
     kind: PlantKind,
-    pool: rayon::ThreadPool,
-    threads: usize,
+    crew: Crew,
     shape: Shape,
 }
 
@@ -227,24 +226,22 @@ impl Batch {
             return Err(BatchError::Count(scenarios.len()));
         }
         let threads = threads.unwrap_or_else(rayon::current_num_threads).max(1);
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("mobman-batch-{i}"))
-            .build()
-            .map_err(|e| BatchError::Threads {
-                threads,
-                reason: e.to_string(),
-            })?;
-        let members = pool.install(|| {
-            (scenarios.par_iter().enumerate())
-                .map(|(member, s)| {
-                    Stepper::new(s, kind).map_err(|source| BatchError::Member {
-                        member,
-                        source: Box::new(source),
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()
-        })?;
+        let crew = Crew::new(threads)?;
+        let mut built: Vec<Option<Result<Stepper, BatchError>>> = std::iter::repeat_with(|| None)
+            .take(scenarios.len())
+            .collect();
+        crew.share(
+            scenarios.iter().zip(built.iter_mut()).enumerate(),
+            |(member, (s, out))| {
+                *out = Some(Stepper::new(s, kind).map_err(|source| BatchError::Member {
+                    member,
+                    source: Box::new(source),
+                }));
+            },
+        );
+        let members = (built.into_iter())
+            .map(|b| b.expect("every member is built by the crew"))
+            .collect::<Result<Vec<_>, _>>()?;
         let shape = Shape::of(&members[0]);
         for (member, m) in members.iter().enumerate() {
             shape.check(member, m)?;
@@ -254,8 +251,7 @@ impl Batch {
             scenarios,
             members,
             kind,
-            pool,
-            threads,
+            crew,
             shape,
         })
     }
@@ -277,7 +273,7 @@ impl Batch {
 
     /// The threads the batch steps on.
     pub fn threads(&self) -> usize {
-        self.threads
+        self.crew.threads
     }
 
     /// Coordinates per member (the length of a row of `q`).
@@ -333,23 +329,10 @@ impl Batch {
             }
             *running = m.failure().is_none();
         };
-        let members = &mut self.members;
-        if self.threads == 1 {
-            // One thread: a plain loop, without the pool's work splitting.
-            for (m, running) in members.iter_mut().zip(tau.chunks(nu.max(1))).zip(running) {
-                step_one(m, running);
-            }
-        } else {
-            // One contiguous share of the members a thread: no work is split finer than the
-            // threads need, so a step synchronizes the pool once.
-            let share = members.len().div_ceil(self.threads);
-            self.pool.install(|| {
-                (members.par_iter_mut().zip(tau.par_chunks(nu.max(1))))
-                    .zip(running.par_iter_mut())
-                    .with_min_len(share)
-                    .for_each(|(m, running)| step_one(m, running))
-            });
-        }
+        let items = (self.members.iter_mut())
+            .zip(tau.chunks(nu.max(1)))
+            .zip(running.iter_mut());
+        self.crew.share(items, |(m, running)| step_one(m, running));
         Ok(())
     }
 
@@ -372,22 +355,25 @@ impl Batch {
         self.check_size("q", q.len(), nq)?;
         self.check_size("v", v.len(), nv)?;
         self.check_size("nu", nu.len(), n_reduced)?;
-        let members = &mut self.members;
-        self.pool.install(|| {
-            members
-                .par_iter_mut()
-                .zip(t.par_iter_mut())
-                .zip(q.par_chunks_mut(nq.max(1)))
-                .zip(v.par_chunks_mut(nv.max(1)))
-                .zip(nu.par_chunks_mut(n_reduced.max(1)))
-                .for_each(|((((m, t), q), v), nu)| {
-                    m.refresh();
-                    let s = m.sensed();
-                    *t = s.time;
-                    q[..nq].copy_from_slice(s.q.as_slice());
-                    v[..nv].copy_from_slice(s.v.as_slice());
-                    nu[..n_reduced].copy_from_slice(s.nu.as_slice());
-                })
+        let grain = self.crew.grain(self.members.len());
+        let shares = (self.members.chunks_mut(grain))
+            .zip(t.chunks_mut(grain))
+            .zip(q.chunks_mut(grain * nq.max(1)))
+            .zip(v.chunks_mut(grain * nv.max(1)))
+            .zip(nu.chunks_mut(grain * n_reduced.max(1)));
+        self.crew.share(shares, |((((members, t), q), v), nu)| {
+            let rows = (members.iter_mut().zip(t))
+                .zip(q.chunks_mut(nq.max(1)))
+                .zip(v.chunks_mut(nv.max(1)))
+                .zip(nu.chunks_mut(n_reduced.max(1)));
+            for ((((m, t), q), v), nu) in rows {
+                m.refresh();
+                let s = m.sensed();
+                *t = s.time;
+                q[..nq].copy_from_slice(s.q.as_slice());
+                v[..nv].copy_from_slice(s.v.as_slice());
+                nu[..n_reduced].copy_from_slice(s.nu.as_slice());
+            }
         });
         Ok(())
     }
@@ -436,12 +422,13 @@ impl Batch {
     /// a robot without an arm).
     pub fn end_effectors_into(&mut self, out: &mut [f64]) -> Result<(), BatchError> {
         self.check_size("end effectors", out.len(), 3)?;
-        let members = &mut self.members;
-        self.pool.install(|| {
-            (members.par_iter_mut().zip(out.par_chunks_mut(3))).for_each(|(m, row)| {
+        let grain = self.crew.grain(self.members.len());
+        let shares = (self.members.chunks_mut(grain)).zip(out.chunks_mut(3 * grain));
+        self.crew.share(shares, |(members, out)| {
+            for (m, row) in members.iter_mut().zip(out.chunks_mut(3)) {
                 let p = m.plant_mut().end_effector_position();
                 row.copy_from_slice(&p.map_or([f64::NAN; 3], |p| [p.x, p.y, p.z]));
-            })
+            }
         });
         Ok(())
     }
@@ -467,5 +454,77 @@ impl Batch {
                 each,
             })
         }
+    }
+}
+
+/// The threads that step a batch: the calling thread and `threads − 1` workers of a rayon pool
+/// of the batch's own, sharing out one list of work items (docs/performance.md, "Batches").
+///
+/// Every thread takes the next item from the shared list when it is done with its last
+/// (self-scheduling), so a core that runs slower (a shared machine's neighbour, a member
+/// that brakes at a limit) takes fewer items instead of holding the others up; the calling
+/// thread works too, so a step wakes the workers once and hands nothing back. Items are
+/// disjoint shares of the members, so which thread steps a member never changes its result.
+struct Crew {
+    /// The workers beside the calling thread (none for one thread).
+    pool: Option<rayon::ThreadPool>,
+    threads: usize,
+}
+
+impl Crew {
+    fn new(threads: usize) -> Result<Self, BatchError> {
+        let pool = (threads > 1)
+            .then(|| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads - 1)
+                    .thread_name(|i| format!("mobman-batch-{i}"))
+                    .build()
+                    .map_err(|e| BatchError::Threads {
+                        threads,
+                        reason: e.to_string(),
+                    })
+            })
+            .transpose()?;
+        Ok(Self { pool, threads })
+    }
+
+    /// The members in one work item of a cheap per-member task (sensing, copying): about four
+    /// items a thread, so that the lock is taken a few times a call. A step shares out one
+    /// member an item instead: a member-step costs microseconds, the lock tens of nanoseconds,
+    /// and the finest items balance the threads best (measured: docs/performance.md).
+    fn grain(&self, members: usize) -> usize {
+        if self.threads == 1 {
+            members.max(1)
+        } else {
+            members.div_ceil(4 * self.threads).max(1)
+        }
+    }
+
+    /// Runs `work` on every item of `items`, on every thread of the crew, and returns when all
+    /// are done. The list is shared behind a lock that is held only to take the next item.
+    fn share<I>(&self, items: I, work: impl Fn(I::Item) + Sync)
+    where
+        I: Iterator + Send,
+    {
+        let Some(pool) = &self.pool else {
+            items.for_each(work);
+            return;
+        };
+        let items = Mutex::new(items);
+        let drain = || loop {
+            // A poisoned lock means a worker panicked while taking an item: the iterator
+            // itself is intact, and the panic reaches the caller through the scope.
+            let next = items.lock().unwrap_or_else(PoisonError::into_inner).next();
+            match next {
+                Some(item) => work(item),
+                None => break,
+            }
+        };
+        pool.in_place_scope(|scope| {
+            for _ in 1..self.threads {
+                scope.spawn(|_| drain());
+            }
+            drain();
+        });
     }
 }

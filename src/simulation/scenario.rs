@@ -96,6 +96,11 @@ pub struct RobotConfig {
     /// Roles named for both URDFs (as in a sidecar file's `[roles]`; they win over the sidecar).
     #[serde(default)]
     pub roles: RoleTable,
+    /// A point mass, kg, at the end effector of the plant's robot only: a payload the
+    /// controller's model does not know (as `mobman sweep`'s payload axis, and for a batch's
+    /// randomization: `robot.payload`). Default 0.
+    #[serde(default)]
+    pub payload: f64,
 }
 
 fn standard_gravity() -> f64 {
@@ -459,6 +464,21 @@ impl Scenario {
         }
         let (description, robot, mut plant_model, mut controller_model) =
             load_models(&config, file, dir, roles)?;
+        let payload = config.robot.payload;
+        if !(payload.is_finite() && payload >= 0.0) {
+            return Err(invalid(format!(
+                "[robot] payload = {payload}: give a mass ≥ 0 in kg"
+            )));
+        }
+        if payload > 0.0 {
+            let Some(frame) = plant_model.end_effector else {
+                return Err(invalid(format!(
+                    "[robot] payload = {payload}: the robot has no end effector to carry it \
+                     (name one in [robot] roles, as in roles = {{ end_effector = \"tool\" }})"
+                )));
+            };
+            plant_model.add_point_mass(frame, payload);
+        }
         // On an inclined plane both models work in the plane's frame, gravity tilted in it.
         let mut terrain = None;
         if let Some(table) = &config.terrain {
