@@ -16,6 +16,9 @@ fn main() -> ExitCode {
             if let CliError::RunFailed { summary, .. } = &e {
                 let _ = writeln!(std::io::stdout().lock(), "{summary}");
             }
+            if let CliError::RerunDiffers { report } = &e {
+                let _ = write!(std::io::stdout().lock(), "{report}");
+            }
             let _ = writeln!(std::io::stderr().lock(), "error: {e}");
             ExitCode::from(e.exit_code())
         }

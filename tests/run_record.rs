@@ -92,3 +92,102 @@ fn every_shipped_run_fills_its_schema_and_reads_back_as_it_was() {
         "{runs} runs; refused: {refused:#?}"
     );
 }
+
+/// `mobman` with `args`: its exit status and standard output.
+fn mobman(args: &[&str]) -> (Option<i32>, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(args)
+        .output()
+        .expect("mobman runs");
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    (out.status.code(), stdout + &stderr)
+}
+
+/// Every run's summary carries its manifest, and `mobman rerun` runs it again from it: a
+/// three-plant run with overrides gives the same logs bit for bit; an edited scenario is
+/// reported as changed, by its hash, and not run; a log changed by hand is found by its row.
+#[test]
+fn a_run_reruns_from_its_manifest_bit_for_bit_and_an_edit_is_named_by_its_hash() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let root = env!("CARGO_MANIFEST_DIR");
+    // A copy of a shipped scenario whose robot is named absolutely, so that it can be edited.
+    let text = std::fs::read_to_string(format!("{root}/scenarios/ch4_sim1.toml")).expect("reads");
+    let urdf = format!("{root}/urdf/report_ch4.urdf");
+    let text = text.replace("../urdf/report_ch4.urdf", &urdf);
+    let scenario = tmp.path().join("ch4.toml");
+    std::fs::write(&scenario, &text).expect("writes");
+    let out = tmp.path().join("run");
+    let (s, o) = (
+        scenario.to_str().expect("utf-8"),
+        out.to_str().expect("utf-8"),
+    );
+    let (code, text_out) = mobman(&[
+        "run",
+        s,
+        "--plant",
+        "analytic,rapier,slip",
+        "--out",
+        o,
+        "--no-plots",
+        "--set",
+        "duration=0.3",
+        "--set",
+        "controller.kd=[20.0, 20.0]",
+    ]);
+    assert_eq!(code, Some(0), "{text_out}");
+    // The manifest: this build, the file's hash, the overrides, the robot's hash, the plant.
+    let summary: mobman::simulation::Summary = serde_json::from_str(
+        &std::fs::read_to_string(out.join("rapier/summary.json")).expect("summary"),
+    )
+    .expect("parses");
+    let manifest = summary.manifest.expect("a manifest");
+    let origin = manifest.scenario.as_ref().expect("its scenario");
+    assert_eq!(
+        origin.sha256,
+        mobman::simulation::manifest::sha256_hex(text.as_bytes())
+    );
+    assert_eq!(
+        origin.overrides,
+        ["duration=0.3", "controller.kd=[20.0, 20.0]"]
+    );
+    let robot = std::fs::read_to_string(out.join("rapier/robot.urdf")).expect("robot.urdf");
+    assert_eq!(
+        manifest.robot_sha256,
+        mobman::simulation::manifest::sha256_hex(robot.as_bytes())
+    );
+    assert_eq!(manifest.plant, "rapier");
+    assert_eq!(manifest.mobman_version, env!("CARGO_PKG_VERSION"));
+    assert!(!manifest.git_commit.is_empty());
+    // Run again: every plant's log the same, bit for bit.
+    let (code, report) = mobman(&["rerun", o]);
+    assert_eq!(code, Some(0), "{report}");
+    assert_eq!(
+        report.matches("the same, bit for bit (301 rows)").count(),
+        3,
+        "{report}"
+    );
+    // A log edited by hand is found, by its row.
+    let log_path = out.join("slip/log.csv");
+    let log = std::fs::read_to_string(&log_path).expect("log");
+    let mut lines: Vec<String> = log.lines().map(str::to_string).collect();
+    lines[120] = lines[120].replacen('0', "1", 1);
+    std::fs::write(&log_path, lines.join("\n") + "\n").expect("writes");
+    let (code, report) = mobman(&["rerun", out.join("slip").to_str().expect("utf-8")]);
+    assert_eq!(code, Some(4), "{report}");
+    assert!(report.contains("differs: from row 120 on"), "{report}");
+    // An edited scenario: changed, by its hash, and nothing run.
+    std::fs::write(
+        &scenario,
+        text.replace("duration = 12.0", "duration = 11.0"),
+    )
+    .expect("edit");
+    let (code, report) = mobman(&["rerun", o]);
+    assert_eq!(code, Some(4), "{report}");
+    assert_eq!(
+        report.matches("changed since the run").count(),
+        3,
+        "{report}"
+    );
+    assert!(report.contains(&origin.sha256), "{report}");
+}

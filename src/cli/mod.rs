@@ -11,6 +11,7 @@
 mod dynamics;
 mod folder;
 mod pose;
+mod rerun;
 mod run;
 mod step;
 mod sweep;
@@ -167,6 +168,16 @@ pub enum Command {
         /// `controller.k1=[25,25,25]`; repeatable): the library's overrides, as Python's.
         #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
         set: Vec<crate::simulation::Override>,
+    },
+    /// Run a run folder's scenario again from the manifest in its summary.json (its file, hash,
+    /// overrides, seeds and plant) and say whether the new log is the old one, bit for bit; a
+    /// scenario or robot edited since is reported as changed, by its hash (exit status 4).
+    Rerun {
+        /// The run folder (or a multi-plant run's folder: each plant's).
+        dir: PathBuf,
+        /// Run even where the log's estimated size passes the stated limit (as `run`'s).
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Compare two runs of one scenario (e.g. out/analytic and out/rapier): prints the
     /// differences and writes comparison.json and overlay figures.
@@ -511,6 +522,13 @@ pub enum CliError {
     /// The rolling constraint does not allow a given velocity.
     #[error("--v: {0}")]
     Constraint(#[from] crate::nonholonomic::ConstraintViolation),
+    /// `mobman rerun`: a run again gave another log, or what produced it changed; `report` is
+    /// what to print on standard output before the error.
+    #[error("the rerun is not the run: a log differs, or its scenario or robot changed (above)")]
+    RerunDiffers {
+        /// The printed report.
+        report: String,
+    },
 }
 
 /// The exit status of a command that did not succeed: [`EXIT_ERROR`] for bad input or an
@@ -528,6 +546,7 @@ impl CliError {
                 interrupted: true, ..
             } => EXIT_INTERRUPTED,
             CliError::RunFailed { .. } => EXIT_RUN_FAILED,
+            CliError::RerunDiffers { .. } => EXIT_RERUN_DIFFERS,
             CliError::Sweep(crate::sweep::SweepError::Interrupted { .. }) => EXIT_INTERRUPTED,
             _ => EXIT_ERROR,
         }
@@ -542,6 +561,9 @@ pub const EXIT_ERROR: u8 = 1;
 pub const EXIT_RUN_FAILED: u8 = 3;
 /// Exit status of a run or sweep stopped by a signal (128 + SIGINT), its outputs kept.
 pub const EXIT_INTERRUPTED: u8 = 130;
+/// Exit status of `mobman rerun` when a log came out different or what produced the run
+/// changed since.
+pub const EXIT_RERUN_DIFFERS: u8 = 4;
 
 /// The flags that name the roles a description error asks for.
 fn role_flags(e: &crate::description::DescriptionError) -> &'static str {
@@ -657,6 +679,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             run::run_command(&scenario, file, plant, out.as_deref(), *force, outputs)
         }
         Command::Compare { a, b, out } => compare_command(a, b, out.as_deref()),
+        Command::Rerun { dir, allow_large } => rerun::rerun_command(dir, *allow_large),
         Command::Replay {
             log,
             scenario,

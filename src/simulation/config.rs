@@ -114,6 +114,8 @@ pub struct RunConfig {
     pub summary_only: bool,
     /// What the model monitor checks and what a violation does (see [`super::monitor`]).
     pub monitor: super::monitor::MonitorConfig,
+    /// What produced the run, recorded in its summary (a scenario's runs).
+    pub manifest: Option<super::Manifest>,
 }
 
 impl RunConfig {
@@ -141,6 +143,7 @@ impl RunConfig {
             log_every: 1,
             summary_only: false,
             monitor: super::monitor::MonitorConfig::default(),
+            manifest: None,
         }
     }
 }

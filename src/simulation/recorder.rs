@@ -46,6 +46,7 @@ pub(super) fn run_info(
         control_period: config.timing.control_period(),
         plant_step: config.timing.plant_step(),
         tracking,
+        manifest: config.manifest.clone(),
     }
 }
 

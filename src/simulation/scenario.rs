@@ -338,6 +338,9 @@ pub struct Scenario {
     pub actuators: Vec<crate::drivetrain::AppliedActuator>,
     /// The ground of `[terrain]`, built (its heightfield loaded); none: the flat plane.
     pub terrain: Option<std::sync::Arc<crate::terrain::Terrain>>,
+    /// The file it was loaded from, its hash and what was set from outside it (none: made in
+    /// code), for the run's manifest.
+    pub origin: Option<super::ScenarioOrigin>,
 }
 
 /// A sampled driver's period must be a whole number of plant steps.
@@ -404,12 +407,13 @@ impl Scenario {
     ) -> Result<(Self, String), ScenarioError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let mut text = crate::safety::files::read_input(path, "a scenario").map_err(|source| {
+        let original = crate::safety::files::read_input(path, "a scenario").map_err(|source| {
             ScenarioError::Io {
                 file: file.clone(),
                 source,
             }
         })?;
+        let mut text = original.clone();
         if !overrides.is_empty() {
             text = super::overrides::apply(&text, overrides, &SimulationConfig::KEYS).map_err(
                 |source| ScenarioError::Override {
@@ -427,7 +431,16 @@ impl Scenario {
             },
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        Ok((Self::from_config_with(config, &file, dir, roles)?, text))
+        let mut scenario = Self::from_config_with(config, &file, dir, roles)?;
+        scenario.origin = Some(super::ScenarioOrigin {
+            file: std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
+            sha256: super::manifest::sha256_hex(original.as_bytes()),
+            overrides: (overrides.iter())
+                .map(|o| format!("{}={}", o.key, o.value))
+                .collect(),
+            roles: roles.clone(),
+        });
+        Ok((scenario, text))
     }
 
     /// Checks a parsed scenario; `dir` resolves relative URDF paths.
@@ -523,6 +536,7 @@ impl Scenario {
             allow_large: false,
             actuators,
             terrain,
+            origin: None,
         })
     }
 
@@ -665,6 +679,7 @@ impl Scenario {
         });
         config.provenance = Some(std::sync::Arc::new(self.description.provenance.clone()));
         config.allow_large = self.allow_large;
+        config.manifest = Some(self.manifest(kind));
         config.monitor = super::monitor::MonitorConfig {
             // With a [terrain] table the planar plants check their traction and supports on it.
             terrain: self.terrain.clone(),
@@ -672,6 +687,26 @@ impl Scenario {
             links: super::monitor::LinkGeometry::of(&self.description, &self.plant_model),
         };
         config
+    }
+
+    /// The manifest of a run of this scenario on `kind` (docs/reproducibility.md).
+    pub fn manifest(&self, kind: PlantKind) -> super::Manifest {
+        let mut seeds = std::collections::BTreeMap::new();
+        if let Some(sensors) = &self.config.sensors {
+            seeds.insert("sensors".to_string(), sensors.seed);
+        }
+        let generated = (self.config.terrain.as_ref())
+            .and_then(|t| t.heightfield.as_ref())
+            .and_then(|h| h.generate.as_ref());
+        if let Some(rough) = generated {
+            seeds.insert("terrain".to_string(), rough.seed);
+        }
+        super::Manifest::new(
+            self.origin.clone(),
+            &self.description.provenance.urdf,
+            seeds,
+            kind.name(),
+        )
     }
 
     /// Runs the scenario's controller on the plant `kind`. The run itself never fails: a run

@@ -9,6 +9,10 @@ use std::collections::BTreeMap;
 /// Metrics of a run (`summary.json`), read back by [`super::RunRecord::read`].
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
+    /// What produced the run: mobman's version and commit, the scenario's and robot's hashes,
+    /// the overrides, seeds and plant (docs/reproducibility.md; `mobman rerun` reads it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub manifest: Option<super::Manifest>,
     /// Scenario name.
     pub scenario: String,
     /// The scenario file the run came from, if any.
@@ -210,6 +214,8 @@ pub struct RunInfo {
     pub plant_step: f64,
     /// What the controller tracks.
     pub tracking: crate::log::Tracking,
+    /// What produced the run (a scenario's runs).
+    pub manifest: Option<super::Manifest>,
 }
 
 /// The columns of one three-axis kind, as rows of `[x, y, z]` (zeros where a column is missing).
@@ -599,6 +605,7 @@ impl SummaryAccumulator {
             );
         }
         Summary {
+            manifest: self.info.manifest.clone(),
             scenario: self.info.scenario.clone(),
             scenario_file: self.info.scenario_file.clone(),
             robot: self.info.robot.clone(),
