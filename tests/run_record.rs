@@ -191,3 +191,74 @@ fn a_run_reruns_from_its_manifest_bit_for_bit_and_an_edit_is_named_by_its_hash()
     );
     assert!(report.contains(&origin.sha256), "{report}");
 }
+
+/// `log.parquet` (`[simulation] parquet`, `--parquet`): the Chapter 4 run's is at most a quarter
+/// of its CSV, reads back equal to the CSV's numbers bit for bit (a folder that keeps only the
+/// Parquet log reads as the run), carries every column's unit, and a truncated or corrupted
+/// file is refused with a message, never a panic.
+#[test]
+fn the_parquet_log_is_a_quarter_of_the_csv_and_reads_back_bit_for_bit() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("ch4");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let (code, text) = mobman(&[
+        "run",
+        &format!("{root}/scenarios/ch4_sim1.toml"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--no-plots",
+        "--parquet",
+    ]);
+    assert_eq!(code, Some(0), "{text}");
+    let size = |name: &str| std::fs::metadata(out.join(name)).expect("written").len();
+    let (csv, parquet) = (size("log.csv"), size("log.parquet"));
+    assert!(
+        4 * parquet <= csv,
+        "log.parquet {parquet} bytes against log.csv {csv}"
+    );
+    let from_csv = mobman::log::Log::read_csv(&out.join("log.csv")).expect("csv");
+    let from_parquet =
+        mobman::log::Log::read_parquet(&out.join("log.parquet"), usize::MAX).expect("parquet");
+    assert_eq!(from_parquet.columns, from_csv.columns);
+    assert_eq!(from_parquet.rows.len(), 12001);
+    let bits = |l: &mobman::log::Log| -> Vec<u64> {
+        l.rows.iter().flatten().map(|x| x.to_bits()).collect()
+    };
+    assert!(bits(&from_parquet) == bits(&from_csv), "the values differ");
+    // Decimated, the same rows as the CSV's decimation.
+    let few = mobman::log::Log::read_parquet(&out.join("log.parquet"), 1000).expect("parquet");
+    let few_csv = mobman::log::Log::read_csv_decimated(&out.join("log.csv"), 1000).expect("csv");
+    assert!(bits(&few) == bits(&few_csv));
+    // A folder with the Parquet log only reads as the run.
+    let with_csv = RunRecord::read(&out).expect("reads");
+    std::fs::remove_file(out.join("log.csv")).expect("removes");
+    let without = RunRecord::read(&out).expect("reads from log.parquet");
+    assert!(bits(&without.log) == bits(&with_csv.log));
+    let (code, text) = mobman(&["plot", out.to_str().expect("utf-8")]);
+    assert_eq!(code, Some(0), "{text}");
+    // Broken files: refused by name, with what is wrong.
+    let bytes = std::fs::read(out.join("log.parquet")).expect("reads");
+    let broken = tmp.path().join("broken.parquet");
+    for (what, damaged) in [
+        ("truncated", bytes[..bytes.len() / 2].to_vec()),
+        ("footer cut", bytes[..bytes.len() - 3].to_vec()),
+        ("corrupted", {
+            let mut b = bytes.clone();
+            for x in &mut b[100..4000] {
+                *x ^= 0x5a;
+            }
+            b
+        }),
+        ("empty", Vec::new()),
+    ] {
+        std::fs::write(&broken, &damaged).expect("writes");
+        let result =
+            std::panic::catch_unwind(|| mobman::log::Log::read_parquet(&broken, usize::MAX));
+        let result = result.unwrap_or_else(|_| panic!("{what}: reading panicked"));
+        let e = result
+            .err()
+            .unwrap_or_else(|| panic!("{what}: read as a log"))
+            .to_string();
+        assert!(e.contains("broken.parquet"), "{what}: {e}");
+    }
+}

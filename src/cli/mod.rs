@@ -157,6 +157,10 @@ pub enum Command {
         /// Also write view.html, the run in 3D (all plants for several).
         #[arg(long)]
         view: bool,
+        /// Also write the log as log.parquet (typed columns with their units; as
+        /// `[simulation] parquet = true`).
+        #[arg(long)]
+        parquet: bool,
         /// Run even where the log's estimated size passes the stated limit of 2 GB or the free
         /// disk (docs/cli.md, "Limits").
         #[arg(long)]
@@ -666,11 +670,13 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             animate,
             view,
             allow_large,
+            parquet,
             roles,
             set,
         } => {
             let mut scenario = load_scenario(file, roles, set)?;
             scenario.allow_large = *allow_large;
+            scenario.config.simulation.parquet |= *parquet;
             let outputs = run::Outputs {
                 plots: !*no_plots,
                 animate: *animate,

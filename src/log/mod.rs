@@ -8,6 +8,7 @@
 //! them into a [`RowSink`]; the generic code picks them up. This module sits below plants, controllers and the simulation.
 
 pub mod extended;
+pub mod parquet;
 mod schema;
 mod sink;
 

@@ -191,13 +191,14 @@ fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 /// The run folders of `dir`: itself if it holds a run, else its subfolders that do (a
 /// multi-plant run), sorted.
 pub fn run_dirs(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    if dir.join("log.csv").exists() {
+    let has_log = |d: &Path| d.join("log.csv").exists() || d.join("log.parquet").exists();
+    if has_log(dir) {
         return Ok(vec![dir.to_path_buf()]);
     }
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| FileError::new(dir, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("log.csv").exists() && p.join("summary.json").exists())
+        .filter(|p| has_log(p) && p.join("summary.json").exists())
         .collect();
     dirs.sort();
     if dirs.is_empty() {

@@ -106,6 +106,8 @@ pub struct RunConfig {
     /// Stream the log to this CSV file as it is made instead of holding it in memory (memory
     /// stays flat however long the run; the summary is then computed by reading it back).
     pub stream: Option<std::path::PathBuf>,
+    /// Also stream the log to this Parquet file (`[simulation] parquet`), a row group at a time.
+    pub parquet_stream: Option<std::path::PathBuf>,
     /// Log every this many control steps (1: every one; the last step is always logged). The
     /// summary covers the logged rows.
     pub log_every: usize,
@@ -140,6 +142,7 @@ impl RunConfig {
             provenance: None,
             allow_large: false,
             stream: None,
+            parquet_stream: None,
             log_every: 1,
             summary_only: false,
             monitor: super::monitor::MonitorConfig::default(),

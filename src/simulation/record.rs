@@ -94,7 +94,14 @@ impl RunRecord {
     /// first and the last (what a figure or a page draws of a long run), read as a stream.
     pub fn read_decimated(dir: &Path, max_rows: usize) -> Result<Self, RecordError> {
         // A command that reads a folder back stops on a signal while it reads.
-        let log = Log::read_csv_with(&dir.join("log.csv"), max_rows, true)?;
+        // `log.csv`, or where a folder keeps only its columnar log, `log.parquet`.
+        let csv = dir.join("log.csv");
+        let parquet = dir.join(crate::log::parquet::LOG_PARQUET);
+        let log = if !csv.exists() && parquet.exists() {
+            Log::read_parquet(&parquet, max_rows)?
+        } else {
+            Log::read_csv_with(&csv, max_rows, true)?
+        };
         let schema = Schema::read_json(&dir.join("signals.json"))?;
         if schema.names() != log.columns {
             return Err(RecordError::Mismatch {

@@ -66,6 +66,8 @@ pub(super) struct Recorder<'a> {
     /// log (its numbers round-trip exactly), so a complete run never reads its log back.
     online: SummaryAccumulator,
     stream: Option<LogStream>,
+    /// The Parquet log written beside the CSV, if the scenario asks for it.
+    parquet: Option<crate::log::parquet::ParquetLogWriter>,
     row: RowSink,
 }
 
@@ -132,8 +134,27 @@ impl<'a> Recorder<'a> {
                 None
             }
         };
+        let parquet = match config
+            .parquet_stream
+            .as_ref()
+            .filter(|_| !config.summary_only)
+        {
+            Some(path) => match crate::log::parquet::ParquetLogWriter::create(path, &schema) {
+                Ok(w) => Some(w),
+                Err(e) => {
+                    let failure = RunFailure::Io {
+                        t: 0.0,
+                        path: path.display().to_string(),
+                        error: e.to_string(),
+                    };
+                    return Err(refuse(log, schema, failure));
+                }
+            },
+            None => None,
+        };
         let row = RowSink::for_schema(&schema);
         Ok(Self {
+            parquet,
             config,
             steps,
             every,
@@ -163,6 +184,17 @@ impl<'a> Recorder<'a> {
         let row = self.row.values();
         self.online.push(row);
         self.rows_made += 1;
+        if let Some(p) = &mut self.parquet {
+            p.write_row(row).map_err(|e| RunFailure::Io {
+                t,
+                path: self
+                    .config
+                    .parquet_stream
+                    .as_ref()
+                    .map_or_else(String::new, |p| p.display().to_string()),
+                error: e.to_string(),
+            })?;
+        }
         match &mut self.stream {
             Some(s) => s.write(row).map_err(|e| s.failure(t, &e)),
             None if self.config.summary_only => Ok(()),
@@ -184,6 +216,16 @@ impl<'a> Recorder<'a> {
         t: f64,
     ) -> RunOutcome {
         let mut failure = failure;
+        if let Some(p) = self.parquet {
+            if let Err(e) = p.finish() {
+                failure.get_or_insert(RunFailure::Io {
+                    t,
+                    path: (self.config.parquet_stream.as_ref())
+                        .map_or_else(String::new, |p| p.display().to_string()),
+                    error: e.to_string(),
+                });
+            }
+        }
         let complete = self.rows_made == self.expected_rows;
         let (log, schema, info) = (self.log, self.schema, self.info);
         let (mut summary, log_file) = match self.stream {

@@ -136,6 +136,9 @@ pub struct SimulationConfig {
     /// Log a row every this many seconds (a whole multiple of `control_period`; default: every
     /// control step). The summary covers the logged rows.
     pub log_period: Option<f64>,
+    /// Also write the log as `log.parquet` beside `log.csv` (default false; docs/cli.md).
+    #[serde(default)]
+    pub parquet: bool,
     /// What a model violation (tip-over, wheel lift-off, joint limit, ground contact) does:
     /// `"stop"` (the default) ends the run with it as the failure, `"warn"` records it in the
     /// summary and goes on.
@@ -146,7 +149,8 @@ pub struct SimulationConfig {
 impl SimulationConfig {
     /// The keys of `[simulation]`, as a scenario spells them (what an override may name bare;
     /// a test holds it to the struct's fields).
-    pub const KEYS: [&'static str; 6] = [
+    pub const KEYS: [&'static str; 7] = [
+        "parquet",
         "duration",
         "control_period",
         "plant_step",
@@ -752,6 +756,9 @@ impl Scenario {
         let mut plant = self.plant(kind)?;
         let mut config = self.run_config(kind, progress);
         config.stream = Some(dir.join("log.csv"));
+        if self.config.simulation.parquet {
+            config.parquet_stream = Some(dir.join(crate::log::parquet::LOG_PARQUET));
+        }
         Ok(run(
             plant.as_mut(),
             controller.as_mut(),
