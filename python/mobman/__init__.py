@@ -71,6 +71,7 @@ __all__ = [
     "Table",
     "check",
     "compare",
+    "read_log",
     "run",
     "sweep",
 ]
@@ -470,18 +471,27 @@ class Run:
         """The short summary the command line prints."""
         return self._native.summary_text()
 
-    def save(self, directory: PathLike, plots: bool = True) -> Path:
+    def save(self, directory: PathLike, plots: bool = True, parquet: bool = False) -> Path:
         """Writes ``log.csv``, ``signals.json``, ``summary.json``, the robot as loaded
-        (``robot.urdf``, ``robot.json``) and (with ``plots``) the figures into ``directory``, as
-        ``mobman run`` does; ``mobman plot``, ``compare`` and ``animate`` read it back."""
+        (``robot.urdf``, ``robot.json``), with ``parquet`` also ``log.parquet`` (typed columns
+        that pandas, polars and pyarrow read; docs/cli.md) and (with ``plots``) the figures
+        into ``directory``, as ``mobman run`` does; ``mobman plot``, ``compare`` and ``animate``
+        read it back, as :func:`read_log` does."""
         path = Path(directory)
-        self._native.save(os.fspath(path), plots)
+        self._native.save(os.fspath(path), plots, parquet)
         return path
 
     def __repr__(self) -> str:
         failure = self.failure
         state = f"failed: {failure.kind}" if failure else "complete"
         return f"Run({self._native.scenario.name!r} on {self.plant}, {len(self.log['t'])} rows, {state})"
+
+
+def read_log(directory: PathLike) -> Table:
+    """A run folder's log as :class:`Table` (one NumPy column per signal): its ``log.csv``, or
+    its ``log.parquet`` where the CSV is gone, read and checked as ``mobman plot`` reads it."""
+    columns, data = _native.read_log(os.fspath(directory))
+    return Table((name, np.ascontiguousarray(data[:, i])) for i, name in enumerate(columns))
 
 
 def check(urdf: PathLike, roles: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:

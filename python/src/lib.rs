@@ -481,12 +481,24 @@ impl NativeRun {
         self.outcome.summary.text()
     }
 
-    /// Writes what `mobman run` writes into `dir` (`log.csv`, `signals.json`, `summary.json`
-    /// and, with `plots`, the figures); returns the figure files.
-    #[pyo3(signature = (dir, plots=true))]
-    fn save(&self, py: Python<'_>, dir: PathBuf, plots: bool) -> PyResult<Vec<String>> {
+    /// Writes what `mobman run` writes into `dir` (`log.csv`, `signals.json`, `summary.json`,
+    /// with `parquet` also `log.parquet`, and with `plots` the figures); returns the figures.
+    #[pyo3(signature = (dir, plots=true, parquet=false))]
+    fn save(
+        &self,
+        py: Python<'_>,
+        dir: PathBuf,
+        plots: bool,
+        parquet: bool,
+    ) -> PyResult<Vec<String>> {
         py.detach(|| {
             mobman::simulation::write_outputs(&self.outcome, &dir).map_err(file_error)?;
+            if parquet {
+                let path = dir.join(mobman::log::parquet::LOG_PARQUET);
+                (self.outcome.log)
+                    .write_parquet(&path, &self.outcome.schema)
+                    .map_err(file_error)?;
+            }
             if !plots {
                 return Ok(Vec::new());
             }
@@ -1230,6 +1242,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeController>()?;
     m.add_class::<NativeBatch>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(read_log, m)?)?;
     m.add_function(wrap_pyfunction!(compare_json, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(controller_kinds, m)?)?;
@@ -1237,4 +1250,20 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_file_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// A run folder's log (`log.csv`, or `log.parquet` where the CSV is gone), as its column names
+/// and one (rows × columns) array: `RunRecord::read`, as `mobman plot` reads it.
+#[pyfunction]
+fn read_log<'py>(
+    py: Python<'py>,
+    dir: PathBuf,
+) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    let record = py
+        .detach(|| mobman::simulation::RunRecord::read(&dir).map_err(|e| e.to_string()))
+        .map_err(file_error)?;
+    let log = &record.log;
+    let flat: Vec<f64> = log.rows.iter().flatten().copied().collect();
+    let array = PyArray1::from_vec(py, flat).reshape([log.rows.len(), log.columns.len()])?;
+    Ok((log.columns.clone(), array))
 }

@@ -41,7 +41,14 @@ def test_a_run_from_python_is_the_command_lines_run_bit_for_bit(name, plant, roo
     assert run.columns == header
     for i, column in enumerate(header):
         assert np.array_equal(run.log[column], data[:, i], equal_nan=True), column
-    assert run.summary == json.loads((out / "summary.json").read_text())
+    # The manifest names the build (the package's release against the command line's test
+    # build): the rest of the summary, and the manifest's scenario, robot and seeds, are equal.
+    summary = json.loads((out / "summary.json").read_text())
+    ours = run.summary
+    mine, theirs = ours.pop("manifest"), summary.pop("manifest")
+    assert ours == summary
+    for key in ("scenario", "robot_sha256", "seeds", "plant", "mobman_version"):
+        assert mine[key] == theirs[key], key
     assert run.signals == json.loads((out / "signals.json").read_text())["signals"]
     assert run.failure is None
     assert "rms" in run.summary_text()
