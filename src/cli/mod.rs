@@ -161,6 +161,10 @@ pub enum Command {
         /// `[simulation] parquet = true`).
         #[arg(long)]
         parquet: bool,
+        /// Also write run.mcap, the run (all plants) for Foxglove or Rerun (as `mobman export
+        /// --mcap`).
+        #[arg(long)]
+        mcap: bool,
         /// Run even where the log's estimated size passes the stated limit of 2 GB or the free
         /// disk (docs/cli.md, "Limits").
         #[arg(long)]
@@ -242,6 +246,19 @@ pub enum Command {
         /// The run folder (or a folder of plant runs, as `run --plant a,b` writes).
         dir: PathBuf,
         /// The page (default: view.html in the folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Export a run folder (or a multi-plant run's, each plant on its own topics) as one MCAP
+    /// file for Foxglove or Rerun: the robot, every link's transform at every row, joint
+    /// states, the platform's pose and twist, every logged signal, the model violations.
+    Export {
+        /// The run folder.
+        dir: PathBuf,
+        /// Write MCAP (the one export format).
+        #[arg(long)]
+        mcap: bool,
+        /// The file (default: run.mcap in the folder).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -671,6 +688,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             view,
             allow_large,
             parquet,
+            mcap,
             roles,
             set,
         } => {
@@ -681,6 +699,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
                 plots: !*no_plots,
                 animate: *animate,
                 view: *view,
+                mcap: *mcap,
             };
             run::run_command(&scenario, file, plant, out.as_deref(), *force, outputs)
         }
@@ -706,6 +725,7 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             Ok(format!("wrote {frames} frames into {}", out.display()))
         }
         Command::View { dir, out } => view_command(dir, out.as_deref()),
+        Command::Export { dir, mcap, out } => export_command(dir, *mcap, out.as_deref()),
         Command::Plot { dir } => plot_command(dir),
         Command::Step {
             urdf,
@@ -770,6 +790,33 @@ fn view_command(dir: &std::path::Path, out: Option<&std::path::Path>) -> Result<
     let started = std::time::Instant::now();
     let stats = crate::plot::view::view(dir, &out)?;
     Ok(view_line(&stats, &out, started.elapsed().as_secs_f64()))
+}
+
+/// `mobman export DIR --mcap`.
+fn export_command(
+    dir: &std::path::Path,
+    mcap: bool,
+    out: Option<&std::path::Path>,
+) -> Result<String, CliError> {
+    if !mcap {
+        return Err(CliError::Argument(
+            "export: name a format: --mcap (for Foxglove and Rerun)".into(),
+        ));
+    }
+    let out = out.map_or_else(|| dir.join("run.mcap"), PathBuf::from);
+    let stats = crate::plot::mcap::export_mcap(dir, &out)?;
+    Ok(mcap_line(&stats, &out))
+}
+
+/// The line that says what an MCAP export wrote.
+fn mcap_line(stats: &crate::plot::mcap::McapStats, out: &std::path::Path) -> String {
+    format!(
+        "wrote {} ({} messages of {} run(s), {:.1} MB): open it in Foxglove or Rerun",
+        out.display(),
+        stats.messages,
+        stats.runs,
+        stats.bytes as f64 / 1e6
+    )
 }
 
 /// A scenario as the command line loads it: its roles and `--set` keys applied, its

@@ -15,6 +15,8 @@ pub(super) struct Outputs {
     pub animate: bool,
     /// `view.html`.
     pub view: bool,
+    /// `run.mcap`.
+    pub mcap: bool,
 }
 
 /// `mobman run SCENARIO`: the folder `out` (default `out/<scenario name>`) claimed for the
@@ -37,6 +39,7 @@ pub(super) fn run_command(
     let result = run_scenario(scenario, plants, out, outputs.plots);
     let result = animated(result, out, outputs.animate);
     let result = viewed(result, out, outputs.view);
+    let result = exported(result, out, outputs.mcap);
     claim.record()?;
     result
 }
@@ -217,6 +220,20 @@ pub(super) fn animated(
 
 /// `result` with `view.html` added into `out` when `view` is asked and the run wrote its outputs
 /// (also when it stopped early: the page shows where).
+/// `result` with `run.mcap` written into `out` (if asked and the run wrote its outputs).
+fn exported(
+    result: Result<String, CliError>,
+    out: &std::path::Path,
+    mcap: bool,
+) -> Result<String, CliError> {
+    if !(mcap && wrote_outputs(&result)) || crate::simulation::interrupt::interrupted() {
+        return result;
+    }
+    let file = out.join("run.mcap");
+    let stats = crate::plot::mcap::export_mcap(out, &file)?;
+    with_line(result, &format!("  {}\n", super::mcap_line(&stats, &file)))
+}
+
 pub(super) fn viewed(
     result: Result<String, CliError>,
     out: &std::path::Path,
