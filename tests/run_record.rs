@@ -262,3 +262,127 @@ fn the_parquet_log_is_a_quarter_of_the_csv_and_reads_back_bit_for_bit() {
         assert!(e.contains("broken.parquet"), "{what}: {e}");
     }
 }
+
+/// `mobman run --live`: the Foxglove SDK's server on the loopback, a port the system chooses; a
+/// WebSocket client connects, subscribes to the transforms and receives them as the run goes;
+/// the run ends cleanly when the client leaves, and when none ever came. Bounded in time.
+#[test]
+fn a_live_run_serves_its_transforms_on_the_loopback_and_ends_cleanly() {
+    use std::io::{BufRead, BufReader};
+    use std::time::{Duration, Instant};
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scenario = format!("{root}/scenarios/ch3_sim2.toml");
+    let spawn = |out: &str, wait: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mobman"))
+            .args([
+                "run",
+                &scenario,
+                "--out",
+                out,
+                "--no-plots",
+                "--live",
+                "--live-port",
+                "0",
+            ])
+            .args(["--live-wait", wait, "--set", "duration=30.0"])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("mobman starts")
+    };
+    let finish = |child: &mut std::process::Child| {
+        let until = Instant::now() + Duration::from_secs(300);
+        loop {
+            if let Some(status) = child.try_wait().expect("waits") {
+                return status;
+            }
+            assert!(Instant::now() < until, "the live run did not end");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    };
+    let out = tmp.path().join("live");
+    let mut child = spawn(out.to_str().expect("utf-8"), "60");
+    let mut stderr = BufReader::new(child.stderr.take().expect("stderr"));
+    let mut line = String::new();
+    let port: u16 = loop {
+        line.clear();
+        assert!(
+            stderr.read_line(&mut line).expect("reads") > 0,
+            "no live line"
+        );
+        if let Some(rest) = line.strip_prefix("live: ws://127.0.0.1:") {
+            break rest
+                .split_whitespace()
+                .next()
+                .and_then(|p| p.parse().ok())
+                .expect("a port");
+        }
+    };
+    std::thread::spawn(move || for _ in stderr.lines() {});
+    let mut request = tungstenite::client::IntoClientRequest::into_client_request(format!(
+        "ws://127.0.0.1:{port}"
+    ))
+    .expect("request");
+    request.headers_mut().insert(
+        "Sec-WebSocket-Protocol",
+        "foxglove.sdk.v1".parse().expect("header"),
+    );
+    let stream = std::net::TcpStream::connect(("127.0.0.1", port)).expect("connects");
+    stream
+        .set_read_timeout(Some(Duration::from_secs(60)))
+        .expect("timeout");
+    let (mut socket, _) = tungstenite::client(request, stream).expect("handshake");
+    // The advertisement names the transforms' channel.
+    let tf_channel = loop {
+        let message = socket.read().expect("a message");
+        let tungstenite::Message::Text(text) = message else {
+            continue;
+        };
+        let value: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        if value["op"] == "advertise" {
+            let channels = value["channels"].as_array().expect("channels");
+            let tf = channels.iter().find(|c| c["topic"] == "/analytic/tf");
+            if let Some(tf) = tf {
+                assert_eq!(tf["schemaName"], "foxglove.FrameTransforms");
+                break tf["id"].as_u64().expect("an id");
+            }
+        }
+    };
+    let subscribe = serde_json::json!({"op": "subscribe",
+                                       "subscriptions": [{"id": 7, "channelId": tf_channel}]});
+    socket
+        .send(tungstenite::Message::Text(subscribe.to_string().into()))
+        .expect("subscribes");
+    let mut received = 0;
+    let mut last_t = -1.0;
+    while received < 20 {
+        let message = socket.read().expect("a message");
+        let tungstenite::Message::Binary(data) = message else {
+            continue;
+        };
+        assert_eq!(data[0], 1, "a message-data frame");
+        assert_eq!(
+            u32::from_le_bytes(data[1..5].try_into().expect("4 bytes")),
+            7
+        );
+        let value: serde_json::Value = serde_json::from_slice(&data[13..]).expect("JSON");
+        let transforms = value["transforms"].as_array().expect("transforms");
+        assert!(transforms.len() > 3, "{value}");
+        assert_eq!(transforms[0]["parent_frame_id"], "world");
+        let stamp = &transforms[0]["timestamp"];
+        let t = stamp["sec"].as_f64().expect("sec") + stamp["nsec"].as_f64().expect("nsec") * 1e-9;
+        assert!(t >= last_t, "time runs forward");
+        last_t = t;
+        received += 1;
+    }
+    // The client leaves; the run goes on to its end and exits cleanly.
+    let _ = socket.close(None);
+    drop(socket);
+    assert!(finish(&mut child).success());
+    assert!(out.join("summary.json").exists());
+    // A client that never came: the run waits as long as asked, then runs and ends.
+    let out = tmp.path().join("alone");
+    let mut child = spawn(out.to_str().expect("utf-8"), "0.3");
+    assert!(finish(&mut child).success());
+}

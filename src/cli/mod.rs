@@ -165,6 +165,17 @@ pub enum Command {
         /// --mcap`).
         #[arg(long)]
         mcap: bool,
+        /// Serve the run as it goes to the Foxglove app on a local WebSocket (127.0.0.1 only;
+        /// in the app: Open connection, ws://127.0.0.1:PORT).
+        #[arg(long)]
+        live: bool,
+        /// The live stream's port (0: one the system chooses, printed).
+        #[arg(long, default_value_t = 8765)]
+        live_port: u16,
+        /// Before running, wait up to this many seconds for a client to subscribe to the live
+        /// stream (then run anyway).
+        #[arg(long, default_value_t = 0.0)]
+        live_wait: f64,
         /// Run even where the log's estimated size passes the stated limit of 2 GB or the free
         /// disk (docs/cli.md, "Limits").
         #[arg(long)]
@@ -689,19 +700,52 @@ pub fn run(cli: &Cli) -> Result<String, CliError> {
             allow_large,
             parquet,
             mcap,
+            live,
+            live_port,
+            live_wait,
             roles,
             set,
         } => {
             let mut scenario = load_scenario(file, roles, set)?;
             scenario.allow_large = *allow_large;
             scenario.config.simulation.parquet |= *parquet;
+            let stream = if *live {
+                if !(live_wait.is_finite() && (0.0..=3600.0).contains(live_wait)) {
+                    return Err(CliError::Argument(format!(
+                        "--live-wait {live_wait}: give seconds from 0 to 3600"
+                    )));
+                }
+                let names: Vec<&str> = plant.iter().map(|p| p.name()).collect();
+                let model = scenario.plant_model.clone();
+                let stream = crate::plot::live::LiveStream::start(*live_port, model, &names)
+                    .map_err(|e| CliError::Argument(e.to_string()))?;
+                eprintln!(
+                    "live: ws://127.0.0.1:{} (in the Foxglove app: Open connection)",
+                    stream.port()
+                );
+                if *live_wait > 0.0 {
+                    let came =
+                        stream.wait_for_client(std::time::Duration::from_secs_f64(*live_wait));
+                    if !came {
+                        eprintln!("live: no client subscribed within {live_wait} s; running");
+                    }
+                }
+                scenario.observer = Some(stream.observer());
+                Some(stream)
+            } else {
+                None
+            };
             let outputs = run::Outputs {
                 plots: !*no_plots,
                 animate: *animate,
                 view: *view,
                 mcap: *mcap,
             };
-            run::run_command(&scenario, file, plant, out.as_deref(), *force, outputs)
+            let result = run::run_command(&scenario, file, plant, out.as_deref(), *force, outputs);
+            if let Some(stream) = stream {
+                stream.stop();
+            }
+            result
         }
         Command::Compare { a, b, out } => compare_command(a, b, out.as_deref()),
         Command::Rerun { dir, allow_large } => rerun::rerun_command(dir, *allow_large),

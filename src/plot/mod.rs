@@ -6,6 +6,7 @@
 //! values and true parameter values are dashed, under the solid actual curves.
 
 mod animate;
+pub mod live;
 pub mod mcap;
 pub mod poses;
 pub mod terrain;

@@ -118,6 +118,35 @@ pub struct RunConfig {
     pub monitor: super::monitor::MonitorConfig,
     /// What produced the run, recorded in its summary (a scenario's runs).
     pub manifest: Option<super::Manifest>,
+    /// Told of every logged row as it is made (`mobman run --live`'s stream).
+    pub observer: Option<RowObserverHandle>,
+}
+
+/// Something told of a run's rows as they are made: a live stream to a viewer.
+pub trait RowObserver: Send {
+    /// A run on `plant` starts, its log's columns `columns`.
+    fn start(&mut self, plant: &str, columns: &[String]);
+    /// One logged row (its values in the columns' order).
+    fn row(&mut self, row: &[f64]);
+}
+
+/// A shared [`RowObserver`] (several plants of one run tell the same one in turn).
+#[derive(Clone)]
+pub struct RowObserverHandle(pub std::sync::Arc<std::sync::Mutex<dyn RowObserver>>);
+
+impl RowObserverHandle {
+    /// Runs `f` on the observer (a poisoned lock is the observer's panic: it is skipped).
+    pub fn with(&self, f: impl FnOnce(&mut dyn RowObserver)) {
+        if let Ok(mut o) = self.0.lock() {
+            f(&mut *o);
+        }
+    }
+}
+
+impl std::fmt::Debug for RowObserverHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("RowObserverHandle")
+    }
 }
 
 impl RunConfig {
@@ -147,6 +176,7 @@ impl RunConfig {
             summary_only: false,
             monitor: super::monitor::MonitorConfig::default(),
             manifest: None,
+            observer: None,
         }
     }
 }

@@ -152,6 +152,9 @@ impl<'a> Recorder<'a> {
             },
             None => None,
         };
+        if let Some(o) = &config.observer {
+            o.with(|o| o.start(&info.plant, &log.columns));
+        }
         let row = RowSink::for_schema(&schema);
         Ok(Self {
             parquet,
@@ -184,6 +187,9 @@ impl<'a> Recorder<'a> {
         let row = self.row.values();
         self.online.push(row);
         self.rows_made += 1;
+        if let Some(o) = &self.config.observer {
+            o.with(|o| o.row(row));
+        }
         if let Some(p) = &mut self.parquet {
             p.write_row(row).map_err(|e| RunFailure::Io {
                 t,

@@ -345,6 +345,8 @@ pub struct Scenario {
     /// The file it was loaded from, its hash and what was set from outside it (none: made in
     /// code), for the run's manifest.
     pub origin: Option<super::ScenarioOrigin>,
+    /// Told of every logged row of its runs (`mobman run --live`).
+    pub observer: Option<super::config::RowObserverHandle>,
 }
 
 /// A sampled driver's period must be a whole number of plant steps.
@@ -541,6 +543,7 @@ impl Scenario {
             actuators,
             terrain,
             origin: None,
+            observer: None,
         })
     }
 
@@ -684,6 +687,7 @@ impl Scenario {
         config.provenance = Some(std::sync::Arc::new(self.description.provenance.clone()));
         config.allow_large = self.allow_large;
         config.manifest = Some(self.manifest(kind));
+        config.observer = self.observer.clone();
         config.monitor = super::monitor::MonitorConfig {
             // With a [terrain] table the planar plants check their traction and supports on it.
             terrain: self.terrain.clone(),
