@@ -236,6 +236,20 @@ fn the_parquet_log_is_a_quarter_of_the_csv_and_reads_back_bit_for_bit() {
     assert!(bits(&without.log) == bits(&with_csv.log));
     let (code, text) = mobman(&["plot", out.to_str().expect("utf-8")]);
     assert_eq!(code, Some(0), "{text}");
+    let parquet_log = out.join("log.parquet");
+    let (code, text) = mobman(&[
+        "replay",
+        parquet_log.to_str().expect("utf-8"),
+        "--scenario",
+        &format!("{root}/scenarios/ch4_sim1.toml"),
+        "--plant",
+        "analytic",
+        "--duration",
+        "0.1",
+        "--out",
+        tmp.path().join("replay").to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, Some(0), "{text}");
     // Broken files: refused by name, with what is wrong.
     let bytes = std::fs::read(out.join("log.parquet")).expect("reads");
     let broken = tmp.path().join("broken.parquet");
@@ -385,4 +399,53 @@ fn a_live_run_serves_its_transforms_on_the_loopback_and_ends_cleanly() {
     let out = tmp.path().join("alone");
     let mut child = spawn(out.to_str().expect("utf-8"), "0.3");
     assert!(finish(&mut child).success());
+}
+
+/// `run --mcap` writes a file that reads back whole (`check_mcap`, which the export runs on its
+/// own file before keeping it); a truncated or corrupted MCAP file is refused with what is
+/// wrong, never a panic.
+#[test]
+fn an_mcap_export_reads_back_and_a_damaged_one_is_refused() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let out = tmp.path().join("run");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let (code, text) = mobman(&[
+        "run",
+        &format!("{root}/scenarios/mini_drive.toml"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--no-plots",
+        "--mcap",
+        "--set",
+        "duration=0.2",
+    ]);
+    assert_eq!(code, Some(0), "{text}");
+    let file = out.join("run.mcap");
+    let stats = mobman::plot::mcap::check_mcap(&file).expect("reads back");
+    // Five messages a row (201 rows), the robot description, the scene.
+    assert_eq!(stats.messages, 5 * 201 + 2, "{text}");
+    assert_eq!(stats.runs, 1);
+    let bytes = std::fs::read(&file).expect("reads");
+    let broken = tmp.path().join("broken.mcap");
+    for (what, damaged) in [
+        ("truncated", bytes[..bytes.len() / 2].to_vec()),
+        ("footer cut", bytes[..bytes.len() - 5].to_vec()),
+        ("corrupted", {
+            let mut b = bytes.clone();
+            for x in &mut b[200..bytes.len() / 2] {
+                *x ^= 0x3c;
+            }
+            b
+        }),
+        ("empty", Vec::new()),
+    ] {
+        std::fs::write(&broken, &damaged).expect("writes");
+        let result = std::panic::catch_unwind(|| mobman::plot::mcap::check_mcap(&broken));
+        let result = result.unwrap_or_else(|_| panic!("{what}: reading panicked"));
+        let e = result
+            .err()
+            .unwrap_or_else(|| panic!("{what}: read as an MCAP file"))
+            .to_string();
+        assert!(e.contains("broken.mcap"), "{what}: {e}");
+    }
 }

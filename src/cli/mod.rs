@@ -212,7 +212,7 @@ pub enum Command {
     /// Replay the torques recorded in a run's log open loop on a plant, from the scenario's
     /// initial state.
     Replay {
-        /// The log.csv to replay.
+        /// The log.csv (or log.parquet) to replay.
         log: PathBuf,
         /// The scenario the log was recorded with (its robot, initial state and plant settings;
         /// its controller is not used).
@@ -968,7 +968,12 @@ fn replay_command(
             "--duration {duration}: give a positive time in seconds"
         )));
     }
-    let recorded = crate::log::Log::read_csv(log)?;
+    // A run's log.csv, or its log.parquet.
+    let recorded = if log.extension().is_some_and(|e| e == "parquet") {
+        crate::log::Log::read_parquet(log, usize::MAX)?
+    } else {
+        crate::log::Log::read_csv(log)?
+    };
     let outcome = scenario.replay(&recorded, &log.display().to_string(), plant, duration)?;
     let out = out.map_or_else(
         || {

@@ -107,11 +107,18 @@ pub fn export_mcap_runs(dirs: &[PathBuf], out: &Path) -> Result<McapStats, PlotE
     file.sync_all()
         .map_err(|e| PlotError::File(FileError::new(out, e)))?;
     drop(file);
+    // Read back before it replaces anything: a file that does not decode is never kept.
+    let checked = check_mcap(temporary.path())?;
+    if checked.messages != messages {
+        return Err(PlotError::File(FileError::new(
+            out,
+            format!("wrote {messages} messages, read back {}", checked.messages),
+        )));
+    }
     temporary.keep(out)?;
-    let bytes = std::fs::metadata(out).map_or(0, |m| m.len());
     Ok(McapStats {
         messages,
-        bytes,
+        bytes: checked.bytes,
         runs: dirs.len(),
     })
 }
@@ -323,4 +330,50 @@ fn write_messages<W: Write + Seek>(
         count += 1;
     }
     Ok(count)
+}
+
+/// The most bytes [`check_mcap`] reads (the log budget's size).
+pub const MAX_CHECKED_BYTES: u64 = 1 << 31;
+
+/// Reads an MCAP file whole and checks it: its records, chunks (their CRCs) and summary decode,
+/// and every message is JSON. Returns its message count and size. A truncated or corrupted file
+/// is refused with what is wrong. `mobman export` checks the file it wrote this way.
+pub fn check_mcap(path: &Path) -> Result<McapStats, PlotError> {
+    let bad = |what: &dyn std::fmt::Display| {
+        PlotError::File(FileError::new(
+            path,
+            format!("not a readable MCAP file: {what}"),
+        ))
+    };
+    let bytes = crate::safety::files::read_bytes(path, MAX_CHECKED_BYTES, "an MCAP file")
+        .map_err(|e| PlotError::File(FileError::new(path, e)))?;
+    let summary = mcap::Summary::read(&bytes)
+        .map_err(|e| bad(&e))?
+        .ok_or_else(|| bad(&"it has no summary section (the file was cut short?)"))?;
+    let mut messages = 0u64;
+    let mut topics = std::collections::BTreeSet::new();
+    for message in mcap::MessageStream::new(&bytes).map_err(|e| bad(&e))? {
+        let message = message.map_err(|e| bad(&e))?;
+        serde_json::from_slice::<Value>(&message.data).map_err(|e| {
+            bad(&format!(
+                "a message on {} is not JSON: {e}",
+                message.channel.topic
+            ))
+        })?;
+        topics.insert(message.channel.topic.clone());
+        messages += 1;
+    }
+    let counted = summary.stats.as_ref().map(|s| s.message_count);
+    if counted.is_some_and(|c| c != messages) {
+        return Err(bad(&format!(
+            "its summary counts {} messages, its chunks hold {messages}",
+            counted.unwrap_or(0)
+        )));
+    }
+    let runs = topics.iter().filter(|t| t.ends_with("/tf")).count();
+    Ok(McapStats {
+        messages,
+        bytes: bytes.len() as u64,
+        runs,
+    })
 }
