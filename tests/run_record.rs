@@ -440,12 +440,13 @@ fn an_mcap_export_reads_back_and_a_damaged_one_is_refused() {
         ("empty", Vec::new()),
     ] {
         std::fs::write(&broken, &damaged).expect("writes");
-        let result = std::panic::catch_unwind(|| mobman::plot::mcap::check_mcap(&broken));
+        let result = std::panic::catch_unwind(|| {
+            mobman::plot::mcap::check_mcap(&broken).map_err(|e| e.to_string())
+        });
         let result = result.unwrap_or_else(|_| panic!("{what}: reading panicked"));
         let e = result
             .err()
-            .unwrap_or_else(|| panic!("{what}: read as an MCAP file"))
-            .to_string();
+            .unwrap_or_else(|| panic!("{what}: read as an MCAP file"));
         assert!(e.contains("broken.mcap"), "{what}: {e}");
     }
 }
