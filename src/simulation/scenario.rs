@@ -150,12 +150,12 @@ impl SimulationConfig {
     /// The keys of `[simulation]`, as a scenario spells them (what an override may name bare;
     /// a test holds it to the struct's fields).
     pub const KEYS: [&'static str; 7] = [
-        "parquet",
         "duration",
         "control_period",
         "plant_step",
         "torque_limit",
         "log_period",
+        "parquet",
         "on_model_violation",
     ];
 }
