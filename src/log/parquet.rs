@@ -78,7 +78,7 @@ impl ParquetLogWriter {
             .set_statistics_enabled(EnabledStatistics::Chunk)
             .set_offset_index_disabled(true)
             .set_key_value_metadata(Some(metadata))
-            .set_created_by(format!("mobman {}", crate::simulation::manifest::VERSION))
+            .set_created_by(format!("mobman {}", env!("CARGO_PKG_VERSION")))
             .build();
         let file = super::create_file(path).map_err(|e| bad(&e))?;
         let out = std::io::BufWriter::with_capacity(1 << 16, file);
