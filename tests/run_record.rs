@@ -156,7 +156,7 @@ fn a_run_reruns_from_its_manifest_bit_for_bit_and_an_edit_is_named_by_its_hash()
         manifest.robot_sha256,
         mobman::simulation::manifest::sha256_hex(robot.as_bytes())
     );
-    assert_eq!(manifest.plant, "rapier");
+    assert_eq!(manifest.plant, PlantKind::Rapier);
     assert_eq!(manifest.mobman_version, env!("CARGO_PKG_VERSION"));
     assert!(!manifest.git_commit.is_empty());
     // Run again: every plant's log the same, bit for bit.

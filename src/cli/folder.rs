@@ -278,12 +278,7 @@ fn fingerprint(path: &Path) -> std::io::Result<(u64, String)> {
         size += n as u64;
         hasher.update(&buffer[..n]);
     }
-    let hex = hasher
-        .finalize()
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect();
-    Ok((size, hex))
+    Ok((size, crate::safety::files::hex(&hasher.finalize())))
 }
 
 /// `dir/relative` if every folder on the way below `dir` is a real folder (not a symbolic link)

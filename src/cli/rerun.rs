@@ -7,7 +7,6 @@
 //! profile, platform) is named; the run goes ahead, and its verdict stands for that build.
 
 use super::CliError;
-use crate::plant::PlantKind;
 use crate::simulation::{Manifest, Override, Scenario, Summary};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -96,8 +95,7 @@ fn rerun_one(run: &Path, allow_large: bool) -> Result<(Verdict, Vec<String>), Cl
     };
     let manifest = summary.manifest.ok_or_else(no_manifest)?;
     let origin = manifest.scenario.as_ref().ok_or_else(no_manifest)?;
-    let kind: PlantKind = (manifest.plant.parse())
-        .map_err(|e| CliError::Argument(format!("{}: {e}", summary_path.display())))?;
+    let kind = manifest.plant;
     // The scenario file as it is now, hashed before anything else reads it.
     let now = crate::safety::files::read_input(&origin.file, "a scenario")
         .map_err(|e| crate::log::FileError::new(&origin.file, e))?;

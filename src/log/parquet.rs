@@ -95,6 +95,11 @@ impl ParquetLogWriter {
         })
     }
 
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Appends one row (a value per column); a full row group goes to the file.
     pub fn write_row(&mut self, row: &[f64]) -> Result<(), FileError> {
         for (column, &x) in self.columns.iter_mut().zip(row) {
@@ -137,7 +142,7 @@ impl ParquetLogWriter {
     /// Writes the last row group and the footer.
     pub fn finish(mut self) -> Result<(), FileError> {
         self.flush_group()?;
-        let digest = hex(&std::mem::take(&mut self.hash).finalize());
+        let digest = crate::safety::files::hex(&std::mem::take(&mut self.hash).finalize());
         self.writer
             .append_key_value_metadata(KeyValue::new(VALUES_SHA256_KEY.to_string(), digest));
         let path = self.path.clone();
@@ -240,7 +245,7 @@ impl Log {
         }
         // A file of another writer has no hash to check.
         if let Some(recorded) = recorded {
-            if hex(&hash.finalize()) != recorded {
+            if crate::safety::files::hex(&hash.finalize()) != recorded {
                 return Err(bad(
                     &"its values are not those written (their SHA-256 differs): \
                      the file is corrupted; run the scenario again",
@@ -256,8 +261,4 @@ fn hash_values(hash: &mut Sha256, values: &[f64]) {
     for x in values {
         hash.update(x.to_le_bytes());
     }
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -14,15 +14,14 @@ use crate::model::{forward_kinematics, Data, Model};
 use crate::simulation::config::{RowObserver, RowObserverHandle};
 use foxglove::websocket::{ChannelView, Client, ServerListener};
 use foxglove::{ChannelBuilder, Context, PartialMetadata, RawChannel, Schema, WebSocketServer};
-use nalgebra::{DVector, UnitQuaternion};
-use serde_json::{json, Value};
+use nalgebra::DVector;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// Why the live stream could not start.
 #[derive(Debug, thiserror::Error)]
-#[error("--live: the WebSocket server could not start on 127.0.0.1:{port}: {reason}")]
+#[error("--live: the live stream could not start on 127.0.0.1:{port}: {reason}")]
 pub struct LiveError {
     /// The port asked for.
     pub port: u16,
@@ -68,17 +67,31 @@ impl LiveStream {
                 reason: e.to_string(),
             })?;
         let port = server.port();
-        let data = Data::new(&model);
-        let mut sink = LiveSink {
-            context,
+        let failed = |e: foxglove::FoxgloveError| LiveError {
+            port,
+            reason: format!("a channel could not be made: {e}"),
+        };
+        let mut channels = std::collections::BTreeMap::new();
+        for plant in plants {
+            let tf = json_channel(
+                &context,
+                &format!("/{plant}/tf"),
+                "foxglove.FrameTransforms",
+            );
+            let signals = json_channel(&context, &format!("/{plant}/signals"), "mobman.Signals");
+            channels.insert(
+                plant.to_string(),
+                (tf.map_err(failed)?, signals.map_err(failed)?),
+            );
+        }
+        let sink = LiveSink {
+            _context: context,
+            data: Data::new(&model),
+            q: model.neutral(),
             model,
-            data,
-            channels: Default::default(),
+            channels,
             plant: None,
         };
-        for plant in plants {
-            sink.channels_of(plant);
-        }
         Ok(Self {
             server: Some(server),
             subscriptions,
@@ -119,12 +132,13 @@ impl LiveStream {
     }
 }
 
-/// The channels of the plant being run.
+/// The channels of the plant being run, and where its row holds what they need.
 struct PlantChannels {
     tf: Arc<RawChannel>,
     signals: Arc<RawChannel>,
     prefix: String,
     columns: Vec<String>,
+    /// The model's coordinates' columns (none: the log lacks one, so no transforms).
     coordinates: Option<Vec<usize>>,
     time: Option<usize>,
 }
@@ -133,52 +147,41 @@ struct PlantChannels {
 type TfAndSignals = (Arc<RawChannel>, Arc<RawChannel>);
 
 struct LiveSink {
-    context: Arc<Context>,
+    /// The context the channels and the server share (held for the stream's life).
+    _context: Arc<Context>,
     model: Model,
     data: Data,
-    /// Each plant's `/p/tf` and `/p/signals`.
-    channels: std::collections::BTreeMap<String, Option<TfAndSignals>>,
+    /// The configuration of the row being sent (reused: nothing is allocated per row for it).
+    q: DVector<f64>,
+    /// Each plant's channels, advertised when the server started.
+    channels: std::collections::BTreeMap<String, TfAndSignals>,
     plant: Option<PlantChannels>,
 }
 
-impl LiveSink {
-    /// `plant`'s channels, made the first time.
-    fn channels_of(&mut self, plant: &str) -> Option<TfAndSignals> {
-        let context = self.context.clone();
-        (self.channels.entry(plant.to_string()))
-            .or_insert_with(|| {
-                let tf = json_channel(
-                    &context,
-                    &format!("/{plant}/tf"),
-                    "foxglove.FrameTransforms",
-                );
-                let signals =
-                    json_channel(&context, &format!("/{plant}/signals"), "mobman.Signals");
-                tf.zip(signals)
-            })
-            .clone()
-    }
-}
-
-fn json_channel(context: &Arc<Context>, topic: &str, schema: &str) -> Option<Arc<RawChannel>> {
-    let data = json!({"title": schema, "type": "object"})
-        .to_string()
-        .into_bytes();
+/// A JSON channel of the schema `name` on `topic` in `context`.
+fn json_channel(
+    context: &Arc<Context>,
+    topic: &str,
+    name: &str,
+) -> Result<Arc<RawChannel>, foxglove::FoxgloveError> {
     ChannelBuilder::new(topic)
         .message_encoding("json")
-        .schema(Schema::new(schema, "jsonschema", data))
+        .schema(Schema::new(
+            name,
+            "jsonschema",
+            super::mcap::json_schema(name),
+        ))
         .context(context)
         .build_raw()
-        .ok()
 }
 
 impl RowObserver for LiveSink {
     fn start(&mut self, plant: &str, columns: &[String]) {
-        let channels = self.channels_of(plant);
         let coordinates = (self.model.coordinate_names.iter())
             .map(|n| columns.iter().position(|c| c == n))
             .collect();
-        self.plant = channels.map(|(tf, signals)| PlantChannels {
+        // Every plant of the run was advertised at the start (`LiveStream::start`).
+        self.plant = (self.channels.get(plant).cloned()).map(|(tf, signals)| PlantChannels {
             tf,
             signals,
             prefix: plant.to_string(),
@@ -191,39 +194,20 @@ impl RowObserver for LiveSink {
     fn row(&mut self, row: &[f64]) {
         let Some(p) = &self.plant else { return };
         let t = p.time.map_or(0.0, |c| row[c]);
-        let meta = PartialMetadata::with_log_time((t.max(0.0) * 1e9).round() as u64);
-        let stamp = {
-            let ns = (t.max(0.0) * 1e9).round() as u64;
-            json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
-        };
-        if p.tf.has_sinks() {
-            if let Some(coordinates) = &p.coordinates {
-                let q =
-                    DVector::from_iterator(coordinates.len(), coordinates.iter().map(|&c| row[c]));
-                forward_kinematics(&self.model, &mut self.data, &q);
-                let transforms: Vec<Value> = (self.model.frames.iter())
-                    .map(|f| {
-                        let x = self.data.world[f.body].compose(&f.placement);
-                        let r = UnitQuaternion::from_matrix(&x.rotation);
-                        json!({"timestamp": stamp, "parent_frame_id": "world",
-                               "child_frame_id": format!("{}/{}", p.prefix, f.name),
-                               "translation": {"x": x.translation.x, "y": x.translation.y, "z": x.translation.z},
-                               "rotation": {"x": r.i, "y": r.j, "z": r.k, "w": r.w}})
-                    })
-                    .collect();
-                let message = json!({"transforms": transforms}).to_string();
-                p.tf.log_with_meta(message.as_bytes(), meta);
+        let meta = PartialMetadata::with_log_time(super::mcap::nanoseconds(t));
+        if let Some(coordinates) = p.coordinates.as_ref().filter(|_| p.tf.has_sinks()) {
+            for (q, &c) in self.q.iter_mut().zip(coordinates) {
+                *q = row[c];
             }
+            forward_kinematics(&self.model, &mut self.data, &self.q);
+            let message =
+                super::mcap::frame_transforms(&self.model, &self.data.world, &p.prefix, t);
+            p.tf.log_with_meta(message.to_string().as_bytes(), meta);
         }
         if p.signals.has_sinks() {
-            let mut all = serde_json::Map::with_capacity(row.len() + 1);
-            all.insert("timestamp".into(), stamp);
-            for (name, &x) in p.columns.iter().zip(row) {
-                let value = serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number);
-                all.insert(name.clone(), value);
-            }
+            let message = super::mcap::signals_message(&p.columns, row, t);
             p.signals
-                .log_with_meta(Value::Object(all).to_string().as_bytes(), meta);
+                .log_with_meta(message.to_string().as_bytes(), meta);
         }
     }
 }

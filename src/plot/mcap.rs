@@ -25,6 +25,7 @@ use super::PlotError;
 use crate::log::{FileError, SignalKind};
 use crate::model::{Data, Model};
 use crate::simulation::RunRecord;
+use crate::spatial::Placement;
 use nalgebra::{Matrix3, UnitQuaternion};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -107,30 +108,70 @@ pub fn export_mcap_runs(dirs: &[PathBuf], out: &Path) -> Result<McapStats, PlotE
     file.sync_all()
         .map_err(|e| PlotError::File(FileError::new(out, e)))?;
     drop(file);
-    // Read back before it replaces anything: a file that does not decode is never kept.
-    let checked = check_mcap(temporary.path())?;
-    if checked.messages != messages {
-        return Err(PlotError::File(FileError::new(
-            out,
-            format!("wrote {messages} messages, read back {}", checked.messages),
-        )));
+    // Read back before it replaces anything: a file that does not decode is never kept. (The
+    // check reads the file whole; one past its bound is kept as the writer finished it.)
+    let bytes = std::fs::metadata(temporary.path()).map_or(0, |m| m.len());
+    if bytes <= MAX_CHECKED_BYTES {
+        let checked = check_mcap(temporary.path())?;
+        if checked.messages != messages {
+            return Err(PlotError::File(FileError::new(
+                out,
+                format!("wrote {messages} messages, read back {}", checked.messages),
+            )));
+        }
     }
     temporary.keep(out)?;
     Ok(McapStats {
         messages,
-        bytes: checked.bytes,
+        bytes,
         runs: dirs.len(),
     })
 }
 
 /// A Foxglove timestamp of `t` seconds after the run's start.
-fn stamp(t: f64) -> Value {
+pub(super) fn stamp(t: f64) -> Value {
     let ns = nanoseconds(t);
     json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
 }
 
-fn nanoseconds(t: f64) -> u64 {
+/// `t` seconds after the run's start, in nanoseconds (the messages' log time).
+pub(super) fn nanoseconds(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
+}
+
+/// A minimal JSON Schema of the schema `name` (Foxglove reads the name).
+pub(super) fn json_schema(name: &str) -> Vec<u8> {
+    json!({"title": name, "type": "object"})
+        .to_string()
+        .into_bytes()
+}
+
+/// `foxglove.FrameTransforms` at `t`: every frame of `model` from the body poses `world`,
+/// `world` → `plant/<frame>`.
+pub(super) fn frame_transforms(model: &Model, world: &[Placement], plant: &str, t: f64) -> Value {
+    let transforms: Vec<Value> = (model.frames.iter())
+        .map(|f| {
+            let x = world[f.body].compose(&f.placement);
+            let q = quaternion(&x.rotation);
+            json!({
+                "timestamp": stamp(t), "parent_frame_id": "world",
+                "child_frame_id": format!("{plant}/{}", f.name),
+                "translation": {"x": x.translation.x, "y": x.translation.y, "z": x.translation.z},
+                "rotation": {"x": q[0], "y": q[1], "z": q[2], "w": q[3]},
+            })
+        })
+        .collect();
+    json!({"transforms": transforms})
+}
+
+/// `mobman.Signals` at `t`: every column of a row by name (NaN and ±∞ as `null`).
+pub(super) fn signals_message(columns: &[String], row: &[f64], t: f64) -> Value {
+    let mut all = serde_json::Map::with_capacity(row.len() + 1);
+    all.insert("timestamp".into(), stamp(t));
+    for (name, &x) in columns.iter().zip(row) {
+        all.insert(name.clone(), number(x));
+    }
+    Value::Object(all)
 }
 
 fn pose_json(p: [f64; 3], q: [f64; 4]) -> Value {
@@ -155,8 +196,7 @@ fn channel<W: Write + Seek>(
     topic: &str,
     name: &str,
 ) -> mcap::McapResult<u16> {
-    let schema = json!({"title": name, "type": "object"}).to_string();
-    let id = w.add_schema(name, "jsonschema", schema.as_bytes())?;
+    let id = w.add_schema(name, "jsonschema", &json_schema(name))?;
     w.add_channel(id, topic, "json", &BTreeMap::new())
 }
 
@@ -277,19 +317,13 @@ fn write_messages<W: Write + Seek>(
         let t = time.map_or(k as f64, |c| row[c]);
         let sequence = k as u32;
         let world = poses.at(model, &mut data, log, k);
-        let transforms: Vec<Value> = (model.frames.iter())
-            .map(|f| {
-                let x = world[f.body].compose(&f.placement);
-                let q = quaternion(&x.rotation);
-                json!({
-                    "timestamp": stamp(t), "parent_frame_id": "world",
-                    "child_frame_id": format!("{plant}/{}", f.name),
-                    "translation": {"x": x.translation.x, "y": x.translation.y, "z": x.translation.z},
-                    "rotation": {"x": q[0], "y": q[1], "z": q[2], "w": q[3]},
-                })
-            })
-            .collect();
-        write(w, tf, sequence, t, &json!({"transforms": transforms}))?;
+        write(
+            w,
+            tf,
+            sequence,
+            t,
+            &frame_transforms(model, world, plant, t),
+        )?;
         let root = world[crate::model::PLATFORM_BODY];
         let p = [root.translation.x, root.translation.y, root.translation.z];
         let message = json!({"timestamp": stamp(t), "frame_id": "world",
@@ -308,12 +342,8 @@ fn write_messages<W: Write + Seek>(
             "effort": joint_columns.iter().map(|c| value(c[2])).collect::<Vec<_>>(),
         });
         write(w, joints, sequence, t, &message)?;
-        let mut all = serde_json::Map::with_capacity(row.len() + 1);
-        all.insert("timestamp".into(), stamp(t));
-        for (name, &x) in log.columns.iter().zip(row) {
-            all.insert(name.clone(), number(x));
-        }
-        write(w, signals, sequence, t, &Value::Object(all))?;
+        let message = signals_message(&log.columns, row, t);
+        write(w, signals, sequence, t, &message)?;
         count += 5;
     }
     let summary = &record.summary;

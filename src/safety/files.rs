@@ -91,6 +91,12 @@ pub fn read_input(path: &Path, what: &'static str) -> std::io::Result<String> {
     read_text(path, MAX_TEXT_BYTES, what)
 }
 
+/// A digest (a SHA-256, say) as lowercase hexadecimal digits, two per byte: how mobman records
+/// the hashes of files, scenarios and values.
+pub fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -57,7 +57,7 @@ pub struct Manifest {
     /// `terrain`: a generated heightfield). Empty: nothing in the run is random.
     pub seeds: BTreeMap<String, u64>,
     /// The plant.
-    pub plant: String,
+    pub plant: crate::plant::PlantKind,
 }
 
 impl Manifest {
@@ -66,7 +66,7 @@ impl Manifest {
         scenario: Option<ScenarioOrigin>,
         robot_urdf: &str,
         seeds: BTreeMap<String, u64>,
-        plant: &str,
+        plant: crate::plant::PlantKind,
     ) -> Self {
         Self {
             mobman_version: VERSION.to_string(),
@@ -76,7 +76,7 @@ impl Manifest {
             scenario,
             robot_sha256: sha256_hex(robot_urdf.as_bytes()),
             seeds,
-            plant: plant.to_string(),
+            plant,
         }
     }
 
@@ -104,8 +104,5 @@ impl Manifest {
 
 /// SHA-256 of `bytes`, as 64 lowercase hexadecimal digits.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::safety::files::hex(&Sha256::digest(bytes))
 }

@@ -141,14 +141,7 @@ impl<'a> Recorder<'a> {
         {
             Some(path) => match crate::log::parquet::ParquetLogWriter::create(path, &schema) {
                 Ok(w) => Some(w),
-                Err(e) => {
-                    let failure = RunFailure::Io {
-                        t: 0.0,
-                        path: path.display().to_string(),
-                        error: e.to_string(),
-                    };
-                    return Err(refuse(log, schema, failure));
-                }
+                Err(e) => return Err(refuse(log, schema, io_failure(path, 0.0, &e))),
             },
             None => None,
         };
@@ -191,15 +184,7 @@ impl<'a> Recorder<'a> {
             o.with(|o| o.row(row));
         }
         if let Some(p) = &mut self.parquet {
-            p.write_row(row).map_err(|e| RunFailure::Io {
-                t,
-                path: self
-                    .config
-                    .parquet_stream
-                    .as_ref()
-                    .map_or_else(String::new, |p| p.display().to_string()),
-                error: e.to_string(),
-            })?;
+            p.write_row(row).map_err(|e| io_failure(p.path(), t, &e))?;
         }
         match &mut self.stream {
             Some(s) => s.write(row).map_err(|e| s.failure(t, &e)),
@@ -223,13 +208,9 @@ impl<'a> Recorder<'a> {
     ) -> RunOutcome {
         let mut failure = failure;
         if let Some(p) = self.parquet {
+            let path = p.path().to_path_buf();
             if let Err(e) = p.finish() {
-                failure.get_or_insert(RunFailure::Io {
-                    t,
-                    path: (self.config.parquet_stream.as_ref())
-                        .map_or_else(String::new, |p| p.display().to_string()),
-                    error: e.to_string(),
-                });
+                failure.get_or_insert(io_failure(&path, t, &e));
             }
         }
         let complete = self.rows_made == self.expected_rows;
@@ -257,6 +238,15 @@ impl<'a> Recorder<'a> {
             provenance: self.config.provenance.clone(),
             terrain: self.config.monitor.terrain.clone(),
         }
+    }
+}
+
+/// The failure of writing the log file `path` at time `t`.
+fn io_failure(path: &std::path::Path, t: f64, error: &dyn std::fmt::Display) -> RunFailure {
+    RunFailure::Io {
+        t,
+        path: path.display().to_string(),
+        error: error.to_string(),
     }
 }
 

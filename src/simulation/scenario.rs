@@ -713,7 +713,7 @@ impl Scenario {
             self.origin.clone(),
             &self.description.provenance.urdf,
             seeds,
-            kind.name(),
+            kind,
         )
     }
 
